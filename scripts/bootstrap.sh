@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs, as root with apt, every Debian 12 package tauguard needs to build, test and run.
+# Packages already present are left alone; nothing is downloaded from anywhere but apt.
+set -euo pipefail
+
+PACKAGES=(
+  cmake g++ make pkg-config
+  libeigen3-dev
+  liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml2-dev
+  libfcl-dev
+  libmujoco-dev libqhull-dev  # mujoco's CMake config names /usr/include/libqhull_r
+  libfastrtps-dev libfastcdr-dev fastddsgen
+  libspdlog-dev libfmt-dev
+  libyaml-cpp-dev
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+  gnuplot-nox
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "bootstrap: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "bootstrap: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
+    echo "bootstrap: not root and no sudo; install as root: apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

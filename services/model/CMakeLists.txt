@@ -1,0 +1,11 @@
+add_library(tauguard_model
+  model.cpp
+  urdf_loader.cpp
+  kinematics.cpp
+  dynamics.cpp)
+target_include_directories(tauguard_model PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(tauguard_model PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_model
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${urdfdom_LIBRARIES} tinyxml2::tinyxml2)
+target_include_directories(tauguard_model PRIVATE ${urdfdom_INCLUDE_DIRS})

@@ -1,0 +1,1 @@
+tauguard_add_test(test_dynamics_vs_mujoco SOURCES test_dynamics_vs_mujoco.cpp LIBS tauguard_model tauguard_mujoco)
