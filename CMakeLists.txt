@@ -25,14 +25,17 @@ find_package(mujoco REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
+set(TAUGUARD_SKIP "" CACHE STRING "component folders to leave out of the build (development only)")
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 enable_testing()
 
 add_subdirectory(services)
 foreach(dir controller collision_server robot_bridge)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST TAUGUARD_SKIP)
     add_subdirectory(${dir})
   endif()
 endforeach()
+add_subdirectory(services/cli)
 add_subdirectory(tests)

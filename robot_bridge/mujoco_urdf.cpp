@@ -84,7 +84,7 @@ MujocoModelPtr loadMujocoFromUrdf(const std::string& urdf_path, const MujocoUrdf
   auto* mj = doc.NewElement("mujoco");
   auto* compiler = doc.NewElement("compiler");
   compiler->SetAttribute("inertiafromgeom", "false");
-  compiler->SetAttribute("fusestatic", "false");
+  compiler->SetAttribute("fusestatic", options.fuse_static ? "true" : "false");
   compiler->SetAttribute("balanceinertia", "false");
   compiler->SetAttribute("discardvisual", "true");
   compiler->SetAttribute("strippath", "false");

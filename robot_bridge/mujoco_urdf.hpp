@@ -45,6 +45,10 @@ struct MujocoUrdfOptions {
   /// MuJoCo cannot read, e.g. COLLADA).
   bool strip_geometry = false;
   double timestep = 0.001;  ///< [s]
+  /// MuJoCo's own URDF default: merge fixed-joint links into their parent body. Faster, but
+  /// the merged inertia passes MuJoCo's iterative eigensolver (~1e-8 relative in M); off
+  /// for cross-checks and simulation, on for fair speed comparisons.
+  bool fuse_static = false;
 };
 
 /// Loads a URDF file into MuJoCo with the conventions above. Relative mesh paths resolve

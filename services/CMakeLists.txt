@@ -1,2 +1,3 @@
+add_subdirectory(common)
 add_subdirectory(model)
-add_subdirectory(cli)
+# The CLI is defined at top level, after every component, so it can link their commands.

@@ -13,8 +13,10 @@ function(tauguard_add_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
+add_subdirectory(support)
+
 foreach(dir services controller collision_server robot_bridge)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST TAUGUARD_SKIP)
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -1,5 +1,7 @@
 #pragma once
 // Robot descriptions used as test inputs, and random states within their limits.
+#include <cmath>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -17,6 +19,8 @@ struct RobotFile {
 
 inline std::string sharedRobot(const std::string& rel) { return std::string(TAUGUARD_SHARED_DIR) + "/robots/" + rel; }
 inline std::string configRobot(const std::string& rel) { return std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/" + rel; }
+
+inline void PrintTo(const RobotFile& r, std::ostream* os) { *os << r.name; }
 
 /// Every third-party robot in ../shared/robots and the default robots.
 /// TALOS: MuJoCo 2.2.2 refuses it (an upstream inertia violates A + B >= C), so it is only

@@ -1,0 +1,58 @@
+// tauguard: the one command-line front end (DESIGN.md §7).
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "bench_command.hpp"
+#include "demo_command.hpp"
+#include "inspect_model.hpp"
+#ifdef TAUGUARD_HAVE_COLLISION
+#include "collision_server/inspect_distances.hpp"
+#endif
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: tauguard <command> [options]   (tauguard <command> --help for each)\n\n"
+    "commands:\n"
+    "  demo                 the main job: a self-collision-avoidance demo (see --help)\n"
+    "  inspect model        a URDF in tauguard's rigid-body model: joints, limits, M, g, c, Jacobians\n"
+    "  inspect distances    the collision model and the reported contact-point pairs at a configuration\n"
+    "  bench                the benchmarks (model update vs MuJoCo, distance query, controller step)\n"
+    "  run <process>        run one service process (sim_bridge, robot_bridge, collision_server, controller)\n"
+    "  monitor              the live latency/activation monitor\n"
+    "  experiment <name>    the paper's experiments\n";
+
+int notYet(const std::string& what) {
+  std::cerr << "tauguard " << what << ": not in this build yet: the DDS services and experiments are open work "
+               "(issues 5 and 6). Available now: demo, inspect, bench.\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    std::cout << kUsage;
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "inspect") {
+    if (argc < 3 || !std::strcmp(argv[2], "--help") || !std::strcmp(argv[2], "-h")) {
+      std::cout << "usage: tauguard inspect model <urdf> ... | tauguard inspect distances --robot ... (each with --help)\n";
+      return argc < 3 ? 2 : 0;
+    }
+    const std::string what = argv[2];
+    if (what == "model") return tauguard::cli::inspectModelMain(argc - 2, argv + 2);
+#ifdef TAUGUARD_HAVE_COLLISION
+    if (what == "distances") return tauguard::collision::inspectDistancesMain(argc - 2, argv + 2);
+#endif
+    std::cerr << "tauguard inspect: unknown subject '" << what << "' (model, distances)\n";
+    return 2;
+  }
+  if (cmd == "bench") return tauguard::cli::benchMain(argc - 1, argv + 1);
+  if (cmd == "demo") return tauguard::cli::demoMain(argc - 1, argv + 1);
+  if (cmd == "run" || cmd == "monitor" || cmd == "experiment") return notYet(cmd);
+  std::cerr << "tauguard: unknown command '" << cmd << "'\n" << kUsage;
+  return 2;
+}

@@ -1,0 +1,3 @@
+# Test-only support: allocation counter (interposes malloc in the test binary).
+add_library(tauguard_test_alloc STATIC alloc_counter.cpp)
+target_include_directories(tauguard_test_alloc PUBLIC ${CMAKE_SOURCE_DIR})
