@@ -24,6 +24,8 @@ find_package(fcl REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(fastcdr REQUIRED)
 
 set(TAUGUARD_SKIP "" CACHE STRING "component folders to leave out of the build (development only)")
 
@@ -31,6 +33,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 enable_testing()
 
+add_subdirectory(idl)
 add_subdirectory(services)
 foreach(dir controller collision_server robot_bridge)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST TAUGUARD_SKIP)

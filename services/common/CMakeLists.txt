@@ -2,4 +2,4 @@
 add_library(tauguard_common INTERFACE)
 target_include_directories(tauguard_common INTERFACE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(tauguard_common INTERFACE TAUGUARD_CONFIG_DIR_DEFAULT="${CMAKE_SOURCE_DIR}/config")
-target_link_libraries(tauguard_common INTERFACE Eigen3::Eigen)
+target_link_libraries(tauguard_common INTERFACE Eigen3::Eigen yaml-cpp)

@@ -1,0 +1,148 @@
+#include "bridge_core.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "services/common/yaml_params.hpp"
+#include "services/model/dynamics.hpp"
+#include "services/model/kinematics.hpp"
+
+namespace tauguard::bridge {
+
+BridgeConfig loadBridgeConfig(const std::string& path) {
+  YamlSection top = YamlSection::loadFile(path);
+  YamlSection b = top.section("bridge");
+  BridgeConfig c;
+  c.period = b.number("period", c.period, positive);
+  c.watchdog_cycles = b.integer("watchdog_cycles", c.watchdog_cycles, 1, 1000);
+  c.max_command_age_cycles = b.integer("max_command_age_cycles", c.max_command_age_cycles, 0, 1000);
+  c.ramp_time = b.number("ramp_time", c.ramp_time, positive);
+  c.torque_rate_limit = b.number("torque_rate_limit", c.torque_rate_limit, positive);
+  c.safe_damping = b.number("safe_damping", c.safe_damping, nonNegative);
+  c.lockstep_timeout = b.number("lockstep_timeout", c.lockstep_timeout, positive);
+  b.finish();
+  top.finish();
+  return c;
+}
+
+const char* modeName(BridgeMode m) {
+  switch (m) {
+    case BridgeMode::Running: return "running";
+    case BridgeMode::Safe: return "safe";
+    case BridgeMode::Ramping: return "ramping";
+  }
+  return "?";
+}
+
+BridgeCore::BridgeCore(const model::Model& model, const BridgeConfig& config)
+    : model_(model),
+      config_(config),
+      data_(model),
+      effort_(model.nv),
+      tau_cmd_(Eigen::VectorXd::Zero(model.nv)),
+      tau_safe_(Eigen::VectorXd::Zero(model.nv)),
+      tau_target_(Eigen::VectorXd::Zero(model.nv)),
+      tau_out_(Eigen::VectorXd::Zero(model.nv)) {
+  for (int k = 0; k < model.nv; ++k) {
+    effort_[k] = model.joints[k].effort_limit;
+    if (!(effort_[k] > 0))
+      throw std::invalid_argument(model.source + ": <joint name=\"" + model.joints[k].name +
+                                  "\"> <limit effort>: the bridge saturates torques to the effort limit and needs one > 0");
+  }
+  if (!(config.period > 0) || !(config.torque_rate_limit > 0) || !(config.ramp_time > 0) || config.watchdog_cycles < 1)
+    throw std::invalid_argument("bridge config: period, torque_rate_limit and ramp_time must be > 0, watchdog_cycles >= 1");
+}
+
+CommandCheck BridgeCore::check(std::uint32_t n, const double* tau) const {
+  if (static_cast<int>(n) != model_.nv) return CommandCheck::WrongSize;
+  for (int k = 0; k < model_.nv; ++k)
+    if (!std::isfinite(tau[k])) return CommandCheck::NotFinite;
+  return CommandCheck::Ok;
+}
+
+bool BridgeCore::offerCommand(std::uint64_t answered_seq, std::uint32_t n, const double* tau) {
+  if (check(n, tau) != CommandCheck::Ok) {
+    ++invalid_;
+    return false;
+  }
+  if (answered_seq + static_cast<std::uint64_t>(config_.max_command_age_cycles) < current_seq_ || answered_seq > current_seq_) {
+    ++stale_;  // answers a state that is too old, or one this bridge never sent (another run)
+    return false;
+  }
+  for (int k = 0; k < model_.nv; ++k) tau_cmd_[k] = tau[k];
+  command_seq_ = answered_seq;
+  fresh_ = true;
+  have_command_ = true;
+  return true;
+}
+
+const Eigen::VectorXd& BridgeCore::update(std::uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                          const Eigen::Ref<const Eigen::VectorXd>& qd) {
+  current_seq_ = seq;
+  // Safe torque: gravity compensation plus joint damping.
+  model::forwardKinematics(model_, data_, q);
+  model::computeGravity(model_, data_);
+  tau_safe_ = data_.g - config_.safe_damping * qd;
+
+  if (fresh_) missed_ = 0;
+  else ++missed_;
+  fresh_ = false;
+
+  switch (mode_) {
+    case BridgeMode::Running:
+      if (missed_ >= config_.watchdog_cycles) {
+        mode_ = BridgeMode::Safe;
+        ++trips_;
+      }
+      break;
+    case BridgeMode::Safe:
+      if (have_command_ && missed_ == 0) {
+        mode_ = BridgeMode::Ramping;
+        ramp_s_ = 0.0;
+      }
+      break;
+    case BridgeMode::Ramping:
+      if (missed_ >= config_.watchdog_cycles) {
+        mode_ = BridgeMode::Safe;
+        ++trips_;
+      } else {
+        ramp_s_ += config_.period / config_.ramp_time;
+        if (ramp_s_ >= 1.0) mode_ = BridgeMode::Running;
+      }
+      break;
+  }
+
+  if (mode_ == BridgeMode::Running) {
+    tau_target_ = tau_cmd_;
+  } else if (mode_ == BridgeMode::Safe) {
+    tau_target_ = tau_safe_;
+  } else {
+    const double s = std::min(ramp_s_, 1.0);
+    const double w = s * s * (3.0 - 2.0 * s);  // C1 ramp: zero slope at both ends
+    tau_target_ = (1.0 - w) * tau_safe_ + w * tau_cmd_;
+  }
+
+  // Saturation to the effort limits, then the rate limit against the last applied torque.
+  bool saturated = false, limited = false;
+  const double max_step = config_.torque_rate_limit * config_.period;
+  for (int k = 0; k < model_.nv; ++k) {
+    double t = tau_target_[k];
+    if (t > effort_[k]) t = effort_[k], saturated = true;
+    if (t < -effort_[k]) t = -effort_[k], saturated = true;
+    if (started_) {
+      const double d = t - tau_out_[k];
+      if (d > max_step) t = tau_out_[k] + max_step, limited = true;
+      if (d < -max_step) t = tau_out_[k] - max_step, limited = true;
+    }
+    tau_out_[k] = t;
+  }
+  if (!started_) {
+    // First cycle: there is no previous torque; start from the safe torque itself.
+    started_ = true;
+  }
+  saturated_ += saturated;
+  rate_limited_ += limited;
+  return tau_out_;
+}
+
+}  // namespace tauguard::bridge

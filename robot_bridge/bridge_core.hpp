@@ -1,0 +1,83 @@
+#pragma once
+/// \file
+/// What both bridges (sim_bridge, robot_bridge) do between the DDS side and the hardware,
+/// without DDS: validate commands, the command watchdog with safe torque and a continuous
+/// ramp back, torque saturation to the URDF effort limits, and a torque-rate limit
+/// (DESIGN.md §5). The hardware sits behind RobotInterface (robot_interface.hpp).
+///
+/// Modes: Running (commands applied) -> Safe (no valid command for watchdog_cycles cycles:
+/// tau_safe = g(q) - D_safe qd) -> Ramping (valid commands again: tau = (1-s) tau_safe + s tau_cmd,
+/// s a C1 ramp from 0 to 1 over ramp_time) -> Running. Every output passes saturation and then
+/// the rate limit, so the applied torque never jumps by more than rate_limit * period.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+
+#include "services/model/model.hpp"
+
+namespace tauguard::bridge {
+
+struct BridgeConfig {
+  double period = 0.001;              ///< control period [s]
+  int watchdog_cycles = 3;            ///< consecutive cycles without a fresh valid command -> safe torque
+  int max_command_age_cycles = 3;     ///< a command answering a state older than this is stale
+  double ramp_time = 0.2;             ///< safe -> running blend [s]
+  double torque_rate_limit = 2000.0;  ///< per joint [Nm/s | N/s]
+  double safe_damping = 2.0;          ///< D_safe per joint [Nms/rad | Ns/m]
+  double lockstep_timeout = 2.0;      ///< lockstep: wait this long for the command of a state [s]
+};
+
+/// \brief Reads the `bridge:` section of a YAML file. \throws tauguard::ConfigError
+BridgeConfig loadBridgeConfig(const std::string& path);
+
+enum class BridgeMode : std::uint8_t { Running = 0, Safe = 1, Ramping = 2 };
+const char* modeName(BridgeMode m);
+
+/// Why a command was dropped.
+enum class CommandCheck { Ok, WrongSize, NotFinite };
+
+class BridgeCore {
+ public:
+  /// \throws std::invalid_argument if a joint has no effort limit in the URDF (saturation
+  /// needs one) or the config is inconsistent.
+  BridgeCore(const model::Model& model, const BridgeConfig& config);
+
+  /// Checks a received command (size, finiteness) without applying it.
+  CommandCheck check(std::uint32_t n, const double* tau) const;
+
+  /// Offers a command received since the last cycle, answering state \p answered_seq.
+  /// Invalid or stale commands are counted and ignored. Returns true if accepted.
+  bool offerCommand(std::uint64_t answered_seq, std::uint32_t n, const double* tau);
+
+  /// One cycle at state seq \p seq: the torque to apply, after safety, saturation and rate
+  /// limit. Allocates nothing.
+  const Eigen::VectorXd& update(std::uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& qd);
+
+  BridgeMode mode() const { return mode_; }
+  const Eigen::VectorXd& safeTorque() const { return tau_safe_; }
+  const Eigen::VectorXd& applied() const { return tau_out_; }
+  std::uint64_t commandsInvalid() const { return invalid_; }
+  std::uint64_t commandsStale() const { return stale_; }
+  std::uint64_t watchdogTrips() const { return trips_; }
+  std::uint64_t saturatedCycles() const { return saturated_; }
+  std::uint64_t rateLimitedCycles() const { return rate_limited_; }
+  const BridgeConfig& config() const { return config_; }
+
+ private:
+  const model::Model& model_;
+  BridgeConfig config_;
+  model::Data data_;
+  Eigen::VectorXd effort_, tau_cmd_, tau_safe_, tau_target_, tau_out_;
+  BridgeMode mode_ = BridgeMode::Safe;  ///< start in safe torque until the controller answers
+  bool fresh_ = false, have_command_ = false, started_ = false;
+  std::uint64_t command_seq_ = 0;
+  int missed_ = 0;
+  double ramp_s_ = 0.0;
+  std::uint64_t invalid_ = 0, stale_ = 0, trips_ = 0, saturated_ = 0, rate_limited_ = 0;
+  std::uint64_t current_seq_ = 0;
+};
+
+}  // namespace tauguard::bridge

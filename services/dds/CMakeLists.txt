@@ -1,0 +1,5 @@
+# Fast DDS plumbing shared by every process: participant from XML profiles, typed endpoints.
+add_library(tauguard_dds participant.cpp)
+target_include_directories(tauguard_dds PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(tauguard_dds PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_dds PUBLIC tauguard_msgs tauguard_common fastrtps fastcdr)

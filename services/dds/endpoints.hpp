@@ -1,0 +1,153 @@
+#pragma once
+/// \file
+/// Typed writer and reader over a Participant, with QoS from the profile named after the
+/// topic, matched-endpoint counts for discovery waits, and deadline misses counted from
+/// Fast DDS's listener callbacks. Listener callbacks only count and notify; the work happens
+/// on threads the process owns.
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+
+#include "participant.hpp"
+
+namespace tauguard::dds {
+
+template <typename T, typename PubSubType>
+class Writer : private eprosima::fastdds::dds::DataWriterListener {
+ public:
+  Writer(Participant& p, const std::string& topic_name) : participant_(p) {
+    auto* t = p.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    writer_ = p.publisher()->create_datawriter_with_profile(t, topic_name, this);
+    if (!writer_) throw DdsError("create writer for " + topic_name + " with profile '" + topic_name + "' failed");
+  }
+  ~Writer() override {
+    if (writer_) {
+      writer_->set_listener(nullptr);
+      participant_.publisher()->delete_datawriter(writer_);
+    }
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
+  int matched() const { return matched_.load(); }
+  /// Waits until at least \p n readers match; false on time-out.
+  bool waitForMatched(int n, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return matched_.load() >= n; });
+  }
+  std::uint64_t deadlineMissed() const { return deadline_missed_.load(); }
+
+ private:
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*, const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      matched_ = s.current_count;
+    }
+    cv_.notify_all();
+  }
+  void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*, const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) override {
+    ++deadline_missed_;
+  }
+
+  Participant& participant_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::atomic<int> matched_{0};
+  std::atomic<std::uint64_t> deadline_missed_{0};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+};
+
+template <typename T, typename PubSubType>
+class Reader : private eprosima::fastdds::dds::DataReaderListener {
+ public:
+  Reader(Participant& p, const std::string& topic_name) : participant_(p) {
+    auto* t = p.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    reader_ = p.subscriber()->create_datareader_with_profile(t, topic_name, this);
+    if (!reader_) throw DdsError("create reader for " + topic_name + " with profile '" + topic_name + "' failed");
+  }
+  ~Reader() override {
+    if (reader_) {
+      reader_->set_listener(nullptr);
+      participant_.subscriber()->delete_datareader(reader_);
+    }
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  /// Takes the next valid sample, if any (non-blocking). Invalid-data notifications
+  /// (disposals, unregistrations) are skipped.
+  bool take(T& out) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) {
+        ++received_;
+        return true;
+      }
+    }
+    return false;
+  }
+  /// Takes the newest valid sample, discarding older ones.
+  bool takeLatest(T& out) {
+    bool any = false;
+    while (take(out)) any = true;
+    return any;
+  }
+  /// Blocks until data may be available or the time-out passes.
+  bool waitForData(std::chrono::nanoseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const bool ok = cv_.wait_for(lock, timeout, [&] { return data_flag_; });
+    data_flag_ = false;
+    return ok;
+  }
+  /// Wakes a waitForData (e.g. on shutdown).
+  void wake() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      data_flag_ = true;
+    }
+    cv_.notify_all();
+  }
+  int matched() const { return matched_.load(); }
+  bool waitForMatched(int n, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return matched_.load() >= n; });
+  }
+  std::uint64_t deadlineMissed() const { return deadline_missed_.load(); }
+  std::uint64_t received() const { return received_.load(); }
+  std::uint64_t lost() const { return lost_.load(); }
+
+ private:
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override { wake(); }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*, const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      matched_ = s.current_count;
+    }
+    cv_.notify_all();
+  }
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*, const eprosima::fastrtps::RequestedDeadlineMissedStatus&) override {
+    ++deadline_missed_;
+  }
+  void on_sample_lost(eprosima::fastdds::dds::DataReader*, const eprosima::fastdds::dds::SampleLostStatus& s) override {
+    lost_ = static_cast<std::uint64_t>(s.total_count);
+  }
+
+  Participant& participant_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::atomic<int> matched_{0};
+  std::atomic<std::uint64_t> deadline_missed_{0}, received_{0}, lost_{0};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool data_flag_ = false;
+};
+
+}  // namespace tauguard::dds

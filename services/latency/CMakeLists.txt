@@ -1,0 +1,3 @@
+add_library(tauguard_latency latency_histogram.cpp)
+target_include_directories(tauguard_latency PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(tauguard_latency PRIVATE ${TAUGUARD_WARNINGS})

@@ -1,0 +1,54 @@
+#include "latency_histogram.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace tauguard::latency {
+
+void LatencyHistogram::record(std::int64_t ns) {
+  if (ns < 0) ns = 0;
+  ++count_;
+  sum_ns_ += ns;
+  max_ns_ = std::max(max_ns_, ns);
+  const std::int64_t bin = ns / kBinNs;
+  if (bin >= kBins) ++overflow_;
+  else ++bins_[static_cast<std::size_t>(bin)];
+}
+
+void LatencyHistogram::reset() {
+  bins_.fill(0);
+  count_ = overflow_ = 0;
+  max_ns_ = sum_ns_ = 0;
+}
+
+double LatencyHistogram::quantileUs(double p) const {
+  if (count_ == 0) return 0.0;
+  const auto rank = static_cast<std::uint64_t>(std::ceil(std::clamp(p, 0.0, 1.0) * static_cast<double>(count_)));
+  std::uint64_t seen = 0;
+  for (int b = 0; b < kBins; ++b) {
+    seen += bins_[static_cast<std::size_t>(b)];
+    if (seen >= std::max<std::uint64_t>(rank, 1)) return std::min(static_cast<double>(b + 1) * kBinNs * 1e-3, maxUs());
+  }
+  return maxUs();
+}
+
+void LatencyHistogram::merge(const LatencyHistogram& other) {
+  for (int b = 0; b < kBins; ++b) bins_[static_cast<std::size_t>(b)] += other.bins_[static_cast<std::size_t>(b)];
+  count_ += other.count_;
+  overflow_ += other.overflow_;
+  sum_ns_ += other.sum_ns_;
+  max_ns_ = std::max(max_ns_, other.max_ns_);
+}
+
+int StageLatencies::addStage(const std::string& stage_name) {
+  if (n_ >= kMaxStages) throw std::length_error("at most " + std::to_string(kMaxStages) + " latency stages");
+  names_[static_cast<std::size_t>(n_)] = stage_name;
+  return n_++;
+}
+
+void StageLatencies::reset() {
+  for (auto& h : stages_) h.reset();
+}
+
+}  // namespace tauguard::latency

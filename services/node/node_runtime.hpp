@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// What every tauguard process does the same way: stop on SIGINT/SIGTERM, monotonic time,
+/// spdlog set-up, absolute-deadline loop timing, and the 1 Hz latency_report.
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "idl/tauguard_msgsPubSubTypes.h"
+#include "services/dds/endpoints.hpp"
+#include "services/latency/latency_histogram.hpp"
+
+namespace tauguard::node {
+
+/// Installs SIGINT/SIGTERM handlers that set the stop flag (async-signal-safe).
+void installStopHandlers();
+bool stopRequested();
+void requestStop();
+
+/// Monotonic clock [ns] (steady_clock); the bridge stamps states with it.
+inline std::int64_t monotonicNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// spdlog: "[time] [process] [level] message" on stderr; level from --log-level or
+/// TAUGUARD_LOG_LEVEL (trace, debug, info, warn, error), default info.
+void setupLogging(const std::string& process, const std::string& level);
+
+/// Counters a process reports besides its stage latencies.
+struct ReportCounters {
+  std::uint64_t deadline_missed_requested = 0, deadline_missed_offered = 0;
+  std::uint64_t samples_invalid = 0, samples_received = 0, samples_lost = 0;
+  std::uint64_t cycles = 0, overruns = 0;
+  std::uint8_t mode = 0;
+};
+
+/// Publishes latency_report once per second from the loop that owns the stages (no extra
+/// thread, so no locking); resets the stage histograms after each report (each report
+/// covers the last interval).
+class LatencyReporter {
+ public:
+  LatencyReporter(dds::Participant& participant, const std::string& process, double interval_s = 1.0);
+  /// Publishes if the interval has passed. Returns true if it published.
+  bool maybePublish(std::int64_t now_ns, latency::StageLatencies& stages, const ReportCounters& counters);
+
+ private:
+  dds::Writer<msg::LatencyReport, msg::LatencyReportPubSubType> writer_;
+  std::string process_;
+  std::int64_t interval_ns_, start_ns_, next_ns_;
+  msg::LatencyReport report_;
+};
+
+}  // namespace tauguard::node
