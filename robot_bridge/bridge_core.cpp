@@ -76,9 +76,7 @@ bool BridgeCore::offerCommand(std::uint64_t answered_seq, std::uint32_t n, const
   return true;
 }
 
-const Eigen::VectorXd& BridgeCore::update(std::uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                          const Eigen::Ref<const Eigen::VectorXd>& qd) {
-  current_seq_ = seq;
+const Eigen::VectorXd& BridgeCore::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) {
   // Safe torque: gravity compensation plus joint damping.
   model::forwardKinematics(model_, data_, q);
   model::computeGravity(model_, data_);

@@ -47,13 +47,17 @@ class BridgeCore {
   /// Checks a received command (size, finiteness) without applying it.
   CommandCheck check(std::uint32_t n, const double* tau) const;
 
+  /// Starts the cycle of state \p seq (the state the bridge is about to publish); commands
+  /// answering it or up to max_command_age_cycles older ones are fresh.
+  void beginCycle(std::uint64_t seq) { current_seq_ = seq; }
+
   /// Offers a command received since the last cycle, answering state \p answered_seq.
   /// Invalid or stale commands are counted and ignored. Returns true if accepted.
   bool offerCommand(std::uint64_t answered_seq, std::uint32_t n, const double* tau);
 
-  /// One cycle at state seq \p seq: the torque to apply, after safety, saturation and rate
-  /// limit. Allocates nothing.
-  const Eigen::VectorXd& update(std::uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>& q,
+  /// Ends the cycle begun with beginCycle: the torque to apply, after safety, saturation and
+  /// rate limit. Allocates nothing.
+  const Eigen::VectorXd& update(const Eigen::Ref<const Eigen::VectorXd>& q,
                                 const Eigen::Ref<const Eigen::VectorXd>& qd);
 
   BridgeMode mode() const { return mode_; }

@@ -163,6 +163,7 @@ int main(int argc, char** argv) {
         state.tau_measured()[static_cast<std::size_t>(k)] = tau_meas[k];
       }
       state.bridge_mode(static_cast<std::uint8_t>(core.mode()));
+      core.beginCycle(seq);
       state_writer.write(state);
 
       if (lockstep) {
@@ -184,7 +185,7 @@ int main(int argc, char** argv) {
       }
 
       const std::int64_t t0 = tn::monotonicNs();
-      const Eigen::VectorXd& tau = core.update(seq, q, qd);
+      const Eigen::VectorXd& tau = core.update(q, qd);
       sim.write(tau);
       stages.record(st_cycle, tn::monotonicNs() - t0);
       ++counters.cycles;
