@@ -1,0 +1,221 @@
+#include "bridge_node.hpp"
+
+#include <Eigen/Core>
+
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "idl/tauguard_msgsPubSubTypes.h"
+#include "robot_bridge/bridge_core.hpp"
+#include "services/common/cli_args.hpp"
+#include "services/common/paths.hpp"
+#include "services/common/yaml_params.hpp"
+#include "services/model/urdf_loader.hpp"
+#include "services/node/node_runtime.hpp"
+
+namespace tauguard::bridge {
+namespace {
+
+constexpr const char* kCommonHelp =
+    "  --robot URDF             the robot description (the controller uses the same file)\n"
+    "  --config YAML            bridge parameters (section `bridge:`; default config/bridge.yaml)\n"
+    "  --lockstep               state k waits for the command answering it (reproducible runs); the\n"
+    "                           state is offered again every 50 ms until answered or lockstep_timeout\n"
+    "  --steps N                stop after N cycles (default: until SIGINT/SIGTERM)\n"
+    "  --wait-subscribers N     before the first cycle, wait until N joint_state readers match\n"
+    "  --collision-model FILE   collision model text to publish in robot_description\n"
+    "  --log-level L            trace, debug, info, warn, error (TAUGUARD_LOG_LEVEL)\n";
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+int parseBridgeArgs(int argc, char** argv, const std::string& process, const std::string& usage, const std::string& backend_help,
+                    const std::vector<std::string>& extra_options, BridgeNodeOptions& o) {
+  o.process = process;
+  o.config = configDir() + "/bridge.yaml";
+  try {
+    o.dds = dds::ddsOptions(argc, argv);
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&](const std::string& name) -> std::string {
+        if (i + 1 >= argc) throw UsageError(name + " needs a value");
+        return argv[++i];
+      };
+      auto whole = [&](const std::string& name) {
+        const double v = parseNumberList(next(name), name).front();
+        if (v < 0 || v != static_cast<long>(v)) throw UsageError(name + " must be a whole number >= 0");
+        return static_cast<long>(v);
+      };
+      if (a == "--help" || a == "-h") {
+        std::cout << usage << "\n" << kCommonHelp << backend_help << "\n" << dds::ddsOptionsHelp();
+        return 0;
+      } else if (a == "--robot") o.robot = next(a);
+      else if (a == "--config") o.config = next(a);
+      else if (a == "--lockstep") o.lockstep = true;
+      else if (a == "--steps") o.steps = whole(a);
+      else if (a == "--q0") o.q0 = parseNumberList(next(a), a);
+      else if (a == "--wait-subscribers") o.wait_subscribers = static_cast<int>(whole(a));
+      else if (a == "--collision-model") o.collision_model = next(a);
+      else if (a == "--log-level") o.log_level = next(a);
+      else if (std::find(extra_options.begin(), extra_options.end(), a) != extra_options.end()) o.extra.emplace_back(a, next(a));
+      else throw UsageError("unknown option " + a);
+    }
+    if (o.robot.empty()) throw UsageError("--robot is required");
+  } catch (const std::exception& e) {
+    std::cerr << process << ": " << e.what() << "\n" << usage;
+    return 2;
+  }
+  return -1;
+}
+
+int runBridge(const BridgeNodeOptions& o, bool robot_paces,
+              const std::function<std::unique_ptr<RobotInterface>(const model::Model&)>& make_robot) {
+  try {
+    node::setupLogging(o.process, o.log_level);
+    node::installStopHandlers();
+    const model::Model model = model::loadUrdfFile(o.robot);
+    const BridgeConfig config = loadBridgeConfig(o.config);
+    BridgeCore core(model, config);
+    const int n = model.nv;
+    if (n > static_cast<int>(msg::MAX_JOINTS))
+      throw std::runtime_error(o.robot + ": " + std::to_string(n) + " joints; messages carry at most " + std::to_string(msg::MAX_JOINTS));
+    if (!o.q0.empty() && static_cast<int>(o.q0.size()) != n)
+      throw UsageError("--q0: expected " + std::to_string(n) + " values, got " + std::to_string(o.q0.size()));
+    std::unique_ptr<RobotInterface> robot = make_robot(model);
+    robot->configure(model);
+
+    dds::Participant participant(o.dds, o.process);
+    dds::Writer<msg::JointState, msg::JointStatePubSubType> state_writer(participant, "joint_state");
+    dds::Writer<msg::RobotDescription, msg::RobotDescriptionPubSubType> description_writer(participant, "robot_description");
+    dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_reader(participant, "torque_command");
+    node::LatencyReporter reporter(participant, o.process);
+
+    msg::RobotDescription description;
+    description.name(model.name);
+    description.urdf(readFile(o.robot));
+    if (!o.collision_model.empty()) description.collision_model(readFile(o.collision_model));
+    description_writer.write(description);
+
+    if (o.wait_subscribers > 0) {
+      spdlog::info("waiting for {} joint_state subscriber(s)", o.wait_subscribers);
+      while (!node::stopRequested() && !state_writer.waitForMatched(o.wait_subscribers, std::chrono::milliseconds(200))) {
+      }
+    }
+
+    latency::StageLatencies stages;
+    const int st_e2e = stages.addStage("e2e");
+    const int st_cycle = stages.addStage("cycle");
+    node::ReportCounters counters;
+    Eigen::VectorXd q(n), qd(n), tau_meas(n);
+    msg::JointState state;
+    msg::TorqueCommand command;
+    state.n(static_cast<std::uint32_t>(n));
+    std::random_device rd;
+    state.bridge_id((static_cast<std::uint64_t>(rd()) << 32) | rd());
+    const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(config.period * 1e9));
+    auto next_wake = std::chrono::steady_clock::now();
+    BridgeMode last_mode = core.mode();
+    spdlog::info("{} DOF, {}, period {} ms, watchdog {} cycles", n, o.lockstep ? "lockstep" : "real time", config.period * 1e3,
+                 config.watchdog_cycles);
+
+    auto takeCommands = [&](std::uint64_t seq) {
+      bool answered = false;
+      while (command_reader.take(command)) {
+        ++counters.samples_received;
+        if (core.check(command.n(), command.tau().data()) != CommandCheck::Ok) {
+          ++counters.samples_invalid;  // NaN/Inf/wrong size: dropped, never applied
+          continue;
+        }
+        if (command.header().seq() > seq) continue;  // answers a state this run has not sent
+        stages.record(st_e2e, node::monotonicNs() - command.header().stamp_ns());
+        if (core.offerCommand(command.header().seq(), command.n(), command.tau().data()) && command.header().seq() == seq) answered = true;
+      }
+      return answered;
+    };
+
+    for (std::uint64_t seq = 0; !node::stopRequested() && (o.steps < 0 || static_cast<long>(seq) < o.steps); ++seq) {
+      if (!robot->read(q, qd, tau_meas)) {
+        spdlog::warn("no state from the robot: holding");
+        --seq;
+        continue;
+      }
+      const std::int64_t stamp = node::monotonicNs();
+      state.header().seq(seq);
+      state.header().stamp_ns(stamp);
+      for (int k = 0; k < n; ++k) {
+        state.q()[static_cast<std::size_t>(k)] = q[k];
+        state.dq()[static_cast<std::size_t>(k)] = qd[k];
+        state.tau_measured()[static_cast<std::size_t>(k)] = tau_meas[k];
+      }
+      state.bridge_mode(static_cast<std::uint8_t>(core.mode()));
+      core.beginCycle(seq);
+      state_writer.write(state);
+
+      if (o.lockstep) {
+        const std::int64_t give_up = stamp + static_cast<std::int64_t>(config.lockstep_timeout * 1e9);
+        std::int64_t resend = stamp + 50'000'000;
+        bool answered = takeCommands(seq);
+        while (!answered && !node::stopRequested()) {
+          const std::int64_t now = node::monotonicNs();
+          if (now >= give_up) break;
+          if (now >= resend) {
+            state_writer.write(state);  // a lost sample or a late discovery: offer the state again
+            resend = now + 50'000'000;
+          }
+          command_reader.waitForData(std::chrono::nanoseconds(std::min(give_up, resend) - now));
+          answered = takeCommands(seq);
+        }
+      } else {
+        takeCommands(seq);
+      }
+
+      const std::int64_t t0 = node::monotonicNs();
+      const Eigen::VectorXd& tau = core.update(q, qd);
+      robot->write(tau);
+      stages.record(st_cycle, node::monotonicNs() - t0);
+      ++counters.cycles;
+
+      if (core.mode() != last_mode) {
+        if (core.mode() == BridgeMode::Safe) spdlog::warn("state {}: no valid command for {} cycles: safe torque", seq, config.watchdog_cycles);
+        else spdlog::info("state {}: {}", seq, modeName(core.mode()));
+        last_mode = core.mode();
+      }
+      counters.mode = static_cast<std::uint8_t>(core.mode());
+      counters.deadline_missed_offered = state_writer.deadlineMissed();
+      counters.deadline_missed_requested = command_reader.deadlineMissed();
+      reporter.maybePublish(node::monotonicNs(), stages, counters);
+
+      if (!o.lockstep && !robot_paces) {
+        next_wake += period;
+        const auto now = std::chrono::steady_clock::now();
+        if (now > next_wake) {
+          ++counters.overruns;
+          next_wake = now;  // skip: never catch up with a burst
+        } else {
+          std::this_thread::sleep_until(next_wake);
+        }
+      }
+    }
+    spdlog::info("stopped after {} cycles; watchdog trips {}, invalid commands {}, stale {}", counters.cycles, core.watchdogTrips(),
+                 counters.samples_invalid, core.commandsStale());
+    return 0;
+  } catch (const UsageError& e) {
+    std::cerr << o.process << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << o.process << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace tauguard::bridge
