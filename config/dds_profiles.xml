@@ -4,6 +4,7 @@
      Participant profiles (choose with ‑‑participant-profile or TAUGUARD_PARTICIPANT_PROFILE):
        tauguard_local   : UDP on loopback only + shared memory (one host; the default, and
                           what the tests use: nothing leaves 127.0.0.1)
+       tauguard_loopback_udp : UDP on loopback only, no shared memory (what separate hosts see)
        tauguard_network : UDP on every interface, no shared memory (containers, several hosts)
      Endpoint profiles are named after the topic. Deadlines are 3 control periods (3 ms):
      one period is missed by scheduling jitter alone on a loaded machine, and the bridge's
@@ -33,6 +34,15 @@
         <userTransports>
           <transport_id>tauguard_udp_loopback</transport_id>
           <transport_id>tauguard_shm</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="tauguard_loopback_udp">
+      <rtps>
+        <userTransports>
+          <transport_id>tauguard_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
@@ -137,6 +147,26 @@
     <data_reader profile_name="latency_report">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <qos><reliability><kind>RELIABLE</kind></reliability></qos>
+    </data_reader>
+    <!-- The monitor counts every sample of the control streams: same QoS, deeper history
+         (a keep-last-1 reader polled by a slower loop would report its own overwrites as loss),
+         and no data sharing: a data-sharing reader reads the writer's own keep-last-1 pool and
+         sees a sample only if it looks before the next one overwrites it. -->
+    <data_reader profile_name="monitor.joint_state">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos></topic>
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><data_sharing><kind>OFF</kind></data_sharing></qos>
+    </data_reader>
+    <data_reader profile_name="monitor.torque_command">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos></topic>
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><data_sharing><kind>OFF</kind></data_sharing></qos>
+    </data_reader>
+    <data_reader profile_name="monitor.contact_pairs">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos></topic>
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><data_sharing><kind>OFF</kind></data_sharing></qos>
+    </data_reader>
+    <data_reader profile_name="monitor.controller_status">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos></topic>
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><data_sharing><kind>OFF</kind></data_sharing></qos>
     </data_reader>
   </profiles>
 </dds>

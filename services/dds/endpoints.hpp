@@ -69,10 +69,12 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
 template <typename T, typename PubSubType>
 class Reader : private eprosima::fastdds::dds::DataReaderListener {
  public:
-  Reader(Participant& p, const std::string& topic_name) : participant_(p) {
+  /// QoS from the profile named \p profile, by default the topic's name.
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile = "") : participant_(p) {
+    const std::string prof = profile.empty() ? topic_name : profile;
     auto* t = p.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
-    reader_ = p.subscriber()->create_datareader_with_profile(t, topic_name, this);
-    if (!reader_) throw DdsError("create reader for " + topic_name + " with profile '" + topic_name + "' failed");
+    reader_ = p.subscriber()->create_datareader_with_profile(t, prof, this);
+    if (!reader_) throw DdsError("create reader for " + topic_name + " with profile '" + prof + "' failed");
   }
   ~Reader() override {
     if (reader_) {
@@ -121,6 +123,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     std::unique_lock<std::mutex> lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] { return matched_.load() >= n; });
   }
+  int historyDepth() const { return reader_->get_qos().history().depth; }
   std::uint64_t deadlineMissed() const { return deadline_missed_.load(); }
   std::uint64_t received() const { return received_.load(); }
   std::uint64_t lost() const { return lost_.load(); }

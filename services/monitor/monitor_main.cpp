@@ -1,0 +1,193 @@
+// tauguard_monitor: subscribes to everything and shows, once a second, the rates, the
+// end-to-end latency, deadline misses, dropped/invalid samples, active pairs, the minimum
+// distance and the controller mode. --json prints one JSON object per second instead of the
+// table; --csv FILE records every controller_status sample; --duration S stops after S seconds.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <thread>
+
+#include "idl/tauguard_msgsPubSubTypes.h"
+#include "services/common/cli_args.hpp"
+#include "services/common/json_writer.hpp"
+#include "services/dds/endpoints.hpp"
+#include "services/node/node_runtime.hpp"
+
+using namespace tauguard;
+
+namespace {
+
+constexpr const char* kUsage = "usage: tauguard_monitor [--json] [--csv FILE] [--duration S] [--log-level L] [DDS options]\n";
+
+const char* contactsName(int c) { return c == 0 ? "fresh" : c == 1 ? "aged" : "none"; }
+const char* bridgeModeName(int m) { return m == 0 ? "running" : m == 1 ? "SAFE" : "ramping"; }
+
+struct TopicRate {
+  std::uint64_t count = 0, last_count = 0;
+  double rate = 0;
+  std::uint64_t last_seq = 0, gaps = 0;
+  bool seen = false;
+  void sample(std::uint64_t seq) {
+    if (seen && seq > last_seq + 1) gaps += seq - last_seq - 1;
+    seen = true;
+    last_seq = seq;
+    ++count;
+  }
+  void tick(double dt) {
+    rate = static_cast<double>(count - last_count) / dt;
+    last_count = count;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool json = false;
+  std::string csv_path, log_level;
+  double duration = -1;
+  tauguard::dds::DdsOptions dds_options;
+  try {
+    dds_options = tauguard::dds::ddsOptions(argc, argv);
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw UsageError(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        std::cout << kUsage
+                  << "Watches a running tauguard system over DDS: topic rates, end-to-end latency (the bridge's\n"
+                     "latency_report: state stamp -> command received, on the bridge's clock), per-process stage\n"
+                     "latencies p50/p99/max, deadline misses, dropped/invalid samples, active pairs, minimum distance\n"
+                     "and controller mode, refreshed once a second.\n"
+                     "  --json        one JSON object per second (keys: t, rates, gaps, processes, controller, bridge)\n"
+                     "  --csv FILE    record every controller_status sample (t_s, seq, min_distance, n_pairs, a_1..a_3,\n"
+                     "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode)\n"
+                     "  --duration S  stop after S seconds (default: until SIGINT/SIGTERM)\n\n"
+                  << tauguard::dds::ddsOptionsHelp();
+        return 0;
+      } else if (a == "--json") json = true;
+      else if (a == "--csv") csv_path = next();
+      else if (a == "--duration") duration = parseNumberList(next(), a).front();
+      else if (a == "--log-level") log_level = next();
+      else throw UsageError("unknown option " + a);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "monitor: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  try {
+    node::setupLogging("monitor", log_level);
+    node::installStopHandlers();
+    tauguard::dds::Participant participant(dds_options, "monitor");
+    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> states(participant, "joint_state", "monitor.joint_state");
+    tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(participant, "torque_command", "monitor.torque_command");
+    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs(participant, "contact_pairs", "monitor.contact_pairs");
+    tauguard::dds::Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType> status(participant, "controller_status", "monitor.controller_status");
+    tauguard::dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(participant, "latency_report");
+    spdlog::debug("joint_state history depth {}", states.historyDepth());
+    std::ofstream csv;
+    if (!csv_path.empty()) {
+      csv.open(csv_path);
+      if (!csv) throw std::runtime_error(csv_path + ": cannot open for writing");
+      csv << "t_s,seq,min_distance,n_pairs,a_1,a_2,a_3,r_sec,tau_sec_norm,tau_sec_proj_norm,contacts,mode\n";
+    }
+
+    msg::JointState js;
+    msg::TorqueCommand tc;
+    msg::ContactPairs cp;
+    msg::ControllerStatus cs;
+    msg::LatencyReport lr;
+    TopicRate r_state, r_command, r_pairs, r_status;
+    std::map<std::string, msg::LatencyReport> last_report;
+    bool have_status = false;
+    int bridge_mode = -1;
+    const std::int64_t start = node::monotonicNs();
+    std::int64_t next_print = start + 1'000'000'000;
+    while (!node::stopRequested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      while (states.take(js)) {
+        r_state.sample(js.header().seq());
+        bridge_mode = js.bridge_mode();
+      }
+      while (commands.take(tc)) r_command.sample(tc.header().seq());
+      while (pairs.take(cp)) r_pairs.sample(cp.header().seq());
+      while (status.take(cs)) {
+        r_status.sample(cs.header().seq());
+        have_status = true;
+        if (csv.is_open()) {
+          csv << (node::monotonicNs() - start) * 1e-9 << ',' << cs.header().seq() << ',' << cs.min_distance() << ',' << cs.n_pairs();
+          for (std::size_t k = 0; k < 3; ++k) csv << ',' << (k < cs.n_pairs() ? cs.activation()[k] : 0.0);
+          csv << ',' << cs.r_sec() << ',' << cs.tau_sec_norm() << ',' << cs.tau_sec_proj_norm() << ',' << int(cs.contacts()) << ','
+              << int(cs.mode()) << '\n';
+        }
+      }
+      while (reports.take(lr)) last_report[std::string(lr.process().data())] = lr;
+
+      const std::int64_t now = node::monotonicNs();
+      if (now < next_print) continue;
+      const double dt = 1.0 + static_cast<double>(now - next_print) * 1e-9;
+      next_print = now + 1'000'000'000;
+      for (auto* r : {&r_state, &r_command, &r_pairs, &r_status}) r->tick(dt);
+      const double t = static_cast<double>(now - start) * 1e-9;
+      if (json) {
+        JsonWriter w(std::cout);
+        w.beginObject().key("t").value(t);
+        w.key("rates").beginObject().key("joint_state").value(r_state.rate).key("torque_command").value(r_command.rate);
+        w.key("contact_pairs").value(r_pairs.rate).key("controller_status").value(r_status.rate).endObject();
+        w.key("gaps").beginObject().key("joint_state").value(r_state.gaps).key("torque_command").value(r_command.gaps);
+        w.key("contact_pairs").value(r_pairs.gaps).endObject();
+        w.key("bridge_mode").value(bridge_mode < 0 ? "unknown" : bridgeModeName(bridge_mode));
+        w.key("processes").beginArray();
+        for (const auto& [name, rep] : last_report) {
+          w.beginObject().key("process").value(name).key("mode").value(static_cast<int>(rep.mode()));
+          w.key("deadline_missed_requested").value(static_cast<long>(rep.deadline_missed_requested()));
+          w.key("deadline_missed_offered").value(static_cast<long>(rep.deadline_missed_offered()));
+          w.key("samples_invalid").value(static_cast<long>(rep.samples_invalid()));
+          w.key("samples_lost").value(static_cast<long>(rep.samples_lost()));
+          w.key("cycles").value(static_cast<long>(rep.cycles())).key("overruns").value(static_cast<long>(rep.overruns()));
+          w.key("stages").beginArray();
+          for (std::size_t s = 0; s < rep.n_stages(); ++s) {
+            const auto& st = rep.stages()[s];
+            w.beginObject().key("name").value(std::string(st.name().data())).key("count").value(static_cast<long>(st.count()));
+            w.key("p50_us").value(st.p50_us()).key("p99_us").value(st.p99_us()).key("max_us").value(st.max_us()).endObject();
+          }
+          w.endArray().endObject();
+        }
+        w.endArray();
+        if (have_status) {
+          w.key("controller").beginObject().key("n_pairs").value(static_cast<long>(cs.n_pairs())).key("min_distance").value(cs.min_distance());
+          w.key("r_sec").value(cs.r_sec()).key("contacts").value(contactsName(cs.contacts())).key("mode").value(static_cast<int>(cs.mode())).endObject();
+        }
+        w.endObject();
+        std::cout << std::endl;
+      } else {
+        std::printf("\n[t=%6.1f s] rates [Hz]: state %.0f  command %.0f  pairs %.0f  status %.0f   gaps: state %lu command %lu   bridge %s\n", t,
+                    r_state.rate, r_command.rate, r_pairs.rate, r_status.rate, static_cast<unsigned long>(r_state.gaps),
+                    static_cast<unsigned long>(r_command.gaps), bridge_mode < 0 ? "?" : bridgeModeName(bridge_mode));
+        std::printf("  %-18s %-8s %9s %9s %9s %8s %8s %8s %8s\n", "process", "stage", "p50[us]", "p99[us]", "max[us]", "dl-miss", "invalid", "lost", "overrun");
+        for (const auto& [name, rep] : last_report)
+          for (std::size_t s = 0; s < std::max<std::size_t>(rep.n_stages(), 1); ++s) {
+            const bool has = s < rep.n_stages();
+            std::printf("  %-18s %-8s %9.1f %9.1f %9.1f %8lu %8lu %8lu %8lu\n", s ? "" : name.c_str(), has ? rep.stages()[s].name().data() : "-",
+                        has ? rep.stages()[s].p50_us() : 0.0, has ? rep.stages()[s].p99_us() : 0.0, has ? rep.stages()[s].max_us() : 0.0,
+                        static_cast<unsigned long>(rep.deadline_missed_requested() + rep.deadline_missed_offered()),
+                        static_cast<unsigned long>(rep.samples_invalid()), static_cast<unsigned long>(rep.samples_lost()),
+                        static_cast<unsigned long>(rep.overruns()));
+          }
+        if (have_status)
+          std::printf("  controller: %u pairs, min distance %.4f m, r_sec %.3f, contacts %s, mode %s\n", cs.n_pairs(), cs.min_distance(), cs.r_sec(),
+                      contactsName(cs.contacts()), cs.mode() ? "classical" : "shaped");
+        std::fflush(stdout);
+      }
+      if (duration > 0 && t >= duration) break;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "monitor: " << e.what() << "\n";
+    return 1;
+  }
+}
