@@ -1,0 +1,1184 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!--
+  justin_hands: justin19 + two 4-finger DLR-Hand-II-like hands (4 x 4 joints each) = 51 DOF
+
+  tauguard default robot description: a Justin-like humanoid upper body (DLR) on a FIXED base,
+  after Dietrich, Wimboeck, Albu-Schaeffer, Hirzinger, "Integration of Reactive, Torque-Based
+  Self-Collision Avoidance Into a Task Hierarchy", IEEE T-RO 28(6), 2012 (Sec. II-D, VI, Fig. 4).
+  This is NOT DLR's model: kinematics follow the published structure, masses and inertias are
+  estimates. Every number is documented next to it; nothing is taken from CAD.
+
+  Sources
+  [Ott06]  Ott et al., "A Humanoid Two-Arm System for Dexterous Manipulation", IEEE-RAS
+           Humanoids 2006: Justin = 3-DOF actuated torso
+           (vertical-axis rotation + two pitch joints; a 4th passive joint is coupled, not modelled),
+           two DLR LWR-III arms, 2-DOF neck, two DLR Hand II.
+  [Hir02]  Hirzinger et al., "DLR's torque-controlled light weight robot III - are we reaching the
+           technological limits now?", ICRA 2002: 7-DOF arm, ~14 kg (we use 13.6 kg without hand).
+  [Alb07]  Albu-Schaeffer, Haddadin, Ott, Stemmer, Wimboeck, Hirzinger, "The DLR lightweight robot:
+           design and control concepts for robots in human environments", Industrial Robot 34(5), 2007,
+           and Hir02: LWR-III joint ranges +/-170, +/-120, +/-170, +/-120, +/-170, +/-120, +/-170 deg
+           and maximum torques 176/176/100/100/100/38/38 Nm (the commonly quoted LWR-III values,
+           used as effort limits; not re-checked against the papers' tables).
+  LWR-III kinematics (as the KUKA LBR 4 DH model): shoulder point (A1/A2/A3) 0.31 m above the
+           arm mounting surface (0.11 m base housing, inside the chest here, + 0.20 m link 1),
+           shoulder-elbow 0.40 m, elbow-wrist 0.39 m, wrist point (A5/A6/A7) to flange 0.078 m.
+  [LBR4]   KUKA LBR 4+ specification (commercial LWR-III): joint speeds 110, 110, 128, 128, 204,
+           184, 184 deg/s (used as velocity limits; values as recalled, not re-checked).
+  [But01]  Butterfass, Grebenstein, Liu, Hirzinger, "DLR-Hand II: Next Generation of a Dextrous
+           Robot Hand", ICRA 2001: 4 fingers with 4 joints each (on the real hand the distal joint
+           is coupled to the middle one; here it is an independent joint).
+  [Fuc09]  Fuchs et al., "Rollin' Justin - Design considerations and realization of a mobile
+           platform for a humanoid upper body", ICRA 2009 (base size/mass, order of magnitude only).
+
+  Conventions
+  - Root link base_link is fixed to the world (no floating joint, no mobile-base joints).
+    World/base frame: x forward, y left, z up, origin on the floor under the torso axis.
+  - Inertias: every moving link is a homogeneous solid primitive (cylinder, box or sphere) of the
+    stated dimensions and mass; its COM is the primitive's centre (given in inertial/origin) and
+    the principal axes are the link axes, so ixy = ixz = iyz = 0 and rpy = 0.
+      cylinder (axis z): ixx = iyy = m (3 r^2 + l^2) / 12, izz = m r^2 / 2
+      box a x b x c:     ixx = m (b^2 + c^2) / 12, iyy = m (a^2 + c^2) / 12, izz = m (a^2 + b^2) / 12
+      sphere:            ixx = iyy = izz = 2 m r^2 / 5
+    Solid primitives satisfy the triangle inequality A + B >= C by construction.
+  - Collision: primitives only (cylinder = "rounded cylinder" of the paper without the caps).
+    Arm: 7 links + hand = 8 volumes per arm, torso 4, head 2, base 5 = 27 (+ floor = Fig. 4's 28).
+  - Massless links (the TCP frames) are attached by fixed joints only.
+  - Arm joint signs are those of the physical LWR (same for both arms), so mirror-symmetric
+    postures satisfy q_right = (-q1, q2, -q3, q4, -q5, q6, -q7) of q_left.
+  - At q = 0 the arms point straight out sideways (T pose). Recommended home posture (hands in
+    front of the chest, TCPs 0.251 m apart, palms facing each other):
+      left_arm_joint_1              -0.6000 rad  ( -34.38 deg)
+      left_arm_joint_2               1.4000 rad  (  80.21 deg)
+      left_arm_joint_3              -0.6500 rad  ( -37.24 deg)
+      left_arm_joint_4               1.5500 rad  (  88.81 deg)
+      left_arm_joint_5               0.8500 rad  (  48.70 deg)
+      left_arm_joint_6              -0.9500 rad  ( -54.43 deg)
+      left_arm_joint_7               0.2500 rad  (  14.32 deg)
+      right_arm_joint_1              0.6000 rad  (  34.38 deg)
+      right_arm_joint_2              1.4000 rad  (  80.21 deg)
+      right_arm_joint_3              0.6500 rad  (  37.24 deg)
+      right_arm_joint_4              1.5500 rad  (  88.81 deg)
+      right_arm_joint_5             -0.8500 rad  ( -48.70 deg)
+      right_arm_joint_6             -0.9500 rad  ( -54.43 deg)
+      right_arm_joint_7             -0.2500 rad  ( -14.32 deg)
+      all other joints               0.0000 rad  (   0.00 deg)
+  - Masses: moving parts 76.50 kg, base 150 kg, total 226.50 kg.
+  Generated by a throwaway script; edit this file directly (it is the source of truth).
+-->
+<robot name="justin_hands">
+  <!-- Immobile stand-in for Rollin' Justin's mobile platform (its wheel/steering joints are NOT modelled: base fixed to the world). Frame at floor level, x forward, y left, z up. Top surface at z = 0.5 m. Mass is an order-of-magnitude estimate (Fuchs et al. 2009 platform); it never enters the dynamics because the base does not move. Collision: 1 box + 4 wheel spheres = 5 volumes, as the mobile base in Fig. 4 of Dietrich et al. 2012. -->
+  <link name="base_link">
+    <!-- inertial: solid box 0.5 x 0.5 x 0.5 m, mass 150 kg (estimate), centred at z = 0.25 m -->
+    <inertial>
+      <origin xyz="0 0 0.25" rpy="0 0 0"/>
+      <mass value="150"/>
+      <inertia ixx="6.25" ixy="0" ixz="0" iyy="6.25" iyz="0" izz="6.25"/>
+    </inertial>
+    <collision name="base_link_body">
+      <origin xyz="0 0 0.3" rpy="0 0 0"/>
+      <geometry><box size="0.5 0.5 0.4"/></geometry>
+    </collision>
+    <collision name="base_link_wheel_fl">
+      <origin xyz="0.25 0.25 0.1" rpy="0 0 0"/>
+      <geometry><sphere radius="0.1"/></geometry>
+    </collision>
+    <collision name="base_link_wheel_fr">
+      <origin xyz="0.25 -0.25 0.1" rpy="0 0 0"/>
+      <geometry><sphere radius="0.1"/></geometry>
+    </collision>
+    <collision name="base_link_wheel_rl">
+      <origin xyz="-0.25 0.25 0.1" rpy="0 0 0"/>
+      <geometry><sphere radius="0.1"/></geometry>
+    </collision>
+    <collision name="base_link_wheel_rr">
+      <origin xyz="-0.25 -0.25 0.1" rpy="0 0 0"/>
+      <geometry><sphere radius="0.1"/></geometry>
+    </collision>
+  </link>
+  <!-- torso yaw about the vertical axis; range +/-170 deg, 250 Nm, 1.0 rad/s (estimates) -->
+  <joint name="torso_joint_1" type="revolute">
+    <parent link="base_link"/>
+    <child link="torso_link_1"/>
+    <origin xyz="0 0 0.5" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.967059728" upper="2.967059728" effort="250" velocity="1"/>
+  </joint>
+  <!-- torso yaw stage -->
+  <link name="torso_link_1">
+    <!-- inertial: solid cylinder r = 0.12 m, l = 0.15 m (axis z), mass 8 kg, COM at its centre -->
+    <inertial>
+      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <mass value="8"/>
+      <inertia ixx="0.0438" ixy="0" ixz="0" iyy="0.0438" iyz="0" izz="0.0576"/>
+    </inertial>
+    <collision name="torso_link_1_collision">
+      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.15"/></geometry>
+    </collision>
+  </link>
+  <!-- torso pitch 1 (positive = lean forward); range -20..90 deg, 500 Nm, 1.0 rad/s (estimates; gravity torque of the ~70 kg above it at 90 deg lean is about 350 Nm) -->
+  <joint name="torso_joint_2" type="revolute">
+    <parent link="torso_link_1"/>
+    <child link="torso_link_2"/>
+    <origin xyz="0 0 0.15" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.3490658504" upper="1.570796327" effort="500" velocity="1"/>
+  </joint>
+  <!-- lower torso segment between the two pitch joints -->
+  <link name="torso_link_2">
+    <!-- inertial: solid box 0.20 x 0.26 x 0.30 m, mass 12 kg, COM at its centre -->
+    <inertial>
+      <origin xyz="0 0 0.15" rpy="0 0 0"/>
+      <mass value="12"/>
+      <inertia ixx="0.1576" ixy="0" ixz="0" iyy="0.13" iyz="0" izz="0.1076"/>
+    </inertial>
+    <collision name="torso_link_2_collision">
+      <origin xyz="0 0 0.15" rpy="0 0 0"/>
+      <geometry><box size="0.2 0.26 0.3"/></geometry>
+    </collision>
+  </link>
+  <!-- torso pitch 2 (on Justin a 4th, passive joint is coupled to it; not modelled); range -120..20 deg, 400 Nm, 1.0 rad/s (estimates) -->
+  <joint name="torso_joint_3" type="revolute">
+    <parent link="torso_link_2"/>
+    <child link="torso_link_3"/>
+    <origin xyz="0 0 0.3" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.094395102" upper="0.3490658504" effort="400" velocity="1"/>
+  </joint>
+  <!-- chest (upper torso) carrying arms and neck; torso total 8 + 12 + 22 = 42 kg (estimate, split over the three torso links by volume) -->
+  <link name="torso_link_3">
+    <!-- inertial: solid box 0.26 x 0.32 x 0.40 m (envelope of both collision boxes), mass 22 kg, COM at its centre (z = 0.25 m); includes the two LWR base housings and the neck motor -->
+    <inertial>
+      <origin xyz="0 0 0.25" rpy="0 0 0"/>
+      <mass value="22"/>
+      <inertia ixx="0.481067" ixy="0" ixz="0" iyy="0.417267" iyz="0" izz="0.311667"/>
+    </inertial>
+    <collision name="torso_link_3_abdomen">
+      <origin xyz="0 0 0.16" rpy="0 0 0"/>
+      <geometry><box size="0.22 0.26 0.2"/></geometry>
+    </collision>
+    <collision name="torso_link_3_thorax">
+      <origin xyz="0 0 0.35" rpy="0 0 0"/>
+      <geometry><box size="0.26 0.32 0.2"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A1: range +/-170 deg, 176 Nm (Alb07/Hir02), 110 deg/s (LBR4); mount on the chest side at y = +0.16 m, z = 0.40 m, A1 pointing laterally outward, arm-local x pointing down (estimated mount) -->
+  <joint name="left_arm_joint_1" type="revolute">
+    <parent link="torso_link_3"/>
+    <child link="left_arm_link_1"/>
+    <origin xyz="0 0.16 0.4" rpy="-1.570796327 1.570796327 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.967059728" upper="2.967059728" effort="176" velocity="1.919862177"/>
+  </joint>
+  <link name="left_arm_link_1">
+    <!-- inertial: solid cylinder r = 0.07 m, l = 0.2 m (axis z, from the joint), mass 2.7 kg -->
+    <inertial>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <mass value="2.7"/>
+      <inertia ixx="0.0123075" ixy="0" ixz="0" iyy="0.0123075" iyz="0" izz="0.006615"/>
+    </inertial>
+    <collision name="left_arm_link_1_collision">
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.2"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A2: range +/-120 deg, 176 Nm (Alb07/Hir02), 110 deg/s (LBR4) -->
+  <joint name="left_arm_joint_2" type="revolute">
+    <parent link="left_arm_link_1"/>
+    <child link="left_arm_link_2"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.094395102" upper="2.094395102" effort="176" velocity="1.919862177"/>
+  </joint>
+  <link name="left_arm_link_2">
+    <!-- inertial: solid cylinder r = 0.07 m, l = 0.2 m (axis z, from the joint), mass 2.7 kg -->
+    <inertial>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <mass value="2.7"/>
+      <inertia ixx="0.0123075" ixy="0" ixz="0" iyy="0.0123075" iyz="0" izz="0.006615"/>
+    </inertial>
+    <collision name="left_arm_link_2_collision">
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.2"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A3: range +/-170 deg, 100 Nm (Alb07/Hir02), 128 deg/s (LBR4) -->
+  <joint name="left_arm_joint_3" type="revolute">
+    <parent link="left_arm_link_2"/>
+    <child link="left_arm_link_3"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.967059728" upper="2.967059728" effort="100" velocity="2.234021443"/>
+  </joint>
+  <link name="left_arm_link_3">
+    <!-- inertial: solid cylinder r = 0.065 m, l = 0.2 m (axis z, from the joint), mass 2.3 kg -->
+    <inertial>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <mass value="2.3"/>
+      <inertia ixx="0.010096" ixy="0" ixz="0" iyy="0.010096" iyz="0" izz="0.00485875"/>
+    </inertial>
+    <collision name="left_arm_link_3_collision">
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.065" length="0.2"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A4: range +/-120 deg, 100 Nm (Alb07/Hir02), 128 deg/s (LBR4) -->
+  <joint name="left_arm_joint_4" type="revolute">
+    <parent link="left_arm_link_3"/>
+    <child link="left_arm_link_4"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.094395102" upper="2.094395102" effort="100" velocity="2.234021443"/>
+  </joint>
+  <link name="left_arm_link_4">
+    <!-- inertial: solid cylinder r = 0.06 m, l = 0.2 m (axis z, from the joint), mass 2.3 kg -->
+    <inertial>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <mass value="2.3"/>
+      <inertia ixx="0.00973667" ixy="0" ixz="0" iyy="0.00973667" iyz="0" izz="0.00414"/>
+    </inertial>
+    <collision name="left_arm_link_4_collision">
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.2"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A5: range +/-170 deg, 100 Nm (Alb07/Hir02), 204 deg/s (LBR4) -->
+  <joint name="left_arm_joint_5" type="revolute">
+    <parent link="left_arm_link_4"/>
+    <child link="left_arm_link_5"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.967059728" upper="2.967059728" effort="100" velocity="3.560471674"/>
+  </joint>
+  <link name="left_arm_link_5">
+    <!-- inertial: solid cylinder r = 0.055 m, l = 0.13 m (axis z, from the joint), mass 1.7 kg -->
+    <inertial>
+      <origin xyz="0 0 0.065" rpy="0 0 0"/>
+      <mass value="1.7"/>
+      <inertia ixx="0.00367979" ixy="0" ixz="0" iyy="0.00367979" iyz="0" izz="0.00257125"/>
+    </inertial>
+    <collision name="left_arm_link_5_collision">
+      <origin xyz="0 0 0.065" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.13"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A6: range +/-120 deg, 38 Nm (Alb07/Hir02), 184 deg/s (LBR4) -->
+  <joint name="left_arm_joint_6" type="revolute">
+    <parent link="left_arm_link_5"/>
+    <child link="left_arm_link_6"/>
+    <origin xyz="0 0 0.19" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.094395102" upper="2.094395102" effort="38" velocity="3.211405824"/>
+  </joint>
+  <link name="left_arm_link_6">
+    <!-- inertial: solid sphere r = 0.065 m around the wrist point, mass 1.6 kg -->
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="1.6"/>
+      <inertia ixx="0.002704" ixy="0" ixz="0" iyy="0.002704" iyz="0" izz="0.002704"/>
+    </inertial>
+    <collision name="left_arm_link_6_collision">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.065"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A7: range +/-170 deg, 38 Nm (Alb07/Hir02), 184 deg/s (LBR4) -->
+  <joint name="left_arm_joint_7" type="revolute">
+    <parent link="left_arm_link_6"/>
+    <child link="left_arm_link_7"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.967059728" upper="2.967059728" effort="38" velocity="3.211405824"/>
+  </joint>
+  <link name="left_arm_link_7">
+    <!-- inertial: solid cylinder r = 0.04 m, l = 0.038 m centred 0.059 m beyond the wrist point, mass 0.3 kg -->
+    <inertial>
+      <origin xyz="0 0 0.059" rpy="0 0 0"/>
+      <mass value="0.3"/>
+      <inertia ixx="0.0001561" ixy="0" ixz="0" iyy="0.0001561" iyz="0" izz="0.00024"/>
+    </inertial>
+    <collision name="left_arm_link_7_collision">
+      <origin xyz="0 0 0.059" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.038"/></geometry>
+    </collision>
+  </link>
+  <!-- hand on the LWR flange, 0.078 m beyond the wrist point (LWR-III d7) -->
+  <joint name="left_hand_joint" type="fixed">
+    <parent link="left_arm_link_7"/>
+    <child link="left_hand"/>
+    <origin xyz="0 0 0.078" rpy="0 0 0"/>
+  </joint>
+  <!-- DLR Hand II palm; palm normal = local +x, fingers along local +z, thumb at local -y (mirror image of the other hand) -->
+  <link name="left_hand">
+    <!-- inertial: solid box 0.05 x 0.10 x 0.10 m, mass 1.24 kg (= 1.8 kg hand - 4 x 0.14 kg fingers), COM at its centre -->
+    <inertial>
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <mass value="1.24"/>
+      <inertia ixx="0.00206667" ixy="0" ixz="0" iyy="0.00129167" iyz="0" izz="0.00129167"/>
+    </inertial>
+    <collision name="left_hand_collision">
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.1 0.1"/></geometry>
+    </collision>
+  </link>
+  <!-- TCP 0.12 m beyond the flange, on the flange axis (palm centre); same orientation as the flange -->
+  <joint name="left_tcp_joint" type="fixed">
+    <parent link="left_hand"/>
+    <child link="left_tcp"/>
+    <origin xyz="0 0 0.12" rpy="0 0 0"/>
+  </joint>
+  <!-- tool centre point frame (massless, fixed; no collision volume) -->
+  <link name="left_tcp">
+  </link>
+  <!-- thumb abduction: -30..30 deg, 2 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_thumb_joint_1" type="revolute">
+    <parent link="left_hand"/>
+    <child link="left_hand_finger_thumb_link_1"/>
+    <origin xyz="0 -0.065 0.035" rpy="0.7853981634 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="2" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_thumb_link_1">
+    <!-- inertial: solid sphere r = 0.012 m (knuckle), mass 0.025 kg -->
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0.025"/>
+      <inertia ixx="1.44e-06" ixy="0" ixz="0" iyy="1.44e-06" iyz="0" izz="1.44e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_thumb_link_1_collision">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.012"/></geometry>
+    </collision>
+  </link>
+  <!-- thumb flexion 1 (positive closes towards the palm, +x): -10..90 deg, 3 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_thumb_joint_2" type="revolute">
+    <parent link="left_hand_finger_thumb_link_1"/>
+    <child link="left_hand_finger_thumb_link_2"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="3" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_thumb_link_2">
+    <!-- inertial: solid cylinder r = 0.01 m, l = 0.05 m, mass 0.06 kg -->
+    <inertial>
+      <origin xyz="0 0 0.025" rpy="0 0 0"/>
+      <mass value="0.06"/>
+      <inertia ixx="1.4e-05" ixy="0" ixz="0" iyy="1.4e-05" iyz="0" izz="3e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_thumb_link_2_collision">
+      <origin xyz="0 0 0.0275" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <!-- thumb flexion 2 (positive closes towards the palm, +x): -10..90 deg, 1.5 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_thumb_joint_3" type="revolute">
+    <parent link="left_hand_finger_thumb_link_2"/>
+    <child link="left_hand_finger_thumb_link_3"/>
+    <origin xyz="0 0 0.05" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="1.5" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_thumb_link_3">
+    <!-- inertial: solid cylinder r = 0.009 m, l = 0.035 m, mass 0.035 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0175" rpy="0 0 0"/>
+      <mass value="0.035"/>
+      <inertia ixx="4.28167e-06" ixy="0" ixz="0" iyy="4.28167e-06" iyz="0" izz="1.4175e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_thumb_link_3_collision">
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.03"/></geometry>
+    </collision>
+  </link>
+  <!-- thumb flexion 3 (positive closes towards the palm, +x): -10..90 deg, 0.8 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_thumb_joint_4" type="revolute">
+    <parent link="left_hand_finger_thumb_link_3"/>
+    <child link="left_hand_finger_thumb_link_4"/>
+    <origin xyz="0 0 0.035" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="0.8" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_thumb_link_4">
+    <!-- inertial: solid cylinder r = 0.008 m, l = 0.025 m, mass 0.02 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <mass value="0.02"/>
+      <inertia ixx="1.36167e-06" ixy="0" ixz="0" iyy="1.36167e-06" iyz="0" izz="6.4e-07"/>
+    </inertial>
+    <collision name="left_hand_finger_thumb_link_4_collision">
+      <origin xyz="0 0 0.015" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.008" length="0.02"/></geometry>
+    </collision>
+  </link>
+  <!-- index abduction: -30..30 deg, 2 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_index_joint_1" type="revolute">
+    <parent link="left_hand"/>
+    <child link="left_hand_finger_index_link_1"/>
+    <origin xyz="0 -0.03 0.11" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="2" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_index_link_1">
+    <!-- inertial: solid sphere r = 0.012 m (knuckle), mass 0.025 kg -->
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0.025"/>
+      <inertia ixx="1.44e-06" ixy="0" ixz="0" iyy="1.44e-06" iyz="0" izz="1.44e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_index_link_1_collision">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.012"/></geometry>
+    </collision>
+  </link>
+  <!-- index flexion 1 (positive closes towards the palm, +x): -10..90 deg, 3 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_index_joint_2" type="revolute">
+    <parent link="left_hand_finger_index_link_1"/>
+    <child link="left_hand_finger_index_link_2"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="3" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_index_link_2">
+    <!-- inertial: solid cylinder r = 0.01 m, l = 0.05 m, mass 0.06 kg -->
+    <inertial>
+      <origin xyz="0 0 0.025" rpy="0 0 0"/>
+      <mass value="0.06"/>
+      <inertia ixx="1.4e-05" ixy="0" ixz="0" iyy="1.4e-05" iyz="0" izz="3e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_index_link_2_collision">
+      <origin xyz="0 0 0.0275" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <!-- index flexion 2 (positive closes towards the palm, +x): -10..90 deg, 1.5 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_index_joint_3" type="revolute">
+    <parent link="left_hand_finger_index_link_2"/>
+    <child link="left_hand_finger_index_link_3"/>
+    <origin xyz="0 0 0.05" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="1.5" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_index_link_3">
+    <!-- inertial: solid cylinder r = 0.009 m, l = 0.035 m, mass 0.035 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0175" rpy="0 0 0"/>
+      <mass value="0.035"/>
+      <inertia ixx="4.28167e-06" ixy="0" ixz="0" iyy="4.28167e-06" iyz="0" izz="1.4175e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_index_link_3_collision">
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.03"/></geometry>
+    </collision>
+  </link>
+  <!-- index flexion 3 (positive closes towards the palm, +x): -10..90 deg, 0.8 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_index_joint_4" type="revolute">
+    <parent link="left_hand_finger_index_link_3"/>
+    <child link="left_hand_finger_index_link_4"/>
+    <origin xyz="0 0 0.035" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="0.8" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_index_link_4">
+    <!-- inertial: solid cylinder r = 0.008 m, l = 0.025 m, mass 0.02 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <mass value="0.02"/>
+      <inertia ixx="1.36167e-06" ixy="0" ixz="0" iyy="1.36167e-06" iyz="0" izz="6.4e-07"/>
+    </inertial>
+    <collision name="left_hand_finger_index_link_4_collision">
+      <origin xyz="0 0 0.015" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.008" length="0.02"/></geometry>
+    </collision>
+  </link>
+  <!-- middle abduction: -30..30 deg, 2 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_middle_joint_1" type="revolute">
+    <parent link="left_hand"/>
+    <child link="left_hand_finger_middle_link_1"/>
+    <origin xyz="0 0 0.11" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="2" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_middle_link_1">
+    <!-- inertial: solid sphere r = 0.012 m (knuckle), mass 0.025 kg -->
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0.025"/>
+      <inertia ixx="1.44e-06" ixy="0" ixz="0" iyy="1.44e-06" iyz="0" izz="1.44e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_middle_link_1_collision">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.012"/></geometry>
+    </collision>
+  </link>
+  <!-- middle flexion 1 (positive closes towards the palm, +x): -10..90 deg, 3 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_middle_joint_2" type="revolute">
+    <parent link="left_hand_finger_middle_link_1"/>
+    <child link="left_hand_finger_middle_link_2"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="3" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_middle_link_2">
+    <!-- inertial: solid cylinder r = 0.01 m, l = 0.05 m, mass 0.06 kg -->
+    <inertial>
+      <origin xyz="0 0 0.025" rpy="0 0 0"/>
+      <mass value="0.06"/>
+      <inertia ixx="1.4e-05" ixy="0" ixz="0" iyy="1.4e-05" iyz="0" izz="3e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_middle_link_2_collision">
+      <origin xyz="0 0 0.0275" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <!-- middle flexion 2 (positive closes towards the palm, +x): -10..90 deg, 1.5 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_middle_joint_3" type="revolute">
+    <parent link="left_hand_finger_middle_link_2"/>
+    <child link="left_hand_finger_middle_link_3"/>
+    <origin xyz="0 0 0.05" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="1.5" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_middle_link_3">
+    <!-- inertial: solid cylinder r = 0.009 m, l = 0.035 m, mass 0.035 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0175" rpy="0 0 0"/>
+      <mass value="0.035"/>
+      <inertia ixx="4.28167e-06" ixy="0" ixz="0" iyy="4.28167e-06" iyz="0" izz="1.4175e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_middle_link_3_collision">
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.03"/></geometry>
+    </collision>
+  </link>
+  <!-- middle flexion 3 (positive closes towards the palm, +x): -10..90 deg, 0.8 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_middle_joint_4" type="revolute">
+    <parent link="left_hand_finger_middle_link_3"/>
+    <child link="left_hand_finger_middle_link_4"/>
+    <origin xyz="0 0 0.035" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="0.8" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_middle_link_4">
+    <!-- inertial: solid cylinder r = 0.008 m, l = 0.025 m, mass 0.02 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <mass value="0.02"/>
+      <inertia ixx="1.36167e-06" ixy="0" ixz="0" iyy="1.36167e-06" iyz="0" izz="6.4e-07"/>
+    </inertial>
+    <collision name="left_hand_finger_middle_link_4_collision">
+      <origin xyz="0 0 0.015" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.008" length="0.02"/></geometry>
+    </collision>
+  </link>
+  <!-- ring abduction: -30..30 deg, 2 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_ring_joint_1" type="revolute">
+    <parent link="left_hand"/>
+    <child link="left_hand_finger_ring_link_1"/>
+    <origin xyz="0 0.03 0.11" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="2" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_ring_link_1">
+    <!-- inertial: solid sphere r = 0.012 m (knuckle), mass 0.025 kg -->
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0.025"/>
+      <inertia ixx="1.44e-06" ixy="0" ixz="0" iyy="1.44e-06" iyz="0" izz="1.44e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_ring_link_1_collision">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.012"/></geometry>
+    </collision>
+  </link>
+  <!-- ring flexion 1 (positive closes towards the palm, +x): -10..90 deg, 3 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_ring_joint_2" type="revolute">
+    <parent link="left_hand_finger_ring_link_1"/>
+    <child link="left_hand_finger_ring_link_2"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="3" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_ring_link_2">
+    <!-- inertial: solid cylinder r = 0.01 m, l = 0.05 m, mass 0.06 kg -->
+    <inertial>
+      <origin xyz="0 0 0.025" rpy="0 0 0"/>
+      <mass value="0.06"/>
+      <inertia ixx="1.4e-05" ixy="0" ixz="0" iyy="1.4e-05" iyz="0" izz="3e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_ring_link_2_collision">
+      <origin xyz="0 0 0.0275" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <!-- ring flexion 2 (positive closes towards the palm, +x): -10..90 deg, 1.5 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_ring_joint_3" type="revolute">
+    <parent link="left_hand_finger_ring_link_2"/>
+    <child link="left_hand_finger_ring_link_3"/>
+    <origin xyz="0 0 0.05" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="1.5" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_ring_link_3">
+    <!-- inertial: solid cylinder r = 0.009 m, l = 0.035 m, mass 0.035 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0175" rpy="0 0 0"/>
+      <mass value="0.035"/>
+      <inertia ixx="4.28167e-06" ixy="0" ixz="0" iyy="4.28167e-06" iyz="0" izz="1.4175e-06"/>
+    </inertial>
+    <collision name="left_hand_finger_ring_link_3_collision">
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.03"/></geometry>
+    </collision>
+  </link>
+  <!-- ring flexion 3 (positive closes towards the palm, +x): -10..90 deg, 0.8 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="left_hand_finger_ring_joint_4" type="revolute">
+    <parent link="left_hand_finger_ring_link_3"/>
+    <child link="left_hand_finger_ring_link_4"/>
+    <origin xyz="0 0 0.035" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="0.8" velocity="3"/>
+  </joint>
+  <link name="left_hand_finger_ring_link_4">
+    <!-- inertial: solid cylinder r = 0.008 m, l = 0.025 m, mass 0.02 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <mass value="0.02"/>
+      <inertia ixx="1.36167e-06" ixy="0" ixz="0" iyy="1.36167e-06" iyz="0" izz="6.4e-07"/>
+    </inertial>
+    <collision name="left_hand_finger_ring_link_4_collision">
+      <origin xyz="0 0 0.015" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.008" length="0.02"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A1: range +/-170 deg, 176 Nm (Alb07/Hir02), 110 deg/s (LBR4); mount on the chest side at y = -0.16 m, z = 0.40 m, A1 pointing laterally outward, arm-local x pointing down (estimated mount) -->
+  <joint name="right_arm_joint_1" type="revolute">
+    <parent link="torso_link_3"/>
+    <child link="right_arm_link_1"/>
+    <origin xyz="0 -0.16 0.4" rpy="1.570796327 1.570796327 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.967059728" upper="2.967059728" effort="176" velocity="1.919862177"/>
+  </joint>
+  <link name="right_arm_link_1">
+    <!-- inertial: solid cylinder r = 0.07 m, l = 0.2 m (axis z, from the joint), mass 2.7 kg -->
+    <inertial>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <mass value="2.7"/>
+      <inertia ixx="0.0123075" ixy="0" ixz="0" iyy="0.0123075" iyz="0" izz="0.006615"/>
+    </inertial>
+    <collision name="right_arm_link_1_collision">
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.2"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A2: range +/-120 deg, 176 Nm (Alb07/Hir02), 110 deg/s (LBR4) -->
+  <joint name="right_arm_joint_2" type="revolute">
+    <parent link="right_arm_link_1"/>
+    <child link="right_arm_link_2"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.094395102" upper="2.094395102" effort="176" velocity="1.919862177"/>
+  </joint>
+  <link name="right_arm_link_2">
+    <!-- inertial: solid cylinder r = 0.07 m, l = 0.2 m (axis z, from the joint), mass 2.7 kg -->
+    <inertial>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <mass value="2.7"/>
+      <inertia ixx="0.0123075" ixy="0" ixz="0" iyy="0.0123075" iyz="0" izz="0.006615"/>
+    </inertial>
+    <collision name="right_arm_link_2_collision">
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.2"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A3: range +/-170 deg, 100 Nm (Alb07/Hir02), 128 deg/s (LBR4) -->
+  <joint name="right_arm_joint_3" type="revolute">
+    <parent link="right_arm_link_2"/>
+    <child link="right_arm_link_3"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.967059728" upper="2.967059728" effort="100" velocity="2.234021443"/>
+  </joint>
+  <link name="right_arm_link_3">
+    <!-- inertial: solid cylinder r = 0.065 m, l = 0.2 m (axis z, from the joint), mass 2.3 kg -->
+    <inertial>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <mass value="2.3"/>
+      <inertia ixx="0.010096" ixy="0" ixz="0" iyy="0.010096" iyz="0" izz="0.00485875"/>
+    </inertial>
+    <collision name="right_arm_link_3_collision">
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.065" length="0.2"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A4: range +/-120 deg, 100 Nm (Alb07/Hir02), 128 deg/s (LBR4) -->
+  <joint name="right_arm_joint_4" type="revolute">
+    <parent link="right_arm_link_3"/>
+    <child link="right_arm_link_4"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.094395102" upper="2.094395102" effort="100" velocity="2.234021443"/>
+  </joint>
+  <link name="right_arm_link_4">
+    <!-- inertial: solid cylinder r = 0.06 m, l = 0.2 m (axis z, from the joint), mass 2.3 kg -->
+    <inertial>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <mass value="2.3"/>
+      <inertia ixx="0.00973667" ixy="0" ixz="0" iyy="0.00973667" iyz="0" izz="0.00414"/>
+    </inertial>
+    <collision name="right_arm_link_4_collision">
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.2"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A5: range +/-170 deg, 100 Nm (Alb07/Hir02), 204 deg/s (LBR4) -->
+  <joint name="right_arm_joint_5" type="revolute">
+    <parent link="right_arm_link_4"/>
+    <child link="right_arm_link_5"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.967059728" upper="2.967059728" effort="100" velocity="3.560471674"/>
+  </joint>
+  <link name="right_arm_link_5">
+    <!-- inertial: solid cylinder r = 0.055 m, l = 0.13 m (axis z, from the joint), mass 1.7 kg -->
+    <inertial>
+      <origin xyz="0 0 0.065" rpy="0 0 0"/>
+      <mass value="1.7"/>
+      <inertia ixx="0.00367979" ixy="0" ixz="0" iyy="0.00367979" iyz="0" izz="0.00257125"/>
+    </inertial>
+    <collision name="right_arm_link_5_collision">
+      <origin xyz="0 0 0.065" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.13"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A6: range +/-120 deg, 38 Nm (Alb07/Hir02), 184 deg/s (LBR4) -->
+  <joint name="right_arm_joint_6" type="revolute">
+    <parent link="right_arm_link_5"/>
+    <child link="right_arm_link_6"/>
+    <origin xyz="0 0 0.19" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.094395102" upper="2.094395102" effort="38" velocity="3.211405824"/>
+  </joint>
+  <link name="right_arm_link_6">
+    <!-- inertial: solid sphere r = 0.065 m around the wrist point, mass 1.6 kg -->
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="1.6"/>
+      <inertia ixx="0.002704" ixy="0" ixz="0" iyy="0.002704" iyz="0" izz="0.002704"/>
+    </inertial>
+    <collision name="right_arm_link_6_collision">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.065"/></geometry>
+    </collision>
+  </link>
+  <!-- LWR-III A7: range +/-170 deg, 38 Nm (Alb07/Hir02), 184 deg/s (LBR4) -->
+  <joint name="right_arm_joint_7" type="revolute">
+    <parent link="right_arm_link_6"/>
+    <child link="right_arm_link_7"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.967059728" upper="2.967059728" effort="38" velocity="3.211405824"/>
+  </joint>
+  <link name="right_arm_link_7">
+    <!-- inertial: solid cylinder r = 0.04 m, l = 0.038 m centred 0.059 m beyond the wrist point, mass 0.3 kg -->
+    <inertial>
+      <origin xyz="0 0 0.059" rpy="0 0 0"/>
+      <mass value="0.3"/>
+      <inertia ixx="0.0001561" ixy="0" ixz="0" iyy="0.0001561" iyz="0" izz="0.00024"/>
+    </inertial>
+    <collision name="right_arm_link_7_collision">
+      <origin xyz="0 0 0.059" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.038"/></geometry>
+    </collision>
+  </link>
+  <!-- hand on the LWR flange, 0.078 m beyond the wrist point (LWR-III d7) -->
+  <joint name="right_hand_joint" type="fixed">
+    <parent link="right_arm_link_7"/>
+    <child link="right_hand"/>
+    <origin xyz="0 0 0.078" rpy="0 0 0"/>
+  </joint>
+  <!-- DLR Hand II palm; palm normal = local +x, fingers along local +z, thumb at local +y (mirror image of the other hand) -->
+  <link name="right_hand">
+    <!-- inertial: solid box 0.05 x 0.10 x 0.10 m, mass 1.24 kg (= 1.8 kg hand - 4 x 0.14 kg fingers), COM at its centre -->
+    <inertial>
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <mass value="1.24"/>
+      <inertia ixx="0.00206667" ixy="0" ixz="0" iyy="0.00129167" iyz="0" izz="0.00129167"/>
+    </inertial>
+    <collision name="right_hand_collision">
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.1 0.1"/></geometry>
+    </collision>
+  </link>
+  <!-- TCP 0.12 m beyond the flange, on the flange axis (palm centre); same orientation as the flange -->
+  <joint name="right_tcp_joint" type="fixed">
+    <parent link="right_hand"/>
+    <child link="right_tcp"/>
+    <origin xyz="0 0 0.12" rpy="0 0 0"/>
+  </joint>
+  <!-- tool centre point frame (massless, fixed; no collision volume) -->
+  <link name="right_tcp">
+  </link>
+  <!-- thumb abduction: -30..30 deg, 2 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_thumb_joint_1" type="revolute">
+    <parent link="right_hand"/>
+    <child link="right_hand_finger_thumb_link_1"/>
+    <origin xyz="0 0.065 0.035" rpy="-0.7853981634 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="2" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_thumb_link_1">
+    <!-- inertial: solid sphere r = 0.012 m (knuckle), mass 0.025 kg -->
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0.025"/>
+      <inertia ixx="1.44e-06" ixy="0" ixz="0" iyy="1.44e-06" iyz="0" izz="1.44e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_thumb_link_1_collision">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.012"/></geometry>
+    </collision>
+  </link>
+  <!-- thumb flexion 1 (positive closes towards the palm, +x): -10..90 deg, 3 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_thumb_joint_2" type="revolute">
+    <parent link="right_hand_finger_thumb_link_1"/>
+    <child link="right_hand_finger_thumb_link_2"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="3" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_thumb_link_2">
+    <!-- inertial: solid cylinder r = 0.01 m, l = 0.05 m, mass 0.06 kg -->
+    <inertial>
+      <origin xyz="0 0 0.025" rpy="0 0 0"/>
+      <mass value="0.06"/>
+      <inertia ixx="1.4e-05" ixy="0" ixz="0" iyy="1.4e-05" iyz="0" izz="3e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_thumb_link_2_collision">
+      <origin xyz="0 0 0.0275" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <!-- thumb flexion 2 (positive closes towards the palm, +x): -10..90 deg, 1.5 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_thumb_joint_3" type="revolute">
+    <parent link="right_hand_finger_thumb_link_2"/>
+    <child link="right_hand_finger_thumb_link_3"/>
+    <origin xyz="0 0 0.05" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="1.5" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_thumb_link_3">
+    <!-- inertial: solid cylinder r = 0.009 m, l = 0.035 m, mass 0.035 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0175" rpy="0 0 0"/>
+      <mass value="0.035"/>
+      <inertia ixx="4.28167e-06" ixy="0" ixz="0" iyy="4.28167e-06" iyz="0" izz="1.4175e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_thumb_link_3_collision">
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.03"/></geometry>
+    </collision>
+  </link>
+  <!-- thumb flexion 3 (positive closes towards the palm, +x): -10..90 deg, 0.8 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_thumb_joint_4" type="revolute">
+    <parent link="right_hand_finger_thumb_link_3"/>
+    <child link="right_hand_finger_thumb_link_4"/>
+    <origin xyz="0 0 0.035" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="0.8" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_thumb_link_4">
+    <!-- inertial: solid cylinder r = 0.008 m, l = 0.025 m, mass 0.02 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <mass value="0.02"/>
+      <inertia ixx="1.36167e-06" ixy="0" ixz="0" iyy="1.36167e-06" iyz="0" izz="6.4e-07"/>
+    </inertial>
+    <collision name="right_hand_finger_thumb_link_4_collision">
+      <origin xyz="0 0 0.015" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.008" length="0.02"/></geometry>
+    </collision>
+  </link>
+  <!-- index abduction: -30..30 deg, 2 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_index_joint_1" type="revolute">
+    <parent link="right_hand"/>
+    <child link="right_hand_finger_index_link_1"/>
+    <origin xyz="0 0.03 0.11" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="2" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_index_link_1">
+    <!-- inertial: solid sphere r = 0.012 m (knuckle), mass 0.025 kg -->
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0.025"/>
+      <inertia ixx="1.44e-06" ixy="0" ixz="0" iyy="1.44e-06" iyz="0" izz="1.44e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_index_link_1_collision">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.012"/></geometry>
+    </collision>
+  </link>
+  <!-- index flexion 1 (positive closes towards the palm, +x): -10..90 deg, 3 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_index_joint_2" type="revolute">
+    <parent link="right_hand_finger_index_link_1"/>
+    <child link="right_hand_finger_index_link_2"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="3" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_index_link_2">
+    <!-- inertial: solid cylinder r = 0.01 m, l = 0.05 m, mass 0.06 kg -->
+    <inertial>
+      <origin xyz="0 0 0.025" rpy="0 0 0"/>
+      <mass value="0.06"/>
+      <inertia ixx="1.4e-05" ixy="0" ixz="0" iyy="1.4e-05" iyz="0" izz="3e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_index_link_2_collision">
+      <origin xyz="0 0 0.0275" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <!-- index flexion 2 (positive closes towards the palm, +x): -10..90 deg, 1.5 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_index_joint_3" type="revolute">
+    <parent link="right_hand_finger_index_link_2"/>
+    <child link="right_hand_finger_index_link_3"/>
+    <origin xyz="0 0 0.05" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="1.5" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_index_link_3">
+    <!-- inertial: solid cylinder r = 0.009 m, l = 0.035 m, mass 0.035 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0175" rpy="0 0 0"/>
+      <mass value="0.035"/>
+      <inertia ixx="4.28167e-06" ixy="0" ixz="0" iyy="4.28167e-06" iyz="0" izz="1.4175e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_index_link_3_collision">
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.03"/></geometry>
+    </collision>
+  </link>
+  <!-- index flexion 3 (positive closes towards the palm, +x): -10..90 deg, 0.8 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_index_joint_4" type="revolute">
+    <parent link="right_hand_finger_index_link_3"/>
+    <child link="right_hand_finger_index_link_4"/>
+    <origin xyz="0 0 0.035" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="0.8" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_index_link_4">
+    <!-- inertial: solid cylinder r = 0.008 m, l = 0.025 m, mass 0.02 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <mass value="0.02"/>
+      <inertia ixx="1.36167e-06" ixy="0" ixz="0" iyy="1.36167e-06" iyz="0" izz="6.4e-07"/>
+    </inertial>
+    <collision name="right_hand_finger_index_link_4_collision">
+      <origin xyz="0 0 0.015" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.008" length="0.02"/></geometry>
+    </collision>
+  </link>
+  <!-- middle abduction: -30..30 deg, 2 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_middle_joint_1" type="revolute">
+    <parent link="right_hand"/>
+    <child link="right_hand_finger_middle_link_1"/>
+    <origin xyz="0 0 0.11" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="2" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_middle_link_1">
+    <!-- inertial: solid sphere r = 0.012 m (knuckle), mass 0.025 kg -->
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0.025"/>
+      <inertia ixx="1.44e-06" ixy="0" ixz="0" iyy="1.44e-06" iyz="0" izz="1.44e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_middle_link_1_collision">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.012"/></geometry>
+    </collision>
+  </link>
+  <!-- middle flexion 1 (positive closes towards the palm, +x): -10..90 deg, 3 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_middle_joint_2" type="revolute">
+    <parent link="right_hand_finger_middle_link_1"/>
+    <child link="right_hand_finger_middle_link_2"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="3" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_middle_link_2">
+    <!-- inertial: solid cylinder r = 0.01 m, l = 0.05 m, mass 0.06 kg -->
+    <inertial>
+      <origin xyz="0 0 0.025" rpy="0 0 0"/>
+      <mass value="0.06"/>
+      <inertia ixx="1.4e-05" ixy="0" ixz="0" iyy="1.4e-05" iyz="0" izz="3e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_middle_link_2_collision">
+      <origin xyz="0 0 0.0275" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <!-- middle flexion 2 (positive closes towards the palm, +x): -10..90 deg, 1.5 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_middle_joint_3" type="revolute">
+    <parent link="right_hand_finger_middle_link_2"/>
+    <child link="right_hand_finger_middle_link_3"/>
+    <origin xyz="0 0 0.05" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="1.5" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_middle_link_3">
+    <!-- inertial: solid cylinder r = 0.009 m, l = 0.035 m, mass 0.035 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0175" rpy="0 0 0"/>
+      <mass value="0.035"/>
+      <inertia ixx="4.28167e-06" ixy="0" ixz="0" iyy="4.28167e-06" iyz="0" izz="1.4175e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_middle_link_3_collision">
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.03"/></geometry>
+    </collision>
+  </link>
+  <!-- middle flexion 3 (positive closes towards the palm, +x): -10..90 deg, 0.8 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_middle_joint_4" type="revolute">
+    <parent link="right_hand_finger_middle_link_3"/>
+    <child link="right_hand_finger_middle_link_4"/>
+    <origin xyz="0 0 0.035" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="0.8" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_middle_link_4">
+    <!-- inertial: solid cylinder r = 0.008 m, l = 0.025 m, mass 0.02 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <mass value="0.02"/>
+      <inertia ixx="1.36167e-06" ixy="0" ixz="0" iyy="1.36167e-06" iyz="0" izz="6.4e-07"/>
+    </inertial>
+    <collision name="right_hand_finger_middle_link_4_collision">
+      <origin xyz="0 0 0.015" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.008" length="0.02"/></geometry>
+    </collision>
+  </link>
+  <!-- ring abduction: -30..30 deg, 2 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_ring_joint_1" type="revolute">
+    <parent link="right_hand"/>
+    <child link="right_hand_finger_ring_link_1"/>
+    <origin xyz="0 -0.03 0.11" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="2" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_ring_link_1">
+    <!-- inertial: solid sphere r = 0.012 m (knuckle), mass 0.025 kg -->
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0.025"/>
+      <inertia ixx="1.44e-06" ixy="0" ixz="0" iyy="1.44e-06" iyz="0" izz="1.44e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_ring_link_1_collision">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.012"/></geometry>
+    </collision>
+  </link>
+  <!-- ring flexion 1 (positive closes towards the palm, +x): -10..90 deg, 3 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_ring_joint_2" type="revolute">
+    <parent link="right_hand_finger_ring_link_1"/>
+    <child link="right_hand_finger_ring_link_2"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="3" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_ring_link_2">
+    <!-- inertial: solid cylinder r = 0.01 m, l = 0.05 m, mass 0.06 kg -->
+    <inertial>
+      <origin xyz="0 0 0.025" rpy="0 0 0"/>
+      <mass value="0.06"/>
+      <inertia ixx="1.4e-05" ixy="0" ixz="0" iyy="1.4e-05" iyz="0" izz="3e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_ring_link_2_collision">
+      <origin xyz="0 0 0.0275" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.045"/></geometry>
+    </collision>
+  </link>
+  <!-- ring flexion 2 (positive closes towards the palm, +x): -10..90 deg, 1.5 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_ring_joint_3" type="revolute">
+    <parent link="right_hand_finger_ring_link_2"/>
+    <child link="right_hand_finger_ring_link_3"/>
+    <origin xyz="0 0 0.05" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="1.5" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_ring_link_3">
+    <!-- inertial: solid cylinder r = 0.009 m, l = 0.035 m, mass 0.035 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0175" rpy="0 0 0"/>
+      <mass value="0.035"/>
+      <inertia ixx="4.28167e-06" ixy="0" ixz="0" iyy="4.28167e-06" iyz="0" izz="1.4175e-06"/>
+    </inertial>
+    <collision name="right_hand_finger_ring_link_3_collision">
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.03"/></geometry>
+    </collision>
+  </link>
+  <!-- ring flexion 3 (positive closes towards the palm, +x): -10..90 deg, 0.8 Nm, 3 rad/s (estimates after Butterfass et al. 2001) -->
+  <joint name="right_hand_finger_ring_joint_4" type="revolute">
+    <parent link="right_hand_finger_ring_link_3"/>
+    <child link="right_hand_finger_ring_link_4"/>
+    <origin xyz="0 0 0.035" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1745329252" upper="1.570796327" effort="0.8" velocity="3"/>
+  </joint>
+  <link name="right_hand_finger_ring_link_4">
+    <!-- inertial: solid cylinder r = 0.008 m, l = 0.025 m, mass 0.02 kg -->
+    <inertial>
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <mass value="0.02"/>
+      <inertia ixx="1.36167e-06" ixy="0" ixz="0" iyy="1.36167e-06" iyz="0" izz="6.4e-07"/>
+    </inertial>
+    <collision name="right_hand_finger_ring_link_4_collision">
+      <origin xyz="0 0 0.015" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.008" length="0.02"/></geometry>
+    </collision>
+  </link>
+  <!-- neck pan; +/-90 deg, 15 Nm, 2.0 rad/s (estimates) -->
+  <joint name="neck_joint_1" type="revolute">
+    <parent link="torso_link_3"/>
+    <child link="neck_link_1"/>
+    <origin xyz="0 0 0.45" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1.570796327" upper="1.570796327" effort="15" velocity="2"/>
+  </joint>
+  <!-- neck pan stage -->
+  <link name="neck_link_1">
+    <!-- inertial: solid cylinder r = 0.04 m, l = 0.08 m, mass 0.5 kg -->
+    <inertial>
+      <origin xyz="0 0 0.04" rpy="0 0 0"/>
+      <mass value="0.5"/>
+      <inertia ixx="0.000466667" ixy="0" ixz="0" iyy="0.000466667" iyz="0" izz="0.0004"/>
+    </inertial>
+    <collision name="neck_link_1_collision">
+      <origin xyz="0 0 0.04" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.08"/></geometry>
+    </collision>
+  </link>
+  <!-- neck tilt (positive = look down); -30..60 deg, 15 Nm, 2.0 rad/s (estimates) -->
+  <joint name="neck_joint_2" type="revolute">
+    <parent link="neck_link_1"/>
+    <child link="head"/>
+    <origin xyz="0 0 0.08" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.5235987756" upper="1.047197551" effort="15" velocity="2"/>
+  </joint>
+  <!-- head with stereo cameras; neck + head = 3.7 kg (brief: head 3-4 kg, estimate) -->
+  <link name="head">
+    <!-- inertial: solid sphere r = 0.11 m, mass 3.2 kg, centred 0.02 m forward and 0.12 m above the tilt axis -->
+    <inertial>
+      <origin xyz="0.02 0 0.12" rpy="0 0 0"/>
+      <mass value="3.2"/>
+      <inertia ixx="0.015488" ixy="0" ixz="0" iyy="0.015488" iyz="0" izz="0.015488"/>
+    </inertial>
+    <collision name="head_collision">
+      <origin xyz="0.02 0 0.12" rpy="0 0 0"/>
+      <geometry><sphere radius="0.11"/></geometry>
+    </collision>
+  </link>
+</robot>
