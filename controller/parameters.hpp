@@ -1,0 +1,48 @@
+#pragma once
+/// \file
+/// Controller parameters from YAML (config/controller.yaml), validated at start-up.
+///
+/// Schema (every key; [req] = required, others default to the values in Config):
+///   collision:   F_max [req, N, > 0], d0 [req, m, > 0], zeta [req, >= 0],
+///                max_pairs [req, int, 1..1024], form (two_row | relative),
+///                priority (identity | distance | input)
+///   transition:  shape (cubic | affine), z1 [req, m, >= 0], and at least one of
+///                  z2 [m, > z1]
+///                  N_prime_max [1/m, > 0]            -> z2 = z1 + 1.5/N' (cubic), 1/N' (affine)
+///                  torque_rate: {tau_dot_max [Nm/s], z_dot_max [m/s], tau_sec_max [Nm]}, all > 0
+///                                                    -> N' from Eq. (39)
+///                if several are given they must agree within 1 % in N'_max;
+///                sigma_lo, sigma_hi [m/rad, 0 <= lo < hi] (rank shaping)
+///   mode: shaped | classical,   classical_epsilon [> 0],   gravity_compensation: bool
+///   joint_limits: enabled, tau_max [Nm, > 0], d0 [rad, > 0], zeta [>= 0], z1 [>= 0], z2 [> z1]
+///   cartesian:   enabled [req], link [req if enabled], K_t [req, >= 0], K_r [req, >= 0],
+///                zeta [>= 0], lambda_reg [>= 0]
+///   posture:     enabled, stiffness [>= 0], zeta [>= 0]
+/// Unknown keys are errors (they are usually typos).
+
+#include <stdexcept>
+#include <string>
+
+#include "controller/torque_law.hpp"
+
+namespace tauguard::controller {
+
+/// A bad parameter: what() is "<file>: <field>: <reason>".
+class ParameterError : public std::runtime_error {
+ public:
+  ParameterError(std::string file, std::string field, std::string reason);
+  const std::string& file() const { return file_; }
+  const std::string& field() const { return field_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string file_, field_, reason_;
+};
+
+/// \brief Reads and validates a controller parameter file. \throws ParameterError
+Config loadConfigFile(const std::string& path);
+
+/// Same, from YAML text; \p source_name names it in messages.
+Config loadConfigString(const std::string& yaml, const std::string& source_name);
+
+}  // namespace tauguard::controller

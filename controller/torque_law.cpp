@@ -1,0 +1,206 @@
+#include "controller/torque_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "controller/classical_projection.hpp"
+#include "controller/collision_torque.hpp"
+#include "controller/reflected_mass.hpp"
+#include "services/model/dynamics.hpp"
+
+namespace tauguard::controller {
+
+namespace {
+int checkedCapacity(const Config& c) {
+  if (c.max_pairs < 0) throw std::invalid_argument("controller: max_pairs must be >= 0");
+  return c.max_pairs;
+}
+}  // namespace
+
+LawData::LawData(const model::Model& model, const Config& config)
+    : model_data(model),
+      nv(model.nv),
+      llt(model.nv),
+      Minv(model.nv, model.nv),
+      J_rows(2 * checkedCapacity(config), model.nv),
+      V(model.nv, 2 * config.max_pairs),
+      pairs(static_cast<std::size_t>(config.max_pairs)),
+      order(static_cast<std::size_t>(config.max_pairs)),
+      cartesian(model.nv),
+      w(model.nv),
+      tau_g(model.nv), tau_a(model.nv), a_joint(model.nv), tau_coll(model.nv), tau_imp(model.nv),
+      tau_posture(model.nv), tau_b(model.nv), tau_b_proj(model.nv), tau_cmd(model.nv) {
+  if (config.cartesian.enabled) {
+    tcp_link = model.linkIndex(config.cartesian.link);
+    if (tcp_link < 0)
+      throw std::invalid_argument("controller: cartesian.link '" + config.cartesian.link + "' is not a link of " +
+                                  model.source);
+  }
+  Minv.setZero();
+  J_rows.setZero();
+  V.setZero();
+  for (auto* v : {&w, &tau_g, &tau_a, &a_joint, &tau_coll, &tau_imp, &tau_posture, &tau_b, &tau_b_proj, &tau_cmd})
+    v->setZero();
+  // Unused until written: NaN makes misuse visible.
+  tau_cmd.setConstant(std::numeric_limits<double>::quiet_NaN());
+}
+
+double reachDistance(const Config& c) {
+  return c.mode == ProjectionMode::Classical ? c.potential.d0 : std::max(c.potential.d0, c.shaping.z2);
+}
+
+namespace {
+
+/// Picks the pairs in range, at most capacity of them (the most critical if more), and puts
+/// them in priority order into data.order.
+void selectPairs(const Config& c, LawData& d, std::span<const ContactPair> pairs) {
+  const double reach = reachDistance(c);
+  const int cap = c.max_pairs;
+  int n = 0;
+  int dropped = 0;
+  for (int i = 0; i < static_cast<int>(pairs.size()); ++i) {
+    const double di = pairs[static_cast<std::size_t>(i)].distance;
+    if (!(di <= reach)) continue;  // also skips NaN
+    if (n < cap) {
+      d.order[static_cast<std::size_t>(n++)] = i;
+      continue;
+    }
+    // Full: replace the least critical kept pair if this one is closer.
+    ++dropped;
+    int worst = 0;
+    for (int k = 1; k < n; ++k)
+      if (pairs[static_cast<std::size_t>(d.order[static_cast<std::size_t>(k)])].distance >
+          pairs[static_cast<std::size_t>(d.order[static_cast<std::size_t>(worst)])].distance)
+        worst = k;
+    if (di < pairs[static_cast<std::size_t>(d.order[static_cast<std::size_t>(worst)])].distance)
+      d.order[static_cast<std::size_t>(worst)] = i;
+  }
+  auto first = d.order.begin(), last = d.order.begin() + n;
+  auto key_less = [&](int x, int y) {
+    const ContactPair& a = pairs[static_cast<std::size_t>(x)];
+    const ContactPair& b = pairs[static_cast<std::size_t>(y)];
+    switch (c.priority) {
+      case PriorityOrder::Distance:
+        return a.distance < b.distance;
+      case PriorityOrder::Identity:
+        if (a.link_a != b.link_a) return a.link_a < b.link_a;
+        if (a.link_b != b.link_b) return a.link_b < b.link_b;
+        if (a.volume_a != b.volume_a) return a.volume_a < b.volume_a;
+        if (a.volume_b != b.volume_b) return a.volume_b < b.volume_b;
+        return x < y;
+      case PriorityOrder::Input:
+        break;
+    }
+    return x < y;
+  };
+  // Insertion sort (stable, in place, no allocation; n <= max_pairs is small).
+  for (auto it = first + 1; it < last; ++it) {
+    const int v = *it;
+    auto j = it;
+    while (j > first && key_less(v, *(j - 1))) {
+      *j = *(j - 1);
+      --j;
+    }
+    *j = v;
+  }
+  d.n_pairs = n;
+  d.pairs_dropped = dropped;
+  d.overflow = dropped > 0;
+}
+
+}  // namespace
+
+const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData& d,
+                            const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                            std::span<const ContactPair> pairs, const Targets& targets) {
+  // Model update and M^-1 (once per cycle, Sec. II-B-1).
+  model::computeAll(model, d.model_data, q, qd);
+  d.inertia_ok = computeInverseInertia(d.model_data.M, d.llt, d.Minv);
+  if (c.gravity_compensation) d.tau_g = d.model_data.g;
+  else d.tau_g.setZero();
+
+  // --- Self-collision avoidance, Eq. (23), and the pair projectors, Eqs. (42)-(44).
+  selectPairs(c, d, pairs);
+  d.tau_coll.setZero();
+  const bool relative = c.form == PairForm::Relative;
+  for (int s = 0; s < d.n_pairs; ++s) {
+    const ContactPair& p = pairs[static_cast<std::size_t>(d.order[static_cast<std::size_t>(s)])];
+    PairStatus& st = d.pairs[static_cast<std::size_t>(s)];
+    st = PairStatus{};
+    st.input_index = d.order[static_cast<std::size_t>(s)];
+    st.distance = p.distance;
+    st.field = evaluateRepulsive(c.potential, p.distance);  // Eqs. (7), (8)
+    auto J_i = d.J_rows.row(2 * s);
+    auto J_j = d.J_rows.row(2 * s + 1);
+    pairJacobians(model, d.model_data, p, J_i, J_j);        // Eqs. (6), (16)
+    auto Vp = d.V.middleCols(2 * s, 2);
+    if (c.mode == ProjectionMode::Shaped) st.a_des = activation(c.shaping, p.distance);  // Eq. (34)
+    else st.a_des = 1.0;
+
+    if (!relative) {
+      st.ddot_i = J_i.dot(qd);
+      st.ddot_j = J_j.dot(qd);
+      if (st.field.F > 0.0 || st.field.k > 0.0) {
+        st.minv_i = inverseReflectedMass(d.Minv, J_i, d.w);   // Eq. (18)
+        st.minv_j = inverseReflectedMass(d.Minv, J_j, d.w);
+        pairDamping(st.minv_i, st.minv_j, st.field.k, c.zeta, st.D);  // Eqs. (11), (21), (22)
+        const double f_i = -st.field.F - (st.D(0, 0) * st.ddot_i + st.D(0, 1) * st.ddot_j);  // Eq. (23)
+        const double f_j = st.field.F - (st.D(1, 0) * st.ddot_i + st.D(1, 1) * st.ddot_j);
+        d.tau_coll.noalias() += f_i * J_i.transpose();
+        d.tau_coll.noalias() += f_j * J_j.transpose();
+      }
+      pairProjectorTwoRow(J_i, J_j, st.a_des, c.rank, Vp, st.dirs);  // Eqs. (42)-(44)
+    } else {
+      J_i = J_j - J_i;  // J_rel = J_j - J_i = d(d_ij)/dq, stored in row 2s
+      J_j.setZero();
+      auto J_rel = d.J_rows.row(2 * s);
+      st.ddot_j = J_rel.dot(qd);
+      if (st.field.F > 0.0 || st.field.k > 0.0) {
+        st.minv_i = inverseReflectedMass(d.Minv, J_rel, d.w);
+        st.D(0, 0) = relativeDamping(st.minv_i, st.field.k, c.zeta);
+        d.tau_coll.noalias() += (st.field.F - st.D(0, 0) * st.ddot_j) * J_rel.transpose();
+      }
+      pairProjectorRelative(J_rel, st.a_des, c.rank, Vp, st.dirs);
+    }
+    if (c.mode == ProjectionMode::Classical) {
+      // Eqs. (24)-(31): J_c = (F/F_max) [J_i; J_j], hard threshold eps on its singular values.
+      classicalActivation(st.field.F / c.potential.F_max, c.classical_epsilon, st.dirs);
+      st.a_des = st.dirs.count > 0 ? st.dirs.a[0] : 0.0;
+    }
+  }
+
+  // --- Level a: joint-limit avoidance.
+  jointLimitAvoidance(model, d.Minv, c.joint_limits, q, qd, d.tau_a, d.a_joint);
+
+  // --- Level b: Cartesian impedance, posture in its null space.
+  d.tau_b.setZero();
+  if (c.cartesian.enabled) {
+    cartesianImpedance(model, d.model_data, d.Minv, d.tcp_link, c.cartesian, targets.cartesian, qd, d.cartesian,
+                       d.tau_imp);
+    d.tau_b += d.tau_imp;
+  }
+  if (c.posture.enabled && targets.q_posture != nullptr) {
+    postureTorque(c.posture, d.model_data.M, q, *targets.q_posture, qd, d.tau_posture);
+    if (c.cartesian.enabled) projectImpedanceNullSpace(d.Minv, d.cartesian, d.tau_posture);
+    d.tau_b += d.tau_posture;
+  }
+
+  // --- Eq. (45): prod_i N_i tau_b, lowest priority first so N_1 acts last.
+  d.tau_b_proj = d.tau_b;
+  for (int s = d.n_pairs - 1; s >= 0; --s)
+    applyProjector(d.V.middleCols(2 * s, 2), d.pairs[static_cast<std::size_t>(s)].dirs, d.tau_b_proj);
+  const double nb = d.tau_b.norm();
+  d.r_sec = nb > 0.0 ? d.tau_b_proj.norm() / nb : 1.0;
+
+  // tau_cmd = tau_g + tau_a + N_a (tau_coll + prod N_i tau_b)
+  d.tau_cmd = d.tau_coll + d.tau_b_proj;
+  applyJointLimitProjector(d.a_joint, d.tau_cmd);
+  d.tau_cmd += d.tau_g;
+  d.tau_cmd += d.tau_a;
+  return d.tau_cmd;
+}
+
+}  // namespace tauguard::controller

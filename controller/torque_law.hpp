@@ -1,0 +1,123 @@
+#pragma once
+/// \file
+/// The whole-body torque law, paper Eq. (45):
+///
+///   tau_cmd = tau_g + tau_a + N_a ( tau_coll + (prod_{i=1..n_p} N_i) tau_b )
+///
+///  - tau_g: gravity compensation g(q);
+///  - level a (above the collision avoidance): joint-limit avoidance tau_a, projector N_a
+///    (joint_limit_avoidance.hpp);
+///  - tau_coll: (23) summed over the contact pairs (collision_torque.hpp);
+///  - N_i: the transition-shaped pair projectors (42)-(44) (null_space_projector.hpp), or the
+///    classical hard switch (24)-(31) in ProjectionMode::Classical (comparison only);
+///  - level b: Cartesian impedance, then posture in its null space (cartesian_impedance.hpp).
+///
+/// Priority order of the pairs is explicit:
+///  - PriorityOrder::Identity (default): a fixed order by pair identity
+///    (link_a, link_b, volume_a, volume_b), independent of the distances;
+///  - PriorityOrder::Distance: most critical (smallest distance) first, re-sorted each cycle;
+///  - PriorityOrder::Input: the order given by the caller.
+/// Why Identity is the default (the paper is silent, its Exp. #3 uses a fixed order): the
+/// successive projectors do not commute, N_1 N_2 != N_2 N_1, so re-sorting by distance swaps
+/// two partially active projectors in one sample when their distances cross, and tau_cmd
+/// jumps (tests/controller/test_torque_law.cpp shows it). With a fixed order a pair enters or
+/// leaves the set only at a = 0 (N = I), so the law stays continuous. The product is applied to the vector from the lowest
+/// priority inwards, N_1 (N_2 (... (N_np tau_b))), so the most critical pair's projector is
+/// applied last and its directions are exactly suppressed at a = 1 (successive projection,
+/// Sec. IV). No n x n product is ever formed.
+///
+/// Pairs farther than max(d0, z2) contribute nothing and are skipped. At most
+/// Config::max_pairs pairs are used; if more are in range, the most critical ones are kept
+/// and Data::overflow / Data::pairs_dropped report it.
+///
+/// Real-time: LawData is sized once from Model and Config; step() does not allocate.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include <span>
+#include <vector>
+
+#include "controller/cartesian_impedance.hpp"
+#include "controller/joint_limit_avoidance.hpp"
+#include "controller/null_space_projector.hpp"
+#include "controller/repulsive_potential.hpp"
+#include "controller/transition_shaping.hpp"
+#include "services/contact/contact_pair.hpp"
+#include "services/model/model.hpp"
+
+namespace tauguard::controller {
+
+enum class ProjectionMode { Shaped, Classical };
+enum class PairForm { TwoRow, Relative };
+enum class PriorityOrder { Identity, Distance, Input };
+
+struct Config {
+  int max_pairs = 64;                 ///< capacity of the pair workspace
+  RepulsiveParams potential{30.0, 0.10};  ///< Table III #2: F_max 30 N, d0 0.10 m
+  double zeta = 0.5;                  ///< Table III: damping ratio of the contact pairs
+  TransitionShaping shaping{TransitionShape::Cubic, 0.05, 0.13};  ///< Table III #2
+  RankShaping rank;                   ///< rank-deficiency shaping of the pair projectors
+  PairForm form = PairForm::TwoRow;
+  PriorityOrder priority = PriorityOrder::Identity;
+  ProjectionMode mode = ProjectionMode::Shaped;
+  double classical_epsilon = 1e-3;    ///< eps of (31) in classical mode [m/rad]
+  bool gravity_compensation = true;
+  JointLimitParams joint_limits;
+  CartesianImpedanceParams cartesian;
+  PostureParams posture;
+};
+
+/// Task targets of the lower level b.
+struct Targets {
+  CartesianTarget cartesian;
+  const Eigen::VectorXd* q_posture = nullptr;  ///< size n, required if posture is enabled
+};
+
+/// Per used pair, in priority order (index 0 = most critical).
+struct PairStatus {
+  int input_index = -1;      ///< index into the pairs passed to step()
+  double distance = 0.0;
+  RepulsiveEval field;       ///< V, F, k at the distance
+  double ddot_i = 0.0, ddot_j = 0.0;   ///< (16), relative form: ddot_j = d', ddot_i = 0
+  double minv_i = 0.0, minv_j = 0.0;   ///< (18) inverse reflected masses (relative form: minv_i)
+  Eigen::Matrix2d D = Eigen::Matrix2d::Zero();  ///< (22); relative form: D(0,0)
+  double a_des = 0.0;        ///< (34) activation from the shaping (or classical switch)
+  ProjectorDirections dirs;  ///< projector directions and effective activations
+};
+
+/// Every buffer of the law, sized once.
+struct LawData {
+  LawData(const model::Model& model, const Config& config);  ///< throws std::invalid_argument (unknown TCP link, bad sizes)
+
+  model::Data model_data;
+  int nv = 0;
+  int tcp_link = -1;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd Minv;          ///< n x n, M^-1 of this cycle
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J_rows;  ///< 2 max_pairs x n: J_i, J_j (relative: J_rel, 0)
+  Eigen::MatrixXd V;             ///< n x 2 max_pairs: projector directions
+  std::vector<PairStatus> pairs; ///< capacity max_pairs; first n_pairs valid
+  std::vector<int> order;        ///< capacity max_pairs (selection workspace)
+  int n_pairs = 0;               ///< pairs used this cycle
+  bool overflow = false;         ///< more pairs in range than max_pairs
+  int pairs_dropped = 0;
+  bool inertia_ok = true;        ///< M was positive definite
+
+  CartesianImpedanceData cartesian;
+  Eigen::VectorXd w;             ///< n, M^-1 J^T scratch
+  Eigen::VectorXd tau_g, tau_a, a_joint, tau_coll, tau_imp, tau_posture, tau_b, tau_b_proj, tau_cmd;
+  double r_sec = 1.0;            ///< ||tau_b,proj|| / ||tau_b|| (1 when tau_b = 0)
+};
+
+/// \brief One control cycle: model update (computeAll), M^-1, collision torques (23),
+/// projectors (42)-(44), joint-limit level, impedance and law (45).
+/// \return data.tau_cmd (size n)
+const Eigen::VectorXd& step(const model::Model& model, const Config& config, LawData& data,
+                            const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                            std::span<const ContactPair> pairs, const Targets& targets);
+
+/// Largest distance at which a pair still has an effect: max(d0, z2) (shaped) or d0 (classical).
+double reachDistance(const Config& config);
+
+}  // namespace tauguard::controller
