@@ -1,0 +1,349 @@
+#include "collision_server/geometry/ssv_distance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tauguard::collision {
+namespace {
+
+/// Segments whose direction vectors satisfy |d1 x d2|^2 <= kParallel |d1|^2 |d2|^2 (sin^2 of
+/// the angle) are treated as parallel. The distance error of the "middle of the overlap" choice
+/// is second order in the angle: <= (1e-6 L)^2 / (8 d), far below 1e-9 m.
+constexpr double kParallel = 1e-12;
+/// A segment / triangle whose vertex heights over a plane differ by less than this [m] is
+/// treated as parallel to it (first-order distance error <= kFlat / 2).
+constexpr double kFlat = 1e-10;
+/// Squared lengths / areas below this are degenerate [m^2, m^4].
+constexpr double kTiny2 = 1e-24;
+/// Core distances below this [m] leave the normal undefined (cores touch or intersect).
+constexpr double kTouch = 1e-12;
+
+inline double clamp01(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
+
+inline void keepBest(CoreClosest& best, double d2, const Vec3& ca, const Vec3& cb, double& best_d2) {
+  if (d2 < best_d2) {
+    best_d2 = d2;
+    best.c_a = ca;
+    best.c_b = cb;
+  }
+}
+
+inline CoreClosest finish(const Vec3& ca, const Vec3& cb) {
+  CoreClosest r;
+  r.c_a = ca;
+  r.c_b = cb;
+  r.distance = (cb - ca).norm();
+  return r;
+}
+
+/// Triangle normal (not normalised) and whether the triangle is degenerate.
+inline bool triangleNormal(const Vec3 t[3], Vec3& n) {
+  const Vec3 e1 = t[1] - t[0], e2 = t[2] - t[0];
+  n = e1.cross(e2);
+  return n.squaredNorm() > kTiny2 + 1e-20 * e1.squaredNorm() * e2.squaredNorm();
+}
+
+/// Point - segment with the point given as a core a.
+CoreClosest pointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  Vec3 c;
+  closestPointSegment(p, a, b, c);
+  return finish(p, c);
+}
+
+}  // namespace
+
+double closestPointSegment(const Vec3& p, const Vec3& a, const Vec3& b, Vec3& c) {
+  const Vec3 d = b - a;
+  const double L2 = d.squaredNorm();
+  if (L2 <= kTiny2) {
+    c = a;
+    return 0.0;
+  }
+  const double t = clamp01((p - a).dot(d) / L2);
+  c = a + t * d;
+  return t;
+}
+
+Vec3 closestPointTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 tri[3] = {a, b, c};
+  Vec3 n;
+  if (!triangleNormal(tri, n)) {
+    // Degenerate: the triangle is (part of) a segment or a point; the closest of its edges.
+    Vec3 best = a, q;
+    double best_d2 = (p - a).squaredNorm();
+    for (int i = 0; i < 3; ++i) {
+      closestPointSegment(p, tri[i], tri[(i + 1) % 3], q);
+      const double d2 = (p - q).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = q;
+      }
+    }
+    return best;
+  }
+  // Voronoi regions [Ericson 2005, §5.1.5].
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + (d1 / (d1 - d3)) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+CoreClosest segmentSegment(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+  // [Ericson 2005, §5.1.9], plus the parallel case.
+  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0.0, t = 0.0;
+  if (a <= kTiny2 && e <= kTiny2) return finish(p0, q0);
+  if (a <= kTiny2) {
+    t = clamp01(f / e);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kTiny2) {
+      s = clamp01(-c / a);
+    } else {
+      const double b = d1.dot(d2);
+      const double denom = a * e - b * b;  // = a e sin^2(angle) >= 0
+      if (denom <= kParallel * a * e) {
+        // Parallel: q0, q1 projected on p's line at parameters sq0, sq1.
+        const double sq0 = -c / a, sq1 = (b - c) / a;
+        const double lo = std::max(0.0, std::min(sq0, sq1));
+        const double hi = std::min(1.0, std::max(sq0, sq1));
+        if (lo <= hi) {
+          s = 0.5 * (lo + hi);  // middle of the overlap: continuous when sliding
+        } else {
+          s = std::max(sq0, sq1) < 0.0 ? 0.0 : 1.0;
+        }
+        const Vec3 P = p0 + s * d1;
+        t = clamp01((P - q0).dot(d2) / e);
+        return finish(P, q0 + t * d2);
+      }
+      s = clamp01((b * f - c * e) / denom);
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = clamp01(-c / a);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = clamp01((b - c) / a);
+      }
+    }
+  }
+  return finish(p0 + s * d1, q0 + t * d2);
+}
+
+CoreClosest segmentTriangle(const Vec3& p0, const Vec3& p1, const Vec3 t[3]) {
+  Vec3 n;
+  const bool tri_ok = triangleNormal(t, n);
+  const Vec3 d = p1 - p0;
+  if (tri_ok) {
+    const double inv_n = 1.0 / n.norm();
+    const Vec3 nh = n * inv_n;
+    const double h0 = nh.dot(p0 - t[0]), h1 = nh.dot(p1 - t[0]);
+    // Inward edge normals m_i = n x (t_{i+1} - t_i): point P is in the triangle's prism iff
+    // m_i.(P - t_i) >= 0 for all i.
+    Vec3 m[3];
+    for (int i = 0; i < 3; ++i) m[i] = nh.cross(t[(i + 1) % 3] - t[i]);
+    if (std::abs(h0 - h1) <= kFlat) {
+      // Parallel to the plane: clip the segment by the prism, take the middle.
+      double lo = 0.0, hi = 1.0;
+      for (int i = 0; i < 3 && lo <= hi; ++i) {
+        const double g0 = m[i].dot(p0 - t[i]), gd = m[i].dot(d);
+        if (std::abs(gd) <= kTiny2) {
+          if (g0 < 0.0) hi = -1.0;
+        } else if (gd > 0.0) {
+          lo = std::max(lo, -g0 / gd);
+        } else {
+          hi = std::min(hi, -g0 / gd);
+        }
+      }
+      if (lo <= hi) {
+        const Vec3 P = p0 + 0.5 * (lo + hi) * d;
+        return finish(P, P - nh * nh.dot(P - t[0]));
+      }
+    } else if ((h0 <= 0.0 && h1 >= 0.0) || (h0 >= 0.0 && h1 <= 0.0)) {
+      // Crossing the plane: intersection inside the triangle means distance 0.
+      const Vec3 X = p0 + (h0 / (h0 - h1)) * d;
+      if (m[0].dot(X - t[0]) >= 0.0 && m[1].dot(X - t[1]) >= 0.0 && m[2].dot(X - t[2]) >= 0.0)
+        return finish(X, X);
+    }
+  }
+  CoreClosest best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const CoreClosest c = segmentSegment(p0, p1, t[i], t[(i + 1) % 3]);
+    keepBest(best, c.distance * c.distance, c.c_a, c.c_b, best_d2);
+  }
+  if (tri_ok) {
+    for (const Vec3* p : {&p0, &p1}) {
+      const Vec3 q = closestPointTriangle(*p, t[0], t[1], t[2]);
+      keepBest(best, (q - *p).squaredNorm(), *p, q, best_d2);
+    }
+  }
+  best.distance = std::sqrt(best_d2);
+  return best;
+}
+
+namespace {
+
+/// Parallel triangles: clip s by t's prism; if the overlap is non-empty, return its centroid
+/// and its projection on t. Returns false when the triangles are not parallel or do not overlap.
+bool parallelTriangles(const Vec3 s[3], const Vec3 t[3], CoreClosest& out) {
+  Vec3 n;
+  if (!triangleNormal(t, n)) return false;
+  Vec3 ns;
+  if (!triangleNormal(s, ns)) return false;
+  const Vec3 nh = n.normalized();
+  const double h0 = nh.dot(s[0] - t[0]), h1 = nh.dot(s[1] - t[0]), h2 = nh.dot(s[2] - t[0]);
+  if (std::max({h0, h1, h2}) - std::min({h0, h1, h2}) > kFlat) return false;
+  if (h0 == 0.0 && h1 == 0.0 && h2 == 0.0) return false;  // coplanar: handled by the general path
+  // Sutherland-Hodgman, fixed buffers (a triangle clipped by 3 half-planes has <= 6 vertices).
+  Vec3 poly[9], tmp[9];
+  int np = 3;
+  for (int i = 0; i < 3; ++i) poly[i] = s[i];
+  for (int e = 0; e < 3 && np > 0; ++e) {
+    const Vec3 m = nh.cross(t[(e + 1) % 3] - t[e]);
+    int nt = 0;
+    for (int i = 0; i < np; ++i) {
+      const Vec3& A = poly[i];
+      const Vec3& B = poly[(i + 1) % np];
+      const double ga = m.dot(A - t[e]), gb = m.dot(B - t[e]);
+      if (ga >= 0.0) tmp[nt++] = A;
+      if ((ga >= 0.0) != (gb >= 0.0)) tmp[nt++] = A + (ga / (ga - gb)) * (B - A);
+    }
+    np = nt;
+    for (int i = 0; i < np; ++i) poly[i] = tmp[i];
+  }
+  if (np == 0) return false;
+  // Area centroid (fan from poly[0]); vertex average if the polygon has no area.
+  Vec3 c = Vec3::Zero(), avg = Vec3::Zero();
+  double area = 0.0;
+  for (int i = 0; i < np; ++i) avg += poly[i];
+  avg /= np;
+  for (int i = 1; i + 1 < np; ++i) {
+    const double w = (poly[i] - poly[0]).cross(poly[i + 1] - poly[0]).dot(nh);
+    area += w;
+    c += w * (poly[0] + poly[i] + poly[i + 1]) / 3.0;
+  }
+  const double scale2 = (t[1] - t[0]).squaredNorm() + (t[2] - t[0]).squaredNorm();
+  const Vec3 P = std::abs(area) > 1e-12 * scale2 ? Vec3(c / area) : avg;
+  out = finish(P, P - nh * nh.dot(P - t[0]));
+  return true;
+}
+
+}  // namespace
+
+CoreClosest triangleTriangle(const Vec3 s[3], const Vec3 t[3]) {
+  CoreClosest best;
+  if (parallelTriangles(s, t, best)) return best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const CoreClosest c = segmentTriangle(s[i], s[(i + 1) % 3], t);
+    keepBest(best, c.distance * c.distance, c.c_a, c.c_b, best_d2);
+    if (best_d2 == 0.0) break;
+  }
+  for (int i = 0; i < 3 && best_d2 > 0.0; ++i) {
+    const CoreClosest c = segmentTriangle(t[i], t[(i + 1) % 3], s);
+    keepBest(best, c.distance * c.distance, c.c_b, c.c_a, best_d2);
+  }
+  best.distance = std::sqrt(best_d2);
+  return best;
+}
+
+CoreClosest coreDistance(const SsvCore& a, const SsvCore& b) {
+  if (a.n > b.n) {
+    CoreClosest r = coreDistance(b, a);
+    std::swap(r.c_a, r.c_b);
+    return r;
+  }
+  switch (a.n * 4 + b.n) {
+    case 1 * 4 + 1: return finish(a.v[0], b.v[0]);
+    case 1 * 4 + 2: return pointSegment(a.v[0], b.v[0], b.v[1]);
+    case 1 * 4 + 3: return finish(a.v[0], closestPointTriangle(a.v[0], b.v[0], b.v[1], b.v[2]));
+    case 2 * 4 + 2: return segmentSegment(a.v[0], a.v[1], b.v[0], b.v[1]);
+    case 2 * 4 + 3: return segmentTriangle(a.v[0], a.v[1], b.v);
+    default: return triangleTriangle(a.v, b.v);
+  }
+}
+
+namespace {
+
+Vec3 centroid(const SsvCore& c) {
+  Vec3 s = Vec3::Zero();
+  for (int i = 0; i < c.n; ++i) s += c.v[i];
+  return s / c.n;
+}
+
+/// Normal when the cores touch: the cores' common normal, oriented from a to b.
+Vec3 touchingNormal(const SsvCore& a, const SsvCore& b) {
+  Vec3 n = Vec3::Zero();
+  if (a.n == 3) {
+    n = (a.v[1] - a.v[0]).cross(a.v[2] - a.v[0]);
+  } else if (b.n == 3) {
+    n = (b.v[1] - b.v[0]).cross(b.v[2] - b.v[0]);
+  } else if (a.n == 2 && b.n == 2) {
+    n = (a.v[1] - a.v[0]).cross(b.v[1] - b.v[0]);
+  }
+  const Vec3 dc = centroid(b) - centroid(a);
+  if (n.squaredNorm() <= kTiny2) n = dc;
+  if (n.squaredNorm() <= kTiny2) return Vec3::UnitZ();
+  n.normalize();
+  return n.dot(dc) < 0.0 ? Vec3(-n) : n;
+}
+
+}  // namespace
+
+SsvResult ssvDistance(const SsvCore& a, double ra, const SsvCore& b, double rb) {
+  const CoreClosest c = coreDistance(a, b);
+  SsvResult r;
+  if (c.distance > kTouch) {
+    r.normal = (c.c_b - c.c_a) / c.distance;
+  } else {
+    r.normal = touchingNormal(a, b);
+  }
+  r.distance = c.distance - ra - rb;  // Eq. (1)
+  r.x_a = c.c_a + ra * r.normal;      // Eq. (3)
+  r.x_b = c.c_b - rb * r.normal;
+  return r;
+}
+
+SsvResult ssvHalfspaceDistance(const SsvCore& a, double ra, const Vec3& n, double offset) {
+  double h[3];
+  double hmin = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < a.n; ++i) {
+    h[i] = n.dot(a.v[i]) - offset;
+    hmin = std::min(hmin, h[i]);
+  }
+  Vec3 c = Vec3::Zero();
+  int k = 0;
+  for (int i = 0; i < a.n; ++i) {
+    if (h[i] <= hmin + kFlat) {
+      c += a.v[i];
+      ++k;
+    }
+  }
+  c /= k;
+  const double hc = n.dot(c) - offset;
+  SsvResult r;
+  r.normal = -n;
+  r.distance = hc - ra;
+  r.x_a = c - ra * n;
+  r.x_b = c - hc * n;
+  return r;
+}
+
+}  // namespace tauguard::collision
