@@ -28,6 +28,7 @@
 /// and convex volumes go through FCL, which allocates a solver per call.
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "collision_server/collision_model.hpp"
@@ -47,7 +48,8 @@ struct DistanceReport {
   double cutoff_distance = 0.0;     ///< distance of the most critical pair left out (reporting_distance if none)
 };
 
-/// Every buffer the query writes, sized once from the models.
+/// Every buffer the query writes, sized once from the models, and the query's acceleration
+/// layout (built from \p cm at construction: rebuild the data after editing cm.pairs or volumes).
 struct CollisionData {
   CollisionData(const model::Model& model, const CollisionModel& cm);
 
@@ -57,9 +59,37 @@ struct CollisionData {
     int pair = -1;
     SsvResult result;
   };
-  std::vector<Candidate> candidates;    ///< capacity = number of checked pairs
+  std::vector<Candidate> candidates;    ///< [0, num_candidates): pairs in range (unordered); capacity = checked pairs
   int num_candidates = 0;
   DistanceReport report;
+
+  // ---- acceleration layout (step 2) ----
+  /// Checked pairs grouped by body pair: a group is skipped as a whole when the bodies'
+  /// bounding spheres are farther apart than the reporting distance (a lower bound of every
+  /// pair distance in it), before the per-volume bounding spheres are tested.
+  struct PairGroup {
+    int body_a = -1, body_b = -1;       ///< bodies (-1: base); body_b is the other body for half-space groups
+    int halfspace = -1;                 ///< half-space volume of every pair in the group, -1 if none
+    int begin = 0, end = 0;             ///< range in group_pairs
+    double limit = 0.0;                 ///< body spheres' culling distance: reporting distance + R_a + R_b
+  };
+  struct GroupPair {
+    int pair = -1;                      ///< index in cm.pairs
+    int a = -1, b = -1;                 ///< volumes (for half-space groups: b = the non-half-space volume)
+    double radius_sum = 0.0;            ///< R_a + R_b (half-space groups: R_b)
+  };
+  std::vector<PairGroup> groups;
+  std::vector<GroupPair> group_pairs;
+  std::vector<Vec3> body_center;        ///< per body + 1 (index 0 = base): bounding centre, body frame
+  std::vector<double> body_radius;      ///< bounding radius [m] (-1: no SSV volume on the body)
+  std::vector<Vec3> body_center_world;  ///< per query
+  std::vector<Eigen::Vector4d> bs_world;  ///< per volume: world bounding centre (xyz) and radius (w)
+  std::vector<Eigen::Vector4d> box_lo, box_hi;  ///< per volume: world axis-aligned bounding box (xyz)
+  struct SortKey {
+    std::uint64_t key;                  ///< the distance's bits mapped so that integer order = double order
+    int pair, candidate;
+  };
+  std::vector<SortKey> order;           ///< candidates' sort keys (small, cheap to sort)
 };
 
 /// \brief The full query: forward kinematics at \p q, then placeVolumes and the pair distances.

@@ -232,6 +232,8 @@ int inspectDistancesMain(int argc, char** argv) {
       const ContactPair& p = rep.pairs[static_cast<std::size_t>(i)];
       out << (i ? "," : "") << "\n    {\"link_a\": " << str(model.links[static_cast<std::size_t>(p.link_a)].name)
           << ", \"link_b\": " << str(model.links[static_cast<std::size_t>(p.link_b)].name)
+          << ", \"volume_a\": " << str(cm.volumes[static_cast<std::size_t>(p.volume_a)].name) << ", \"volume_b\": "
+          << str(cm.volumes[static_cast<std::size_t>(p.volume_b)].name)
           << ", \"distance\": " << num(p.distance) << ", \"point_a\": " << vec(p.point_a)
           << ", \"point_b\": " << vec(p.point_b) << ", \"normal\": " << vec(p.normal) << "}";
     }

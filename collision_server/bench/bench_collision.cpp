@@ -3,13 +3,19 @@
 //  - CollisionQuery/<robot>/<set>: the full query (FK + bounding test + exact distances + n_p);
 //  - NaiveFcl/<robot>/<set>: FK + fcl::distance with nearest points on every checked pair;
 //  - CollisionQueryScale/<pairs>: the query on the first N pairs of the 51-DOF robot.
-// Sets: `random` (uniform within joint limits) and `near` (configurations with a pair closer
-// than 3 cm: hands close or arms touching the torso).
+// Sets: `random` (uniform within joint limits) and `near` (hands close: the home posture of
+// config/robots/README.md perturbed, kept when a left-side and a right-side volume are closer
+// than 5 cm; for robots without that posture, random configurations with a pair closer than 3 cm).
+// Same answers: at set-up every checked pair of every configuration is compared with FCL
+// (fclVolumeDistance: fcl::distance, nearest points, signed); counter `fcl_max_diff` is the largest
+// |d_ours - d_fcl| over the `fcl_compared` separated pairs (penetrating pairs are not compared:
+// FCL 0.7's EPA asserts on some of them).
 #include <benchmark/benchmark.h>
 
 #include <fcl/narrowphase/distance.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <random>
@@ -25,8 +31,40 @@ namespace {
 struct Fixture {
   tc::RobotSetup robot;
   std::vector<tgm::VectorX> random_q, near_q;
+  double fcl_max_diff = 0.0;
+  long compared = 0, penetrating = 0;
   bool ok = false;
 };
+
+/// Home posture (config/robots/README.md): both hands in front of the chest, palms facing.
+bool homePosture(const tgm::Model& m, tgm::VectorX& q) {
+  const double arm[7] = {-0.60, 1.40, -0.65, 1.55, 0.85, -0.95, 0.25};
+  const double mirror[7] = {-1, 1, -1, 1, -1, 1, -1};
+  q = tgm::VectorX::Zero(m.nv);
+  int found = 0;
+  for (int k = 0; k < m.nv; ++k) {
+    const std::string& n = m.joints[static_cast<std::size_t>(k)].name;
+    for (int j = 0; j < 7; ++j) {
+      if (n == "left_arm_joint_" + std::to_string(j + 1)) q[k] = arm[j], ++found;
+      if (n == "right_arm_joint_" + std::to_string(j + 1)) q[k] = mirror[j] * arm[j], ++found;
+    }
+  }
+  return found == 14;
+}
+
+bool startsWith(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
+
+/// Closest distance between a volume on a left_* link and one on a right_* link (reported pairs).
+double leftRightDistance(const tc::RobotSetup& r, const tc::DistanceReport& rep) {
+  double d = 1e9;
+  for (int i = 0; i < rep.num_pairs; ++i) {
+    const std::string& a = r.model.links[static_cast<std::size_t>(rep.pairs[static_cast<std::size_t>(i)].link_a)].name;
+    const std::string& b = r.model.links[static_cast<std::size_t>(rep.pairs[static_cast<std::size_t>(i)].link_b)].name;
+    if ((startsWith(a, "left_") && startsWith(b, "right_")) || (startsWith(a, "right_") && startsWith(b, "left_")))
+      d = std::min(d, rep.pairs[static_cast<std::size_t>(i)].distance);
+  }
+  return d;
+}
 
 std::string robotFile(const std::string& name) {
   if (name == "panda") return std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
@@ -60,12 +98,45 @@ Fixture& fixture(const std::string& name) {
   }
   tc::CollisionData data(f->robot.model, f->robot.collision);
   std::mt19937_64 gen(2012);
+  tgm::VectorX home;
+  const bool has_home = homePosture(f->robot.model, home);
+  std::uniform_real_distribution<double> noise(-0.25, 0.25);
   for (int tries = 0; tries < 200000 && (f->random_q.size() < 256 || f->near_q.size() < 256); ++tries) {
     const tgm::VectorX q = randomQ(f->robot.model, gen);
     if (f->random_q.size() < 256) f->random_q.push_back(q);
-    const tc::DistanceReport& rep = tc::computeDistances(f->robot.model, f->robot.collision, data, q);
-    if (f->near_q.size() < 256 && rep.num_pairs > 0 && rep.pairs[0].distance < 0.03 && rep.pairs[0].distance > -0.05)
-      f->near_q.push_back(q);
+    if (f->near_q.size() >= 256) continue;
+    if (has_home) {
+      tgm::VectorX qn = home;
+      for (int k = 0; k < qn.size(); ++k) {
+        const tgm::JointInfo& j = f->robot.model.joints[static_cast<std::size_t>(k)];
+        qn[k] = std::clamp(qn[k] + noise(gen), j.lower, j.upper);
+      }
+      const tc::DistanceReport& rep = tc::computeDistances(f->robot.model, f->robot.collision, data, qn);
+      const double d = leftRightDistance(f->robot, rep);
+      if (d < 0.05 && d > -0.05) f->near_q.push_back(qn);
+    } else {
+      const tc::DistanceReport& rep = tc::computeDistances(f->robot.model, f->robot.collision, data, q);
+      if (rep.num_pairs > 0 && rep.pairs[0].distance < 0.03 && rep.pairs[0].distance > -0.05) f->near_q.push_back(q);
+    }
+  }
+  // Same answers as FCL on every checked pair of every configuration.
+  const tc::CollisionModel& cm = f->robot.collision;
+  for (const auto* set : {&f->random_q, &f->near_q}) {
+    for (const tgm::VectorX& q : *set) {
+      tc::computeDistances(f->robot.model, cm, data, q);
+      for (const tc::VolumePair& p : cm.pairs) {
+        const auto a = static_cast<std::size_t>(p.a), b = static_cast<std::size_t>(p.b);
+        if (!tc::isSsv(cm.volumes[a].type) || !tc::isSsv(cm.volumes[b].type)) continue;
+        const double ours = tc::pairDistance(cm, data, p).distance;
+        if (ours < 1e-4) {  // FCL 0.7's EPA (penetration) asserts on some SSV pairs: not compared
+          ++f->penetrating;
+          continue;
+        }
+        const double ref = tc::fclVolumeDistance(data.placed[a], cm.fcl[a], data.placed[b], cm.fcl[b]).distance;
+        f->fcl_max_diff = std::max(f->fcl_max_diff, std::abs(ours - ref));
+        ++f->compared;
+      }
+    }
   }
   f->ok = !f->random_q.empty();
   if (f->near_q.empty()) f->near_q = f->random_q;
@@ -96,6 +167,9 @@ void runQuery(benchmark::State& state, const std::string& robot, bool near, int 
   state.counters["volumes"] = static_cast<double>(cm.volumes.size());
   state.counters["reported"] = benchmark::Counter(static_cast<double>(reported), benchmark::Counter::kAvgIterations);
   state.counters["exact"] = benchmark::Counter(static_cast<double>(exact), benchmark::Counter::kAvgIterations);
+  state.counters["near_set"] = static_cast<double>(f.near_q.size());
+  state.counters["fcl_max_diff"] = f.fcl_max_diff;
+  state.counters["fcl_compared"] = static_cast<double>(f.compared);
 }
 
 /// Naive FCL: FK, place volumes, fcl::distance (enable_nearest_points) on every checked pair.

@@ -8,7 +8,7 @@ if(TARGET tauguard_collision)
     LIBS tauguard_collision yaml-cpp)
   tauguard_add_test(test_distance_query
     SOURCES test_distance_query.cpp
-    LIBS tauguard_collision)
+    LIBS tauguard_collision tauguard_test_alloc)
   tauguard_add_test(test_inspect_distances
     SOURCES test_inspect_distances.cpp
     LIBS tauguard_collision)

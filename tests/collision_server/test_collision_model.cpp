@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "collision_server/collision_model.hpp"
+#include "collision_server/distance_query.hpp"
+#include <random>
 #include "services/model/urdf_loader.hpp"
 
 namespace tc = tauguard::collision;
@@ -116,21 +118,174 @@ TEST(CollisionModel, RobotPathForms) {
   EXPECT_THROW(tc::loadRobot(kData), tc::CollisionModelError);  // two yaml files there: ambiguous
 }
 
-// The default robot (config/robots/justin19.collision.yaml): the paper's Fig. 4 scale.
+// The default robots (config/robots/). Counts are the ones stated in docs/collision.md; a missing
+// file is a failure (loadRobot throws), not a skip.
 TEST(CollisionModel, DefaultRobotCounts) {
-  if (!fs::exists(kRobots + "justin19.urdf")) GTEST_SKIP() << "default robot URDF not present yet";
   const tc::RobotSetup r = tc::loadRobot("justin19");
+  const tc::CollisionModel& c = r.collision;
   EXPECT_EQ(r.model.nv, 19);
-  EXPECT_EQ(r.collision.volumes.size(), 28u);
-  EXPECT_GE(r.collision.pairs.size(), 250u);
-  EXPECT_LE(r.collision.pairs.size(), 330u);
-  std::printf("justin19: %zu volumes, %zu checked pairs (%d candidates, %d adjacent, %d disabled)\n",
-              r.collision.volumes.size(), r.collision.pairs.size(), r.collision.candidate_pairs,
-              r.collision.excluded_adjacent, r.collision.excluded_disabled);
-  // Directory form resolves to the same model.
-  if (fs::exists(kRobots + "justin_hands.collision.yaml") && fs::exists(kRobots + "justin_hands.urdf")) {
-    const tc::RobotSetup h = tc::loadRobot("justin_hands");
-    EXPECT_GE(h.collision.pairs.size(), 1000u);
-    std::printf("justin_hands: %zu volumes, %zu checked pairs\n", h.collision.volumes.size(), h.collision.pairs.size());
+  EXPECT_EQ(c.volumes.size(), 27u);  // arms 2 x 8, base 4, torso 4, head 2, floor 1
+  EXPECT_EQ(c.candidate_pairs, 340);
+  EXPECT_EQ(c.excluded_adjacent, 31);
+  EXPECT_EQ(c.excluded_disabled, 16);
+  EXPECT_EQ(c.pairs.size(), 293u);
+  EXPECT_EQ(c.candidate_pairs - c.excluded_adjacent - c.excluded_disabled, static_cast<int>(c.pairs.size()));
+  std::printf("justin19: %zu volumes, %zu checked pairs (%d candidates, %d adjacent, %d disabled)\n", c.volumes.size(),
+              c.pairs.size(), c.candidate_pairs, c.excluded_adjacent, c.excluded_disabled);
+  // The directory form resolves to the same model.
+  EXPECT_EQ(tc::loadRobot(kRobots + "justin19.collision.yaml").collision.pairs.size(), c.pairs.size());
+
+  const tc::RobotSetup h = tc::loadRobot("justin_hands");
+  const tc::CollisionModel& ch = h.collision;
+  EXPECT_EQ(h.model.nv, 51);
+  EXPECT_EQ(ch.volumes.size(), 61u);  // justin19's body, each hand = palm 2 + fingers 16
+  EXPECT_EQ(ch.candidate_pairs, 1817);
+  EXPECT_EQ(ch.excluded_adjacent, 83);
+  EXPECT_EQ(ch.excluded_disabled, 92);
+  EXPECT_EQ(ch.pairs.size(), 1642u);
+  std::printf("justin_hands: %zu volumes, %zu checked pairs (%d candidates, %d adjacent, %d disabled)\n",
+              ch.volumes.size(), ch.pairs.size(), ch.candidate_pairs, ch.excluded_adjacent, ch.excluded_disabled);
+}
+
+namespace {
+
+const std::vector<std::string> kDefaultRobots{"justin19", "justin_hands"};
+
+/// Home posture of config/robots/README.md (torso, left arm, right arm, neck; fingers 0).
+Eigen::VectorXd homePosture(const tc::RobotSetup& r) {
+  const double arm[7] = {-0.60, 1.40, -0.65, 1.55, 0.85, -0.95, 0.25};
+  const double sign[7] = {-1, 1, -1, 1, -1, 1, -1};
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(r.model.nv);
+  for (int k = 0; k < r.model.nv; ++k) {
+    const std::string& n = r.model.joints[static_cast<std::size_t>(k)].name;
+    for (int j = 0; j < 7; ++j) {
+      if (n == "left_arm_joint_" + std::to_string(j + 1)) q[k] = arm[j];
+      if (n == "right_arm_joint_" + std::to_string(j + 1)) q[k] = sign[j] * arm[j];
+    }
+  }
+  return q;
+}
+
+Eigen::VectorXd randomConfiguration(const tc::RobotSetup& r, std::mt19937_64& gen) {
+  Eigen::VectorXd q(r.model.nv);
+  for (int k = 0; k < r.model.nv; ++k) {
+    const auto& j = r.model.joints[static_cast<std::size_t>(k)];
+    q[k] = std::uniform_real_distribution<double>(j.lower, j.upper)(gen);
+  }
+  return q;
+}
+
+/// Surface samples (world) of a URDF <collision> primitive placed by the query.
+std::vector<tc::Vec3> surfaceSamples(const tc::Volume& v, const tc::PlacedVolume& pv) {
+  std::vector<tc::Vec3> pts;
+  const auto world = [&](const tc::Vec3& x) { return pv.oMv.act(x); };
+  const int n = 24;
+  if (v.type == tc::VolumeType::Box) {
+    const tc::Vec3 h = v.half_extents;
+    for (int i = 0; i <= 8; ++i)
+      for (int j = 0; j <= 8; ++j)
+        for (int axis = 0; axis < 3; ++axis)
+          for (double side : {-1.0, 1.0}) {
+            tc::Vec3 u;
+            u[axis] = side;
+            u[(axis + 1) % 3] = -1.0 + 2.0 * i / 8;
+            u[(axis + 2) % 3] = -1.0 + 2.0 * j / 8;
+            pts.push_back(world(h.cwiseProduct(u)));
+          }
+  } else if (v.type == tc::VolumeType::Cylinder) {
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k <= 4; ++k) {
+        const double t = 2 * M_PI * i / n;
+        pts.push_back(world(tc::Vec3(v.radius * std::cos(t), v.radius * std::sin(t), v.length * (k / 4.0 - 0.5))));
+      }
+  } else if (v.type == tc::VolumeType::Sphere) {
+    for (int i = 0; i < 200; ++i) {  // Fibonacci sphere
+      const double z = 1.0 - 2.0 * (i + 0.5) / 200, rho = std::sqrt(1 - z * z), t = i * M_PI * (3 - std::sqrt(5.0));
+      pts.push_back(pv.core.v[0] + v.radius * tc::Vec3(rho * std::cos(t), rho * std::sin(t), z));
+    }
+  }
+  return pts;
+}
+
+}  // namespace
+
+// Every <collision> primitive of the URDF (the "real" link: box, cylinder, sphere) lies inside
+// the YAML volumes of the same body, at random configurations.
+TEST(CollisionModel, DefaultRobotEnclosesUrdfGeometry) {
+  for (const std::string& name : kDefaultRobots) {
+    const tc::RobotSetup y = tc::loadRobot(name);
+    const tc::CollisionModel u = tc::collisionModelFromUrdf(y.model, y.urdf_path);
+    ASSERT_GT(u.volumes.size(), 20u) << name;
+    tc::CollisionData dy(y.model, y.collision);
+    std::vector<tc::PlacedVolume> placed(u.volumes.size());
+    std::mt19937_64 gen(4);
+    for (int trial = 0; trial < 5; ++trial) {
+      const Eigen::VectorXd q = trial == 0 ? homePosture(y) : randomConfiguration(y, gen);
+      tc::computeDistances(y.model, y.collision, dy, q);
+      // Place the URDF primitives with the same kinematics (no FCL query on them: FCL's EPA
+      // asserts on some penetrating box pairs).
+      for (std::size_t i = 0; i < u.volumes.size(); ++i) {
+        const int body = u.volume_body[i];
+        tc::placeVolumeFrame(u.volumes[i],
+                             body < 0 ? u.X_body_volume[i] : dy.kin.oMi[static_cast<std::size_t>(body)] * u.X_body_volume[i],
+                             placed[i]);
+      }
+      for (std::size_t i = 0; i < u.volumes.size(); ++i) {
+        const tc::Volume& uv = u.volumes[i];
+        std::vector<tc::Vec3> pts = surfaceSamples(uv, placed[i]);
+        ASSERT_FALSE(pts.empty()) << name << " " << uv.name << ": unexpected URDF primitive";
+        double worst = -1e9;
+        for (const tc::Vec3& p : pts) {
+          tc::SsvCore point;
+          point.v[0] = p;
+          double best = 1e9;  // signed distance of p to the nearest volume of the same body
+          for (std::size_t k = 0; k < y.collision.volumes.size(); ++k) {
+            const tc::Volume& yv = y.collision.volumes[k];
+            if (!tc::isSsv(yv.type) || y.collision.volume_body[k] != u.volume_body[i]) continue;
+            best = std::min(best, tc::ssvDistance(point, 0.0, dy.placed[k].core, yv.radius).distance);
+          }
+          worst = std::max(worst, best);
+        }
+        EXPECT_LE(worst, 1e-9) << name << ": URDF collision '" << uv.name << "' sticks out of the YAML volumes by "
+                               << worst << " m";
+      }
+    }
+  }
+}
+
+// The checked pairs are worth checking: none overlaps at every configuration (that would be a
+// pair to disable), none sits in the reporting range at a distance the kinematics fixes (zero
+// gradient), and the home posture and the T pose (q = 0) are free of penetration.
+TEST(CollisionModel, DefaultRobotPairsAreInformative) {
+  for (const std::string& name : kDefaultRobots) {
+    const tc::RobotSetup r = tc::loadRobot(name);
+    const tc::CollisionModel& c = r.collision;
+    tc::CollisionData d(r.model, c);
+    const std::size_t np = c.pairs.size();
+    std::vector<double> lo(np, 1e9), hi(np, -1e9);
+    std::mt19937_64 gen(9);
+    for (int trial = 0; trial < 400; ++trial) {
+      tc::computeDistances(r.model, c, d, randomConfiguration(r, gen));
+      for (std::size_t k = 0; k < np; ++k) {
+        const double dist = tc::pairDistance(c, d, c.pairs[k]).distance;
+        lo[k] = std::min(lo[k], dist);
+        hi[k] = std::max(hi[k], dist);
+      }
+    }
+    for (std::size_t k = 0; k < np; ++k) {
+      const std::string pn = c.volumes[static_cast<std::size_t>(c.pairs[k].a)].name + " - " +
+                             c.volumes[static_cast<std::size_t>(c.pairs[k].b)].name;
+      EXPECT_GT(hi[k], 0.0) << name << ": " << pn << " overlaps at every configuration";
+      EXPECT_FALSE(hi[k] - lo[k] < 1e-9 && lo[k] <= c.options.reportingDistance())
+          << name << ": " << pn << " has a fixed distance " << lo[k] << " in the reporting range";
+    }
+    for (const Eigen::VectorXd& q : {homePosture(r), Eigen::VectorXd(Eigen::VectorXd::Zero(r.model.nv))}) {
+      tc::computeDistances(r.model, c, d, q);
+      for (std::size_t k = 0; k < np; ++k) {
+        EXPECT_GT(tc::pairDistance(c, d, c.pairs[k]).distance, 0.0)
+            << name << ": " << c.volumes[static_cast<std::size_t>(c.pairs[k].a)].name << " - "
+            << c.volumes[static_cast<std::size_t>(c.pairs[k].b)].name << " penetrates at q = " << q.transpose();
+      }
+    }
   }
 }

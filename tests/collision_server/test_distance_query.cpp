@@ -3,46 +3,24 @@
 // continuity along a path.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
-#include <filesystem>
-#include <new>
 #include <random>
 
 #include "collision_server/distance_query.hpp"
 #include "services/model/kinematics.hpp"
-
-// ---- global allocation counter (counts every operator new in this process while armed) ----
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/alloc_counter.hpp"
 
 namespace tc = tauguard::collision;
 namespace tgm = tauguard::model;
-namespace fs = std::filesystem;
 
 namespace {
 
 const std::string kPanda = std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
 const std::string kJustin = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.collision.yaml";
 
-/// Robots to run every query test on: the default robot when present, and the Panda test model.
-std::vector<std::string> robots() {
-  std::vector<std::string> r{kPanda};
-  if (fs::exists(kJustin) && fs::exists(fs::path(kJustin).parent_path() / "justin19.urdf")) r.push_back(kJustin);
-  return r;
-}
+/// Robots to run every query test on: the Panda test model and the default robot (whose files
+/// must exist: a missing one makes loadRobot throw and the test fail).
+std::vector<std::string> robots() { return {kPanda, kJustin}; }
 
 tgm::VectorX randomQ(const tgm::Model& m, std::mt19937_64& gen, double shrink = 1.0) {
   tgm::VectorX q(m.nv);
@@ -170,18 +148,17 @@ TEST(DistanceQuery, NoHeapAllocationAfterSetup) {
     std::vector<tgm::VectorX> qs;
     for (int i = 0; i < 200; ++i) qs.push_back(randomQ(r.model, gen));
     int reported = 0;
-    g_allocations = 0;
-    g_counting = true;
+    tauguard::test::AllocationCounter::start();
     for (const tgm::VectorX& q : qs) reported += tc::computeDistances(r.model, r.collision, data, q).num_pairs;
-    g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << path;
+    const long allocations = tauguard::test::AllocationCounter::stop();
+    EXPECT_EQ(allocations, 0) << path;
     EXPECT_GT(reported, 0);
-    // The counter works.
-    g_counting = true;
-    auto* probe = new std::vector<int>(10);
-    g_counting = false;
+    // The counter sees malloc-level allocations (here: a copy of the collision data).
+    tauguard::test::AllocationCounter::start();
+    auto* probe = new tc::CollisionData(r.model, r.collision);
+    const long probe_allocations = tauguard::test::AllocationCounter::stop();
     delete probe;
-    EXPECT_GT(g_allocations.load(), 0);
+    EXPECT_GT(probe_allocations, 0);
   }
 }
 
