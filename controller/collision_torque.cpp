@@ -17,6 +17,20 @@ void pairJacobians(const model::Model& model, const model::Data& data, const Con
   if (p.body_b >= 0) model::addDirectionalJacobian(model, data, p.body_b, p.point_b, p.normal, 1.0, J_j, first);
 }
 
+void pairJacobians(const model::Model& model, const model::Data& data, const ContactPair& p,
+                   Eigen::Ref<Eigen::RowVectorXd> J_i, Eigen::Ref<Eigen::RowVectorXd> J_j, PairSupport& support) {
+  pairJacobians(model, data, p, J_i, J_j);
+  // The same chains addDirectionalJacobian walks.
+  const int first = (p.body_a >= 0 && p.body_b >= 0) ? model.branchOff(p.body_a, p.body_b) : -1;
+  int n = 0;
+  if (p.body_a >= 0)
+    for (int k = p.body_a; k >= 0 && k != first; k = model.parent[static_cast<std::size_t>(k)]) support.idx[n++] = k;
+  support.n_i = n;
+  if (p.body_b >= 0)
+    for (int k = p.body_b; k >= 0 && k != first; k = model.parent[static_cast<std::size_t>(k)]) support.idx[n++] = k;
+  support.n_j = n - support.n_i;
+}
+
 void pairDamping(double minv_i, double minv_j, double k, double zeta, Eigen::Matrix2d& D) {
   D.setZero();
   if (k <= 0.0) return;

@@ -33,6 +33,18 @@ namespace tauguard::controller {
 void pairJacobians(const model::Model& model, const model::Data& data, const ContactPair& p,
                    Eigen::Ref<Eigen::RowVectorXd> J_i, Eigen::Ref<Eigen::RowVectorXd> J_j);
 
+/// Joints a pair's rows can be nonzero on: the chains of body_a and body_b strictly below
+/// their branch-off point (disjoint), as filled by pairJacobians().
+struct PairSupport {
+  int* idx = nullptr;  ///< capacity nv: J_i's joints [0, n_i), then J_j's [n_i, n_i + n_j)
+  int n_i = 0, n_j = 0;
+  int size() const { return n_i + n_j; }
+};
+
+/// \brief Same as above, and the joints of each row into \p support (its idx has room for nv).
+void pairJacobians(const model::Model& model, const model::Data& data, const ContactPair& p,
+                   Eigen::Ref<Eigen::RowVectorXd> J_i, Eigen::Ref<Eigen::RowVectorXd> J_j, PairSupport& support);
+
 /// \brief (11), (21), (22): 2 x 2 damping of a pair from the inverse reflected masses.
 void pairDamping(double minv_i, double minv_j, double k, double zeta, Eigen::Matrix2d& D);
 

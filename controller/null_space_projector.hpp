@@ -25,6 +25,8 @@
 
 #include <Eigen/Core>
 
+#include <span>
+
 namespace tauguard::controller {
 
 /// Shaping of a direction's activation by its singular value [m/rad].
@@ -49,6 +51,13 @@ void pairProjectorTwoRow(const Eigen::Ref<const Eigen::RowVectorXd>& J_i,
                          const Eigen::Ref<const Eigen::RowVectorXd>& J_j, double a_des,
                          const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs);
 
+/// \brief Same, when J_i and J_j are known to vanish off \p support (the pair's joints below
+/// the branch-off point): O(|support|) instead of O(n); V is zero off the support.
+void pairProjectorTwoRow(const Eigen::Ref<const Eigen::RowVectorXd>& J_i,
+                         const Eigen::Ref<const Eigen::RowVectorXd>& J_j, double a_des,
+                         const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs,
+                         std::span<const int> support);
+
 /// \brief One-row relative form: v = J_rel^T/|J_rel| into column 0 of \p V.
 void pairProjectorRelative(const Eigen::Ref<const Eigen::RowVectorXd>& J_rel, double a_des,
                            const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs);
@@ -56,5 +65,9 @@ void pairProjectorRelative(const Eigen::Ref<const Eigen::RowVectorXd>& J_rel, do
 /// \brief x <- N x = x - sum_k a_k v_k (v_k^T x)  (N symmetric, so also x^T N).
 void applyProjector(const Eigen::Ref<const Eigen::MatrixXd>& V, const ProjectorDirections& dirs,
                     Eigen::Ref<Eigen::VectorXd> x);
+
+/// \brief Same, for directions that vanish off \p support (from the sparse pairProjectorTwoRow).
+void applyProjector(const Eigen::Ref<const Eigen::MatrixXd>& V, const ProjectorDirections& dirs,
+                    Eigen::Ref<Eigen::VectorXd> x, std::span<const int> support);
 
 }  // namespace tauguard::controller

@@ -143,7 +143,18 @@ Config parse(const YAML::Node& root, const std::string& file) {
   // collision
   {
     const YAML::Node n = r.section(root, "collision", true);
-    r.onlyKeys(n, "collision", {"F_max", "d0", "zeta", "max_pairs", "form", "priority"});
+    r.onlyKeys(n, "collision", {"F_max", "d0", "zeta", "max_pairs", "form", "priority", "project"});
+    if (const YAML::Node pr = n["project"]) {
+      const bool all = pr.IsScalar() && pr.as<std::string>() == "all";
+      if (!all) {
+        if (!pr.IsSequence()) r.fail("collision.project", "must be 'all' or a list of [link_a, link_b] pairs");
+        for (std::size_t i = 0; i < pr.size(); ++i) {
+          if (!pr[i].IsSequence() || pr[i].size() != 2)
+            r.fail("collision.project[" + std::to_string(i) + "]", "must be a pair [link_a, link_b]");
+          c.projected_links.emplace_back(pr[i][0].as<std::string>(), pr[i][1].as<std::string>());
+        }
+      }
+    }
     r.number(n, "collision", "F_max", c.potential.F_max, true);
     r.positive("collision.F_max", c.potential.F_max);
     r.number(n, "collision", "d0", c.potential.d0, true);

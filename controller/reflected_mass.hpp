@@ -5,7 +5,7 @@
 ///   (16) d_i' = J_i q',   J_i = e_i^T J_x,i   (1 x n)
 ///   (18) M_d,i^-1 = J_i M^-1 J_i^T
 ///
-/// M^-1 is computed once per control cycle (Cholesky, then solved against I) and shared by
+/// M^-1 is computed once per control cycle (Cholesky M = L L^T, then L^-T L^-1) and shared by
 /// every contact pair, the Cartesian impedance and the joint-limit level.
 ///
 /// Immobile points: a point whose row J_i vanishes (it lies on the base, or on the common
@@ -30,5 +30,10 @@ bool computeInverseInertia(const Eigen::MatrixXd& M, Eigen::LLT<Eigen::MatrixXd>
 /// after the branch-off point). \p w (size n) is scratch for long dense rows.
 double inverseReflectedMass(const Eigen::MatrixXd& Minv, const Eigen::Ref<const Eigen::RowVectorXd>& J,
                             Eigen::Ref<Eigen::VectorXd> w);
+
+/// \brief (18) when the joints J can be nonzero on are known: J M^-1 J^T over \p idx[0..count)
+/// only (the chain below the branch-off point, collision_torque.hpp), O(count^2).
+double inverseReflectedMass(const Eigen::MatrixXd& Minv, const Eigen::Ref<const Eigen::RowVectorXd>& J,
+                            const int* idx, int count);
 
 }  // namespace tauguard::controller

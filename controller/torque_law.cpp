@@ -29,6 +29,7 @@ LawData::LawData(const model::Model& model, const Config& config)
       V(model.nv, 2 * config.max_pairs),
       pairs(static_cast<std::size_t>(config.max_pairs)),
       order(static_cast<std::size_t>(config.max_pairs)),
+      support(static_cast<std::size_t>(config.max_pairs) * static_cast<std::size_t>(model.nv)),
       cartesian(model.nv),
       w(model.nv),
       tau_g(model.nv), tau_a(model.nv), a_joint(model.nv), tau_coll(model.nv), tau_imp(model.nv),
@@ -38,6 +39,12 @@ LawData::LawData(const model::Model& model, const Config& config)
     if (tcp_link < 0)
       throw std::invalid_argument("controller: cartesian.link '" + config.cartesian.link + "' is not a link of " +
                                   model.source);
+  }
+  for (const auto& [a, b] : config.projected_links) {
+    const int la = model.linkIndex(a), lb = model.linkIndex(b);
+    if (la < 0 || lb < 0)
+      throw std::invalid_argument("controller: collision.project: '" + (la < 0 ? a : b) + "' is not a link of " + model.source);
+    projected.emplace_back(std::min(la, lb), std::max(la, lb));
   }
   Minv.setZero();
   J_rows.setZero();
@@ -135,39 +142,57 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
     st.field = evaluateRepulsive(c.potential, p.distance);  // Eqs. (7), (8)
     auto J_i = d.J_rows.row(2 * s);
     auto J_j = d.J_rows.row(2 * s + 1);
-    pairJacobians(model, d.model_data, p, J_i, J_j);        // Eqs. (6), (16)
+    // Rows (6), (16) and the joints they can be nonzero on (below the branch-off point):
+    // everything per pair below is O(those joints), not O(n).
+    PairSupport sup{d.support.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(d.nv)};
+    pairJacobians(model, d.model_data, p, J_i, J_j, sup);
+    st.n_support_i = sup.n_i;
+    st.n_support_j = sup.n_j;
+    const int* idx_i = sup.idx;
+    const int* idx_j = sup.idx + sup.n_i;
+    const std::span<const int> idx(sup.idx, static_cast<std::size_t>(sup.size()));
     auto Vp = d.V.middleCols(2 * s, 2);
     if (c.mode == ProjectionMode::Shaped) st.a_des = activation(c.shaping, p.distance);  // Eq. (34)
     else st.a_des = 1.0;
+    bool projects = d.projected.empty();
+    for (const auto& [la, lb] : d.projected)
+      projects = projects || (std::min(p.link_a, p.link_b) == la && std::max(p.link_a, p.link_b) == lb);
+    if (!projects) st.a_des = 0.0;  // repels, but its projector is the identity
 
     if (!relative) {
-      st.ddot_i = J_i.dot(qd);
-      st.ddot_j = J_j.dot(qd);
+      for (int t = 0; t < sup.n_i; ++t) st.ddot_i += J_i[idx_i[t]] * qd[idx_i[t]];
+      for (int t = 0; t < sup.n_j; ++t) st.ddot_j += J_j[idx_j[t]] * qd[idx_j[t]];
       if (st.field.F > 0.0 || st.field.k > 0.0) {
-        st.minv_i = inverseReflectedMass(d.Minv, J_i, d.w);   // Eq. (18)
-        st.minv_j = inverseReflectedMass(d.Minv, J_j, d.w);
+        st.minv_i = inverseReflectedMass(d.Minv, J_i, idx_i, sup.n_i);   // Eq. (18)
+        st.minv_j = inverseReflectedMass(d.Minv, J_j, idx_j, sup.n_j);
         pairDamping(st.minv_i, st.minv_j, st.field.k, c.zeta, st.D);  // Eqs. (11), (21), (22)
         const double f_i = -st.field.F - (st.D(0, 0) * st.ddot_i + st.D(0, 1) * st.ddot_j);  // Eq. (23)
         const double f_j = st.field.F - (st.D(1, 0) * st.ddot_i + st.D(1, 1) * st.ddot_j);
-        d.tau_coll.noalias() += f_i * J_i.transpose();
-        d.tau_coll.noalias() += f_j * J_j.transpose();
+        for (int t = 0; t < sup.n_i; ++t) d.tau_coll[idx_i[t]] += f_i * J_i[idx_i[t]];
+        for (int t = 0; t < sup.n_j; ++t) d.tau_coll[idx_j[t]] += f_j * J_j[idx_j[t]];
       }
-      pairProjectorTwoRow(J_i, J_j, st.a_des, c.rank, Vp, st.dirs);  // Eqs. (42)-(44)
+      pairProjectorTwoRow(J_i, J_j, st.a_des, c.rank, Vp, st.dirs, idx);  // Eqs. (42)-(44)
     } else {
-      J_i = J_j - J_i;  // J_rel = J_j - J_i = d(d_ij)/dq, stored in row 2s
-      J_j.setZero();
+      // J_rel = J_j - J_i = d(d_ij)/dq, stored in row 2s (J_i and J_j have disjoint joints).
+      for (int t = 0; t < sup.n_i; ++t) J_i[idx_i[t]] = -J_i[idx_i[t]];
+      for (int t = 0; t < sup.n_j; ++t) {
+        J_i[idx_j[t]] = J_j[idx_j[t]];
+        J_j[idx_j[t]] = 0.0;
+      }
       auto J_rel = d.J_rows.row(2 * s);
-      st.ddot_j = J_rel.dot(qd);
+      for (const int k : idx) st.ddot_j += J_rel[k] * qd[k];
       if (st.field.F > 0.0 || st.field.k > 0.0) {
-        st.minv_i = inverseReflectedMass(d.Minv, J_rel, d.w);
+        st.minv_i = inverseReflectedMass(d.Minv, J_rel, sup.idx, sup.size());
         st.D(0, 0) = relativeDamping(st.minv_i, st.field.k, c.zeta);
-        d.tau_coll.noalias() += (st.field.F - st.D(0, 0) * st.ddot_j) * J_rel.transpose();
+        const double f = st.field.F - st.D(0, 0) * st.ddot_j;
+        for (const int k : idx) d.tau_coll[k] += f * J_rel[k];
       }
       pairProjectorRelative(J_rel, st.a_des, c.rank, Vp, st.dirs);
     }
     if (c.mode == ProjectionMode::Classical) {
       // Eqs. (24)-(31): J_c = (F/F_max) [J_i; J_j], hard threshold eps on its singular values.
-      classicalActivation(st.field.F / c.potential.F_max, c.classical_epsilon, st.dirs);
+      if (projects) classicalActivation(st.field.F / c.potential.F_max, c.classical_epsilon, st.dirs);
+      else st.dirs.count = 0;
       st.a_des = st.dirs.count > 0 ? st.dirs.a[0] : 0.0;
     }
   }
@@ -190,8 +215,12 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
 
   // --- Eq. (45): prod_i N_i tau_b, lowest priority first so N_1 acts last.
   d.tau_b_proj = d.tau_b;
-  for (int s = d.n_pairs - 1; s >= 0; --s)
-    applyProjector(d.V.middleCols(2 * s, 2), d.pairs[static_cast<std::size_t>(s)].dirs, d.tau_b_proj);
+  for (int s = d.n_pairs - 1; s >= 0; --s) {
+    const PairStatus& st = d.pairs[static_cast<std::size_t>(s)];
+    const std::span<const int> idx(d.support.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(d.nv),
+                                   static_cast<std::size_t>(st.n_support_i + st.n_support_j));
+    applyProjector(d.V.middleCols(2 * s, 2), st.dirs, d.tau_b_proj, idx);
+  }
   const double nb = d.tau_b.norm();
   d.r_sec = nb > 0.0 ? d.tau_b_proj.norm() / nb : 1.0;
 

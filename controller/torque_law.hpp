@@ -12,23 +12,31 @@
 ///    classical hard switch (24)-(31) in ProjectionMode::Classical (comparison only);
 ///  - level b: Cartesian impedance, then posture in its null space (cartesian_impedance.hpp).
 ///
-/// Priority order of the pairs is explicit:
+/// Priority order of the pairs is explicit (DESIGN.md §3: "most critical first, or as
+/// configured"; YAML collision.priority, config/controller.yaml):
 ///  - PriorityOrder::Identity (default): a fixed order by pair identity
 ///    (link_a, link_b, volume_a, volume_b), independent of the distances;
 ///  - PriorityOrder::Distance: most critical (smallest distance) first, re-sorted each cycle;
 ///  - PriorityOrder::Input: the order given by the caller.
-/// Why Identity is the default (the paper is silent, its Exp. #3 uses a fixed order): the
-/// successive projectors do not commute, N_1 N_2 != N_2 N_1, so re-sorting by distance swaps
-/// two partially active projectors in one sample when their distances cross, and tau_cmd
-/// jumps (tests/controller/test_torque_law.cpp shows it). With a fixed order a pair enters or
-/// leaves the set only at a = 0 (N = I), so the law stays continuous. The product is applied to the vector from the lowest
-/// priority inwards, N_1 (N_2 (... (N_np tau_b))), so the most critical pair's projector is
-/// applied last and its directions are exactly suppressed at a = 1 (successive projection,
-/// Sec. IV). No n x n product is ever formed.
+/// Why Identity and not "most critical first" is the default (the paper is silent, its Exp. #3
+/// uses a fixed order): the successive projectors do not commute, N_1 N_2 != N_2 N_1, so
+/// re-sorting by distance swaps two partially active projectors in one sample when their
+/// distances cross, and tau_cmd jumps by a step that does not shrink with the sample time
+/// (TorqueLaw.ShapedLawIsContinuousAndClassicalJumps in tests/controller/test_torque_law.cpp
+/// shows it). With a fixed order a pair enters or leaves the set only at a = 0 (N = I), so
+/// the law stays continuous. The most critical pairs still win where it matters: when more
+/// pairs are in range than max_pairs, the closest are kept (below). The product is applied to
+/// the vector from the lowest priority inwards, N_1 (N_2 (... (N_np tau_b))), so the
+/// priority-1 pair's projector is applied last and its directions are exactly suppressed at
+/// a = 1 (successive projection, Sec. IV). No n x n product is ever formed.
 ///
 /// Pairs farther than max(d0, z2) contribute nothing and are skipped. At most
 /// Config::max_pairs pairs are used; if more are in range, the most critical ones are kept
 /// and Data::overflow / Data::pairs_dropped report it.
+///
+/// Per pair, every operation (directional rows, d', reflected masses, tau_coll, projector
+/// directions and their application) runs over the joints below the pair's branch-off point
+/// only (LawData::support), not over all n joints.
 ///
 /// Real-time: LawData is sized once from Model and Config; step() does not allocate.
 
@@ -36,6 +44,8 @@
 #include <Eigen/Core>
 
 #include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "controller/cartesian_impedance.hpp"
@@ -66,6 +76,10 @@ struct Config {
   JointLimitParams joint_limits;
   CartesianImpedanceParams cartesian;
   PostureParams posture;
+  /// Link pairs whose contact pairs project the lower level b (Eqs. (42)-(45)); empty: all.
+  /// Pairs not listed still repel (tau_coll) but leave level b alone: the paper's Exp. #2
+  /// projects the impedance only into the null space of the hand-hand pair.
+  std::vector<std::pair<std::string, std::string>> projected_links;
 };
 
 /// Task targets of the lower level b.
@@ -84,6 +98,7 @@ struct PairStatus {
   Eigen::Matrix2d D = Eigen::Matrix2d::Zero();  ///< (22); relative form: D(0,0)
   double a_des = 0.0;        ///< (34) activation from the shaping (or classical switch)
   ProjectorDirections dirs;  ///< projector directions and effective activations
+  int n_support_i = 0, n_support_j = 0;  ///< joints of J_i, J_j (LawData::support)
 };
 
 /// Every buffer of the law, sized once.
@@ -93,12 +108,14 @@ struct LawData {
   model::Data model_data;
   int nv = 0;
   int tcp_link = -1;
+  std::vector<std::pair<int, int>> projected;  ///< resolved projected_links (link indices, a < b)
   Eigen::LLT<Eigen::MatrixXd> llt;
   Eigen::MatrixXd Minv;          ///< n x n, M^-1 of this cycle
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J_rows;  ///< 2 max_pairs x n: J_i, J_j (relative: J_rel, 0)
   Eigen::MatrixXd V;             ///< n x 2 max_pairs: projector directions
   std::vector<PairStatus> pairs; ///< capacity max_pairs; first n_pairs valid
   std::vector<int> order;        ///< capacity max_pairs (selection workspace)
+  std::vector<int> support;      ///< max_pairs x n: pair s's joints (J_i's, then J_j's) from s * n on
   int n_pairs = 0;               ///< pairs used this cycle
   bool overflow = false;         ///< more pairs in range than max_pairs
   int pairs_dropped = 0;

@@ -35,7 +35,8 @@ std::unique_ptr<Fixture> makeFixture(const std::string& urdf, const std::string&
   auto f = std::make_unique<Fixture>();
   f->model = model::loadUrdfFile(urdf);
   f->config.max_pairs = 64;
-  f->config.cartesian.link = f->model.linkIndex(tcp) >= 0 ? tcp : f->model.links.back().name;
+  if (f->model.linkIndex(tcp) < 0) return nullptr;  // no silent stand-in for the TCP either
+  f->config.cartesian.link = tcp;
   f->data = std::make_unique<controller::LawData>(f->model, f->config);
   const int n = f->model.nv;
   std::mt19937 rng(7);
@@ -77,7 +78,7 @@ std::unique_ptr<Fixture> makeFixture(const std::string& urdf, const std::string&
 void runStep(benchmark::State& state, const std::string& urdf, const std::string& tcp) {
   auto f = makeFixture(urdf, tcp, 35);
   if (!f) {
-    state.SkipWithError(("robot description not found: " + urdf).c_str());
+    state.SkipWithError(("robot description or TCP link '" + tcp + "' not found: " + urdf).c_str());
     return;
   }
   for (auto _ : state) {
@@ -93,17 +94,7 @@ const std::string kRobots = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/"
 
 void BM_LawStep_Justin19_35pairs(benchmark::State& s) { runStep(s, kRobots + "justin19.urdf", "right_tcp"); }
 void BM_LawStep_JustinHands_35pairs(benchmark::State& s) { runStep(s, kRobots + "justin_hands.urdf", "right_tcp"); }
-// Stand-ins while the default robots are not available: YuMi (18 DOF, two arms), Panda (9 DOF).
-void BM_LawStep_Yumi_35pairs(benchmark::State& s) {
-  runStep(s, std::string(TAUGUARD_SHARED_DIR) + "/robots/yumi/yumi.urdf", "gripper_r_base");
-}
-void BM_LawStep_Panda_35pairs(benchmark::State& s) {
-  runStep(s, std::string(TAUGUARD_SHARED_DIR) + "/robots/panda/panda_collision.urdf", "panda_hand");
-}
-
 }  // namespace
 
 BENCHMARK(BM_LawStep_Justin19_35pairs)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_LawStep_JustinHands_35pairs)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_LawStep_Yumi_35pairs)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_LawStep_Panda_35pairs)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);

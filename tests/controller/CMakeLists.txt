@@ -6,9 +6,9 @@ set(_law_tests
   test_collision_torque
   test_torque_law
   test_parameters
-  test_no_allocation)
+  test_projected_links)
 foreach(t ${_law_tests})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
-    tauguard_add_test(${t} SOURCES ${t}.cpp LIBS tauguard_law)
-  endif()
+  tauguard_add_test(${t} SOURCES ${t}.cpp LIBS tauguard_law)
 endforeach()
+# Uses the project's shared allocation counter (tests/support, interposes malloc).
+tauguard_add_test(test_no_allocation SOURCES test_no_allocation.cpp LIBS tauguard_law tauguard_test_alloc)

@@ -1,9 +1,10 @@
 #pragma once
-// Shared helpers for the controller tests: a two-armed robot (justin19 when it exists, else
-// ABB YuMi from shared/robots) and contact pairs between link-fixed points (sphere centres).
+// Shared helpers for the controller tests: the default two-armed robot (justin19, required)
+// and contact pairs between link-fixed points (sphere centres).
 #include <Eigen/Core>
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,20 +20,21 @@ struct TestRobot {
   std::vector<std::pair<std::string, std::string>> link_pairs;  ///< candidate contact links
 };
 
+/// The default robot, config/robots/justin19.urdf (19 DOF). A missing file is an error (the
+/// test fails with the path), never a silent fallback to another robot.
 inline TestRobot loadTwoArmRobot() {
-  TestRobot r;
   const std::string justin = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.urdf";
-  if (std::filesystem::exists(justin)) {
-    r.model = model::loadUrdfFile(justin);
-    r.tcp = "right_tcp";
-    r.link_pairs = {{"left_hand", "right_hand"}, {"left_tcp", "right_hand"}, {"head", "right_hand"},
-                    {"left_hand", "right_tcp"}};
-  } else {
-    r.model = model::loadUrdfFile(std::string(TAUGUARD_SHARED_DIR) + "/robots/yumi/yumi.urdf");
-    r.tcp = "gripper_r_base";
-    r.link_pairs = {{"gripper_l_base", "gripper_r_base"}, {"yumi_link_5_l", "gripper_r_base"},
-                    {"gripper_l_base", "yumi_link_5_r"}, {"yumi_body", "gripper_r_base"}};
-  }
+  if (!std::filesystem::exists(justin))
+    throw std::runtime_error("controller test robot not found: " + justin);
+  TestRobot r;
+  r.model = model::loadUrdfFile(justin);
+  if (r.model.nv != 19) throw std::runtime_error(justin + ": expected 19 DOF, got " + std::to_string(r.model.nv));
+  r.tcp = "right_tcp";
+  r.link_pairs = {{"left_hand", "right_hand"}, {"left_tcp", "right_hand"}, {"head", "right_hand"},
+                  {"left_hand", "right_tcp"}};
+  for (const auto& [a, b] : r.link_pairs)
+    if (r.model.linkIndex(a) < 0 || r.model.linkIndex(b) < 0)
+      throw std::runtime_error(justin + ": test link '" + a + "' or '" + b + "' missing");
   return r;
 }
 

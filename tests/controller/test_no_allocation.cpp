@@ -1,80 +1,34 @@
 // No heap allocation in the control step after set-up.
 //
-// Instrument: this executable interposes the C allocator (malloc, calloc, realloc,
-// aligned_alloc, posix_memalign, memalign; glibc's documented "replacing malloc", forwarding
-// to __libc_*). Every heap allocation in the process goes through it: Eigen's
-// aligned_malloc (std::malloc, which EIGEN_RUNTIME_NO_MALLOC would only catch through
+// Instrument: the project's shared allocation counter (tests/support/alloc_counter.hpp,
+// target tauguard_test_alloc). It interposes the C allocator (malloc, calloc, realloc,
+// aligned_alloc, posix_memalign, memalign), so every heap allocation of the calling thread is
+// seen: Eigen's aligned_malloc (which EIGEN_RUNTIME_NO_MALLOC would only catch through
 // eigen_assert, i.e. not in a Release build), libstdc++'s operator new (std::vector,
-// std::string), yaml-cpp, the model library. The counter is armed around steady-state steps
-// in every mode of the law.
+// std::string), yaml-cpp, the model library. It is armed around steady-state steps in every
+// mode of the law.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
 #include <vector>
 
 #include "controller/torque_law.hpp"
 #include "law_fixture.hpp"
-
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocations{0};
-inline void count() {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-
-void* malloc(std::size_t n) {
-  count();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  count();
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  count();
-  return __libc_realloc(p, n);
-}
-void* memalign(std::size_t al, std::size_t n) {
-  count();
-  return __libc_memalign(al, n);
-}
-void* aligned_alloc(std::size_t al, std::size_t n) {
-  count();
-  return __libc_memalign(al, n);
-}
-int posix_memalign(void** out, std::size_t al, std::size_t n) {
-  count();
-  *out = __libc_memalign(al, n);
-  return *out ? 0 : 12;  // ENOMEM
-}
-void free(void* p) { __libc_free(p); }
-}
+#include "tests/support/alloc_counter.hpp"
 
 using namespace tauguard;
 using namespace tauguard::controller;
 
 TEST(NoAllocation, CounterSeesEigenAndStdAllocations) {  // the instrument works
-  g_allocations = 0;
-  g_armed = true;
+  using test::AllocationCounter;
+  AllocationCounter::start();
   Eigen::VectorXd v(100);
   v.setZero();
-  g_armed = false;
-  EXPECT_GE(g_allocations.load(), 1);
-  g_allocations = 0;
-  g_armed = true;
+  EXPECT_GE(AllocationCounter::stop(), 1);
+  AllocationCounter::start();
   auto* w = new std::vector<double>(10);
-  g_armed = false;
+  const long n_new = AllocationCounter::stop();
   delete w;
-  EXPECT_GE(g_allocations.load(), 2);
+  EXPECT_GE(n_new, 2);
 }
 
 TEST(NoAllocation, ControlStepDoesNotAllocate) {
@@ -113,14 +67,13 @@ TEST(NoAllocation, ControlStepDoesNotAllocate) {
           c.max_pairs = cap;
           LawData data(m, c);
           step(m, c, data, q, qd, pairs, targets);  // warm-up
-          g_allocations = 0;
-          g_armed = true;
+          test::AllocationCounter::start();
           for (int r = 0; r < 20; ++r) {
             q[0] += 1e-4;
             step(m, c, data, q, qd, pairs, targets);
           }
-          g_armed = false;
-          EXPECT_EQ(g_allocations.load(), 0) << "form " << static_cast<int>(form) << " mode " << static_cast<int>(mode)
+          const long allocations = test::AllocationCounter::stop();
+          EXPECT_EQ(allocations, 0) << "form " << static_cast<int>(form) << " mode " << static_cast<int>(mode)
                                              << " priority " << static_cast<int>(prio) << " cap " << cap;
           EXPECT_TRUE(data.tau_cmd.allFinite());
           EXPECT_EQ(data.overflow, cap == 5);

@@ -1,0 +1,81 @@
+// collision.project: pairs not listed repel but leave level b unprojected; listed pairs project.
+#include <gtest/gtest.h>
+
+#include "controller/parameters.hpp"
+#include "controller/torque_law.hpp"
+#include "law_fixture.hpp"
+
+namespace tauguard::controller {
+namespace {
+
+TEST(ProjectedLinks, OnlyListedPairsProjectTheLowerLevel) {
+  const test::TestRobot robot = test::loadTwoArmRobot();
+  const model::Model& m = robot.model;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv), qd = Eigen::VectorXd::Zero(m.nv);
+  const std::vector<double> home = {0, 0, 0, -0.60, 1.40, -0.65, 1.55, 0.85, -0.95, 0.25, 0.60, 1.40, 0.65, 1.55, -0.85, -0.95, -0.25, 0, 0};
+  q = Eigen::Map<const Eigen::VectorXd>(home.data(), m.nv);
+  model::Data d(m);
+  model::forwardKinematics(m, d, q);
+  // One active pair between the hands (well inside z1: full activation) and one head-hand pair.
+  test::SpherePair hands{m.linkIndex("left_hand"), m.linkIndex("right_hand"), {}, {}, 0.0};
+  const double gap = (model::pointPosition(m, d, hands.link_a, hands.c_a) - model::pointPosition(m, d, hands.link_b, hands.c_b)).norm();
+  hands.radius = gap - 0.03;  // d = 0.03 m < z1 = 0.05 m: a = 1
+  test::SpherePair head{m.linkIndex("head"), m.linkIndex("right_hand"), {}, {}, 0.0};
+  const double gap2 = (model::pointPosition(m, d, head.link_a, head.c_a) - model::pointPosition(m, d, head.link_b, head.c_b)).norm();
+  head.radius = gap2 - 0.03;
+  const std::vector<ContactPair> pairs = {test::makeContact(m, d, hands), test::makeContact(m, d, head)};
+
+  Config all;  // defaults: every pair projects
+  Config only_hands = all;
+  only_hands.projected_links = {{"right_hand", "left_hand"}};  // either order
+  Targets t;
+  LawData da(m, all), dh(m, only_hands);
+  model::forwardKinematics(m, d, q);
+  t.cartesian.p = model::linkPlacement(m, d, m.linkIndex("right_tcp")).p + Eigen::Vector3d(0.05, -0.05, 0.05);
+  t.cartesian.R = model::linkPlacement(m, d, m.linkIndex("right_tcp")).R;
+  step(m, all, da, q, qd, pairs, t);
+  step(m, only_hands, dh, q, qd, pairs, t);
+  ASSERT_EQ(da.n_pairs, 2);
+  ASSERT_EQ(dh.n_pairs, 2);
+  // The same repulsion either way.
+  EXPECT_LE((da.tau_coll - dh.tau_coll).norm(), 1e-12);
+  EXPECT_GT(da.tau_coll.norm(), 0.0);
+  // The head pair no longer projects: level b keeps more.
+  int head_slot = dh.pairs[0].input_index == 1 ? 0 : 1;
+  EXPECT_EQ(dh.pairs[static_cast<std::size_t>(head_slot)].a_des, 0.0);
+  EXPECT_GT(dh.pairs[static_cast<std::size_t>(1 - head_slot)].a_des, 0.99);
+  // Level b is projected exactly as if the head pair were not there at all.
+  LawData d1(m, all);
+  step(m, all, d1, q, qd, std::vector<ContactPair>{pairs[0]}, t);
+  EXPECT_LE((dh.tau_b_proj - d1.tau_b_proj).norm(), 1e-12 * std::max(1.0, d1.tau_b_proj.norm()));
+  EXPECT_GT((da.tau_b_proj - d1.tau_b_proj).norm(), 1e-6);  // ... whereas projecting both differs
+  // Nothing of level b passes along the hand pair's directions (a = 1) in both.
+  for (const LawData* ld : {&da, &dh}) {
+    const int s = ld->pairs[0].input_index == 0 ? 0 : 1;
+    const auto J = ld->J_rows.middleRows(2 * s, 2);
+    EXPECT_LE((J * ld->tau_b_proj).norm(), 1e-9 * std::max(1.0, ld->tau_b.norm()));
+  }
+}
+
+TEST(ProjectedLinks, UnknownLinkIsAnError) {
+  const test::TestRobot robot = test::loadTwoArmRobot();
+  Config c;
+  c.projected_links = {{"left_hand", "no_such_link"}};
+  EXPECT_THROW(LawData(robot.model, c), std::invalid_argument);
+}
+
+TEST(ProjectedLinks, ParsedFromYaml) {
+  const Config c = loadConfigString(
+      "collision: {F_max: 30, d0: 0.1, zeta: 0.5, max_pairs: 35, project: [[left_hand, right_hand]]}\n"
+      "transition: {z1: 0.05, z2: 0.13}\ncartesian: {enabled: true, link: right_tcp, K_t: 500, K_r: 100}\n",
+      "inline.yaml");
+  ASSERT_EQ(c.projected_links.size(), 1u);
+  EXPECT_EQ(c.projected_links[0].first, "left_hand");
+  EXPECT_THROW(loadConfigString("collision: {F_max: 30, d0: 0.1, zeta: 0.5, max_pairs: 35, project: 3}\ntransition: {z1: 0.05, z2: 0.13}\n"
+                                "cartesian: {enabled: false, K_t: 0, K_r: 0}\n",
+                                "inline.yaml"),
+               ParameterError);
+}
+
+}  // namespace
+}  // namespace tauguard::controller
