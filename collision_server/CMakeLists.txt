@@ -32,3 +32,10 @@ if(TARGET tauguard_model)
   add_executable(bench_collision $<TARGET_OBJECTS:tauguard_collision_bench>)
   target_link_libraries(bench_collision PRIVATE tauguard_collision benchmark::benchmark benchmark::benchmark_main)
 endif()
+
+# The process: the library behind DDS (thin node, written by the services work).
+if(TARGET tauguard_collision AND TARGET tauguard_node)
+  add_executable(tauguard_collision_server collision_server_node.cpp)
+  target_compile_options(tauguard_collision_server PRIVATE ${TAUGUARD_WARNINGS})
+  target_link_libraries(tauguard_collision_server PRIVATE tauguard_collision tauguard_node)
+endif()

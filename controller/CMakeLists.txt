@@ -26,3 +26,14 @@ target_link_libraries(tauguard_law_bench PUBLIC tauguard_law benchmark::benchmar
 
 add_executable(bench_law $<TARGET_OBJECTS:tauguard_law_bench>)
 target_link_libraries(bench_law PRIVATE tauguard_law benchmark::benchmark_main)
+
+# What the controller process computes per state (pure), and the process itself.
+add_library(tauguard_controller_core controller_core.cpp scene.cpp)
+target_include_directories(tauguard_controller_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(tauguard_controller_core PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_controller_core PUBLIC tauguard_law tauguard_common)
+if(TARGET tauguard_node)
+  add_executable(tauguard_controller controller_node.cpp)
+  target_compile_options(tauguard_controller PRIVATE ${TAUGUARD_WARNINGS})
+  target_link_libraries(tauguard_controller PRIVATE tauguard_controller_core tauguard_node)
+endif()

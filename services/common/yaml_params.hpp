@@ -49,6 +49,11 @@ class YamlSection {
     seen_.insert(key);
     return YamlSection(node_ ? node_[key] : YAML::Node(), file_, field(key));
   }
+  /// The raw node of a key (marked as read), for lists and other shapes. Null if absent.
+  YAML::Node raw(const std::string& key) {
+    seen_.insert(key);
+    return node_ ? node_[key] : YAML::Node();
+  }
   std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
   /// A number; \p valid returns an empty string when the value is fine, else the reason.

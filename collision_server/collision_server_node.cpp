@@ -1,0 +1,124 @@
+// collision_server: forward kinematics of the collision model and the n_p most critical
+// contact-point pairs for every joint_state, published as contact_pairs (DESIGN.md §1).
+// The distance query is the pure library (distance_query.hpp); this file only wires it to DDS.
+#include <iostream>
+
+#include "collision_server/collision_model.hpp"
+#include "collision_server/distance_query.hpp"
+#include "idl/tauguard_msgsPubSubTypes.h"
+#include "services/common/cli_args.hpp"
+#include "services/node/node_runtime.hpp"
+
+using namespace tauguard;
+
+int main(int argc, char** argv) {
+  constexpr const char* kUsage = "usage: tauguard_collision_server --robot <collision yaml | urdf | dir | name> [--log-level L] [DDS options]\n";
+  std::string robot = "justin19", log_level;
+  tauguard::dds::DdsOptions dds_options;
+  try {
+    dds_options = tauguard::dds::ddsOptions(argc, argv);
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw UsageError(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        std::cout << kUsage
+                  << "For every joint_state: forward kinematics of the collision volumes, the bounding test, exact\n"
+                     "distances, and the n_p most critical contact-point pairs, published on contact_pairs with the\n"
+                     "state's seq and stamp (see docs/collision.md for the model and --robot forms).\n"
+                     "  --robot R      collision model: a *.collision.yaml, a URDF (its <collision> elements), a folder,\n"
+                     "                 or a name in config/robots (default justin19)\n"
+                     "  --log-level L  trace, debug, info, warn, error\n\n"
+                  << tauguard::dds::ddsOptionsHelp();
+        return 0;
+      } else if (a == "--robot") robot = next();
+      else if (a == "--log-level") log_level = next();
+      else throw UsageError("unknown option " + a);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "collision_server: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  try {
+    node::setupLogging("collision_server", log_level);
+    node::installStopHandlers();
+    const collision::RobotSetup setup = collision::loadRobot(robot);
+    const model::Model& model = setup.model;
+    const collision::CollisionModel& cm = setup.collision;
+    collision::CollisionData data(model, cm);
+    spdlog::info("{}: {} DOF, {} volumes, {} checked pairs, reporting distance {:.3f} m, n_p {}", setup.collision_path.empty() ? setup.urdf_path : setup.collision_path,
+                 model.nv, cm.volumes.size(), cm.pairs.size(), cm.options.reportingDistance(), cm.options.max_pairs);
+
+    tauguard::dds::Participant participant(dds_options, "collision_server");
+    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant, "joint_state");
+    tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer(participant, "contact_pairs");
+    node::LatencyReporter reporter(participant, "collision_server");
+    latency::StageLatencies stages;
+    const int st_query = stages.addStage("query");
+    node::ReportCounters counters;
+
+    msg::JointState state;
+    msg::ContactPairs out;
+    Eigen::VectorXd q(model.nv);
+    std::uint64_t last_seq = 0;
+    bool have_last = false;
+    while (!node::stopRequested()) {
+      state_reader.waitForData(std::chrono::milliseconds(100));
+      while (state_reader.takeLatest(state)) {
+        ++counters.samples_received;
+        bool valid = static_cast<int>(state.n()) == model.nv;
+        for (int k = 0; valid && k < model.nv; ++k) {
+          q[k] = state.q()[static_cast<std::size_t>(k)];
+          valid = std::isfinite(q[k]);
+        }
+        if (!valid) {
+          ++counters.samples_invalid;  // NaN/Inf/wrong size: dropped, never forwarded
+          continue;
+        }
+        if (have_last && state.header().seq() > last_seq + 1) counters.samples_lost += state.header().seq() - last_seq - 1;
+        last_seq = state.header().seq();
+        have_last = true;
+
+        const std::int64_t t0 = node::monotonicNs();
+        const collision::DistanceReport& report = collision::computeDistances(model, cm, data, q);
+        out.header(state.header());
+        out.n(static_cast<std::uint32_t>(report.num_pairs));
+        for (int p = 0; p < report.num_pairs; ++p) {
+          const ContactPair& c = report.pairs[static_cast<std::size_t>(p)];
+          msg::ContactPair& m = out.pairs()[static_cast<std::size_t>(p)];
+          m.link_a(static_cast<std::int16_t>(c.link_a));
+          m.link_b(static_cast<std::int16_t>(c.link_b));
+          m.volume_a(static_cast<std::int16_t>(c.volume_a));
+          m.volume_b(static_cast<std::int16_t>(c.volume_b));
+          for (int i = 0; i < 3; ++i) {
+            m.point_a()[static_cast<std::size_t>(i)] = c.point_a[i];
+            m.point_b()[static_cast<std::size_t>(i)] = c.point_b[i];
+            m.point_a_link()[static_cast<std::size_t>(i)] = c.point_a_link[i];
+            m.point_b_link()[static_cast<std::size_t>(i)] = c.point_b_link[i];
+            m.normal()[static_cast<std::size_t>(i)] = c.normal[i];
+          }
+          m.distance(c.distance);
+        }
+        out.overflow(static_cast<std::uint32_t>(report.overflow));
+        out.checked_pairs(static_cast<std::uint32_t>(cm.pairs.size()));
+        out.reporting_distance(report.reporting_distance);
+        out.cutoff_distance(report.cutoff_distance);
+        const std::int64_t dt = node::monotonicNs() - t0;
+        out.compute_ns(dt);
+        pairs_writer.write(out);
+        stages.record(st_query, dt);
+        ++counters.cycles;
+      }
+      counters.deadline_missed_requested = state_reader.deadlineMissed();
+      counters.deadline_missed_offered = pairs_writer.deadlineMissed();
+      reporter.maybePublish(node::monotonicNs(), stages, counters);
+    }
+    spdlog::info("stopped after {} queries; invalid states {}", counters.cycles, counters.samples_invalid);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "collision_server: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,14 @@
+# The paper's Experiment #2 scene (Sec. VI, Table III #2, Fig. 15): the right TCP moves along a
+# trajectory of 0.8 m in 2 s (cubic time scaling: peak 0.6 m/s) that passes the left hand,
+# then back to where it started. Offsets are from the right TCP's initial position (world, m).
+name: exp2
+duration: 10.0
+start_delay: 1.0
+# Home posture of config/robots/README.md: hands in front of the chest, ~0.25 m apart.
+q0: [0, 0, 0,
+     -0.60, 1.40, -0.65, 1.55, 0.85, -0.95, 0.25,
+     0.60, 1.40, 0.65, 1.55, -0.85, -0.95, -0.25,
+     0, 0]
+waypoints:
+  - {offset: [-0.10, 0.78, 0.14], duration: 2.0}
+  - {offset: [0.0, 0.0, 0.0], duration: 2.0}

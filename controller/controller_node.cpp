@@ -1,0 +1,266 @@
+// controller: the torque law (45) behind DDS (DESIGN.md §1). On joint_state k it uses the
+// contact pairs of state k if they arrive within the budget, else the newest ones not older
+// than the maximum age, else the safe behaviour (no lower-priority task); each torque_command
+// says which. Targets come from a scene (config/scenes/*.yaml) or the task_target topic.
+#include <iostream>
+
+#include "controller/controller_core.hpp"
+#include "controller/parameters.hpp"
+#include "idl/tauguard_msgsPubSubTypes.h"
+#include "services/common/cli_args.hpp"
+#include "services/common/paths.hpp"
+#include "services/model/urdf_loader.hpp"
+#include "services/node/node_runtime.hpp"
+
+using namespace tauguard;
+namespace tc = tauguard::controller;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: tauguard_controller --robot URDF [--config YAML] [--scene YAML] [--lockstep] [--period S]\n"
+    "                           [--contact-budget-us U] [--max-contact-age N] [--lock-damping D]\n"
+    "                           [--status-every N] [--log-level L] [DDS options]\n";
+constexpr const char* kHelp =
+    "The whole-body torque law (45): gravity compensation, joint-limit level, self-collision avoidance\n"
+    "with transition-shaped null-space projection, Cartesian impedance (and posture) below it.\n"
+    "  --robot URDF             the robot (the same file as the bridge's)\n"
+    "  --config YAML            law parameters (default config/controller.yaml)\n"
+    "  --scene YAML             TCP trajectory and posture (config/scenes/*.yaml); without it the\n"
+    "                           Cartesian target comes from the task_target topic (initially: hold)\n"
+    "  --lockstep               wait for the contact pairs of each state (up to 2 s): reproducible runs\n"
+    "  --period S               control period for scene time (default 0.001)\n"
+    "  --contact-budget-us U    real time: wait this long for the pairs of the current state (default 400)\n"
+    "  --max-contact-age N      otherwise use pairs at most N states old (default 5); older: no lower tasks\n"
+    "  --lock-damping D         joint damping while lower tasks are locked [Nms/rad] (default 2)\n"
+    "  --status-every N         publish controller_status every N states (default 10)\n";
+
+double number(const std::string& text, const std::string& what, double lo) {
+  const double v = parseNumberList(text, what).front();
+  if (!(v >= lo)) throw UsageError(what + " must be >= " + std::to_string(lo));
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string robot, config_path = configDir() + "/controller.yaml", scene_path, log_level;
+  bool lockstep = false;
+  double period = 0.001, budget_us = 400, lock_damping = 2.0;
+  int max_age = 5, status_every = 10;
+  tauguard::dds::DdsOptions dds_options;
+  try {
+    dds_options = tauguard::dds::ddsOptions(argc, argv);
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw UsageError(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        std::cout << kUsage << "\n" << kHelp << "\n" << tauguard::dds::ddsOptionsHelp();
+        return 0;
+      } else if (a == "--robot") robot = next();
+      else if (a == "--config") config_path = next();
+      else if (a == "--scene") scene_path = next();
+      else if (a == "--lockstep") lockstep = true;
+      else if (a == "--period") period = number(next(), a, 1e-6);
+      else if (a == "--contact-budget-us") budget_us = number(next(), a, 0);
+      else if (a == "--max-contact-age") max_age = static_cast<int>(number(next(), a, 0));
+      else if (a == "--lock-damping") lock_damping = number(next(), a, 0);
+      else if (a == "--status-every") status_every = static_cast<int>(number(next(), a, 1));
+      else if (a == "--log-level") log_level = next();
+      else throw UsageError("unknown option " + a);
+    }
+    if (robot.empty()) throw UsageError("--robot is required");
+  } catch (const std::exception& e) {
+    std::cerr << "controller: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  try {
+    node::setupLogging("controller", log_level);
+    node::installStopHandlers();
+    const model::Model model = model::loadUrdfFile(robot);
+    const tc::Config config = tc::loadConfigFile(config_path);
+    std::optional<tc::Scene> scene;
+    if (!scene_path.empty()) scene = tc::loadScene(scene_path, model.nv);
+    tc::ControllerCore core(model, config, scene ? &*scene : nullptr, period, lock_damping);
+    const int n = model.nv;
+
+    tauguard::dds::Participant participant(dds_options, "controller");
+    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant, "joint_state");
+    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_reader(participant, "contact_pairs");
+    tauguard::dds::Reader<msg::TaskTarget, msg::TaskTargetPubSubType> target_reader(participant, "task_target");
+    tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_writer(participant, "torque_command");
+    tauguard::dds::Writer<msg::ControllerStatus, msg::ControllerStatusPubSubType> status_writer(participant, "controller_status");
+    node::LatencyReporter reporter(participant, "controller");
+    latency::StageLatencies stages;
+    const int st_step = stages.addStage("step");
+    const int st_wait = stages.addStage("pairs_wait");
+    node::ReportCounters counters;
+    spdlog::info("{} DOF, {}, scene {}, contact budget {} us, max age {}", n, lockstep ? "lockstep" : "real time",
+                 scene ? scene->name : "none (task_target)", budget_us, max_age);
+
+    msg::JointState state;
+    msg::ContactPairs pairs_msg, incoming;
+    bool have_pairs = false;
+    msg::TaskTarget target_msg;
+    msg::TorqueCommand command;
+    msg::ControllerStatus status;
+    std::vector<ContactPair> pairs(msg::MAX_PAIRS);
+    Eigen::VectorXd q(n), qd(n);
+    command.n(static_cast<std::uint32_t>(n));
+    std::uint64_t cycles = 0, pairs_invalid = 0;
+    bool warned_coverage = false;
+    tc::Contacts last_contacts = tc::Contacts::Fresh;
+
+    auto takePairs = [&]() {
+      while (pairs_reader.take(incoming)) {
+        bool ok = incoming.n() <= msg::MAX_PAIRS && std::isfinite(incoming.reporting_distance()) && std::isfinite(incoming.cutoff_distance());
+        for (std::size_t p = 0; ok && p < incoming.n(); ++p) {
+          const auto& m = incoming.pairs()[p];
+          ok = m.link_a() >= 0 && m.link_b() >= 0 && m.link_a() < static_cast<int>(model.links.size()) &&
+               m.link_b() < static_cast<int>(model.links.size()) && std::isfinite(m.distance());
+          for (int i = 0; ok && i < 3; ++i) ok = std::isfinite(m.point_a()[i]) && std::isfinite(m.point_b()[i]) && std::isfinite(m.normal()[i]);
+        }
+        if (!ok) {
+          ++pairs_invalid;
+          ++counters.samples_invalid;
+          continue;
+        }
+        if (!have_pairs || incoming.header().seq() >= pairs_msg.header().seq()) {
+          pairs_msg = incoming;
+          have_pairs = true;
+        }
+      }
+    };
+
+    while (!node::stopRequested()) {
+      while (target_reader.take(target_msg)) {
+        tc::CartesianTarget t;
+        t.p = Eigen::Map<const Eigen::Vector3d>(target_msg.position().data());
+        const auto& o = target_msg.orientation();
+        const Eigen::Quaterniond quat(o[0], o[1], o[2], o[3]);
+        if (t.p.allFinite() && std::abs(quat.norm() - 1.0) < 1e-3) {
+          t.R = quat.normalized().toRotationMatrix();
+          t.twist = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(target_msg.twist().data());
+          core.setTarget(t);
+        } else {
+          ++counters.samples_invalid;
+        }
+      }
+      state_reader.waitForData(std::chrono::milliseconds(100));
+      if (!state_reader.takeLatest(state)) {
+        takePairs();
+        continue;
+      }
+      ++counters.samples_received;
+      bool valid = static_cast<int>(state.n()) == n;
+      for (int k = 0; valid && k < n; ++k) {
+        q[k] = state.q()[static_cast<std::size_t>(k)];
+        qd[k] = state.dq()[static_cast<std::size_t>(k)];
+        valid = std::isfinite(q[k]) && std::isfinite(qd[k]);
+      }
+      if (!valid) {
+        ++counters.samples_invalid;  // NaN/Inf/wrong size: dropped, never answered
+        continue;
+      }
+      const std::uint64_t seq = state.header().seq();
+
+      // Contact pairs of this state, within the budget.
+      const std::int64_t wait_start = node::monotonicNs();
+      const std::int64_t budget_ns = lockstep ? 2'000'000'000 : static_cast<std::int64_t>(budget_us * 1e3);
+      takePairs();
+      while (!(have_pairs && pairs_msg.header().seq() >= seq) && !node::stopRequested()) {
+        const std::int64_t left = wait_start + budget_ns - node::monotonicNs();
+        if (left <= 0) break;
+        pairs_reader.waitForData(std::chrono::nanoseconds(left));
+        takePairs();
+      }
+      stages.record(st_wait, node::monotonicNs() - wait_start);
+
+      tc::Contacts contacts = tc::Contacts::None;
+      tc::ContactReport report;
+      if (have_pairs && pairs_msg.header().seq() <= seq && pairs_msg.header().seq() + static_cast<std::uint64_t>(max_age) >= seq) {
+        contacts = pairs_msg.header().seq() == seq ? tc::Contacts::Fresh : tc::Contacts::Aged;
+        const int np = static_cast<int>(pairs_msg.n());
+        for (int p = 0; p < np; ++p) {
+          const auto& m = pairs_msg.pairs()[static_cast<std::size_t>(p)];
+          ContactPair& c = pairs[static_cast<std::size_t>(p)];
+          c.link_a = m.link_a();
+          c.link_b = m.link_b();
+          c.body_a = model.links[static_cast<std::size_t>(c.link_a)].body;
+          c.body_b = model.links[static_cast<std::size_t>(c.link_b)].body;
+          c.volume_a = m.volume_a();
+          c.volume_b = m.volume_b();
+          c.point_a = Eigen::Map<const Eigen::Vector3d>(m.point_a().data());
+          c.point_b = Eigen::Map<const Eigen::Vector3d>(m.point_b().data());
+          c.point_a_link = Eigen::Map<const Eigen::Vector3d>(m.point_a_link().data());
+          c.point_b_link = Eigen::Map<const Eigen::Vector3d>(m.point_b_link().data());
+          c.normal = Eigen::Map<const Eigen::Vector3d>(m.normal().data());
+          c.distance = m.distance();
+        }
+        report.pairs = std::span<const ContactPair>(pairs.data(), static_cast<std::size_t>(np));
+        report.reporting_distance = pairs_msg.reporting_distance();
+        report.cutoff_distance = pairs_msg.cutoff_distance();
+        report.overflow = static_cast<int>(pairs_msg.overflow());
+        if (!core.reportCoversLaw(report)) {
+          if (!warned_coverage)
+            spdlog::error("contact_pairs reports pairs only up to {:.3f} m but the law acts up to {:.3f} m: treated as no contact data",
+                          report.reporting_distance, tc::reachDistance(config));
+          warned_coverage = true;
+          contacts = tc::Contacts::None;
+        }
+      }
+      if (contacts != last_contacts) {
+        if (contacts == tc::Contacts::None) spdlog::warn("state {}: no usable contact pairs: lower-priority tasks locked", seq);
+        else if (last_contacts == tc::Contacts::None) spdlog::info("state {}: contact pairs back: tasks resume", seq);
+        last_contacts = contacts;
+      }
+
+      const std::int64_t t0 = node::monotonicNs();
+      const Eigen::VectorXd& tau = core.compute(seq, q, qd, contacts, report);
+      const std::int64_t dt = node::monotonicNs() - t0;
+      command.header(state.header());
+      for (int k = 0; k < n; ++k) command.tau()[static_cast<std::size_t>(k)] = tau[k];
+      command.compute_ns(dt);
+      command.contacts(static_cast<std::uint8_t>(contacts));
+      command.mode(config.mode == tc::ProjectionMode::Classical ? 1 : 0);
+      command_writer.write(command);
+      stages.record(st_step, dt);
+      ++cycles;
+
+      if (cycles % static_cast<std::uint64_t>(status_every) == 0) {
+        const tc::LawData& law = core.law();
+        status.header(state.header());
+        status.n_pairs(static_cast<std::uint32_t>(law.n_pairs));
+        for (int p = 0; p < law.n_pairs && p < static_cast<int>(msg::MAX_PAIRS); ++p) {
+          const auto& ps = law.pairs[static_cast<std::size_t>(p)];
+          status.activation()[static_cast<std::size_t>(p)] = ps.a_des;
+          status.distance()[static_cast<std::size_t>(p)] = ps.distance;
+          const ContactPair& c = pairs[static_cast<std::size_t>(ps.input_index)];
+          status.link_a()[static_cast<std::size_t>(p)] = static_cast<std::int16_t>(c.link_a);
+          status.link_b()[static_cast<std::size_t>(p)] = static_cast<std::int16_t>(c.link_b);
+        }
+        status.tau_sec_norm(law.tau_b.norm());
+        status.tau_sec_proj_norm(law.tau_b_proj.norm());
+        status.r_sec(law.r_sec);
+        status.min_distance(std::isfinite(core.minDistance()) ? core.minDistance() : -1.0);
+        status.contacts(static_cast<std::uint8_t>(contacts));
+        status.mode(command.mode());
+        status_writer.write(status);
+      }
+      counters.cycles = cycles;
+      counters.samples_lost = state_reader.lost();
+      counters.deadline_missed_requested = state_reader.deadlineMissed() + pairs_reader.deadlineMissed();
+      counters.deadline_missed_offered = command_writer.deadlineMissed();
+      counters.mode = static_cast<std::uint8_t>(contacts);
+      reporter.maybePublish(node::monotonicNs(), stages, counters);
+    }
+    spdlog::info("stopped after {} commands; invalid states {}, invalid pair reports {}", cycles, counters.samples_invalid, pairs_invalid);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "controller: " << e.what() << "\n";
+    return 1;
+  }
+}

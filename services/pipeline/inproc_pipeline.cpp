@@ -1,0 +1,41 @@
+#include "inproc_pipeline.hpp"
+
+#include "controller/parameters.hpp"
+#include "services/common/paths.hpp"
+
+namespace tauguard::pipeline {
+
+InprocPipeline::InprocPipeline(const InprocConfig& c)
+    : setup_(collision::loadRobot(c.robot)),
+      law_config_(controller::loadConfigFile(c.controller_config.empty() ? configDir() + "/controller.yaml" : c.controller_config)),
+      bridge_config_(bridge::loadBridgeConfig(c.bridge_config.empty() ? configDir() + "/bridge.yaml" : c.bridge_config)) {
+  const model::Model& m = setup_.model;
+  if (!c.scene.empty()) scene_ = controller::loadScene(c.scene, m.nv);
+  collision_data_ = std::make_unique<collision::CollisionData>(m, setup_.collision);
+  controller_ = std::make_unique<controller::ControllerCore>(m, law_config_, scene_ ? &*scene_ : nullptr, bridge_config_.period, c.lock_damping);
+  bridge_ = std::make_unique<bridge::BridgeCore>(m, bridge_config_);
+  sim_ = std::make_unique<bridge::MujocoRobot>(setup_.urdf_path, bridge_config_.period);
+  sim_->configure(m);
+  q_ = qd_ = tau_meas_ = tau_cmd_ = Eigen::VectorXd::Zero(m.nv);
+  if (scene_ && !scene_->q0.empty()) sim_->setState(Eigen::Map<const Eigen::VectorXd>(scene_->q0.data(), m.nv), Eigen::VectorXd::Zero(m.nv));
+}
+
+const Eigen::VectorXd& InprocPipeline::step() {
+  const model::Model& m = setup_.model;
+  sim_->read(q_, qd_, tau_meas_);
+  bridge_->beginCycle(seq_);
+  const collision::DistanceReport& r = collision::computeDistances(m, setup_.collision, *collision_data_, q_);
+  controller::ContactReport report;
+  report.pairs = std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs));
+  report.reporting_distance = r.reporting_distance;
+  report.cutoff_distance = r.cutoff_distance;
+  report.overflow = r.overflow;
+  tau_cmd_ = controller_->compute(seq_, q_, qd_, controller::Contacts::Fresh, report);
+  bridge_->offerCommand(seq_, static_cast<std::uint32_t>(m.nv), tau_cmd_.data());
+  const Eigen::VectorXd& tau = bridge_->update(q_, qd_);
+  sim_->write(tau);
+  ++seq_;
+  return tau;
+}
+
+}  // namespace tauguard::pipeline

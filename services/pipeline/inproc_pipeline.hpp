@@ -1,0 +1,60 @@
+#pragma once
+/// \file
+/// The whole system in one process, without DDS, cycle for cycle what the lockstep services
+/// do: simulator (MuJoCo) -> collision query -> controller (law (45)) -> bridge core (safety,
+/// limits) -> simulator. Used by `tauguard demo --inproc`, the experiments' --inproc mode and
+/// as the reference the multi-process tests compare against.
+
+#include <memory>
+#include <string>
+
+#include "collision_server/collision_model.hpp"
+#include "collision_server/distance_query.hpp"
+#include "controller/controller_core.hpp"
+#include "robot_bridge/bridge_core.hpp"
+#include "robot_bridge/mujoco_robot.hpp"
+
+namespace tauguard::pipeline {
+
+struct InprocConfig {
+  std::string robot = "justin19";           ///< collision_server::loadRobot form (name, yaml, urdf, dir)
+  std::string controller_config;            ///< controller YAML
+  std::string bridge_config;                ///< bridge YAML
+  std::string scene;                        ///< scene YAML ("" -> hold the initial pose)
+  double lock_damping = 2.0;
+};
+
+class InprocPipeline {
+ public:
+  explicit InprocPipeline(const InprocConfig& config);
+
+  /// One cycle. Returns the applied torque.
+  const Eigen::VectorXd& step();
+
+  std::uint64_t seq() const { return seq_; }
+  double time() const { return static_cast<double>(seq_) * bridge_config_.period; }
+  const model::Model& model() const { return setup_.model; }
+  const collision::CollisionModel& collisionModel() const { return setup_.collision; }
+  const collision::DistanceReport& report() const { return collision_data_->report; }
+  const controller::ControllerCore& controller() const { return *controller_; }
+  const bridge::BridgeCore& bridge() const { return *bridge_; }
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& qd() const { return qd_; }
+  const Eigen::VectorXd& commanded() const { return tau_cmd_; }
+  const controller::Scene* scene() const { return scene_ ? &*scene_ : nullptr; }
+  bridge::MujocoRobot& sim() { return *sim_; }
+
+ private:
+  collision::RobotSetup setup_;
+  std::optional<controller::Scene> scene_;
+  controller::Config law_config_;
+  bridge::BridgeConfig bridge_config_;
+  std::unique_ptr<collision::CollisionData> collision_data_;
+  std::unique_ptr<controller::ControllerCore> controller_;
+  std::unique_ptr<bridge::BridgeCore> bridge_;
+  std::unique_ptr<bridge::MujocoRobot> sim_;
+  Eigen::VectorXd q_, qd_, tau_meas_, tau_cmd_;
+  std::uint64_t seq_ = 0;
+};
+
+}  // namespace tauguard::pipeline
