@@ -9,6 +9,9 @@
 #ifdef TAUGUARD_HAVE_COLLISION
 #include "collision_server/inspect_distances.hpp"
 #endif
+#ifdef TAUGUARD_HAVE_EXPERIMENTS
+#include "experiments/experiment_command.hpp"
+#endif
 
 namespace {
 
@@ -52,6 +55,9 @@ int main(int argc, char** argv) {
   }
   if (cmd == "bench") return tauguard::cli::benchMain(argc - 1, argv + 1);
   if (cmd == "demo") return tauguard::cli::demoMain(argc - 1, argv + 1);
+#ifdef TAUGUARD_HAVE_EXPERIMENTS
+  if (cmd == "experiment") return tauguard::experiments::experimentMain(argc - 1, argv + 1);
+#endif
   if (cmd == "run" || cmd == "monitor" || cmd == "experiment") return notYet(cmd);
   std::cerr << "tauguard: unknown command '" << cmd << "'\n" << kUsage;
   return 2;
