@@ -7,3 +7,4 @@ bridge:
   torque_rate_limit: 2000.0  # per joint [Nm/s]: at most 2 Nm change per 1 ms cycle
   safe_damping: 2.0          # joint damping of the safe torque [Nms/rad]
   lockstep_timeout: 2.0      # lockstep: wait this long for the command answering a state [s]
+  command_budget: 0.0007     # real time: wait this long in each cycle for the command answering its state [s]

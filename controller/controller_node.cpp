@@ -25,7 +25,7 @@ constexpr const char* kHelp =
     "The whole-body torque law (45): gravity compensation, joint-limit level, self-collision avoidance\n"
     "with transition-shaped null-space projection, Cartesian impedance (and posture) below it.\n"
     "  --robot URDF             the robot (the same file as the bridge's)\n"
-    "  --config YAML            law parameters (default config/controller.yaml)\n"
+    "  --config YAML            law parameters (default: the scene's `controller:`, else config/controller.yaml)\n"
     "  --scene YAML             TCP trajectory and posture (config/scenes/*.yaml); without it the\n"
     "                           Cartesian target comes from the task_target topic (initially: hold)\n"
     "  --lockstep               wait for the contact pairs of each state (up to 2 s): reproducible runs\n"
@@ -44,7 +44,7 @@ double number(const std::string& text, const std::string& what, double lo) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string robot, config_path = configDir() + "/controller.yaml", scene_path, log_level;
+  std::string robot, config_path, scene_path, log_level;
   bool lockstep = false;
   double period = 0.001, budget_us = 400, lock_damping = 2.0;
   int max_age = 5, status_every = 10;
@@ -81,9 +81,11 @@ int main(int argc, char** argv) {
     node::setupLogging("controller", log_level);
     node::installStopHandlers();
     const model::Model model = model::loadUrdfFile(robot);
-    const tc::Config config = tc::loadConfigFile(config_path);
     std::optional<tc::Scene> scene;
     if (!scene_path.empty()) scene = tc::loadScene(scene_path, model.nv);
+    if (config_path.empty()) config_path = scene && !scene->controller_config.empty() ? scene->controller_config : configDir() + "/controller.yaml";
+    const tc::Config config = tc::loadConfigFile(config_path);
+    spdlog::info("parameters {}", config_path);
     tc::ControllerCore core(model, config, scene ? &*scene : nullptr, period, lock_damping);
     const int n = model.nv;
 

@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include <filesystem>
+
 #include "services/common/yaml_params.hpp"
 
 namespace tauguard::controller {
@@ -11,6 +13,12 @@ Scene loadScene(const std::string& path, int nv) {
   s.name = top.text("name", "scene");
   s.start_delay = top.number("start_delay", s.start_delay, nonNegative);
   s.duration = top.number("duration", s.duration, positive);
+  const std::string controller = top.text("controller", "");
+  if (!controller.empty()) {
+    const std::filesystem::path cp = controller;
+    s.controller_config = cp.is_absolute() ? cp.string() : (std::filesystem::path(path).parent_path() / cp).string();
+    if (!std::filesystem::exists(s.controller_config)) throw ConfigError(path, "controller", "no such file: " + s.controller_config);
+  }
   const YAML::Node q0 = top.raw("q0");
   if (q0) {
     if (!q0.IsSequence()) throw ConfigError(path, "q0", "must be a list of " + std::to_string(nv) + " joint positions");

@@ -28,6 +28,7 @@ struct Scene {
   double start_delay = 0.5;          ///< hold the initial pose this long first [s]
   std::vector<Waypoint> waypoints;
   double duration = 10.0;            ///< total scene time [s] (demo / experiment length)
+  std::string controller_config;     ///< controller YAML for this scene (absolute path), "" = the default
 };
 
 /// \brief Reads and validates a scene. \throws tauguard::ConfigError (file, field, reason)

@@ -20,6 +20,8 @@ BridgeConfig loadBridgeConfig(const std::string& path) {
   c.torque_rate_limit = b.number("torque_rate_limit", c.torque_rate_limit, positive);
   c.safe_damping = b.number("safe_damping", c.safe_damping, nonNegative);
   c.lockstep_timeout = b.number("lockstep_timeout", c.lockstep_timeout, positive);
+  c.command_budget = b.number("command_budget", c.command_budget, nonNegative);
+  if (c.command_budget >= c.period) throw ConfigError(path, "bridge.command_budget", "must be shorter than bridge.period");
   b.finish();
   top.finish();
   return c;

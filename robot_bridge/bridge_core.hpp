@@ -27,6 +27,7 @@ struct BridgeConfig {
   double torque_rate_limit = 2000.0;  ///< per joint [Nm/s | N/s]
   double safe_damping = 2.0;          ///< D_safe per joint [Nms/rad | Ns/m]
   double lockstep_timeout = 2.0;      ///< lockstep: wait this long for the command of a state [s]
+  double command_budget = 0.0007;     ///< real time: wait this long in a cycle for the command answering its state [s]
 };
 
 /// \brief Reads the `bridge:` section of a YAML file. \throws tauguard::ConfigError

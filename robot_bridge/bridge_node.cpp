@@ -161,22 +161,25 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
       core.beginCycle(seq);
       state_writer.write(state);
 
-      if (o.lockstep) {
-        const std::int64_t give_up = stamp + static_cast<std::int64_t>(config.lockstep_timeout * 1e9);
-        std::int64_t resend = stamp + 50'000'000;
+      // Wait for the command answering this state: in lockstep as long as lockstep_timeout
+      // (offering the state again every 50 ms), in real time for the command budget, so a
+      // command is applied in the cycle of the state it answers and the end-to-end latency is
+      // taken when it arrives.
+      {
+        const double wait_s = o.lockstep ? config.lockstep_timeout : config.command_budget;
+        const std::int64_t give_up = stamp + static_cast<std::int64_t>(wait_s * 1e9);
+        std::int64_t resend = o.lockstep ? stamp + 50'000'000 : give_up;
         bool answered = takeCommands(seq);
         while (!answered && !node::stopRequested()) {
           const std::int64_t now = node::monotonicNs();
           if (now >= give_up) break;
-          if (now >= resend) {
+          if (o.lockstep && now >= resend) {
             state_writer.write(state);  // a lost sample or a late discovery: offer the state again
             resend = now + 50'000'000;
           }
           command_reader.waitForData(std::chrono::nanoseconds(std::min(give_up, resend) - now));
           answered = takeCommands(seq);
         }
-      } else {
-        takeCommands(seq);
       }
 
       const std::int64_t t0 = node::monotonicNs();

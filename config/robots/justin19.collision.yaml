@@ -81,3 +81,17 @@ disable_collisions:
   - [left_arm_link_1, neck_link_1]
   - [right_arm_link_1, neck_link_1]
   - [left_arm_link_1, right_arm_link_1]
+  # Segments two joints apart around the LWR's spherical shoulder, elbow and wrist meet at a
+  # joint centre: within the joint limits (joints 2, 4, 6 at most 120 deg) they cannot collide,
+  # but their volumes come within 5-12 cm in ordinary postures, where they would only lock the
+  # arm's own joints against itself.
+  - [left_arm_link_1, left_arm_link_3]
+  - [left_arm_link_2, left_arm_link_4]
+  - [left_arm_link_3, left_arm_link_5]
+  - [left_arm_link_4, left_arm_link_7]
+  - [left_arm_link_4, left_hand]
+  - [right_arm_link_1, right_arm_link_3]
+  - [right_arm_link_2, right_arm_link_4]
+  - [right_arm_link_3, right_arm_link_5]
+  - [right_arm_link_4, right_arm_link_7]
+  - [right_arm_link_4, right_hand]

@@ -60,6 +60,14 @@ struct Summary {
   std::vector<std::string> files;
 };
 
+/// Keeps the three largest activations, largest first.
+void keepLargest(double (&a)[3], double v) {
+  if (v <= a[2]) return;
+  a[2] = v;
+  if (a[2] > a[1]) std::swap(a[1], a[2]);
+  if (a[1] > a[0]) std::swap(a[0], a[1]);
+}
+
 std::string defaultOut() {
   char buf[64];
   const std::time_t now = std::time(nullptr);
@@ -74,7 +82,7 @@ Summary summarise(const std::vector<RunRow>& rows, double torque_period) {
     if (!r.have_state) continue;
     ++s.cycles;
     s.min_link_distance = std::min(s.min_link_distance, r.link_distance);
-    if (r.min_distance >= 0) s.min_distance = std::min(s.min_distance, r.min_distance);
+    if (r.have_status && r.min_distance >= 0) s.min_distance = std::min(s.min_distance, r.min_distance);
     s.max_activation = std::max({s.max_activation, r.a[0], r.a[1], r.a[2]});
     s.contacts_none += r.contacts == 2;
     s.contacts_aged += r.contacts == 1;
@@ -93,7 +101,7 @@ std::string plotScript(const std::string& dir, const Summary& s, bool have_laten
   g += "set output '" + dir + "/distance.png'\nset title 'Hand-hand distance and smallest pair distance (d0 = 0.10 m, z1 = 0.05 m, z2 = 0.13 m)'\n"
        "set ylabel '[m]'\nplot '" + dir + "/run.csv' using 1:2 with lines lw 2 title 'hand-hand', '' using 1:($3 < 0 ? NaN : $3) with lines title 'min pair',"
        " 0.10 dt 2 title 'd0', 0.05 dt 3 title 'z1', 0.13 dt 3 title 'z2'\n";
-  g += "set output '" + dir + "/activations.png'\nset title 'Activations of the three most critical pairs and r_{sec}'\nset ylabel ''\nset yrange [-0.05:1.1]\n"
+  g += "set output '" + dir + "/activations.png'\nset title 'The three largest pair activations a_i and r_{sec} = |tau_{sec,proj}| / |tau_{sec}|'\nset ylabel ''\nset yrange [-0.05:1.1]\n"
        "plot '" + dir + "/run.csv' using 1:5 with lines title 'a_1', '' using 1:6 with lines title 'a_2', '' using 1:7 with lines title 'a_3',"
        " '' using 1:8 with lines lw 2 title 'r_{sec}'\nset autoscale y\n";
   g += "set output '" + dir + "/torques.png'\nset title 'Commanded torques, right arm'\nset ylabel '[Nm]'\nplot ";
@@ -139,7 +147,7 @@ int runInproc(const Options& o, const std::string& scene_path, const std::string
     const auto& law = p.controller().law();
     r.min_distance = std::isfinite(p.controller().minDistance()) ? p.controller().minDistance() : -1;
     r.n_pairs = law.n_pairs;
-    for (int i = 0; i < 3 && i < law.n_pairs; ++i) r.a[i] = law.pairs[static_cast<std::size_t>(i)].a_des;
+    for (int i = 0; i < law.n_pairs; ++i) keepLargest(r.a, law.pairs[static_cast<std::size_t>(i)].a_des);
     r.r_sec = law.r_sec;
     r.tau_sec = law.tau_b.norm();
     r.tau_sec_proj = law.tau_b_proj.norm();
@@ -224,7 +232,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
       RunRow& r = by_seq[cs.header().seq()];
       r.min_distance = cs.min_distance();
       r.n_pairs = static_cast<int>(cs.n_pairs());
-      for (std::size_t i = 0; i < 3; ++i) r.a[i] = i < cs.n_pairs() ? cs.activation()[i] : 0.0;
+      for (std::size_t i = 0; i < cs.n_pairs(); ++i) keepLargest(r.a, cs.activation()[i]);
       r.r_sec = cs.r_sec();
       r.tau_sec = cs.tau_sec_norm();
       r.tau_sec_proj = cs.tau_sec_proj_norm();

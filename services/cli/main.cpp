@@ -1,5 +1,11 @@
 // tauguard: the one command-line front end (DESIGN.md §7).
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstring>
+#include <vector>
+
+#include "services/node/process.hpp"
 #include <iostream>
 #include <string>
 
@@ -27,9 +33,29 @@ constexpr const char* kUsage =
     "  experiment <name>    the paper's experiments\n";
 
 int notYet(const std::string& what) {
-  std::cerr << "tauguard " << what << ": not in this build yet: the DDS services and experiments are open work "
-               "(issues 5 and 6). Available now: demo, inspect, bench.\n";
+  std::cerr << "tauguard " << what << ": not in this build (its component was not built)\n";
   return 2;
+}
+
+/// `tauguard run <process> ...` and `tauguard monitor ...`: replace this process by the
+/// process's own executable, installed beside tauguard.
+int execProcess(const std::string& process, int argc, char** argv) {
+  static const char* kProcesses[] = {"sim_bridge", "robot_bridge", "collision_server", "controller", "monitor", "udp_sim_peer"};
+  bool known = false;
+  for (const char* p : kProcesses) known = known || process == p;
+  if (!known) {
+    std::cerr << "tauguard run: unknown process '" << process
+              << "' (sim_bridge, robot_bridge, collision_server, controller, monitor, udp_sim_peer)\n";
+    return 2;
+  }
+  const std::string exe = tauguard::node::executableDir() + "/tauguard_" + process;
+  std::vector<char*> args;
+  args.push_back(const_cast<char*>(exe.c_str()));
+  for (int i = 0; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  ::execv(exe.c_str(), args.data());
+  std::cerr << "tauguard run: cannot start " << exe << ": " << std::strerror(errno) << "\n";
+  return 1;
 }
 
 }  // namespace
@@ -58,7 +84,16 @@ int main(int argc, char** argv) {
 #ifdef TAUGUARD_HAVE_EXPERIMENTS
   if (cmd == "experiment") return tauguard::experiments::experimentMain(argc - 1, argv + 1);
 #endif
-  if (cmd == "run" || cmd == "monitor" || cmd == "experiment") return notYet(cmd);
+  if (cmd == "run") {
+    if (argc < 3 || !std::strcmp(argv[2], "--help") || !std::strcmp(argv[2], "-h")) {
+      std::cout << "usage: tauguard run <sim_bridge|robot_bridge|collision_server|controller|monitor|udp_sim_peer> [options]\n"
+                   "Runs one service process in the foreground (tauguard run <process> --help for its options).\n";
+      return argc < 3 ? 2 : 0;
+    }
+    return execProcess(argv[2], argc - 3, argv + 3);
+  }
+  if (cmd == "monitor") return execProcess("monitor", argc - 2, argv + 2);
+  if (cmd == "experiment") return notYet(cmd);
   std::cerr << "tauguard: unknown command '" << cmd << "'\n" << kUsage;
   return 2;
 }

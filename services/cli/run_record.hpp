@@ -17,7 +17,7 @@ namespace tauguard::cli {
 struct RunRow {
   double t = 0;                 ///< scene time [s]
   double link_distance = 0;     ///< distance between the two watched links (e.g. the hands) [m]
-  double min_distance = 0;      ///< smallest reported pair distance (-1: none in range)
+  double min_distance = -1;     ///< smallest reported pair distance (-1: none in range or unknown)
   int n_pairs = 0;
   double a[3] = {0, 0, 0};      ///< activations of the three most critical pairs
   double r_sec = 1, tau_sec = 0, tau_sec_proj = 0;

@@ -7,10 +7,14 @@ namespace tauguard::pipeline {
 
 InprocPipeline::InprocPipeline(const InprocConfig& c)
     : setup_(collision::loadRobot(c.robot)),
-      law_config_(controller::loadConfigFile(c.controller_config.empty() ? configDir() + "/controller.yaml" : c.controller_config)),
       bridge_config_(bridge::loadBridgeConfig(c.bridge_config.empty() ? configDir() + "/bridge.yaml" : c.bridge_config)) {
   const model::Model& m = setup_.model;
   if (!c.scene.empty()) scene_ = controller::loadScene(c.scene, m.nv);
+  // Controller parameters: given, else the scene's, else the default file.
+  std::string law_path = c.controller_config;
+  if (law_path.empty() && scene_) law_path = scene_->controller_config;
+  if (law_path.empty()) law_path = configDir() + "/controller.yaml";
+  law_config_ = controller::loadConfigFile(law_path);
   collision_data_ = std::make_unique<collision::CollisionData>(m, setup_.collision);
   controller_ = std::make_unique<controller::ControllerCore>(m, law_config_, scene_ ? &*scene_ : nullptr, bridge_config_.period, c.lock_damping);
   bridge_ = std::make_unique<bridge::BridgeCore>(m, bridge_config_);

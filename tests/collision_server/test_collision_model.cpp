@@ -127,8 +127,8 @@ TEST(CollisionModel, DefaultRobotCounts) {
   EXPECT_EQ(c.volumes.size(), 27u);  // arms 2 x 8, base 4, torso 4, head 2, floor 1
   EXPECT_EQ(c.candidate_pairs, 340);
   EXPECT_EQ(c.excluded_adjacent, 31);
-  EXPECT_EQ(c.excluded_disabled, 16);
-  EXPECT_EQ(c.pairs.size(), 293u);
+  EXPECT_EQ(c.excluded_disabled, 26);
+  EXPECT_EQ(c.pairs.size(), 283u);
   EXPECT_EQ(c.candidate_pairs - c.excluded_adjacent - c.excluded_disabled, static_cast<int>(c.pairs.size()));
   std::printf("justin19: %zu volumes, %zu checked pairs (%d candidates, %d adjacent, %d disabled)\n", c.volumes.size(),
               c.pairs.size(), c.candidate_pairs, c.excluded_adjacent, c.excluded_disabled);
@@ -141,8 +141,8 @@ TEST(CollisionModel, DefaultRobotCounts) {
   EXPECT_EQ(ch.volumes.size(), 61u);  // justin19's body, each hand = palm 2 + fingers 16
   EXPECT_EQ(ch.candidate_pairs, 1817);
   EXPECT_EQ(ch.excluded_adjacent, 83);
-  EXPECT_EQ(ch.excluded_disabled, 92);
-  EXPECT_EQ(ch.pairs.size(), 1642u);
+  EXPECT_EQ(ch.excluded_disabled, 104);
+  EXPECT_EQ(ch.pairs.size(), 1630u);
   std::printf("justin_hands: %zu volumes, %zu checked pairs (%d candidates, %d adjacent, %d disabled)\n",
               ch.volumes.size(), ch.pairs.size(), ch.candidate_pairs, ch.excluded_adjacent, ch.excluded_disabled);
 }
