@@ -64,19 +64,21 @@ int main(int argc, char** argv) {
     Eigen::VectorXd q(model.nv);
     std::uint64_t last_seq = 0;
     bool have_last = false;
+    msg::JointState scratch;
+    auto validState = [&](const msg::JointState& st) {
+      if (static_cast<int>(st.n()) != model.nv) return false;
+      for (int k = 0; k < model.nv; ++k)
+        if (!std::isfinite(st.q()[static_cast<std::size_t>(k)])) return false;
+      return true;
+    };
     while (!node::stopRequested()) {
       state_reader.waitForData(std::chrono::milliseconds(100));
-      while (state_reader.takeLatest(state)) {
-        ++counters.samples_received;
-        bool valid = static_cast<int>(state.n()) == model.nv;
-        for (int k = 0; valid && k < model.nv; ++k) {
-          q[k] = state.q()[static_cast<std::size_t>(k)];
-          valid = std::isfinite(q[k]);
-        }
-        if (!valid) {
-          ++counters.samples_invalid;  // NaN/Inf/wrong size: dropped, never forwarded
-          continue;
-        }
+      // Every waiting state is validated; the newest valid one is answered (NaN/Inf/wrong
+      // size: dropped and counted, never forwarded).
+      const std::uint64_t received_before = state_reader.received();
+      if (state_reader.takeLatestValid(state, scratch, validState, counters.samples_invalid)) {
+        counters.samples_received += state_reader.received() - received_before;
+        for (int k = 0; k < model.nv; ++k) q[k] = state.q()[static_cast<std::size_t>(k)];
         if (have_last && state.header().seq() > last_seq + 1) counters.samples_lost += state.header().seq() - last_seq - 1;
         last_seq = state.header().seq();
         have_last = true;

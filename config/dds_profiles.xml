@@ -168,5 +168,23 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos></topic>
       <qos><reliability><kind>BEST_EFFORT</kind></reliability><data_sharing><kind>OFF</kind></data_sharing></qos>
     </data_reader>
+    <!-- Recorders (demo, experiments, tests): as the monitor's, with 2 s of history, so a
+         recorder descheduled on a loaded machine loses nothing. -->
+    <data_reader profile_name="recorder.joint_state">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos></topic>
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><data_sharing><kind>OFF</kind></data_sharing></qos>
+    </data_reader>
+    <data_reader profile_name="recorder.torque_command">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos></topic>
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><data_sharing><kind>OFF</kind></data_sharing></qos>
+    </data_reader>
+    <data_reader profile_name="recorder.contact_pairs">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos></topic>
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><data_sharing><kind>OFF</kind></data_sharing></qos>
+    </data_reader>
+    <data_reader profile_name="recorder.controller_status">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos></topic>
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><data_sharing><kind>OFF</kind></data_sharing></qos>
+    </data_reader>
   </profiles>
 </dds>

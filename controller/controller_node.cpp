@@ -103,7 +103,13 @@ int main(int argc, char** argv) {
     spdlog::info("{} DOF, {}, scene {}, contact budget {} us, max age {}", n, lockstep ? "lockstep" : "real time",
                  scene ? scene->name : "none (task_target)", budget_us, max_age);
 
-    msg::JointState state;
+    msg::JointState state, scratch_state;
+    auto validState = [&](const msg::JointState& st) {
+      if (static_cast<int>(st.n()) != n) return false;
+      for (int k = 0; k < n; ++k)
+        if (!std::isfinite(st.q()[static_cast<std::size_t>(k)]) || !std::isfinite(st.dq()[static_cast<std::size_t>(k)])) return false;
+      return true;
+    };
     msg::ContactPairs pairs_msg, incoming;
     bool have_pairs = false;
     msg::TaskTarget target_msg;
@@ -152,20 +158,18 @@ int main(int argc, char** argv) {
         }
       }
       state_reader.waitForData(std::chrono::milliseconds(100));
-      if (!state_reader.takeLatest(state)) {
+      // Every waiting state is validated; the newest valid one is answered (NaN/Inf/wrong
+      // size: dropped and counted, never answered).
+      const std::uint64_t received_before = state_reader.received();
+      if (!state_reader.takeLatestValid(state, scratch_state, validState, counters.samples_invalid)) {
+        counters.samples_received += state_reader.received() - received_before;
         takePairs();
         continue;
       }
-      ++counters.samples_received;
-      bool valid = static_cast<int>(state.n()) == n;
-      for (int k = 0; valid && k < n; ++k) {
+      counters.samples_received += state_reader.received() - received_before;
+      for (int k = 0; k < n; ++k) {
         q[k] = state.q()[static_cast<std::size_t>(k)];
         qd[k] = state.dq()[static_cast<std::size_t>(k)];
-        valid = std::isfinite(q[k]) && std::isfinite(qd[k]);
-      }
-      if (!valid) {
-        ++counters.samples_invalid;  // NaN/Inf/wrong size: dropped, never answered
-        continue;
       }
       const std::uint64_t seq = state.header().seq();
 

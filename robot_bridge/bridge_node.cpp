@@ -180,6 +180,7 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
           command_reader.waitForData(std::chrono::nanoseconds(std::min(give_up, resend) - now));
           answered = takeCommands(seq);
         }
+        if (!answered && o.lockstep) ++counters.overruns;  // lockstep: a state not answered in time
       }
 
       const std::int64_t t0 = node::monotonicNs();
@@ -209,6 +210,7 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
         }
       }
     }
+    reporter.publishNow(node::monotonicNs(), stages, counters);
     spdlog::info("stopped after {} cycles; watchdog trips {}, invalid commands {}, stale {}", counters.cycles, core.watchdogTrips(),
                  counters.samples_invalid, core.commandsStale());
     return 0;

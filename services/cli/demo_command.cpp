@@ -188,9 +188,9 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   dds_options.domain_id = domain;
   dds_options.profiles_file = configDir() + "/dds_profiles.xml";
   dds::Participant participant(dds_options, "demo");
-  dds::Reader<msg::JointState, msg::JointStatePubSubType> states(participant, "joint_state", "monitor.joint_state");
-  dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(participant, "torque_command", "monitor.torque_command");
-  dds::Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType> statuses(participant, "controller_status", "monitor.controller_status");
+  dds::Reader<msg::JointState, msg::JointStatePubSubType> states(participant, "joint_state", "recorder.joint_state");
+  dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(participant, "torque_command", "recorder.torque_command");
+  dds::Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType> statuses(participant, "controller_status", "recorder.controller_status");
   dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(participant, "latency_report");
 
   std::printf("demo: domain %d, output %s\n", domain, dir.c_str());

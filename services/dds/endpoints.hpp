@@ -39,6 +39,10 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
 
   bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
   int matched() const { return matched_.load(); }
+  /// Reliable writers: waits until every matched reader acknowledged what was written.
+  bool waitForAcknowledgments(std::chrono::milliseconds timeout) {
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<double>(timeout.count()) * 1e-3)) == ReturnCode_t::RETCODE_OK;
+  }
   /// Waits until at least \p n readers match; false on time-out.
   bool waitForMatched(int n, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -101,6 +105,22 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   bool takeLatest(T& out) {
     bool any = false;
     while (take(out)) any = true;
+    return any;
+  }
+  /// Takes every waiting sample and keeps the newest one that \p valid accepts in \p out;
+  /// the rejected ones are counted in \p invalid (and never reach the caller). \p scratch
+  /// receives each sample first, so \p out is only overwritten by a valid one.
+  template <typename Valid>
+  bool takeLatestValid(T& out, T& scratch, Valid&& valid, std::uint64_t& invalid) {
+    bool any = false;
+    while (take(scratch)) {
+      if (valid(scratch)) {
+        out = scratch;
+        any = true;
+      } else {
+        ++invalid;
+      }
+    }
     return any;
   }
   /// Blocks until data may be available or the time-out passes.

@@ -44,6 +44,12 @@ LatencyReporter::LatencyReporter(dds::Participant& participant, const std::strin
   std::strncpy(report_.process().data(), process.c_str(), report_.process().size() - 1);
 }
 
+void LatencyReporter::publishNow(std::int64_t now_ns, latency::StageLatencies& stages, const ReportCounters& c) {
+  next_ns_ = now_ns;
+  maybePublish(now_ns, stages, c);
+  writer_.waitForAcknowledgments(std::chrono::milliseconds(500));
+}
+
 bool LatencyReporter::maybePublish(std::int64_t now_ns, latency::StageLatencies& stages, const ReportCounters& c) {
   if (now_ns < next_ns_) return false;
   next_ns_ = now_ns + interval_ns_;

@@ -47,6 +47,8 @@ class LatencyReporter {
   LatencyReporter(dds::Participant& participant, const std::string& process, double interval_s = 1.0);
   /// Publishes if the interval has passed. Returns true if it published.
   bool maybePublish(std::int64_t now_ns, latency::StageLatencies& stages, const ReportCounters& counters);
+  /// Publishes now (e.g. the last report at shutdown) and waits briefly until it is sent.
+  void publishNow(std::int64_t now_ns, latency::StageLatencies& stages, const ReportCounters& counters);
 
  private:
   dds::Writer<msg::LatencyReport, msg::LatencyReportPubSubType> writer_;
