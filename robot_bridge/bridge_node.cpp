@@ -115,6 +115,7 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
     latency::StageLatencies stages;
     const int st_e2e = stages.addStage("e2e");
     const int st_cycle = stages.addStage("cycle");
+    const int st_e2e_all = stages.addStage("e2e_all", true);  // the whole run, for benchmarks
     node::ReportCounters counters;
     Eigen::VectorXd q(n), qd(n), tau_meas(n);
     msg::JointState state;
@@ -137,7 +138,9 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
           continue;
         }
         if (command.header().seq() > seq) continue;  // answers a state this run has not sent
-        stages.record(st_e2e, node::monotonicNs() - command.header().stamp_ns());
+        const std::int64_t e2e = node::monotonicNs() - command.header().stamp_ns();
+        stages.record(st_e2e, e2e);
+        stages.record(st_e2e_all, e2e);
         if (core.offerCommand(command.header().seq(), command.n(), command.tau().data()) && command.header().seq() == seq) answered = true;
       }
       return answered;

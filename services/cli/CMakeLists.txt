@@ -1,8 +1,8 @@
 # The tauguard command-line front end. Included last from the top level, so that it can link
 # the commands and benchmarks of every component that is built.
-add_executable(tauguard main.cpp inspect_model.cpp bench_command.cpp demo_command.cpp run_record.cpp)
+add_executable(tauguard main.cpp inspect_model.cpp bench_command.cpp bench_latency.cpp demo_command.cpp run_record.cpp)
 target_compile_options(tauguard PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard PRIVATE tauguard_model tauguard_common tauguard_model_bench benchmark::benchmark tauguard_pipeline tauguard_node)
+target_link_libraries(tauguard PRIVATE tauguard_model tauguard_common tauguard_model_bench benchmark::benchmark tauguard_pipeline tauguard_node yaml-cpp)
 if(TARGET tauguard_experiments)
   target_compile_definitions(tauguard PRIVATE TAUGUARD_HAVE_EXPERIMENTS)
   target_link_libraries(tauguard PRIVATE tauguard_experiments)
@@ -17,7 +17,7 @@ foreach(bench tauguard_collision_bench tauguard_law_bench)
   endif()
 endforeach()
 # The processes tauguard starts (demo, run): built with it.
-foreach(proc sim_bridge robot_bridge collision_server controller monitor udp_sim_peer)
+foreach(proc sim_bridge robot_bridge collision_server controller monitor udp_sim_peer pingpong)
   if(TARGET tauguard_${proc})
     add_dependencies(tauguard tauguard_${proc})
   endif()

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "bench_command.hpp"
+#include "bench_latency.hpp"
 #include "demo_command.hpp"
 #include "inspect_model.hpp"
 #ifdef TAUGUARD_HAVE_COLLISION
@@ -28,6 +29,7 @@ constexpr const char* kUsage =
     "  inspect model        a URDF in tauguard's rigid-body model: joints, limits, M, g, c, Jacobians\n"
     "  inspect distances    the collision model and the reported contact-point pairs at a configuration\n"
     "  bench                the benchmarks (model update vs MuJoCo, distance query, controller step)\n"
+    "  bench latency        end-to-end latency of the services vs a raw Fast DDS ping-pong (60 s)\n"
     "  run <process>        run one service process (sim_bridge, robot_bridge, collision_server, controller)\n"
     "  monitor              the live latency/activation monitor\n"
     "  experiment <name>    the paper's experiments\n";
@@ -79,7 +81,10 @@ int main(int argc, char** argv) {
     std::cerr << "tauguard inspect: unknown subject '" << what << "' (model, distances)\n";
     return 2;
   }
-  if (cmd == "bench") return tauguard::cli::benchMain(argc - 1, argv + 1);
+  if (cmd == "bench") {
+    if (argc >= 3 && !std::strcmp(argv[2], "latency")) return tauguard::cli::benchLatencyMain(argc - 2, argv + 2);
+    return tauguard::cli::benchMain(argc - 1, argv + 1);
+  }
   if (cmd == "demo") return tauguard::cli::demoMain(argc - 1, argv + 1);
 #ifdef TAUGUARD_HAVE_EXPERIMENTS
   if (cmd == "experiment") return tauguard::experiments::experimentMain(argc - 1, argv + 1);

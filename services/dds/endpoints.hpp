@@ -23,10 +23,12 @@ namespace tauguard::dds {
 template <typename T, typename PubSubType>
 class Writer : private eprosima::fastdds::dds::DataWriterListener {
  public:
-  Writer(Participant& p, const std::string& topic_name) : participant_(p) {
+  /// QoS from the profile named \p profile, by default the topic's name.
+  Writer(Participant& p, const std::string& topic_name, const std::string& profile = "") : participant_(p) {
+    const std::string prof = profile.empty() ? topic_name : profile;
     auto* t = p.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
-    writer_ = p.publisher()->create_datawriter_with_profile(t, topic_name, this);
-    if (!writer_) throw DdsError("create writer for " + topic_name + " with profile '" + topic_name + "' failed");
+    writer_ = p.publisher()->create_datawriter_with_profile(t, prof, this);
+    if (!writer_) throw DdsError("create writer for " + topic_name + " with profile '" + prof + "' failed");
   }
   ~Writer() override {
     if (writer_) {

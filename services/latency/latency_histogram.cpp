@@ -41,14 +41,23 @@ void LatencyHistogram::merge(const LatencyHistogram& other) {
   max_ns_ = std::max(max_ns_, other.max_ns_);
 }
 
-int StageLatencies::addStage(const std::string& stage_name) {
+std::uint64_t LatencyHistogram::countAbove(double us) const {
+  const auto first = static_cast<std::int64_t>(std::floor(us * 1e3 / kBinNs));  // bins entirely above us start after this one
+  std::uint64_t n = overflow_;
+  for (std::int64_t b = std::max<std::int64_t>(first + 1, 0); b < kBins; ++b) n += bins_[static_cast<std::size_t>(b)];
+  return n;
+}
+
+int StageLatencies::addStage(const std::string& stage_name, bool cumulative) {
   if (n_ >= kMaxStages) throw std::length_error("at most " + std::to_string(kMaxStages) + " latency stages");
   names_[static_cast<std::size_t>(n_)] = stage_name;
+  cumulative_[static_cast<std::size_t>(n_)] = cumulative;
   return n_++;
 }
 
 void StageLatencies::reset() {
-  for (auto& h : stages_) h.reset();
+  for (int s = 0; s < n_; ++s)
+    if (!cumulative_[static_cast<std::size_t>(s)]) stages_[static_cast<std::size_t>(s)].reset();
 }
 
 }  // namespace tauguard::latency

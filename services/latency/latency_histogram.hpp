@@ -23,6 +23,8 @@ class LatencyHistogram {
   double quantileUs(double p) const;
   double maxUs() const { return static_cast<double>(max_ns_) * 1e-3; }
   double meanUs() const { return count_ ? static_cast<double>(sum_ns_) * 1e-3 / static_cast<double>(count_) : 0.0; }
+  /// Number of samples above \p us (at 1 us resolution).
+  std::uint64_t countAbove(double us) const;
   /// Adds another histogram's samples into this one.
   void merge(const LatencyHistogram& other);
 
@@ -36,8 +38,9 @@ class LatencyHistogram {
 class StageLatencies {
  public:
   static constexpr int kMaxStages = 8;
-  /// Registers a stage at set-up; returns its index. \throws std::length_error past kMaxStages.
-  int addStage(const std::string& name);
+  /// Registers a stage at set-up; returns its index. A cumulative stage covers the whole run
+  /// (reset() leaves it alone). \throws std::length_error past kMaxStages.
+  int addStage(const std::string& name, bool cumulative = false);
   void record(int stage, std::int64_t ns) { stages_[stage].record(ns); }
   int size() const { return n_; }
   const std::string& name(int stage) const { return names_[stage]; }
@@ -47,6 +50,7 @@ class StageLatencies {
  private:
   std::array<LatencyHistogram, kMaxStages> stages_{};
   std::array<std::string, kMaxStages> names_{};
+  std::array<bool, kMaxStages> cumulative_{};
   int n_ = 0;
 };
 

@@ -64,6 +64,7 @@ bool LatencyReporter::maybePublish(std::int64_t now_ns, latency::StageLatencies&
     st.p50_us(h.quantileUs(0.5));
     st.p99_us(h.quantileUs(0.99));
     st.max_us(h.maxUs());
+    st.over_1ms(h.countAbove(1000.0));
   }
   report_.deadline_missed_requested(c.deadline_missed_requested);
   report_.deadline_missed_offered(c.deadline_missed_offered);

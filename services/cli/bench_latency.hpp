@@ -1,0 +1,5 @@
+#pragma once
+namespace tauguard::cli {
+/// `tauguard bench latency [--duration S] [--pingpong-count N] [--json]`; argv[0] is "latency".
+int benchLatencyMain(int argc, char** argv);
+}  // namespace tauguard::cli
