@@ -1,0 +1,6 @@
+if(TARGET tauguard_experiments)
+  tauguard_add_test(test_experiment_fig8 SOURCES test_fig8.cpp LIBS tauguard_experiments)
+  tauguard_add_test(test_experiment_planar3 SOURCES test_planar3.cpp LIBS tauguard_experiments)
+  tauguard_add_test(test_experiment_exp1 SOURCES test_exp1.cpp LIBS tauguard_experiments)
+  tauguard_add_test(test_experiment_command SOURCES test_experiment_command.cpp LIBS tauguard_experiments)
+endif()
