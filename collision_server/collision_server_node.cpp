@@ -17,13 +17,10 @@ int main(int argc, char** argv) {
   tauguard::dds::DdsOptions dds_options;
   try {
     dds_options = tauguard::dds::ddsOptions(argc, argv);
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw UsageError(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
         std::cout << kUsage
                   << "For every joint_state: forward kinematics of the collision volumes, the bounding test, exact\n"
                      "distances, and the n_p most critical contact-point pairs, published on contact_pairs with the\n"
@@ -33,9 +30,9 @@ int main(int argc, char** argv) {
                      "  --log-level L  trace, debug, info, warn, error\n\n"
                   << tauguard::dds::ddsOptionsHelp();
         return 0;
-      } else if (a == "--robot") robot = next();
-      else if (a == "--log-level") log_level = next();
-      else throw UsageError("unknown option " + a);
+      } else if (a == "--robot") robot = args.value();
+      else if (a == "--log-level") log_level = args.value();
+      else args.unknown();
     }
   } catch (const std::exception& e) {
     std::cerr << "collision_server: " << e.what() << "\n" << kUsage;

@@ -1,5 +1,7 @@
 #include "collision_server/inspect_distances.hpp"
 
+#include "services/common/cli_args.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -9,6 +11,7 @@
 #include <vector>
 
 #include "collision_server/distance_query.hpp"
+#include "services/common/cli_args.hpp"
 
 namespace tauguard::collision {
 namespace {
@@ -91,41 +94,30 @@ int inspectDistancesMain(int argc, char** argv) {
   std::string robot, qtext;
   bool json = false, have_q = false;
   int max_pairs = -1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "tauguard inspect distances: " << name << " needs a value\n" << kUsage;
-        std::exit(2);
+  try {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      if (args.isHelp()) {
+        std::cout << kUsage;
+        return 0;
+      } else if (args.is("--robot")) {
+        robot = args.value();
+      } else if (args.is("--q")) {
+        qtext = args.value();
+        have_q = true;
+      } else if (args.is("--json")) {
+        json = true;
+      } else if (args.is("--max-pairs")) {
+        max_pairs = static_cast<int>(args.whole());
+        if (max_pairs < 1 || max_pairs > kMaxReportedPairs)
+          throw UsageError("--max-pairs must be an integer in [1, " + std::to_string(kMaxReportedPairs) + "]");
+      } else {
+        args.unknown();
       }
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else if (a == "--robot") {
-      robot = value("--robot");
-    } else if (a == "--q") {
-      qtext = value("--q");
-      have_q = true;
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--max-pairs") {
-      const std::string v = value("--max-pairs");
-      try {
-        max_pairs = std::stoi(v);
-      } catch (const std::exception&) {
-        max_pairs = 0;
-      }
-      if (max_pairs < 1 || max_pairs > kMaxReportedPairs) {
-        std::cerr << "tauguard inspect distances: --max-pairs: '" << v << "' must be an integer in [1, "
-                  << kMaxReportedPairs << "]\n";
-        return 2;
-      }
-    } else {
-      std::cerr << "tauguard inspect distances: unknown argument '" << a << "'\n" << kUsage;
-      return 2;
     }
+  } catch (const UsageError& e) {
+    std::cerr << "tauguard inspect distances: " << e.what() << "\n" << kUsage;
+    return 2;
   }
   if (robot.empty()) {
     std::cerr << "tauguard inspect distances: --robot is required\n" << kUsage;

@@ -35,12 +35,6 @@ constexpr const char* kHelp =
     "  --lock-damping D         joint damping while lower tasks are locked [Nms/rad] (default 2)\n"
     "  --status-every N         publish controller_status every N states (default 10)\n";
 
-double number(const std::string& text, const std::string& what, double lo) {
-  const double v = parseNumberList(text, what).front();
-  if (!(v >= lo)) throw UsageError(what + " must be >= " + std::to_string(lo));
-  return v;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -51,26 +45,26 @@ int main(int argc, char** argv) {
   tauguard::dds::DdsOptions dds_options;
   try {
     dds_options = tauguard::dds::ddsOptions(argc, argv);
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw UsageError(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
         std::cout << kUsage << "\n" << kHelp << "\n" << tauguard::dds::ddsOptionsHelp();
         return 0;
-      } else if (a == "--robot") robot = next();
-      else if (a == "--config") config_path = next();
-      else if (a == "--scene") scene_path = next();
+      } else if (a == "--robot") robot = args.value();
+      else if (a == "--config") config_path = args.value();
+      else if (a == "--scene") scene_path = args.value();
       else if (a == "--lockstep") lockstep = true;
-      else if (a == "--period") period = number(next(), a, 1e-6);
-      else if (a == "--contact-budget-us") budget_us = number(next(), a, 0);
-      else if (a == "--max-contact-age") max_age = static_cast<int>(number(next(), a, 0));
-      else if (a == "--lock-damping") lock_damping = number(next(), a, 0);
-      else if (a == "--status-every") status_every = static_cast<int>(number(next(), a, 1));
-      else if (a == "--log-level") log_level = next();
-      else throw UsageError("unknown option " + a);
+      else if (a == "--period") period = args.number(1e-6);
+      else if (a == "--contact-budget-us") budget_us = args.number(0);
+      else if (a == "--max-contact-age") max_age = static_cast<int>(args.whole());
+      else if (a == "--lock-damping") lock_damping = args.number(0);
+      else if (a == "--status-every") {
+        status_every = static_cast<int>(args.whole());
+        if (status_every < 1) throw UsageError("--status-every must be >= 1");
+      }
+      else if (a == "--log-level") log_level = args.value();
+      else args.unknown();
     }
     if (robot.empty()) throw UsageError("--robot is required");
   } catch (const std::exception& e) {

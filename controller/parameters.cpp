@@ -174,7 +174,10 @@ Config parse(const YAML::Node& root, const std::string& file) {
       if (s == "identity") c.priority = PriorityOrder::Identity;
       else if (s == "distance") c.priority = PriorityOrder::Distance;
       else if (s == "input") c.priority = PriorityOrder::Input;
-      else r.fail("collision.priority", "must be identity, distance or input, got '" + s + "'");
+      else if (s == "project") c.priority = PriorityOrder::Project;
+      else r.fail("collision.priority", "must be identity, distance, input or project, got '" + s + "'");
+      if (c.priority == PriorityOrder::Project && c.projected_links.empty())
+        r.fail("collision.priority", "'project' orders by the collision.project list, which is missing or empty");
     }
   }
 

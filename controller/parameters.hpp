@@ -6,8 +6,9 @@
 ///   collision:   F_max [req, N, > 0], d0 [req, m, > 0], zeta [req, >= 0],
 ///                max_pairs [req, int, 1..1024], form (two_row | relative),
 ///                project (all | [[link_a, link_b], ...]: only these pairs project level b),
-///                priority (identity | distance | input; default identity: a fixed order,
-///                  continuous; distance re-sorts each cycle and jumps, see torque_law.hpp)
+///                priority (identity | distance | input | project; default identity: a fixed
+///                  order, continuous; distance re-sorts each cycle and jumps; project: the
+///                  pairs of collision.project first, in its order; see torque_law.hpp)
 ///   transition:  shape (cubic | affine), z1 [req, m, >= 0], and at least one of
 ///                  z2 [m, > z1]
 ///                  N_prime_max [1/m, > 0]            -> z2 = z1 + 1.5/N' (cubic), 1/N' (affine)

@@ -61,6 +61,15 @@ double reachDistance(const Config& c) {
 
 namespace {
 
+/// Position of a pair's link pair in collision.project (PriorityOrder::Project); unlisted
+/// pairs after every listed one.
+int projectRank(const LawData& d, const ContactPair& p) {
+  const int lo = std::min(p.link_a, p.link_b), hi = std::max(p.link_a, p.link_b);
+  for (std::size_t k = 0; k < d.projected.size(); ++k)
+    if (d.projected[k].first == lo && d.projected[k].second == hi) return static_cast<int>(k);
+  return static_cast<int>(d.projected.size());
+}
+
 /// Picks the pairs in range, at most capacity of them (the most critical if more), and puts
 /// them in priority order into data.order.
 void selectPairs(const Config& c, LawData& d, std::span<const ContactPair> pairs) {
@@ -98,6 +107,15 @@ void selectPairs(const Config& c, LawData& d, std::span<const ContactPair> pairs
         if (a.volume_a != b.volume_a) return a.volume_a < b.volume_a;
         if (a.volume_b != b.volume_b) return a.volume_b < b.volume_b;
         return x < y;
+      case PriorityOrder::Project: {
+        const int ra = projectRank(d, a), rb = projectRank(d, b);
+        if (ra != rb) return ra < rb;
+        if (a.link_a != b.link_a) return a.link_a < b.link_a;
+        if (a.link_b != b.link_b) return a.link_b < b.link_b;
+        if (a.volume_a != b.volume_a) return a.volume_a < b.volume_a;
+        if (a.volume_b != b.volume_b) return a.volume_b < b.volume_b;
+        return x < y;
+      }
       case PriorityOrder::Input:
         break;
     }

@@ -17,7 +17,11 @@
 ///  - PriorityOrder::Identity (default): a fixed order by pair identity
 ///    (link_a, link_b, volume_a, volume_b), independent of the distances;
 ///  - PriorityOrder::Distance: most critical (smallest distance) first, re-sorted each cycle;
-///  - PriorityOrder::Input: the order given by the caller.
+///  - PriorityOrder::Input: the order given by the caller;
+///  - PriorityOrder::Project: the pairs of the links listed in Config::projected_links first,
+///    in that list's order (the paper's Exp. #3: cpp 1, 2, 3), then the rest; ties (several
+///    volume pairs of one link pair, and the unlisted pairs) in Identity order. As fixed as
+///    Identity, hence as continuous.
 /// Why Identity and not "most critical first" is the default (the paper is silent, its Exp. #3
 /// uses a fixed order): the successive projectors do not commute, N_1 N_2 != N_2 N_1, so
 /// re-sorting by distance swaps two partially active projectors in one sample when their
@@ -60,7 +64,7 @@ namespace tauguard::controller {
 
 enum class ProjectionMode { Shaped, Classical };
 enum class PairForm { TwoRow, Relative };
-enum class PriorityOrder { Identity, Distance, Input };
+enum class PriorityOrder { Identity, Distance, Input, Project };
 
 struct Config {
   int max_pairs = 64;                 ///< capacity of the pair workspace

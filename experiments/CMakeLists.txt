@@ -9,8 +9,10 @@ if(TARGET tauguard_pipeline)
     fig8.cpp
     planar3.cpp
     humanoid.cpp
+    exp23.cpp
+    system_run.cpp
     ${CMAKE_SOURCE_DIR}/services/cli/run_record.cpp)
   target_include_directories(tauguard_experiments PUBLIC ${CMAKE_SOURCE_DIR})
   target_compile_options(tauguard_experiments PRIVATE ${TAUGUARD_WARNINGS})
-  target_link_libraries(tauguard_experiments PUBLIC tauguard_pipeline tauguard_law tauguard_model tauguard_mujoco tauguard_common)
+  target_link_libraries(tauguard_experiments PUBLIC tauguard_pipeline tauguard_law tauguard_model tauguard_mujoco tauguard_common tauguard_node)
 endif()

@@ -1,5 +1,6 @@
 #include "experiments/experiment_command.hpp"
 
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -17,7 +18,7 @@ namespace tauguard::experiments {
 
 namespace {
 
-constexpr const char* kUsage = "usage: tauguard experiment <fig8|planar3|exp1|exp2|exp3|all> [--inproc] [--out DIR] [--json] [--no-plots]\n";
+constexpr const char* kUsage = "usage: tauguard experiment <fig8|planar3|exp1|exp2|exp3|all> [--inproc] [--domain N] [--out DIR] [--json] [--no-plots]\n";
 constexpr const char* kHelp =
     "The paper's experiments and figures (Dietrich et al., T-RO 2012), each printing its metrics next to the\n"
     "paper's, checking the properties the paper claims, and writing CSV, gnuplot scripts and PNG plots.\n"
@@ -25,11 +26,15 @@ constexpr const char* kHelp =
     "  planar3   planar 3-link arm, singularity avoidance over a Cartesian impedance, shaped vs classical\n"
     "            projection (Sec. III-G, Figs. 10-12); pure simulation, no processes\n"
     "  exp1      Exp. #1 on justin19: left arm thrown onto the right arm, zeta = 0, 0.7, 1.0, 1.3 (Table I, Fig. 6)\n"
-    "  exp2      Exp. #2 (Table III #2, Figs. 13, 14)   [not implemented yet]\n"
-    "  exp3      Exp. #3 (Table III #3, Fig. 17)        [not implemented yet]\n"
+    "  exp2      Exp. #2 on justin19: the right TCP 0.8 m past the left hand and back (Table III #2, Figs. 13, 14)\n"
+    "  exp3      Exp. #3 on justin19: the right TCP into the left hand, three pairs as three levels (Table III #3, Fig. 17)\n"
     "  all       every experiment above that can run, plus report.md comparing each figure with the paper\n"
-    "  --inproc     run exp1..3 in one process (services/pipeline); required for now: the multi-process\n"
-    "               lockstep variant is not available yet (exit code 3)\n"
+    "  --inproc     run exp1..3 in one process (services/pipeline). Default: the real processes in lockstep\n"
+    "               (tauguard_sim_bridge --lockstep, tauguard_collision_server, tauguard_controller --lockstep)\n"
+    "               on a private DDS domain, recorded over DDS; exp1 needs brakes and an initial velocity,\n"
+    "               which the sim_bridge does not have: exp1 is --inproc only (exit code 3 without it)\n"
+    "  --domain N   DDS domain of the multi-process runs (default 150 + pid % 50)\n"
+    "  --bin DIR    folder of the tauguard_* programs (default: next to this executable)\n"
     "  --out DIR    output folder (default out/experiment-<name>-<date>-<time>); `all` writes DIR/<name>/...\n"
     "  --json       print the metrics as JSON on stdout (one object; `all`: {passed, experiments: [...]})\n"
     "  --no-plots   skip gnuplot\n"
@@ -37,17 +42,20 @@ constexpr const char* kHelp =
 
 struct Entry {
   std::string name;
-  bool humanoid;     ///< needs the robot: --inproc (the services variant is not available)
-  bool implemented;
-  std::function<ExperimentResult(const OutputOptions&)> run;
+  bool humanoid;     ///< runs the robot: inproc or services
+  bool services;     ///< the multi-process variant exists
+  std::function<ExperimentResult(const OutputOptions&, const RunMode&)> run;
 };
 
 std::vector<Entry> entries() {
-  return {{"fig8", false, true, runFig8},
-          {"planar3", false, true, runPlanar3},
-          {"exp1", true, true, runExp1},
-          {"exp2", true, false, nullptr},
-          {"exp3", true, false, nullptr}};
+  auto pure = [](ExperimentResult (*f)(const OutputOptions&)) {
+    return [f](const OutputOptions& o, const RunMode&) { return f(o); };
+  };
+  return {{"fig8", false, false, pure(runFig8)},
+          {"planar3", false, false, pure(runPlanar3)},
+          {"exp1", true, false, [](const OutputOptions& o, const RunMode& m) { return runExp1(o, m); }},
+          {"exp2", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp2(o, m); }},
+          {"exp3", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp3(o, m); }}};
 }
 
 std::string defaultOut(const std::string& name) {
@@ -62,6 +70,7 @@ std::string defaultOut(const std::string& name) {
 int experimentMain(int argc, char** argv) {
   std::string name, out;
   bool json = false, inproc = false, plots = true;
+  RunMode mode;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -73,6 +82,23 @@ int experimentMain(int argc, char** argv) {
       inproc = true;
     } else if (a == "--no-plots") {
       plots = false;
+    } else if (a == "--domain" || a == "--bin") {
+      if (i + 1 >= argc) {
+        std::cerr << "tauguard experiment: " << a << " needs a value\n" << kUsage;
+        return 2;
+      }
+      const std::string v = argv[++i];
+      if (a == "--bin") {
+        mode.bin_dir = v;
+        continue;
+      }
+      char* end = nullptr;
+      const long dom = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || dom < 0 || dom > 232) {
+        std::cerr << "tauguard experiment: --domain must be in 0..232\n" << kUsage;
+        return 2;
+      }
+      mode.domain = static_cast<int>(dom);
     } else if (a == "--out") {
       if (i + 1 >= argc) {
         std::cerr << "tauguard experiment: --out needs a folder\n" << kUsage;
@@ -104,31 +130,26 @@ int experimentMain(int argc, char** argv) {
   if (out.empty()) out = defaultOut(name);
   std::ostream& human = json ? std::cerr : std::cout;
   std::vector<ExperimentResult> results;
-  std::vector<std::string> skipped;
+  std::vector<std::string> skipped, notes;
   for (const auto& e : todo) {
-    if (!e.implemented) {
-      const std::string why = e.name + ": not implemented yet";
+    if (e.humanoid && !inproc && !e.services) {
+      const std::string why = e.name +
+                              ": the multi-process mode cannot reproduce its set-up (brakes on every joint but the left arm, and an initial "
+                              "joint velocity: the sim_bridge has neither); run it with --inproc";
       if (name != "all") {
         std::cerr << "tauguard experiment: " << why << "\n";
         return 3;
       }
-      skipped.push_back(why);
-      continue;
-    }
-    if (e.humanoid && !inproc) {
-      const std::string why = e.name + ": only --inproc is available (the multi-process lockstep variant is not implemented yet)";
-      if (name != "all") {
-        std::cerr << "tauguard experiment: " << why << "\n";
-        return 3;
-      }
-      skipped.push_back(why);
-      continue;
+      human << "-- " << why << ": `all` runs it in process\n";
+      notes.push_back(e.name + " ran in process: the multi-process mode cannot reproduce its set-up (brakes, initial joint velocity)");
     }
     OutputOptions o;
     o.dir = name == "all" ? out + "/" + e.name : out;
     o.plots = plots;
     try {
-      results.push_back(e.run(o));
+      RunMode m = mode;
+      m.services = e.humanoid && !inproc && e.services;
+      results.push_back(e.run(o, m));
     } catch (const std::exception& ex) {
       std::cerr << "tauguard experiment " << e.name << ": " << ex.what() << "\n";
       return 1;
@@ -139,6 +160,10 @@ int experimentMain(int argc, char** argv) {
   if (name == "all") {
     std::filesystem::create_directories(out);
     std::string md = reportMarkdown(results);
+    if (!notes.empty()) {
+      md += "\n## Notes\n\n";
+      for (const auto& s : notes) md += "- " + s + "\n";
+    }
     if (!skipped.empty()) {
       md += "\n## Not run\n\n";
       for (const auto& s : skipped) md += "- " + s + "\n";

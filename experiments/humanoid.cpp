@@ -189,7 +189,8 @@ Exp1Data computeExp1(const Exp1Params& prm) {
   return data;
 }
 
-ExperimentResult runExp1(const OutputOptions& out) {
+ExperimentResult runExp1(const OutputOptions& out, const RunMode& mode) {
+  if (mode.services) throw std::runtime_error("exp1: not available as processes");
   ExperimentResult r;
   r.name = "exp1";
   r.title = "Exp. #1 (Sec. II-D, Table I, Fig. 6): left arm thrown onto the right arm, zeta = 0, 0.7, 1.0, 1.3";

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "experiments/experiment_common.hpp"
+#include "experiments/system_run.hpp"
 
 namespace tauguard::experiments {
 
@@ -50,57 +51,84 @@ struct Exp1Data {
 };
 
 Exp1Data computeExp1(const Exp1Params& p = {});
-ExperimentResult runExp1(const OutputOptions& out);
+ExperimentResult runExp1(const OutputOptions& out, const RunMode& mode = {});
 
 // ---------------------------------------------------------------- Experiment #2
+/// Table III #2 (config/experiments/exp2.yaml) on config/experiments/exp2_scene.yaml: 1 s hold,
+/// the right TCP 0.80 m in 2 s (cubic, peak 0.60 m/s) over the left hand, 2 s back, 1 s settle.
 struct Exp2Params {
-  double duration = 6.0;           ///< [s] of the scene config/scenes/exp2.yaml (1 s hold, 2 s out, 2 s back)
-  double lowpass_hz = 20.0;        ///< the paper's filter before differentiating (Fig. 14)
+  double duration = 6.0;           ///< [s]
+  double lowpass_hz = 20.0;        ///< the paper's filter before differentiating (Fig. 14): first order
+  std::string scene, controller;   ///< "" -> config/experiments/exp2_scene.yaml, exp2.yaml
+  RunMode mode;
 };
 
 struct Exp2Data {
   Exp2Params params;
-  double min_hand_distance = 0;    ///< [m]
-  double min_any_distance = 0;
+  RunInfo run;
+  double N_prime_max = 0;          ///< 1.5 / (z2 - z1) of the config [1/m]
+  double min_hand_distance = 0;    ///< [m], between the hand volumes (independent distance query)
+  double min_any_distance = 0;     ///< smallest reported pair distance [m]
   double peak_torque_rate = 0;     ///< max_k,j |d/dt LP(tau_sec,proj,j)| over the right arm [Nm/s]
-  double peak_torque_rate_raw = 0; ///< unfiltered, one-sample difference
-  double torque_rate_bound = 0;    ///< (36)/(39): N'max max|d'| max|tau_sec| + max|d tau_sec/dt| (filtered) [Nm/s]
-  double max_zdot = 0, max_tau_sec = 0, max_tau_sec_rate = 0;
+  double peak_torque_rate_t = 0;
+  double peak_torque_rate_raw = 0; ///< unfiltered, one-sample difference, 2-norm over all joints
+  // The bound from (36), (39), discrete and exact up to the direction term:
+  //  tau_p[k] - tau_p[k-1] = N[k] (tau[k] - tau[k-1])  -  sum_i (a_i[k] - a_i[k-1]) v_i v_i^T tau[k-1]
+  //                          -  sum_i a_i[k-1] (v_i v_i^T[k] - v_i v_i^T[k-1]) tau[k-1]
+  double max_zdot = 0;             ///< max |d(d_hh)/dt| while the pair is in the transition [m/s]
+  double max_tau_along = 0;        ///< max |V^T tau_sec| of the hand pair while in the transition [Nm]
+  double max_tau_sec_rate = 0;     ///< max |d tau_sec/dt|_2 (the impedance's own rate) [Nm/s]
+  double bound_39 = 0;             ///< N'max * max_zdot * max_tau_along [Nm/s]
+  double max_shaping_term = 0;     ///< measured max of the activation term [Nm/s] (<= bound_39)
+  double max_direction_term = 0;   ///< measured max of the direction-rotation term [Nm/s] (not in (39))
+  double torque_rate_bound = 0;    ///< bound_39 + max_tau_sec_rate + max_direction_term [Nm/s]
   double max_activation = 0;
-  double max_r_sec_dev_free = 0;   ///< max |r_sec - 1| over cycles with every projecting activation 0
+  double max_r_sec_dev_free = 0;   ///< max |r_sec - 1| over cycles with every activation 0
   long free_cycles = 0;
-  double min_r_sec = 1;
+  double min_r_sec = 1, min_r_sec_t = 0;
   double max_tracking_error = 0, final_tracking_error = 0;  ///< |p_d - p| right TCP [m]
+  double max_tracking_error_t = 0;
   int mujoco_contacts = 0;
-  std::vector<double> t, d_hh, a_hh, r_sec, tau_sec_norm, tau_proj_norm, err;
-  std::vector<Eigen::VectorXd> tau_sec_arm, tau_proj_arm, tau_rate_arm;  ///< right arm, 7 each
+  std::vector<double> t, d_hh, F_hh, a_hh, r_sec, tau_sec_norm, tau_proj_norm, err;
+  std::vector<Eigen::VectorXd> tau_sec_arm, tau_proj_arm, tau_rate_arm, tau_cmd_arm;  ///< right arm, 7 each
 };
 
 Exp2Data computeExp2(const Exp2Params& p = {});
-ExperimentResult runExp2(const OutputOptions& out);
+ExperimentResult runExp2(const OutputOptions& out, const RunMode& mode = {});
 
 // ---------------------------------------------------------------- Experiment #3
+/// Table III #3 (config/experiments/exp3.yaml, priority: project) on exp3_scene.yaml.
 struct Exp3Params {
   double duration = 5.0;           ///< [s]
+  std::string scene, controller;   ///< "" -> config/experiments/exp3_scene.yaml, exp3.yaml
+  RunMode mode;
 };
 
 struct Exp3Data {
   Exp3Params params;
-  std::vector<std::string> pair_names;   ///< cpp 1..3 (paper's order)
-  double min_any_distance = 0;
+  RunInfo run;
+  double N_prime_max = 0;
+  std::vector<std::string> pair_names;   ///< cpp 1..3 (the paper's text order)
+  double min_any_distance = 0, min_hand_distance = 0;
   double min_pair_distance[3] = {0, 0, 0};
   double max_activation[3] = {0, 0, 0};
-  double max_activation_step[3] = {0, 0, 0};  ///< max one-cycle change of each level's activation
-  double activation_step_bound[3] = {0, 0, 0};  ///< N'max * max |d'| * dt of that pair
+  double max_activation_step[3] = {0, 0, 0};   ///< max one-cycle |a[k] - a[k-1]| per level
+  double max_step_ratio[3] = {0, 0, 0};        ///< max |a[k] - a[k-1]| / |d[k] - d[k-1]| (<= N'max)
+  double max_ddot[3] = {0, 0, 0};              ///< max |d'| [m/s]
+  double activation_step_bound[3] = {0, 0, 0}; ///< N'max * max |d'| * dt
+  long order_violations = 0;                   ///< cycles where the law's order was not cpp 1, 2, 3
+  long cycles_with_all_three = 0;
+  long overflow_cycles = 0;                    ///< report overflowed (n_p): the law shifts the distances
   double steady_error = 0;         ///< mean |p_d - p| over 1.5 s < t < 3 s [m] (Fig. 17 bottom)
   double final_error = 0;          ///< at the end (back at the start pose) [m]
   double min_r_sec_hold = 1;
+  double tau_sec_hold = 0, tau_proj_hold = 0;  ///< mean norms over the hold [Nm]
   int mujoco_contacts = 0;
-  std::vector<double> t, err, tau_sec_norm, tau_proj_norm;
-  std::vector<double> a[3], d[3];
+  std::vector<double> t, err, tau_sec_norm, tau_proj_norm, tau_cmd_norm, r_sec;
+  std::vector<double> a[3], d[3];              ///< activation and the law's distance of cpp 1..3
 };
 
 Exp3Data computeExp3(const Exp3Params& p = {});
-ExperimentResult runExp3(const OutputOptions& out);
+ExperimentResult runExp3(const OutputOptions& out, const RunMode& mode = {});
 
 }  // namespace tauguard::experiments

@@ -45,30 +45,22 @@ int parseBridgeArgs(int argc, char** argv, const std::string& process, const std
   o.config = configDir() + "/bridge.yaml";
   try {
     o.dds = dds::ddsOptions(argc, argv);
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&](const std::string& name) -> std::string {
-        if (i + 1 >= argc) throw UsageError(name + " needs a value");
-        return argv[++i];
-      };
-      auto whole = [&](const std::string& name) {
-        const double v = parseNumberList(next(name), name).front();
-        if (v < 0 || v != static_cast<long>(v)) throw UsageError(name + " must be a whole number >= 0");
-        return static_cast<long>(v);
-      };
-      if (a == "--help" || a == "-h") {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
         std::cout << usage << "\n" << kCommonHelp << backend_help << "\n" << dds::ddsOptionsHelp();
         return 0;
-      } else if (a == "--robot") o.robot = next(a);
-      else if (a == "--config") o.config = next(a);
+      } else if (a == "--robot") o.robot = args.value();
+      else if (a == "--config") o.config = args.value();
       else if (a == "--lockstep") o.lockstep = true;
-      else if (a == "--steps") o.steps = whole(a);
-      else if (a == "--q0") o.q0 = parseNumberList(next(a), a);
-      else if (a == "--wait-subscribers") o.wait_subscribers = static_cast<int>(whole(a));
-      else if (a == "--collision-model") o.collision_model = next(a);
-      else if (a == "--log-level") o.log_level = next(a);
-      else if (std::find(extra_options.begin(), extra_options.end(), a) != extra_options.end()) o.extra.emplace_back(a, next(a));
-      else throw UsageError("unknown option " + a);
+      else if (a == "--steps") o.steps = args.whole();
+      else if (a == "--q0") o.q0 = parseNumberList(args.value(), a);
+      else if (a == "--wait-subscribers") o.wait_subscribers = static_cast<int>(args.whole());
+      else if (a == "--collision-model") o.collision_model = args.value();
+      else if (a == "--log-level") o.log_level = args.value();
+      else if (std::find(extra_options.begin(), extra_options.end(), a) != extra_options.end()) o.extra.emplace_back(a, args.value());
+      else args.unknown();
     }
     if (o.robot.empty()) throw UsageError("--robot is required");
   } catch (const std::exception& e) {

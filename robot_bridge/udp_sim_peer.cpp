@@ -30,28 +30,25 @@ int main(int argc, char** argv) {
   double period = 0.001;
   std::vector<double> q0;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw UsageError(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
         std::cout << kUsage;
         return 0;
-      } else if (a == "--robot") robot = next();
-      else if (a == "--port") port = std::atoi(next().c_str());
+      } else if (a == "--robot") robot = args.value();
+      else if (a == "--port") port = std::atoi(args.value().c_str());
       else if (a == "--lockstep") lockstep = true;
-      else if (a == "--steps") steps = std::atol(next().c_str());
-      else if (a == "--period") period = parseNumberList(next(), a).front();
-      else if (a == "--q0") q0 = parseNumberList(next(), a);
+      else if (a == "--steps") steps = args.whole();
+      else if (a == "--period") period = args.number();
+      else if (a == "--q0") q0 = parseNumberList(args.value(), a);
       else if (a == "--bridge-address") {
-        const std::string v = next();
+        const std::string v = args.value();
         const auto colon = v.rfind(':');
         if (colon == std::string::npos) throw UsageError("--bridge-address must be HOST:PORT");
         bridge_host = v.substr(0, colon);
         bridge_port = std::atoi(v.c_str() + colon + 1);
-      } else throw UsageError("unknown option " + a);
+      } else args.unknown();
     }
     if (robot.empty() || bridge_port <= 0) throw UsageError("--robot and --bridge-address are required");
   } catch (const std::exception& e) {

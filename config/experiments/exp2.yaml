@@ -15,8 +15,13 @@ transition:
   N_prime_max: 18.8    # [1/m]    Table III (checked: 1.5 / 0.08 = 18.75)
 mode: shaped
 gravity_compensation: true
-joint_limits:
-  enabled: false
+joint_limits:          # as the demo's exp2.controller.yaml: without it the stretched right arm runs into its MuJoCo joint limits
+  enabled: true
+  tau_max: 10.0
+  d0: 0.15
+  zeta: 0.7
+  z1: 0.05
+  z2: 0.20
 cartesian:
   enabled: true
   link: right_tcp
@@ -24,5 +29,7 @@ cartesian:
   K_r: 100.0           # [Nm/rad] Table III
   zeta: 0.7
   lambda_reg: 1.0e-6
-posture:
-  enabled: false
+posture:               # holds the joints the paper locks (left arm, torso, neck), in the impedance's null space
+  enabled: true
+  stiffness: 60.0
+  zeta: 0.7

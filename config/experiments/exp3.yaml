@@ -5,9 +5,9 @@ collision:
   F_max: 30.0          # [N]      Table III
   d0: 0.10             # [m]      Table III
   zeta: 0.5            # [-]      Table III
-  max_pairs: 35
+  max_pairs: 64        # Table III gives no n_p; 64 = the report capacity, so that nothing is truncated at 0.20 m
   form: two_row
-  priority: identity   # fixed order (see experiments docs: the library orders by link index)
+  priority: project    # cpp 1, 2, 3 in the order of the project list (the paper's text)
   project: [[left_hand, right_hand], [left_hand, right_arm_link_7], [left_arm_link_7, right_hand]]
 transition:
   shape: cubic
@@ -25,5 +25,7 @@ cartesian:
   K_r: 100.0           # [Nm/rad] Table III
   zeta: 0.7
   lambda_reg: 1.0e-6
-posture:
-  enabled: false
+posture:               # holds the joints the paper locks (left arm, torso, neck), in the impedance's null space
+  enabled: true
+  stiffness: 60.0
+  zeta: 0.7

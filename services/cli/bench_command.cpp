@@ -83,25 +83,22 @@ int benchMain(int argc, char** argv) {
   bool json = false, list = false;
   std::string filter = ".", repetitions = "5", min_time;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&](const char* name) -> std::string {
-        if (i + 1 >= argc) throw UsageError(std::string(name) + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
         std::cout << kUsage << "\n" << kHelp;
         return 0;
       } else if (a == "--json") json = true;
       else if (a == "--list") list = true;
-      else if (a == "--filter") filter = next("--filter");
+      else if (a == "--filter") filter = args.value();
       else if (a == "--repetitions") {
-        repetitions = next("--repetitions");
+        repetitions = args.value();
         if (parseNumberList(repetitions, "--repetitions").front() < 1) throw UsageError("--repetitions must be >= 1");
       } else if (a == "--min-time") {
-        min_time = next("--min-time");
+        min_time = args.value();
         if (!(parseNumberList(min_time, "--min-time").front() > 0)) throw UsageError("--min-time must be > 0");
-      } else throw UsageError("unknown option " + a);
+      } else args.unknown();
     }
   } catch (const UsageError& e) {
     std::cerr << "tauguard bench: " << e.what() << "\n" << kUsage;

@@ -46,20 +46,17 @@ int benchLatencyMain(int argc, char** argv) {
   int domain = 150 + static_cast<int>(::getpid() % 50);
   bool json = false;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw UsageError(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
         std::cout << kUsage << "\n" << kHelp;
         return 0;
-      } else if (a == "--duration") duration = parseNumberList(next(), a).front();
-      else if (a == "--pingpong-count") pp_count = static_cast<long>(parseNumberList(next(), a).front());
-      else if (a == "--domain") domain = static_cast<int>(parseNumberList(next(), a).front());
+      } else if (a == "--duration") duration = args.number();
+      else if (a == "--pingpong-count") pp_count = args.whole();
+      else if (a == "--domain") domain = static_cast<int>(args.number());
       else if (a == "--json") json = true;
-      else throw UsageError("unknown option " + a);
+      else args.unknown();
     }
     if (!(duration > 0) || pp_count < 100) throw UsageError("--duration must be > 0 and --pingpong-count >= 100");
   } catch (const UsageError& e) {

@@ -310,27 +310,24 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
 int demoMain(int argc, char** argv) {
   Options o;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw UsageError(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
         std::cout << kUsage << "\n" << kHelp;
         return 0;
       } else if (a == "--inproc") o.inproc = true;
       else if (a == "--json") o.json = true;
-      else if (a == "--out") o.out = next();
-      else if (a == "--scene") o.scene = next();
-      else if (a == "--robot") o.robot = next();
+      else if (a == "--out") o.out = args.value();
+      else if (a == "--scene") o.scene = args.value();
+      else if (a == "--robot") o.robot = args.value();
       else if (a == "--duration") {
-        o.duration = parseNumberList(next(), a).front();
+        o.duration = args.number();
         if (!(o.duration > 0)) throw UsageError("--duration must be > 0");
       } else if (a == "--domain") {
-        o.domain = static_cast<int>(parseNumberList(next(), a).front());
+        o.domain = static_cast<int>(args.number());
         if (o.domain < 0 || o.domain > 232) throw UsageError("--domain must be in 0..232");
-      } else throw UsageError("unknown option " + a);
+      } else args.unknown();
     }
   } catch (const UsageError& e) {
     std::cerr << "tauguard demo: " << e.what() << "\n" << kUsage;

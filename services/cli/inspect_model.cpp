@@ -160,29 +160,26 @@ void printJson(const model::Model& m, const std::vector<State>& states, int fram
 int inspectModelMain(int argc, char** argv) {
   Options o;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&](const char* name) -> std::string {
-        if (i + 1 >= argc) throw UsageError(std::string(name) + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
         std::cout << kUsage << "\n" << kHelp;
         return 0;
       } else if (a == "--json") {
         o.json = true;
       } else if (a == "--q") {
-        o.q_text = next("--q");
+        o.q_text = args.value();
         if (o.q_text == "-") {
           o.q_stdin = true;
           o.q_text.clear();
         }
       } else if (a == "--dq") {
-        o.dq_text = next("--dq");
+        o.dq_text = args.value();
       } else if (a == "--frame") {
-        o.frame = next("--frame");
+        o.frame = args.value();
       } else if (!a.empty() && a[0] == '-') {
-        throw UsageError("unknown option " + a);
+        args.unknown();
       } else if (o.urdf.empty()) {
         o.urdf = a;
       } else {

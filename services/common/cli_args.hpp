@@ -2,6 +2,7 @@
 /// \file
 /// Command-line helpers shared by the tauguard subcommands.
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,5 +36,55 @@ inline std::vector<double> parseNumberList(const std::string& text, const std::s
   }
   return values;
 }
+
+/// Walks a command line option by option, the one loop every tauguard command uses:
+///   ArgReader args(argc, argv);
+///   while (args.next()) {
+///     if (args.is("--robot")) robot = args.value();
+///     else if (args.is("--steps")) steps = args.whole();
+///     else args.unknown();
+///   }
+/// Errors are UsageErrors naming the option.
+class ArgReader {
+ public:
+  ArgReader(int argc, char** argv, int first = 1) : argc_(argc), argv_(argv), i_(first - 1) {}
+  /// Advances to the next argument; false at the end.
+  bool next() {
+    if (++i_ >= argc_) return false;
+    arg_ = argv_[i_];
+    return true;
+  }
+  const std::string& arg() const { return arg_; }
+  bool is(const char* name) const { return arg_ == name; }
+  bool isHelp() const { return arg_ == "--help" || arg_ == "-h"; }
+  /// The current option's value (the next argument).
+  std::string value() {
+    if (i_ + 1 >= argc_) throw UsageError(arg_ + " needs a value");
+    return argv_[++i_];
+  }
+  /// The value as a number, at least \p lo.
+  double number(double lo = -std::numeric_limits<double>::infinity()) {
+    const std::string option = arg_;
+    const double v = parseNumberList(value(), option).front();
+    if (!(v >= lo)) throw UsageError(option + " must be >= " + std::to_string(lo));
+    return v;
+  }
+  /// The value as a whole number >= 0.
+  long whole() {
+    const std::string option = arg_;
+    const double v = parseNumberList(value(), option).front();
+    if (v < 0 || v != static_cast<double>(static_cast<long>(v))) throw UsageError(option + " must be a whole number >= 0");
+    return static_cast<long>(v);
+  }
+  [[noreturn]] void unknown() const {
+    throw UsageError((arg_.size() > 1 && arg_[0] == '-' ? "unknown option " : "unexpected argument ") + arg_);
+  }
+
+ private:
+  int argc_;
+  char** argv_;
+  int i_;
+  std::string arg_;
+};
 
 }  // namespace tauguard

@@ -23,22 +23,19 @@ int main(int argc, char** argv) {
   tauguard::dds::DdsOptions o;
   try {
     o = tauguard::dds::ddsOptions(argc, argv);
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw UsageError(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
         std::cout << kUsage
                   << "Raw Fast DDS round trip with the control streams' QoS and message sizes (the latency\n"
                      "benchmark's baseline). ping prints {count, lost, p50_us, p99_us, max_us} as JSON.\n\n"
                   << tauguard::dds::ddsOptionsHelp();
         return 0;
-      } else if (a == "--role") role = next();
-      else if (a == "--count") count = static_cast<long>(parseNumberList(next(), a).front());
-      else if (a == "--period") period = parseNumberList(next(), a).front();
-      else throw UsageError("unknown option " + a);
+      } else if (a == "--role") role = args.value();
+      else if (a == "--count") count = args.whole();
+      else if (a == "--period") period = args.number();
+      else args.unknown();
     }
     if (role != "ping" && role != "pong") throw UsageError("--role must be ping or pong");
   } catch (const std::exception& e) {

@@ -51,13 +51,10 @@ int main(int argc, char** argv) {
   tauguard::dds::DdsOptions dds_options;
   try {
     dds_options = tauguard::dds::ddsOptions(argc, argv);
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw UsageError(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
         std::cout << kUsage
                   << "Watches a running tauguard system over DDS: topic rates, end-to-end latency (the bridge's\n"
                      "latency_report: state stamp -> command received, on the bridge's clock), per-process stage\n"
@@ -70,10 +67,10 @@ int main(int argc, char** argv) {
                   << tauguard::dds::ddsOptionsHelp();
         return 0;
       } else if (a == "--json") json = true;
-      else if (a == "--csv") csv_path = next();
-      else if (a == "--duration") duration = parseNumberList(next(), a).front();
-      else if (a == "--log-level") log_level = next();
-      else throw UsageError("unknown option " + a);
+      else if (a == "--csv") csv_path = args.value();
+      else if (a == "--duration") duration = args.number();
+      else if (a == "--log-level") log_level = args.value();
+      else args.unknown();
     }
   } catch (const std::exception& e) {
     std::cerr << "monitor: " << e.what() << "\n" << kUsage;

@@ -56,7 +56,7 @@ TEST(NoAllocation, ControlStepDoesNotAllocate) {
   targets.q_posture = &q_post;
   for (auto form : {PairForm::TwoRow, PairForm::Relative})
     for (auto mode : {ProjectionMode::Shaped, ProjectionMode::Classical})
-      for (auto prio : {PriorityOrder::Identity, PriorityOrder::Distance, PriorityOrder::Input})
+      for (auto prio : {PriorityOrder::Identity, PriorityOrder::Distance, PriorityOrder::Input, PriorityOrder::Project})
         for (int cap : {64, 5}) {  // 5: overflow path
           Config c;
           c.cartesian.link = robot.tcp;
@@ -64,6 +64,7 @@ TEST(NoAllocation, ControlStepDoesNotAllocate) {
           c.form = form;
           c.mode = mode;
           c.priority = prio;
+          if (prio == PriorityOrder::Project) c.projected_links = {{"right_hand", "left_hand"}, {"head", "right_hand"}};
           c.max_pairs = cap;
           LawData data(m, c);
           step(m, c, data, q, qd, pairs, targets);  // warm-up

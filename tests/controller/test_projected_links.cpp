@@ -78,4 +78,64 @@ TEST(ProjectedLinks, ParsedFromYaml) {
 }
 
 }  // namespace
+// priority: project (Exp. #3's cpp 1..3): the listed link pairs first, in the list's order,
+// whatever their link indices and the input order; the unlisted after, in identity order.
+TEST(ProjectedLinks, ProjectPriorityFollowsTheProjectList) {
+  const test::TestRobot robot = test::loadTwoArmRobot();
+  const model::Model& m = robot.model;
+  const std::vector<double> home = {0, 0, 0, -0.60, 1.40, -0.65, 1.55, 0.85, -0.95, 0.25, 0.60, 1.40, 0.65, 1.55, -0.85, -0.95, -0.25, 0, 0};
+  const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(home.data(), m.nv), qd = Eigen::VectorXd::Zero(m.nv);
+  model::Data md(m);
+  model::forwardKinematics(m, md, q);
+  auto pairOf = [&](const std::string& a, const std::string& b, double dist) {
+    test::SpherePair sp{m.linkIndex(a), m.linkIndex(b), {}, {}, 0.0};
+    const double gap = (model::pointPosition(m, md, sp.link_a, sp.c_a) - model::pointPosition(m, md, sp.link_b, sp.c_b)).norm();
+    sp.radius = gap - dist;
+    return test::makeContact(m, md, sp);
+  };
+  // Input order: head pair, cpp 3, cpp 2, cpp 1 (the paper's Exp. #3 names).
+  std::vector<ContactPair> pairs = {pairOf("head", "right_hand", 0.06), pairOf("left_arm_link_7", "right_hand", 0.08),
+                                    pairOf("left_hand", "right_arm_link_7", 0.07), pairOf("left_hand", "right_hand", 0.09)};
+  Config c = loadConfigString(
+      "collision: {F_max: 30, d0: 0.1, zeta: 0.5, max_pairs: 35, priority: project,\n"
+      "            project: [[right_hand, left_hand], [left_hand, right_arm_link_7], [left_arm_link_7, right_hand]]}\n"
+      "transition: {z1: 0.02, z2: 0.18}\ncartesian: {enabled: true, link: right_tcp, K_t: 500, K_r: 100}\n",
+      "inline.yaml");
+  ASSERT_EQ(c.priority, PriorityOrder::Project);
+  Targets t;
+  t.cartesian.p = model::linkPlacement(m, md, m.linkIndex("right_tcp")).p + Eigen::Vector3d(0.0, 0.1, 0.0);
+  t.cartesian.R = model::linkPlacement(m, md, m.linkIndex("right_tcp")).R;
+  LawData d(m, c);
+  step(m, c, d, q, qd, pairs, t);
+  ASSERT_EQ(d.n_pairs, 4);
+  std::vector<int> order;
+  for (int s = 0; s < d.n_pairs; ++s) order.push_back(d.pairs[static_cast<std::size_t>(s)].input_index);
+  EXPECT_EQ(order, (std::vector<int>{3, 2, 1, 0}));
+  // The same with the input shuffled and the distances changed: the order is fixed.
+  std::swap(pairs[0], pairs[3]);  // cpp 1, cpp 3, cpp 2, head
+  pairs[1].distance = 0.03;
+  step(m, c, d, q, qd, pairs, t);
+  order.clear();
+  for (int s = 0; s < d.n_pairs; ++s) order.push_back(d.pairs[static_cast<std::size_t>(s)].input_index);
+  EXPECT_EQ(order, (std::vector<int>{0, 2, 1, 3}));
+  // Identity sorts by link index instead: cpp 3 (left_arm_link_7 < left_hand) before cpp 1.
+  Config ci = c;
+  ci.priority = PriorityOrder::Identity;
+  LawData di(m, ci);
+  step(m, ci, di, q, qd, pairs, t);
+  int pos_cpp1 = -1, pos_cpp3 = -1;
+  for (int s = 0; s < di.n_pairs; ++s) {
+    if (di.pairs[static_cast<std::size_t>(s)].input_index == 0) pos_cpp1 = s;
+    if (di.pairs[static_cast<std::size_t>(s)].input_index == 1) pos_cpp3 = s;
+  }
+  EXPECT_EQ(m.linkIndex("left_arm_link_7") < m.linkIndex("left_hand"), pos_cpp3 < pos_cpp1);
+  // Only the order differs: the same repulsion.
+  EXPECT_LE((d.tau_coll - di.tau_coll).norm(), 1e-12);
+  // 'project' needs the list.
+  EXPECT_THROW(loadConfigString("collision: {F_max: 30, d0: 0.1, zeta: 0.5, max_pairs: 35, priority: project}\n"
+                                "transition: {z1: 0.05, z2: 0.13}\ncartesian: {enabled: false, K_t: 0, K_r: 0}\n",
+                                "inline.yaml"),
+               ParameterError);
+}
+
 }  // namespace tauguard::controller

@@ -26,9 +26,16 @@ TEST(ExperimentCommand, Usage) {
 }
 
 TEST(ExperimentCommand, HumanoidExperimentsSayWhatIsNotAvailable) {
-  EXPECT_EQ(run({"exp1"}), 3);               // multi-process variant: not available
-  EXPECT_EQ(run({"exp2", "--inproc"}), 3);   // not implemented yet
-  EXPECT_EQ(run({"exp3", "--inproc"}), 3);
+  EXPECT_EQ(run({"exp1"}), 3);  // brakes and an initial velocity: the multi-process mode cannot reproduce exp1
+  EXPECT_EQ(run({"exp2", "--domain", "999"}), 2);
+}
+
+TEST(ExperimentCommand, Exp3InProcessWritesCsvAndPlot) {
+  const std::string dir = std::string(TAUGUARD_BINARY_DIR) + "/tests/experiment_exp3_out";
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(run({"exp3", "--inproc", "--out", dir}), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/exp3.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/exp3_fig17.png"));
 }
 
 TEST(ExperimentCommand, Fig8WritesCsvAndPlot) {

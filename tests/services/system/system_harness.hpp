@@ -116,6 +116,19 @@ class Recorder {
     }
     return false;
   }
+  /// Waits until \p pred(commands) holds (polling the recorded commands).
+  template <typename Pred>
+  bool waitForCommands(Pred pred, std::chrono::seconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      {
+        std::lock_guard<std::mutex> l(m_);
+        if (pred(commands_map_)) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
   /// Waits until \p process has published a latency report with \p pred true.
   template <typename Pred>
   bool waitForReport(const std::string& process, Pred pred, std::chrono::seconds timeout) {

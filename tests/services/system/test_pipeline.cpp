@@ -156,13 +156,16 @@ TEST(Pipeline, KilledControllerMeansSafeTorqueThenControlResumesWithinTheRateLim
   const bridge::BridgeConfig cfg = bridge::loadBridgeConfig(bridge_cfg);
   sys.start("collision_server", {"--robot", "justin19"});
   auto ctrl = sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"}, "controller_1");
-  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--steps", "700",
-                                               "--config", bridge_cfg, "--wait-subscribers", "3"});
+  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--config",
+                                               bridge_cfg, "--wait-subscribers", "3"});
   ASSERT_TRUE(rec.waitForState(250, std::chrono::seconds(120)));
   sys.stop(ctrl, SIGKILL);
   ASSERT_TRUE(rec.waitForState(350, std::chrono::seconds(120)));
   sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"}, "controller_2");
-  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240)));
+  // Run until the new controller has answered 300 states (however long its start takes here).
+  EXPECT_TRUE(rec.waitForCommands([](const auto& c) { return c.size() > 300 && c.rbegin()->first > 400 + 300; }, std::chrono::seconds(180)))
+      << "the new controller did not take over";
+  EXPECT_EQ(sys.stop(bridge, SIGINT), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const auto states = rec.states();
   const auto commands = rec.commands();
@@ -207,13 +210,21 @@ TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
   auto cs = sys.start("collision_server", {"--robot", "justin19"}, "collision_server_1");
   sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--max-contact-age", std::to_string(kMaxAge),
                            "--contact-budget-us", "400"});
-  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--steps", "5000",
-                                               "--wait-subscribers", "3"});
+  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--wait-subscribers", "3"});
   ASSERT_TRUE(rec.waitForState(1500, std::chrono::seconds(60)));
   sys.stop(cs, SIGINT);
   ASSERT_TRUE(rec.waitForState(2600, std::chrono::seconds(60)));
   sys.start("collision_server", {"--robot", "justin19"}, "collision_server_2");
-  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(120)));
+  // Run until 300 commands used fresh pairs again (however long the new server's start takes here).
+  EXPECT_TRUE(rec.waitForCommands(
+      [](const auto& c) {
+        int fresh = 0;
+        for (auto it = c.rbegin(); it != c.rend() && it->first > 2600; ++it) fresh += it->second.contacts() == 0;
+        return fresh > 300;
+      },
+      std::chrono::seconds(180)))
+      << "fresh contact pairs did not come back";
+  EXPECT_EQ(sys.stop(bridge, SIGINT), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const auto commands = rec.commands();
   // From the commands' own account: the first one after the stop that did not use fresh pairs
@@ -244,7 +255,7 @@ TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
     fresh_after += seq > resumed && c.contacts() == 0;
   }
   EXPECT_GT(locked, 100);
-  EXPECT_GT(fresh_after, 100) << "the controller did not stay with fresh contact pairs after recovery";
+  EXPECT_GT(fresh_after, 100) << "the controller did not return to fresh contact pairs after recovery";
   std::printf("contact pairs aged from state %lu, locked from %lu (max age %d), back from %lu: %d locked, %d fresh after\n",
               static_cast<unsigned long>(first_aged), static_cast<unsigned long>(first_none), kMaxAge, static_cast<unsigned long>(resumed), locked,
               fresh_after);
