@@ -49,6 +49,8 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq, const Eigen::R
   if (trajectory_) target_ = trajectory_->at(scene_time_);
   else if (have_external_) target_ = external_target_;
 
+  // Pairs reported only up to less than the law's reach would enter with a force: not usable.
+  if (contacts != Contacts::None && !reportCoversLaw(report)) contacts = Contacts::None;
   contacts_ = contacts;
   min_distance_ = std::numeric_limits<double>::infinity();
   Targets targets;

@@ -43,7 +43,8 @@ class ControllerCore {
   void setTarget(const CartesianTarget& target) { external_target_ = target; have_external_ = true; }
 
   /// One cycle. \p seq: the state's sequence number (scene time = (seq - first seq) * period).
-  /// \p contacts: Fresh/Aged with \p report, or None. No allocation.
+  /// \p contacts: Fresh/Aged with \p report, or None; a report that does not cover the law's
+  /// reach (reportCoversLaw) counts as None. No allocation.
   const Eigen::VectorXd& compute(std::uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                                  Contacts contacts, const ContactReport& report);
 

@@ -1,5 +1,7 @@
 #include "inproc_pipeline.hpp"
 
+#include <stdexcept>
+
 #include "controller/parameters.hpp"
 #include "services/common/paths.hpp"
 
@@ -15,6 +17,10 @@ InprocPipeline::InprocPipeline(const InprocConfig& c)
   if (law_path.empty() && scene_) law_path = scene_->controller_config;
   if (law_path.empty()) law_path = configDir() + "/controller.yaml";
   law_config_ = controller::loadConfigFile(law_path);
+  if (setup_.collision.options.reportingDistance() < controller::reachDistance(law_config_))
+    throw std::invalid_argument(setup_.collision.source + ": reports pairs up to " + std::to_string(setup_.collision.options.reportingDistance()) +
+                                " m, but " + law_path + " acts up to max(d0, z2) = " + std::to_string(controller::reachDistance(law_config_)) +
+                                " m: raise the collision model's d0/z2/margin");
   collision_data_ = std::make_unique<collision::CollisionData>(m, setup_.collision);
   controller_ = std::make_unique<controller::ControllerCore>(m, law_config_, scene_ ? &*scene_ : nullptr, bridge_config_.period, c.lock_damping);
   bridge_ = std::make_unique<bridge::BridgeCore>(m, bridge_config_);

@@ -17,10 +17,14 @@ TEST(ProjectedLinks, OnlyListedPairsProjectTheLowerLevel) {
   model::Data d(m);
   model::forwardKinematics(m, d, q);
   // One active pair between the hands (well inside z1: full activation) and one head-hand pair.
-  test::SpherePair hands{m.linkIndex("left_hand"), m.linkIndex("right_hand"), {}, {}, 0.0};
+  test::SpherePair hands;
+  hands.link_a = m.linkIndex("left_hand");
+  hands.link_b = m.linkIndex("right_hand");
   const double gap = (model::pointPosition(m, d, hands.link_a, hands.c_a) - model::pointPosition(m, d, hands.link_b, hands.c_b)).norm();
   hands.radius = gap - 0.03;  // d = 0.03 m < z1 = 0.05 m: a = 1
-  test::SpherePair head{m.linkIndex("head"), m.linkIndex("right_hand"), {}, {}, 0.0};
+  test::SpherePair head;
+  head.link_a = m.linkIndex("head");
+  head.link_b = m.linkIndex("right_hand");
   const double gap2 = (model::pointPosition(m, d, head.link_a, head.c_a) - model::pointPosition(m, d, head.link_b, head.c_b)).norm();
   head.radius = gap2 - 0.03;
   const std::vector<ContactPair> pairs = {test::makeContact(m, d, hands), test::makeContact(m, d, head)};
@@ -88,7 +92,9 @@ TEST(ProjectedLinks, ProjectPriorityFollowsTheProjectList) {
   model::Data md(m);
   model::forwardKinematics(m, md, q);
   auto pairOf = [&](const std::string& a, const std::string& b, double dist) {
-    test::SpherePair sp{m.linkIndex(a), m.linkIndex(b), {}, {}, 0.0};
+    test::SpherePair sp;  // centred at the link origins (the members' default: zero)
+    sp.link_a = m.linkIndex(a);
+    sp.link_b = m.linkIndex(b);
     const double gap = (model::pointPosition(m, md, sp.link_a, sp.c_a) - model::pointPosition(m, md, sp.link_b, sp.c_b)).norm();
     sp.radius = gap - dist;
     return test::makeContact(m, md, sp);
