@@ -80,11 +80,15 @@ struct YamlCtx {
 };
 
 double getDouble(const YamlCtx& c, const YAML::Node& n, const std::string& field) {
+  double v = 0;
   try {
-    return n.as<double>();
+    v = n.as<double>();
   } catch (const YAML::Exception&) {
     fail(c.file, c.where(n, field), "expected a number");
   }
+  // Finite and of robot size: coordinates beyond a kilometre are typos and overflow the bounds.
+  if (!std::isfinite(v) || std::abs(v) > 1e3) fail(c.file, c.where(n, field), "must be a finite number of at most 1000 in magnitude");
+  return v;
 }
 
 Vec3 getVec3(const YamlCtx& c, const YAML::Node& n, const std::string& field) {

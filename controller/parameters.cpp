@@ -46,7 +46,8 @@ class Reader {
 
   void onlyKeys(const YAML::Node& map, const std::string& path, std::initializer_list<const char*> keys) const {
     for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(join(path, "(key)"), "keys must be plain names" + at(kv.first));
+      const std::string k = kv.first.Scalar();
       bool ok = false;
       for (const char* allowed : keys) ok = ok || k == allowed;
       if (!ok) fail(join(path, k), "unknown parameter" + at(kv.first));
@@ -149,8 +150,8 @@ Config parse(const YAML::Node& root, const std::string& file) {
       if (!all) {
         if (!pr.IsSequence()) r.fail("collision.project", "must be 'all' or a list of [link_a, link_b] pairs");
         for (std::size_t i = 0; i < pr.size(); ++i) {
-          if (!pr[i].IsSequence() || pr[i].size() != 2)
-            r.fail("collision.project[" + std::to_string(i) + "]", "must be a pair [link_a, link_b]");
+          if (!pr[i].IsSequence() || pr[i].size() != 2 || !pr[i][0].IsScalar() || !pr[i][1].IsScalar())
+            r.fail("collision.project[" + std::to_string(i) + "]", "must be a pair [link_a, link_b] of link names");
           c.projected_links.emplace_back(pr[i][0].as<std::string>(), pr[i][1].as<std::string>());
         }
       }
@@ -158,6 +159,8 @@ Config parse(const YAML::Node& root, const std::string& file) {
     r.number(n, "collision", "F_max", c.potential.F_max, true);
     r.positive("collision.F_max", c.potential.F_max);
     r.number(n, "collision", "d0", c.potential.d0, true);
+    if (!std::isfinite(c.potential.F_max / (c.potential.d0 * c.potential.d0)))
+      r.fail("collision.d0", "F_max / d0^2 (the field's stiffness scale) overflows");
     r.positive("collision.d0", c.potential.d0);
     r.number(n, "collision", "zeta", c.zeta, true);
     r.nonNegative("collision.zeta", c.zeta);
@@ -237,6 +240,9 @@ Config parse(const YAML::Node& root, const std::string& file) {
         r.fail(field, "N'_max " + Reader::str(N) + " 1/m contradicts " + ref_field + " (N'_max " +
                           Reader::str(N_ref) + " 1/m)");
     };
+    if (!(std::isfinite(c.shaping.z2) && c.shaping.z2 > c.shaping.z1 && std::isfinite(maxSlope(c.shaping))))
+      r.fail(ref_field, "gives a transition interval [z1, z2] = [" + Reader::str(c.shaping.z1) + ", " + Reader::str(c.shaping.z2) +
+                            "] that is empty or infinite");
     agree(has_Np && ref_field != "transition.N_prime_max", Np, "transition.N_prime_max");
     agree(has_rate && ref_field != "transition.torque_rate", Np_rate, "transition.torque_rate");
     r.number(n, "transition", "sigma_lo", c.rank.sigma_lo, false);
@@ -312,7 +318,12 @@ Config loadConfigString(const std::string& yaml, const std::string& source_name)
   } catch (const YAML::ParserException& e) {
     throw ParameterError(source_name, "(syntax)", "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  return parse(root, source_name);
+  try {
+    return parse(root, source_name);
+  } catch (const YAML::Exception& e) {
+    // Safety net: a shape the reader did not expect is still reported as a parameter error.
+    throw ParameterError(source_name, "line " + std::to_string(e.mark.line + 1), "unexpected YAML: " + e.msg);
+  }
 }
 
 Config loadConfigFile(const std::string& path) {

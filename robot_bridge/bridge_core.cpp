@@ -9,7 +9,18 @@
 
 namespace tauguard::bridge {
 
+BridgeConfig readBridgeConfig(const std::string& path);
+
 BridgeConfig loadBridgeConfig(const std::string& path) {
+  try {
+    return readBridgeConfig(path);
+  } catch (const YAML::Exception& e) {
+    // Safety net: a shape the reader did not expect is still reported as a configuration error.
+    throw ConfigError(path, "line " + std::to_string(e.mark.line + 1), "unexpected YAML: " + e.msg);
+  }
+}
+
+BridgeConfig readBridgeConfig(const std::string& path) {
   YamlSection top = YamlSection::loadFile(path);
   YamlSection b = top.section("bridge");
   BridgeConfig c;

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs, as root with apt, every Debian 12 package tauguard needs to build, test and run.
 # Packages already present are left alone; nothing is downloaded from anywhere but apt.
+#   scripts/bootstrap.sh          what the build, the tests and the demo need
+#   scripts/bootstrap.sh --fuzz   also clang and its sanitizer runtime (scripts/fuzz.sh)
 set -euo pipefail
 
 PACKAGES=(
@@ -16,6 +18,13 @@ PACKAGES=(
   libbenchmark-dev
   gnuplot-nox
 )
+
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES+=(clang libclang-rt-14-dev)
+elif [ -n "${1:-}" ]; then
+  echo "usage: scripts/bootstrap.sh [--fuzz]" >&2
+  exit 2
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -37,6 +37,8 @@ class YamlSection {
   static YamlSection loadFile(const std::string& path) {
     try {
       return YamlSection(YAML::LoadFile(path), path, "");
+    } catch (const ConfigError&) {
+      throw;
     } catch (const YAML::BadFile&) {
       throw ConfigError(path, "(file)", "cannot open file");
     } catch (const YAML::ParserException& e) {
@@ -120,7 +122,8 @@ class YamlSection {
   void finish() const {
     if (!node_) return;
     for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) throw ConfigError(file_, field("(key)"), "keys must be plain names (line " + std::to_string(kv.first.Mark().line + 1) + ")");
+      const std::string& k = kv.first.Scalar();
       if (!seen_.count(k)) throw ConfigError(file_, field(k), "unknown key");
     }
   }

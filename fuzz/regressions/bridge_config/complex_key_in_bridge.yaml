@@ -1,0 +1,3 @@
+bridge:
+  period: 0.001
+  [x]: 1

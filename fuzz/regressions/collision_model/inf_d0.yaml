@@ -1,0 +1,4 @@
+reporting: {d0: .inf}
+volumes:
+  - {name: a, link: left_hand, type: sphere, radius: 0.05}
+  - {name: b, link: right_hand, type: sphere, radius: 0.05}

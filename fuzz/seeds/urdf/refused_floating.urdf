@@ -1,0 +1,5 @@
+<robot name="floating">
+  <link name="world"/>
+  <joint name="free" type="floating"><parent link="world"/><child link="body"/></joint>
+  <link name="body"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+</robot>
