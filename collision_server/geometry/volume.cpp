@@ -148,6 +148,8 @@ SsvResult swapped(const SsvResult& r) {
 
 }  // namespace
 
+constexpr double kPenetrationTolerance = 1e-6;  // [m]
+
 SsvResult fclVolumeDistance(const PlacedVolume& pa, const FclVolume& fa, const PlacedVolume& pb, const FclVolume& fb,
                             double distance_tolerance) {
   // Unsigned first (FCL's closed forms for sphere/capsule pairs are only used without
@@ -158,7 +160,11 @@ SsvResult fclVolumeDistance(const PlacedVolume& pa, const FclVolume& fa, const P
   fcl::DistanceResultd result;
   fcl::distance(fa.geometry.get(), Ta, fb.geometry.get(), Tb, request, result);
   if (result.min_distance <= 0.0) {
+    // EPA with a 1e-9 tolerance can run for minutes on some overlapping pairs (a capsule in a
+    // cylinder: fuzz/regressions; 0.5 s under ASan at 1e-6); a penetration depth to 1 um is plenty for a field of
+    // d0 = 0.1 m, and the law's force continues linearly below d = 0.
     request.enable_signed_distance = true;
+    request.distance_tolerance = std::max(distance_tolerance, kPenetrationTolerance);
     result.clear();
     fcl::distance(fa.geometry.get(), Ta, fb.geometry.get(), Tb, request, result);
   }
