@@ -8,6 +8,7 @@
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/validation.hpp"
 
 using namespace tauguard;
 
@@ -62,12 +63,7 @@ int main(int argc, char** argv) {
     std::uint64_t last_seq = 0;
     bool have_last = false;
     msg::JointState scratch;
-    auto validState = [&](const msg::JointState& st) {
-      if (static_cast<int>(st.n()) != model.nv) return false;
-      for (int k = 0; k < model.nv; ++k)
-        if (!std::isfinite(st.q()[static_cast<std::size_t>(k)])) return false;
-      return true;
-    };
+    auto validState = [&](const msg::JointState& st) { return node::validJointState(st, model.nv); };
     while (!node::stopRequested()) {
       state_reader.waitForData(std::chrono::milliseconds(100));
       // Every waiting state is validated; the newest valid one is answered (NaN/Inf/wrong

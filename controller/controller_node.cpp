@@ -11,6 +11,7 @@
 #include "services/common/paths.hpp"
 #include "services/model/urdf_loader.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/validation.hpp"
 
 using namespace tauguard;
 namespace tc = tauguard::controller;
@@ -98,12 +99,7 @@ int main(int argc, char** argv) {
                  scene ? scene->name : "none (task_target)", budget_us, max_age);
 
     msg::JointState state, scratch_state;
-    auto validState = [&](const msg::JointState& st) {
-      if (static_cast<int>(st.n()) != n) return false;
-      for (int k = 0; k < n; ++k)
-        if (!std::isfinite(st.q()[static_cast<std::size_t>(k)]) || !std::isfinite(st.dq()[static_cast<std::size_t>(k)])) return false;
-      return true;
-    };
+    auto validState = [&](const msg::JointState& st) { return node::validJointState(st, n); };
     msg::ContactPairs pairs_msg, incoming;
     bool have_pairs = false;
     msg::TaskTarget target_msg;
