@@ -54,65 +54,41 @@ class Reader {
     }
   }
 
-  /// Reads a number; absent -> false (if required: error).
+  /// Reads a scalar of type T; absent -> false (if required: error). \p expected names the
+  /// type in messages ("a number", "an integer", ...).
+  template <typename T>
+  bool scalar(const YAML::Node& map, const std::string& path, const std::string& key, T& out, bool required,
+              const char* expected) const {
+    const std::string field = join(path, key);
+    YAML::Node n = map ? map[key] : YAML::Node();
+    if (!n) {
+      if (required) fail(field, "missing required parameter");
+      return false;
+    }
+    if (!n.IsScalar()) fail(field, std::string("expected ") + expected + at(n));
+    try {
+      out = n.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(field, std::string("expected ") + expected + ", got '" + n.Scalar() + "'" + at(n));
+    }
+    return true;
+  }
+
+  /// Reads a finite number; absent -> false (if required: error).
   bool number(const YAML::Node& map, const std::string& path, const std::string& key, double& out,
               bool required) const {
-    const std::string field = join(path, key);
-    YAML::Node n = map ? map[key] : YAML::Node();
-    if (!n) {
-      if (required) fail(field, "missing required parameter");
-      return false;
-    }
-    if (!n.IsScalar()) fail(field, "expected a number" + at(n));
-    try {
-      out = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(field, "expected a number, got '" + n.Scalar() + "'" + at(n));
-    }
-    if (!std::isfinite(out)) fail(field, "must be finite" + at(n));
+    if (!scalar(map, path, key, out, required, "a number")) return false;
+    if (!std::isfinite(out)) fail(join(path, key), "must be finite" + at(map[key]));
     return true;
   }
-
   bool integer(const YAML::Node& map, const std::string& path, const std::string& key, int& out, bool required) const {
-    const std::string field = join(path, key);
-    YAML::Node n = map ? map[key] : YAML::Node();
-    if (!n) {
-      if (required) fail(field, "missing required parameter");
-      return false;
-    }
-    try {
-      out = n.as<int>();
-    } catch (const YAML::Exception&) {
-      fail(field, "expected an integer, got '" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "'" + at(n));
-    }
-    return true;
+    return scalar(map, path, key, out, required, "an integer");
   }
-
   bool boolean(const YAML::Node& map, const std::string& path, const std::string& key, bool& out, bool required) const {
-    const std::string field = join(path, key);
-    YAML::Node n = map ? map[key] : YAML::Node();
-    if (!n) {
-      if (required) fail(field, "missing required parameter");
-      return false;
-    }
-    try {
-      out = n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(field, "expected true or false, got '" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "'" + at(n));
-    }
-    return true;
+    return scalar(map, path, key, out, required, "true or false");
   }
-
   bool text(const YAML::Node& map, const std::string& path, const std::string& key, std::string& out, bool required) const {
-    const std::string field = join(path, key);
-    YAML::Node n = map ? map[key] : YAML::Node();
-    if (!n) {
-      if (required) fail(field, "missing required parameter");
-      return false;
-    }
-    if (!n.IsScalar()) fail(field, "expected a string" + at(n));
-    out = n.Scalar();
-    return true;
+    return scalar(map, path, key, out, required, "a string");
   }
 
   void positive(const std::string& field, double v) const {
