@@ -8,6 +8,7 @@
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/realtime.hpp"
 #include "services/node/validation.hpp"
 
 using namespace tauguard;
@@ -16,8 +17,10 @@ int main(int argc, char** argv) {
   constexpr const char* kUsage = "usage: tauguard_collision_server --robot <collision yaml | urdf | dir | name> [--log-level L] [DDS options]\n";
   std::string robot = "justin19", log_level;
   tauguard::dds::DdsOptions dds_options;
+  node::RealtimeOptions realtime;
   try {
     dds_options = tauguard::dds::ddsOptions(argc, argv);
+    realtime = node::realtimeOptions(argc, argv);
     ArgReader args(argc, argv);
     while (args.next()) {
       const std::string& a = args.arg();
@@ -29,7 +32,7 @@ int main(int argc, char** argv) {
                      "  --robot R      collision model: a *.collision.yaml, a URDF (its <collision> elements), a folder,\n"
                      "                 or a name in config/robots (default justin19)\n"
                      "  --log-level L  trace, debug, info, warn, error\n\n"
-                  << tauguard::dds::ddsOptionsHelp();
+                  << tauguard::dds::ddsOptionsHelp() << node::realtimeOptionsHelp();
         return 0;
       } else if (a == "--robot") robot = args.value();
       else if (a == "--log-level") log_level = args.value();
@@ -49,12 +52,16 @@ int main(int argc, char** argv) {
     spdlog::info("{}: {} DOF, {} volumes, {} checked pairs, reporting distance {:.3f} m, n_p {}", setup.collision_path.empty() ? setup.urdf_path : setup.collision_path,
                  model.nv, cm.volumes.size(), cm.pairs.size(), cm.options.reportingDistance(), cm.options.max_pairs);
 
+    node::applyRealtime(realtime);
+    spdlog::info("scheduling: {}", node::describeScheduling());
     tauguard::dds::Participant participant(dds_options, "collision_server");
     tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant, "joint_state");
     tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer(participant, "contact_pairs");
     node::LatencyReporter reporter(participant, "collision_server");
     latency::StageLatencies stages;
     const int st_query = stages.addStage("query");
+    // Time from the bridge's stamp to this take (CLOCK_MONOTONIC: meaningful on one host only).
+    const int st_state_age = stages.addStage("state_age");
     node::ReportCounters counters;
 
     msg::JointState state;
@@ -71,6 +78,7 @@ int main(int argc, char** argv) {
       const std::uint64_t received_before = state_reader.received();
       if (state_reader.takeLatestValid(state, scratch, validState, counters.samples_invalid)) {
         counters.samples_received += state_reader.received() - received_before;
+        stages.record(st_state_age, node::monotonicNs() - state.header().stamp_ns());
         for (int k = 0; k < model.nv; ++k) q[k] = state.q()[static_cast<std::size_t>(k)];
         if (have_last && state.header().seq() > last_seq + 1) counters.samples_lost += state.header().seq() - last_seq - 1;
         last_seq = state.header().seq();

@@ -11,6 +11,7 @@
 #include "services/common/paths.hpp"
 #include "services/model/urdf_loader.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/realtime.hpp"
 #include "services/node/validation.hpp"
 
 using namespace tauguard;
@@ -44,13 +45,15 @@ int main(int argc, char** argv) {
   double period = 0.001, budget_us = 400, lock_damping = 2.0;
   int max_age = 5, status_every = 10;
   tauguard::dds::DdsOptions dds_options;
+  node::RealtimeOptions realtime;
   try {
     dds_options = tauguard::dds::ddsOptions(argc, argv);
+    realtime = node::realtimeOptions(argc, argv);
     ArgReader args(argc, argv);
     while (args.next()) {
       const std::string& a = args.arg();
       if (args.isHelp()) {
-        std::cout << kUsage << "\n" << kHelp << "\n" << tauguard::dds::ddsOptionsHelp();
+        std::cout << kUsage << "\n" << kHelp << "\n" << tauguard::dds::ddsOptionsHelp() << node::realtimeOptionsHelp();
         return 0;
       } else if (a == "--robot") robot = args.value();
       else if (a == "--config") config_path = args.value();
@@ -83,6 +86,8 @@ int main(int argc, char** argv) {
     spdlog::info("parameters {}", config_path);
     tc::ControllerCore core(model, config, scene ? &*scene : nullptr, period, lock_damping);
     const int n = model.nv;
+    node::applyRealtime(realtime);
+    spdlog::info("scheduling: {}", node::describeScheduling());
 
     tauguard::dds::Participant participant(dds_options, "controller");
     tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant, "joint_state");
@@ -94,6 +99,10 @@ int main(int argc, char** argv) {
     latency::StageLatencies stages;
     const int st_step = stages.addStage("step");
     const int st_wait = stages.addStage("pairs_wait");
+    // Times from the bridge's stamp of state k to taking it and to having its contact pairs
+    // (CLOCK_MONOTONIC: meaningful when bridge and controller share a host).
+    const int st_state_age = stages.addStage("state_age");
+    const int st_pairs_age = stages.addStage("pairs_age");
     node::ReportCounters counters;
     spdlog::info("{} DOF, {}, scene {}, contact budget {} us, max age {}", n, lockstep ? "lockstep" : "real time",
                  scene ? scene->name : "none (task_target)", budget_us, max_age);
@@ -162,6 +171,7 @@ int main(int argc, char** argv) {
         qd[k] = state.dq()[static_cast<std::size_t>(k)];
       }
       const std::uint64_t seq = state.header().seq();
+      stages.record(st_state_age, node::monotonicNs() - state.header().stamp_ns());
 
       // Contact pairs of this state, within the budget.
       const std::int64_t wait_start = node::monotonicNs();
@@ -174,6 +184,7 @@ int main(int argc, char** argv) {
         takePairs();
       }
       stages.record(st_wait, node::monotonicNs() - wait_start);
+      if (have_pairs && pairs_msg.header().seq() == seq) stages.record(st_pairs_age, node::monotonicNs() - state.header().stamp_ns());
 
       tc::Contacts contacts = tc::Contacts::None;
       tc::ContactReport report;

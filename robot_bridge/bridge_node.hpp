@@ -12,6 +12,7 @@
 #include "robot_interface.hpp"
 #include "services/dds/participant.hpp"
 #include "services/model/model.hpp"
+#include "services/node/realtime.hpp"
 
 namespace tauguard::bridge {
 
@@ -26,6 +27,7 @@ struct BridgeNodeOptions {
   long steps = -1;
   int wait_subscribers = 0;
   dds::DdsOptions dds;
+  node::RealtimeOptions realtime;
   /// Backend-specific options the caller parses: name -> value (e.g. --udp-port).
   std::vector<std::pair<std::string, std::string>> extra;
 };

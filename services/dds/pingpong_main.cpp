@@ -12,6 +12,7 @@
 #include "services/dds/endpoints.hpp"
 #include "services/latency/latency_histogram.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/realtime.hpp"
 
 using namespace tauguard;
 
@@ -21,8 +22,10 @@ int main(int argc, char** argv) {
   long count = 10000;
   double period = 0.001;
   tauguard::dds::DdsOptions o;
+  tauguard::node::RealtimeOptions realtime;
   try {
     o = tauguard::dds::ddsOptions(argc, argv);
+    realtime = node::realtimeOptions(argc, argv);
     ArgReader args(argc, argv);
     while (args.next()) {
       const std::string& a = args.arg();
@@ -30,7 +33,7 @@ int main(int argc, char** argv) {
         std::cout << kUsage
                   << "Raw Fast DDS round trip with the control streams' QoS and message sizes (the latency\n"
                      "benchmark's baseline). ping prints {count, lost, p50_us, p99_us, max_us} as JSON.\n\n"
-                  << tauguard::dds::ddsOptionsHelp();
+                  << tauguard::dds::ddsOptionsHelp() << node::realtimeOptionsHelp();
         return 0;
       } else if (a == "--role") role = args.value();
       else if (a == "--count") count = args.whole();
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
   }
   try {
     node::installStopHandlers();
+    node::applyRealtime(realtime);
     tauguard::dds::Participant participant(o, "pingpong_" + role);
     msg::JointState ping;
     msg::TorqueCommand pong;
