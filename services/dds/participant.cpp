@@ -1,9 +1,14 @@
 #include "participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastrtps/config.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <vector>
 
 #include "services/common/paths.hpp"
@@ -25,6 +30,8 @@ DdsOptions ddsOptions(int& argc, char** argv) {
   if (const char* e = std::getenv("TAUGUARD_DOMAIN_ID"); e && *e) o.domain_id = parseDomain(e, "TAUGUARD_DOMAIN_ID");
   if (const char* e = std::getenv("TAUGUARD_DDS_PROFILES"); e && *e) o.profiles_file = e;
   if (const char* e = std::getenv("TAUGUARD_PARTICIPANT_PROFILE"); e && *e) o.participant_profile = e;
+  if (const char* e = std::getenv("TAUGUARD_SECURITY_DIR"); e && *e) o.security_dir = e;
+  if (const char* e = std::getenv("TAUGUARD_SECURITY_IDENTITY"); e && *e) o.security_identity = e;
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
@@ -35,6 +42,8 @@ DdsOptions ddsOptions(int& argc, char** argv) {
     if (a == "--domain") o.domain_id = parseDomain(value("--domain"), "--domain");
     else if (a == "--profiles") o.profiles_file = value("--profiles");
     else if (a == "--participant-profile") o.participant_profile = value("--participant-profile");
+    else if (a == "--security") o.security_dir = value("--security");
+    else if (a == "--security-identity") o.security_identity = value("--security-identity");
     else rest.push_back(argv[i]);
   }
   for (std::size_t i = 0; i < rest.size(); ++i) argv[i] = rest[i];
@@ -47,17 +56,97 @@ const char* ddsOptionsHelp() {
          "  --domain N                   DDS domain id (TAUGUARD_DOMAIN_ID, default 0)\n"
          "  --profiles FILE              Fast DDS XML profiles (TAUGUARD_DDS_PROFILES, default config/dds_profiles.xml)\n"
          "  --participant-profile NAME   participant profile (TAUGUARD_PARTICIPANT_PROFILE, default tauguard_local:\n"
-         "                               loopback + shared memory; tauguard_network for several hosts)\n";
+         "                               loopback + shared memory; tauguard_network for several hosts)\n"
+         "  --security DIR               DDS Security on (TAUGUARD_SECURITY_DIR): authentication, access control and\n"
+         "                               encryption with the credentials scripts/make_security.sh DIR wrote\n"
+         "  --security-identity NAME     identity in DIR (TAUGUARD_SECURITY_IDENTITY, default: the process name)\n";
+}
+
+namespace {
+
+bool validIdentity(const std::string& name) {
+  if (name.empty()) return false;
+  for (const char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
+  return true;
+}
+
+/// Sets (replaces or appends) one property of the participant QoS.
+void setProperty(DomainParticipantQos& qos, const std::string& name, const std::string& value) {
+  for (auto& p : qos.properties().properties())
+    if (p.name() == name) {
+      p.value() = value;
+      return;
+    }
+  qos.properties().properties().emplace_back(name, value);
+}
+
+}  // namespace
+
+SecurityFiles securityFiles(const std::string& dir, const std::string& identity) {
+  namespace fs = std::filesystem;
+  if (!validIdentity(identity))
+    throw DdsError("DDS Security: identity '" + identity + "' is not a name (letters, digits, _ and - only)");
+  std::error_code ec;
+  const fs::path root = fs::absolute(dir, ec);
+  if (ec || !fs::is_directory(root))
+    throw DdsError("DDS Security: " + dir + ": no such credentials folder (generate it with scripts/make_security.sh " + dir + ")");
+  if (!fs::is_directory(root / identity))
+    throw DdsError("DDS Security: no identity '" + identity + "' in " + root.string() + " (" + (root / identity).string() +
+                   " is missing; scripts/make_security.sh makes one per config/security/permissions/<name>.xml; "
+                   "--security-identity NAME chooses another)");
+  auto file = [&](const fs::path& p) {
+    std::ifstream in(p);
+    if (!fs::is_regular_file(p) || !in)
+      throw DdsError("DDS Security: " + p.string() + ": " + (fs::exists(p) ? "cannot be read" : "missing") + " (identity '" + identity +
+                     "'; scripts/make_security.sh " + root.string() + " writes it)");
+    return p.string();
+  };
+  SecurityFiles f;
+  f.identity_ca = file(root / "identity_ca.pem");
+  f.permissions_ca = file(root / "permissions_ca.pem");
+  f.governance = file(root / "governance.p7s");
+  f.certificate = file(root / identity / "cert.pem");
+  f.private_key = file(root / identity / "key.pem");
+  f.permissions = file(root / identity / "permissions.p7s");
+  return f;
 }
 
 Participant::Participant(const DdsOptions& options, const std::string& process_name) : options_(options), name_(process_name) {
   auto* factory = DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(options.profiles_file) != ReturnCode_t::RETCODE_OK)
     throw DdsError(options.profiles_file + ": cannot load Fast DDS XML profiles (missing file or invalid XML; Fast DDS logs the reason)");
-  participant_ = factory->create_participant_with_profile(static_cast<DomainId_t>(options.domain_id), options.participant_profile);
-  if (!participant_)
-    throw DdsError("create participant: profile '" + options.participant_profile + "' in " + options.profiles_file +
-                   " on domain " + std::to_string(options.domain_id) + " failed");
+  DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("create participant: no participant profile '" + options.participant_profile + "' in " + options.profiles_file);
+  if (!options.security_dir.empty()) {
+#if HAVE_SECURITY
+    identity_ = options.security_identity.empty() ? process_name : options.security_identity;
+    const SecurityFiles f = securityFiles(options.security_dir, identity_);
+    const std::string auth = "dds.sec.auth.builtin.PKI-DH.", access = "dds.sec.access.builtin.Access-Permissions.";
+    setProperty(qos, "dds.sec.auth.plugin", "builtin.PKI-DH");
+    setProperty(qos, auth + "identity_ca", "file://" + f.identity_ca);
+    setProperty(qos, auth + "identity_certificate", "file://" + f.certificate);
+    setProperty(qos, auth + "private_key", "file://" + f.private_key);
+    setProperty(qos, "dds.sec.access.plugin", "builtin.Access-Permissions");
+    setProperty(qos, access + "permissions_ca", "file://" + f.permissions_ca);
+    setProperty(qos, access + "governance", "file://" + f.governance);
+    setProperty(qos, access + "permissions", "file://" + f.permissions);
+    setProperty(qos, "dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+#else
+    throw DdsError("DDS Security requested (" + options.security_dir + ") but this Fast DDS was built without security (-DSECURITY=ON)");
+#endif
+  }
+  participant_ = factory->create_participant(static_cast<DomainId_t>(options.domain_id), qos);
+  if (!participant_) {
+    std::string what = "create participant: profile '" + options.participant_profile + "' in " + options.profiles_file + " on domain " +
+                       std::to_string(options.domain_id) + " failed";
+    if (!identity_.empty())
+      what += " with DDS Security identity '" + identity_ + "' from " + options.security_dir +
+              " (Fast DDS logs the reason: a certificate not from the identity CA, a document not signed by the permissions CA, a"
+              " permissions subject that is not the certificate's, or no grant for this domain)";
+    throw DdsError(what);
+  }
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   if (!publisher_) throw DdsError("create publisher failed");
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
