@@ -17,6 +17,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   gnuplot-nox
+  openssl  # scripts/make_security.sh (DDS Security credentials; the security tests run it)
 )
 
 if [ "${1:-}" = "--fuzz" ]; then

@@ -1,0 +1,27 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- pingpong_ping: the latency benchmark's raw ping-pong, ping side.
+     Template: scripts/make_security.sh fills in the subject and validity and signs it
+     with the permissions CA. Default DENY: whatever is not listed is refused. -->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name="pingpong_ping">
+      <subject_name>@SUBJECT@</subject_name>
+      <validity><not_before>@NOT_BEFORE@</not_before><not_after>@NOT_AFTER@</not_after></validity>
+      <allow_rule>
+        <domains><id_range><min>0</min><max>232</max></id_range></domains>
+        <publish>
+          <topics>
+            <topic>bench_ping</topic>
+          </topics>
+        </publish>
+        <subscribe>
+          <topics>
+            <topic>bench_pong</topic>
+          </topics>
+        </subscribe>
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>

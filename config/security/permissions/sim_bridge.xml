@@ -1,0 +1,29 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- sim_bridge: the simulated robot. Publishes the robot's state and description, receives torques.
+     Template: scripts/make_security.sh fills in the subject and validity and signs it
+     with the permissions CA. Default DENY: whatever is not listed is refused. -->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name="sim_bridge">
+      <subject_name>@SUBJECT@</subject_name>
+      <validity><not_before>@NOT_BEFORE@</not_before><not_after>@NOT_AFTER@</not_after></validity>
+      <allow_rule>
+        <domains><id_range><min>0</min><max>232</max></id_range></domains>
+        <publish>
+          <topics>
+            <topic>joint_state</topic>
+            <topic>robot_description</topic>
+            <topic>latency_report</topic>
+          </topics>
+        </publish>
+        <subscribe>
+          <topics>
+            <topic>torque_command</topic>
+          </topics>
+        </subscribe>
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>
