@@ -1,3 +1,4 @@
 add_subdirectory(model)
 add_subdirectory(cli)
 add_subdirectory(system)
+add_subdirectory(security)

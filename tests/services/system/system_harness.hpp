@@ -80,10 +80,9 @@ class System {
 /// Records every sample of the control streams (deep, non-data-sharing readers) on a thread.
 class Recorder {
  public:
-  explicit Recorder(int domain) {
-    dds::DdsOptions o;
-    o.domain_id = domain;
-    o.profiles_file = source("config/dds_profiles.xml");
+  explicit Recorder(int domain) : Recorder(options(domain)) {}
+  /// With other DDS options (e.g. DDS Security credentials, tests/services/security/).
+  explicit Recorder(const dds::DdsOptions& o) {
     participant_ = std::make_unique<dds::Participant>(o, "test_recorder");
     states_ = std::make_unique<dds::Reader<msg::JointState, msg::JointStatePubSubType>>(*participant_, "joint_state", "recorder.joint_state");
     pairs_ = std::make_unique<dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType>>(*participant_, "contact_pairs", "recorder.contact_pairs");
@@ -96,6 +95,18 @@ class Recorder {
     thread_.join();
   }
   dds::Participant& participant() { return *participant_; }
+  /// The recorder's default DDS options on \p domain.
+  static dds::DdsOptions options(int domain) {
+    dds::DdsOptions o;
+    o.domain_id = domain;
+    o.profiles_file = source("config/dds_profiles.xml");
+    return o;
+  }
+  /// Waits until the contact_pairs and torque_command readers matched a writer each (a
+  /// discovery wait before the run starts).
+  bool waitForPairsAndCommandWriters(std::chrono::seconds timeout) {
+    return pairs_->waitForMatched(1, timeout) && commands_->waitForMatched(1, timeout);
+  }
 
   // Snapshots (copied under the lock).
   std::map<std::uint64_t, msg::JointState> states() { std::lock_guard<std::mutex> l(m_); return states_map_; }
