@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
     std::uint64_t cycles = 0, pairs_invalid = 0;
     bool warned_coverage = false;
     tc::Contacts last_contacts = tc::Contacts::Fresh;
+    std::uint64_t session = 0;  // bridge_id of the newest state: pairs of other sessions are not used
 
     auto takePairs = [&]() {
       while (pairs_reader.take(incoming)) {
@@ -135,7 +136,9 @@ int main(int argc, char** argv) {
           ++counters.samples_invalid;
           continue;
         }
-        if (!have_pairs || incoming.header().seq() >= pairs_msg.header().seq()) {
+        const bool same_session = have_pairs && incoming.header().bridge_id() == pairs_msg.header().bridge_id();
+        if (!have_pairs || (same_session && incoming.header().seq() >= pairs_msg.header().seq()) ||
+            (!same_session && incoming.header().bridge_id() == session)) {
           pairs_msg = incoming;
           have_pairs = true;
         }
@@ -171,24 +174,30 @@ int main(int argc, char** argv) {
         qd[k] = state.dq()[static_cast<std::size_t>(k)];
       }
       const std::uint64_t seq = state.header().seq();
+      if (state.header().bridge_id() != session) {
+        if (session != 0) spdlog::warn("state {}: a new bridge session (the bridge restarted); contact pairs of the old one are dropped", seq);
+        session = state.header().bridge_id();
+      }
       stages.record(st_state_age, node::monotonicNs() - state.header().stamp_ns());
 
       // Contact pairs of this state, within the budget.
       const std::int64_t wait_start = node::monotonicNs();
       const std::int64_t budget_ns = lockstep ? 2'000'000'000 : static_cast<std::int64_t>(budget_us * 1e3);
       takePairs();
-      while (!(have_pairs && pairs_msg.header().seq() >= seq) && !node::stopRequested()) {
+      auto havePairsOf = [&](std::uint64_t s) { return have_pairs && pairs_msg.header().bridge_id() == session && pairs_msg.header().seq() >= s; };
+      while (!havePairsOf(seq) && !node::stopRequested()) {
         const std::int64_t left = wait_start + budget_ns - node::monotonicNs();
         if (left <= 0) break;
         pairs_reader.waitForData(std::chrono::nanoseconds(left));
         takePairs();
       }
       stages.record(st_wait, node::monotonicNs() - wait_start);
-      if (have_pairs && pairs_msg.header().seq() == seq) stages.record(st_pairs_age, node::monotonicNs() - state.header().stamp_ns());
+      if (havePairsOf(seq) && pairs_msg.header().seq() == seq) stages.record(st_pairs_age, node::monotonicNs() - state.header().stamp_ns());
 
       tc::Contacts contacts = tc::Contacts::None;
       tc::ContactReport report;
-      if (have_pairs && pairs_msg.header().seq() <= seq && pairs_msg.header().seq() + static_cast<std::uint64_t>(max_age) >= seq) {
+      if (have_pairs && pairs_msg.header().bridge_id() == session && pairs_msg.header().seq() <= seq &&
+          pairs_msg.header().seq() + static_cast<std::uint64_t>(max_age) >= seq) {
         contacts = pairs_msg.header().seq() == seq ? tc::Contacts::Fresh : tc::Contacts::Aged;
         const int np = static_cast<int>(pairs_msg.n());
         for (int p = 0; p < np; ++p) {

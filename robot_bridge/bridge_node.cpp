@@ -117,7 +117,8 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
     msg::TorqueCommand command;
     state.n(static_cast<std::uint32_t>(n));
     std::random_device rd;
-    state.bridge_id((static_cast<std::uint64_t>(rd()) << 32) | rd());
+    const std::uint64_t bridge_id = (static_cast<std::uint64_t>(rd()) << 32) | rd();
+    state.header().bridge_id(bridge_id);
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(config.period * 1e9));
     auto next_wake = std::chrono::steady_clock::now();
     BridgeMode last_mode = core.mode();
@@ -132,7 +133,12 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
           ++counters.samples_invalid;  // NaN/Inf/wrong size: dropped, never applied
           continue;
         }
-        if (command.header().seq() > seq) continue;  // answers a state this run has not sent
+        // Answers a state this bridge has not sent: a previous bridge's (a restart), or one
+        // ahead of this cycle. Not applied.
+        if (command.header().bridge_id() != bridge_id || command.header().seq() > seq) {
+          ++counters.samples_foreign;
+          continue;
+        }
         const std::int64_t e2e = node::monotonicNs() - command.header().stamp_ns();
         stages.record(st_e2e, e2e);
         stages.record(st_e2e_all, e2e);

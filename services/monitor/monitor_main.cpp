@@ -28,10 +28,11 @@ const char* bridgeModeName(int m) { return m == 0 ? "running" : m == 1 ? "SAFE" 
 struct TopicRate {
   std::uint64_t count = 0, last_count = 0;
   double rate = 0;
-  std::uint64_t last_seq = 0, gaps = 0;
+  std::uint64_t last_seq = 0, gaps = 0, restarts = 0;
   bool seen = false;
   void sample(std::uint64_t seq) {
     if (seen && seq > last_seq + 1) gaps += seq - last_seq - 1;
+    if (seen && seq < last_seq) ++restarts;  // the bridge restarted (seq starts again at 0)
     seen = true;
     last_seq = seq;
     ++count;
@@ -60,7 +61,10 @@ int main(int argc, char** argv) {
                      "latency_report: state stamp -> command received, on the bridge's clock), per-process stage\n"
                      "latencies p50/p99/max, deadline misses, dropped/invalid samples, active pairs, minimum distance\n"
                      "and controller mode, refreshed once a second.\n"
-                     "  --json        one JSON object per second (keys: t, rates, gaps, processes, controller, bridge)\n"
+                     "A process whose latency_report is older than 2.5 s is shown SILENT (\"silent\": true in JSON):\n"
+                     "that is how an outage of a process shows; a bridge restart shows in \"restarts\" (seq back to 0).\n"
+                     "  --json        one JSON object per second (keys: t, rates, gaps, restarts, bridge_mode, processes\n"
+                     "                [process, report_age_s, silent, counters, stages], controller)\n"
                      "  --csv FILE    record every controller_status sample (t_s, seq, min_distance, n_pairs, a_1..a_3,\n"
                      "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode)\n"
                      "  --duration S  stop after S seconds (default: until SIGINT/SIGTERM)\n\n"
@@ -100,6 +104,8 @@ int main(int argc, char** argv) {
     msg::LatencyReport lr;
     TopicRate r_state, r_command, r_pairs, r_status;
     std::map<std::string, msg::LatencyReport> last_report;
+    std::map<std::string, std::int64_t> last_report_ns;  // when each process last reported (local clock)
+    constexpr double kSilentAfterS = 2.5;                 // reports come at 1 Hz
     bool have_status = false;
     int bridge_mode = -1;
     const std::int64_t start = node::monotonicNs();
@@ -122,7 +128,10 @@ int main(int argc, char** argv) {
               << int(cs.mode()) << '\n';
         }
       }
-      while (reports.take(lr)) last_report[std::string(lr.process().data())] = lr;
+      while (reports.take(lr)) {
+        last_report[std::string(lr.process().data())] = lr;
+        last_report_ns[std::string(lr.process().data())] = node::monotonicNs();
+      }
 
       const std::int64_t now = node::monotonicNs();
       if (now < next_print) continue;
@@ -137,14 +146,19 @@ int main(int argc, char** argv) {
         w.key("contact_pairs").value(r_pairs.rate).key("controller_status").value(r_status.rate).endObject();
         w.key("gaps").beginObject().key("joint_state").value(r_state.gaps).key("torque_command").value(r_command.gaps);
         w.key("contact_pairs").value(r_pairs.gaps).endObject();
+        w.key("restarts").beginObject().key("joint_state").value(r_state.restarts).key("torque_command").value(r_command.restarts);
+        w.key("contact_pairs").value(r_pairs.restarts).endObject();
         w.key("bridge_mode").value(bridge_mode < 0 ? "unknown" : bridgeModeName(bridge_mode));
         w.key("processes").beginArray();
         for (const auto& [name, rep] : last_report) {
+          const double age = static_cast<double>(now - last_report_ns[name]) * 1e-9;
           w.beginObject().key("process").value(name).key("mode").value(static_cast<int>(rep.mode()));
+          w.key("report_age_s").value(age).key("silent").value(age > kSilentAfterS);
           w.key("deadline_missed_requested").value(static_cast<long>(rep.deadline_missed_requested()));
           w.key("deadline_missed_offered").value(static_cast<long>(rep.deadline_missed_offered()));
           w.key("samples_invalid").value(static_cast<long>(rep.samples_invalid()));
           w.key("samples_lost").value(static_cast<long>(rep.samples_lost()));
+          w.key("samples_foreign").value(static_cast<long>(rep.samples_foreign()));
           w.key("cycles").value(static_cast<long>(rep.cycles())).key("overruns").value(static_cast<long>(rep.overruns()));
           w.key("stages").beginArray();
           for (std::size_t s = 0; s < rep.n_stages(); ++s) {
@@ -166,7 +180,9 @@ int main(int argc, char** argv) {
                     r_state.rate, r_command.rate, r_pairs.rate, r_status.rate, static_cast<unsigned long>(r_state.gaps),
                     static_cast<unsigned long>(r_command.gaps), bridge_mode < 0 ? "?" : bridgeModeName(bridge_mode));
         std::printf("  %-18s %-8s %9s %9s %9s %8s %8s %8s %8s\n", "process", "stage", "p50[us]", "p99[us]", "max[us]", "dl-miss", "invalid", "lost", "overrun");
-        for (const auto& [name, rep] : last_report)
+        for (const auto& [name, rep] : last_report) {
+          const double age = static_cast<double>(now - last_report_ns[name]) * 1e-9;
+          if (age > kSilentAfterS) std::printf("  %-18s SILENT: no latency_report for %.1f s (the values below are its last)\n", name.c_str(), age);
           for (std::size_t s = 0; s < std::max<std::size_t>(rep.n_stages(), 1); ++s) {
             const bool has = s < rep.n_stages();
             std::printf("  %-18s %-8s %9.1f %9.1f %9.1f %8lu %8lu %8lu %8lu\n", s ? "" : name.c_str(), has ? rep.stages()[s].name().data() : "-",
@@ -175,6 +191,7 @@ int main(int argc, char** argv) {
                         static_cast<unsigned long>(rep.samples_invalid()), static_cast<unsigned long>(rep.samples_lost()),
                         static_cast<unsigned long>(rep.overruns()));
           }
+        }
         if (have_status)
           std::printf("  controller: %u pairs, min distance %.4f m, r_sec %.3f, contacts %s, mode %s\n", cs.n_pairs(), cs.min_distance(), cs.r_sec(),
                       contactsName(cs.contacts()), cs.mode() ? "classical" : "shaped");

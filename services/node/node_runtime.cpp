@@ -71,6 +71,7 @@ bool LatencyReporter::maybePublish(std::int64_t now_ns, latency::StageLatencies&
   report_.samples_invalid(c.samples_invalid);
   report_.samples_received(c.samples_received);
   report_.samples_lost(c.samples_lost);
+  report_.samples_foreign(c.samples_foreign);
   report_.cycles(c.cycles);
   report_.overruns(c.overruns);
   report_.mode(c.mode);

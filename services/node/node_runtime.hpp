@@ -35,6 +35,7 @@ void setupLogging(const std::string& process, const std::string& level);
 struct ReportCounters {
   std::uint64_t deadline_missed_requested = 0, deadline_missed_offered = 0;
   std::uint64_t samples_invalid = 0, samples_received = 0, samples_lost = 0;
+  std::uint64_t samples_foreign = 0;  ///< valid, but answering another bridge session's state
   std::uint64_t cycles = 0, overruns = 0;
   std::uint8_t mode = 0;
 };
