@@ -52,10 +52,14 @@ class System {
     std::filesystem::remove_all(dir_, ec);
   }
   int domain() const { return domain_; }
+  /// Processes named \p name are started under \p words (its first word an absolute path),
+  /// e.g. {"/usr/sbin/ip", "netns", "exec", NS} to run them in network namespace NS.
+  void prefix(const std::string& name, std::vector<std::string> words) { prefixes_[name] = std::move(words); }
   /// Starts tauguard_<name> with \p args (the domain is appended); returns its index.
   std::size_t start(const std::string& name, std::vector<std::string> args, const std::string& log_name = "") {
     args.insert(args.begin(), binary(name));
     args.insert(args.end(), {"--domain", std::to_string(domain_)});
+    if (auto p = prefixes_.find(name); p != prefixes_.end()) args.insert(args.begin(), p->second.begin(), p->second.end());
     const std::string log = (dir_ / ((log_name.empty() ? name : log_name) + ".log")).string();
     children_.push_back(node::spawnProcess(name, args, log));
     return children_.size() - 1;
@@ -75,6 +79,7 @@ class System {
   int domain_;
   std::filesystem::path dir_;
   std::vector<node::ChildProcess> children_;
+  std::map<std::string, std::vector<std::string>> prefixes_;
 };
 
 /// Records every sample of the control streams (deep, non-data-sharing readers) on a thread.
