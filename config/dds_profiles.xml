@@ -27,6 +27,11 @@
         <transport_id>tauguard_udp</transport_id>
         <type>UDPv4</type>
       </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>tauguard_udp_deep</transport_id>
+        <type>UDPv4</type>
+        <receiveBufferSize>4194304</receiveBufferSize>
+      </transport_descriptor>
     </transport_descriptors>
 
     <participant profile_name="tauguard_local" is_default_profile="true">
@@ -52,6 +57,19 @@
       <rtps>
         <userTransports>
           <transport_id>tauguard_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- As tauguard_network, with 4 MB socket receive buffers (the kernel caps them at
+         net.core.rmem_max): for a recorder that may be descheduled for a while on a loaded
+         machine (the network-namespace tests' recorder), so that it loses nothing the network
+         delivered. The control processes keep tauguard_network. -->
+    <participant profile_name="tauguard_network_recorder">
+      <rtps>
+        <userTransports>
+          <transport_id>tauguard_udp_deep</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
