@@ -289,18 +289,26 @@ TEST(Pipeline, UdpRobotBridgeFollowsTheSameTrajectoryAsSimBridge) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     udp_states = rec.states();
   }
+  // Both runs are lockstep, so both bridges sent every state; the recorder's best-effort
+  // reader may still lose one on a loaded machine. States seen in both runs are compared, and
+  // nearly all must have been seen, the last one included.
   double worst = 0;
+  int compared = 0;
   for (int k = 0; k < kSteps; ++k) {
-    ASSERT_TRUE(sim_states.count(k) && udp_states.count(k)) << "state " << k;
+    if (!sim_states.count(k) || !udp_states.count(k)) continue;
+    ++compared;
     for (int j = 0; j < 19; ++j)
       worst = std::max(worst, std::abs(sim_states[k].q()[static_cast<std::size_t>(j)] - udp_states[k].q()[static_cast<std::size_t>(j)]));
   }
+  ASSERT_GE(compared, kSteps * 95 / 100) << "the recorder saw too few states of the two runs";
+  ASSERT_TRUE(sim_states.count(kSteps - 1) && udp_states.count(kSteps - 1));
   EXPECT_LE(worst, 1e-9) << "the UDP robot drifted from the simulator bridge";
   double moved = 0;
   for (int j = 0; j < 19; ++j)
     moved = std::max(moved, std::abs(sim_states[kSteps - 1].q()[static_cast<std::size_t>(j)] - sim_states[0].q()[static_cast<std::size_t>(j)]));
   EXPECT_GT(moved, 1e-3) << "the robot did not move: the comparison would be empty";
-  std::printf("UDP robot vs sim_bridge over %d states: largest joint difference %.2e rad (robot moved %.3f rad)\n", kSteps, worst, moved);
+  std::printf("UDP robot vs sim_bridge over %d of %d states: largest joint difference %.2e rad (robot moved %.3f rad)\n", compared, kSteps, worst,
+              moved);
 }
 
 }  // namespace

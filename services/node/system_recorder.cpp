@@ -1,0 +1,109 @@
+#include "system_recorder.hpp"
+
+#include <cmath>
+
+namespace tauguard::node {
+
+SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t joints, RecordedStreams streams) : joints_(joints) {
+  using namespace tauguard::msg;
+  if (streams.joint_state) states_ = std::make_unique<dds::Reader<JointState, JointStatePubSubType>>(participant, "joint_state", "recorder.joint_state");
+  if (streams.contact_pairs)
+    pairs_ = std::make_unique<dds::Reader<ContactPairs, ContactPairsPubSubType>>(participant, "contact_pairs", "recorder.contact_pairs");
+  if (streams.torque_command)
+    commands_ = std::make_unique<dds::Reader<TorqueCommand, TorqueCommandPubSubType>>(participant, "torque_command", "recorder.torque_command");
+  if (streams.controller_status)
+    statuses_ = std::make_unique<dds::Reader<ControllerStatus, ControllerStatusPubSubType>>(participant, "controller_status", "recorder.controller_status");
+  if (streams.latency_report) reports_reader_ = std::make_unique<dds::Reader<LatencyReport, LatencyReportPubSubType>>(participant, "latency_report");
+  thread_ = std::thread([this] { run(); });
+}
+
+SystemRecorder::~SystemRecorder() {
+  stop_ = true;
+  if (states_) states_->wake();
+  thread_.join();
+}
+
+bool SystemRecorder::systemSample(const std::array<double, 64>& values, std::uint32_t n) const {
+  if (n != joints_ || n > values.size()) return false;
+  for (std::uint32_t k = 0; k < n; ++k)
+    if (!std::isfinite(values[k])) return false;
+  return true;
+}
+
+RecordedSession& SystemRecorder::session(std::uint64_t bridge_id) {
+  for (auto it = sessions_.rbegin(); it != sessions_.rend(); ++it)
+    if (it->bridge_id == bridge_id) return *it;
+  sessions_.emplace_back();
+  sessions_.back().bridge_id = bridge_id;
+  return sessions_.back();
+}
+
+void SystemRecorder::run() {
+  msg::JointState js;
+  msg::ContactPairs cp;
+  msg::TorqueCommand tc;
+  msg::ControllerStatus cs;
+  msg::LatencyReport lr;
+  while (!stop_) {
+    if (states_) states_->waitForData(std::chrono::milliseconds(1));
+    else std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (states_)
+        while (states_->take(js)) {
+          if (systemSample(js.q(), js.n()) && systemSample(js.dq(), js.n()) && systemSample(js.tau_measured(), js.n()))
+            session(js.header().bridge_id()).states.emplace(js.header().seq(), js);
+          else
+            ++rejected_states_;
+        }
+      if (pairs_)
+        while (pairs_->take(cp)) session(cp.header().bridge_id()).pairs.emplace(cp.header().seq(), cp);
+      if (commands_)
+        while (commands_->take(tc)) {
+          if (systemSample(tc.tau(), tc.n())) session(tc.header().bridge_id()).commands.emplace(tc.header().seq(), tc);
+          else ++rejected_commands_;
+        }
+      if (statuses_)
+        while (statuses_->take(cs)) session(cs.header().bridge_id()).statuses.emplace(cs.header().seq(), cs);
+      if (reports_reader_)
+        while (reports_reader_->take(lr)) {
+          const std::string name = lr.process().data();
+          reports_[name] = lr;
+          report_times_[name] = std::chrono::steady_clock::now();
+        }
+    }
+    cv_.notify_all();
+  }
+}
+
+std::vector<RecordedSession> SystemRecorder::sessions() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sessions_;
+}
+
+RecordedSession SystemRecorder::newest() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sessions_.empty() ? RecordedSession{} : sessions_.back();
+}
+
+std::map<std::string, msg::LatencyReport> SystemRecorder::reports() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return reports_;
+}
+
+std::map<std::string, std::chrono::steady_clock::time_point> SystemRecorder::reportTimes() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return report_times_;
+}
+
+std::uint64_t SystemRecorder::newestState() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sessions_.empty() || sessions_.back().states.empty() ? 0 : sessions_.back().states.rbegin()->first;
+}
+
+bool SystemRecorder::waitForState(std::uint64_t seq, std::chrono::milliseconds timeout) {
+  return waitFor([&](const std::vector<RecordedSession>& s) { return !s.empty() && !s.back().states.empty() && s.back().states.rbegin()->first >= seq; },
+                 timeout);
+}
+
+}  // namespace tauguard::node
