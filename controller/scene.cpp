@@ -1,5 +1,6 @@
 #include "scene.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 #include "services/common/yaml_params.hpp"
@@ -13,6 +14,7 @@ Scene loadScene(const std::string& path, int nv) {
   s.name = top.text("name", "scene");
   s.start_delay = top.number("start_delay", s.start_delay, nonNegative);
   s.duration = top.number("duration", s.duration, positive);
+  s.repeat = top.boolean("repeat", false);
   const std::string controller = top.text("controller", "");
   if (!controller.empty()) {
     const std::filesystem::path cp = controller;
@@ -54,11 +56,14 @@ Scene loadScene(const std::string& path, int nv) {
     ws.finish();
     s.waypoints.push_back(wp);
   }
+  if (s.repeat && !s.waypoints.back().offset.isZero())
+    throw ConfigError(path, "repeat", "the last waypoint must be at offset [0, 0, 0] (back at the start), or the repeating target would jump");
   top.finish();
   return s;
 }
 
-TcpTrajectory::TcpTrajectory(const Scene& scene, const Eigen::Vector3d& p_start, const Eigen::Matrix3d& R_start) : R_(R_start) {
+TcpTrajectory::TcpTrajectory(const Scene& scene, const Eigen::Vector3d& p_start, const Eigen::Matrix3d& R_start)
+    : start_delay_(scene.start_delay), R_(R_start) {
   points_.push_back(p_start);
   double t = scene.start_delay;
   for (const auto& w : scene.waypoints) {
@@ -67,12 +72,14 @@ TcpTrajectory::TcpTrajectory(const Scene& scene, const Eigen::Vector3d& p_start,
     points_.push_back(p_start + w.offset);
     t += w.duration;
   }
+  if (scene.repeat) loop_ = t - scene.start_delay;
 }
 
 CartesianTarget TcpTrajectory::at(double t) const {
   CartesianTarget target;
   target.R = R_;
   target.p = points_.front();
+  if (loop_ > 0 && t > start_delay_) t = start_delay_ + std::fmod(t - start_delay_, loop_);
   for (std::size_t i = 0; i < durations_.size(); ++i) {
     if (t < t_begin_[i]) break;
     const double tau = std::min((t - t_begin_[i]) / durations_[i], 1.0);

@@ -28,6 +28,7 @@ struct Scene {
   double start_delay = 0.5;          ///< hold the initial pose this long first [s]
   std::vector<Waypoint> waypoints;
   double duration = 10.0;            ///< total scene time [s] (demo / experiment length)
+  bool repeat = false;               ///< after the last waypoint, start the waypoints again (soak runs)
   std::string controller_config;     ///< controller YAML for this scene (absolute path), "" = the default
 };
 
@@ -38,12 +39,14 @@ Scene loadScene(const std::string& path, int nv);
 class TcpTrajectory {
  public:
   TcpTrajectory(const Scene& scene, const Eigen::Vector3d& p_start, const Eigen::Matrix3d& R_start);
-  /// Target at scene time t [s] (holds the last waypoint after the end). No allocation.
+  /// Target at scene time t [s] (holds the last waypoint after the end, or starts the
+  /// waypoints again if the scene repeats). No allocation.
   CartesianTarget at(double t) const;
 
  private:
   std::vector<Eigen::Vector3d> points_;  ///< absolute positions: start, then each waypoint
   std::vector<double> t_begin_, durations_;
+  double start_delay_ = 0, loop_ = 0;  ///< loop_ > 0: the waypoints repeat with this period [s]
   Eigen::Matrix3d R_;
 };
 

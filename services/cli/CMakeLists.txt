@@ -1,6 +1,6 @@
 # The tauguard command-line front end. Included last from the top level, so that it can link
 # the commands and benchmarks of every component that is built.
-add_executable(tauguard main.cpp inspect_model.cpp bench_command.cpp bench_latency.cpp demo_command.cpp run_record.cpp)
+add_executable(tauguard main.cpp inspect_model.cpp bench_command.cpp bench_latency.cpp demo_command.cpp run_record.cpp soak_command.cpp)
 target_compile_options(tauguard PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard PRIVATE tauguard_model tauguard_common tauguard_model_bench benchmark::benchmark tauguard_pipeline tauguard_node yaml-cpp)
 if(TARGET tauguard_experiments)

@@ -32,7 +32,7 @@ constexpr const char* kHelp =
     "The main job: the paper's Experiment #2 scene (the right hand moves along a 0.8 m trajectory past the\n"
     "left hand and back) on the 19-DOF robot in MuJoCo, for about 10 s in real time.\n"
     "It starts sim_bridge, collision_server, controller and monitor as separate OS processes on a private\n"
-    "DDS domain (loopback + shared memory), prints one status line per second, stops them cleanly and\n"
+    "DDS domain (UDP on loopback), prints one status line per second, stops them cleanly and\n"
     "writes into the output folder: summary.json, run.csv (per cycle), latency.csv (per second),\n"
     "distance.png, activations.png, torques.png, latency.png, and each process's log.\n"
     "  --inproc       run the same system in one process without DDS (no latency figures)\n"

@@ -13,6 +13,7 @@
 #include "bench_latency.hpp"
 #include "demo_command.hpp"
 #include "inspect_model.hpp"
+#include "soak_command.hpp"
 #ifdef TAUGUARD_HAVE_COLLISION
 #include "collision_server/inspect_distances.hpp"
 #endif
@@ -30,6 +31,7 @@ constexpr const char* kUsage =
     "  inspect distances    the collision model and the reported contact-point pairs at a configuration\n"
     "  bench                the benchmarks (model update vs MuJoCo, distance query, controller step)\n"
     "  bench latency        end-to-end latency of the services vs a raw Fast DDS ping-pong (60 s)\n"
+    "  soak                 the whole system in real time for 10 minutes: memory growth, deadline misses\n"
     "  run <process>        run one service process (sim_bridge, robot_bridge, collision_server, controller)\n"
     "  monitor              the live latency/activation monitor\n"
     "  experiment <name>    the paper's experiments\n";
@@ -81,6 +83,7 @@ int main(int argc, char** argv) {
     std::cerr << "tauguard inspect: unknown subject '" << what << "' (model, distances)\n";
     return 2;
   }
+  if (cmd == "soak") return tauguard::cli::soakMain(argc - 1, argv + 1);
   if (cmd == "bench") {
     if (argc >= 3 && !std::strcmp(argv[2], "latency")) return tauguard::cli::benchLatencyMain(argc - 2, argv + 2);
     return tauguard::cli::benchMain(argc - 1, argv + 1);

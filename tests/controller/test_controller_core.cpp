@@ -50,6 +50,29 @@ TEST(Scene, ErrorsNameFileFieldReason) {
   expectError("waypoints: [{offset: [0, 0], duration: 1}]\n", "waypoints[0].offset");
   expectError("waypoints: [{offset: [0, 0, 0], duration: -1}]\n", "waypoints[0].duration");
   expectError("waypoints: [{offset: [0, 0, 0], duration: 1}]\nspeed: 3\n", "speed");
+  expectError("repeat: true\nwaypoints: [{offset: [0.1, 0, 0], duration: 1}]\n", "repeat");
+}
+
+TEST(Scene, ARepeatingSceneStartsItsWaypointsAgainWithoutAJump) {
+  const test::TestRobot robot = test::loadTwoArmRobot();
+  const Scene once = loadScene(kScene, robot.model.nv);
+  const Scene soak = loadScene(std::string(TAUGUARD_SOURCE_DIR) + "/config/scenes/soak.yaml", robot.model.nv);
+  ASSERT_TRUE(soak.repeat);
+  const Eigen::Vector3d p0(0.6, -0.1, 1.1);
+  const TcpTrajectory a(once, p0, Eigen::Matrix3d::Identity()), b(soak, p0, Eigen::Matrix3d::Identity());
+  double loop = 0;
+  for (const auto& w : soak.waypoints) loop += w.duration;
+  // The first pass is exp2's; later passes repeat it; the seam is continuous in p and twist.
+  for (double t : {1.2, 1.7, 3.1, 4.9})
+    for (int pass = 0; pass < 4; ++pass) {
+      EXPECT_LE((b.at(t + pass * loop).p - a.at(t).p).norm(), 1e-9) << t << " pass " << pass;
+      EXPECT_LE((b.at(t + pass * loop).twist - a.at(t).twist).norm(), 1e-9);
+    }
+  const double seam = soak.start_delay + loop, h = 1e-7;
+  EXPECT_LE((b.at(seam + h).p - b.at(seam - h).p).norm(), 1e-9);
+  EXPECT_LE((b.at(seam + h).twist - b.at(seam - h).twist).norm(), 1e-6);
+  // Without repeat the last waypoint is held.
+  EXPECT_LE((a.at(once.start_delay + loop + 7.0).p - p0).norm(), 1e-12);
 }
 
 class ControllerCoreTest : public ::testing::Test {
