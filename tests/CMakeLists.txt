@@ -15,7 +15,7 @@ endfunction()
 
 add_subdirectory(support)
 
-foreach(dir services controller collision_server robot_bridge experiments)
+foreach(dir services controller collision_server robot_bridge experiments fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST TAUGUARD_SKIP)
     add_subdirectory(${dir})
   endif()
