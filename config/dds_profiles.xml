@@ -2,30 +2,40 @@
 <!-- tauguard's Fast DDS 2.9 profiles (DESIGN.md §2). QoS lives here, not in code: every
      participant and endpoint is created from a profile by name.
      Participant profiles (choose with ‑‑participant-profile or TAUGUARD_PARTICIPANT_PROFILE):
-       tauguard_local   : UDP on loopback only + shared memory (one host; the default, and
-                          what the tests use: nothing leaves 127.0.0.1)
-       tauguard_loopback_udp : UDP on loopback only, no shared memory (what separate hosts see)
-       tauguard_network : UDP on every interface, no shared memory (containers, several hosts)
+       tauguard_local   : UDP on loopback only (one host; the default, and what the tests use:
+                          nothing leaves 127.0.0.1)
+       tauguard_network : UDP on every interface (containers, several hosts)
+     No shared memory anywhere: neither the SHM transport nor data sharing. Both lock
+     interprocess mutexes in shared memory; a process killed while it holds one (kill -9, a
+     crash) leaves it locked, and its peers then block in write() and abort with
+     boost::interprocess_exception "owner died without unlocking?" (seen here: the bridge
+     aborted after the controller was killed). A control system must outlive any one of its
+     processes, so every endpoint below sets data_sharing OFF. Measured on the 2-core test
+     machine, the UDP loopback round trip is within the noise of data sharing, and faster
+     than the SHM transport without data sharing.
      Endpoint profiles are named after the topic. Deadlines are 3 control periods (3 ms):
      one period is missed by scheduling jitter alone on a loaded machine, and the bridge's
-     watchdog, not the deadline, decides on safe torque. -->
+     watchdog, not the deadline, decides on safe torque.
+     Socket buffers: 2 MB (the kernel caps them at net.core.rmem_max / wmem_max). The default
+     ~200 kB receive buffer overflows when a reader is descheduled for a few tens of ms on a
+     loaded machine (seen as RcvbufErrors in /proc/net/snmp), and best-effort samples are lost. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>tauguard_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>2097152</sendBufferSize>
+        <receiveBufferSize>2097152</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
       <transport_descriptor>
-        <transport_id>tauguard_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
-      <transport_descriptor>
         <transport_id>tauguard_udp</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>2097152</sendBufferSize>
+        <receiveBufferSize>2097152</receiveBufferSize>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>tauguard_udp_deep</transport_id>
@@ -35,16 +45,6 @@
     </transport_descriptors>
 
     <participant profile_name="tauguard_local" is_default_profile="true">
-      <rtps>
-        <userTransports>
-          <transport_id>tauguard_udp_loopback</transport_id>
-          <transport_id>tauguard_shm</transport_id>
-        </userTransports>
-        <useBuiltinTransports>false</useBuiltinTransports>
-      </rtps>
-    </participant>
-
-    <participant profile_name="tauguard_loopback_udp">
       <rtps>
         <userTransports>
           <transport_id>tauguard_udp_loopback</transport_id>
@@ -79,6 +79,7 @@
     <data_writer profile_name="joint_state">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
@@ -86,6 +87,7 @@
     <data_reader profile_name="joint_state">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
@@ -93,6 +95,7 @@
     <data_writer profile_name="torque_command">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
@@ -100,6 +103,7 @@
     <data_reader profile_name="torque_command">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
@@ -107,6 +111,7 @@
     <data_writer profile_name="contact_pairs">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
@@ -114,6 +119,7 @@
     <data_reader profile_name="contact_pairs">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
@@ -123,6 +129,7 @@
     <data_writer profile_name="task_target">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -130,6 +137,7 @@
     <data_reader profile_name="task_target">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -137,6 +145,7 @@
     <data_writer profile_name="robot_description">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -144,6 +153,7 @@
     <data_reader profile_name="robot_description">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -152,24 +162,23 @@
     <!-- Monitoring: best effort, a little history so a slow monitor drops nothing at 1 Hz. -->
     <data_writer profile_name="controller_status">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
-      <qos><reliability><kind>BEST_EFFORT</kind></reliability></qos>
+      <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>BEST_EFFORT</kind></reliability></qos>
     </data_writer>
     <data_reader profile_name="controller_status">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
-      <qos><reliability><kind>BEST_EFFORT</kind></reliability></qos>
+      <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>BEST_EFFORT</kind></reliability></qos>
     </data_reader>
     <data_writer profile_name="latency_report">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
-      <qos><reliability><kind>RELIABLE</kind></reliability></qos>
+      <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>RELIABLE</kind></reliability></qos>
     </data_writer>
     <data_reader profile_name="latency_report">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
-      <qos><reliability><kind>RELIABLE</kind></reliability></qos>
+      <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>RELIABLE</kind></reliability></qos>
     </data_reader>
     <!-- The monitor counts every sample of the control streams: same QoS, deeper history
          (a keep-last-1 reader polled by a slower loop would report its own overwrites as loss),
-         and no data sharing: a data-sharing reader reads the writer's own keep-last-1 pool and
-         sees a sample only if it looks before the next one overwrites it. -->
+         and no data sharing (as everywhere; see the top). -->
     <data_reader profile_name="monitor.joint_state">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos></topic>
       <qos><reliability><kind>BEST_EFFORT</kind></reliability><data_sharing><kind>OFF</kind></data_sharing></qos>
