@@ -56,7 +56,7 @@ const char* ddsOptionsHelp() {
          "  --domain N                   DDS domain id (TAUGUARD_DOMAIN_ID, default 0)\n"
          "  --profiles FILE              Fast DDS XML profiles (TAUGUARD_DDS_PROFILES, default config/dds_profiles.xml)\n"
          "  --participant-profile NAME   participant profile (TAUGUARD_PARTICIPANT_PROFILE, default tauguard_local:\n"
-         "                               loopback + shared memory; tauguard_network for several hosts)\n"
+         "                               UDP on loopback; tauguard_network for several hosts)\n"
          "  --security DIR               DDS Security on (TAUGUARD_SECURITY_DIR): authentication, access control and\n"
          "                               encryption with the credentials scripts/make_security.sh DIR wrote\n"
          "  --security-identity NAME     identity in DIR (TAUGUARD_SECURITY_IDENTITY, default: the process name)\n";
