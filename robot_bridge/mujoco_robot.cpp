@@ -10,6 +10,7 @@ MujocoRobot::MujocoRobot(const std::string& urdf_path, double period) {
   opt.strip_geometry = true;  // contact-free: self-collision is the controller's job; distances are checked in tests
   model_ = sim::loadMujocoFromUrdf(urdf_path, opt);
   data_.reset(mj_makeData(model_.get()));
+  dof_armature0_.assign(model_->dof_armature, model_->dof_armature + model_->nv);
 }
 
 void MujocoRobot::configure(const model::Model& model) {
@@ -24,6 +25,8 @@ void MujocoRobot::configure(const model::Model& model) {
   if (model_->nv != model.nv)
     throw std::runtime_error("MuJoCo has " + std::to_string(model_->nv) + " DOF, the model " + std::to_string(model.nv));
   last_tau_ = Eigen::VectorXd::Zero(model.nv);
+  for (const int k : locked_)
+    if (k >= model.nv) throw std::runtime_error("MujocoRobot: a locked joint index is outside the configured model");
   mj_forward(model_.get(), data_.get());
 }
 
@@ -40,6 +43,14 @@ void MujocoRobot::write(const Eigen::Ref<const Eigen::VectorXd>& tau) {
   for (std::size_t k = 0; k < dadr_.size(); ++k) data_->qfrc_applied[dadr_[k]] = tau[static_cast<Eigen::Index>(k)];
   last_tau_ = tau;
   mj_step(model_.get(), data_.get());
+  holdLocked();
+}
+
+void MujocoRobot::holdLocked() {
+  for (const int k : locked_) {
+    data_->qpos[qadr_[static_cast<std::size_t>(k)]] = q_lock_[k];
+    data_->qvel[dadr_[static_cast<std::size_t>(k)]] = 0.0;
+  }
 }
 
 void MujocoRobot::setState(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) {
@@ -47,6 +58,20 @@ void MujocoRobot::setState(const Eigen::Ref<const Eigen::VectorXd>& q, const Eig
     data_->qpos[qadr_[k]] = q[static_cast<Eigen::Index>(k)];
     data_->qvel[dadr_[k]] = qd[static_cast<Eigen::Index>(k)];
   }
+  holdLocked();
+  mj_forward(model_.get(), data_.get());
+}
+
+void MujocoRobot::lockJoints(const std::vector<int>& joints, const Eigen::Ref<const Eigen::VectorXd>& q_lock) {
+  const int n = static_cast<int>(qadr_.size());
+  if (q_lock.size() != n) throw std::invalid_argument("lockJoints: q_lock has " + std::to_string(q_lock.size()) + " entries, expected " + std::to_string(n));
+  for (const int k : joints)
+    if (k < 0 || k >= n) throw std::invalid_argument("lockJoints: joint index " + std::to_string(k) + " out of range");
+  for (int i = 0; i < model_->nv; ++i) model_->dof_armature[i] = dof_armature0_[static_cast<std::size_t>(i)];
+  locked_ = joints;
+  q_lock_ = q_lock;
+  for (const int k : locked_) model_->dof_armature[dadr_[static_cast<std::size_t>(k)]] = kLockArmature;
+  holdLocked();
   mj_forward(model_.get(), data_.get());
 }
 
