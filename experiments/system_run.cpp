@@ -33,20 +33,36 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+/// The model indices of \p names. \throws std::runtime_error naming an unknown joint.
+std::vector<int> jointIndices(const model::Model& m, const std::vector<std::string>& names) {
+  std::vector<int> out;
+  for (const auto& n : names) {
+    const int k = m.jointIndex(n);
+    if (k < 0) throw std::runtime_error("locked joint '" + n + "' is not a joint of " + m.name);
+    out.push_back(k);
+  }
+  return out;
+}
+
+void checkInitialVelocity(const RunSpec& spec, int nv) {
+  if (!spec.dq0.empty() && static_cast<int>(spec.dq0.size()) != nv)
+    throw std::runtime_error("dq0 has " + std::to_string(spec.dq0.size()) + " entries, the robot " + std::to_string(nv) + " joints");
+}
+
 RunInfo runInproc(const RunSpec& spec, const std::function<void(const Cycle&)>& fn) {
   const auto t0 = Clock::now();
   pipeline::InprocConfig ic;
   ic.robot = spec.robot;
   ic.scene = spec.scene;
   ic.controller_config = spec.controller;
+  ic.bridge_config = spec.bridge_config;
   pipeline::InprocPipeline p(ic);
   const model::Model& m = p.model();
+  checkInitialVelocity(spec, m.nv);
   const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(p.scene()->q0.data(), m.nv);
-  std::vector<int> braked;
-  if (!spec.brakes_free_prefix.empty())
-    for (int k = 0; k < m.nv; ++k)
-      if (m.joints[static_cast<std::size_t>(k)].name.rfind(spec.brakes_free_prefix, 0) != 0) braked.push_back(k);
-  Eigen::VectorXd q(m.nv), qd(m.nv), tau(m.nv);
+  const Eigen::VectorXd dq0 = spec.dq0.empty() ? Eigen::VectorXd::Zero(m.nv) : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(spec.dq0.data(), m.nv));
+  if (!spec.locked_joints.empty()) p.sim().lockJoints(jointIndices(m, spec.locked_joints), q0);  // what sim_bridge --lock-joints does
+  p.sim().setState(q0, dq0);
   RunInfo info;
   info.mode = "inproc";
   info.steps = std::lround(spec.duration / 0.001);
@@ -55,15 +71,7 @@ RunInfo runInproc(const RunSpec& spec, const std::function<void(const Cycle&)>& 
     c.seq = p.seq();
     c.t = p.time();
     p.step();
-    if (!braked.empty()) {  // brakes: back to q0 at rest
-      p.sim().read(q, qd, tau);
-      for (const int j : braked) {
-        q[j] = q0[j];
-        qd[j] = 0;
-      }
-      p.sim().setState(q, qd);
-    }
-    c.q = &p.q();
+    c.q = &p.q();  // state seq, which step() read first and answered
     c.qd = &p.qd();
     c.controller = &p.controller();
     c.report = &p.report();
@@ -150,18 +158,19 @@ std::string joinNumbers(const std::vector<double>& v) {
   char buf[40];
   for (std::size_t k = 0; k < v.size(); ++k) {
     std::snprintf(buf, sizeof buf, "%.17g", v[k]);
-    s += (k ? "," : "") + std::string(buf);
+    if (k) s += ',';
+    s += buf;
   }
   return s;
 }
 
 RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::function<void(const Cycle&)>& fn) {
-  if (!spec.brakes_free_prefix.empty())
-    throw std::runtime_error("the multi-process mode has no brakes (sim_bridge cannot hold joints): this set-up is --inproc only");
   const auto t0 = Clock::now();
   const collision::RobotSetup setup = collision::loadRobot(spec.robot);
   const model::Model& m = setup.model;
   const controller::Scene scene = controller::loadScene(spec.scene, m.nv);
+  checkInitialVelocity(spec, m.nv);
+  jointIndices(m, spec.locked_joints);  // unknown names fail here, not in the bridge
   RunInfo info;
   info.mode = "services";
   info.steps = std::lround(spec.duration / 0.001);
@@ -193,8 +202,19 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
       spawn("collision_server", {"--robot", spec.robot});
       spawn("controller", {"--robot", setup.urdf_path, "--scene", spec.scene, "--config", spec.controller, "--lockstep", "--status-every", "1000"});
       // The bridge waits for its 3 joint_state readers: collision server, controller, this recorder.
-      spawn("sim_bridge", {"--robot", setup.urdf_path, "--q0", joinNumbers(scene.q0), "--lockstep", "--steps", std::to_string(info.steps),
-                           "--wait-subscribers", "3"});
+      std::vector<std::string> bridge_args{"--robot", setup.urdf_path, "--q0", joinNumbers(scene.q0), "--lockstep", "--steps", std::to_string(info.steps),
+                                           "--wait-subscribers", "3"};
+      if (!spec.bridge_config.empty()) bridge_args.insert(bridge_args.end(), {"--config", spec.bridge_config});
+      if (!spec.dq0.empty()) bridge_args.insert(bridge_args.end(), {"--dq0", joinNumbers(spec.dq0)});
+      if (!spec.locked_joints.empty()) {
+        std::string list;
+        for (const auto& n : spec.locked_joints) {
+          if (!list.empty()) list += ',';
+          list += n;
+        }
+        bridge_args.insert(bridge_args.end(), {"--lock-joints", list});
+      }
+      spawn("sim_bridge", bridge_args);
       auto& bridge = children.back();
       const auto give_up = t0 + std::chrono::duration<double>(mode.timeout_s);
       for (;;) {
@@ -230,8 +250,9 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
     if (s == states.end()) {
       ++info.states_missing;
       if (k != 0) continue;
-      q = Eigen::Map<const Eigen::VectorXd>(scene.q0.data(), m.nv);  // the bridge starts at rest at q0: anchors the scene as the controller did
-      qd.setZero();
+      q = Eigen::Map<const Eigen::VectorXd>(scene.q0.data(), m.nv);  // the bridge starts at q0 (at rest or with dq0): anchors the scene as the controller did
+      if (spec.dq0.empty()) qd.setZero();
+      else qd = Eigen::Map<const Eigen::VectorXd>(spec.dq0.data(), m.nv);
     } else {
       q = s->second.q;
       qd = s->second.qd;

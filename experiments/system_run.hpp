@@ -14,8 +14,9 @@
 ///    replayed command is compared with the command the controller process sent for that state
 ///    (RunInfo::max_command_difference), so the figures are those of the processes' run.
 ///
-/// Brakes ("all other joints locked") exist only in process (MujocoRobot::setState after
-/// every cycle); the sim_bridge has no such option, so runs with brakes are inproc only.
+/// Brakes ("all other joints locked", RunSpec::locked_joints) and an initial joint velocity
+/// (RunSpec::dq0) work in both modes: MujocoRobot::lockJoints in process, `tauguard_sim_bridge
+/// --lock-joints ... --dq0 ...` as processes (robot_bridge/mujoco_robot.hpp says how).
 
 #include <Eigen/Core>
 
@@ -44,7 +45,9 @@ struct RunSpec {
   std::string scene;                ///< scene YAML (q0, trajectory)
   std::string controller;           ///< controller YAML
   double duration = 1.0;            ///< [s] of scene time
-  std::string brakes_free_prefix;   ///< inproc only: joints not starting with this are braked ("" = no brakes)
+  std::string bridge_config;        ///< bridge YAML ("" = config/bridge.yaml)
+  std::vector<std::string> locked_joints;  ///< brakes: these joints stay at the scene's q0 at rest (MujocoRobot::lockJoints)
+  std::vector<double> dq0;          ///< initial joint velocity (size nv; empty = at rest), e.g. a throw
 };
 
 /// What one cycle shows.
