@@ -31,14 +31,14 @@ constexpr const char* kHelp =
     "  all       every experiment above that can run, plus report.md comparing each figure with the paper\n"
     "  --inproc     run exp1..3 in one process (services/pipeline). Default: the real processes in lockstep\n"
     "               (tauguard_sim_bridge --lockstep, tauguard_collision_server, tauguard_controller --lockstep)\n"
-    "               on a private DDS domain, recorded over DDS; exp1 needs brakes and an initial velocity,\n"
-    "               which the sim_bridge does not have: exp1 is --inproc only (exit code 3 without it)\n"
+    "               on a private DDS domain, recorded over DDS (exp1: the bridge with --lock-joints and --dq0)\n"
     "  --domain N   DDS domain of the multi-process runs (default 150 + pid % 50)\n"
     "  --bin DIR    folder of the tauguard_* programs (default: next to this executable)\n"
     "  --out DIR    output folder (default out/experiment-<name>-<date>-<time>); `all` writes DIR/<name>/...\n"
     "  --json       print the metrics as JSON on stdout (one object; `all`: {passed, experiments: [...]})\n"
     "  --no-plots   skip gnuplot\n"
-    "Exit codes: 0 every check passed, 1 a check failed or the run failed, 2 bad usage, 3 mode not available.\n";
+    "Exit codes: 0 every check passed, 1 a check failed or the run failed, 2 bad usage, 3 mode not available\n"
+    "(no experiment lacks a mode at present).\n";
 
 struct Entry {
   std::string name;
@@ -53,7 +53,7 @@ std::vector<Entry> entries() {
   };
   return {{"fig8", false, false, pure(runFig8)},
           {"planar3", false, false, pure(runPlanar3)},
-          {"exp1", true, false, [](const OutputOptions& o, const RunMode& m) { return runExp1(o, m); }},
+          {"exp1", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp1(o, m); }},
           {"exp2", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp2(o, m); }},
           {"exp3", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp3(o, m); }}};
 }
@@ -133,15 +133,13 @@ int experimentMain(int argc, char** argv) {
   std::vector<std::string> skipped, notes;
   for (const auto& e : todo) {
     if (e.humanoid && !inproc && !e.services) {
-      const std::string why = e.name +
-                              ": the multi-process mode cannot reproduce its set-up (brakes on every joint but the left arm, and an initial "
-                              "joint velocity: the sim_bridge has neither); run it with --inproc";
+      const std::string why = e.name + ": the multi-process mode cannot reproduce its set-up; run it with --inproc";
       if (name != "all") {
         std::cerr << "tauguard experiment: " << why << "\n";
         return 3;
       }
       human << "-- " << why << ": `all` runs it in process\n";
-      notes.push_back(e.name + " ran in process: the multi-process mode cannot reproduce its set-up (brakes, initial joint velocity)");
+      notes.push_back(e.name + " ran in process: the multi-process mode cannot reproduce its set-up");
     }
     OutputOptions o;
     o.dir = name == "all" ? out + "/" + e.name : out;

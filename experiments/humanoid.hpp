@@ -4,10 +4,10 @@
 /// default robot justin19, run through services/pipeline/inproc_pipeline.hpp: the same cycle as
 /// the multi-process lockstep run (MuJoCo -> distance query -> controller core -> bridge core).
 ///
-/// "All other joints locked" (the paper's brakes) is simulated kinematically: after every cycle
-/// the locked joints are put back to their initial position with zero velocity
-/// (MujocoRobot::setState), so only the free arm (7 DOF) moves. The controller does not know
-/// about the brakes, as on the real robot.
+/// "All other joints locked" (the paper's brakes, Exp. #1) is RunSpec::locked_joints:
+/// MujocoRobot::lockJoints in process, `tauguard_sim_bridge --lock-joints` as processes; the
+/// free arm then moves with the braked robot's dynamics (robot_bridge/mujoco_robot.hpp). The
+/// controller does not know about the brakes, as on the real robot.
 
 #include <Eigen/Core>
 
@@ -20,33 +20,60 @@
 namespace tauguard::experiments {
 
 // ---------------------------------------------------------------- Experiment #1
+/// Table I (config/experiments/exp1.yaml, zeta per run) on exp1_scene.yaml, gravity compensation
+/// only, every joint but the left arm's locked, the bridge of exp1_bridge.yaml (no start-up
+/// damping). The throw: the user pushes the left hand straight at the right hand, an impulse u
+/// at the left hand's point closest to the right hand, along the direction to it; the free arm
+/// (7 DOF, the others braked) starts with q'_f = M_ff^-1 J_f^T u, scaled to kinetic_energy.
 struct Exp1Params {
   std::vector<double> zetas{0.0, 0.7, 1.0, 1.3};  ///< Table I
   double kinetic_energy = 0.5;                    ///< initial kinetic energy of the left arm [J], the same for every run
-  double duration = 1.2;                          ///< [s]
-  /// Direction of the throw in the left arm's joint space (7); empty: the minimum-norm joint
-  /// velocity that moves the left TCP toward -y (toward the right hand).
-  std::vector<double> throw_direction{0, 0, 1, 0, 0, 0, 0};  // left_arm_joint_3: the forearm swings onto the right arm
+  double duration = 3.0;                          ///< [s] long enough for the overdamped run to leave d0 (2.5 s)
+  /// Throw direction in the left arm's joint space (7 values); empty: the push at the hand above.
+  std::vector<double> throw_direction;
+  RunMode mode;
 };
 
+/// One run (one zeta). "In" and "out" are the moments the hand-hand distance crosses d0 inward
+/// and outward (linearly interpolated between the two samples around the crossing).
 struct Exp1Run {
   double zeta = 0;
-  double kinetic_energy0 = 0;      ///< [J] check: = Exp1Params::kinetic_energy
-  double impact_speed = 0;         ///< -d(d_hh)/dt when d_hh crosses d0 inward [m/s]
-  double rebound_speed = 0;        ///< largest d(d_hh)/dt after the deepest point, until d_hh leaves d0 [m/s]
+  RunInfo run;
+  double kinetic_energy0 = 0;      ///< [J] the free arm's 1/2 q'^T M q' in the first recorded state (= Exp1Params::kinetic_energy)
+  double arm_mass = 0;             ///< mass moved by the free joints [kg]
+  bool entered = false, left = false;  ///< the hand pair entered d0 / left it again within the run
+  double t_in = 0, t_min = 0, t_out = 0;  ///< [s] crossing in, deepest point, crossing out
+  // The arm's speed: its kinetic energy T as the RMS speed over its mass, sqrt(2 T / m_arm). With
+  // zeta = 0 the fields are conservative and T after the field equals T before (up to what the
+  // other fields hold at the two moments); the rate of the hand distance is not conserved in a
+  // 7-DOF encounter (the arm turns while it is in the field) and is reported separately.
+  double impact_kinetic_energy = 0, rebound_kinetic_energy = 0;  ///< T at in / out [J]
+  double impact_speed = 0;         ///< sqrt(2 T_in / m_arm) [m/s]
+  double rebound_speed = 0;        ///< sqrt(2 T_out / m_arm) [m/s]; if the pair does not leave d0: the largest after the deepest point
+  double impact_normal_speed = 0;  ///< -d(d_hh)/dt at in [m/s] (along the hand-hand normal, Fig. 6)
+  double rebound_normal_speed = 0; ///< d(d_hh)/dt at out [m/s]
+  double impact_tcp_speed = 0, rebound_tcp_speed = 0;  ///< |v| of the left TCP at in / out [m/s]
   double min_hand_distance = 0;    ///< min d between the hands [m] (Fig. 6, left column)
   double min_wrist_distance = 0;   ///< min d left hand - right wrist [m] (Fig. 6, right column)
   double min_any_distance = 0;     ///< min over every reported pair [m]
   double penetration = 0;          ///< d0 - min_hand_distance [m]
-  double absorbed_energy = 0;      ///< work of the hand-hand field (repulsion + damping) taken from the arm until max penetration [J]
+  double absorbed_energy = 0;      ///< work of the hand-hand field (repulsion + damping) taken from the arm until the deepest point [J]
   double dissipated_energy = 0;    ///< net work of the hand-hand pair's damping over the whole run [J]
+  /// max |E - E(0)| from the throw until the hand pair leaves d0, E = T + the potentials (7) of
+  /// every pair the law uses [J]: 0 for a conservative run. (Later the arm swings on and may
+  /// meet a joint limit, whose MuJoCo constraint is not conservative.)
+  double energy_drift = 0;
+  double energy_loss = 0;          ///< E(0) - E when the hand pair leaves d0 [J]: what the damping of all pairs took
   int max_active_pairs = 0;        ///< most pairs in range of d0 at once (paper: 14 penetrated fields)
-  int mujoco_contacts = 0;         ///< cycles with a MuJoCo contact
-  std::vector<double> t, d_hh, d_hw, ddot_hh, F_hh, Fd_hh;  ///< traces (Fig. 6): distance, rate, repulsive and damping force
+  long overflow_cycles = 0;        ///< cycles with more pairs in range than n_p
+  int mujoco_contacts = 0;         ///< cycles with a MuJoCo contact (inproc; -1 unknown)
+  std::vector<double> t, d_hh, d_hw, ddot_hh, F_hh, Fd_hh, T, E;  ///< traces (Fig. 6): distance, rate, forces; energies
 };
 
 struct Exp1Data {
   Exp1Params params;
+  std::vector<double> dq0;         ///< the throw (size nv)
+  std::vector<std::string> locked_joints;
   std::vector<Exp1Run> runs;
 };
 

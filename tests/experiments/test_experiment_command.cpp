@@ -25,8 +25,8 @@ TEST(ExperimentCommand, Usage) {
   EXPECT_EQ(run({"--help"}), 0);
 }
 
-TEST(ExperimentCommand, HumanoidExperimentsSayWhatIsNotAvailable) {
-  EXPECT_EQ(run({"exp1"}), 3);  // brakes and an initial velocity: the multi-process mode cannot reproduce exp1
+TEST(ExperimentCommand, HumanoidExperimentsCheckTheDomain) {
+  EXPECT_EQ(run({"exp1", "--domain", "999"}), 2);  // Fast DDS domain ids end at 232
   EXPECT_EQ(run({"exp2", "--domain", "999"}), 2);
 }
 
