@@ -101,6 +101,10 @@ std::uint64_t SystemRecorder::newestState() {
   return sessions_.empty() || sessions_.back().states.empty() ? 0 : sessions_.back().states.rbegin()->first;
 }
 
+bool SystemRecorder::waitForWriters(std::chrono::milliseconds timeout) {
+  return (!pairs_ || pairs_->waitForMatched(1, timeout)) && (!commands_ || commands_->waitForMatched(1, timeout));
+}
+
 bool SystemRecorder::waitForState(std::uint64_t seq, std::chrono::milliseconds timeout) {
   return waitFor([&](const std::vector<RecordedSession>& s) { return !s.empty() && !s.back().states.empty() && s.back().states.rbegin()->first >= seq; },
                  timeout);

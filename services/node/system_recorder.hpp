@@ -70,6 +70,9 @@ class SystemRecorder {
   /// Highest seq of the newest session's states (0 before any).
   std::uint64_t newestState();
 
+  /// Waits until the contact_pairs and torque_command readers (those recorded) each matched a
+  /// writer: a discovery wait before a run starts.
+  bool waitForWriters(std::chrono::milliseconds timeout);
   /// Waits until the newest session has a state with seq >= \p seq.
   bool waitForState(std::uint64_t seq, std::chrono::milliseconds timeout);
   /// Waits until \p pred(sessions) holds; \p pred sees the recorder's data under its lock

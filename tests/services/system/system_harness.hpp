@@ -19,6 +19,7 @@
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/dds/endpoints.hpp"
 #include "services/node/process.hpp"
+#include "services/node/system_recorder.hpp"
 
 namespace tauguard::test {
 
@@ -82,23 +83,14 @@ class System {
   std::map<std::string, std::vector<std::string>> prefixes_;
 };
 
-/// Records every sample of the control streams (deep, non-data-sharing readers) on a thread.
+/// The test's recorder: a participant of its own and the library's session-aware recorder
+/// (services/node/system_recorder.hpp) on it, recording states, pairs, commands and reports.
 class Recorder {
  public:
   explicit Recorder(int domain) : Recorder(options(domain)) {}
   /// With other DDS options (e.g. DDS Security credentials, tests/services/security/).
-  explicit Recorder(const dds::DdsOptions& o) {
-    participant_ = std::make_unique<dds::Participant>(o, "test_recorder");
-    states_ = std::make_unique<dds::Reader<msg::JointState, msg::JointStatePubSubType>>(*participant_, "joint_state", "recorder.joint_state");
-    pairs_ = std::make_unique<dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType>>(*participant_, "contact_pairs", "recorder.contact_pairs");
-    commands_ = std::make_unique<dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType>>(*participant_, "torque_command", "recorder.torque_command");
-    reports_ = std::make_unique<dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType>>(*participant_, "latency_report");
-    thread_ = std::thread([this] { run(); });
-  }
-  ~Recorder() {
-    stop_ = true;
-    thread_.join();
-  }
+  explicit Recorder(const dds::DdsOptions& o)
+      : participant_(std::make_unique<dds::Participant>(o, "test_recorder")), recorder_(*participant_, 19, streams()) {}
   dds::Participant& participant() { return *participant_; }
   /// The recorder's default DDS options on \p domain.
   static dds::DdsOptions options(int domain) {
@@ -109,96 +101,29 @@ class Recorder {
   }
   /// Waits until the contact_pairs and torque_command readers matched a writer each (a
   /// discovery wait before the run starts).
-  bool waitForPairsAndCommandWriters(std::chrono::seconds timeout) {
-    return pairs_->waitForMatched(1, timeout) && commands_->waitForMatched(1, timeout);
-  }
+  bool waitForPairsAndCommandWriters(std::chrono::seconds timeout) { return recorder_.waitForWriters(timeout); }
 
-  // Snapshots (copied under the lock).
-  std::map<std::uint64_t, msg::JointState> states() { std::lock_guard<std::mutex> l(m_); return states_map_; }
-  std::map<std::uint64_t, msg::ContactPairs> pairs() { std::lock_guard<std::mutex> l(m_); return pairs_map_; }
-  std::map<std::uint64_t, msg::TorqueCommand> commands() { std::lock_guard<std::mutex> l(m_); return commands_map_; }
+  // Snapshots of the newest bridge session (tests with one bridge: the run).
+  std::map<std::uint64_t, msg::JointState> states() { return recorder_.states(); }
+  std::map<std::uint64_t, msg::ContactPairs> pairs() { return recorder_.pairs(); }
+  std::map<std::uint64_t, msg::TorqueCommand> commands() { return recorder_.commands(); }
   /// The latest report of each process.
-  std::map<std::string, msg::LatencyReport> reports() { std::lock_guard<std::mutex> l(m_); return reports_map_; }
-  std::uint64_t newestState() { std::lock_guard<std::mutex> l(m_); return states_map_.empty() ? 0 : states_map_.rbegin()->first; }
-  /// Waits until a state with seq >= \p seq was recorded.
-  bool waitForState(std::uint64_t seq, std::chrono::seconds timeout) {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      {
-        std::lock_guard<std::mutex> l(m_);
-        if (!states_map_.empty() && states_map_.rbegin()->first >= seq) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return false;
-  }
-  /// Waits until \p pred(commands) holds (polling the recorded commands).
+  std::map<std::string, msg::LatencyReport> reports() { return recorder_.reports(); }
+  std::uint64_t newestState() { return recorder_.newestState(); }
+  bool waitForState(std::uint64_t seq, std::chrono::seconds timeout) { return recorder_.waitForState(seq, timeout); }
   template <typename Pred>
-  bool waitForCommands(Pred pred, std::chrono::seconds timeout) {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      {
-        std::lock_guard<std::mutex> l(m_);
-        if (pred(commands_map_)) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return false;
-  }
-  /// Waits until \p process has published a latency report with \p pred true.
+  bool waitForCommands(Pred pred, std::chrono::seconds timeout) { return recorder_.waitForCommands(pred, timeout); }
   template <typename Pred>
-  bool waitForReport(const std::string& process, Pred pred, std::chrono::seconds timeout) {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      {
-        std::lock_guard<std::mutex> l(m_);
-        auto it = reports_map_.find(process);
-        if (it != reports_map_.end() && pred(it->second)) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
-  }
+  bool waitForReport(const std::string& process, Pred pred, std::chrono::seconds timeout) { return recorder_.waitForReport(process, pred, timeout); }
 
  private:
-  void run() {
-    msg::JointState js;
-    msg::ContactPairs cp;
-    msg::TorqueCommand tc;
-    msg::LatencyReport lr;
-    while (!stop_) {
-      states_->waitForData(std::chrono::milliseconds(1));
-      std::lock_guard<std::mutex> l(m_);
-      // First sample of each seq wins (lockstep re-sends the same state). Samples a foreign
-      // participant injects (NaN, wrong size) are not the system's: they are not recorded.
-      while (states_->take(js))
-        if (finite(js.q(), js.n()) && js.n() == expected_joints_) states_map_.emplace(js.header().seq(), js);
-      while (pairs_->take(cp)) pairs_map_.emplace(cp.header().seq(), cp);
-      while (commands_->take(tc))
-        if (finite(tc.tau(), tc.n()) && tc.n() == expected_joints_) commands_map_.emplace(tc.header().seq(), tc);
-      while (reports_->take(lr)) reports_map_[std::string(lr.process().data())] = lr;
-    }
+  static node::RecordedStreams streams() {
+    node::RecordedStreams s;
+    s.contact_pairs = true;
+    return s;
   }
-
-  static bool finite(const std::array<double, 64>& a, std::uint32_t n) {
-    if (n > 64) return false;
-    for (std::uint32_t k = 0; k < n; ++k)
-      if (!std::isfinite(a[k])) return false;
-    return true;
-  }
-  std::uint32_t expected_joints_ = 19;
   std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<dds::Reader<msg::JointState, msg::JointStatePubSubType>> states_;
-  std::unique_ptr<dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType>> pairs_;
-  std::unique_ptr<dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType>> commands_;
-  std::unique_ptr<dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType>> reports_;
-  std::mutex m_;
-  std::map<std::uint64_t, msg::JointState> states_map_;
-  std::map<std::uint64_t, msg::ContactPairs> pairs_map_;
-  std::map<std::uint64_t, msg::TorqueCommand> commands_map_;
-  std::map<std::string, msg::LatencyReport> reports_map_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
+  node::SystemRecorder recorder_;
 };
 
 }  // namespace tauguard::test
