@@ -23,7 +23,8 @@
 namespace tauguard::cli {
 namespace {
 
-constexpr const char* kUsage = "usage: tauguard bench latency [--duration S] [--pingpong-count N] [--domain N] [--json]\n";
+constexpr const char* kUsage =
+    "usage: tauguard bench latency [--duration S] [--pingpong-count N] [--domain N] [--security DIR | --compare-security DIR] [--json]\n";
 constexpr const char* kHelp =
     "End-to-end latency of the services at 1 kHz in real time, against a raw Fast DDS ping-pong in the same run.\n"
     "1. Baseline: tauguard_pingpong, two processes, the control streams' QoS profiles and message types, N round\n"
@@ -31,12 +32,121 @@ constexpr const char* kHelp =
     "2. The pipeline: sim_bridge (real time), collision_server and controller (the Exp. #2 scene) for S seconds\n"
     "   (default 60); the bridge measures state stamped -> command received on its own clock over the whole run.\n"
     "Goals (issue 5): p50 <= 1.3 x (1.5 x raw round trip p50) (three one-way hops), p99 <= 1 ms, < 0.1 % of cycles\n"
-    "over 1 ms. Prints the figures (--json: one object) and exits 0 whether or not the goals are met.\n";
+    "over 1 ms. Prints the figures (--json: one object) and exits 0 whether or not the goals are met.\n"
+    "  --security DIR           both runs with DDS Security (credentials of scripts/make_security.sh DIR: every\n"
+    "                           process its own identity, the benchmark's reader the monitor's)\n"
+    "  --compare-security DIR   everything twice, without then with security, and the cost (docs/security.md);\n"
+    "                           --json: {plain, secured, security_cost_us}\n";
 
 struct Stats {
   double p50 = 0, p99 = 0, max = 0;
   long count = 0, over_1ms = 0;
 };
+
+/// One benchmark run (ping-pong, then the pipeline) and its figures.
+struct Run {
+  bool secured = false;
+  Stats raw, e2e;
+  long raw_lost = 0, cycles = 0, deadline = 0, overruns = 0;
+  double bound_p50 = 0, over_fraction = 1;
+};
+
+Run runOnce(double duration, long pp_count, int domain, const std::string& security, bool quiet) {
+  Run run;
+  run.secured = !security.empty();
+  const char* tag = run.secured ? " (DDS Security on)" : "";
+  const std::string bin = node::executableDir();
+  const std::string dir = (std::filesystem::temp_directory_path() / ("tauguard-bench-latency-" + std::to_string(::getpid()) +
+                                                                     (run.secured ? "-secured" : "")))
+                              .string();
+  std::filesystem::create_directories(dir);
+  const std::string dom = std::to_string(domain);
+  // Every child: its domain, and with security its credentials (identity = its process name).
+  auto args = [&](std::vector<std::string> a) {
+    a.insert(a.end(), {"--domain", dom});
+    if (run.secured) a.insert(a.end(), {"--security", security});
+    return a;
+  };
+
+  // 1. Raw ping-pong.
+  if (!quiet) std::printf("raw Fast DDS ping-pong%s, %ld round trips at 1 kHz ...\n", tag, pp_count);
+  auto pong = node::spawnProcess("pong", args({bin + "/tauguard_pingpong", "--role", "pong"}), dir + "/pong.log");
+  const std::string ping_out = dir + "/ping.json";
+  auto ping = node::spawnProcess("ping", args({bin + "/tauguard_pingpong", "--role", "ping", "--count", std::to_string(pp_count)}), ping_out);
+  node::waitProcess(ping, std::chrono::seconds(static_cast<long>(pp_count / 1000) + 120));
+  node::stopProcess(pong, SIGINT, std::chrono::seconds(5));
+  if (ping.exit_code != 0) throw std::runtime_error("ping-pong failed: see " + ping_out);
+  std::ifstream pin(ping_out);
+  std::stringstream ps;
+  ps << pin.rdbuf();
+  const YAML::Node pj = YAML::Load(ps.str().substr(ps.str().find('{')));
+  run.raw = {pj["p50_us"].as<double>(), pj["p99_us"].as<double>(), pj["max_us"].as<double>(), pj["count"].as<long>(), 0};
+  run.raw_lost = pj["lost"].as<long>();
+
+  // 2. The pipeline.
+  if (!quiet) std::printf("services pipeline%s, %.0f s at 1 kHz in real time ...\n", tag, duration);
+  dds::DdsOptions o;
+  o.domain_id = domain;
+  o.profiles_file = configDir() + "/dds_profiles.xml";
+  o.security_dir = security;
+  o.security_identity = "monitor";  // reads latency_report, publishes nothing
+  dds::Participant participant(o, "bench");
+  dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(participant, "latency_report");
+  const std::string urdf = configDir() + "/robots/justin19.urdf", scene = configDir() + "/scenes/exp2.yaml";
+  const std::string q0 = "0,0,0,-0.60,1.40,-0.65,1.55,0.85,-0.95,0.25,0.60,1.40,0.65,1.55,-0.85,-0.95,-0.25,0,0";
+  std::vector<node::ChildProcess> procs;
+  procs.push_back(node::spawnProcess("collision_server", args({bin + "/tauguard_collision_server", "--robot", "justin19"}), dir + "/cs.log"));
+  procs.push_back(node::spawnProcess("controller", args({bin + "/tauguard_controller", "--robot", urdf, "--scene", scene}), dir + "/ctrl.log"));
+  procs.push_back(node::spawnProcess("sim_bridge", args({bin + "/tauguard_sim_bridge", "--robot", urdf, "--q0", q0, "--wait-subscribers", "2", "--steps",
+                                                         std::to_string(static_cast<long>(duration * 1000))}),
+                                     dir + "/bridge.log"));
+  std::map<std::string, msg::LatencyReport> last;
+  msg::LatencyReport lr;
+  auto& bridge = procs.back();
+  while (!node::stopRequested() && !node::waitProcess(bridge, std::chrono::milliseconds(100)))
+    while (reports.take(lr)) last[lr.process().data()] = lr;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  while (reports.take(lr)) last[lr.process().data()] = lr;
+  for (auto it = procs.rbegin(); it != procs.rend(); ++it) node::stopProcess(*it, SIGINT, std::chrono::seconds(5));
+  if (!last.count("sim_bridge")) throw std::runtime_error("no latency report from sim_bridge (logs in " + dir + ")");
+  const msg::LatencyReport& br = last["sim_bridge"];
+  for (std::size_t s = 0; s < br.n_stages(); ++s)
+    if (std::string(br.stages()[s].name().data()) == "e2e_all")
+      run.e2e = {br.stages()[s].p50_us(), br.stages()[s].p99_us(), br.stages()[s].max_us(), static_cast<long>(br.stages()[s].count()),
+                 static_cast<long>(br.stages()[s].over_1ms())};
+  for (const auto& [name, r] : last) run.deadline += static_cast<long>(r.deadline_missed_requested() + r.deadline_missed_offered());
+  run.cycles = static_cast<long>(br.cycles());
+  run.overruns = static_cast<long>(br.overruns());
+  run.bound_p50 = 1.3 * 1.5 * run.raw.p50;
+  run.over_fraction = run.cycles ? static_cast<double>(run.e2e.over_1ms + (run.cycles - run.e2e.count)) / static_cast<double>(run.cycles) : 1.0;
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  return run;
+}
+
+void writeJson(JsonWriter& w, const Run& r) {
+  w.beginObject().key("security").value(r.secured);
+  w.key("raw_round_trip_us").beginObject().key("p50").value(r.raw.p50).key("p99").value(r.raw.p99).key("max").value(r.raw.max);
+  w.key("count").value(r.raw.count).key("lost").value(r.raw_lost).endObject();
+  w.key("e2e_us").beginObject().key("p50").value(r.e2e.p50).key("p99").value(r.e2e.p99).key("max").value(r.e2e.max).key("count").value(r.e2e.count);
+  w.key("over_1ms").value(r.e2e.over_1ms).endObject();
+  w.key("cycles").value(r.cycles).key("cycles_without_command").value(r.cycles - r.e2e.count).key("fraction_over_1ms").value(r.over_fraction);
+  w.key("deadline_missed").value(r.deadline).key("bridge_overruns").value(r.overruns);
+  w.key("goals").beginObject().key("p50_bound_us").value(r.bound_p50).key("p50_met").value(r.e2e.p50 <= r.bound_p50);
+  w.key("p99_met").value(r.e2e.p99 <= 1000.0).key("over_1ms_met").value(r.over_fraction < 0.001).endObject().endObject();
+}
+
+void printText(const Run& r) {
+  if (r.secured) std::printf("-- with DDS Security --\n");
+  std::printf("raw round trip      p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%ld, %ld lost)\n", r.raw.p50, r.raw.p99, r.raw.max, r.raw.count,
+              r.raw_lost);
+  std::printf("end-to-end          p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%ld commands in %ld cycles)\n", r.e2e.p50, r.e2e.p99, r.e2e.max,
+              r.e2e.count, r.cycles);
+  std::printf("goals: p50 <= %.1f us (1.3 x 1.5 x raw p50): %s; p99 <= 1000 us: %s; cycles over 1 ms or unanswered %.3f %% (< 0.1 %%): %s\n",
+              r.bound_p50, r.e2e.p50 <= r.bound_p50 ? "met" : "NOT met", r.e2e.p99 <= 1000 ? "met" : "NOT met", r.over_fraction * 100,
+              r.over_fraction < 0.001 ? "met" : "NOT met");
+  std::printf("deadline misses (all processes) %ld, bridge overruns %ld\n", r.deadline, r.overruns);
+}
 
 }  // namespace
 
@@ -44,7 +154,8 @@ int benchLatencyMain(int argc, char** argv) {
   double duration = 60;
   long pp_count = 10000;
   int domain = 150 + static_cast<int>(::getpid() % 50);
-  bool json = false;
+  bool json = false, compare = false;
+  std::string security;
   try {
     ArgReader args(argc, argv);
     while (args.next()) {
@@ -55,7 +166,11 @@ int benchLatencyMain(int argc, char** argv) {
       } else if (a == "--duration") duration = args.number();
       else if (a == "--pingpong-count") pp_count = args.whole();
       else if (a == "--domain") domain = static_cast<int>(args.number());
-      else if (a == "--json") json = true;
+      else if (a == "--security" || a == "--compare-security") {
+        if (!security.empty()) throw UsageError("give one of --security and --compare-security, once");
+        compare = a == "--compare-security";
+        security = args.value();
+      } else if (a == "--json") json = true;
       else args.unknown();
     }
     if (!(duration > 0) || pp_count < 100) throw UsageError("--duration must be > 0 and --pingpong-count >= 100");
@@ -65,83 +180,36 @@ int benchLatencyMain(int argc, char** argv) {
   }
   try {
     node::installStopHandlers();
-    const std::string bin = node::executableDir();
-    const std::string dir = (std::filesystem::temp_directory_path() / ("tauguard-bench-latency-" + std::to_string(::getpid()))).string();
-    std::filesystem::create_directories(dir);
-    const std::string dom = std::to_string(domain);
-
-    // 1. Raw ping-pong.
-    if (!json) std::printf("raw Fast DDS ping-pong, %ld round trips at 1 kHz ...\n", pp_count);
-    auto pong = node::spawnProcess("pong", {bin + "/tauguard_pingpong", "--role", "pong", "--domain", dom}, dir + "/pong.log");
-    const std::string ping_out = dir + "/ping.json";
-    auto ping = node::spawnProcess("ping", {bin + "/tauguard_pingpong", "--role", "ping", "--count", std::to_string(pp_count), "--domain", dom}, ping_out);
-    node::waitProcess(ping, std::chrono::seconds(static_cast<long>(pp_count / 1000) + 120));
-    node::stopProcess(pong, SIGINT, std::chrono::seconds(5));
-    if (ping.exit_code != 0) throw std::runtime_error("ping-pong failed: see " + ping_out);
-    std::ifstream pin(ping_out);
-    std::stringstream ps;
-    ps << pin.rdbuf();
-    const YAML::Node pj = YAML::Load(ps.str().substr(ps.str().find('{')));
-    Stats raw{pj["p50_us"].as<double>(), pj["p99_us"].as<double>(), pj["max_us"].as<double>(), pj["count"].as<long>(), 0};
-    const long raw_lost = pj["lost"].as<long>();
-
-    // 2. The pipeline.
-    if (!json) std::printf("services pipeline, %.0f s at 1 kHz in real time ...\n", duration);
-    dds::DdsOptions o;
-    o.domain_id = domain;
-    o.profiles_file = configDir() + "/dds_profiles.xml";
-    dds::Participant participant(o, "bench");
-    dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(participant, "latency_report");
-    const std::string urdf = configDir() + "/robots/justin19.urdf", scene = configDir() + "/scenes/exp2.yaml";
-    const std::string q0 = "0,0,0,-0.60,1.40,-0.65,1.55,0.85,-0.95,0.25,0.60,1.40,0.65,1.55,-0.85,-0.95,-0.25,0,0";
-    std::vector<node::ChildProcess> procs;
-    procs.push_back(node::spawnProcess("collision_server", {bin + "/tauguard_collision_server", "--robot", "justin19", "--domain", dom}, dir + "/cs.log"));
-    procs.push_back(node::spawnProcess("controller", {bin + "/tauguard_controller", "--robot", urdf, "--scene", scene, "--domain", dom}, dir + "/ctrl.log"));
-    procs.push_back(node::spawnProcess("sim_bridge", {bin + "/tauguard_sim_bridge", "--robot", urdf, "--q0", q0, "--wait-subscribers", "2", "--steps",
-                                                      std::to_string(static_cast<long>(duration * 1000)), "--domain", dom},
-                                       dir + "/bridge.log"));
-    std::map<std::string, msg::LatencyReport> last;
-    msg::LatencyReport lr;
-    auto& bridge = procs.back();
-    while (!node::stopRequested() && !node::waitProcess(bridge, std::chrono::milliseconds(100)))
-      while (reports.take(lr)) last[lr.process().data()] = lr;
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    while (reports.take(lr)) last[lr.process().data()] = lr;
-    for (auto it = procs.rbegin(); it != procs.rend(); ++it) node::stopProcess(*it, SIGINT, std::chrono::seconds(5));
-    if (!last.count("sim_bridge")) throw std::runtime_error("no latency report from sim_bridge (logs in " + dir + ")");
-    const msg::LatencyReport& br = last["sim_bridge"];
-    Stats e2e;
-    for (std::size_t s = 0; s < br.n_stages(); ++s)
-      if (std::string(br.stages()[s].name().data()) == "e2e_all")
-        e2e = {br.stages()[s].p50_us(), br.stages()[s].p99_us(), br.stages()[s].max_us(), static_cast<long>(br.stages()[s].count()),
-               static_cast<long>(br.stages()[s].over_1ms())};
-    long deadline = 0;
-    for (const auto& [name, r] : last) deadline += static_cast<long>(r.deadline_missed_requested() + r.deadline_missed_offered());
-    const long cycles = static_cast<long>(br.cycles());
-    const double bound_p50 = 1.3 * 1.5 * raw.p50;
-    const double over_fraction = cycles ? static_cast<double>(e2e.over_1ms + (cycles - e2e.count)) / static_cast<double>(cycles) : 1.0;
+    if (!security.empty()) {
+      security = std::filesystem::absolute(security).string();
+      for (const char* id : {"sim_bridge", "collision_server", "controller", "monitor", "pingpong_ping", "pingpong_pong"})
+        dds::securityFiles(security, id);  // fail now, naming the missing file, not in a child
+    }
+    std::vector<Run> runs;
+    if (compare || security.empty()) runs.push_back(runOnce(duration, pp_count, domain, "", json));
+    if (!security.empty()) runs.push_back(runOnce(duration, pp_count, domain, security, json));
     if (json) {
       JsonWriter w(std::cout);
-      w.beginObject().key("raw_round_trip_us").beginObject().key("p50").value(raw.p50).key("p99").value(raw.p99).key("max").value(raw.max);
-      w.key("count").value(raw.count).key("lost").value(raw_lost).endObject();
-      w.key("e2e_us").beginObject().key("p50").value(e2e.p50).key("p99").value(e2e.p99).key("max").value(e2e.max).key("count").value(e2e.count);
-      w.key("over_1ms").value(e2e.over_1ms).endObject();
-      w.key("cycles").value(cycles).key("cycles_without_command").value(cycles - e2e.count).key("fraction_over_1ms").value(over_fraction);
-      w.key("deadline_missed").value(deadline).key("bridge_overruns").value(static_cast<long>(br.overruns()));
-      w.key("goals").beginObject().key("p50_bound_us").value(bound_p50).key("p50_met").value(e2e.p50 <= bound_p50);
-      w.key("p99_met").value(e2e.p99 <= 1000.0).key("over_1ms_met").value(over_fraction < 0.001).endObject().endObject();
+      if (!compare) {
+        writeJson(w, runs.front());
+      } else {
+        w.beginObject().key("plain");
+        writeJson(w, runs[0]);
+        w.key("secured");
+        writeJson(w, runs[1]);
+        w.key("security_cost_us").beginObject();
+        w.key("raw_round_trip_p50").value(runs[1].raw.p50 - runs[0].raw.p50).key("raw_round_trip_p99").value(runs[1].raw.p99 - runs[0].raw.p99);
+        w.key("e2e_p50").value(runs[1].e2e.p50 - runs[0].e2e.p50).key("e2e_p99").value(runs[1].e2e.p99 - runs[0].e2e.p99);
+        w.endObject().endObject();
+      }
       std::cout << std::endl;
     } else {
-      std::printf("raw round trip      p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%ld, %ld lost)\n", raw.p50, raw.p99, raw.max, raw.count, raw_lost);
-      std::printf("end-to-end          p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%ld commands in %ld cycles)\n", e2e.p50, e2e.p99, e2e.max, e2e.count,
-                  cycles);
-      std::printf("goals: p50 <= %.1f us (1.3 x 1.5 x raw p50): %s; p99 <= 1000 us: %s; cycles over 1 ms or unanswered %.3f %% (< 0.1 %%): %s\n",
-                  bound_p50, e2e.p50 <= bound_p50 ? "met" : "NOT met", e2e.p99 <= 1000 ? "met" : "NOT met", over_fraction * 100,
-                  over_fraction < 0.001 ? "met" : "NOT met");
-      std::printf("deadline misses (all processes) %ld, bridge overruns %lu\n", deadline, static_cast<unsigned long>(br.overruns()));
+      for (const Run& r : runs) printText(r);
+      if (compare)
+        std::printf("security cost: raw round trip p50 %+.1f us, p99 %+.1f us; end-to-end p50 %+.1f us, p99 %+.1f us\n",
+                    runs[1].raw.p50 - runs[0].raw.p50, runs[1].raw.p99 - runs[0].raw.p99, runs[1].e2e.p50 - runs[0].e2e.p50,
+                    runs[1].e2e.p99 - runs[0].e2e.p99);
     }
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "tauguard bench latency: " << e.what() << "\n";
