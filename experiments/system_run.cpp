@@ -21,6 +21,7 @@
 #include "services/common/paths.hpp"
 #include "services/dds/endpoints.hpp"
 #include "services/node/process.hpp"
+#include "services/node/system_recorder.hpp"
 #include "services/pipeline/inproc_pipeline.hpp"
 
 namespace tauguard::experiments {
@@ -84,75 +85,6 @@ RunInfo runInproc(const RunSpec& spec, const std::function<void(const Cycle&)>& 
   return info;
 }
 
-/// States and commands of the control streams, recorded on a thread (first sample per seq).
-class Recorder {
- public:
-  Recorder(int domain, int nv) : nv_(nv) {
-    dds::DdsOptions o;
-    o.domain_id = domain;
-    o.profiles_file = configDir() + "/dds_profiles.xml";
-    participant_ = std::make_unique<dds::Participant>(o, "experiment_recorder");
-    states_ = std::make_unique<dds::Reader<msg::JointState, msg::JointStatePubSubType>>(*participant_, "joint_state", "recorder.joint_state");
-    commands_ = std::make_unique<dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType>>(*participant_, "torque_command",
-                                                                                                 "recorder.torque_command");
-    reports_ = std::make_unique<dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType>>(*participant_, "latency_report");
-    thread_ = std::thread([this] { run(); });
-  }
-  ~Recorder() {
-    stop_ = true;
-    thread_.join();
-  }
-  struct State {
-    Eigen::VectorXd q, qd;
-  };
-  struct Command {
-    Eigen::VectorXd tau;
-    int contacts = 0;
-  };
-  std::map<std::uint64_t, State> states() {
-    std::lock_guard<std::mutex> l(m_);
-    return states_map_;
-  }
-  std::map<std::uint64_t, Command> commands() {
-    std::lock_guard<std::mutex> l(m_);
-    return commands_map_;
-  }
-  long bridgeOverruns() {
-    std::lock_guard<std::mutex> l(m_);
-    return bridge_overruns_;
-  }
-
- private:
-  void run() {
-    msg::JointState js;
-    msg::TorqueCommand tc;
-    msg::LatencyReport lr;
-    while (!stop_) {
-      states_->waitForData(std::chrono::milliseconds(1));
-      std::lock_guard<std::mutex> l(m_);
-      while (states_->take(js))
-        if (static_cast<int>(js.n()) == nv_ && !states_map_.count(js.header().seq()))
-          states_map_[js.header().seq()] = {Eigen::Map<const Eigen::VectorXd>(js.q().data(), nv_), Eigen::Map<const Eigen::VectorXd>(js.dq().data(), nv_)};
-      while (commands_->take(tc))
-        if (static_cast<int>(tc.n()) == nv_ && !commands_map_.count(tc.header().seq()))
-          commands_map_[tc.header().seq()] = {Eigen::Map<const Eigen::VectorXd>(tc.tau().data(), nv_), static_cast<int>(tc.contacts())};
-      while (reports_->take(lr))
-        if (std::string(lr.process().data()) == "sim_bridge") bridge_overruns_ = static_cast<long>(lr.overruns());
-    }
-  }
-  int nv_;
-  std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<dds::Reader<msg::JointState, msg::JointStatePubSubType>> states_;
-  std::unique_ptr<dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType>> commands_;
-  std::unique_ptr<dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType>> reports_;
-  std::mutex m_;
-  std::map<std::uint64_t, State> states_map_;
-  std::map<std::uint64_t, Command> commands_map_;
-  long bridge_overruns_ = -1;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
-
 std::string joinNumbers(const std::vector<double>& v) {
   std::string s;
   char buf[40];
@@ -194,10 +126,15 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
     argv.insert(argv.end(), {"--domain", domain});
     children.push_back(node::spawnProcess(name, argv, (logs / (name + ".log")).string()));
   };
-  std::map<std::uint64_t, Recorder::State> states;
-  std::map<std::uint64_t, Recorder::Command> commands;
+  std::map<std::uint64_t, msg::JointState> states;
+  std::map<std::uint64_t, msg::TorqueCommand> commands;
   {
-    Recorder rec(info.domain, m.nv);  // subscribed before the bridge starts
+    // The recorder subscribes before the bridge starts.
+    dds::DdsOptions o;
+    o.domain_id = info.domain;
+    o.profiles_file = configDir() + "/dds_profiles.xml";
+    dds::Participant participant(o, "experiment_recorder");
+    node::SystemRecorder rec(participant, static_cast<std::uint32_t>(m.nv));
     try {
       spawn("collision_server", {"--robot", spec.robot});
       spawn("controller", {"--robot", setup.urdf_path, "--scene", spec.scene, "--config", spec.controller, "--lockstep", "--status-every", "1000"});
@@ -233,7 +170,8 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
     stopAll();
     states = rec.states();
     commands = rec.commands();
-    info.bridge_overruns = rec.bridgeOverruns();
+    const auto reports = rec.reports();
+    if (const auto it = reports.find("sim_bridge"); it != reports.end()) info.bridge_overruns = static_cast<long>(it->second.overruns());
   }
   if (own_logs) {
     std::error_code ec;
@@ -254,8 +192,8 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
       if (spec.dq0.empty()) qd.setZero();
       else qd = Eigen::Map<const Eigen::VectorXd>(spec.dq0.data(), m.nv);
     } else {
-      q = s->second.q;
-      qd = s->second.qd;
+      q = Eigen::Map<const Eigen::VectorXd>(s->second.q().data(), m.nv);
+      qd = Eigen::Map<const Eigen::VectorXd>(s->second.dq().data(), m.nv);
     }
     const collision::DistanceReport& r = collision::computeDistances(m, setup.collision, cd, q);
     controller::ContactReport report{std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs)), r.reporting_distance,
@@ -264,8 +202,8 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
     const Eigen::VectorXd& tau = core.compute(static_cast<std::uint64_t>(k), q, qd, controller::Contacts::Fresh, report);
     if (const auto c = commands.find(static_cast<std::uint64_t>(k)); c != commands.end()) {
       ++info.commands_compared;
-      info.commands_not_fresh += c->second.contacts != 0;
-      info.max_command_difference = std::max(info.max_command_difference, (tau - c->second.tau).cwiseAbs().maxCoeff());
+      info.commands_not_fresh += c->second.contacts() != 0;
+      info.max_command_difference = std::max(info.max_command_difference, (tau - Eigen::Map<const Eigen::VectorXd>(c->second.tau().data(), m.nv)).cwiseAbs().maxCoeff());
     }
     if (s == states.end()) continue;
     Cycle c;
