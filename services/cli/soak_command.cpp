@@ -113,7 +113,10 @@ int soakMain(int argc, char** argv) {
     };
     spawn("collision_server", {"--robot", "justin19"}, true);
     spawn("controller", {"--robot", urdf, "--scene", scene}, true);
-    spawn("monitor", {"--json"}, false);
+    // The monitor gets no real-time priority (it must not compete with the control loop), but
+    // locked memory if the others have it: its readers' history pools are then resident from
+    // the start, and RSS growth means a leak, not a high-water mark of a burst.
+    spawn("monitor", realtime.lock_memory ? std::vector<std::string>{"--json", "--lock-memory"} : std::vector<std::string>{"--json"}, false);
     spawn("sim_bridge", {"--robot", urdf, "--q0", q0, "--wait-subscribers", "3", "--steps", std::to_string(static_cast<long>(duration * 1000))}, true);
     const std::vector<std::string> names = {"collision_server", "controller", "monitor", "sim_bridge"};
 

@@ -15,6 +15,7 @@
 #include "services/common/json_writer.hpp"
 #include "services/dds/endpoints.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/realtime.hpp"
 
 using namespace tauguard;
 
@@ -50,8 +51,10 @@ int main(int argc, char** argv) {
   std::string csv_path, log_level;
   double duration = -1;
   tauguard::dds::DdsOptions dds_options;
+  node::RealtimeOptions realtime;
   try {
     dds_options = tauguard::dds::ddsOptions(argc, argv);
+    realtime = node::realtimeOptions(argc, argv);
     ArgReader args(argc, argv);
     while (args.next()) {
       const std::string& a = args.arg();
@@ -68,7 +71,7 @@ int main(int argc, char** argv) {
                      "  --csv FILE    record every controller_status sample (t_s, seq, min_distance, n_pairs, a_1..a_3,\n"
                      "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode)\n"
                      "  --duration S  stop after S seconds (default: until SIGINT/SIGTERM)\n\n"
-                  << tauguard::dds::ddsOptionsHelp();
+                  << tauguard::dds::ddsOptionsHelp() << node::realtimeOptionsHelp();
         return 0;
       } else if (a == "--json") json = true;
       else if (a == "--csv") csv_path = args.value();
@@ -83,6 +86,7 @@ int main(int argc, char** argv) {
   try {
     node::setupLogging("monitor", log_level);
     node::installStopHandlers();
+    node::applyRealtime(realtime);
     tauguard::dds::Participant participant(dds_options, "monitor");
     tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> states(participant, "joint_state", "monitor.joint_state");
     tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(participant, "torque_command", "monitor.torque_command");
