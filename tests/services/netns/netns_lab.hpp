@@ -78,11 +78,13 @@ class NetnsLab {
   /// The command prefix that starts a program in \p host's namespace.
   std::vector<std::string> exec(const std::string& host) const { return {ip_, "netns", "exec", ns(host)}; }
 
-  /// Drops \p percent % of the datagrams \p host receives (nftables numgen: independent per datagram).
+  /// Drops \p percent % of the datagrams \p host receives (nftables numgen: independent per
+  /// datagram). nft runs under SCHED_FIFO (best effort), so that the rule is in place when asked.
   void setLoss(const std::string& host, int percent) {
-    nft(host, "flush chain inet tauguard_lab input");
+    nft(host, "flush chain inet tauguard_lab input", 10);
     if (percent > 0)
-      nft(host, "add rule inet tauguard_lab input iifname " + std::string(kLink) + " numgen random mod 100 < " + std::to_string(percent) + " counter drop");
+      nft(host, "add rule inet tauguard_lab input iifname " + std::string(kLink) + " numgen random mod 100 < " + std::to_string(percent) + " counter drop",
+          10);
   }
   /// Datagrams \p host's loss rule dropped so far (its nftables counter).
   long dropped(const std::string& host) {
@@ -113,8 +115,7 @@ class NetnsLab {
   }
   /// Every datagram \p host receives is dropped while on (one rule added to, then flushed from,
   /// the namespace's outage chain: one nft command each).
-  /// nft runs under SCHED_FIFO (best effort), so that on a loaded machine the outage starts
-  /// and ends when asked.
+  /// nft runs under SCHED_FIFO, as for setLoss.
   void setOutage(const std::string& host, bool on) {
     if (on) nft(host, "add rule inet tauguard_lab outage iifname " + std::string(kLink) + " counter drop", 10);
     else nft(host, "flush chain inet tauguard_lab outage", 10);
