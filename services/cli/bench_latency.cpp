@@ -103,8 +103,17 @@ Run runOnce(double duration, long pp_count, int domain, const std::string& secur
   std::map<std::string, msg::LatencyReport> last;
   msg::LatencyReport lr;
   auto& bridge = procs.back();
-  while (!node::stopRequested() && !node::waitProcess(bridge, std::chrono::milliseconds(100)))
+  // The bridge reports once a second once its loop runs. None within 120 s: discovery (with
+  // security, a participant handshake) never completed; stop rather than wait forever.
+  const auto started = std::chrono::steady_clock::now();
+  while (!node::stopRequested() && !node::waitProcess(bridge, std::chrono::milliseconds(100))) {
     while (reports.take(lr)) last[lr.process().data()] = lr;
+    if (!last.count("sim_bridge") && std::chrono::steady_clock::now() - started > std::chrono::seconds(120)) {
+      for (auto it = procs.rbegin(); it != procs.rend(); ++it) node::stopProcess(*it, SIGINT, std::chrono::seconds(5));
+      throw std::runtime_error(std::string("the pipeline did not start within 120 s") + tag +
+                               ": sim_bridge never found its subscribers (logs in " + dir + ")");
+    }
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   while (reports.take(lr)) last[lr.process().data()] = lr;
   for (auto it = procs.rbegin(); it != procs.rend(); ++it) node::stopProcess(*it, SIGINT, std::chrono::seconds(5));
