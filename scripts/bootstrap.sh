@@ -18,6 +18,7 @@ PACKAGES=(
   libbenchmark-dev
   gnuplot-nox
   openssl  # scripts/make_security.sh (DDS Security credentials; the security tests run it)
+  iproute2 nftables  # the network-namespace tests (ip netns, veth, bridge; nft loss rules)
 )
 
 if [ "${1:-}" = "--fuzz" ]; then
