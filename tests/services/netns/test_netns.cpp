@@ -30,6 +30,7 @@
 #include "robot_bridge/bridge_core.hpp"
 #include "services/node/node_runtime.hpp"
 #include "services/node/system_recorder.hpp"
+#include "system/library_check.hpp"
 #include "system/system_harness.hpp"
 
 namespace tauguard::test {
@@ -43,7 +44,6 @@ const std::string kReachScene = std::string(TAUGUARD_SOURCE_DIR) + "/tests/servi
 const std::vector<std::string> kHosts = {"sim_bridge", "collision_server", "controller", "monitor", "recorder"};
 const std::vector<std::string> kSystemHosts = {"sim_bridge", "collision_server", "controller", "monitor"};
 
-Eigen::VectorXd vec(const std::array<double, 64>& a, int n) { return Eigen::Map<const Eigen::VectorXd>(a.data(), n); }
 
 /// The namespaces, the processes (each started in its own), and the recorder in its own; in
 /// this order, so the recorder goes first and the namespaces last.
@@ -100,78 +100,6 @@ node::RecordedStreams lockstepStreams() {
 // ---------------------------------------------------------------------------------------------
 // Lockstep: the checks of tests/services/system/test_pipeline.cpp (LockstepTorquesEqualTheLibraries).
 
-/// Contact pairs and torques equal what the libraries compute in this process for the same
-/// recorded states (to 1e-12). At least 90 % of the states from the first one compared on must
-/// have been, and two thirds of all: a side may match its peer's endpoint a little after the
-/// other side did (discovery is asynchronous), so the recorder can miss the first few states.
-void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps) {
-  const auto states = rec.states();
-  const auto pairs = rec.pairs();
-  const auto commands = rec.commands();
-  const collision::RobotSetup setup = collision::loadRobot("justin19");
-  const model::Model& m = setup.model;
-  collision::CollisionData cd(m, setup.collision);
-  const controller::Scene scene = controller::loadScene(kReachScene, m.nv);
-  const controller::Config law = controller::loadConfigFile(scene.controller_config);
-  controller::ControllerCore reference(m, law, &scene, 0.001, 2.0);
-  double worst_tau = 0, worst_d = 0;
-  int active = 0, compared = 0, first_compared = -1;
-  std::string missing;  // states recorded without their command (c) or pairs (p)
-  for (int k = 0; k < steps; ++k) {
-    const auto s = states.find(static_cast<std::uint64_t>(k));
-    Eigen::VectorXd q(m.nv), qd = Eigen::VectorXd::Zero(m.nv);
-    if (s != states.end()) {
-      q = vec(s->second.q(), m.nv);
-      qd = vec(s->second.dq(), m.nv);
-    } else if (k == 0) {
-      q = Eigen::Map<const Eigen::VectorXd>(scene.q0.data(), m.nv);
-    } else {
-      continue;
-    }
-    const collision::DistanceReport& r = collision::computeDistances(m, setup.collision, cd, q);
-    controller::ContactReport report{std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs)), r.reporting_distance,
-                                     r.cutoff_distance, r.overflow};
-    const Eigen::VectorXd& tau = reference.compute(static_cast<std::uint64_t>(k), q, qd, controller::Contacts::Fresh, report);
-    for (int i = 0; i < reference.law().n_pairs; ++i) active += reference.law().pairs[static_cast<std::size_t>(i)].a_des > 0;
-    const auto c = commands.find(static_cast<std::uint64_t>(k));
-    const auto p = pairs.find(static_cast<std::uint64_t>(k));
-    if (c == commands.end() || p == pairs.end()) {
-      if (missing.size() < 600) missing += " " + std::to_string(k) + (c == commands.end() ? "c" : "") + (p == pairs.end() ? "p" : "");
-      continue;
-    }
-    ASSERT_EQ(c->second.contacts(), 0) << "lockstep command " << k << " did not use the pairs of its state";
-    ASSERT_EQ(static_cast<int>(p->second.n()), r.num_pairs) << "state " << k;
-    for (int i = 0; i < r.num_pairs; ++i) {
-      const auto& mp = p->second.pairs()[static_cast<std::size_t>(i)];
-      const ContactPair& lp = r.pairs[static_cast<std::size_t>(i)];
-      ASSERT_EQ(mp.link_a(), lp.link_a);
-      ASSERT_EQ(mp.link_b(), lp.link_b);
-      worst_d = std::max(worst_d, std::abs(mp.distance() - lp.distance));
-      for (int a = 0; a < 3; ++a) worst_d = std::max({worst_d, std::abs(mp.point_a()[a] - lp.point_a[a]), std::abs(mp.normal()[a] - lp.normal[a])});
-    }
-    worst_tau = std::max(worst_tau, (tau - vec(c->second.tau(), m.nv)).cwiseAbs().maxCoeff());
-    if (first_compared < 0) first_compared = k;
-    ++compared;
-  }
-  EXPECT_GE(compared, (steps - std::max(first_compared, 0)) * 9 / 10) << "too few states recorded with their pairs and command;"
-                                                                      << " recorded without them:" << missing;
-  EXPECT_GE(compared, steps * 2 / 3) << "the recorder started recording late (first state compared: " << first_compared << ")";
-  EXPECT_LE(worst_d, 1e-12);
-  EXPECT_LE(worst_tau, 1e-12);
-  EXPECT_GT(active, 0) << "the scene never activated a pair: the test would not exercise the law";
-  std::printf("across namespaces: %d of %d states compared (from state %d), worst pair difference %.2e, worst torque difference %.2e Nm\n",
-              compared, steps, first_compared, worst_d, worst_tau);
-}
-
-/// The bridge's last latency report: every state answered (no overrun), all cycles run.
-void expectEveryStateAnswered(node::SystemRecorder& rec, int steps) {
-  ASSERT_TRUE(rec.waitForReport("sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() >= static_cast<std::uint64_t>(steps); },
-                                std::chrono::seconds(20)))
-      << "no final latency report from the bridge";
-  const msg::LatencyReport r = rec.reports().at("sim_bridge");
-  EXPECT_EQ(r.overruns(), 0u) << "the bridge gave up waiting for " << r.overruns() << " commands";
-  EXPECT_EQ(r.cycles(), static_cast<std::uint64_t>(steps));
-}
 
 /// Discovery in both directions before the first state, as far as it can be seen, so that the
 /// recorder records the run from its start: its readers matched the pairs' and the commands'
@@ -205,7 +133,8 @@ void runLockstep(Hosts& h, int loss_percent) {
   ASSERT_TRUE(h.sys.waitExit(bridge, std::chrono::seconds(240))) << "the lockstep run did not finish";
   EXPECT_EQ(h.sys.child(bridge).exit_code, 0);
   expectEveryStateAnswered(*h.rec, kSteps);
-  expectPipelineMatchesLibraries(*h.rec, kSteps);
+  // The recorder may start late: a side can match its peer a little after the other did.
+  expectPipelineMatchesLibraries(*h.rec, kSteps, kReachScene, "across namespaces", 2.0 / 3.0);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -15,6 +15,7 @@
 #include "controller/controller_core.hpp"
 #include "controller/parameters.hpp"
 #include "robot_bridge/bridge_core.hpp"
+#include "tests/services/system/library_check.hpp"
 #include "tests/services/system/system_harness.hpp"
 
 namespace tauguard::test {
@@ -206,61 +207,7 @@ TEST_F(Security, ValidIdentityWithoutPublishPermissionIsRefused) {
 }
 
 // --- The lockstep pipeline with security on: torques equal the in-process libraries' -----
-// (the comparison of tests/services/system/test_pipeline.cpp, which keeps it file-local).
-
-Eigen::VectorXd vec(const std::array<double, 64>& a, int n) { return Eigen::Map<const Eigen::VectorXd>(a.data(), n); }
-
-void expectPipelineMatchesLibraries(Recorder& rec, int steps) {
-  const auto states = rec.states();
-  const auto pairs = rec.pairs();
-  const auto commands = rec.commands();
-  const collision::RobotSetup setup = collision::loadRobot("justin19");
-  const model::Model& m = setup.model;
-  collision::CollisionData cd(m, setup.collision);
-  const controller::Scene scene = controller::loadScene(kScene, m.nv);
-  const controller::Config law = controller::loadConfigFile(scene.controller_config);
-  controller::ControllerCore reference(m, law, &scene, 0.001, 2.0);
-  double worst_tau = 0, worst_d = 0;
-  int active = 0, compared = 0;
-  for (int k = 0; k < steps; ++k) {
-    const auto s = states.find(static_cast<std::uint64_t>(k));
-    Eigen::VectorXd q(m.nv), qd = Eigen::VectorXd::Zero(m.nv);
-    if (s != states.end()) {
-      q = vec(s->second.q(), m.nv);
-      qd = vec(s->second.dq(), m.nv);
-    } else if (k == 0) {
-      q = Eigen::Map<const Eigen::VectorXd>(scene.q0.data(), m.nv);
-    } else {
-      continue;
-    }
-    const collision::DistanceReport& r = collision::computeDistances(m, setup.collision, cd, q);
-    controller::ContactReport report{std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs)), r.reporting_distance,
-                                     r.cutoff_distance, r.overflow};
-    const Eigen::VectorXd& tau = reference.compute(static_cast<std::uint64_t>(k), q, qd, controller::Contacts::Fresh, report);
-    for (int i = 0; i < reference.law().n_pairs; ++i) active += reference.law().pairs[static_cast<std::size_t>(i)].a_des > 0;
-    const auto c = commands.find(static_cast<std::uint64_t>(k));
-    const auto p = pairs.find(static_cast<std::uint64_t>(k));
-    if (c == commands.end() || p == pairs.end()) continue;
-    ASSERT_EQ(c->second.contacts(), 0) << "lockstep command " << k << " did not use the pairs of its state";
-    ASSERT_EQ(static_cast<int>(p->second.n()), r.num_pairs) << "state " << k;
-    for (int i = 0; i < r.num_pairs; ++i) {
-      const auto& mp = p->second.pairs()[static_cast<std::size_t>(i)];
-      const ContactPair& lp = r.pairs[static_cast<std::size_t>(i)];
-      ASSERT_EQ(mp.link_a(), lp.link_a);
-      ASSERT_EQ(mp.link_b(), lp.link_b);
-      worst_d = std::max(worst_d, std::abs(mp.distance() - lp.distance));
-      for (int a = 0; a < 3; ++a) worst_d = std::max({worst_d, std::abs(mp.point_a()[a] - lp.point_a[a]), std::abs(mp.normal()[a] - lp.normal[a])});
-    }
-    worst_tau = std::max(worst_tau, (tau - vec(c->second.tau(), m.nv)).cwiseAbs().maxCoeff());
-    ++compared;
-  }
-  EXPECT_GE(compared, steps * 9 / 10) << "too few states recorded with their pairs and command";
-  EXPECT_LE(worst_d, 1e-12);
-  EXPECT_LE(worst_tau, 1e-12);
-  EXPECT_GT(active, 0) << "the scene never activated a pair: the test would not exercise the law";
-  std::printf("secured pipeline vs libraries: %d of %d states compared, worst pair difference %.2e, worst torque difference %.2e Nm\n", compared,
-              steps, worst_d, worst_tau);
-}
+// (the checks of tests/services/system/library_check.hpp).
 
 TEST_F(Security, LockstepPipelineWithSecurityEqualsTheLibraries) {
   System sys(203);
@@ -273,15 +220,10 @@ TEST_F(Security, LockstepPipelineWithSecurityEqualsTheLibraries) {
                                                             "--steps", std::to_string(kSteps), "--wait-subscribers", "3"}));
   ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300))) << "the secured lockstep run did not finish";
   EXPECT_EQ(sys.child(bridge).exit_code, 0);
-  ASSERT_TRUE(rec.waitForReport("sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() >= static_cast<std::uint64_t>(kSteps); },
-                                std::chrono::seconds(30)))
-      << "no final latency report from the bridge";
-  const msg::LatencyReport r = rec.reports().at("sim_bridge");
-  EXPECT_EQ(r.overruns(), 0u) << "the bridge gave up waiting for " << r.overruns() << " commands";
-  EXPECT_EQ(r.cycles(), static_cast<std::uint64_t>(kSteps));
+  expectEveryStateAnswered(rec.recorder(), kSteps, std::chrono::seconds(30));
   EXPECT_TRUE(rec.waitForState(kSteps - 1, std::chrono::seconds(30)));
   EXPECT_TRUE(rec.waitForCommands([](const auto& c) { return !c.empty() && c.rbegin()->first >= kSteps - 1; }, std::chrono::seconds(30)));
-  expectPipelineMatchesLibraries(rec, kSteps);
+  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "secured pipeline");
 }
 
 TEST_F(Security, MissingCredentialsAreNamed) {

@@ -92,6 +92,7 @@ class Recorder {
   explicit Recorder(const dds::DdsOptions& o)
       : participant_(std::make_unique<dds::Participant>(o, "test_recorder")), recorder_(*participant_, 19, streams()) {}
   dds::Participant& participant() { return *participant_; }
+  node::SystemRecorder& recorder() { return recorder_; }
   /// The recorder's default DDS options on \p domain.
   static dds::DdsOptions options(int domain) {
     dds::DdsOptions o;
