@@ -37,6 +37,24 @@ inline std::vector<double> parseNumberList(const std::string& text, const std::s
   return values;
 }
 
+/// Takes the options one group owns (DDS, real-time) out of argv, leaving the others in order
+/// for the command's own parsing. \p take(arg, value) returns true if it consumed \p arg;
+/// value() returns the next word (std::invalid_argument "<arg> needs a value" at the end).
+template <typename Take>
+void consumeOptions(int& argc, char** argv, Take&& take) {
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    if (!take(a, value)) rest.push_back(argv[i]);
+  }
+  for (std::size_t i = 0; i < rest.size(); ++i) argv[i] = rest[i];
+  argc = static_cast<int>(rest.size());
+}
+
 /// Walks a command line option by option, the one loop every tauguard command uses:
 ///   ArgReader args(argc, argv);
 ///   while (args.next()) {

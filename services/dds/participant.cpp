@@ -11,6 +11,7 @@
 #include <fstream>
 #include <vector>
 
+#include "services/common/cli_args.hpp"
 #include "services/common/paths.hpp"
 
 namespace tauguard::dds {
@@ -32,22 +33,15 @@ DdsOptions ddsOptions(int& argc, char** argv) {
   if (const char* e = std::getenv("TAUGUARD_PARTICIPANT_PROFILE"); e && *e) o.participant_profile = e;
   if (const char* e = std::getenv("TAUGUARD_SECURITY_DIR"); e && *e) o.security_dir = e;
   if (const char* e = std::getenv("TAUGUARD_SECURITY_IDENTITY"); e && *e) o.security_identity = e;
-  std::vector<char*> rest;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(std::string(name) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--domain") o.domain_id = parseDomain(value("--domain"), "--domain");
-    else if (a == "--profiles") o.profiles_file = value("--profiles");
-    else if (a == "--participant-profile") o.participant_profile = value("--participant-profile");
-    else if (a == "--security") o.security_dir = value("--security");
-    else if (a == "--security-identity") o.security_identity = value("--security-identity");
-    else rest.push_back(argv[i]);
-  }
-  for (std::size_t i = 0; i < rest.size(); ++i) argv[i] = rest[i];
-  argc = static_cast<int>(rest.size());
+  consumeOptions(argc, argv, [&](const std::string& a, auto value) {
+    if (a == "--domain") o.domain_id = parseDomain(value(), "--domain");
+    else if (a == "--profiles") o.profiles_file = value();
+    else if (a == "--participant-profile") o.participant_profile = value();
+    else if (a == "--security") o.security_dir = value();
+    else if (a == "--security-identity") o.security_identity = value();
+    else return false;
+    return true;
+  });
   return o;
 }
 

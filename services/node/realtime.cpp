@@ -8,6 +8,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "services/common/cli_args.hpp"
+
 namespace tauguard::node {
 
 namespace {
@@ -53,20 +55,13 @@ RealtimeOptions realtimeOptions(int& argc, char** argv) {
     o.lock_memory = v == "1";
   }
   if (const char* e = std::getenv("TAUGUARD_CPUS"); e && *e) o.cpus = parseCpus(e, "TAUGUARD_CPUS");
-  std::vector<char*> rest;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(std::string(name) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--rt-priority") o.fifo_priority = parsePriority(value("--rt-priority"), "--rt-priority");
+  consumeOptions(argc, argv, [&](const std::string& a, auto value) {
+    if (a == "--rt-priority") o.fifo_priority = parsePriority(value(), "--rt-priority");
     else if (a == "--lock-memory") o.lock_memory = true;
-    else if (a == "--cpus") o.cpus = parseCpus(value("--cpus"), "--cpus");
-    else rest.push_back(argv[i]);
-  }
-  for (std::size_t i = 0; i < rest.size(); ++i) argv[i] = rest[i];
-  argc = static_cast<int>(rest.size());
+    else if (a == "--cpus") o.cpus = parseCpus(value(), "--cpus");
+    else return false;
+    return true;
+  });
   return o;
 }
 
