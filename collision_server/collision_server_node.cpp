@@ -8,7 +8,6 @@
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
 #include "services/node/node_runtime.hpp"
-#include "services/node/realtime.hpp"
 #include "services/node/validation.hpp"
 
 using namespace tauguard;
@@ -16,11 +15,9 @@ using namespace tauguard;
 int main(int argc, char** argv) {
   constexpr const char* kUsage = "usage: tauguard_collision_server --robot <collision yaml | urdf | dir | name> [--log-level L] [DDS options]\n";
   std::string robot = "justin19", log_level;
-  tauguard::dds::DdsOptions dds_options;
-  node::RealtimeOptions realtime;
+  node::ProcessOptions options;
   try {
-    dds_options = tauguard::dds::ddsOptions(argc, argv);
-    realtime = node::realtimeOptions(argc, argv);
+    options = node::processOptions(argc, argv);
     ArgReader args(argc, argv);
     while (args.next()) {
       const std::string& a = args.arg();
@@ -32,7 +29,7 @@ int main(int argc, char** argv) {
                      "  --robot R      collision model: a *.collision.yaml, a URDF (its <collision> elements), a folder,\n"
                      "                 or a name in config/robots (default justin19)\n"
                      "  --log-level L  trace, debug, info, warn, error\n\n"
-                  << tauguard::dds::ddsOptionsHelp() << node::realtimeOptionsHelp();
+                  << node::processOptionsHelp();
         return 0;
       } else if (a == "--robot") robot = args.value();
       else if (a == "--log-level") log_level = args.value();
@@ -52,9 +49,8 @@ int main(int argc, char** argv) {
     spdlog::info("{}: {} DOF, {} volumes, {} checked pairs, reporting distance {:.3f} m, n_p {}", setup.collision_path.empty() ? setup.urdf_path : setup.collision_path,
                  model.nv, cm.volumes.size(), cm.pairs.size(), cm.options.reportingDistance(), cm.options.max_pairs);
 
-    node::applyRealtime(realtime);
-    spdlog::info("scheduling: {}", node::describeScheduling());
-    tauguard::dds::Participant participant(dds_options, "collision_server");
+    node::applyRealtime(options.realtime);
+    tauguard::dds::Participant participant(options.dds, "collision_server");
     tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant, "joint_state");
     tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer(participant, "contact_pairs");
     node::LatencyReporter reporter(participant, "collision_server");

@@ -11,7 +11,6 @@
 #include "services/common/paths.hpp"
 #include "services/model/urdf_loader.hpp"
 #include "services/node/node_runtime.hpp"
-#include "services/node/realtime.hpp"
 #include "services/node/validation.hpp"
 
 using namespace tauguard;
@@ -44,16 +43,14 @@ int main(int argc, char** argv) {
   bool lockstep = false;
   double period = 0.001, budget_us = 400, lock_damping = 2.0;
   int max_age = 5, status_every = 10;
-  tauguard::dds::DdsOptions dds_options;
-  node::RealtimeOptions realtime;
+  node::ProcessOptions options;
   try {
-    dds_options = tauguard::dds::ddsOptions(argc, argv);
-    realtime = node::realtimeOptions(argc, argv);
+    options = node::processOptions(argc, argv);
     ArgReader args(argc, argv);
     while (args.next()) {
       const std::string& a = args.arg();
       if (args.isHelp()) {
-        std::cout << kUsage << "\n" << kHelp << "\n" << tauguard::dds::ddsOptionsHelp() << node::realtimeOptionsHelp();
+        std::cout << kUsage << "\n" << kHelp << "\n" << node::processOptionsHelp();
         return 0;
       } else if (a == "--robot") robot = args.value();
       else if (a == "--config") config_path = args.value();
@@ -86,10 +83,9 @@ int main(int argc, char** argv) {
     spdlog::info("parameters {}", config_path);
     tc::ControllerCore core(model, config, scene ? &*scene : nullptr, period, lock_damping);
     const int n = model.nv;
-    node::applyRealtime(realtime);
-    spdlog::info("scheduling: {}", node::describeScheduling());
+    node::applyRealtime(options.realtime);
 
-    tauguard::dds::Participant participant(dds_options, "controller");
+    tauguard::dds::Participant participant(options.dds, "controller");
     tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant, "joint_state");
     tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_reader(participant, "contact_pairs");
     tauguard::dds::Reader<msg::TaskTarget, msg::TaskTargetPubSubType> target_reader(participant, "task_target");

@@ -44,13 +44,12 @@ int parseBridgeArgs(int argc, char** argv, const std::string& process, const std
   o.process = process;
   o.config = configDir() + "/bridge.yaml";
   try {
-    o.dds = dds::ddsOptions(argc, argv);
-    o.realtime = node::realtimeOptions(argc, argv);
+    o.common = node::processOptions(argc, argv);
     ArgReader args(argc, argv);
     while (args.next()) {
       const std::string& a = args.arg();
       if (args.isHelp()) {
-        std::cout << usage << "\n" << kCommonHelp << backend_help << "\n" << dds::ddsOptionsHelp() << node::realtimeOptionsHelp();
+        std::cout << usage << "\n" << kCommonHelp << backend_help << "\n" << node::processOptionsHelp();
         return 0;
       } else if (a == "--robot") o.robot = args.value();
       else if (a == "--config") o.config = args.value();
@@ -86,10 +85,9 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
       throw UsageError("--q0: expected " + std::to_string(n) + " values, got " + std::to_string(o.q0.size()));
     std::unique_ptr<RobotInterface> robot = make_robot(model);
     robot->configure(model);
-    node::applyRealtime(o.realtime);
-    spdlog::info("scheduling: {}", node::describeScheduling());
+    node::applyRealtime(o.common.realtime);
 
-    dds::Participant participant(o.dds, o.process);
+    dds::Participant participant(o.common.dds, o.process);
     dds::Writer<msg::JointState, msg::JointStatePubSubType> state_writer(participant, "joint_state");
     dds::Writer<msg::RobotDescription, msg::RobotDescriptionPubSubType> description_writer(participant, "robot_description");
     dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_reader(participant, "torque_command");

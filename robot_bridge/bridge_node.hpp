@@ -12,7 +12,7 @@
 #include "robot_interface.hpp"
 #include "services/dds/participant.hpp"
 #include "services/model/model.hpp"
-#include "services/node/realtime.hpp"
+#include "services/node/node_runtime.hpp"
 
 namespace tauguard::bridge {
 
@@ -26,8 +26,7 @@ struct BridgeNodeOptions {
   bool lockstep = false;
   long steps = -1;
   int wait_subscribers = 0;
-  dds::DdsOptions dds;
-  node::RealtimeOptions realtime;
+  node::ProcessOptions common;  ///< DDS and real-time options
   /// Backend-specific options the caller parses: name -> value (e.g. --udp-port).
   std::vector<std::pair<std::string, std::string>> extra;
 };

@@ -12,7 +12,6 @@
 #include "services/dds/endpoints.hpp"
 #include "services/latency/latency_histogram.hpp"
 #include "services/node/node_runtime.hpp"
-#include "services/node/realtime.hpp"
 
 using namespace tauguard;
 
@@ -21,11 +20,9 @@ int main(int argc, char** argv) {
   std::string role;
   long count = 10000;
   double period = 0.001;
-  tauguard::dds::DdsOptions o;
-  tauguard::node::RealtimeOptions realtime;
+  node::ProcessOptions options;
   try {
-    o = tauguard::dds::ddsOptions(argc, argv);
-    realtime = node::realtimeOptions(argc, argv);
+    options = node::processOptions(argc, argv);
     ArgReader args(argc, argv);
     while (args.next()) {
       const std::string& a = args.arg();
@@ -33,7 +30,7 @@ int main(int argc, char** argv) {
         std::cout << kUsage
                   << "Raw Fast DDS round trip with the control streams' QoS and message sizes (the latency\n"
                      "benchmark's baseline). ping prints {count, lost, p50_us, p99_us, max_us} as JSON.\n\n"
-                  << tauguard::dds::ddsOptionsHelp() << node::realtimeOptionsHelp();
+                  << node::processOptionsHelp();
         return 0;
       } else if (a == "--role") role = args.value();
       else if (a == "--count") count = args.whole();
@@ -47,8 +44,8 @@ int main(int argc, char** argv) {
   }
   try {
     node::installStopHandlers();
-    node::applyRealtime(realtime);
-    tauguard::dds::Participant participant(o, "pingpong_" + role);
+    node::applyRealtime(options.realtime);
+    tauguard::dds::Participant participant(options.dds, "pingpong_" + role);
     msg::JointState ping;
     msg::TorqueCommand pong;
     ping.n(19);

@@ -15,7 +15,6 @@
 #include "services/common/json_writer.hpp"
 #include "services/dds/endpoints.hpp"
 #include "services/node/node_runtime.hpp"
-#include "services/node/realtime.hpp"
 
 using namespace tauguard;
 
@@ -50,11 +49,9 @@ int main(int argc, char** argv) {
   bool json = false;
   std::string csv_path, log_level;
   double duration = -1;
-  tauguard::dds::DdsOptions dds_options;
-  node::RealtimeOptions realtime;
+  node::ProcessOptions options;
   try {
-    dds_options = tauguard::dds::ddsOptions(argc, argv);
-    realtime = node::realtimeOptions(argc, argv);
+    options = node::processOptions(argc, argv);
     ArgReader args(argc, argv);
     while (args.next()) {
       const std::string& a = args.arg();
@@ -71,7 +68,7 @@ int main(int argc, char** argv) {
                      "  --csv FILE    record every controller_status sample (t_s, seq, min_distance, n_pairs, a_1..a_3,\n"
                      "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode)\n"
                      "  --duration S  stop after S seconds (default: until SIGINT/SIGTERM)\n\n"
-                  << tauguard::dds::ddsOptionsHelp() << node::realtimeOptionsHelp();
+                  << node::processOptionsHelp();
         return 0;
       } else if (a == "--json") json = true;
       else if (a == "--csv") csv_path = args.value();
@@ -86,8 +83,8 @@ int main(int argc, char** argv) {
   try {
     node::setupLogging("monitor", log_level);
     node::installStopHandlers();
-    node::applyRealtime(realtime);
-    tauguard::dds::Participant participant(dds_options, "monitor");
+    node::applyRealtime(options.realtime);
+    tauguard::dds::Participant participant(options.dds, "monitor");
     tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> states(participant, "joint_state", "monitor.joint_state");
     tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(participant, "torque_command", "monitor.torque_command");
     tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs(participant, "contact_pairs", "monitor.contact_pairs");

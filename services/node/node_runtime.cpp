@@ -7,6 +7,15 @@
 #include <cstring>
 
 namespace tauguard::node {
+
+ProcessOptions processOptions(int& argc, char** argv) {
+  ProcessOptions o;
+  o.dds = dds::ddsOptions(argc, argv);
+  o.realtime = realtimeOptions(argc, argv);
+  return o;
+}
+
+std::string processOptionsHelp() { return std::string(dds::ddsOptionsHelp()) + realtimeOptionsHelp(); }
 namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void onSignal(int) { g_stop.store(true); }

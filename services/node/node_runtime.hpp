@@ -14,8 +14,21 @@
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/dds/endpoints.hpp"
 #include "services/latency/latency_histogram.hpp"
+#include "services/node/realtime.hpp"
 
 namespace tauguard::node {
+
+/// The option groups every tauguard process takes: DDS (domain, profiles, security) and real
+/// time (priority, locked memory, CPUs), each also from the environment.
+struct ProcessOptions {
+  dds::DdsOptions dds;
+  RealtimeOptions realtime;
+};
+/// Consumes both groups from argv (the rest stays for the process's own options).
+/// \throws std::invalid_argument on a bad value.
+ProcessOptions processOptions(int& argc, char** argv);
+/// Help text of both groups.
+std::string processOptionsHelp();
 
 /// Installs SIGINT/SIGTERM handlers that set the stop flag (async-signal-safe).
 void installStopHandlers();

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <sstream>
 
+#include <spdlog/spdlog.h>
+
 #include "services/common/cli_args.hpp"
 
 namespace tauguard::node {
@@ -102,6 +104,7 @@ void applyRealtime(const RealtimeOptions& o) {
     if (sched_setscheduler(0, SCHED_FIFO, &p) != 0)
       throw std::runtime_error("--rt-priority " + std::to_string(o.fifo_priority) + ": sched_setscheduler(SCHED_FIFO) failed: " + systemReason(errno));
   }
+  spdlog::info("scheduling: {}", describeScheduling());
 }
 
 std::string describeScheduling() {

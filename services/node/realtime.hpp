@@ -33,7 +33,8 @@ std::vector<std::string> realtimeArguments(const RealtimeOptions& options);
 
 /// Applies the options to the calling process. \throws std::runtime_error naming the option
 /// and the system's reason (e.g. "needs CAP_SYS_NICE") when the kernel refuses: a control
-/// process asked to run in real time does not silently run without it.
+/// process asked to run in real time does not silently run without it. Logs the scheduling the
+/// process then runs under.
 void applyRealtime(const RealtimeOptions& options);
 
 /// One line describing the scheduling the process now runs under (for the log).
