@@ -27,22 +27,18 @@ find_package(benchmark REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(fastcdr REQUIRED)
 
-set(TAUGUARD_SKIP "" CACHE STRING "component folders to leave out of the build (development only)")
-
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 enable_testing()
 
+# Imports run one way (DESIGN §6): services/ (the ground) <- controller/, collision_server/,
+# robot_bridge/ (each a pure library and a thin node) <- apps/ (what composes them). Every
+# target has an ALIAS tauguard::<name>, and targets are linked by that name only, so a missing
+# component is a configure error, never a link error.
 add_subdirectory(idl)
 add_subdirectory(services)
-foreach(dir controller collision_server robot_bridge)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST TAUGUARD_SKIP)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
-add_subdirectory(services/pipeline)
-if(EXISTS ${CMAKE_SOURCE_DIR}/experiments/CMakeLists.txt AND NOT "experiments" IN_LIST TAUGUARD_SKIP)
-  add_subdirectory(experiments)
-endif()
-add_subdirectory(services/cli)
+add_subdirectory(controller)
+add_subdirectory(collision_server)
+add_subdirectory(robot_bridge)
+add_subdirectory(apps)
 add_subdirectory(tests)

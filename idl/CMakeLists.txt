@@ -11,6 +11,7 @@ add_custom_command(
   COMMENT "fastddsgen tauguard_msgs.idl"
   VERBATIM)
 add_library(tauguard_msgs ${GEN_SOURCES})
+add_library(tauguard::msgs ALIAS tauguard_msgs)
 # Generated code: not ours to warn about.
 target_compile_options(tauguard_msgs PRIVATE -w)
 target_include_directories(tauguard_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "mujoco_urdf.hpp"
+#include "services/mujoco/mujoco_urdf.hpp"
 #include "robot_interface.hpp"
 
 namespace tauguard::bridge {

@@ -8,8 +8,8 @@ set(_law_tests
   test_parameters
   test_projected_links)
 foreach(t ${_law_tests})
-  tauguard_add_test(${t} SOURCES ${t}.cpp LIBS tauguard_law)
+  tauguard_add_test(${t} SOURCES ${t}.cpp LIBS tauguard::law)
 endforeach()
 # Uses the project's shared allocation counter (tests/support, interposes malloc).
-tauguard_add_test(test_no_allocation SOURCES test_no_allocation.cpp LIBS tauguard_law tauguard_test_alloc)
-tauguard_add_test(test_controller_core SOURCES test_controller_core.cpp LIBS tauguard_controller_core)
+tauguard_add_test(test_no_allocation SOURCES test_no_allocation.cpp LIBS tauguard::law tauguard::test_alloc)
+tauguard_add_test(test_controller_core SOURCES test_controller_core.cpp LIBS tauguard::controller_core)

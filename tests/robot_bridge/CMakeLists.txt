@@ -1,1 +1,1 @@
-tauguard_add_test(test_bridge_core SOURCES test_bridge_core.cpp LIBS tauguard_bridge tauguard_test_alloc)
+tauguard_add_test(test_bridge_core SOURCES test_bridge_core.cpp LIBS tauguard::bridge tauguard::test_alloc)

@@ -1,6 +1,1 @@
 add_subdirectory(model)
-add_subdirectory(cli)
-add_subdirectory(system)
-add_subdirectory(security)
-add_subdirectory(faults)
-add_subdirectory(netns)

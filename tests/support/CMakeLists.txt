@@ -1,3 +1,4 @@
 # Test-only support: allocation counter (interposes malloc in the test binary).
 add_library(tauguard_test_alloc STATIC alloc_counter.cpp)
+add_library(tauguard::test_alloc ALIAS tauguard_test_alloc)
 target_include_directories(tauguard_test_alloc PUBLIC ${CMAKE_SOURCE_DIR})

@@ -5,12 +5,12 @@
 //   M(q)      <- mj_fullM(d->qM) after mj_kinematics, mj_comPos, mj_crb;
 //   g(q)      <- d->qfrc_bias after mj_rne with qvel = 0 (bias = gravity only);
 //   c(q, qd)  <- d->qfrc_bias(qvel = qd) - g(q)  (mj_comVel + mj_rne).
-// Conventions matched (see robot_bridge/mujoco_urdf.hpp): inertias only from <inertial>,
+// Conventions matched (see services/mujoco/mujoco_urdf.hpp): inertias only from <inertial>,
 // fixed links fused, no armature (it would add to qM's diagonal), damping/friction are
 // passive forces outside qM and qfrc_bias, gravity (0, 0, -9.81).
 #include <gtest/gtest.h>
 
-#include "robot_bridge/mujoco_urdf.hpp"
+#include "services/mujoco/mujoco_urdf.hpp"
 #include "services/model/dynamics.hpp"
 #include "services/model/kinematics.hpp"
 #include "services/model/urdf_loader.hpp"

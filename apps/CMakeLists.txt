@@ -1,0 +1,74 @@
+# What composes the components (DESIGN §6): the in-process pipeline, the launcher and recorder
+# of the processes, the paper's experiments, the benchmark mains and the `tauguard` command.
+# Nothing below apps/ includes anything from here.
+
+# The whole system in one process (demo --inproc, experiments, the multi-process tests' reference).
+add_library(tauguard_pipeline pipeline/inproc_pipeline.cpp)
+add_library(tauguard::pipeline ALIAS tauguard_pipeline)
+target_include_directories(tauguard_pipeline PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(tauguard_pipeline PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_pipeline PUBLIC tauguard::collision tauguard::controller_core tauguard::bridge)
+
+# Starting the processes and recording what they publish; run records (CSV, plots).
+add_library(tauguard_launch launch/system_recorder.cpp launch/run_record.cpp)
+add_library(tauguard::launch ALIAS tauguard_launch)
+target_include_directories(tauguard_launch PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(tauguard_launch PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_launch PUBLIC tauguard::pipeline tauguard::node tauguard::common)
+
+# The paper's experiments, as a library so that tests run exactly the code the command runs.
+add_library(tauguard_experiments
+  experiments/experiment_command.cpp
+  experiments/experiment_common.cpp
+  experiments/fig8.cpp
+  experiments/planar3.cpp
+  experiments/humanoid.cpp
+  experiments/exp23.cpp
+  experiments/system_run.cpp)
+add_library(tauguard::experiments ALIAS tauguard_experiments)
+target_include_directories(tauguard_experiments PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(tauguard_experiments PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_experiments PUBLIC tauguard::launch tauguard::law tauguard::model tauguard::mujoco tauguard::common)
+
+# Benchmarks: OBJECT libraries (BENCHMARK(...) registrations, no main) linked into
+# `tauguard bench`, and a standalone runner for each.
+set(_bench_defs TAUGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" TAUGUARD_SHARED_DIR="${TAUGUARD_SHARED_DIR}")
+foreach(bench model collision law)
+  add_library(tauguard_${bench}_bench OBJECT bench/bench_${bench}.cpp)
+  add_library(tauguard::${bench}_bench ALIAS tauguard_${bench}_bench)
+  target_compile_options(tauguard_${bench}_bench PRIVATE ${TAUGUARD_WARNINGS})
+  target_compile_definitions(tauguard_${bench}_bench PRIVATE ${_bench_defs})
+  target_link_libraries(tauguard_${bench}_bench PUBLIC benchmark::benchmark tauguard::common)
+  add_executable(bench_${bench} $<TARGET_OBJECTS:tauguard_${bench}_bench>)
+  target_link_libraries(bench_${bench} PRIVATE tauguard::${bench}_bench benchmark::benchmark_main)
+endforeach()
+target_link_libraries(tauguard_model_bench PUBLIC tauguard::model tauguard::mujoco)
+target_link_libraries(tauguard_collision_bench PUBLIC tauguard::collision)
+target_link_libraries(tauguard_law_bench PUBLIC tauguard::law)
+
+# The raw Fast DDS baseline of the latency benchmark.
+add_executable(tauguard_pingpong bench/pingpong_main.cpp)
+target_compile_options(tauguard_pingpong PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_pingpong PRIVATE tauguard::node)
+
+# The tauguard command-line front end: its commands as a library (tests call them), and main.
+add_library(tauguard_cli
+  cli/inspect_model.cpp
+  cli/inspect_distances.cpp
+  cli/bench_command.cpp
+  cli/bench_latency.cpp
+  cli/demo_command.cpp
+  cli/soak_command.cpp)
+add_library(tauguard::cli ALIAS tauguard_cli)
+target_include_directories(tauguard_cli PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(tauguard_cli PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_cli PUBLIC
+  tauguard::experiments tauguard::launch tauguard::pipeline tauguard::collision tauguard::model
+  tauguard::node tauguard::common benchmark::benchmark yaml-cpp)
+add_executable(tauguard cli/main.cpp)
+target_compile_options(tauguard PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard PRIVATE tauguard::cli
+  tauguard::model_bench tauguard::collision_bench tauguard::law_bench)
+# The processes tauguard starts (demo, run): built with it.
+add_dependencies(tauguard tauguard_sim_bridge tauguard_robot_bridge tauguard_collision_server
+  tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong)

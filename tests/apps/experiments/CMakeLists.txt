@@ -1,0 +1,18 @@
+tauguard_add_test(test_experiment_fig8 SOURCES test_fig8.cpp LIBS tauguard::experiments)
+tauguard_add_test(test_experiment_planar3 SOURCES test_planar3.cpp LIBS tauguard::experiments)
+tauguard_add_test(test_experiment_exp1 SOURCES test_exp1.cpp LIBS tauguard::experiments)
+tauguard_add_test(test_experiment_exp2 SOURCES test_exp2.cpp LIBS tauguard::experiments)
+tauguard_add_test(test_experiment_exp3 SOURCES test_exp3.cpp LIBS tauguard::experiments)
+tauguard_add_test(test_experiment_command SOURCES test_experiment_command.cpp LIBS tauguard::experiments)
+# Multi-process: the real executables on DDS domain 221.
+tauguard_add_test(test_experiment_services SOURCES test_exp_services.cpp LIBS tauguard::experiments)
+foreach(proc sim_bridge collision_server controller)
+  add_dependencies(test_experiment_services tauguard_${proc})
+endforeach()
+set_tests_properties(test_experiment_services PROPERTIES TIMEOUT 170 RUN_SERIAL TRUE)
+# Exp. #1 as processes (brakes and the throw in the sim_bridge) on DDS domain 228.
+tauguard_add_test(test_experiment_exp1_services SOURCES test_exp1_services.cpp LIBS tauguard::experiments)
+foreach(proc sim_bridge collision_server controller)
+  add_dependencies(test_experiment_exp1_services tauguard_${proc})
+endforeach()
+set_tests_properties(test_experiment_exp1_services PROPERTIES TIMEOUT 200 RUN_SERIAL TRUE)

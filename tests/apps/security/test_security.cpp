@@ -1,0 +1,269 @@
+// DDS Security (docs/security.md) with the real processes: credentials from
+// scripts/make_security.sh in a temporary folder (never in the tree), Fast DDS 2.9's builtin
+// plugins (PKI-DH, Access-Permissions, AES-GCM-GMAC). Domains 201-206 are this file's (Fast DDS
+// domain ids end at 232: the UDP port of domain d is 7400 + 250 d).
+// Nothing here sleeps for timing: every "never" is checked after an event that proves the
+// opportunity was there (a secured reader received thousands of states meanwhile; the
+// bridge published latency reports covering the whole attempt).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "collision_server/collision_model.hpp"
+#include "collision_server/distance_query.hpp"
+#include "controller/controller_core.hpp"
+#include "controller/parameters.hpp"
+#include "robot_bridge/bridge_core.hpp"
+#include "tests/apps/system/library_check.hpp"
+#include "tests/apps/system/system_harness.hpp"
+
+namespace tauguard::test {
+namespace {
+
+namespace fs = std::filesystem;
+using JointStateReader = dds::Reader<msg::JointState, msg::JointStatePubSubType>;
+using JointStateWriter = dds::Writer<msg::JointState, msg::JointStatePubSubType>;
+using CommandWriter = dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType>;
+using CommandReader = dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType>;
+
+constexpr int kSteps = 300;
+const std::string kScene = source("tests/apps/system/data/reach.yaml");
+constexpr auto kDiscovery = std::chrono::seconds(120);  // security handshakes on a loaded 2-core machine
+
+class Security : public ::testing::Test {
+ protected:
+  /// One set of credentials for the whole suite (the script takes seconds).
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("tauguard-security-" + std::to_string(::getpid()));
+    const std::string log = dir_.string() + ".log";
+    const std::string cmd = source("scripts/make_security.sh") + " --with-test-identities " + dir_.string() + " >" + log + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    generated_ = rc == 0;
+    if (!generated_) {
+      std::ifstream in(log);
+      std::cerr << "make_security.sh failed (" << rc << "):\n" << in.rdbuf() << "\n";
+    }
+    std::error_code ec;
+    fs::remove(log, ec);
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  void SetUp() override { ASSERT_TRUE(generated_) << "no credentials: scripts/make_security.sh failed"; }
+
+  static std::string dir() { return dir_.string(); }
+  /// DDS options of a secured participant of this test process with \p identity.
+  static dds::DdsOptions secured(int domain, const std::string& identity) {
+    dds::DdsOptions o = Recorder::options(domain);
+    o.security_dir = dir();
+    o.security_identity = identity;
+    return o;
+  }
+  /// Process arguments plus the credentials.
+  static std::vector<std::string> withSecurity(std::vector<std::string> args) {
+    args.insert(args.end(), {"--security", dir()});
+    return args;
+  }
+  /// A secured sim_bridge in real time, no controller: the robot in safe torque.
+  static std::size_t startBridgeAlone(System& sys) {
+    return sys.start("sim_bridge", withSecurity({"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture()}));
+  }
+
+  static fs::path dir_;
+  static bool generated_;
+};
+fs::path Security::dir_;
+bool Security::generated_ = false;
+
+/// A command the bridge would apply: the right size, finite, answering (echoing the header
+/// of) \p state.
+msg::TorqueCommand forgedCommand(const msg::JointState& state) {
+  msg::TorqueCommand tc;
+  tc.header(state.header());
+  tc.n(19);
+  for (std::size_t k = 0; k < 19; ++k) tc.tau()[k] = 2.0;
+  return tc;
+}
+
+/// How many recorded states do not report safe torque.
+int statesNotSafe(Recorder& rec) {
+  int n = 0;
+  for (const auto& [seq, s] : rec.states()) n += s.bridge_mode() != static_cast<int>(bridge::BridgeMode::Safe);
+  return n;
+}
+
+TEST_F(Security, WithoutCredentialsNothingIsReadNorApplied) {
+  System sys(201);
+  // The participant without credentials exists first, so it has every chance to discover.
+  dds::Participant plain(Recorder::options(sys.domain()), "plain_intruder");
+  JointStateReader plain_states(plain, "joint_state");
+  CommandWriter plain_commands(plain, "torque_command");
+  startBridgeAlone(sys);
+  Recorder rec(secured(sys.domain(), "monitor"));  // the secured yardstick: it does discover
+  // Gives the attacker the states it cannot read itself (its best chance): the recorder's identity.
+  JointStateReader spy(rec.participant(), "joint_state");
+  ASSERT_TRUE(spy.waitForMatched(1, kDiscovery) && rec.waitForState(500, kDiscovery)) << "the secured recorder received no states";
+  const std::uint64_t flood_from = rec.newestState();
+  // Forged commands for 3 s of the bridge's own clock (3000 states), each answering the
+  // newest state, and every joint_state the participant without credentials might have
+  // received taken.
+  msg::JointState newest, js;
+  long read = 0, written = 0;
+  const auto flood_until = std::chrono::steady_clock::now() + kDiscovery;
+  while (rec.newestState() < flood_from + 3000 && std::chrono::steady_clock::now() < flood_until) {
+    if (spy.takeLatest(newest)) {
+      plain_commands.write(forgedCommand(newest));
+      ++written;
+    }
+    while (plain_states.take(js)) ++read;
+    spy.waitForData(std::chrono::milliseconds(5));
+  }
+  ASSERT_GE(rec.newestState(), flood_from + 3000);
+  // A report of the bridge that covers the whole flood.
+  ASSERT_TRUE(rec.waitForReport("sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() > flood_from + 3100; }, kDiscovery));
+  const msg::LatencyReport report = rec.reports().at("sim_bridge");
+  EXPECT_EQ(plain_states.matched(), 0) << "a participant without credentials matched the bridge's joint_state";
+  EXPECT_EQ(read, 0) << "a participant without credentials read joint_state";
+  EXPECT_EQ(plain_commands.matched(), 0) << "the bridge matched a torque_command writer without credentials";
+  EXPECT_EQ(report.samples_received(), 0u) << "the bridge received commands from a participant without credentials";
+  EXPECT_EQ(report.samples_invalid(), 0u);
+  EXPECT_EQ(statesNotSafe(rec), 0) << "the forged commands took the robot out of safe torque";
+  EXPECT_GT(written, 1000);
+
+  // Control: the same commands from a participant with the controller's identity, answering
+  // the states it reads itself, take the robot out of safe torque: the checks above would
+  // have seen an injection.
+  dds::Participant controller(secured(sys.domain(), "controller"), "test_controller");
+  JointStateReader controller_states(controller, "joint_state");
+  CommandWriter commands(controller, "torque_command");
+  ASSERT_TRUE(commands.waitForMatched(1, kDiscovery)) << "the controller identity never matched the bridge";
+  bool left_safe = false;
+  const auto until = std::chrono::steady_clock::now() + kDiscovery;
+  while (!left_safe && std::chrono::steady_clock::now() < until) {
+    controller_states.waitForData(std::chrono::milliseconds(100));
+    while (controller_states.take(js)) {
+      commands.write(forgedCommand(js));
+      left_safe = left_safe || js.bridge_mode() != static_cast<int>(bridge::BridgeMode::Safe);
+    }
+  }
+  EXPECT_TRUE(left_safe) << "the controller's identity could not command the bridge either: the checks above prove nothing";
+  std::printf("without credentials: %ld forged commands over 3000 states: %d + %d matched, %ld states read, %lu commands received by the "
+              "bridge; with the controller's identity the bridge %s safe torque\n",
+              written, plain_states.matched(), plain_commands.matched(), read, static_cast<unsigned long>(report.samples_received()),
+              left_safe ? "left" : "did not leave");
+}
+
+TEST_F(Security, ValidIdentityWithoutPublishPermissionIsRefused) {
+  System sys(202);
+  startBridgeAlone(sys);
+  Recorder rec(secured(sys.domain(), "monitor"));
+  // The intruder is authenticated and may read joint_state ...
+  dds::Participant intruder(secured(sys.domain(), "intruder"), "intruder");
+  JointStateReader states(intruder, "joint_state");
+  ASSERT_TRUE(states.waitForMatched(1, kDiscovery)) << "the intruder's permitted reader never matched: not a valid identity?";
+  // ... but Fast DDS's access control refuses its torque_command writer (and a joint_state
+  // writer: it cannot impersonate the bridge either) when it is created, locally.
+  std::string refusal;
+  try {
+    CommandWriter commands(intruder, "torque_command");
+    ADD_FAILURE() << "the intruder created a torque_command writer (matched " << commands.matched() << ")";
+  } catch (const dds::DdsError& e) {
+    refusal = e.what();
+  }
+  EXPECT_NE(refusal.find("torque_command"), std::string::npos) << refusal;
+  EXPECT_THROW(JointStateWriter(intruder, "joint_state"), dds::DdsError);
+  // A stolen permissions document does not help: the controller's names the controller's
+  // subject, not the intruder's certificate, and the participant is refused at creation.
+  const fs::path stolen = dir_.string() + "-stolen";
+  fs::create_directories(stolen / "intruder");
+  for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"}) fs::copy_file(dir_ / f, stolen / f);
+  fs::copy_file(dir_ / "intruder" / "cert.pem", stolen / "intruder" / "cert.pem");
+  fs::copy_file(dir_ / "intruder" / "key.pem", stolen / "intruder" / "key.pem");
+  fs::copy_file(dir_ / "controller" / "permissions.p7s", stolen / "intruder" / "permissions.p7s");
+  dds::DdsOptions o = secured(sys.domain(), "intruder");
+  o.security_dir = stolen.string();
+  EXPECT_THROW(dds::Participant(o, "intruder_with_stolen_permissions"), dds::DdsError);
+  std::error_code ec;
+  fs::remove_all(stolen, ec);
+  // The intruder reads what it may: 2000 states after the refusals.
+  msg::JointState js;
+  const auto until = std::chrono::steady_clock::now() + kDiscovery;
+  while (states.received() < 2000 && std::chrono::steady_clock::now() < until) {
+    states.waitForData(std::chrono::milliseconds(100));
+    while (states.take(js)) {
+    }
+  }
+  EXPECT_GE(states.received(), 2000u) << "the intruder's permitted reader received too little";
+  // Nothing was applied: in a report covering all this the bridge received no command, and
+  // the robot stayed in safe torque.
+  const std::uint64_t upto = rec.newestState();
+  ASSERT_TRUE(rec.waitForReport("sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() > upto + 100; }, kDiscovery));
+  EXPECT_EQ(rec.reports().at("sim_bridge").samples_received(), 0u);
+  EXPECT_EQ(statesNotSafe(rec), 0);
+  std::printf("intruder: joint_state reader matched and received %lu states; torque_command writer refused: %s\n",
+              static_cast<unsigned long>(states.received()), refusal.c_str());
+}
+
+// --- The lockstep pipeline with security on: torques equal the in-process libraries' -----
+// (the checks of tests/apps/system/library_check.hpp).
+
+TEST_F(Security, LockstepPipelineWithSecurityEqualsTheLibraries) {
+  System sys(203);
+  Recorder rec(secured(sys.domain(), "monitor"));  // the recorder reads everything, as the monitor may
+  sys.start("collision_server", withSecurity({"--robot", "justin19"}));
+  sys.start("controller", withSecurity({"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep", "--status-every", "50"}));
+  // The handshakes done before the run starts, so the recorder misses none of its samples.
+  ASSERT_TRUE(rec.waitForPairsAndCommandWriters(kDiscovery)) << "the recorder never matched the collision server's and controller's writers";
+  const auto bridge = sys.start("sim_bridge", withSecurity({"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep",
+                                                            "--steps", std::to_string(kSteps), "--wait-subscribers", "3"}));
+  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300))) << "the secured lockstep run did not finish";
+  EXPECT_EQ(sys.child(bridge).exit_code, 0);
+  expectEveryStateAnswered(rec.recorder(), kSteps, std::chrono::seconds(30));
+  EXPECT_TRUE(rec.waitForState(kSteps - 1, std::chrono::seconds(30)));
+  EXPECT_TRUE(rec.waitForCommands([](const auto& c) { return !c.empty() && c.rbegin()->first >= kSteps - 1; }, std::chrono::seconds(30)));
+  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "secured pipeline");
+}
+
+TEST_F(Security, MissingCredentialsAreNamed) {
+  // No traffic: the checks happen before the participant exists (domain 204 nonetheless).
+  const fs::path partial = dir_.string() + "-partial";
+  fs::create_directories(partial / "controller");
+  for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"}) fs::copy_file(dir_ / f, partial / f);
+  fs::copy_file(dir_ / "controller" / "cert.pem", partial / "controller" / "cert.pem");
+  fs::copy_file(dir_ / "controller" / "permissions.p7s", partial / "controller" / "permissions.p7s");
+  auto error = [&](const std::string& folder, const std::string& identity) {
+    dds::DdsOptions o = Recorder::options(204);
+    o.security_dir = folder;
+    try {
+      dds::Participant p(o, identity);
+    } catch (const dds::DdsError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string no_key = error(partial.string(), "controller");
+  EXPECT_NE(no_key.find((partial / "controller" / "key.pem").string()), std::string::npos) << no_key;
+  EXPECT_NE(no_key.find("missing"), std::string::npos) << no_key;
+  const std::string no_identity = error(partial.string(), "monitor");
+  EXPECT_NE(no_identity.find("no identity 'monitor'"), std::string::npos) << no_identity;
+  const std::string no_folder = error((partial / "nowhere").string(), "controller");
+  EXPECT_NE(no_folder.find("no such credentials folder"), std::string::npos) << no_folder;
+  const std::string bad_name = error(partial.string(), "../controller");
+  EXPECT_NE(bad_name.find("is not a name"), std::string::npos) << bad_name;
+  std::error_code ec;
+  fs::remove_all(partial, ec);
+  // A process given a folder without its identity stops at start-up naming the file.
+  System sys(204);
+  const auto c = sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--security", dir(), "--security-identity", "nobody"});
+  ASSERT_TRUE(sys.waitExit(c, std::chrono::seconds(60)));
+  EXPECT_NE(sys.child(c).exit_code, 0);
+  std::ifstream log(sys.path("controller.log"));
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_NE(text.str().find("no identity 'nobody'"), std::string::npos) << text.str();
+}
+
+}  // namespace
+}  // namespace tauguard::test

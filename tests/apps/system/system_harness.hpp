@@ -1,0 +1,130 @@
+#pragma once
+// Multi-process tests: real tauguard executables, each its own Fast DDS participant, on a
+// domain of the test's own, and a recorder participant in the test process.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "idl/tauguard_msgsPubSubTypes.h"
+#include "services/dds/endpoints.hpp"
+#include "services/node/process.hpp"
+#include "apps/launch/system_recorder.hpp"
+
+namespace tauguard::test {
+
+inline std::string binary(const std::string& name) { return std::string(TAUGUARD_BINARY_DIR) + "/tauguard_" + name; }
+inline std::string source(const std::string& rel) { return std::string(TAUGUARD_SOURCE_DIR) + "/" + rel; }
+inline std::string homePosture() {
+  return "0,0,0,-0.60,1.40,-0.65,1.55,0.85,-0.95,0.25,0.60,1.40,0.65,1.55,-0.85,-0.95,-0.25,0,0";
+}
+
+/// Processes of one test, logs in a private folder; everything still running is stopped at
+/// the end, and the logs are printed when the test failed.
+class System {
+ public:
+  explicit System(int domain) : domain_(domain) {
+    dir_ = std::filesystem::temp_directory_path() / ("tauguard-test-" + std::to_string(::getpid()) + "-" + std::to_string(domain));
+    std::filesystem::create_directories(dir_);
+  }
+  ~System() {
+    for (auto& c : children_) node::stopProcess(c, SIGINT, std::chrono::seconds(10));
+    if (::testing::Test::HasFailure()) {
+      for (const auto& e : std::filesystem::directory_iterator(dir_)) {
+        std::ifstream in(e.path());
+        std::stringstream s;
+        s << in.rdbuf();
+        std::string text = s.str();
+        if (text.size() > 6000) text = "...\n" + text.substr(text.size() - 6000);
+        std::cerr << "===== " << e.path().filename().string() << " =====\n" << text << "\n";
+      }
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  int domain() const { return domain_; }
+  /// Processes named \p name are started under \p words (its first word an absolute path),
+  /// e.g. {"/usr/sbin/ip", "netns", "exec", NS} to run them in network namespace NS.
+  void prefix(const std::string& name, std::vector<std::string> words) { prefixes_[name] = std::move(words); }
+  /// Starts tauguard_<name> with \p args (the domain is appended); returns its index.
+  std::size_t start(const std::string& name, std::vector<std::string> args, const std::string& log_name = "") {
+    args.insert(args.begin(), binary(name));
+    args.insert(args.end(), {"--domain", std::to_string(domain_)});
+    if (auto p = prefixes_.find(name); p != prefixes_.end()) args.insert(args.begin(), p->second.begin(), p->second.end());
+    const std::string log = (dir_ / ((log_name.empty() ? name : log_name) + ".log")).string();
+    children_.push_back(node::spawnProcess(name, args, log));
+    return children_.size() - 1;
+  }
+  /// Starts a process that takes no DDS options (the UDP peer).
+  std::size_t startPlain(const std::string& name, std::vector<std::string> args) {
+    args.insert(args.begin(), binary(name));
+    children_.push_back(node::spawnProcess(name, args, (dir_ / (name + ".log")).string()));
+    return children_.size() - 1;
+  }
+  node::ChildProcess& child(std::size_t i) { return children_[i]; }
+  int stop(std::size_t i, int sig) { return node::stopProcess(children_[i], sig, std::chrono::seconds(10)); }
+  bool waitExit(std::size_t i, std::chrono::seconds timeout) { return node::waitProcess(children_[i], timeout); }
+  std::string path(const std::string& file) const { return (dir_ / file).string(); }
+
+ private:
+  int domain_;
+  std::filesystem::path dir_;
+  std::vector<node::ChildProcess> children_;
+  std::map<std::string, std::vector<std::string>> prefixes_;
+};
+
+/// The test's recorder: a participant of its own and the library's session-aware recorder
+/// (apps/launch/system_recorder.hpp) on it, recording states, pairs, commands and reports.
+class Recorder {
+ public:
+  explicit Recorder(int domain) : Recorder(options(domain)) {}
+  /// With other DDS options (e.g. DDS Security credentials, tests/apps/security/).
+  explicit Recorder(const dds::DdsOptions& o)
+      : participant_(std::make_unique<dds::Participant>(o, "test_recorder")), recorder_(*participant_, 19, streams()) {}
+  dds::Participant& participant() { return *participant_; }
+  node::SystemRecorder& recorder() { return recorder_; }
+  /// The recorder's default DDS options on \p domain.
+  static dds::DdsOptions options(int domain) {
+    dds::DdsOptions o;
+    o.domain_id = domain;
+    o.profiles_file = source("config/dds_profiles.xml");
+    return o;
+  }
+  /// Waits until the contact_pairs and torque_command readers matched a writer each (a
+  /// discovery wait before the run starts).
+  bool waitForPairsAndCommandWriters(std::chrono::seconds timeout) { return recorder_.waitForWriters(timeout); }
+
+  // Snapshots of the newest bridge session (tests with one bridge: the run).
+  std::map<std::uint64_t, msg::JointState> states() { return recorder_.states(); }
+  std::map<std::uint64_t, msg::ContactPairs> pairs() { return recorder_.pairs(); }
+  std::map<std::uint64_t, msg::TorqueCommand> commands() { return recorder_.commands(); }
+  /// The latest report of each process.
+  std::map<std::string, msg::LatencyReport> reports() { return recorder_.reports(); }
+  std::uint64_t newestState() { return recorder_.newestState(); }
+  bool waitForState(std::uint64_t seq, std::chrono::seconds timeout) { return recorder_.waitForState(seq, timeout); }
+  template <typename Pred>
+  bool waitForCommands(Pred pred, std::chrono::seconds timeout) { return recorder_.waitForCommands(pred, timeout); }
+  template <typename Pred>
+  bool waitForReport(const std::string& process, Pred pred, std::chrono::seconds timeout) { return recorder_.waitForReport(process, pred, timeout); }
+
+ private:
+  static node::RecordedStreams streams() {
+    node::RecordedStreams s;
+    s.contact_pairs = true;
+    return s;
+  }
+  std::unique_ptr<dds::Participant> participant_;
+  node::SystemRecorder recorder_;
+};
+
+}  // namespace tauguard::test

@@ -1,0 +1,247 @@
+// The services as users run them: sim_bridge (or robot_bridge + a UDP robot), collision_server
+// and controller as separate processes, real Fast DDS, each test on its own domain. Nothing is
+// mocked; the reference is the in-process libraries fed the recorded states.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "collision_server/collision_model.hpp"
+#include "collision_server/distance_query.hpp"
+#include "controller/controller_core.hpp"
+#include "controller/parameters.hpp"
+#include "robot_bridge/bridge_core.hpp"
+#include "library_check.hpp"
+#include "system_harness.hpp"
+
+namespace tauguard::test {
+namespace {
+
+constexpr int kSteps = 300;
+const std::string kScene = std::string(TAUGUARD_SOURCE_DIR) + "/tests/apps/system/data/reach.yaml";
+
+TEST(Pipeline, LockstepTorquesEqualTheLibraries) {
+  System sys(211);
+  Recorder rec(sys.domain());
+  sys.start("collision_server", {"--robot", "justin19"});
+  sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep", "--status-every", "50"});
+  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--steps",
+                                               std::to_string(kSteps), "--wait-subscribers", "3"});
+  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240))) << "the lockstep run did not finish";
+  EXPECT_EQ(sys.child(bridge).exit_code, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  expectEveryStateAnswered(rec.recorder(), kSteps);
+  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "pipeline");
+}
+
+TEST(Pipeline, ForeignInvalidSamplesAreDroppedCountedAndChangeNothing) {
+  System sys(212);
+  Recorder rec(sys.domain());
+  // A foreign participant floods the control topics with NaN and wrong-size samples.
+  dds::Writer<msg::JointState, msg::JointStatePubSubType> bad_states(rec.participant(), "joint_state");
+  dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> bad_commands(rec.participant(), "torque_command");
+  std::atomic<bool> flooding{true};
+  std::atomic<long> sent{0};
+  std::thread flood([&] {
+    msg::JointState js;
+    msg::TorqueCommand tc;
+    std::uint64_t i = 0;
+    while (flooding) {
+      js.header().seq(i);
+      js.n(i % 2 ? 19 : 7);  // NaN at the right size, or the wrong size
+      js.q()[3] = std::nan("");
+      bad_states.write(js);
+      tc.header().seq(i);
+      tc.n(i % 2 ? 19 : 12);
+      tc.tau()[0] = i % 2 ? std::numeric_limits<double>::infinity() : 1.0;
+      bad_commands.write(tc);
+      ++i;
+      ++sent;
+      std::this_thread::sleep_for(std::chrono::microseconds(700));
+    }
+  });
+  sys.start("collision_server", {"--robot", "justin19"});
+  sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep", "--status-every", "50"});
+  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--steps",
+                                               std::to_string(kSteps + 1500), "--wait-subscribers", "3"});
+  // Latency reports are published once a second: wait until every process has counted drops.
+  for (const char* p : {"sim_bridge", "controller", "collision_server"}) {
+    EXPECT_TRUE(rec.waitForReport(p, [](const msg::LatencyReport& r) { return r.samples_invalid() > 0; }, std::chrono::seconds(120)))
+        << p << " never reported dropped invalid samples";
+  }
+  flooding = false;
+  flood.join();
+  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  for (const auto& [seq, s] : rec.states())
+    for (int k = 0; k < 19; ++k) ASSERT_TRUE(std::isfinite(s.tau_measured()[static_cast<std::size_t>(k)])) << "a non-finite torque was applied";
+  // The controller's answers are exactly the libraries' for the real states.
+  expectEveryStateAnswered(rec.recorder(), kSteps + 1500);
+  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "pipeline");
+  EXPECT_GT(sent.load(), 100);
+}
+
+TEST(Pipeline, KilledControllerMeansSafeTorqueThenControlResumesWithinTheRateLimit) {
+  System sys(213);
+  Recorder rec(sys.domain());
+  const std::string bridge_cfg = source("tests/apps/system/data/bridge_fast_watchdog.yaml");
+  const bridge::BridgeConfig cfg = bridge::loadBridgeConfig(bridge_cfg);
+  sys.start("collision_server", {"--robot", "justin19"});
+  auto ctrl = sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"}, "controller_1");
+  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--config",
+                                               bridge_cfg, "--wait-subscribers", "3"});
+  ASSERT_TRUE(rec.waitForState(250, std::chrono::seconds(120)));
+  sys.stop(ctrl, SIGKILL);
+  ASSERT_TRUE(rec.waitForState(350, std::chrono::seconds(120)));
+  sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"}, "controller_2");
+  // Run until the new controller has answered 300 states (however long its start takes here).
+  EXPECT_TRUE(rec.waitForCommands([](const auto& c) { return c.size() > 300 && c.rbegin()->first > 400 + 300; }, std::chrono::seconds(180)))
+      << "the new controller did not take over";
+  EXPECT_EQ(sys.stop(bridge, SIGINT), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto states = rec.states();
+  const auto commands = rec.commands();
+  // The last command of the first controller, the first state reported in safe torque.
+  std::uint64_t last = 0;
+  for (const auto& [seq, c] : commands)
+    if (seq <= 350) last = std::max(last, seq);
+  std::uint64_t first_safe = 0;
+  for (const auto& [seq, s] : states)
+    if (seq > last && s.bridge_mode() == static_cast<int>(bridge::BridgeMode::Safe)) {
+      first_safe = seq;
+      break;
+    }
+  ASSERT_GT(first_safe, last) << "the bridge never went to safe torque";
+  // State k reports the mode after cycle k-1: safe at the watchdog_cycles-th cycle without a command.
+  EXPECT_LE(first_safe - last, static_cast<std::uint64_t>(cfg.watchdog_cycles) + 1) << "safe torque later than " << cfg.watchdog_cycles << " periods";
+  // The new controller takes over: running again by the end, commands answered.
+  EXPECT_EQ(states.rbegin()->second.bridge_mode(), static_cast<int>(bridge::BridgeMode::Running));
+  int answered_after = 0;
+  for (const auto& [seq, c] : commands) answered_after += seq > 400;
+  EXPECT_GT(answered_after, 250);
+  // The applied torque never changes faster than the rate limit (tau_measured = applied torque).
+  // State 0 reports no torque yet (the bridge's first cycle starts from the safe torque), so
+  // steps are compared from state 1 on.
+  const double max_step = cfg.torque_rate_limit * cfg.period + 1e-9;
+  double worst = 0;
+  const msg::JointState* prev = nullptr;
+  for (const auto& [seq, s] : states) {
+    if (prev && seq == prev->header().seq() + 1 && seq >= 2)
+      for (int k = 0; k < 19; ++k) worst = std::max(worst, std::abs(s.tau_measured()[static_cast<std::size_t>(k)] - prev->tau_measured()[static_cast<std::size_t>(k)]));
+    prev = &s;
+  }
+  EXPECT_LE(worst, max_step);
+  std::printf("controller killed after state %lu; safe torque reported at state %lu; largest torque step %.4f Nm (limit %.4f)\n",
+              static_cast<unsigned long>(last), static_cast<unsigned long>(first_safe), worst, max_step);
+}
+
+TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
+  System sys(214);
+  Recorder rec(sys.domain());
+  constexpr int kMaxAge = 5;
+  auto cs = sys.start("collision_server", {"--robot", "justin19"}, "collision_server_1");
+  sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--max-contact-age", std::to_string(kMaxAge),
+                           "--contact-budget-us", "400"});
+  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--wait-subscribers", "3"});
+  ASSERT_TRUE(rec.waitForState(1500, std::chrono::seconds(60)));
+  sys.stop(cs, SIGINT);
+  ASSERT_TRUE(rec.waitForState(2600, std::chrono::seconds(60)));
+  sys.start("collision_server", {"--robot", "justin19"}, "collision_server_2");
+  // Run until 300 commands used fresh pairs again (however long the new server's start takes here).
+  EXPECT_TRUE(rec.waitForCommands(
+      [](const auto& c) {
+        int fresh = 0;
+        for (auto it = c.rbegin(); it != c.rend() && it->first > 2600; ++it) fresh += it->second.contacts() == 0;
+        return fresh > 300;
+      },
+      std::chrono::seconds(180)))
+      << "fresh contact pairs did not come back";
+  EXPECT_EQ(sys.stop(bridge, SIGINT), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto commands = rec.commands();
+  // From the commands' own account: the first one after the stop that did not use fresh pairs
+  // (aged), the first that had none (locked), and the first fresh one after the restart.
+  // An isolated late pairs sample on a loaded machine also makes a command "aged": the
+  // outage starts where the run of non-fresh commands that ends in the first locked one starts.
+  std::uint64_t first_aged = 0, first_none = 0, resumed = 0, run_start = 0;
+  for (const auto& [seq, c] : commands) {
+    if (seq < 1500) continue;
+    if (c.contacts() == 0) run_start = 0;
+    else if (!run_start) run_start = seq;
+    if (!first_none && c.contacts() == 2) {
+      first_none = seq;
+      first_aged = run_start;
+    }
+    if (first_none && !resumed && c.contacts() != 2) resumed = seq;  // pairs again (aged or fresh)
+  }
+  ASSERT_GT(first_aged, 0u) << "the stop of the collision server went unnoticed";
+  ASSERT_GT(first_none, 0u) << "lower-priority tasks were never locked";
+  ASSERT_GT(resumed, first_none) << "contact pairs never came back";
+  EXPECT_LE(first_none - first_aged, static_cast<std::uint64_t>(kMaxAge) + 1) << "locked later than the maximum contact age";
+  int locked = 0, fresh_after = 0;
+  for (const auto& [seq, c] : commands) {
+    if (seq >= first_none && seq < resumed) {
+      EXPECT_EQ(c.contacts(), 2) << "state " << seq << ": lower tasks unlocked without usable contact pairs";
+      ++locked;
+    }
+    fresh_after += seq > resumed && c.contacts() == 0;
+  }
+  EXPECT_GT(locked, 100);
+  EXPECT_GT(fresh_after, 100) << "the controller did not return to fresh contact pairs after recovery";
+  std::printf("contact pairs aged from state %lu, locked from %lu (max age %d), back from %lu: %d locked, %d fresh after\n",
+              static_cast<unsigned long>(first_aged), static_cast<unsigned long>(first_none), kMaxAge, static_cast<unsigned long>(resumed), locked,
+              fresh_after);
+}
+
+TEST(Pipeline, UdpRobotBridgeFollowsTheSameTrajectoryAsSimBridge) {
+  std::map<std::uint64_t, msg::JointState> sim_states, udp_states;
+  {
+    System sys(215);
+    Recorder rec(sys.domain());
+    sys.start("collision_server", {"--robot", "justin19"});
+    sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"});
+    const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--steps",
+                                                 std::to_string(kSteps), "--wait-subscribers", "3"});
+    ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    sim_states = rec.states();
+  }
+  {
+    System sys(216);
+    Recorder rec(sys.domain());
+    // A free UDP port on loopback for the bridge.
+    const int port = 20000 + static_cast<int>(::getpid() % 20000);
+    sys.start("collision_server", {"--robot", "justin19"});
+    sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"});
+    const auto bridge = sys.start("robot_bridge", {"--robot", source("config/robots/justin19.urdf"), "--udp-port", std::to_string(port), "--lockstep",
+                                                   "--steps", std::to_string(kSteps), "--wait-subscribers", "3", "--udp-timeout", "5"});
+    sys.startPlain("udp_sim_peer", {"--robot", source("config/robots/justin19.urdf"), "--bridge-address", "127.0.0.1:" + std::to_string(port),
+                                    "--q0", homePosture(), "--lockstep"});
+    ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    udp_states = rec.states();
+  }
+  // Both runs are lockstep, so both bridges sent every state; the recorder's best-effort
+  // reader may still lose one on a loaded machine. States seen in both runs are compared, and
+  // nearly all must have been seen, the last one included.
+  double worst = 0;
+  int compared = 0;
+  for (int k = 0; k < kSteps; ++k) {
+    if (!sim_states.count(k) || !udp_states.count(k)) continue;
+    ++compared;
+    for (int j = 0; j < 19; ++j)
+      worst = std::max(worst, std::abs(sim_states[k].q()[static_cast<std::size_t>(j)] - udp_states[k].q()[static_cast<std::size_t>(j)]));
+  }
+  ASSERT_GE(compared, kSteps * 95 / 100) << "the recorder saw too few states of the two runs";
+  ASSERT_TRUE(sim_states.count(kSteps - 1) && udp_states.count(kSteps - 1));
+  EXPECT_LE(worst, 1e-9) << "the UDP robot drifted from the simulator bridge";
+  double moved = 0;
+  for (int j = 0; j < 19; ++j)
+    moved = std::max(moved, std::abs(sim_states[kSteps - 1].q()[static_cast<std::size_t>(j)] - sim_states[0].q()[static_cast<std::size_t>(j)]));
+  EXPECT_GT(moved, 1e-3) << "the robot did not move: the comparison would be empty";
+  std::printf("UDP robot vs sim_bridge over %d of %d states: largest joint difference %.2e rad (robot moved %.3f rad)\n", compared, kSteps, worst,
+              moved);
+}
+
+}  // namespace
+}  // namespace tauguard::test
