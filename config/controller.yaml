@@ -10,7 +10,8 @@ collision:
   priority: identity   # identity: fixed order by (link_a, link_b, volume_a, volume_b), continuous
                        # distance: most critical first, re-sorted each cycle (jumps when two
                        #           partially active pairs swap: projectors do not commute)
-                       # input: order as reported by the collision server
+                       # input: the caller's order; the collision server reports sorted by
+                       #        distance, so in the process system this is distance order (jumps)
 
 transition:
   shape: cubic         # cubic: Eq. (38), Table II | affine: constant slope, 2/3 of the interval

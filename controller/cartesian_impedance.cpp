@@ -21,7 +21,7 @@ CartesianImpedanceData::CartesianImpedanceData(int nv)
   tmp_n.setZero();
 }
 
-void cartesianImpedance(const model::Model& model, const model::Data& mdata, const Eigen::MatrixXd& Minv,
+bool cartesianImpedance(const model::Model& model, const model::Data& mdata, const Eigen::MatrixXd& Minv,
                         int link, const CartesianImpedanceParams& p, const CartesianTarget& target,
                         const Eigen::Ref<const Eigen::VectorXd>& qd, CartesianImpedanceData& d,
                         Eigen::Ref<Eigen::VectorXd> tau) {
@@ -38,17 +38,38 @@ void cartesianImpedance(const model::Model& model, const model::Data& mdata, con
   d.MinvJt.noalias() = Minv * d.J.transpose();
   d.Lambda_inv.noalias() = d.J * d.MinvJt;
   d.Lambda_inv.diagonal().array() += p.lambda_reg * d.Lambda_inv.trace() / 6.0 + 1e-12;
-  d.llt.compute(d.Lambda_inv);
-  d.Lambda.setIdentity();
-  d.llt.solveInPlace(d.Lambda);
   d.K.setZero();
   d.K.diagonal().head<3>().setConstant(p.K_t);
   d.K.diagonal().tail<3>().setConstant(p.K_r);
-  doubleDiagonalization<6>(d.Lambda, d.K, p.zeta, d.D);  // Eq. (22) reused for the impedance
+  // Eigen's LLT does not flag NaN (NaN <= 0 is false): finiteness is checked explicitly.
+  bool ok = d.Lambda_inv.allFinite();
+  if (ok) {
+    d.llt.compute(d.Lambda_inv);
+    ok = d.llt.info() == Eigen::Success;
+  }
+  if (ok) {
+    d.Lambda.setIdentity();
+    d.llt.solveInPlace(d.Lambda);
+    ok = d.Lambda.allFinite() && doubleDiagonalization<6>(d.Lambda, d.K, p.zeta, d.D) &&  // Eq. (22) reused
+         d.D.allFinite();
+  }
+  if (!ok) {
+    d.D.setZero();
+    d.wrench.setZero();
+    tau.setZero();
+    return false;
+  }
   d.tmp6 = target.twist - d.xdot;
   d.wrench.noalias() = d.K * d.error;
   d.wrench.noalias() += d.D * d.tmp6;
   tau.noalias() = d.J.transpose() * d.wrench;
+  if (!tau.allFinite()) {  // a non-finite target or velocity: no torque rather than NaN
+    d.D.setZero();
+    d.wrench.setZero();
+    tau.setZero();
+    return false;
+  }
+  return true;
 }
 
 void projectImpedanceNullSpace(const Eigen::MatrixXd& /*Minv*/, CartesianImpedanceData& d,

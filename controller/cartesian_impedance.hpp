@@ -63,7 +63,11 @@ struct CartesianImpedanceData {
 
 /// \brief tau_imp = J^T (K e + D (x'_d - x')) into \p tau (overwritten). Requires
 /// forwardKinematics and \p Minv of the same cycle.
-void cartesianImpedance(const model::Model& model, const model::Data& mdata, const Eigen::MatrixXd& Minv,
+/// \return false, with \p tau = 0 and D = 0, if the damping cannot be designed: the regularised
+/// Lambda^-1 = J M^-1 J^T or Lambda is not positive definite or not finite, or the double
+/// diagonalization (22) fails, or the torque is not finite (a non-finite target or q'). Then
+/// the null space (projectImpedanceNullSpace) is undefined.
+bool cartesianImpedance(const model::Model& model, const model::Data& mdata, const Eigen::MatrixXd& Minv,
                         int link, const CartesianImpedanceParams& p, const CartesianTarget& target,
                         const Eigen::Ref<const Eigen::VectorXd>& qd, CartesianImpedanceData& data,
                         Eigen::Ref<Eigen::VectorXd> tau);

@@ -11,7 +11,11 @@ namespace tauguard::controller {
 template <int N>
 bool doubleDiagonalization(const SquareMatrix<N>& M, const SquareMatrix<N>& K,
                            const ColumnVector<N>& zeta, SquareMatrix<N>& D) {
-  // Eq. (3): M = L L^T.
+  // Step (iii): M = L L^T. Eigen's LLT lets NaN through (NaN <= 0 is false): checked here.
+  if (!M.allFinite() || !K.allFinite()) {
+    D.setZero();
+    return false;
+  }
   Eigen::LLT<SquareMatrix<N>> llt(M);
   if (llt.info() != Eigen::Success) {
     D.setZero();
@@ -25,11 +29,15 @@ bool doubleDiagonalization(const SquareMatrix<N>& M, const SquareMatrix<N>& K,
   Eigen::SelfAdjointEigenSolver<SquareMatrix<N>> es;
   if constexpr (N == 2 || N == 3) es.computeDirect(A);
   else es.compute(A);
-  // Eq. (1): Q = L U, K0 = diag(lambda).
+  if (es.info() != Eigen::Success) {
+    D.setZero();
+    return false;
+  }
+  // Step (i): Q = L U, K0 = diag(lambda).
   SquareMatrix<N> Q = llt.matrixL() * es.eigenvectors();
   ColumnVector<N> d0;
   for (int i = 0; i < N; ++i) d0[i] = 2.0 * zeta[i] * std::sqrt(std::max(es.eigenvalues()[i], 0.0));
-  // Eq. (2): D = Q diag(2 zeta sqrt(lambda)) Q^T.
+  // Step (ii): D = Q diag(2 zeta sqrt(lambda)) Q^T.
   D.noalias() = Q * d0.asDiagonal() * Q.transpose();
   return true;
 }

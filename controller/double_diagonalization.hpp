@@ -4,12 +4,13 @@
 /// paper Eq. (22):  D = D(M, K, zeta).
 ///
 /// For the linearised system  M x'' + D x' + K x = 0  with M symmetric positive definite and
-/// K symmetric positive semidefinite, find Q with
-///   (1) M = Q Q^T,   K = Q K0 Q^T,   K0 = diag(lambda_1 <= ... <= lambda_N)  (generalised
-///       eigenvalues of (K, M), i.e. squared modal eigenfrequencies), and set
-///   (2) D = Q diag(2 zeta_i sqrt(lambda_i)) Q^T,
+/// K symmetric positive semidefinite (steps (i)-(iii) below are this file's, not the paper's
+/// equation numbers), find Q with
+///   (i)   M = Q Q^T,   K = Q K0 Q^T,   K0 = diag(lambda_1 <= ... <= lambda_N)  (generalised
+///         eigenvalues of (K, M), i.e. squared modal eigenfrequencies), and set
+///   (ii)  D = Q diag(2 zeta_i sqrt(lambda_i)) Q^T,
 /// so each mode m_i = 1, k_i = lambda_i gets damping ratio zeta_i. Computed as
-///   (3) M = L L^T (Cholesky),  A = L^-1 K L^-T = U K0 U^T (symmetric eigen),  Q = L U.
+///   (iii) M = L L^T (Cholesky),  A = L^-1 K L^-T = U K0 U^T (symmetric eigen),  Q = L U.
 /// Modes with lambda_i = 0 (PSD K, e.g. the rigid mode of a contact pair, Eq. (21)) get no
 /// damping.  zeta_i are assigned to the modes in ascending order of lambda_i.
 ///
@@ -30,9 +31,9 @@ using SquareMatrix = Eigen::Matrix<double, N, N>;
 template <int N>
 using ColumnVector = Eigen::Matrix<double, N, 1>;
 
-/// \brief Damping matrix D (2) for mass \p M (SPD) and stiffness \p K (PSD), damping ratios
+/// \brief Damping matrix D (ii) for mass \p M (SPD) and stiffness \p K (PSD), damping ratios
 /// \p zeta per mode (ascending stiffness). \return false (and D = 0) if M is not positive
-/// definite.
+/// definite, M or K is not finite, or the eigen decomposition fails.
 template <int N>
 bool doubleDiagonalization(const SquareMatrix<N>& M, const SquareMatrix<N>& K,
                            const ColumnVector<N>& zeta, SquareMatrix<N>& D);

@@ -20,6 +20,8 @@ inline double dot(const double* a, const double* b, Eigen::Index n) {
 
 bool computeInverseInertia(const Eigen::MatrixXd& M, Eigen::LLT<Eigen::MatrixXd>& llt,
                            Eigen::MatrixXd& Minv) {
+  // Eigen's LLT lets NaN through (NaN <= 0 is false): a non-finite M is not positive definite.
+  if (!M.allFinite()) return false;
   llt.compute(M);
   if (llt.info() != Eigen::Success) return false;
   // M^-1 = L^-T L^-1 from M = L L^T, without the general triangular solve against I (whose

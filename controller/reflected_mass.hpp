@@ -22,7 +22,8 @@ namespace tauguard::controller {
 inline constexpr double kImmobileInverseMass = 1e-12;
 
 /// \brief M^-1 from the full symmetric M via Cholesky. \p llt must have been constructed with
-/// the size n (then no allocation). \return false if M is not positive definite.
+/// the size n (then no allocation). \return false if M is not positive definite or not
+/// finite; \p Minv is then not written (the caller must not use it: torque_law.hpp).
 bool computeInverseInertia(const Eigen::MatrixXd& M, Eigen::LLT<Eigen::MatrixXd>& llt,
                            Eigen::MatrixXd& Minv);
 

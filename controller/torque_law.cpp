@@ -15,7 +15,12 @@ namespace tauguard::controller {
 
 namespace {
 int checkedCapacity(const Config& c) {
-  if (c.max_pairs < 0) throw std::invalid_argument("controller: max_pairs must be >= 0");
+  // 0 would leave no slot to keep the most critical pair in (selectPairs reads order[0]).
+  if (c.max_pairs < 1)
+    throw std::invalid_argument("controller: max_pairs must be >= 1 (got " + std::to_string(c.max_pairs) + ")");
+  if (!(c.safe_joint_damping >= 0.0) || !std::isfinite(c.safe_joint_damping))
+    throw std::invalid_argument("controller: safe_joint_damping must be finite and >= 0 (got " +
+                                std::to_string(c.safe_joint_damping) + ")");
   return c.max_pairs;
 }
 }  // namespace
@@ -143,9 +148,24 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
                             std::span<const ContactPair> pairs, const Targets& targets) {
   // Model update and M^-1 (once per cycle, Sec. II-B-1).
   model::computeAll(model, d.model_data, q, qd);
-  d.inertia_ok = computeInverseInertia(d.model_data.M, d.llt, d.Minv);
+  d.faults = kLawFaultNone;
   if (c.gravity_compensation) d.tau_g = d.model_data.g;
   else d.tau_g.setZero();
+  if (!computeInverseInertia(d.model_data.M, d.llt, d.Minv)) {
+    // No M^-1: no reflected mass, damping, joint-limit level or impedance. Safe torque
+    // g - D_safe q' (torque_law.hpp); the M^-1 of an earlier cycle is not reused.
+    d.faults |= kInertiaNotPositiveDefinite;
+    ++d.inertia_fault_cycles;
+    d.Minv.setConstant(std::numeric_limits<double>::quiet_NaN());
+    d.n_pairs = 0;
+    d.pairs_dropped = 0;
+    d.overflow = false;
+    for (auto* v : {&d.tau_a, &d.a_joint, &d.tau_coll, &d.tau_imp, &d.tau_posture, &d.tau_b, &d.tau_b_proj}) v->setZero();
+    d.r_sec = 0.0;
+    d.tau_cmd = d.tau_g;
+    d.tau_cmd.noalias() -= c.safe_joint_damping * qd;
+    return d.tau_cmd;
+  }
 
   // --- Self-collision avoidance, Eq. (23), and the pair projectors, Eqs. (42)-(44).
   selectPairs(c, d, pairs);
@@ -220,12 +240,19 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
 
   // --- Level b: Cartesian impedance, posture in its null space.
   d.tau_b.setZero();
+  d.tau_posture.setZero();
+  bool impedance_ok = true;
   if (c.cartesian.enabled) {
-    cartesianImpedance(model, d.model_data, d.Minv, d.tcp_link, c.cartesian, targets.cartesian, qd, d.cartesian,
-                       d.tau_imp);
+    impedance_ok = cartesianImpedance(model, d.model_data, d.Minv, d.tcp_link, c.cartesian, targets.cartesian, qd,
+                                      d.cartesian, d.tau_imp);
     d.tau_b += d.tau_imp;
   }
-  if (c.posture.enabled && targets.q_posture != nullptr) {
+  if (!impedance_ok) {
+    // No damping design for the impedance, and its null space (for the posture) is unknown:
+    // level b is dropped (torque_law.hpp), tau_imp is already 0.
+    d.faults |= kImpedanceFailed;
+    ++d.impedance_fault_cycles;
+  } else if (c.posture.enabled && targets.q_posture != nullptr) {
     postureTorque(c.posture, d.model_data.M, q, *targets.q_posture, qd, d.tau_posture);
     if (c.cartesian.enabled) projectImpedanceNullSpace(d.Minv, d.cartesian, d.tau_posture);
     d.tau_b += d.tau_posture;
@@ -240,7 +267,7 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
     applyProjector(d.V.middleCols(2 * s, 2), st.dirs, d.tau_b_proj, idx);
   }
   const double nb = d.tau_b.norm();
-  d.r_sec = nb > 0.0 ? d.tau_b_proj.norm() / nb : 1.0;
+  d.r_sec = !impedance_ok ? 0.0 : nb > 0.0 ? d.tau_b_proj.norm() / nb : 1.0;
 
   // tau_cmd = tau_g + tau_a + N_a (tau_coll + prod N_i tau_b)
   d.tau_cmd = d.tau_coll + d.tau_b_proj;

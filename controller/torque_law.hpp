@@ -17,7 +17,11 @@
 ///  - PriorityOrder::Identity (default): a fixed order by pair identity
 ///    (link_a, link_b, volume_a, volume_b), independent of the distances;
 ///  - PriorityOrder::Distance: most critical (smallest distance) first, re-sorted each cycle;
-///  - PriorityOrder::Input: the order given by the caller;
+///  - PriorityOrder::Input: the order given by the caller. In the process system the caller
+///    passes the collision server's report, which is sorted by distance (most critical first,
+///    collision_server), so there Input *is* Distance order and jumps like it
+///    (TorqueLaw.InputPriorityIsDistanceOrderWhenTheServerSorts). Continuous only for a caller
+///    that keeps its order fixed (a library user with its own pair list);
 ///  - PriorityOrder::Project: the pairs of the links listed in Config::projected_links first,
 ///    in that list's order (the paper's Exp. #3: cpp 1, 2, 3), then the rest; ties (several
 ///    volume pairs of one link pair, and the unlisted pairs) in Identity order. As fixed as
@@ -42,11 +46,29 @@
 /// directions and their application) runs over the joints below the pair's branch-off point
 /// only (LawData::support), not over all n joints.
 ///
+/// Failures act and are reported (LawData::faults, a bit set per cycle, and counters):
+///  - M(q) not positive definite or not finite (kInertiaNotPositiveDefinite): without
+///    M^-1 there are no reflected masses (18), no damping (22), no joint-limit level and no
+///    impedance. The law answers with its safe torque, the bridge's safe torque of DESIGN.md §5:
+///      tau_cmd = g(q) - D_safe q'   (D_safe = Config::safe_joint_damping; no g if gravity
+///    compensation is off), every other term 0, no pair used (n_pairs = 0). M^-1 of an earlier
+///    cycle is never reused: it is set to NaN.
+///  - the impedance failing (kImpedanceFailed): J M^-1 J^T or Lambda not positive definite or
+///    not finite, the double diagonalization (22) failing, or its torque not finite (a NaN
+///    target). Its damping cannot be designed (no silent D = 0). Level b is dropped, tau_b = 0
+///    (the "fully locked" lower level of DESIGN.md §5, as for missing contact pairs);
+///    collision avoidance, joint limits and gravity compensation act as usual.
+/// In both cases r_sec = 0 (nothing of level b passes). The law does not ramp: a failure is a
+/// state the inputs put it in this cycle (NaN, a massless moving subtree), and it clears the
+/// first cycle the inputs are sound again (no state of a failed cycle is reused). The caller
+/// (ControllerCore, torque_command) is to report LawData::faults.
+///
 /// Real-time: LawData is sized once from Model and Config; step() does not allocate.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <utility>
@@ -67,7 +89,7 @@ enum class PairForm { TwoRow, Relative };
 enum class PriorityOrder { Identity, Distance, Input, Project };
 
 struct Config {
-  int max_pairs = 64;                 ///< capacity of the pair workspace
+  int max_pairs = 64;                 ///< capacity of the pair workspace, >= 1
   RepulsiveParams potential{30.0, 0.10};  ///< Table III #2: F_max 30 N, d0 0.10 m
   double zeta = 0.5;                  ///< Table III: damping ratio of the contact pairs
   TransitionShaping shaping{TransitionShape::Cubic, 0.05, 0.13};  ///< Table III #2
@@ -77,6 +99,9 @@ struct Config {
   ProjectionMode mode = ProjectionMode::Shaped;
   double classical_epsilon = 1e-3;    ///< eps of (31) in classical mode [m/rad]
   bool gravity_compensation = true;
+  /// D_safe [Nms/rad] of the safe torque g(q) - D_safe q' the law answers with when M(q) is
+  /// not positive definite (as the bridge's safe torque and ControllerCore's D_lock, 2.0).
+  double safe_joint_damping = 2.0;
   JointLimitParams joint_limits;
   CartesianImpedanceParams cartesian;
   PostureParams posture;
@@ -105,9 +130,16 @@ struct PairStatus {
   int n_support_i = 0, n_support_j = 0;  ///< joints of J_i, J_j (LawData::support)
 };
 
+/// Why (part of) the law could not be evaluated this cycle; bits of LawData::faults.
+enum LawFault : std::uint8_t {
+  kLawFaultNone = 0,
+  kInertiaNotPositiveDefinite = 1U << 0,    ///< M(q) not SPD / not finite: tau_cmd = safe torque
+  kImpedanceFailed = 1U << 1,  ///< J M^-1 J^T, Lambda not SPD, or tau_imp not finite: no level b
+};
+
 /// Every buffer of the law, sized once.
 struct LawData {
-  LawData(const model::Model& model, const Config& config);  ///< throws std::invalid_argument (unknown TCP link, bad sizes)
+  LawData(const model::Model& model, const Config& config);  ///< throws std::invalid_argument (unknown TCP link, max_pairs < 1)
 
   model::Data model_data;
   int nv = 0;
@@ -123,12 +155,16 @@ struct LawData {
   int n_pairs = 0;               ///< pairs used this cycle
   bool overflow = false;         ///< more pairs in range than max_pairs
   int pairs_dropped = 0;
-  bool inertia_ok = true;        ///< M was positive definite
+  std::uint8_t faults = kLawFaultNone;  ///< LawFault bits of this cycle (0: the full law (45) ran)
+  std::uint64_t inertia_fault_cycles = 0;    ///< cycles with kInertiaNotPositiveDefinite since construction
+  std::uint64_t impedance_fault_cycles = 0;  ///< cycles with kImpedanceFailed
+  /// tau_cmd is the safe torque g - D_safe q' (M(q) unusable this cycle).
+  bool safeTorque() const { return (faults & kInertiaNotPositiveDefinite) != 0; }
 
   CartesianImpedanceData cartesian;
   Eigen::VectorXd w;             ///< n, M^-1 J^T scratch
   Eigen::VectorXd tau_g, tau_a, a_joint, tau_coll, tau_imp, tau_posture, tau_b, tau_b_proj, tau_cmd;
-  double r_sec = 1.0;            ///< ||tau_b,proj|| / ||tau_b|| (1 when tau_b = 0)
+  double r_sec = 1.0;            ///< ||tau_b,proj|| / ||tau_b|| (1 when tau_b = 0; 0 when a fault dropped level b)
 };
 
 /// \brief One control cycle: model update (computeAll), M^-1, collision torques (23),

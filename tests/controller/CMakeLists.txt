@@ -6,7 +6,8 @@ set(_law_tests
   test_collision_torque
   test_torque_law
   test_parameters
-  test_projected_links)
+  test_projected_links
+  test_law_faults)
 foreach(t ${_law_tests})
   tauguard_add_test(${t} SOURCES ${t}.cpp LIBS tauguard::law)
 endforeach()

@@ -6,8 +6,11 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "controller/torque_law.hpp"
 #include "law_fixture.hpp"
@@ -111,7 +114,9 @@ struct RunStats {
 ///   |da_i| <= N'max |dd_i|
 /// and records ||dtau_cmd|| - (N'max sum_i |dd_i| ||tau_b|| + ||dtau_free||), where
 /// tau_free is the same law with every activation forced to 0 (no transition at all).
-RunStats run(const Scenario& s, const Config& c, double dt, bool check_bound) {
+/// \p server_order: pass the pairs sorted by distance, most critical first, as the collision
+/// server reports them (then only for check_bound = false: the input indices move).
+RunStats run(const Scenario& s, const Config& c, double dt, bool check_bound, bool server_order = false) {
   const auto& m = s.robot.model;
   LawData data(m, c), data_free(m, c);
   Config c_free = c;
@@ -130,6 +135,8 @@ RunStats run(const Scenario& s, const Config& c, double dt, bool check_bound) {
     const Eigen::VectorXd q = s.traj.q(t), qd = s.traj.qd(t);
     model::forwardKinematics(m, md, q);
     for (std::size_t i = 0; i < pairs.size(); ++i) pairs[i] = test::makeContact(m, md, s.spheres[i]);
+    if (server_order)
+      std::stable_sort(pairs.begin(), pairs.end(), [](const ContactPair& x, const ContactPair& y) { return x.distance < y.distance; });
     const Eigen::VectorXd tau = step(m, c, data, q, qd, pairs, targets);
     const Eigen::VectorXd tau_free = step(m, c_free, data_free, q, qd, pairs, targets);
     std::vector<double> a(pairs.size(), 0.0);
@@ -200,6 +207,72 @@ TEST(TorqueLaw, ShapedLawIsContinuousAndClassicalJumps) {
   std::printf("distance-sorted: max step %.4g (dt) %.4g (dt/4)\n", s1.max_step, s4.max_step);
   std::printf("shaped: max step %.4g (dt) %.4g (dt/4); classical: %.4g %.4g; max ||tau_b|| %.4g\n", a1.max_step,
               a4.max_step, c1.max_step, c4.max_step, a1.max_tau_b);
+}
+
+// `priority: input` keeps the caller's order. The collision server reports its pairs sorted by
+// distance (most critical first), so in the process system input order is distance order and
+// the law jumps exactly as with `priority: distance` when two partially active pairs cross;
+// identity order does not care how the pairs arrive.
+TEST(TorqueLaw, InputPriorityIsDistanceOrderWhenTheServerSorts) {
+  const Scenario s = makeScenario(42);
+  Config by_input = baseConfig(s);
+  by_input.priority = PriorityOrder::Input;
+  Config by_distance = by_input;
+  by_distance.priority = PriorityOrder::Distance;
+  Config by_identity = by_input;
+  by_identity.priority = PriorityOrder::Identity;
+  const double dt = 1e-3;
+  const RunStats in1 = run(s, by_input, dt, false, true), in4 = run(s, by_input, dt / 4, false, true);
+  const RunStats ds4 = run(s, by_distance, dt / 4, false, true);
+  const RunStats id1 = run(s, by_identity, dt, false, true), id4 = run(s, by_identity, dt / 4, false, true);
+  const RunStats id4_fixed = run(s, by_identity, dt / 4, false, false);
+  // Input on server-sorted pairs = distance order: the same jump, not shrinking with the step.
+  EXPECT_NEAR(in4.max_step, ds4.max_step, 1e-9 * ds4.max_step);
+  EXPECT_LT(in1.max_step / in4.max_step, 1.5) << in1.max_step << " " << in4.max_step;
+  EXPECT_GT(in4.max_step, 10.0 * id4.max_step);
+  // Identity: continuous whatever order the pairs come in.
+  EXPECT_GT(id1.max_step / id4.max_step, 1.8);
+  EXPECT_NEAR(id4.max_step, id4_fixed.max_step, 1e-9 * id4_fixed.max_step);
+  // Input with a fixed caller order (the pairs in the same order every cycle) is continuous.
+  const RunStats in4_fixed = run(s, by_input, dt / 4, false, false), in1_fixed = run(s, by_input, dt, false, false);
+  EXPECT_GT(in1_fixed.max_step / in4_fixed.max_step, 1.8);
+  std::printf("input on server order: max step %.4g (dt) %.4g (dt/4); identity %.4g (dt/4)\n", in1.max_step, in4.max_step,
+              id4.max_step);
+}
+
+TEST(TorqueLaw, MaxPairsBelowOneIsRejected) {
+  const test::TestRobot robot = test::loadTwoArmRobot();
+  for (const int bad : {0, -1}) {
+    Config c;
+    c.cartesian.link = robot.tcp;
+    c.max_pairs = bad;
+    try {
+      LawData d(robot.model, c);
+      ADD_FAILURE() << "max_pairs " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("max_pairs must be >= 1 (got " + std::to_string(bad) + ")"), std::string::npos)
+          << e.what();
+    }
+  }
+  Config c;
+  c.cartesian.link = robot.tcp;
+  c.max_pairs = 1;  // the smallest workspace works: the closest pair in range is kept
+  LawData d(robot.model, c);
+  model::Data md(robot.model);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.model.nv), qd = Eigen::VectorXd::Zero(robot.model.nv);
+  model::forwardKinematics(robot.model, md, q);
+  const auto& [a, b] = robot.link_pairs[0];
+  test::SpherePair sp{robot.model.linkIndex(a), robot.model.linkIndex(b), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+  std::vector<ContactPair> pairs{test::makeContact(robot.model, md, sp), test::makeContact(robot.model, md, sp)};
+  pairs[0].distance = 0.08;
+  pairs[1].distance = 0.06;
+  Targets targets;
+  targets.cartesian.p = model::linkPlacement(robot.model, md, robot.model.linkIndex(robot.tcp)).p;
+  step(robot.model, c, d, q, qd, pairs, targets);
+  ASSERT_EQ(d.n_pairs, 1);
+  EXPECT_EQ(d.pairs[0].input_index, 1);
+  EXPECT_EQ(d.pairs_dropped, 1);
+  EXPECT_TRUE(d.tau_cmd.allFinite());
 }
 
 namespace {
