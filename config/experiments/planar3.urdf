@@ -6,8 +6,8 @@
      themselves are massless rods and there is no distributed link inertia.
      Gravity (world -z) is perpendicular to the plane: g(q) = 0.
      Viscous joint friction is not written here as <dynamics damping>: the experiment simulates
-     it itself (tau_f = -b qd, b = 0.05 Nms/rad), so that the plant and its friction are
-     explicit in experiments/planar3.cpp. -->
+     it itself (tau_f = -b qd, b = 0.3 Nms/rad, Planar3Params::friction), so that the plant and
+     its friction are explicit in apps/experiments/planar3.cpp. -->
 <robot name="planar3">
   <link name="base_link"/>
   <joint name="joint_1" type="continuous">
