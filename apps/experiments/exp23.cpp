@@ -25,6 +25,8 @@ int slotOf(const controller::LawData& law, const collision::DistanceReport& rep,
   return -1;
 }
 
+double tau_b_sq(const controller::LawData& law) { return law.tau_b.squaredNorm(); }
+
 bool allInactive(const controller::LawData& law) {
   for (int s = 0; s < law.n_pairs; ++s) {
     const auto& st = law.pairs[static_cast<std::size_t>(s)];
@@ -48,6 +50,31 @@ int rightArmFirst(const model::Model& m) {
 
 std::string modeName(const RunMode& m) { return m.services ? "services" : "inproc"; }
 
+/// Second-order Butterworth low-pass (bilinear transform) on a vector, for comparing filters.
+struct Butterworth2 {
+  double b0 = 0, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
+  Eigen::VectorXd x1, x2, y1, y2;
+  Butterworth2(double fc, double dt) {
+    const double K = std::tan(M_PI * fc * dt), n = 1.0 / (1.0 + std::sqrt(2.0) * K + K * K);
+    b0 = K * K * n;
+    b1 = 2.0 * b0;
+    b2 = b0;
+    a1 = 2.0 * (K * K - 1.0) * n;
+    a2 = (1.0 - std::sqrt(2.0) * K + K * K) * n;
+  }
+  const Eigen::VectorXd& operator()(const Eigen::VectorXd& x) {
+    if (y1.size() == 0) x1 = x2 = y1 = y2 = x;  // start at rest on the first sample
+    Eigen::VectorXd y = b0 * x + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+    x2 = x1;
+    x1 = x;
+    y2 = y1;
+    y1 = y;
+    return y1;
+  }
+};
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 }  // namespace
 
 // ============================================================================ Experiment #2
@@ -68,8 +95,12 @@ Exp2Data computeExp2(const Exp2Params& prm) {
   const int ra = rightArmFirst(m);
   cli::LinkDistance hands(setup, "left_hand", "right_hand");
   const double alpha = kDt / (kDt + 1.0 / (2 * M_PI * prm.lowpass_hz));  // first-order low-pass, 20 Hz
+  const double alpha10 = kDt / (kDt + 1.0 / (2 * M_PI * 10.0));
+  Butterworth2 bw(prm.lowpass_hz, kDt);
   d.min_hand_distance = d.min_any_distance = 1e9;
   Eigen::VectorXd lp, lp_prev, tau_prev, proj_prev, V_prev_removed_basis;
+  Eigen::VectorXd lp_sec, lp_sec_prev, lp10, lp10_prev, bw_prev;
+  double z_law_prev = kNaN, a_des_prev = 0;
   Eigen::MatrixXd V_prev;
   double a_prev[2] = {0, 0};
   int count_prev = 0;
@@ -100,14 +131,21 @@ Exp2Data computeExp2(const Exp2Params& prm) {
     d.max_activation = std::max(d.max_activation, a);
     const Eigen::VectorXd& tau = law.tau_b;
     const Eigen::VectorXd& proj = law.tau_b_proj;
-    // r_sec
-    if (allInactive(law)) {
-      ++d.free_cycles;
-      d.max_r_sec_dev_free = std::max(d.max_r_sec_dev_free, std::abs(law.r_sec - 1.0));
-    } else if (law.r_sec < d.min_r_sec) {
+    // r_sec, and what it must be if only the hand pair filters level b: with N = I - sum a_k v_k v_k^T
+    // (orthonormal v_k), |N tau|^2 = |tau|^2 - sum a_k (2 - a_k) (v_k^T tau)^2.
+    const bool inactive = allInactive(law);
+    if (inactive) ++d.free_cycles;
+    else if (law.r_sec < d.min_r_sec) {
       d.min_r_sec = law.r_sec;
       d.min_r_sec_t = t;
     }
+    {
+      const double n2 = tau_b_sq(law);
+      double removed_sq = 0;
+      for (int k = 0; k < count; ++k) removed_sq += av[k] * (2.0 - av[k]) * std::pow(V.col(k).dot(law.tau_b), 2);
+      d.r_sec_expected.push_back(law.faults != 0 ? kNaN : n2 > 0 ? std::sqrt(std::max(0.0, 1.0 - removed_sq / n2)) : 1.0);
+    }
+    const double z_law = s >= 0 ? law.pairs[static_cast<std::size_t>(s)].distance : kNaN;
     // Tracking
     const double e = (c.controller->target().p - model::linkPlacement(m, law.model_data, tcp).p).norm();
     if (e > d.max_tracking_error) {
@@ -116,16 +154,37 @@ Exp2Data computeExp2(const Exp2Params& prm) {
     }
     d.final_tracking_error = e;
     // Rates: the filtered projected torque, and the terms of the bound.
-    if (lp.size() == 0) lp = proj;
-    else lp += alpha * (proj - lp);
+    if (lp.size() == 0) {
+      lp = proj;
+      lp_sec = tau;
+      lp10 = proj;
+    } else {
+      lp += alpha * (proj - lp);
+      lp_sec += alpha * (tau - lp_sec);
+      lp10 += alpha10 * (proj - lp10);
+    }
+    const Eigen::VectorXd bw_out = bw(proj);
     Eigen::VectorXd rate = Eigen::VectorXd::Zero(7);
+    double shaping_term = kNaN, shaping_bound = kNaN;
     if (tau_prev.size()) {
       rate = (lp - lp_prev).segment(ra, 7) / h;
-      const double peak = rate.cwiseAbs().maxCoeff();
+      const Eigen::VectorXd rate_sec = (lp_sec - lp_sec_prev).segment(ra, 7) / h;
+      int j_peak = 0;
+      const double peak = rate.cwiseAbs().maxCoeff(&j_peak);
       if (peak > d.peak_torque_rate) {
         d.peak_torque_rate = peak;
         d.peak_torque_rate_t = t;
+        d.peak_torque_rate_joint = j_peak + 1;
       }
+      for (int j = 0; j < 7; ++j) {
+        d.peak_rate_proj_joint[static_cast<std::size_t>(j)] = std::max(d.peak_rate_proj_joint[static_cast<std::size_t>(j)], std::abs(rate[j]));
+        d.peak_rate_sec_joint[static_cast<std::size_t>(j)] = std::max(d.peak_rate_sec_joint[static_cast<std::size_t>(j)], std::abs(rate_sec[j]));
+      }
+      d.peak_torque_rate_j123 = std::max(d.peak_torque_rate_j123, rate.head(3).cwiseAbs().maxCoeff());
+      d.peak_torque_rate_sec = std::max(d.peak_torque_rate_sec, rate_sec.cwiseAbs().maxCoeff());
+      if (inactive) d.peak_torque_rate_free = std::max(d.peak_torque_rate_free, peak);
+      d.peak_torque_rate_lp10 = std::max(d.peak_torque_rate_lp10, ((lp10 - lp10_prev).segment(ra, 7) / h).cwiseAbs().maxCoeff());
+      d.peak_torque_rate_bw2 = std::max(d.peak_torque_rate_bw2, ((bw_out - bw_prev).segment(ra, 7) / h).cwiseAbs().maxCoeff());
       d.peak_torque_rate_raw = std::max(d.peak_torque_rate_raw, (proj - proj_prev).norm() / h);
       d.max_tau_sec_rate = std::max(d.max_tau_sec_rate, (tau - tau_prev).norm() / h);
       // Only one pair projects in Exp. #2 (collision.project): N = I - sum a_i v_i v_i^T.
@@ -133,7 +192,16 @@ Exp2Data computeExp2(const Exp2Params& prm) {
         const double zdot = std::abs(dhh - z_prev) / h;
         if (z_prev < z2 || dhh < z2) d.max_zdot = std::max(d.max_zdot, zdot);  // in (or entering) the transition
         double da[2] = {av[0] - a_prev[0], av[1] - a_prev[1]};
-        d.max_shaping_term = std::max(d.max_shaping_term, removed(V, da, count, tau_prev).norm() / h);
+        const double term = removed(V, da, count, tau_prev).norm() / h;
+        d.max_shaping_term = std::max(d.max_shaping_term, term);
+        // Eq. (39) per cycle, where every direction's activation is a_des itself (rank weight 1
+        // at both samples, null_space_projector.hpp), so |da_k| = |da_des| <= N'max |dz|.
+        bool regular = count == count_prev && count > 0;
+        for (int k = 0; k < count && regular; ++k) regular = av[k] == a && a_prev[k] == a_des_prev;
+        if (regular && std::isfinite(z_law_prev)) {
+          shaping_term = term;
+          shaping_bound = d.N_prime_max * std::abs(z_law - z_law_prev) / h * (V.leftCols(count).transpose() * tau_prev).norm();
+        }
         const Eigen::VectorXd rot = removed(V, a_prev, count, tau_prev) - removed(V_prev, a_prev, count_prev, tau_prev);
         d.max_direction_term = std::max(d.max_direction_term, rot.norm() / h);
       }
@@ -142,7 +210,15 @@ Exp2Data computeExp2(const Exp2Params& prm) {
       Eigen::VectorXd along = V.leftCols(count).transpose() * tau;
       d.max_tau_along = std::max(d.max_tau_along, along.norm());
     }
+    d.z_law.push_back(z_law);
+    d.shaping_term.push_back(shaping_term);
+    d.shaping_bound.push_back(shaping_bound);
+    z_law_prev = z_law;
+    a_des_prev = a;
     lp_prev = lp;
+    lp_sec_prev = lp_sec;
+    lp10_prev = lp10;
+    bw_prev = bw_out;
     tau_prev = tau;
     proj_prev = proj;
     V_prev = V;
@@ -180,6 +256,7 @@ ExperimentResult runExp2(const OutputOptions& out, const RunMode& mode) {
   p.mode = mode;
   if (!out.dir.empty() && mode.services) p.mode.log_dir = out.dir + "/logs";
   const Exp2Data d = computeExp2(p);
+  const Exp2Data slow = computeExp2Slow(p.mode);
   checkRun(d.run, r);
   r.metric("min_hand_distance", d.min_hand_distance, "m", "> 0 (Fig. 13: the hand is repelled)");
   r.metric("min_pair_distance", d.min_any_distance, "m", "> 0");
@@ -194,7 +271,17 @@ ExperimentResult runExp2(const OutputOptions& out, const RunMode& mode) {
   r.metric("max_shaping_term", d.max_shaping_term, "Nm/s");
   r.metric("max_impedance_rate", d.max_tau_sec_rate, "Nm/s");
   r.metric("max_direction_term", d.max_direction_term, "Nm/s");
-  r.metric("torque_rate_bound", d.torque_rate_bound, "Nm/s");
+  r.metric("torque_rate_bound", d.torque_rate_bound, "Nm/s", "sum of the three terms' run maxima (information, not a check)");
+  r.metric("peak_torque_rate_joint", d.peak_torque_rate_joint, "", "Fig. 14: mainly the first arm joints");
+  r.metric("peak_torque_rate_lp20_j123", d.peak_torque_rate_j123, "Nm/s", "joints 1-3, the curves Fig. 14 draws");
+  r.metric("peak_tau_sec_rate_lp20", d.peak_torque_rate_sec, "Nm/s", "the impedance before projection (not in the paper)");
+  r.metric("peak_torque_rate_lp20_free", d.peak_torque_rate_free, "Nm/s", "while every activation is 0");
+  r.metric("peak_torque_rate_bw2_20", d.peak_torque_rate_bw2, "Nm/s", "2nd-order Butterworth 20 Hz instead");
+  r.metric("peak_torque_rate_lp10", d.peak_torque_rate_lp10, "Nm/s", "1st order, 10 Hz");
+  for (int j = 0; j < 7; ++j) {
+    r.metric("peak_torque_rate_lp20.j" + std::to_string(j + 1), d.peak_rate_proj_joint[static_cast<std::size_t>(j)], "Nm/s");
+    r.metric("peak_tau_sec_rate_lp20.j" + std::to_string(j + 1), d.peak_rate_sec_joint[static_cast<std::size_t>(j)], "Nm/s");
+  }
   r.metric("min_r_sec", d.min_r_sec, "", "dips while the pair is active (Fig. 14 bottom)");
   r.metric("min_r_sec_t", d.min_r_sec_t, "s");
   r.metric("max_tracking_error", d.max_tracking_error, "m", "grows with the penetration (Fig. 13 left)");
@@ -204,21 +291,39 @@ ExperimentResult runExp2(const OutputOptions& out, const RunMode& mode) {
           d.min_hand_distance > 0 && d.min_any_distance > 0 && d.mujoco_contacts == 0,
           "min hand-hand " + fmt(d.min_hand_distance) + " m, min pair " + fmt(d.min_any_distance) + " m, contact cycles " + fmt(d.mujoco_contacts, 3));
   r.check("the hand pair enters the transition", d.max_activation > 0.05, "max activation " + fmt(d.max_activation));
-  r.check("the activation term stays within Eq. (39): N'max |z'|max |V^T tau_sec|max", d.max_shaping_term <= d.bound_39 * (1 + 1e-9),
-          fmt(d.max_shaping_term) + " <= " + fmt(d.N_prime_max) + " x " + fmt(d.max_zdot) + " m/s x " + fmt(d.max_tau_along) + " Nm = " + fmt(d.bound_39) + " Nm/s");
-  r.check("peak |d LP20(tau_sec,proj)/dt| within (39) + the impedance's rate + the direction term", d.peak_torque_rate <= d.torque_rate_bound,
-          fmt(d.peak_torque_rate) + " <= " + fmt(d.bound_39) + " + " + fmt(d.max_tau_sec_rate) + " + " + fmt(d.max_direction_term) + " = " + fmt(d.torque_rate_bound) + " Nm/s");
-  r.check("r_sec = 1 (1e-6) whenever every activation is 0", d.free_cycles > 0 && d.max_r_sec_dev_free <= 1e-6,
-          fmt(static_cast<double>(d.free_cycles), 6) + " cycles, max |r_sec - 1| = " + fmt(d.max_r_sec_dev_free, 3));
+  r.check(exp2ActivationSlopeCheck(d));
+  r.check(exp2ShapingTermCheck(d));
+  r.check(exp2RsecCheck(d));
+  r.metric("slow.peak_torque_rate_lp20", slow.peak_torque_rate, "Nm/s", "< 60 Nm/s (Fig. 14), same path at peak 0.40 m/s");
+  r.metric("slow.peak_tau_sec_rate_lp20", slow.peak_torque_rate_sec, "Nm/s", "the impedance before projection");
+  r.metric("slow.min_hand_distance", slow.min_hand_distance, "m", "> 0");
+  r.metric("slow.max_activation", slow.max_activation, "");
+  {
+    // The same checks on the slow run, named as such, and the paper's 60 Nm/s on it.
+    ExperimentResult sr;
+    checkRun(slow.run, sr);
+    sr.check("no collision, the hand pair enters the transition",
+             slow.min_hand_distance > 0 && slow.min_any_distance > 0 && slow.mujoco_contacts == 0 && slow.max_activation > 0.05,
+             "min hand-hand " + fmt(slow.min_hand_distance) + " m, min pair " + fmt(slow.min_any_distance) + " m, max activation " +
+                 fmt(slow.max_activation));
+    sr.check(exp2ActivationSlopeCheck(slow));
+    sr.check(exp2ShapingTermCheck(slow));
+    sr.check(exp2RsecCheck(slow));
+    for (auto& c : sr.checks) r.check("slow run (peak 0.40 m/s): " + c.name, c.passed, c.detail);
+    r.check(exp2PaperTorqueRateCheck(slow));
+  }
+  for (auto& c : exp2Claims(d, slow)) r.claim(std::move(c));
   r.discussion =
       "Table III #2 with `collision.project: [[left_hand, right_hand]]` (only the hand pair projects the impedance; every pair repels). "
       "The right TCP moves 0.80 m in 2 s (cubic, peak 0.60 m/s) toward and over the left hand and back; the other joints are held by the "
       "posture task in the impedance's null space (the paper: brakes; the sim_bridge has none, and the same set-up runs in both modes). "
-      "Torque rate: tau_sec,proj of the right arm, first-order 20 Hz low-pass, one-sample difference, max over joints and time. The bound: "
-      "the discrete form of (36), tau_p[k]-tau_p[k-1] = N[k] (tau[k]-tau[k-1]) - sum (a[k]-a[k-1]) v v^T tau[k-1] - sum a[k-1] (v v^T[k] - v v^T[k-1]) tau[k-1]; "
-      "the middle term is <= N'max |z'|max |V^T tau_sec|max (Eq. (39), all measured in the run), the first <= the impedance's own rate, "
-      "the last (the constraint directions turning with the arm) is not in (39) and is measured. A first-order low-pass does not raise the "
-      "peak of a rate, so the filtered peak is within the unfiltered bound.";
+      "Torque rate: tau_sec,proj of the right arm, first-order 20 Hz low-pass, one-sample difference, max over joints and time. "
+      "The discrete form of (36), tau_p[k]-tau_p[k-1] = N[k] (tau[k]-tau[k-1]) - sum (a[k]-a[k-1]) v v^T tau[k-1] - sum a[k-1] (v v^T[k] - v v^T[k-1]) tau[k-1], "
+      "splits the rate into the impedance's own rate, the activation term and the turning of the constraint directions; only the "
+      "activation term is what (39) bounds, and it is checked cycle by cycle against N'max |z'[k]| |V^T tau_sec[k-1]| (not against maxima "
+      "of the run). r_sec is checked against the value the hand pair alone gives, |tau|^2 - sum a_k (2 - a_k) (v_k^T tau)^2, in every cycle: "
+      "it is 1 exactly where the activation is 0 and dips only through that pair. The paper's 60 Nm/s is reported as a claim with its verdict "
+      "and the measured reasons (the impedance's own rate, the rate while nothing is active, other filters, joints 1-3 only).";
   if (!out.dir.empty()) {
     Table t;
     t.columns = {"t", "d_hh", "F_hh", "a_hh", "err", "r_sec", "tau_sec_norm", "tau_proj_norm"};
@@ -249,6 +354,120 @@ ExperimentResult runExp2(const OutputOptions& out, const RunMode& mode) {
     plot(out, "exp2", g, {"exp2_fig13.png", "exp2_fig14.png"}, r);
   }
   return r;
+}
+
+Check exp2ActivationSlopeCheck(const Exp2Data& d) {
+  // |a[k] - a[k-1]| <= N'max |z[k] - z[k-1]| (mean value theorem on the cubic shaping) in every
+  // cycle. z is the distance the law used; in a cycle where the pair was beyond the law's reach
+  // (not used, a = 0), the independent hand-hand distance stands in for it, so entering the
+  // pair set is checked too (it enters at d <= max(d0, z2), one cycle after a = 0).
+  auto z = [&](std::size_t k) { return std::isfinite(d.z_law[k]) ? d.z_law[k] : d.d_hh[k]; };
+  long cycles = 0, violations = 0;
+  double worst = 0;
+  for (std::size_t k = 1; k < d.a_hh.size(); ++k) {
+    const double da = std::abs(d.a_hh[k] - d.a_hh[k - 1]);
+    const double allowed = d.N_prime_max * std::abs(z(k) - z(k - 1));
+    if (!std::isfinite(d.z_law[k]) && !std::isfinite(d.z_law[k - 1]) && da == 0.0) continue;  // not in range
+    ++cycles;
+    if (da > allowed * (1 + 1e-9) + 1e-12) ++violations;
+    worst = std::max(worst, da - allowed);
+  }
+  return {"the activation's slope: |a[k] - a[k-1]| <= N'max |z[k] - z[k-1]| in every cycle", cycles > 0 && violations == 0,
+          fmt(static_cast<double>(violations), 6) + " violations in " + fmt(static_cast<double>(cycles), 6) + " cycles, worst excess " +
+              fmt(worst, 3)};
+}
+
+Check exp2ShapingTermCheck(const Exp2Data& d) {
+  long cycles = 0, moving = 0, violations = 0;
+  double worst_ratio = 0;
+  for (std::size_t k = 0; k < d.shaping_term.size(); ++k) {
+    if (!std::isfinite(d.shaping_term[k])) continue;
+    ++cycles;
+    if (d.shaping_term[k] > 0) ++moving;
+    if (d.shaping_term[k] > d.shaping_bound[k] * (1 + 1e-9) + 1e-9) ++violations;
+    if (d.shaping_bound[k] > 0) worst_ratio = std::max(worst_ratio, d.shaping_term[k] / d.shaping_bound[k]);
+  }
+  return {"Eq. (39) in every cycle: |sum da_k v_k v_k^T tau_sec| / h <= N'max |z'| |V^T tau_sec|", moving > 0 && violations == 0,
+          fmt(static_cast<double>(violations), 6) + " violations in " + fmt(static_cast<double>(cycles), 6) + " cycles (" +
+              fmt(static_cast<double>(moving), 6) + " with the activation changing), max term/bound " + fmt(worst_ratio, 4)};
+}
+
+Check exp2RsecCheck(const Exp2Data& d) {
+  long cycles = 0, violations = 0, dips = 0;
+  double worst = 0;
+  for (std::size_t k = 0; k < d.r_sec.size(); ++k) {
+    if (!std::isfinite(d.r_sec_expected[k])) continue;
+    ++cycles;
+    const double e = std::abs(d.r_sec[k] - d.r_sec_expected[k]);
+    worst = std::max(worst, e);
+    if (!(e <= 1e-9)) ++violations;
+    if (d.r_sec[k] < 0.95) ++dips;
+  }
+  return {"r_sec = |N_hh tau_sec| / |tau_sec| of the hand pair alone (1e-9) in every cycle, and it dips below 0.95",
+          cycles > 0 && violations == 0 && dips > 0,
+          fmt(static_cast<double>(violations), 6) + " violations in " + fmt(static_cast<double>(cycles), 6) + " cycles, max |r_sec - expected| " +
+              fmt(worst, 3) + ", " + fmt(static_cast<double>(dips), 6) + " cycles below 0.95, min " + fmt(d.min_r_sec, 3)};
+}
+
+Exp2Data computeExp2Slow(const RunMode& mode) {
+  Exp2Params p;
+  p.mode = mode;
+  if (!p.mode.log_dir.empty()) p.mode.log_dir += "/slow";
+  p.scene = experimentConfig("exp2_slow_scene.yaml");
+  p.duration = 8.0;
+  return computeExp2(p);
+}
+
+Check exp2PaperTorqueRateCheck(const Exp2Data& slow) {
+  constexpr double kPaper = 60.0;  // Fig. 14: "peak values lower than 60Nm/s"
+  return {"the paper's Fig. 14 at peak 0.40 m/s: max |d/dt LP20(tau_sec,proj)| < 60 Nm/s",
+          slow.run.cycles_seen > 0 && slow.peak_torque_rate < kPaper,
+          fmt(slow.peak_torque_rate, 3) + " Nm/s at joint " + std::to_string(slow.peak_torque_rate_joint) + ", t = " +
+              fmt(slow.peak_torque_rate_t, 3) + " s (the impedance's own rate " + fmt(slow.peak_torque_rate_sec, 3) + " Nm/s)"};
+}
+
+std::vector<Claim> exp2Claims(const Exp2Data& d, const Exp2Data& slow) {
+  std::vector<Claim> c;
+  const bool no_collision = d.min_hand_distance > 0 && d.min_any_distance > 0;
+  c.push_back({"the right hand is repelled from the left one, no collision (Fig. 13, 15)",
+               "min hand-hand " + fmt(d.min_hand_distance, 3) + " m, min pair " + fmt(d.min_any_distance, 3) + " m, max activation " +
+                   fmt(d.max_activation, 3),
+               no_collision ? ClaimStatus::Reproduced : ClaimStatus::NotReproduced, ""});
+  // Fig. 14: peaks below 60 Nm/s, mainly in the first arm joints.
+  const double paper = 60.0;
+  Claim rate{"peak |d/dt tau_sec,proj| < 60 Nm/s, mainly in the first arm joints (Fig. 14, 20 Hz low-pass)",
+             fmt(d.peak_torque_rate, 3) + " Nm/s at joint " + std::to_string(d.peak_torque_rate_joint) + ", t = " + fmt(d.peak_torque_rate_t, 3) +
+                 " s (joints 1-3: " + fmt(d.peak_torque_rate_j123, 3) + " Nm/s)",
+             ClaimStatus::Reproduced, ""};
+  if (d.peak_torque_rate >= paper) {
+    const bool slow_ok = exp2PaperTorqueRateCheck(slow).passed;
+    rate.status = slow_ok ? ClaimStatus::Approximated : ClaimStatus::NotReproduced;
+    rate.measured += "; the same path at peak 0.40 m/s: " + fmt(slow.peak_torque_rate, 3) + " Nm/s";
+    rate.why = "at peak 0.60 m/s the Cartesian impedance's own rate, before any projection, already peaks at " +
+               fmt(d.peak_torque_rate_sec, 3) + " Nm/s (joint 2 " + fmt(d.peak_rate_sec_joint[1], 3) +
+               " Nm/s): the rate comes from the commanded motion (K_t = 500 N/m; the paper gives neither path nor speed), "
+               "not from the shaping, whose term stays within Eq. (39) in every cycle. The filter is not the cause: a "
+               "2nd-order Butterworth 20 Hz gives " + fmt(d.peak_torque_rate_bw2, 3) + " Nm/s, 1st order 10 Hz " +
+               fmt(d.peak_torque_rate_lp10, 3) + " Nm/s; nor the choice of joints: joints 1-3 alone peak at " +
+               fmt(d.peak_torque_rate_j123, 3) + " Nm/s; nor sampling (1 kHz, as the paper). At peak 0.40 m/s the impedance's "
+               "own rate is " + fmt(slow.peak_torque_rate_sec, 3) + " Nm/s and the projected one " + fmt(slow.peak_torque_rate, 3) +
+               " Nm/s" + (slow_ok ? " < 60 Nm/s (asserted)" : ", still >= 60 Nm/s");
+  }
+  c.push_back(rate);
+  const Check rsec = exp2RsecCheck(d);
+  c.push_back({"r_sec dips while the hand pair is active; the impedance passes unaffected in the other directions (Fig. 14 bottom)",
+               "min r_sec " + fmt(d.min_r_sec, 3) + " at t = " + fmt(d.min_r_sec_t, 3) + " s; " + rsec.detail,
+               rsec.passed ? ClaimStatus::Reproduced : ClaimStatus::NotReproduced, ""});
+  const Check slope = exp2ActivationSlopeCheck(d), term = exp2ShapingTermCheck(d);
+  c.push_back({"no discontinuities during the transition (Fig. 13 right/bottom); the projection's torque rate is bounded (39)",
+               slope.detail + "; " + term.detail, slope.passed && term.passed ? ClaimStatus::Reproduced : ClaimStatus::NotReproduced, ""});
+  c.push_back({"a tracking error that follows the penetration of the hand field; small steady-state error (PD, Fig. 13 left)",
+               "max |x_d - x| " + fmt(d.max_tracking_error, 3) + " m at t = " + fmt(d.max_tracking_error_t, 3) + " s, final " +
+                   fmt(d.final_tracking_error, 2) + " m",
+               ClaimStatus::Approximated,
+               "the shape is the paper's; its numbers cannot be compared: the path, its speed and the braked left arm differ "
+               "(posture task instead of brakes)"});
+  return c;
 }
 
 // ============================================================================ Experiment #3

@@ -17,6 +17,15 @@ bool ExperimentResult::passed() const {
   return true;
 }
 
+const char* claimStatusName(ClaimStatus s) {
+  switch (s) {
+    case ClaimStatus::Reproduced: return "reproduced";
+    case ClaimStatus::Approximated: return "approximated";
+    case ClaimStatus::NotReproduced: return "not reproduced";
+  }
+  return "?";
+}
+
 std::string fmt(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
@@ -70,6 +79,10 @@ void printHuman(std::ostream& out, const ExperimentResult& r) {
     out << line << "\n";
   }
   for (const auto& c : r.checks) out << "  [" << (c.passed ? "PASS" : "FAIL") << "] " << c.name << " (" << c.detail << ")\n";
+  for (const auto& c : r.claims) {
+    out << "  paper claim, " << claimStatusName(c.status) << ": " << c.claim << " (measured: " << c.measured << ")\n";
+    if (!c.why.empty()) out << "    why: " << c.why << "\n";
+  }
   for (const auto& f : r.files) out << "  wrote " << f << "\n";
 }
 
@@ -95,6 +108,16 @@ void jsonOne(JsonWriter& j, const ExperimentResult& r) {
     j.key("name").value(c.name);
     j.key("passed").value(c.passed);
     j.key("detail").value(c.detail);
+    j.endObject();
+  }
+  j.endArray();
+  j.key("claims").beginArray();
+  for (const auto& c : r.claims) {
+    j.beginObject();
+    j.key("claim").value(c.claim);
+    j.key("status").value(claimStatusName(c.status));
+    j.key("measured").value(c.measured);
+    j.key("why").value(c.why);
     j.endObject();
   }
   j.endArray();
@@ -139,6 +162,12 @@ std::string reportMarkdown(const std::vector<ExperimentResult>& results) {
       md << "| `" << m.name << "` | " << fmt(m.value, 5) << (m.unit.empty() ? "" : " " + m.unit) << " | " << m.paper << " |\n";
     md << "\n";
     for (const auto& c : r.checks) md << "- " << (c.passed ? "✅" : "❌") << " " << c.name << " — " << c.detail << "\n";
+    if (!r.claims.empty()) {
+      md << "\n| paper claim | measured | verdict |\n|---|---|---|\n";
+      for (const auto& c : r.claims)
+        md << "| " << c.claim << " | " << c.measured << " | **" << claimStatusName(c.status) << "**" << (c.why.empty() ? "" : ": " + c.why)
+           << " |\n";
+    }
     md << "\n" << r.discussion << "\n\n";
     for (const auto& p : r.plots) md << "![" << r.name << " " << p << "](" << r.name << "/" << p << ")\n\n";
   }

@@ -2,10 +2,12 @@
 /// \file
 /// What every experiment of `tauguard experiment` produces: named metrics next to the paper's
 /// figure, pass/fail checks (the same properties the tests in tests/apps/experiments assert),
+/// the paper's claims with a verdict (reproduced, approximated, not reproduced),
 /// the files written (CSV, gnuplot scripts, PNGs), and a report section in Markdown.
 
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tauguard::experiments {
@@ -25,12 +27,27 @@ struct Check {
   std::string detail;  ///< measured numbers behind the verdict
 };
 
+/// How a claim of the paper fares here (docs/experiments.md lists them per experiment).
+enum class ClaimStatus { Reproduced, Approximated, NotReproduced };
+const char* claimStatusName(ClaimStatus s);  ///< "reproduced" | "approximated" | "not reproduced"
+
+/// One claim of the paper, what was measured for it, and the verdict. A claim not reproduced
+/// is not a failed check (the check list asserts what the implementation must satisfy); its
+/// \p why gives the analysis.
+struct Claim {
+  std::string claim;     ///< the paper's statement, with its figure/section
+  std::string measured;  ///< the numbers measured here
+  ClaimStatus status = ClaimStatus::NotReproduced;
+  std::string why;       ///< for approximated / not reproduced: the reason, measured
+};
+
 struct ExperimentResult {
   std::string name;     ///< fig8, planar3, exp1, exp2, exp3
   std::string title;
   std::string mode;     ///< pure | inproc | services
   std::vector<Metric> metrics;
   std::vector<Check> checks;
+  std::vector<Claim> claims;
   std::vector<std::string> files;  ///< written files (absolute or relative to the cwd)
   std::vector<std::string> plots;  ///< the PNGs among them (file names inside the output folder)
   std::string discussion;          ///< Markdown: measured vs the paper, deviations
@@ -40,6 +57,8 @@ struct ExperimentResult {
     metrics.push_back({n, v, unit, paper});
   }
   void check(const std::string& n, bool ok, const std::string& detail) { checks.push_back({n, ok, detail}); }
+  void check(Check c) { checks.push_back(std::move(c)); }
+  void claim(Claim c) { claims.push_back(std::move(c)); }
 };
 
 /// Where and whether to write files.

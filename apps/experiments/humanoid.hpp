@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -110,9 +111,22 @@ struct Exp2Data {
   double max_direction_term = 0;   ///< measured max of the direction-rotation term [Nm/s] (not in (39))
   double torque_rate_bound = 0;    ///< bound_39 + max_tau_sec_rate + max_direction_term [Nm/s]
   double max_activation = 0;
-  double max_r_sec_dev_free = 0;   ///< max |r_sec - 1| over cycles with every activation 0
-  long free_cycles = 0;
+  // Why the peak is not the paper's < 60 Nm/s (Fig. 14): where, and what makes it.
+  std::array<double, 7> peak_rate_proj_joint{};  ///< per right-arm joint: max |d/dt LP(tau_sec,proj,j)| [Nm/s]
+  std::array<double, 7> peak_rate_sec_joint{};   ///< the same for tau_sec (the impedance before projection)
+  int peak_torque_rate_joint = 0;   ///< 1..7, the joint of peak_torque_rate
+  double peak_torque_rate_j123 = 0; ///< max over joints 1-3, the ones Fig. 14 draws (elbow to wrist omitted)
+  double peak_torque_rate_sec = 0;  ///< max_k,j |d/dt LP(tau_sec,j)|: the impedance's own rate [Nm/s]
+  double peak_torque_rate_free = 0; ///< max_k,j |d/dt LP(tau_sec,proj,j)| while the hand pair's activation is 0
+  double peak_torque_rate_bw2 = 0;  ///< same as peak_torque_rate, 2nd-order Butterworth 20 Hz instead of 1st order
+  double peak_torque_rate_lp10 = 0; ///< same, 1st order at 10 Hz
+  long free_cycles = 0;             ///< cycles with every activation 0
   double min_r_sec = 1, min_r_sec_t = 0;
+  // Per-cycle series behind the checks (exp2Checks; NaN where a quantity is not defined):
+  std::vector<double> z_law;            ///< the hand pair's distance as the law used it [m] (NaN: not in range)
+  std::vector<double> shaping_term;     ///< |sum_k (a_k[k] - a_k[k-1]) v_k v_k^T tau_sec[k-1]| / h [Nm/s]
+  std::vector<double> shaping_bound;    ///< N'max |z[k] - z[k-1]| / h * |V^T tau_sec[k-1]| (Eq. (39) per cycle) [Nm/s]
+  std::vector<double> r_sec_expected;   ///< sqrt(1 - sum_k a_k (2 - a_k) (v_k^T tau_sec)^2 / |tau_sec|^2), hand pair alone
   double max_tracking_error = 0, final_tracking_error = 0;  ///< |p_d - p| right TCP [m]
   double max_tracking_error_t = 0;
   int mujoco_contacts = 0;
@@ -122,6 +136,23 @@ struct Exp2Data {
 
 Exp2Data computeExp2(const Exp2Params& p = {});
 ExperimentResult runExp2(const OutputOptions& out, const RunMode& mode = {});
+
+/// The checks of Exp. #2 that are computed per cycle from Exp2Data's series (each can fail:
+/// tests/apps/experiments/test_exp2.cpp feeds perturbed series):
+///  - the shaping's slope: |a[k] - a[k-1]| <= N'max |z[k] - z[k-1]| in every cycle;
+///  - Eq. (39) per cycle: the activation term of the torque rate <= N'max |z'| |V^T tau_sec|;
+///  - r_sec follows from the hand pair alone: |r_sec - r_sec_expected| <= 1e-9 in every cycle
+///    (the impedance passes unchanged outside the pair's directions), and it dips (< 0.95).
+Check exp2ActivationSlopeCheck(const Exp2Data& d);
+Check exp2ShapingTermCheck(const Exp2Data& d);
+Check exp2RsecCheck(const Exp2Data& d);
+/// Exp. #2 on config/experiments/exp2_slow_scene.yaml: the same path at peak 0.40 m/s (3 s per leg).
+Exp2Data computeExp2Slow(const RunMode& mode = {});
+/// The paper's 60 Nm/s (Fig. 14) asserted on the slow run: peak |d/dt LP20(tau_sec,proj)| < 60 Nm/s.
+Check exp2PaperTorqueRateCheck(const Exp2Data& slow);
+/// The paper's claims for Exp. #2 with their verdict from \p d (the default run) and \p slow
+/// (computeExp2Slow); the 60 Nm/s of Fig. 14 among them.
+std::vector<Claim> exp2Claims(const Exp2Data& d, const Exp2Data& slow);
 
 // ---------------------------------------------------------------- Experiment #3
 /// Table III #3 (config/experiments/exp3.yaml, priority: project) on exp3_scene.yaml.

@@ -1,6 +1,8 @@
 // Sec. III-G, Figs. 10-12: planar 3-link arm, shaped vs classical projection.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "apps/experiments/planar3.hpp"
 
 using namespace tauguard::experiments;
@@ -33,6 +35,13 @@ TEST_F(ExperimentPlanar3, ClassicalJumpsAtEveryActivationAndIsTenTimesRougher) {
   EXPECT_GT(c.jump_events, 0);
   EXPECT_GE(c.min_jump_ratio, 3.0);                 // every switch stands out of its neighbourhood
   EXPECT_GE(c.max_cmd_step, 10.0 * s.max_cmd_step);  // issue 6: >= 10x
+  // The paper's times (first activation at 1.8 s; docs/experiments.md compares them).
+  std::printf("planar3: classical switches at");
+  for (const double t : c.switch_times) std::printf(" %.3f", t);
+  std::printf(" s; shaped switches at");
+  for (const double t : s.switch_times) std::printf(" %.3f", t);
+  std::printf(" s; entries %d, full activation %.3f s, final z %.5f (z1 %.3f, z2 %.3f), max step shaped %.4g classical %.4g Nm\n",
+              s.entries, s.full_steps * data_->params.period, s.final_z, data_->z1, data_->z2, s.max_cmd_step, c.max_cmd_step);
 }
 
 TEST_F(ExperimentPlanar3, ShapedStaysWithinItsNPrimeMaxBound) {
