@@ -9,6 +9,7 @@
 // mode of the law.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <vector>
 
 #include "controller/torque_law.hpp"
@@ -79,4 +80,34 @@ TEST(NoAllocation, ControlStepDoesNotAllocate) {
           EXPECT_TRUE(data.tau_cmd.allFinite());
           EXPECT_EQ(data.overflow, cap == 5);
         }
+}
+
+// The failure paths (torque_law.hpp, "Failures act") do not allocate either: a NaN in q (M not
+// finite: safe torque) and a NaN target (impedance undefined: level b dropped), then back.
+TEST(NoAllocation, FailurePathsDoNotAllocate) {
+  const auto robot = test::loadTwoArmRobot();
+  const auto& m = robot.model;
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(m.nv, 0.2), qd = Eigen::VectorXd::Constant(m.nv, 0.1), q_bad = q;
+  q_bad[1] = std::numeric_limits<double>::quiet_NaN();
+  Config c;
+  c.cartesian.link = robot.tcp;
+  c.joint_limits.enabled = false;
+  c.posture.enabled = true;
+  LawData data(m, c);
+  Targets good, bad;
+  good.cartesian.p = Eigen::Vector3d(0.3, -0.2, 0.5);
+  good.q_posture = &q;
+  bad = good;
+  bad.cartesian.p.x() = std::numeric_limits<double>::quiet_NaN();
+  step(m, c, data, q, qd, {}, good);  // warm-up
+  test::AllocationCounter::start();
+  for (int r = 0; r < 10; ++r) {
+    step(m, c, data, q_bad, qd, {}, good);
+    step(m, c, data, q, qd, {}, bad);
+    step(m, c, data, q, qd, {}, good);
+  }
+  EXPECT_EQ(test::AllocationCounter::stop(), 0);
+  EXPECT_EQ(data.inertia_fault_cycles, 10U);
+  EXPECT_EQ(data.impedance_fault_cycles, 10U);
+  EXPECT_EQ(data.faults, kLawFaultNone);
 }
