@@ -202,6 +202,23 @@ Planar3Data computePlanar3(const Planar3Params& p) {
 }
 
 
+Check planar3SlopeCheck(const Planar3Run& s, double N_prime_max) {
+  // Per sample, not from the run's maxima: |a[k] - a[k-1]| <= N'max |z[k] - z[k-1]|, also where
+  // z hardly moves (then a must not move either).
+  long violations = 0;
+  double worst = 0;
+  for (std::size_t k = 1; k < s.a.size(); ++k) {
+    const double da = std::abs(s.a[k] - s.a[k - 1]), allowed = N_prime_max * std::abs(s.z[k] - s.z[k - 1]);
+    if (da > allowed * (1 + 1e-9) + 1e-12) ++violations;
+    worst = std::max(worst, da - allowed);
+  }
+  return {"shaped activation within N'max: |da| <= N'max |dz| at every sample", s.a.size() > 1 && violations == 0,
+          std::to_string(violations) + " violations in " + std::to_string(s.a.size()) + " samples, worst excess " + fmt(worst, 3) +
+              "; max |da|/|dz| " + fmt(s.max_slope_ratio, 6) + " <= " + fmt(N_prime_max, 3) + "; projector torque rate " +
+              fmt(s.max_shaping_rate, 4) + " Nm/s (the (39) bound from the run's maxima " + fmt(s.shaping_rate_bound, 4) +
+              " Nm/s, information)"};
+}
+
 ExperimentResult runPlanar3(const OutputOptions& out) {
   ExperimentResult r;
   r.name = "planar3";
@@ -232,9 +249,7 @@ ExperimentResult runPlanar3(const OutputOptions& out) {
               fmt(c.min_jump_ratio, 3) + "x its neighbours");
   r.check("largest classical step >= 10x the shaped one", c.max_cmd_step >= 10.0 * s.max_cmd_step,
           fmt(c.max_cmd_step, 4) + " Nm vs " + fmt(s.max_cmd_step, 4) + " Nm");
-  r.check("shaped activation within N'max", s.max_slope_ratio <= Np * (1 + 1e-6) && s.max_shaping_rate <= s.shaping_rate_bound,
-          "max |da|/|dz| " + fmt(s.max_slope_ratio, 6) + " <= " + fmt(Np, 3) + "; projector torque rate " + fmt(s.max_shaping_rate, 4) +
-              " <= " + fmt(s.shaping_rate_bound, 4) + " Nm/s");
+  r.check(planar3SlopeCheck(s, Np));
   r.check("no lower-level torque along the primary direction at full activation (Fig. 11)",
           s.full_steps > 0 && s.max_along_proj_full <= 1e-12 * std::max(1.0, s.max_along_sec_full),
           std::to_string(s.full_steps) + " samples at a = 1, max |v^T tau_sec,proj| " + fmt(s.max_along_proj_full, 3) + " Nm (|v^T tau_sec| up to " +

@@ -78,6 +78,9 @@ struct Planar3Data {
 /// Runs both projections (deterministic, about 0.1 s of CPU).
 Planar3Data computePlanar3(const Planar3Params& p = {});
 
+/// |a[k] - a[k-1]| <= N'max |z[k] - z[k-1]| at every sample of \p s (the shaped run); fails on a
+/// jump of the activation (tests/apps/experiments/test_planar3.cpp feeds one).
+Check planar3SlopeCheck(const Planar3Run& s, double N_prime_max);
 ExperimentResult runPlanar3(const OutputOptions& out);
 
 }  // namespace tauguard::experiments

@@ -49,6 +49,17 @@ TEST_F(ExperimentPlanar3, ShapedStaysWithinItsNPrimeMaxBound) {
   EXPECT_LE(s.max_slope_ratio, 30.0 * (1 + 1e-6));
   EXPECT_GT(s.max_slope_ratio, 25.0);  // the bound is actually reached in the transition
   EXPECT_LE(s.max_shaping_rate, s.shaping_rate_bound);
+  const Check ok = planar3SlopeCheck(s, 30.0);
+  EXPECT_TRUE(ok.passed) << ok.detail;
+  // The check fails on a jump of the activation: a step of 0.01 inside the transition, or the
+  // classical run's hard switch.
+  Planar3Run bad = s;
+  std::size_t k = 0;
+  while (k < bad.a.size() && !(bad.a[k] > 0.2 && bad.a[k] < 0.8)) ++k;
+  ASSERT_LT(k, bad.a.size());
+  bad.a[k] += 0.01;
+  EXPECT_FALSE(planar3SlopeCheck(bad, 30.0).passed);
+  EXPECT_FALSE(planar3SlopeCheck(data_->classical, 30.0).passed);
 }
 
 TEST_F(ExperimentPlanar3, NoLowerLevelTorqueAlongThePrimaryDirectionAtFullActivation) {
