@@ -1,7 +1,9 @@
 #include "controller_core.hpp"
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "services/model/kinematics.hpp"
 
@@ -25,7 +27,9 @@ ControllerCore::ControllerCore(const model::Model& model, const Config& config, 
       lock_damping_(lock_damping),
       q_posture_(Eigen::VectorXd::Zero(model.nv)),
       tau_(Eigen::VectorXd::Zero(model.nv)) {
+  if (config.max_pairs < 1) throw std::invalid_argument("controller: max_pairs must be >= 1, got " + std::to_string(config.max_pairs));
   shifted_.reserve(static_cast<std::size_t>(config.max_pairs));
+  closest_.reserve(static_cast<std::size_t>(config.max_pairs) + 1);
   if (scene && !scene->q0.empty()) q_posture_ = Eigen::Map<const Eigen::VectorXd>(scene->q0.data(), model.nv);
 }
 
@@ -56,21 +60,109 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq, const Eigen::R
   Targets targets;
   targets.cartesian = target_;
   targets.q_posture = &q_posture_;
+  shift_ = 0.0;
   if (contacts == Contacts::None) {
     tau_ = step(model_, locked_config_, locked_data_, q, qd, {}, targets);
     tau_.noalias() -= lock_damping_ * qd;
     return tau_;
   }
-  const int n = std::min<int>(static_cast<int>(report.pairs.size()), config_.max_pairs);
-  const double shift = report.overflow > 0 ? std::max(0.0, report.reporting_distance - report.cutoff_distance) : 0.0;
-  shifted_.resize(static_cast<std::size_t>(n));  // within the reserved capacity: no allocation
-  for (int i = 0; i < n; ++i) {
-    shifted_[static_cast<std::size_t>(i)] = report.pairs[static_cast<std::size_t>(i)];
-    shifted_[static_cast<std::size_t>(i)].distance += shift;
-    min_distance_ = std::min(min_distance_, report.pairs[static_cast<std::size_t>(i)].distance);
+  // Truncation without a jump. The server's: its report holds the n_p most critical pairs and
+  // cutoff_distance is the distance of the closest one it left out. The controller's own, when
+  // the report has more pairs than max_pairs: the closest max_pairs are kept and the cutoff is
+  // the distance of the closest one left out (the (max_pairs+1)-th smallest). Every kept pair
+  // is evaluated at d + (reporting - cutoff), so a pair crosses either limit at a shifted
+  // distance >= reporting >= max(d0, z2): with zero force and activation.
+  const std::size_t cap = static_cast<std::size_t>(config_.max_pairs);
+  double cutoff = report.overflow > 0 ? report.cutoff_distance : report.reporting_distance;
+  double keep_below = std::numeric_limits<double>::infinity();
+  for (const ContactPair& p : report.pairs) min_distance_ = std::min(min_distance_, p.distance);
+  if (report.pairs.size() > cap) {
+    closest_.clear();  // the cap + 1 smallest distances, ascending (insertion, no allocation)
+    for (const ContactPair& p : report.pairs) {
+      if (closest_.size() == cap + 1) {
+        if (!(p.distance < closest_.back())) continue;
+        closest_.back() = p.distance;
+      } else {
+        closest_.push_back(p.distance);
+      }
+      for (std::size_t k = closest_.size() - 1; k > 0 && closest_[k] < closest_[k - 1]; --k) std::swap(closest_[k], closest_[k - 1]);
+    }
+    keep_below = closest_[cap];
+    cutoff = std::min(cutoff, keep_below);
+  }
+  shift_ = std::max(0.0, report.reporting_distance - cutoff);
+  shifted_.clear();
+  for (const ContactPair& p : report.pairs) {
+    if (report.pairs.size() > cap && !(p.distance < keep_below)) continue;  // left out (at most cap are kept)
+    shifted_.push_back(p);  // within the reserved capacity: no allocation
+    shifted_.back().distance += shift_;
   }
   tau_ = step(model_, config_, data_, q, qd, std::span<const ContactPair>(shifted_.data(), shifted_.size()), targets);
   return tau_;
+}
+
+ContactIntake::ContactIntake(const model::Model& model, int max_age, std::int64_t budget_ns)
+    : model_(model), max_age_(max_age), budget_ns_(budget_ns) {
+  if (max_age < 0) throw std::invalid_argument("controller: the maximum contact age must be >= 0 states, got " + std::to_string(max_age));
+  if (budget_ns < 0) throw std::invalid_argument("controller: the contact budget must be >= 0, got " + std::to_string(budget_ns) + " ns");
+  held_.reserve(kMaxReportPairs);
+}
+
+bool ContactIntake::beginState(StateId state) {
+  const bool restarted = have_state_ && state.session != state_.session;
+  state_ = state;
+  have_state_ = true;
+  return restarted;
+}
+
+bool ContactIntake::valid(std::uint32_t n, std::span<const ContactPair> pairs, double reporting, double cutoff) const {
+  if (n > pairs.size() || n > kMaxReportPairs || !std::isfinite(reporting) || !std::isfinite(cutoff)) return false;
+  const int links = static_cast<int>(model_.links.size());
+  for (std::size_t p = 0; p < n; ++p) {
+    const ContactPair& c = pairs[p];
+    if (c.link_a < 0 || c.link_b < 0 || c.link_a >= links || c.link_b >= links || !std::isfinite(c.distance)) return false;
+    if (!c.point_a.allFinite() || !c.point_b.allFinite() || !c.normal.allFinite()) return false;
+  }
+  return true;
+}
+
+PairsOffer ContactIntake::offer(StateId from, std::uint32_t n, std::span<const ContactPair> pairs, double reporting_distance,
+                                double cutoff_distance, std::uint32_t overflow) {
+  if (!valid(n, pairs, reporting_distance, cutoff_distance)) {
+    ++invalid_;
+    return PairsOffer::Invalid;
+  }
+  const bool same_session = have_ && from.session == held_id_.session;
+  const bool take = !have_ || (same_session && from.seq >= held_id_.seq) || (!same_session && have_state_ && from.session == state_.session);
+  if (!take) return PairsOffer::Superseded;
+  held_.resize(n);  // within the reserved capacity: no allocation
+  for (std::size_t p = 0; p < n; ++p) {
+    held_[p] = pairs[p];
+    held_[p].body_a = model_.links[static_cast<std::size_t>(held_[p].link_a)].body;
+    held_[p].body_b = model_.links[static_cast<std::size_t>(held_[p].link_b)].body;
+  }
+  held_id_ = from;
+  reporting_ = reporting_distance;
+  cutoff_ = cutoff_distance;
+  overflow_ = overflow;
+  have_ = true;
+  return PairsOffer::Taken;
+}
+
+std::int64_t ContactIntake::waitLeft(std::int64_t start_ns, std::int64_t now_ns) const {
+  if (haveCurrent()) return 0;
+  return std::max<std::int64_t>(0, start_ns + budget_ns_ - now_ns);
+}
+
+Contacts ContactIntake::select(ContactReport& report) const {
+  if (!have_ || !have_state_ || held_id_.session != state_.session || held_id_.seq > state_.seq ||
+      held_id_.seq + static_cast<std::uint64_t>(max_age_) < state_.seq)
+    return Contacts::None;
+  report.pairs = std::span<const ContactPair>(held_.data(), held_.size());
+  report.reporting_distance = reporting_;
+  report.cutoff_distance = cutoff_;
+  report.overflow = static_cast<int>(overflow_);
+  return held_id_.seq == state_.seq ? Contacts::Fresh : Contacts::Aged;
 }
 
 }  // namespace tauguard::controller

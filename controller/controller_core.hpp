@@ -11,10 +11,16 @@
 /// Truncation (collision_server's n_p limit, docs/collision.md): when the report overflowed,
 /// every pair's distance is evaluated shifted by (reporting_distance - cutoff_distance) >= 0,
 /// so a pair that enters or leaves the report through truncation does so where its force
-/// and activation are zero.
+/// and activation are zero. The controller's own limit (Config::max_pairs below the report's
+/// count) is handled the same way: the cutoff is then the smaller of the server's and the
+/// distance of the closest pair the controller leaves out, so no pair is dropped with force.
+///
+/// ContactIntake holds the rules that decide which report is used for which state (sessions,
+/// freshness, the wait for the pairs of a state); the controller process only wires it to DDS.
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -31,6 +37,84 @@ struct ContactReport {
   double reporting_distance = 0.0;
   double cutoff_distance = 0.0;
   int overflow = 0;
+};
+
+/// The joint state a message derives from: the bridge session (bridge_id) and its seq.
+struct StateId {
+  std::uint64_t session = 0;
+  std::uint64_t seq = 0;
+};
+
+/// What became of an offered contact_pairs report.
+enum class PairsOffer : std::uint8_t {
+  Taken,       ///< held: used for this or later states
+  Invalid,     ///< dropped and counted: count over capacity, NaN/Inf, a link the model lacks
+  Superseded,  ///< valid but not held: older than the held one, or of a session that is not current
+};
+
+/// The controller's contact-freshness and session rules (DESIGN.md §5), without DDS.
+///
+/// - A report is valid when its count fits the buffer, its reporting and cutoff distances are
+///   finite, and every pair names links of the model and has finite distance, points and
+///   normal. Invalid reports are dropped and counted.
+/// - Sessions: the session of the newest joint state is current (a new session = the bridge
+///   restarted). The first valid report is held whatever its session; then a report replaces
+///   the held one if it is of the held one's session and not older, or if the held one is of
+///   another session and the report is of the current one. Reports of a third session are
+///   never held.
+/// - For state k of the current session, with the held report of seq s: Fresh if s == k, Aged
+///   if k - max_age <= s < k, None otherwise (nothing held, another session, s > k, too old).
+/// - Waiting: for state k the controller waits until it holds a report of the current session
+///   with s >= k, at most \p budget_ns from the start of the wait (lockstep: 2 s).
+class ContactIntake {
+ public:
+  /// The lockstep budget: reproducible runs wait this long for the pairs of each state.
+  static constexpr std::int64_t kLockstepBudgetNs = 2'000'000'000;
+
+  /// \p max_age: states a report may lag behind (>= 0); \p budget_ns: the wait for the pairs
+  /// of a state (>= 0). Buffers for msg-sized reports (kMaxReportPairs pairs) are reserved.
+  /// \throws std::invalid_argument for a negative max_age or budget.
+  ContactIntake(const model::Model& model, int max_age, std::int64_t budget_ns);
+
+  static constexpr std::size_t kMaxReportPairs = 64;  ///< msg::MAX_PAIRS
+
+  /// A joint state was taken: its session becomes current. Returns true if it replaces another
+  /// session (the bridge restarted: the old session's pairs are no longer used).
+  bool beginState(StateId state);
+
+  /// Offers a received report of \p n pairs (the first n of \p pairs; n > pairs.size() is
+  /// invalid). Body indices are filled in from the model. No allocation.
+  PairsOffer offer(StateId from, std::uint32_t n, std::span<const ContactPair> pairs, double reporting_distance,
+                   double cutoff_distance, std::uint32_t overflow);
+
+  /// Whether the held report is of the current session and of the current state or newer (the
+  /// wait for the current state is over).
+  bool haveCurrent() const { return have_ && held_id_.session == state_.session && held_id_.seq >= state_.seq; }
+  /// Whether the held report is exactly of the current state.
+  bool haveExact() const { return have_ && held_id_.session == state_.session && held_id_.seq == state_.seq; }
+  /// Nanoseconds still to wait at \p now_ns for the pairs of the current state, the wait having
+  /// started at \p start_ns: 0 once they are held or the budget is spent.
+  std::int64_t waitLeft(std::int64_t start_ns, std::int64_t now_ns) const;
+
+  /// Freshness of the held report for the current state, and (unless None) the report itself,
+  /// valid until the next offer.
+  Contacts select(ContactReport& report) const;
+
+  std::uint64_t invalid() const { return invalid_; }
+  int maxAge() const { return max_age_; }
+  std::int64_t budgetNs() const { return budget_ns_; }
+
+ private:
+  bool valid(std::uint32_t n, std::span<const ContactPair> pairs, double reporting, double cutoff) const;
+  const model::Model& model_;
+  int max_age_;
+  std::int64_t budget_ns_;
+  std::vector<ContactPair> held_;  ///< capacity kMaxReportPairs
+  StateId held_id_, state_;
+  double reporting_ = 0.0, cutoff_ = 0.0;
+  std::uint32_t overflow_ = 0;
+  bool have_ = false, have_state_ = false;
+  std::uint64_t invalid_ = 0;
 };
 
 class ControllerCore {
@@ -58,6 +142,11 @@ class ControllerCore {
   double sceneTime() const { return scene_time_; }
   /// Smallest reported distance this cycle (+inf if none).
   double minDistance() const { return min_distance_; }
+  /// Pair \p i of those given to the law this cycle (LawData::pairs[k].input_index), its
+  /// distance shifted.
+  const ContactPair& usedPair(std::size_t i) const { return shifted_[i]; }
+  /// The distance shift of this cycle's pairs (reporting - cutoff when truncated, else 0).
+  double truncationShift() const { return shift_; }
 
  private:
   const model::Model& model_;
@@ -66,12 +155,13 @@ class ControllerCore {
   const Scene* scene_;
   std::optional<TcpTrajectory> trajectory_;
   double period_, lock_damping_;
-  std::vector<ContactPair> shifted_;   ///< capacity kMaxPairs
+  std::vector<ContactPair> shifted_;   ///< capacity max_pairs
+  std::vector<double> closest_;        ///< capacity max_pairs + 1: the closest distances (own truncation)
   Eigen::VectorXd q_posture_, tau_;
   CartesianTarget target_, external_target_;
   bool have_external_ = false, started_ = false;
   std::uint64_t first_seq_ = 0;
-  double scene_time_ = 0.0, min_distance_ = 0.0;
+  double scene_time_ = 0.0, min_distance_ = 0.0, shift_ = 0.0;
   Contacts contacts_ = Contacts::None;
 };
 

@@ -105,39 +105,40 @@ int main(int argc, char** argv) {
 
     msg::JointState state, scratch_state;
     auto validState = [&](const msg::JointState& st) { return node::validJointState(st, n); };
-    msg::ContactPairs pairs_msg, incoming;
-    bool have_pairs = false;
+    msg::ContactPairs incoming;
     msg::TaskTarget target_msg;
     msg::TorqueCommand command;
     msg::ControllerStatus status;
-    std::vector<ContactPair> pairs(msg::MAX_PAIRS);
+    // Which report is used for which state (sessions, freshness, the wait): the core's rules.
+    tc::ContactIntake intake(model, max_age, lockstep ? tc::ContactIntake::kLockstepBudgetNs : static_cast<std::int64_t>(budget_us * 1e3));
+    std::vector<ContactPair> received(msg::MAX_PAIRS);  // the report being offered, before the intake takes it
     Eigen::VectorXd q(n), qd(n);
     command.n(static_cast<std::uint32_t>(n));
-    std::uint64_t cycles = 0, pairs_invalid = 0;
+    std::uint64_t cycles = 0;
     bool warned_coverage = false;
     tc::Contacts last_contacts = tc::Contacts::Fresh;
-    std::uint64_t session = 0;  // bridge_id of the newest state: pairs of other sessions are not used
 
     auto takePairs = [&]() {
       while (pairs_reader.take(incoming)) {
-        bool ok = incoming.n() <= msg::MAX_PAIRS && std::isfinite(incoming.reporting_distance()) && std::isfinite(incoming.cutoff_distance());
-        for (std::size_t p = 0; ok && p < incoming.n(); ++p) {
+        const std::size_t np = std::min<std::size_t>(incoming.n(), msg::MAX_PAIRS);
+        for (std::size_t p = 0; p < np; ++p) {
           const auto& m = incoming.pairs()[p];
-          ok = m.link_a() >= 0 && m.link_b() >= 0 && m.link_a() < static_cast<int>(model.links.size()) &&
-               m.link_b() < static_cast<int>(model.links.size()) && std::isfinite(m.distance());
-          for (int i = 0; ok && i < 3; ++i) ok = std::isfinite(m.point_a()[i]) && std::isfinite(m.point_b()[i]) && std::isfinite(m.normal()[i]);
+          ContactPair& c = received[p];
+          c.link_a = m.link_a();
+          c.link_b = m.link_b();
+          c.volume_a = m.volume_a();
+          c.volume_b = m.volume_b();
+          c.point_a = Eigen::Map<const Eigen::Vector3d>(m.point_a().data());
+          c.point_b = Eigen::Map<const Eigen::Vector3d>(m.point_b().data());
+          c.point_a_link = Eigen::Map<const Eigen::Vector3d>(m.point_a_link().data());
+          c.point_b_link = Eigen::Map<const Eigen::Vector3d>(m.point_b_link().data());
+          c.normal = Eigen::Map<const Eigen::Vector3d>(m.normal().data());
+          c.distance = m.distance();
         }
-        if (!ok) {
-          ++pairs_invalid;
+        const tc::StateId from{incoming.header().bridge_id(), incoming.header().seq()};
+        if (intake.offer(from, incoming.n(), std::span<const ContactPair>(received.data(), np), incoming.reporting_distance(),
+                         incoming.cutoff_distance(), incoming.overflow()) == tc::PairsOffer::Invalid)
           ++counters.samples_invalid;
-          continue;
-        }
-        const bool same_session = have_pairs && incoming.header().bridge_id() == pairs_msg.header().bridge_id();
-        if (!have_pairs || (same_session && incoming.header().seq() >= pairs_msg.header().seq()) ||
-            (!same_session && incoming.header().bridge_id() == session)) {
-          pairs_msg = incoming;
-          have_pairs = true;
-        }
       }
     };
 
@@ -170,59 +171,28 @@ int main(int argc, char** argv) {
         qd[k] = state.dq()[static_cast<std::size_t>(k)];
       }
       const std::uint64_t seq = state.header().seq();
-      if (state.header().bridge_id() != session) {
-        if (session != 0) spdlog::warn("state {}: a new bridge session (the bridge restarted); contact pairs of the old one are dropped", seq);
-        session = state.header().bridge_id();
-      }
+      if (intake.beginState({state.header().bridge_id(), seq}))
+        spdlog::warn("state {}: a new bridge session (the bridge restarted); contact pairs of the old one are dropped", seq);
       stages.record(st_state_age, node::monotonicNs() - state.header().stamp_ns());
 
       // Contact pairs of this state, within the budget.
       const std::int64_t wait_start = node::monotonicNs();
-      const std::int64_t budget_ns = lockstep ? 2'000'000'000 : static_cast<std::int64_t>(budget_us * 1e3);
       takePairs();
-      auto havePairsOf = [&](std::uint64_t s) { return have_pairs && pairs_msg.header().bridge_id() == session && pairs_msg.header().seq() >= s; };
-      while (!havePairsOf(seq) && !node::stopRequested()) {
-        const std::int64_t left = wait_start + budget_ns - node::monotonicNs();
-        if (left <= 0) break;
+      for (std::int64_t left; (left = intake.waitLeft(wait_start, node::monotonicNs())) > 0 && !node::stopRequested();) {
         pairs_reader.waitForData(std::chrono::nanoseconds(left));
         takePairs();
       }
       stages.record(st_wait, node::monotonicNs() - wait_start);
-      if (havePairsOf(seq) && pairs_msg.header().seq() == seq) stages.record(st_pairs_age, node::monotonicNs() - state.header().stamp_ns());
+      if (intake.haveExact()) stages.record(st_pairs_age, node::monotonicNs() - state.header().stamp_ns());
 
-      tc::Contacts contacts = tc::Contacts::None;
       tc::ContactReport report;
-      if (have_pairs && pairs_msg.header().bridge_id() == session && pairs_msg.header().seq() <= seq &&
-          pairs_msg.header().seq() + static_cast<std::uint64_t>(max_age) >= seq) {
-        contacts = pairs_msg.header().seq() == seq ? tc::Contacts::Fresh : tc::Contacts::Aged;
-        const int np = static_cast<int>(pairs_msg.n());
-        for (int p = 0; p < np; ++p) {
-          const auto& m = pairs_msg.pairs()[static_cast<std::size_t>(p)];
-          ContactPair& c = pairs[static_cast<std::size_t>(p)];
-          c.link_a = m.link_a();
-          c.link_b = m.link_b();
-          c.body_a = model.links[static_cast<std::size_t>(c.link_a)].body;
-          c.body_b = model.links[static_cast<std::size_t>(c.link_b)].body;
-          c.volume_a = m.volume_a();
-          c.volume_b = m.volume_b();
-          c.point_a = Eigen::Map<const Eigen::Vector3d>(m.point_a().data());
-          c.point_b = Eigen::Map<const Eigen::Vector3d>(m.point_b().data());
-          c.point_a_link = Eigen::Map<const Eigen::Vector3d>(m.point_a_link().data());
-          c.point_b_link = Eigen::Map<const Eigen::Vector3d>(m.point_b_link().data());
-          c.normal = Eigen::Map<const Eigen::Vector3d>(m.normal().data());
-          c.distance = m.distance();
-        }
-        report.pairs = std::span<const ContactPair>(pairs.data(), static_cast<std::size_t>(np));
-        report.reporting_distance = pairs_msg.reporting_distance();
-        report.cutoff_distance = pairs_msg.cutoff_distance();
-        report.overflow = static_cast<int>(pairs_msg.overflow());
-        if (!core.reportCoversLaw(report)) {
-          if (!warned_coverage)
-            spdlog::error("contact_pairs reports pairs only up to {:.3f} m but the law acts up to {:.3f} m: treated as no contact data",
-                          report.reporting_distance, tc::reachDistance(config));
-          warned_coverage = true;
-          contacts = tc::Contacts::None;
-        }
+      tc::Contacts contacts = intake.select(report);
+      if (contacts != tc::Contacts::None && !core.reportCoversLaw(report)) {
+        if (!warned_coverage)
+          spdlog::error("contact_pairs reports pairs only up to {:.3f} m but the law acts up to {:.3f} m: treated as no contact data",
+                        report.reporting_distance, tc::reachDistance(config));
+        warned_coverage = true;
+        contacts = tc::Contacts::None;
       }
       if (contacts != last_contacts) {
         if (contacts == tc::Contacts::None) spdlog::warn("state {}: no usable contact pairs: lower-priority tasks locked", seq);
@@ -250,7 +220,7 @@ int main(int argc, char** argv) {
           const auto& ps = law.pairs[static_cast<std::size_t>(p)];
           status.activation()[static_cast<std::size_t>(p)] = ps.a_des;
           status.distance()[static_cast<std::size_t>(p)] = ps.distance;
-          const ContactPair& c = pairs[static_cast<std::size_t>(ps.input_index)];
+          const ContactPair& c = core.usedPair(static_cast<std::size_t>(ps.input_index));
           status.link_a()[static_cast<std::size_t>(p)] = static_cast<std::int16_t>(c.link_a);
           status.link_b()[static_cast<std::size_t>(p)] = static_cast<std::int16_t>(c.link_b);
         }
@@ -269,7 +239,7 @@ int main(int argc, char** argv) {
       counters.mode = static_cast<std::uint8_t>(contacts);
       reporter.maybePublish(node::monotonicNs(), stages, counters);
     }
-    spdlog::info("stopped after {} commands; invalid states {}, invalid pair reports {}", cycles, counters.samples_invalid, pairs_invalid);
+    spdlog::info("stopped after {} commands; invalid states {}, invalid pair reports {}", cycles, counters.samples_invalid, intake.invalid());
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "controller: " << e.what() << "\n";

@@ -73,6 +73,19 @@ CommandCheck BridgeCore::check(std::uint32_t n, const double* tau) const {
   return CommandCheck::Ok;
 }
 
+Answer BridgeCore::offerAnswer(std::uint64_t session, std::uint64_t answered_seq, std::uint32_t n, const double* tau) {
+  if (check(n, tau) != CommandCheck::Ok) {
+    ++invalid_;
+    return Answer::Invalid;
+  }
+  if (session != session_ || answered_seq > current_seq_) {
+    ++foreign_;  // a previous bridge's state (a restart), or one ahead of this cycle
+    return Answer::Foreign;
+  }
+  if (!offerCommand(answered_seq, n, tau)) return Answer::Stale;
+  return answered_seq == current_seq_ ? Answer::Current : Answer::Older;
+}
+
 bool BridgeCore::offerCommand(std::uint64_t answered_seq, std::uint32_t n, const double* tau) {
   if (check(n, tau) != CommandCheck::Ok) {
     ++invalid_;

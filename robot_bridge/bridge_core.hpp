@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -39,6 +40,45 @@ const char* modeName(BridgeMode m);
 /// Why a command was dropped.
 enum class CommandCheck { Ok, WrongSize, NotFinite };
 
+/// What became of a received torque_command (BridgeCore::offerAnswer).
+enum class Answer : std::uint8_t {
+  Current,  ///< valid, answers the state of this cycle: applied, the wait is over
+  Older,    ///< valid, answers an older state within max_command_age_cycles: applied until a newer one comes
+  Invalid,  ///< NaN/Inf or the wrong number of joints: dropped, never applied
+  Foreign,  ///< answers a state this bridge did not send (another session, or a seq ahead of this cycle)
+  Stale,    ///< answers a state of this session older than max_command_age_cycles
+};
+
+/// How long a bridge cycle waits for the command answering its state (DESIGN.md §5). Lockstep:
+/// up to lockstep_timeout, offering the state again every kResendNs (a lost sample, a late
+/// discovery); a state not answered in time is an overrun. Real time: the command budget,
+/// no resend, no overrun (the watchdog counts missing commands).
+class AnswerWait {
+ public:
+  static constexpr std::int64_t kResendNs = 50'000'000;
+  /// \p stamp_ns: when the cycle's state was sampled (the wait is measured from it).
+  AnswerWait(const BridgeConfig& config, bool lockstep, std::int64_t stamp_ns)
+      : lockstep_(lockstep),
+        give_up_(stamp_ns + static_cast<std::int64_t>((lockstep ? config.lockstep_timeout : config.command_budget) * 1e9)),
+        resend_(lockstep ? stamp_ns + kResendNs : give_up_) {}
+  /// The wait is over at \p now_ns (unanswered).
+  bool expired(std::int64_t now_ns) const { return now_ns >= give_up_; }
+  /// Lockstep: the state is due to be offered again at \p now_ns; schedules the next offer.
+  bool resendDue(std::int64_t now_ns) {
+    if (!lockstep_ || now_ns < resend_) return false;
+    resend_ = now_ns + kResendNs;
+    return true;
+  }
+  /// How long to block for commands at \p now_ns: until the next resend or the end of the wait.
+  std::int64_t blockNs(std::int64_t now_ns) const { return std::max<std::int64_t>(0, std::min(give_up_, resend_) - now_ns); }
+  /// Whether an unanswered cycle counts as an overrun (lockstep only).
+  bool overrun(bool answered) const { return lockstep_ && !answered; }
+
+ private:
+  bool lockstep_;
+  std::int64_t give_up_, resend_;
+};
+
 class BridgeCore {
  public:
   /// \throws std::invalid_argument if a joint has no effort limit in the URDF (saturation
@@ -52,7 +92,16 @@ class BridgeCore {
   /// answering it or up to max_command_age_cycles older ones are fresh.
   void beginCycle(std::uint64_t seq) { current_seq_ = seq; }
 
-  /// Offers a command received since the last cycle, answering state \p answered_seq.
+  /// The bridge session this core serves (its bridge_id in every state): commands of other
+  /// sessions are foreign (offerAnswer).
+  void beginSession(std::uint64_t session) { session_ = session; }
+
+  /// The answer selection: a torque_command of \p session answering state \p answered_seq
+  /// is checked (size, finiteness), then its session and seq against this cycle's state
+  /// (another session or a seq ahead: Foreign), then its age (offerCommand). Counted by kind.
+  Answer offerAnswer(std::uint64_t session, std::uint64_t answered_seq, std::uint32_t n, const double* tau);
+
+  /// Offers a command of this session received since the last cycle, answering state \p answered_seq.
   /// Invalid or stale commands are counted and ignored. Returns true if accepted.
   bool offerCommand(std::uint64_t answered_seq, std::uint32_t n, const double* tau);
 
@@ -66,6 +115,7 @@ class BridgeCore {
   const Eigen::VectorXd& applied() const { return tau_out_; }
   std::uint64_t commandsInvalid() const { return invalid_; }
   std::uint64_t commandsStale() const { return stale_; }
+  std::uint64_t commandsForeign() const { return foreign_; }
   std::uint64_t watchdogTrips() const { return trips_; }
   std::uint64_t saturatedCycles() const { return saturated_; }
   std::uint64_t rateLimitedCycles() const { return rate_limited_; }
@@ -81,7 +131,8 @@ class BridgeCore {
   std::uint64_t command_seq_ = 0;
   int missed_ = 0;
   double ramp_s_ = 0.0;
-  std::uint64_t invalid_ = 0, stale_ = 0, trips_ = 0, saturated_ = 0, rate_limited_ = 0;
+  std::uint64_t session_ = 0;
+  std::uint64_t invalid_ = 0, stale_ = 0, foreign_ = 0, trips_ = 0, saturated_ = 0, rate_limited_ = 0;
   std::uint64_t current_seq_ = 0;
 };
 

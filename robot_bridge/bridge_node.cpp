@@ -123,24 +123,24 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
     spdlog::info("{} DOF, {}, period {} ms, watchdog {} cycles", n, o.lockstep ? "lockstep" : "real time", config.period * 1e3,
                  config.watchdog_cycles);
 
-    auto takeCommands = [&](std::uint64_t seq) {
+    core.beginSession(bridge_id);
+    auto takeCommands = [&]() {
       bool answered = false;
       while (command_reader.take(command)) {
         ++counters.samples_received;
-        if (core.check(command.n(), command.tau().data()) != CommandCheck::Ok) {
+        const Answer a = core.offerAnswer(command.header().bridge_id(), command.header().seq(), command.n(), command.tau().data());
+        if (a == Answer::Invalid) {
           ++counters.samples_invalid;  // NaN/Inf/wrong size: dropped, never applied
           continue;
         }
-        // Answers a state this bridge has not sent: a previous bridge's (a restart), or one
-        // ahead of this cycle. Not applied.
-        if (command.header().bridge_id() != bridge_id || command.header().seq() > seq) {
-          ++counters.samples_foreign;
+        if (a == Answer::Foreign) {
+          ++counters.samples_foreign;  // answers a state this bridge has not sent: not applied
           continue;
         }
         const std::int64_t e2e = node::monotonicNs() - command.header().stamp_ns();
         stages.record(st_e2e, e2e);
         stages.record(st_e2e_all, e2e);
-        if (core.offerCommand(command.header().seq(), command.n(), command.tau().data()) && command.header().seq() == seq) answered = true;
+        answered = answered || a == Answer::Current;
       }
       return answered;
     };
@@ -168,21 +168,16 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
       // command is applied in the cycle of the state it answers and the end-to-end latency is
       // taken when it arrives.
       {
-        const double wait_s = o.lockstep ? config.lockstep_timeout : config.command_budget;
-        const std::int64_t give_up = stamp + static_cast<std::int64_t>(wait_s * 1e9);
-        std::int64_t resend = o.lockstep ? stamp + 50'000'000 : give_up;
-        bool answered = takeCommands(seq);
+        AnswerWait wait(config, o.lockstep, stamp);
+        bool answered = takeCommands();
         while (!answered && !node::stopRequested()) {
           const std::int64_t now = node::monotonicNs();
-          if (now >= give_up) break;
-          if (o.lockstep && now >= resend) {
-            state_writer.write(state);  // a lost sample or a late discovery: offer the state again
-            resend = now + 50'000'000;
-          }
-          command_reader.waitForData(std::chrono::nanoseconds(std::min(give_up, resend) - now));
-          answered = takeCommands(seq);
+          if (wait.expired(now)) break;
+          if (wait.resendDue(now)) state_writer.write(state);  // a lost sample or a late discovery: offer the state again
+          command_reader.waitForData(std::chrono::nanoseconds(wait.blockNs(now)));
+          answered = takeCommands();
         }
-        if (!answered && o.lockstep) ++counters.overruns;  // lockstep: a state not answered in time
+        if (wait.overrun(answered)) ++counters.overruns;  // lockstep: a state not answered in time
       }
 
       const std::int64_t t0 = node::monotonicNs();

@@ -13,4 +13,4 @@ foreach(t ${_law_tests})
 endforeach()
 # Uses the project's shared allocation counter (tests/support, interposes malloc).
 tauguard_add_test(test_no_allocation SOURCES test_no_allocation.cpp LIBS tauguard::law tauguard::test_alloc)
-tauguard_add_test(test_controller_core SOURCES test_controller_core.cpp LIBS tauguard::controller_core)
+tauguard_add_test(test_controller_core SOURCES test_controller_core.cpp LIBS tauguard::controller_core tauguard::test_alloc)

@@ -6,6 +6,7 @@
 #include "law_fixture.hpp"
 #include "services/common/yaml_params.hpp"
 #include "services/model/kinematics.hpp"
+#include "tests/support/alloc_counter.hpp"
 
 namespace tauguard::controller {
 namespace {
@@ -131,6 +132,252 @@ TEST_F(ControllerCoreTest, TruncationShiftsDistancesByReportingMinusCutoff) {
   core.compute(0, q_, qd_, Contacts::Fresh, r);
   EXPECT_NEAR(core.law().pairs[0].distance, pairs_[0].distance + 0.06, 1e-15);
   EXPECT_NEAR(core.minDistance(), pairs_[0].distance, 1e-15);  // reported as measured
+}
+
+// ---- Controller-side truncation (issue 11 §6): max_pairs below the report's count --------
+
+/// Three pairs of distinct links at chosen distances, inside the law's reach.
+std::vector<ContactPair> threePairs(const test::TestRobot& robot, const Eigen::VectorXd& q, double d_a, double d_b, double d_c) {
+  model::Data d(robot.model);
+  model::forwardKinematics(robot.model, d, q);
+  std::vector<ContactPair> out;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& [a, b] = robot.link_pairs[i];
+    test::SpherePair s{robot.model.linkIndex(a), robot.model.linkIndex(b), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+    out.push_back(test::makeContact(robot.model, d, s));
+  }
+  out[0].distance = d_a, out[1].distance = d_b, out[2].distance = d_c;
+  return out;
+}
+
+TEST_F(ControllerCoreTest, OwnTruncationShiftsByTheClosestPairLeftOut) {
+  Config two = config_;
+  two.max_pairs = 2;
+  ControllerCore core(robot_.model, two, &scene_, 0.001, 2.0);
+  const double R = reachDistance(config_);  // reported up to exactly the law's reach
+  const std::vector<ContactPair> pairs = threePairs(robot_, q_, R - 0.05, R - 0.08, R - 0.04);
+  core.compute(0, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(pairs), R, R, 0});
+  // Kept: the two closest, each at d + (R - (R - 0.04)); the pair at R - 0.04 is left out.
+  EXPECT_NEAR(core.truncationShift(), 0.04, 1e-15);
+  ASSERT_EQ(core.law().n_pairs, 2);
+  EXPECT_EQ(core.usedPair(0).link_a, pairs[0].link_a);
+  EXPECT_EQ(core.usedPair(1).link_a, pairs[1].link_a);
+  EXPECT_NEAR(core.usedPair(0).distance, R - 0.01, 1e-15);
+  EXPECT_NEAR(core.usedPair(1).distance, R - 0.04, 1e-15);
+  EXPECT_NEAR(core.minDistance(), R - 0.08, 1e-15);
+  // The server's cutoff, when smaller, wins: overflowed at R - 0.045 -> shift 0.045.
+  core.compute(1, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(pairs), R, R - 0.045, 4});
+  EXPECT_NEAR(core.truncationShift(), 0.045, 1e-15);
+  // Equals the server having truncated to the same two pairs with the same cutoff.
+  ControllerCore wide(robot_.model, config_, &scene_, 0.001, 2.0);
+  const std::vector<ContactPair> kept = {pairs[0], pairs[1]};
+  const Eigen::VectorXd a = core.compute(2, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(pairs), R, R, 0});
+  const Eigen::VectorXd b = wide.compute(2, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(kept), R, R - 0.04, 1});
+  EXPECT_LE((a - b).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST_F(ControllerCoreTest, APairCrossingTheControllersLimitEntersWithoutAJump) {
+  // max_pairs 2 of 3: the third pair's distance sweeps through the second's, so the kept set
+  // changes at d_c = 0.07. Before: min(size, max_pairs) cut the report after two pairs,
+  // whatever their distances (a pair with force dropped). Now the torque is continuous.
+  Config two = config_;
+  two.max_pairs = 2;
+  ControllerCore core(robot_.model, two, &scene_, 0.001, 2.0);
+  const double R = reachDistance(config_);
+  auto tauAt = [&](double d_c) {
+    const std::vector<ContactPair> p = threePairs(robot_, q_, 0.04, 0.07, d_c);
+    return Eigen::VectorXd(core.compute(0, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(p), R, R, 0}));
+  };
+  // The difference across the switch shrinks with the step (a jump would stay): ~sqrt(h) here.
+  auto across = [&](double h) { return (tauAt(0.07 - h) - tauAt(0.07 + h)).norm(); };
+  EXPECT_LT(across(1e-9), 0.03 * across(1e-5)) << across(1e-9) << " vs " << across(1e-5);
+  EXPECT_LT(across(1e-9), 1e-3);
+  // The closer pair is the one kept: at d_c = 0.05 the pairs at 0.04 and 0.05 act, 0.07 is left out.
+  tauAt(0.05);
+  const std::vector<ContactPair> p3 = threePairs(robot_, q_, 0.04, 0.07, 0.05);
+  ASSERT_EQ(core.law().n_pairs, 2);
+  for (int i = 0; i < 2; ++i) EXPECT_NE(core.usedPair(static_cast<std::size_t>(i)).link_a * 1000 + core.usedPair(static_cast<std::size_t>(i)).link_b, p3[1].link_a * 1000 + p3[1].link_b);
+  // And the pairs do act: without them the torque differs by much more than that.
+  const Eigen::VectorXd none = core.compute(0, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(), R, R, 0});
+  const std::vector<ContactPair> p = threePairs(robot_, q_, 0.04, 0.07, 0.5);
+  const Eigen::VectorXd one = core.compute(0, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(p.data(), 1), R, R, 0});
+  EXPECT_GT((one - none).norm(), 1.0);
+}
+
+TEST_F(ControllerCoreTest, MaxPairsBelowOneIsRefused) {
+  Config zero = config_;
+  zero.max_pairs = 0;
+  EXPECT_THROW(ControllerCore(robot_.model, zero, &scene_, 0.001, 2.0), std::invalid_argument);
+}
+
+TEST_F(ControllerCoreTest, ComputeAllocatesNothingWithOwnTruncation) {
+  Config two = config_;
+  two.max_pairs = 2;
+  ControllerCore core(robot_.model, two, &scene_, 0.001, 2.0);
+  const std::vector<ContactPair> p = threePairs(robot_, q_, 0.04, 0.07, 0.06);
+  const ContactReport r{std::span<const ContactPair>(p), 0.15, 0.15, 0};
+  core.compute(0, q_, qd_, Contacts::Fresh, r);
+  test::AllocationCounter::start();
+  for (std::uint64_t k = 1; k < 20; ++k) core.compute(k, q_, qd_, k % 3 ? Contacts::Fresh : Contacts::None, r);
+  EXPECT_EQ(test::AllocationCounter::stop(), 0);
+}
+
+// ---- ContactIntake: which report is used for which state ----------------------------------
+
+class ContactIntakeTest : public ControllerCoreTest {
+ protected:
+  PairsOffer offer(ContactIntake& in, std::uint64_t session, std::uint64_t seq, double distance = 0.07) {
+    std::vector<ContactPair> p = pairs_;
+    p[0].distance = distance;
+    p[0].body_a = p[0].body_b = -7;  // filled in by the intake from the model
+    return in.offer({session, seq}, 1, std::span<const ContactPair>(p), 0.15, 0.15, 0);
+  }
+  Contacts contactsFor(ContactIntake& in, std::uint64_t session, std::uint64_t seq) {
+    in.beginState({session, seq});
+    ContactReport r;
+    return in.select(r);
+  }
+};
+
+TEST_F(ContactIntakeTest, FreshIsThisStatesAgedWithinMaxAgeElseNone) {
+  ContactIntake in(robot_.model, 5, 400'000);
+  EXPECT_EQ(contactsFor(in, 1, 10), Contacts::None);  // nothing held yet
+  EXPECT_EQ(offer(in, 1, 10), PairsOffer::Taken);
+  ContactReport r;
+  EXPECT_EQ(in.select(r), Contacts::Fresh);
+  ASSERT_EQ(r.pairs.size(), 1u);
+  EXPECT_EQ(r.pairs[0].distance, 0.07);
+  EXPECT_EQ(r.reporting_distance, 0.15);
+  EXPECT_EQ(contactsFor(in, 1, 11), Contacts::Aged);
+  EXPECT_EQ(contactsFor(in, 1, 15), Contacts::Aged);  // 5 states old: still usable
+  EXPECT_EQ(contactsFor(in, 1, 16), Contacts::None);  // 6: too old
+  EXPECT_EQ(contactsFor(in, 1, 9), Contacts::None);   // pairs of a later state than this one
+}
+
+TEST_F(ContactIntakeTest, MaxAgeZeroAcceptsOnlyThePairsOfTheState) {
+  ContactIntake in(robot_.model, 0, 0);
+  offer(in, 1, 3);
+  EXPECT_EQ(contactsFor(in, 1, 3), Contacts::Fresh);
+  EXPECT_EQ(contactsFor(in, 1, 4), Contacts::None);
+}
+
+TEST_F(ContactIntakeTest, WithinASessionTheNewestReportIsHeld) {
+  ContactIntake in(robot_.model, 5, 0);
+  in.beginState({1, 20});
+  EXPECT_EQ(offer(in, 1, 20, 0.06), PairsOffer::Taken);
+  EXPECT_EQ(offer(in, 1, 19, 0.05), PairsOffer::Superseded);  // older: late delivery
+  EXPECT_EQ(offer(in, 1, 20, 0.04), PairsOffer::Taken);       // the same state again: the later one
+  ContactReport r;
+  ASSERT_EQ(in.select(r), Contacts::Fresh);
+  EXPECT_EQ(r.pairs[0].distance, 0.04);
+}
+
+TEST_F(ContactIntakeTest, ANewBridgeSessionDropsTheOldSessionsPairs) {
+  ContactIntake in(robot_.model, 5, 0);
+  EXPECT_FALSE(in.beginState({1, 500}));  // the first state: no restart
+  offer(in, 1, 500);
+  EXPECT_TRUE(in.beginState({2, 0}));  // the bridge restarted: seq back to 0
+  ContactReport r;
+  EXPECT_EQ(in.select(r), Contacts::None);  // pairs of state 500 of the old session: not for state 0
+  EXPECT_FALSE(in.haveCurrent());
+  EXPECT_EQ(offer(in, 2, 0), PairsOffer::Taken);  // the current session replaces the old one's, seq smaller
+  EXPECT_EQ(in.select(r), Contacts::Fresh);
+  EXPECT_EQ(offer(in, 1, 501), PairsOffer::Superseded);  // the old session is gone for good
+  EXPECT_EQ(offer(in, 3, 7), PairsOffer::Superseded);    // a session no state came from
+  EXPECT_EQ(in.select(r), Contacts::Fresh);
+}
+
+TEST_F(ContactIntakeTest, TheFirstReportIsHeldWhateverItsSession) {
+  ContactIntake in(robot_.model, 5, 0);
+  EXPECT_EQ(offer(in, 9, 4), PairsOffer::Taken);  // before any state
+  EXPECT_EQ(contactsFor(in, 9, 4), Contacts::Fresh);
+  ContactIntake other(robot_.model, 5, 0);
+  offer(other, 9, 4);
+  EXPECT_EQ(contactsFor(other, 8, 4), Contacts::None);  // held, but not of the state's session
+}
+
+TEST_F(ContactIntakeTest, InvalidReportsAreDroppedCountedAndKeepTheHeldOne) {
+  ContactIntake in(robot_.model, 5, 0);
+  in.beginState({1, 1});
+  offer(in, 1, 1, 0.06);
+  auto expectInvalid = [&](auto mutate, const char* what) {
+    std::vector<ContactPair> p = pairs_;
+    std::uint32_t n = 1;
+    double reporting = 0.15, cutoff = 0.15;
+    mutate(p, n, reporting, cutoff);
+    EXPECT_EQ(in.offer({1, 2}, n, std::span<const ContactPair>(p), reporting, cutoff, 0), PairsOffer::Invalid) << what;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  expectInvalid([](auto&, std::uint32_t& n, double&, double&) { n = 2; }, "count beyond the pairs given");
+  expectInvalid([&](auto& p, std::uint32_t& n, double&, double&) { p.resize(65, p[0]), n = 65; }, "count beyond msg::MAX_PAIRS");
+  expectInvalid([&](auto&, std::uint32_t&, double& r, double&) { r = nan; }, "reporting distance NaN");
+  expectInvalid([&](auto&, std::uint32_t&, double&, double& c) { c = inf; }, "cutoff distance Inf");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].link_a = -1; }, "negative link");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].link_b = static_cast<int>(robot_.model.links.size()); }, "link beyond the model");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].distance = nan; }, "distance NaN");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].point_a.x() = inf; }, "point_a Inf");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].point_b.y() = nan; }, "point_b NaN");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].normal.z() = nan; }, "normal NaN");
+  EXPECT_EQ(in.invalid(), 10u);
+  in.beginState({1, 2});
+  ContactReport r;
+  ASSERT_EQ(in.select(r), Contacts::Aged);  // the held report of state 1 is still the one used
+  EXPECT_EQ(r.pairs[0].distance, 0.06);
+}
+
+TEST_F(ContactIntakeTest, BodiesComeFromTheModelAndAnEmptyReportIsData) {
+  ContactIntake in(robot_.model, 5, 0);
+  in.beginState({1, 1});
+  offer(in, 1, 1);
+  ContactReport r;
+  ASSERT_EQ(in.select(r), Contacts::Fresh);
+  EXPECT_EQ(r.pairs[0].body_a, robot_.model.links[static_cast<std::size_t>(pairs_[0].link_a)].body);
+  EXPECT_EQ(r.pairs[0].body_b, robot_.model.links[static_cast<std::size_t>(pairs_[0].link_b)].body);
+  // No pair in range is a report too: Fresh with zero pairs, not None.
+  EXPECT_EQ(in.offer({1, 2}, 0, {}, 0.15, 0.15, 0), PairsOffer::Taken);
+  EXPECT_EQ(contactsFor(in, 1, 2), Contacts::Fresh);
+}
+
+TEST_F(ContactIntakeTest, TheWaitEndsWithThePairsOfTheStateOrTheBudget) {
+  ContactIntake in(robot_.model, 5, 400'000);
+  in.beginState({1, 10});
+  EXPECT_EQ(in.waitLeft(1'000'000, 1'000'000), 400'000);
+  EXPECT_EQ(in.waitLeft(1'000'000, 1'300'000), 100'000);
+  EXPECT_EQ(in.waitLeft(1'000'000, 1'400'000), 0);  // budget spent: go on with what is held
+  EXPECT_EQ(in.waitLeft(1'000'000, 9'000'000), 0);
+  offer(in, 1, 9);  // an older state's pairs do not end the wait
+  EXPECT_FALSE(in.haveCurrent());
+  EXPECT_EQ(in.waitLeft(1'000'000, 1'100'000), 300'000);
+  offer(in, 1, 11);  // a newer state's pairs do (they will not come for this one)
+  EXPECT_TRUE(in.haveCurrent());
+  EXPECT_FALSE(in.haveExact());
+  EXPECT_EQ(in.waitLeft(1'000'000, 1'100'000), 0);
+  ContactIntake lockstep(robot_.model, 5, ContactIntake::kLockstepBudgetNs);
+  lockstep.beginState({1, 0});
+  EXPECT_EQ(lockstep.waitLeft(0, 1'999'999'999), 1);
+  offer(lockstep, 1, 0);
+  EXPECT_TRUE(lockstep.haveExact());
+  EXPECT_EQ(lockstep.waitLeft(0, 0), 0);
+}
+
+TEST_F(ContactIntakeTest, NegativeAgeOrBudgetIsRefused) {
+  EXPECT_THROW(ContactIntake(robot_.model, -1, 0), std::invalid_argument);
+  EXPECT_THROW(ContactIntake(robot_.model, 0, -1), std::invalid_argument);
+}
+
+TEST_F(ContactIntakeTest, OfferAndSelectAllocateNothing) {
+  ContactIntake in(robot_.model, 5, 0);
+  std::vector<ContactPair> p(64, pairs_[0]);
+  in.beginState({1, 0});
+  in.offer({1, 0}, 64, std::span<const ContactPair>(p), 0.15, 0.15, 0);
+  ContactReport r;
+  test::AllocationCounter::start();
+  for (std::uint64_t k = 1; k < 50; ++k) {
+    in.beginState({1, k});
+    in.offer({1, k}, static_cast<std::uint32_t>(1 + k % 64), std::span<const ContactPair>(p), 0.15, 0.15, 0);
+    in.select(r);
+  }
+  EXPECT_EQ(test::AllocationCounter::stop(), 0);
 }
 
 }  // namespace

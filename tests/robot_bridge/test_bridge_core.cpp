@@ -155,5 +155,81 @@ TEST(BridgeConfig, BadValuesNameFileFieldReason) {
   EXPECT_NO_THROW(loadBridgeConfig(std::string(TAUGUARD_SOURCE_DIR) + "/config/bridge.yaml"));
 }
 
+// ---- Answer selection: which torque_command is applied for which state --------------------
+
+TEST_F(BridgeCoreTest, TheCommandAnsweringThisCycleEndsTheWait) {
+  BridgeCore core(model_, config_);
+  core.beginSession(42);
+  core.beginCycle(7);
+  const auto n = static_cast<std::uint32_t>(model_.nv);
+  EXPECT_EQ(core.offerAnswer(42, 7, n, command_.data()), Answer::Current);
+  core.beginCycle(8);
+  EXPECT_EQ(core.offerAnswer(42, 7, n, command_.data()), Answer::Older);  // late, within max age: applied
+  core.beginCycle(7 + static_cast<std::uint64_t>(config_.max_command_age_cycles) + 1);
+  EXPECT_EQ(core.offerAnswer(42, 7, n, command_.data()), Answer::Stale);  // too old: counted, ignored
+  EXPECT_EQ(core.commandsStale(), 1u);
+}
+
+TEST_F(BridgeCoreTest, AnswersToStatesThisBridgeDidNotSendAreForeign) {
+  BridgeCore core(model_, config_);
+  core.beginSession(42);
+  core.beginCycle(100);
+  const auto n = static_cast<std::uint32_t>(model_.nv);
+  EXPECT_EQ(core.offerAnswer(41, 100, n, command_.data()), Answer::Foreign);  // a previous bridge's state 100
+  EXPECT_EQ(core.offerAnswer(42, 101, n, command_.data()), Answer::Foreign);  // a state ahead of this cycle
+  EXPECT_EQ(core.commandsForeign(), 2u);
+  EXPECT_EQ(core.commandsStale(), 0u);
+  // Not applied: the core stays in safe torque as without any command.
+  for (std::uint64_t s = 100; s < 100 + 10; ++s) {
+    core.beginCycle(s);
+    core.offerAnswer(41, s, n, command_.data());
+    core.update(q_, qd_);
+  }
+  EXPECT_EQ(core.mode(), BridgeMode::Safe);
+  EXPECT_LE((core.applied() - safeTorque()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST_F(BridgeCoreTest, InvalidIsDecidedBeforeSessionAndAge) {
+  BridgeCore core(model_, config_);
+  core.beginSession(42);
+  core.beginCycle(5);
+  Eigen::VectorXd bad = command_;
+  bad[2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(core.offerAnswer(41, 9, static_cast<std::uint32_t>(model_.nv), bad.data()), Answer::Invalid);  // foreign and ahead, but invalid first
+  EXPECT_EQ(core.offerAnswer(42, 5, 2, command_.data()), Answer::Invalid);
+  EXPECT_EQ(core.commandsInvalid(), 2u);
+  EXPECT_EQ(core.commandsForeign(), 0u);
+}
+
+TEST(AnswerWait, LockstepOffersTheStateAgainEvery50msUntilTheTimeoutAndCountsAnOverrun) {
+  BridgeConfig c;
+  c.lockstep_timeout = 0.2;
+  AnswerWait w(c, true, 1'000'000'000);
+  EXPECT_FALSE(w.expired(1'000'000'000));
+  EXPECT_FALSE(w.resendDue(1'049'999'999));
+  EXPECT_EQ(w.blockNs(1'000'000'000), AnswerWait::kResendNs);
+  EXPECT_TRUE(w.resendDue(1'050'000'000));
+  EXPECT_FALSE(w.resendDue(1'050'000'001));  // the next one 50 ms later
+  EXPECT_EQ(w.blockNs(1'060'000'000), 40'000'000);
+  EXPECT_TRUE(w.resendDue(1'100'000'000));
+  EXPECT_TRUE(w.resendDue(1'190'000'000));
+  EXPECT_EQ(w.blockNs(1'190'000'000), 10'000'000);  // bounded by the timeout
+  EXPECT_TRUE(w.expired(1'200'000'000));
+  EXPECT_TRUE(w.overrun(false));
+  EXPECT_FALSE(w.overrun(true));
+}
+
+TEST(AnswerWait, RealTimeWaitsTheBudgetWithoutResendOrOverrun) {
+  BridgeConfig c;
+  c.command_budget = 0.0007;
+  AnswerWait w(c, false, 0);
+  EXPECT_EQ(w.blockNs(0), 700'000);
+  EXPECT_FALSE(w.resendDue(699'999));
+  EXPECT_FALSE(w.expired(699'999));
+  EXPECT_TRUE(w.expired(700'000));
+  EXPECT_FALSE(w.resendDue(10'000'000'000));
+  EXPECT_FALSE(w.overrun(false));  // real time: missing commands are the watchdog's
+}
+
 }  // namespace
 }  // namespace tauguard::bridge
