@@ -2,7 +2,9 @@
 // contact-point pairs for every joint_state, published as contact_pairs (DESIGN.md §1).
 // The distance query is the pure library (distance_query.hpp); this file only wires it to DDS.
 #include <iostream>
+#include <thread>
 
+#include "collision_server/collision_identity.hpp"
 #include "collision_server/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
 #include "idl/tauguard_msgsPubSubTypes.h"
@@ -49,8 +51,31 @@ int main(int argc, char** argv) {
     spdlog::info("{}: {} DOF, {} volumes, {} checked pairs, reporting distance {:.3f} m, n_p {}", setup.collision_path.empty() ? setup.urdf_path : setup.collision_path,
                  model.nv, cm.volumes.size(), cm.pairs.size(), cm.options.reportingDistance(), cm.options.max_pairs);
 
+    const node::CollisionIdentity identity = collision::collisionIdentity(setup);
+    spdlog::info("robot '{}' ({} joints, {} links, id {:016x}), collision model id {:016x}", identity.robot.name, identity.robot.joints.size(),
+                 identity.robot.links.size(), identity.robot.id, identity.model_id);
+
     node::applyRealtime(options.realtime);
     tauguard::dds::Participant participant(options.dds, "collision_server");
+    // Start-up exchange (services/node/identity.hpp): what this server reports on; the bridge's robot.
+    tauguard::dds::Writer<msg::CollisionDescription, msg::CollisionDescriptionPubSubType> description_writer(participant, "collision_description",
+                                                                                                            "robot_description");
+    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_reader(participant, "robot_description");
+    {
+      msg::CollisionDescription d;
+      d.robot(identity.robot.name);
+      d.robot_id(identity.robot.id);
+      d.joint_names(node::joinNames(identity.robot.joints));
+      d.link_names(node::joinNames(identity.robot.links));
+      d.source(identity.source);
+      d.collision_model_id(identity.model_id);
+      d.reporting_distance(identity.reporting_distance);
+      d.pair_capacity(static_cast<std::uint32_t>(identity.max_pairs));
+      d.volumes(static_cast<std::uint32_t>(cm.volumes.size()));
+      d.checked_pairs(static_cast<std::uint32_t>(cm.pairs.size()));
+      description_writer.write(d);
+    }
+    msg::RobotDescription bridge_description;
     tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant, "joint_state");
     tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer(participant, "contact_pairs");
     node::LatencyReporter reporter(participant, "collision_server");
@@ -68,6 +93,18 @@ int main(int argc, char** argv) {
     msg::JointState scratch;
     auto validState = [&](const msg::JointState& st) { return node::validJointState(st, model.nv); };
     while (!node::stopRequested()) {
+      while (robot_reader.take(bridge_description)) {
+        const std::string mismatch =
+            node::robotMismatch("the bridge's robot", node::robotIdentity(bridge_description.name(), bridge_description.joint_names(),
+                                                                           bridge_description.link_names(), bridge_description.robot_id()),
+                                "the collision model's robot (" + identity.source + ")", identity.robot);
+        if (!mismatch.empty()) {
+          spdlog::error("refusing to run: {}", mismatch);
+          std::this_thread::sleep_for(std::chrono::seconds(1));  // the description reaches the monitor before the exit
+          return 1;
+        }
+        spdlog::info("the bridge's robot '{}' matches the collision model's", bridge_description.name());
+      }
       state_reader.waitForData(std::chrono::milliseconds(100));
       // Every waiting state is validated; the newest valid one is answered (NaN/Inf/wrong
       // size: dropped and counted, never forwarded).
@@ -106,6 +143,7 @@ int main(int argc, char** argv) {
         out.cutoff_distance(report.cutoff_distance);
         const std::int64_t dt = node::monotonicNs() - t0;
         out.compute_ns(dt);
+        out.robot_id(identity.robot.id);
         pairs_writer.write(out);
         stages.record(st_query, dt);
         ++counters.cycles;

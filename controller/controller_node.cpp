@@ -3,6 +3,7 @@
 // than the maximum age, else the safe behaviour (no lower-priority task); each torque_command
 // says which. Targets come from a scene (config/scenes/*.yaml) or the task_target topic.
 #include <iostream>
+#include <thread>
 
 #include "controller/controller_core.hpp"
 #include "controller/parameters.hpp"
@@ -10,6 +11,7 @@
 #include "services/common/cli_args.hpp"
 #include "services/common/paths.hpp"
 #include "services/model/urdf_loader.hpp"
+#include "services/node/identity.hpp"
 #include "services/node/node_runtime.hpp"
 #include "services/node/validation.hpp"
 
@@ -92,6 +94,56 @@ int main(int argc, char** argv) {
     tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_writer(participant, "torque_command");
     tauguard::dds::Writer<msg::ControllerStatus, msg::ControllerStatusPubSubType> status_writer(participant, "controller_status");
     node::LatencyReporter reporter(participant, "controller");
+
+    // Start-up exchange (services/node/identity.hpp): what this controller needs; the bridge's
+    // robot and the collision server's report. A mismatch is an error: the process refuses to run.
+    node::ControllerNeeds needs{node::robotIdentity(model), tc::reachDistance(config), config.max_pairs};
+    tauguard::dds::Writer<msg::ControllerDescription, msg::ControllerDescriptionPubSubType> description_writer(participant, "controller_description",
+                                                                                                              "robot_description");
+    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_reader(participant, "robot_description");
+    tauguard::dds::Reader<msg::CollisionDescription, msg::CollisionDescriptionPubSubType> collision_reader(participant, "collision_description",
+                                                                                                         "robot_description");
+    msg::ControllerDescription own_description;
+    own_description.robot(needs.robot.name);
+    own_description.robot_id(needs.robot.id);
+    own_description.joint_names(node::joinNames(needs.robot.joints));
+    own_description.link_names(node::joinNames(needs.robot.links));
+    own_description.reach(needs.reach);
+    own_description.pair_capacity(static_cast<std::uint32_t>(needs.max_pairs));
+    description_writer.write(own_description);
+    std::optional<node::CollisionIdentity> server;  // the collision server's, once received
+    std::string refusal;                            // non-empty: a mismatch; the process exits 1
+    msg::RobotDescription bridge_msg;
+    msg::CollisionDescription server_msg;
+    auto checkDescriptions = [&]() {
+      while (robot_reader.take(bridge_msg) && refusal.empty())
+        refusal = node::robotMismatch("the bridge's robot",
+                                      node::robotIdentity(bridge_msg.name(), bridge_msg.joint_names(), bridge_msg.link_names(), bridge_msg.robot_id()),
+                                      "the controller's robot (" + robot + ")", needs.robot);
+      while (collision_reader.take(server_msg) && refusal.empty()) {
+        node::CollisionIdentity c;
+        c.robot = node::robotIdentity(server_msg.robot(), server_msg.joint_names(), server_msg.link_names(), server_msg.robot_id());
+        c.source = server_msg.source();
+        c.model_id = server_msg.collision_model_id();
+        c.reporting_distance = server_msg.reporting_distance();
+        c.max_pairs = static_cast<int>(server_msg.pair_capacity());
+        for (const std::string& m : node::systemMismatches(nullptr, &c, &needs))
+          if (refusal.empty()) refusal = m;
+        if (refusal.empty()) {
+          spdlog::info("collision server {}: model {:016x}, reporting distance {:.3f} m >= reach {:.3f} m, n_p {}{}", c.source, c.model_id,
+                       c.reporting_distance, needs.reach, c.max_pairs,
+                       c.max_pairs > needs.max_pairs ? " > max_pairs " + std::to_string(needs.max_pairs) + ": the controller truncates continuously" : "");
+        }
+        server = c;
+      }
+    };
+    auto refuse = [&]() {
+      spdlog::error("refusing to run: {}", refusal);
+      own_description.refused(refusal);
+      description_writer.write(own_description);
+      std::this_thread::sleep_for(std::chrono::seconds(1));  // the refusal reaches the monitor before the exit
+      return 1;
+    };
     latency::StageLatencies stages;
     const int st_step = stages.addStage("step");
     const int st_wait = stages.addStage("pairs_wait");
@@ -115,7 +167,6 @@ int main(int argc, char** argv) {
     Eigen::VectorXd q(n), qd(n);
     command.n(static_cast<std::uint32_t>(n));
     std::uint64_t cycles = 0;
-    bool warned_coverage = false;
     tc::Contacts last_contacts = tc::Contacts::Fresh;
 
     auto takePairs = [&]() {
@@ -135,6 +186,20 @@ int main(int argc, char** argv) {
           c.normal = Eigen::Map<const Eigen::Vector3d>(m.normal().data());
           c.distance = m.distance();
         }
+        // Every report says whose robot its link indices are and how far it reports.
+        if (refusal.empty() && incoming.robot_id() != needs.robot.id) {
+          if (server) refusal = node::robotMismatch("the collision model's robot", server->robot, "the controller's robot (" + robot + ")", needs.robot);
+          if (refusal.empty())
+            refusal = fmt::format("contact_pairs come from a collision server of robot id {:016x} but the controller's robot ({}) is '{}' (id {:016x})",
+                                  incoming.robot_id(), robot, needs.robot.name, needs.robot.id);
+        }
+        if (refusal.empty() && std::isfinite(incoming.reporting_distance())) {
+          node::CollisionIdentity c = server.value_or(node::CollisionIdentity{});
+          if (!server) c.source = "?";
+          c.reporting_distance = incoming.reporting_distance();
+          refusal = node::reachMismatch(needs, c);
+        }
+        if (!refusal.empty()) continue;
         const tc::StateId from{incoming.header().bridge_id(), incoming.header().seq()};
         if (intake.offer(from, incoming.n(), std::span<const ContactPair>(received.data(), np), incoming.reporting_distance(),
                          incoming.cutoff_distance(), incoming.overflow()) == tc::PairsOffer::Invalid)
@@ -143,6 +208,8 @@ int main(int argc, char** argv) {
     };
 
     while (!node::stopRequested()) {
+      checkDescriptions();
+      if (!refusal.empty()) return refuse();
       while (target_reader.take(target_msg)) {
         tc::CartesianTarget t;
         t.p = Eigen::Map<const Eigen::Vector3d>(target_msg.position().data());
@@ -185,15 +252,9 @@ int main(int argc, char** argv) {
       stages.record(st_wait, node::monotonicNs() - wait_start);
       if (intake.haveExact()) stages.record(st_pairs_age, node::monotonicNs() - state.header().stamp_ns());
 
+      if (!refusal.empty()) return refuse();
       tc::ContactReport report;
       tc::Contacts contacts = intake.select(report);
-      if (contacts != tc::Contacts::None && !core.reportCoversLaw(report)) {
-        if (!warned_coverage)
-          spdlog::error("contact_pairs reports pairs only up to {:.3f} m but the law acts up to {:.3f} m: treated as no contact data",
-                        report.reporting_distance, tc::reachDistance(config));
-        warned_coverage = true;
-        contacts = tc::Contacts::None;
-      }
       if (contacts != last_contacts) {
         if (contacts == tc::Contacts::None) spdlog::warn("state {}: no usable contact pairs: lower-priority tasks locked", seq);
         else if (last_contacts == tc::Contacts::None) spdlog::info("state {}: contact pairs back: tasks resume", seq);

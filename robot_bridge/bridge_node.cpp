@@ -14,6 +14,7 @@
 #include "services/common/paths.hpp"
 #include "services/common/yaml_params.hpp"
 #include "services/model/urdf_loader.hpp"
+#include "services/node/identity.hpp"
 #include "services/node/node_runtime.hpp"
 
 namespace tauguard::bridge {
@@ -97,6 +98,10 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
     description.name(model.name);
     description.urdf(readFile(o.robot));
     if (!o.collision_model.empty()) description.collision_model(readFile(o.collision_model));
+    const node::RobotIdentity identity = node::robotIdentity(model);  // the start-up exchange (services/node/identity.hpp)
+    description.robot_id(identity.id);
+    description.joint_names(node::joinNames(identity.joints));
+    description.link_names(node::joinNames(identity.links));
     description_writer.write(description);
 
     if (o.wait_subscribers > 0) {

@@ -6,14 +6,18 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <string>
+#include <vector>
 #include <thread>
 
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
 #include "services/common/json_writer.hpp"
 #include "services/dds/endpoints.hpp"
+#include "services/node/identity.hpp"
 #include "services/node/node_runtime.hpp"
 
 using namespace tauguard;
@@ -61,6 +65,9 @@ int main(int argc, char** argv) {
                      "latency_report: state stamp -> command received, on the bridge's clock), per-process stage\n"
                      "latencies p50/p99/max, deadline misses, dropped/invalid samples, active pairs, minimum distance\n"
                      "and controller mode, refreshed once a second.\n"
+                     "Processes that disagree (services/node/identity.hpp: the bridge's, the collision server's and the\n"
+                     "controller's robot; the controller's reach max(d0, z2) against the server's reporting distance)\n"
+                     "are shown as MISMATCH lines (\"mismatches\" in JSON), a controller's refusal to run too.\n"
                      "A process whose latency_report is older than 2.5 s is shown SILENT (\"silent\": true in JSON):\n"
                      "that is how an outage of a process shows; a bridge restart shows in \"restarts\" (seq back to 0).\n"
                      "  --json        one JSON object per second (keys: t, rates, gaps, restarts, bridge_mode, processes\n"
@@ -90,6 +97,19 @@ int main(int argc, char** argv) {
     tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs(participant, "contact_pairs", "monitor.contact_pairs");
     tauguard::dds::Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType> status(participant, "controller_status", "monitor.controller_status");
     tauguard::dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(participant, "latency_report");
+    // The start-up exchange: kept after their writers left (a process that refused to run).
+    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_desc(participant, "robot_description");
+    tauguard::dds::Reader<msg::CollisionDescription, msg::CollisionDescriptionPubSubType> collision_desc(participant, "collision_description",
+                                                                                                       "robot_description");
+    tauguard::dds::Reader<msg::ControllerDescription, msg::ControllerDescriptionPubSubType> controller_desc(participant, "controller_description",
+                                                                                                          "robot_description");
+    std::optional<node::RobotIdentity> bridge_id;
+    std::optional<node::CollisionIdentity> collision_id;
+    std::optional<node::ControllerNeeds> controller_id;
+    std::string controller_refused;
+    msg::RobotDescription rd;
+    msg::CollisionDescription cd;
+    msg::ControllerDescription ctd;
     spdlog::debug("joint_state history depth {}", states.historyDepth());
     std::ofstream csv;
     if (!csv_path.empty()) {
@@ -134,8 +154,28 @@ int main(int argc, char** argv) {
         last_report_ns[std::string(lr.process().data())] = node::monotonicNs();
       }
 
+      while (robot_desc.take(rd)) bridge_id = node::robotIdentity(rd.name(), rd.joint_names(), rd.link_names(), rd.robot_id());
+      while (collision_desc.take(cd)) {
+        node::CollisionIdentity c;
+        c.robot = node::robotIdentity(cd.robot(), cd.joint_names(), cd.link_names(), cd.robot_id());
+        c.source = cd.source();
+        c.model_id = cd.collision_model_id();
+        c.reporting_distance = cd.reporting_distance();
+        c.max_pairs = static_cast<int>(cd.pair_capacity());
+        collision_id = c;
+      }
+      while (controller_desc.take(ctd)) {
+        controller_id = node::ControllerNeeds{node::robotIdentity(ctd.robot(), ctd.joint_names(), ctd.link_names(), ctd.robot_id()), ctd.reach(),
+                                              static_cast<int>(ctd.pair_capacity())};
+        controller_refused = ctd.refused();
+      }
+
       const std::int64_t now = node::monotonicNs();
       if (now < next_print) continue;
+      std::vector<std::string> mismatches = node::systemMismatches(bridge_id ? &*bridge_id : nullptr, collision_id ? &*collision_id : nullptr,
+                                                                   controller_id ? &*controller_id : nullptr);
+      if (!controller_refused.empty() && std::find(mismatches.begin(), mismatches.end(), controller_refused) == mismatches.end())
+        mismatches.push_back("the controller refused to run: " + controller_refused);
       const double dt = 1.0 + static_cast<double>(now - next_print) * 1e-9;
       next_print = now + 1'000'000'000;
       for (auto* r : {&r_state, &r_command, &r_pairs, &r_status}) r->tick(dt);
@@ -170,6 +210,9 @@ int main(int argc, char** argv) {
           w.endArray().endObject();
         }
         w.endArray();
+        w.key("mismatches").beginArray();
+        for (const auto& m : mismatches) w.value(m);
+        w.endArray();
         if (have_status) {
           w.key("controller").beginObject().key("n_pairs").value(static_cast<long>(cs.n_pairs())).key("min_distance").value(cs.min_distance());
           w.key("r_sec").value(cs.r_sec()).key("contacts").value(contactsName(cs.contacts())).key("mode").value(static_cast<int>(cs.mode())).endObject();
@@ -193,6 +236,7 @@ int main(int argc, char** argv) {
                         static_cast<unsigned long>(rep.overruns()));
           }
         }
+        for (const auto& m : mismatches) std::printf("  MISMATCH: %s\n", m.c_str());
         if (have_status)
           std::printf("  controller: %u pairs, min distance %.4f m, r_sec %.3f, contacts %s, mode %s\n", cs.n_pairs(), cs.min_distance(), cs.r_sec(),
                       contactsName(cs.contacts()), cs.mode() ? "classical" : "shaped");

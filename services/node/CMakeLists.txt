@@ -1,6 +1,6 @@
 # Process runtime: signals, logging, real-time options, latency reports, child processes.
-add_library(tauguard_node node_runtime.cpp process.cpp realtime.cpp)
+add_library(tauguard_node node_runtime.cpp process.cpp realtime.cpp identity.cpp)
 add_library(tauguard::node ALIAS tauguard_node)
 target_include_directories(tauguard_node PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_node PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_node PUBLIC tauguard::dds tauguard::latency spdlog::spdlog)
+target_link_libraries(tauguard_node PUBLIC tauguard::dds tauguard::latency tauguard::model spdlog::spdlog)

@@ -7,3 +7,6 @@ tauguard_add_test(test_collision_model
 tauguard_add_test(test_distance_query
   SOURCES test_distance_query.cpp
   LIBS tauguard::collision tauguard::test_alloc)
+tauguard_add_test(test_collision_identity
+  SOURCES test_collision_identity.cpp
+  LIBS tauguard::collision tauguard::node)

@@ -13,6 +13,7 @@
         <publish>
           <topics>
             <topic>contact_pairs</topic>
+            <topic>collision_description</topic>
             <topic>latency_report</topic>
           </topics>
         </publish>

@@ -14,6 +14,7 @@
           <topics>
             <topic>torque_command</topic>
             <topic>controller_status</topic>
+            <topic>controller_description</topic>
             <topic>latency_report</topic>
           </topics>
         </publish>
@@ -23,6 +24,7 @@
             <topic>contact_pairs</topic>
             <topic>task_target</topic>
             <topic>robot_description</topic>
+            <topic>collision_description</topic>
           </topics>
         </subscribe>
       </allow_rule>

@@ -17,6 +17,8 @@
             <topic>contact_pairs</topic>
             <topic>task_target</topic>
             <topic>robot_description</topic>
+            <topic>collision_description</topic>
+            <topic>controller_description</topic>
             <topic>controller_status</topic>
             <topic>latency_report</topic>
           </topics>

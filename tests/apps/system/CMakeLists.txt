@@ -5,3 +5,10 @@ foreach(proc sim_bridge robot_bridge collision_server controller udp_sim_peer)
   add_dependencies(test_pipeline tauguard_${proc})
 endforeach()
 set_tests_properties(test_pipeline PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# Processes that disagree refuse to run (issue 11 §4): domains 226, 227, 229.
+tauguard_add_test(test_mismatch SOURCES test_mismatch.cpp LIBS tauguard::launch)
+foreach(proc sim_bridge collision_server controller monitor)
+  add_dependencies(test_mismatch tauguard_${proc})
+endforeach()
+set_tests_properties(test_mismatch PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
