@@ -193,8 +193,8 @@ int main(int argc, char** argv) {
             refusal = fmt::format("contact_pairs come from a collision server of robot id {:016x} but the controller's robot ({}) is '{}' (id {:016x})",
                                   incoming.robot_id(), robot, needs.robot.name, needs.robot.id);
         }
-        if (refusal.empty() && std::isfinite(incoming.reporting_distance())) {
-          node::CollisionIdentity c = server.value_or(node::CollisionIdentity{});
+        if (refusal.empty() && std::isfinite(incoming.reporting_distance()) && incoming.reporting_distance() < needs.reach - 1e-12) {
+          node::CollisionIdentity c = server.value_or(node::CollisionIdentity{});  // only on the way out: no allocation per report
           if (!server) c.source = "?";
           c.reporting_distance = incoming.reporting_distance();
           refusal = node::reachMismatch(needs, c);
