@@ -201,6 +201,28 @@ TEST_F(BridgeCoreTest, InvalidIsDecidedBeforeSessionAndAge) {
   EXPECT_EQ(core.commandsForeign(), 0u);
 }
 
+TEST_F(BridgeCoreTest, AnswerSelectionAllocatesNothing) {
+  BridgeCore core(model_, config_);
+  core.beginSession(42);
+  core.beginCycle(0), core.update(q_, qd_);
+  Eigen::VectorXd bad = command_;
+  bad[0] = std::numeric_limits<double>::quiet_NaN();
+  const auto n = static_cast<std::uint32_t>(model_.nv);
+  test::AllocationCounter::start();
+  for (std::uint64_t s = 1; s < 20; ++s) {
+    core.beginCycle(s);
+    core.offerAnswer(42, s, n, bad.data());
+    core.offerAnswer(41, s, n, command_.data());
+    core.offerAnswer(42, s + 1, n, command_.data());
+    core.offerAnswer(42, s, n, command_.data());
+    AnswerWait wait(config_, s % 2 == 0, 0);
+    wait.resendDue(60'000'000);
+    core.update(q_, qd_);
+  }
+  EXPECT_EQ(test::AllocationCounter::stop(), 0);
+  EXPECT_EQ(core.mode(), BridgeMode::Ramping);  // the valid answers were applied
+}
+
 TEST(AnswerWait, LockstepOffersTheStateAgainEvery50msUntilTheTimeoutAndCountsAnOverrun) {
   BridgeConfig c;
   c.lockstep_timeout = 0.2;
