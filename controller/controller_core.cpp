@@ -27,7 +27,6 @@ ControllerCore::ControllerCore(const model::Model& model, const Config& config, 
       lock_damping_(lock_damping),
       q_posture_(Eigen::VectorXd::Zero(model.nv)),
       tau_(Eigen::VectorXd::Zero(model.nv)) {
-  if (config.max_pairs < 1) throw std::invalid_argument("controller: max_pairs must be >= 1, got " + std::to_string(config.max_pairs));
   shifted_.reserve(static_cast<std::size_t>(config.max_pairs));
   closest_.reserve(static_cast<std::size_t>(config.max_pairs) + 1);
   if (scene && !scene->q0.empty()) q_posture_ = Eigen::Map<const Eigen::VectorXd>(scene->q0.data(), model.nv);

@@ -204,7 +204,7 @@ TEST_F(ControllerCoreTest, APairCrossingTheControllersLimitEntersWithoutAJump) {
   EXPECT_GT((one - none).norm(), 1.0);
 }
 
-TEST_F(ControllerCoreTest, MaxPairsBelowOneIsRefused) {
+TEST_F(ControllerCoreTest, MaxPairsBelowOneIsRefused) {  // by LawData, before the truncation buffers are sized
   Config zero = config_;
   zero.max_pairs = 0;
   EXPECT_THROW(ControllerCore(robot_.model, zero, &scene_, 0.001, 2.0), std::invalid_argument);
