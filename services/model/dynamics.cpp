@@ -1,5 +1,6 @@
 #include "dynamics.hpp"
 
+#include "data_checks.hpp"
 #include "kinematics.hpp"
 
 namespace tauguard::model {
@@ -48,7 +49,11 @@ void updateBodyInertias(const Model& model, Data& data) {
 
 }  // namespace
 
+using detail::checkKinematics;
+using detail::checkSize;
+
 const MatrixX& crba(const Model& model, Data& data) {
+  checkKinematics("crba", model, data);
   updateBodyInertias(model, data);
   for (int k = 0; k < model.nv; ++k) {
     data.m_c[k] = data.m_w[k];
@@ -78,6 +83,7 @@ const MatrixX& crba(const Model& model, Data& data) {
 }
 
 const VectorX& computeGravity(const Model& model, Data& data) {
+  checkKinematics("computeGravity", model, data);
   for (int k = 0; k < model.nv; ++k) {
     const Inertia& I = model.inertia[k];
     data.m_c[k] = I.mass;
@@ -98,7 +104,10 @@ const VectorX& computeGravity(const Model& model, Data& data) {
 namespace {
 const VectorX& rneaImpl(const Model& model, Data& data, const Eigen::Ref<const VectorX>& qd,
                         const Eigen::Ref<const VectorX>* qdd, bool with_gravity, VectorX& out,
-                        bool inertias_ready) {
+                        bool inertias_ready, const char* function) {
+  checkKinematics(function, model, data);
+  checkSize(function, "qd", qd, model.nv);
+  if (qdd) checkSize(function, "qdd", *qdd, model.nv);
   if (!inertias_ready) updateBodyInertias(model, data);
   Vector6 a_base = Vector6::Zero();
   if (with_gravity) a_base.head<3>() = -model.gravity;
@@ -130,18 +139,41 @@ const VectorX& rneaImpl(const Model& model, Data& data, const Eigen::Ref<const V
 
 const VectorX& rnea(const Model& model, Data& data, const Eigen::Ref<const VectorX>& qd,
                     const Eigen::Ref<const VectorX>& qdd, bool with_gravity) {
-  return rneaImpl(model, data, qd, &qdd, with_gravity, data.tau, false);
+  return rneaImpl(model, data, qd, &qdd, with_gravity, data.tau, false, "rnea");
 }
 
 const VectorX& coriolis(const Model& model, Data& data, const Eigen::Ref<const VectorX>& qd) {
-  return rneaImpl(model, data, qd, nullptr, false, data.c, false);
+  return rneaImpl(model, data, qd, nullptr, false, data.c, false, "coriolis");
+}
+
+const MatrixX& crba(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q) {
+  forwardKinematics(model, data, q);
+  return crba(model, data);
+}
+
+const VectorX& computeGravity(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q) {
+  forwardKinematics(model, data, q);
+  return computeGravity(model, data);
+}
+
+const VectorX& rnea(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q,
+                    const Eigen::Ref<const VectorX>& qd, const Eigen::Ref<const VectorX>& qdd, bool with_gravity) {
+  forwardKinematics(model, data, q);
+  return rnea(model, data, qd, qdd, with_gravity);
+}
+
+const VectorX& coriolis(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q,
+                        const Eigen::Ref<const VectorX>& qd) {
+  forwardKinematics(model, data, q);
+  return coriolis(model, data, qd);
 }
 
 const MatrixX& computeAll(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q,
                           const Eigen::Ref<const VectorX>& qd) {
+  checkSize("computeAll", "qd", qd, model.nv);
   forwardKinematics(model, data, q);
   crba(model, data);  // also fills the world body inertias that the Coriolis pass reuses
-  rneaImpl(model, data, qd, nullptr, false, data.c, true);
+  rneaImpl(model, data, qd, nullptr, false, data.c, true, "computeAll");
   return data.M;
 }
 

@@ -1,6 +1,11 @@
 #pragma once
 /// \file
 /// Forward kinematics, frame and point Jacobians.
+///
+/// forwardKinematics(q) fills data.oMi and data.S and records q in data.q; every other
+/// function here reads them and checks, in every build type, that the Data was made for
+/// this Model and has been through forwardKinematics, that output sizes are 6 x nv, 3 x nv
+/// or 1 x nv and that link and body indices exist (std::invalid_argument otherwise).
 
 #include "model.hpp"
 
@@ -9,11 +14,12 @@ namespace tauguard::model {
 /// \brief Forward kinematics: world pose of every body frame, data.oMi, and the world-frame
 /// joint motion axes data.S (column k: [p_k x w_k; w_k] for a revolute joint with world axis
 /// w_k through p_k, [w_k; 0] for a prismatic one).
-/// \param q  configuration, size model.nv
+/// \param q  configuration, size model.nv (recorded in data.q)
 /// \return   data.oMi
+/// \throws std::invalid_argument if the Data is of another Model or q has the wrong size
 const std::vector<SE3>& forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q);
 
-/// World pose of a link (after forwardKinematics).
+/// World pose of a link, oX_link (after forwardKinematics).
 SE3 linkPlacement(const Model& model, const Data& data, int link);
 
 /// World position of a point given in a link frame (after forwardKinematics).

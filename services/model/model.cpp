@@ -1,6 +1,17 @@
 #include "model.hpp"
 
+#include <atomic>
+#include <limits>
+#include <stdexcept>
+
+#include "data_checks.hpp"
+
 namespace tauguard::model {
+
+std::uint64_t newModelId() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
 
 int Model::linkIndex(const std::string& link_name) const {
   for (std::size_t k = 0; k < links.size(); ++k)
@@ -44,7 +55,9 @@ double Model::totalMass() const {
 }
 
 Data::Data(const Model& model)
-    : oMi(model.nv),
+    : model_id(model.id),
+      q(VectorX::Constant(model.nv, std::numeric_limits<double>::quiet_NaN())),
+      oMi(model.nv),
       S(Matrix6X::Zero(6, model.nv)),
       M(MatrixX::Zero(model.nv, model.nv)),
       g(VectorX::Zero(model.nv)),
@@ -61,3 +74,32 @@ Data::Data(const Model& model)
       f(model.nv, Vector6::Zero()) {}
 
 }  // namespace tauguard::model
+
+namespace tauguard::model::detail {
+
+void throwOtherModel(const char* function, const Model& model, const Data& data) {
+  throw std::invalid_argument(std::string(function) + ": the Data was made for another Model (Model id " +
+                              std::to_string(data.model_id) + ", nv " + std::to_string(data.q.size()) +
+                              ") than the one given ('" + model.name + "', id " + std::to_string(model.id) +
+                              ", nv " + std::to_string(model.nv) + "): make one Data per Model with Data(model)");
+}
+
+void throwNoKinematics(const char* function, const Model& model) {
+  throw std::invalid_argument(std::string(function) + ": the Data of '" + model.name +
+                              "' holds no kinematics: call forwardKinematics(model, data, q) first, or the "
+                              "overload that takes q");
+}
+
+void throwSize(const char* function, const char* argument, long rows, long cols, long expected_rows,
+               long expected_cols) {
+  auto shape = [](long r, long c) { return c == 1 ? std::to_string(r) : std::to_string(r) + " x " + std::to_string(c); };
+  throw std::invalid_argument(std::string(function) + ": " + argument + " has size " + shape(rows, cols) +
+                              ", the model needs " + shape(expected_rows, expected_cols));
+}
+
+void throwIndex(const char* function, const char* what, long index, long lowest, long end) {
+  throw std::invalid_argument(std::string(function) + ": " + what + " " + std::to_string(index) +
+                              " is out of range [" + std::to_string(lowest) + ", " + std::to_string(end) + ")");
+}
+
+}  // namespace tauguard::model::detail

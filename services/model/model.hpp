@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -77,7 +78,14 @@ struct Link {
   SE3 X_body_link;               ///< pose of the link frame in the body frame
 };
 
+/// A fresh identity for every Model constructed (see Model::id).
+std::uint64_t newModelId();
+
 struct Model {
+  /// Identity of this Model: unique per constructed Model, kept by copies (which hold the same
+  /// numbers). Data remembers it, and every algorithm checks that it is given the Model its
+  /// Data was made for.
+  std::uint64_t id = newModelId();
   std::string name;              ///< robot name from the URDF
   std::string source;            ///< file it was loaded from (for messages)
   int nv = 0;                    ///< number of movable joints = size of q, dq, tau
@@ -112,8 +120,22 @@ struct Model {
 };
 
 /// Every buffer the algorithms write, sized once from the Model.
+///
+/// No hidden preconditions: a Data belongs to the Model it was made from (model_id), and
+/// forwardKinematics records the q it stored poses and axes for (q, kinematics_valid). Every
+/// algorithm checks, in every build type and without allocating, that it was given that Model,
+/// that the algorithms reading oMi and S (crba, computeGravity, rnea, coriolis, the Jacobians,
+/// linkPlacement) run after a forwardKinematics, and that every vector has the Model's size;
+/// a violation throws std::invalid_argument naming the function, the sizes or the reason.
+/// The overloads of crba, computeGravity, rnea and coriolis that take q run forwardKinematics
+/// themselves; those without q compute for data.q, the q of the last forwardKinematics.
 struct Data {
   explicit Data(const Model& model);
+
+  // Identity (checked by every algorithm; written by the constructor and forwardKinematics):
+  std::uint64_t model_id;        ///< Model::id of the Model this Data was sized for
+  bool kinematics_valid = false; ///< forwardKinematics has filled oMi and S (for q)
+  VectorX q;                     ///< nv configuration of the last forwardKinematics (NaN before)
 
   // Forward kinematics (forwardKinematics):
   std::vector<SE3> oMi;          ///< world pose of body frame k, size nv

@@ -1,6 +1,9 @@
 // Identities that relate the independent algorithms (CRBA, RNEA, composite gravity) on every
 // robot, TALOS included (MuJoCo refuses it), and the no-allocation rule of the model update.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <functional>
 
 #include <Eigen/Cholesky>
 
@@ -12,6 +15,8 @@
 
 namespace tauguard {
 namespace {
+
+using ::testing::AllOf;
 
 class DynamicsIdentities : public ::testing::TestWithParam<test::RobotFile> {};
 
@@ -81,6 +86,10 @@ TEST_P(DynamicsIdentities, ModelUpdateAllocatesNothing) {
   model::computeAll(m, data, q, qd);
   model::rnea(m, data, qd, qdd);
   model::computeGravity(m, data);
+  model::crba(m, data, q);
+  model::rnea(m, data, q, qd, qdd);
+  model::coriolis(m, data, q, qd);
+  model::computeGravity(m, data, q);
   model::linkJacobian(m, data, static_cast<int>(m.links.size()) - 1, J);
   model::pointJacobian(m, data, static_cast<int>(m.links.size()) - 1, model::Vector3(0.1, 0.2, 0.3), Jp);
   model::addDirectionalJacobian(m, data, m.nv - 1, model::Vector3(0.1, 0.2, 0.3), model::Vector3::UnitX(), 1.0, row);
@@ -90,6 +99,112 @@ TEST_P(DynamicsIdentities, ModelUpdateAllocatesNothing) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, DynamicsIdentities, ::testing::ValuesIn(test::allRobots()),
                          [](const auto& param_info) { return param_info.param.name; });
+
+// No hidden preconditions (model.hpp, Data): every violation throws, in every build type.
+class DataPreconditions : public ::testing::Test {
+ protected:
+  static std::string what(const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+  const model::Model m = model::loadUrdfFile(test::configRobot("justin19.urdf"));
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(m.nv, 0.3), qd = Eigen::VectorXd::Constant(m.nv, 0.1);
+};
+
+TEST_F(DataPreconditions, DataOfAnotherModelIsRefused) {
+  // Same file loaded twice: two Models, same size; a Data belongs to the one it was made for.
+  const model::Model other = model::loadUrdfFile(test::configRobot("justin19.urdf"));
+  ASSERT_EQ(other.nv, m.nv);
+  model::Data d_other(other);
+  using ::testing::HasSubstr;
+  EXPECT_THAT(what([&] { model::forwardKinematics(m, d_other, q); }), AllOf(HasSubstr("forwardKinematics"), HasSubstr("another Model")));
+  EXPECT_THAT(what([&] { model::computeAll(m, d_other, q, qd); }), HasSubstr("another Model"));
+  model::forwardKinematics(other, d_other, q);  // its own Model is fine
+  EXPECT_THAT(what([&] { model::crba(m, d_other); }), AllOf(HasSubstr("crba"), HasSubstr("another Model")));
+  EXPECT_THAT(what([&] { model::computeGravity(m, d_other); }), HasSubstr("another Model"));
+  EXPECT_THAT(what([&] { model::rnea(m, d_other, qd, qd); }), HasSubstr("another Model"));
+  EXPECT_THAT(what([&] { model::coriolis(m, d_other, qd); }), HasSubstr("another Model"));
+  EXPECT_THAT(what([&] { model::linkPlacement(m, d_other, 0); }), HasSubstr("another Model"));
+  // A copy of a Model is the same Model (same numbers): its Data is accepted.
+  const model::Model copy = other;
+  EXPECT_NO_THROW(model::crba(copy, d_other));
+}
+
+TEST_F(DataPreconditions, DataWithoutKinematicsIsRefused) {
+  model::Data d(m);
+  using ::testing::HasSubstr;
+  const auto no_kinematics = AllOf(HasSubstr("forwardKinematics"), HasSubstr("holds no kinematics"));
+  EXPECT_THAT(what([&] { model::crba(m, d); }), AllOf(HasSubstr("crba:"), no_kinematics));
+  EXPECT_THAT(what([&] { model::computeGravity(m, d); }), AllOf(HasSubstr("computeGravity:"), no_kinematics));
+  EXPECT_THAT(what([&] { model::rnea(m, d, qd, qd); }), AllOf(HasSubstr("rnea:"), no_kinematics));
+  EXPECT_THAT(what([&] { model::coriolis(m, d, qd); }), AllOf(HasSubstr("coriolis:"), no_kinematics));
+  EXPECT_THAT(what([&] { model::linkPlacement(m, d, 0); }), no_kinematics);
+  EXPECT_THAT(what([&] { model::pointPosition(m, d, 0, model::Vector3::Zero()); }), no_kinematics);
+  model::Matrix6X J(6, m.nv);
+  model::Matrix3X Jp(3, m.nv);
+  Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(m.nv);
+  EXPECT_THAT(what([&] { model::linkJacobian(m, d, 0, J); }), no_kinematics);
+  EXPECT_THAT(what([&] { model::pointJacobian(m, d, 0, model::Vector3::Zero(), Jp); }), no_kinematics);
+  EXPECT_THAT(what([&] { model::pointJacobianWorld(m, d, m.nv - 1, model::Vector3::Zero(), Jp); }), no_kinematics);
+  EXPECT_THAT(what([&] { model::addDirectionalJacobian(m, d, m.nv - 1, model::Vector3::Zero(), model::Vector3::UnitX(), 1.0, row); }),
+              no_kinematics);
+  EXPECT_TRUE(d.q.hasNaN());  // no q recorded yet
+}
+
+TEST_F(DataPreconditions, OverloadsWithQComputeForThatQ) {
+  // The q-taking overloads need no earlier forwardKinematics and give what forwardKinematics
+  // followed by the q-less overload gives; the q-less ones compute for data.q.
+  model::Data d(m), ref(m);
+  model::forwardKinematics(m, ref, q);
+  const Eigen::MatrixXd M = model::crba(m, ref);
+  const Eigen::VectorXd g = model::computeGravity(m, ref);
+  const Eigen::VectorXd c = model::coriolis(m, ref, qd);
+  const Eigen::VectorXd tau = model::rnea(m, ref, qd, qd);
+  EXPECT_EQ(model::crba(m, d, q), M);
+  EXPECT_EQ(d.q, q);
+  model::Data d2(m), d3(m), d4(m);
+  EXPECT_EQ(model::computeGravity(m, d2, q), g);
+  EXPECT_EQ(model::coriolis(m, d3, q, qd), c);
+  EXPECT_EQ(model::rnea(m, d4, q, qd, qd), tau);
+  // Another q gives another M: the overload with q did not reuse the stored kinematics.
+  EXPECT_NE(model::crba(m, d, Eigen::VectorXd::Constant(m.nv, -0.4)), M);
+}
+
+TEST_F(DataPreconditions, WrongSizesNameTheSizes) {
+  model::Data d(m);
+  using ::testing::HasSubstr;
+  const Eigen::VectorXd short_q = Eigen::VectorXd::Zero(m.nv - 1);
+  const std::string nv = std::to_string(m.nv), nv1 = std::to_string(m.nv - 1);
+  EXPECT_THAT(what([&] { model::forwardKinematics(m, d, short_q); }),
+              AllOf(HasSubstr("forwardKinematics: q has size " + nv1 + ", the model needs " + nv)));
+  EXPECT_FALSE(d.kinematics_valid);
+  EXPECT_THAT(what([&] { model::computeAll(m, d, q, short_q); }), HasSubstr("computeAll: qd has size " + nv1));
+  EXPECT_THAT(what([&] { model::crba(m, d, short_q); }), HasSubstr("q has size " + nv1));
+  model::forwardKinematics(m, d, q);
+  EXPECT_THAT(what([&] { model::rnea(m, d, qd, short_q); }), HasSubstr("rnea: qdd has size " + nv1 + ", the model needs " + nv));
+  EXPECT_THAT(what([&] { model::rnea(m, d, short_q, qd); }), HasSubstr("rnea: qd has size " + nv1));
+  EXPECT_THAT(what([&] { model::coriolis(m, d, short_q); }), HasSubstr("coriolis: qd has size " + nv1));
+  model::Matrix6X J(6, m.nv + 1);
+  model::Matrix3X Jp(3, m.nv - 1);
+  Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(m.nv + 2);
+  EXPECT_THAT(what([&] { model::linkJacobian(m, d, 0, J); }), HasSubstr("J has size 6 x " + std::to_string(m.nv + 1) + ", the model needs 6 x " + nv));
+  EXPECT_THAT(what([&] { model::pointJacobian(m, d, 0, model::Vector3::Zero(), Jp); }), HasSubstr("J has size 3 x " + nv1));
+  EXPECT_THAT(what([&] { model::addDirectionalJacobian(m, d, 0, model::Vector3::Zero(), model::Vector3::UnitX(), 1.0, row); }),
+              HasSubstr("J_row has size"));
+  // Indices out of range.
+  model::Matrix6X J_ok(6, m.nv);
+  model::Matrix3X Jp_ok(3, m.nv);
+  const std::string nlinks = std::to_string(m.links.size());
+  EXPECT_THAT(what([&] { model::linkPlacement(m, d, static_cast<int>(m.links.size())); }),
+              HasSubstr("link " + nlinks + " is out of range [0, " + nlinks + ")"));
+  EXPECT_THAT(what([&] { model::linkJacobian(m, d, -1, J_ok); }), HasSubstr("link -1 is out of range"));
+  EXPECT_THAT(what([&] { model::pointJacobianWorld(m, d, m.nv, model::Vector3::Zero(), Jp_ok); }),
+              HasSubstr("body " + nv + " is out of range [-1, " + nv + ")"));
+}
 
 TEST(AllocationCounter, SeesEigenAllocations) {
   // The counter must be able to fail: a dynamic Eigen temporary is counted.
