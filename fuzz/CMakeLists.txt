@@ -45,7 +45,7 @@ function(tauguard_fuzz_library name)
 endfunction()
 
 tauguard_fuzz_library(fz_model
-  SOURCES services/model/model.cpp services/model/urdf_loader.cpp services/model/kinematics.cpp services/model/dynamics.cpp
+  SOURCES services/model/model.cpp services/model/urdf_loader.cpp services/model/urdf_numbers.cpp services/model/kinematics.cpp services/model/dynamics.cpp
   LIBS Eigen3::Eigen ${urdfdom_LIBRARIES} tinyxml2::tinyxml2)
 target_include_directories(fz_model PRIVATE ${urdfdom_INCLUDE_DIRS})
 

@@ -1,6 +1,7 @@
 add_library(tauguard_model
   model.cpp
   urdf_loader.cpp
+  urdf_numbers.cpp
   kinematics.cpp
   dynamics.cpp)
 add_library(tauguard::model ALIAS tauguard_model)

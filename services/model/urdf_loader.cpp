@@ -13,6 +13,8 @@
 #include <mutex>
 #include <sstream>
 
+#include "urdf_numbers.hpp"
+
 namespace tauguard::model {
 namespace {
 
@@ -28,11 +30,11 @@ class CapturingHandler : public console_bridge::OutputHandler {
 
 std::mutex g_console_mutex;
 
-SE3 toSE3(const urdf::Pose& pose) {
+/// Pose of a URDF <origin xyz rpy>.
+SE3 toSE3(const Vector3& xyz, const Vector3& rpy) {
   SE3 X;
-  const Eigen::Quaterniond quat(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
-  X.R = quat.normalized().toRotationMatrix();
-  X.p = Vector3(pose.position.x, pose.position.y, pose.position.z);
+  X.R = rotationFromRpy(rpy);
+  X.p = xyz;
   return X;
 }
 
@@ -63,6 +65,7 @@ struct XmlIndex {
   std::map<std::string, int> joint_order;  // joint name -> position in the file
   std::map<std::string, int> joint_line;
   std::map<std::string, int> link_line;
+  UrdfNumbers numbers;                     // every number tauguard uses, read strictly
 };
 
 class Builder {
@@ -103,10 +106,11 @@ class Builder {
   }
 
   void addLinkInertia(const urdf::Link& link, int body, const SE3& X_body_link) {
-    if (!link.inertial) return;
-    const auto& in = *link.inertial;
-    if (!(in.mass >= 0.0) || !std::isfinite(in.mass))
-      fail(linkElement(link.name) + " <inertial><mass>", "mass must be finite and >= 0, got " + std::to_string(in.mass));
+    const auto it = xml_.numbers.inertial.find(link.name);
+    if (it == xml_.numbers.inertial.end()) return;  // no <inertial>: massless link
+    if (!link.inertial)
+      fail(linkElement(link.name) + " <inertial>", "urdfdom dropped this <inertial> although its numbers read well");
+    const InertialNumbers& in = it->second;
     Matrix3 I;
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
     if (!I.allFinite()) fail(linkElement(link.name) + " <inertial><inertia>", "inertia has non-finite entries");
@@ -120,7 +124,7 @@ class Builder {
       model_.warnings.push_back(linkElement(link.name) + ": principal moments violate the triangle inequality A + B >= C (" +
                                 std::to_string(lambda[0]) + ", " + std::to_string(lambda[1]) + ", " + std::to_string(lambda[2]) +
                                 "); used as given");
-    const SE3 X_link_inertial = toSE3(in.origin);
+    const SE3 X_link_inertial = toSE3(in.xyz, in.rpy);
     const SE3 X_body_inertial = X_body_link * X_link_inertial;
     const Matrix3 I_body = X_body_inertial.R * I * X_body_inertial.R.transpose();
     (body < 0 ? base_sum_ : sums_[body]).add(in.mass, X_body_inertial.p, I_body);
@@ -137,7 +141,10 @@ class Builder {
     for (const auto& joint : children) {
       auto child = urdf_.getLink(joint->child_link_name);
       if (!child) fail(jointElement(joint->name), "child link '" + joint->child_link_name + "' does not exist");
-      const SE3 X_body_joint = X_body_link * toSE3(joint->parent_to_joint_origin_transform);
+      const auto numbers = xml_.numbers.joints.find(joint->name);
+      if (numbers == xml_.numbers.joints.end()) fail(jointElement(joint->name), "not found in the XML");
+      const JointNumbers& jn = numbers->second;
+      const SE3 X_body_joint = X_body_link * toSE3(jn.xyz, jn.rpy);
       switch (joint->type) {
         case urdf::Joint::FIXED:
           visit(child, body, X_body_joint);
@@ -153,25 +160,19 @@ class Builder {
           info.type = joint->type == urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
           info.continuous = joint->type == urdf::Joint::CONTINUOUS;
           const double inf = std::numeric_limits<double>::infinity();
-          info.lower = info.continuous ? -inf : (joint->limits ? joint->limits->lower : -inf);
-          info.upper = info.continuous ? inf : (joint->limits ? joint->limits->upper : inf);
-          if (joint->limits) {
-            info.velocity_limit = joint->limits->velocity;
-            info.effort_limit = joint->limits->effort;
+          info.lower = info.continuous ? -inf : (jn.has_limit ? jn.lower : -inf);
+          info.upper = info.continuous ? inf : (jn.has_limit ? jn.upper : inf);
+          if (jn.has_limit) {
+            info.velocity_limit = jn.velocity;
+            info.effort_limit = jn.effort;
           }
           if (!info.continuous && info.lower > info.upper)
             fail(jointElement(joint->name) + " <limit>", "lower limit " + std::to_string(info.lower) +
                                                           " is above upper limit " + std::to_string(info.upper));
-          if (info.effort_limit < 0.0 || info.velocity_limit < 0.0)
-            fail(jointElement(joint->name) + " <limit>", "effort and velocity limits must be >= 0");
-          if (joint->dynamics) {
-            info.damping = joint->dynamics->damping;
-            info.friction = joint->dynamics->friction;
-          }
-          if (joint->mimic) info.mimic = joint->mimic->joint_name;
-          Vector3 axis(joint->axis.x, joint->axis.y, joint->axis.z);
-          if (!(axis.norm() > 1e-12) || !axis.allFinite())
-            fail(jointElement(joint->name) + " <axis>", "axis must be a non-zero finite vector");
+          info.damping = jn.damping;
+          info.friction = jn.friction;
+          if (jn.has_mimic) info.mimic = jn.mimic_joint;
+          const Vector3 axis = jn.axis;  // finite and non-zero (urdf_numbers.cpp)
           model_.joints.push_back(info);
           model_.parent.push_back(body);
           model_.X_parent_joint.push_back(X_body_joint);
@@ -235,7 +236,32 @@ XmlIndex indexXml(const std::string& xml, const std::string& source) {
   }
   for (const auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link"))
     if (const char* name = e->Attribute("name")) index.link_line[name] = e->GetLineNum();
+  index.numbers = readUrdfNumbers(*robot, source);
   return index;
+}
+
+/// The element an urdfdom message is about: urdfdom names joints and links in [brackets] or
+/// 'quotes' but gives no line. A named joint is preferred (in "parent link [a] of joint [j]
+/// not found" the joint is what is wrong), then a named link. Returns "<line>: <element>" or
+/// "" when the message names neither.
+std::string locateUrdfdomMessage(const std::string& message, const XmlIndex& index) {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < message.size(); ++i) {
+    const char open = message[i];
+    if (open != '[' && open != '\'') continue;
+    const char close = open == '[' ? ']' : '\'';
+    const std::size_t end = message.find(close, i + 1);
+    if (end == std::string::npos) break;
+    names.push_back(message.substr(i + 1, end - i - 1));
+    i = end;
+  }
+  for (const auto& n : names)
+    if (auto it = index.joint_line.find(n); it != index.joint_line.end())
+      return std::to_string(it->second) + ": <joint name=\"" + n + "\">";
+  for (const auto& n : names)
+    if (auto it = index.link_line.find(n); it != index.link_line.end())
+      return std::to_string(it->second) + ": <link name=\"" + n + "\">";
+  return "";
 }
 
 }  // namespace
@@ -253,9 +279,14 @@ Model loadUrdfString(const std::string& xml, const std::string& source_name) {
     messages = std::move(handler.messages);
   }
   if (!urdf) {
-    std::string reason = "not a valid URDF";
-    for (const auto& m : messages) reason += "; " + m;
-    throw ModelError(source_name + ": " + reason);
+    // Located at the first message that names a joint or a link; every message is kept.
+    std::string where, reasons;
+    for (const auto& m : messages) {
+      if (where.empty()) where = locateUrdfdomMessage(m, index);
+      reasons += "; " + m;
+    }
+    throw ModelError(source_name + (where.empty() ? std::string(": ") : ":" + where + ": ") + "not a valid URDF (urdfdom)" +
+                     (reasons.empty() ? std::string() : ": " + reasons.substr(2)));
   }
   return Builder(*urdf, index, source_name).build();
 }
