@@ -82,9 +82,11 @@ struct Link {
 std::uint64_t newModelId();
 
 struct Model {
-  /// Identity of this Model: unique per constructed Model, kept by copies (which hold the same
-  /// numbers). Data remembers it, and every algorithm checks that it is given the Model its
-  /// Data was made for.
+  /// Identity of this Model's numbers. Data remembers it, and every algorithm checks that it
+  /// is given the Model its Data was made for. loadUrdf* sets it from the URDF text (a 64-bit
+  /// fingerprint with the top bit set), so the same file loaded twice is the same Model (the
+  /// loader is deterministic): a controller's Data may be read with another copy of the robot
+  /// loaded from the same file. Any other Model gets a fresh number (newModelId); copies keep it.
   std::uint64_t id = newModelId();
   std::string name;              ///< robot name from the URDF
   std::string source;            ///< file it was loaded from (for messages)

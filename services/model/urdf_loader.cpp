@@ -264,6 +264,17 @@ std::string locateUrdfdomMessage(const std::string& message, const XmlIndex& ind
   return "";
 }
 
+/// Model::id of a Model loaded from \p xml: FNV-1a 64 of the text, top bit set (the ids of
+/// newModelId count up from 1 and never reach it).
+std::uint64_t urdfTextId(const std::string& xml) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const char c : xml) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h | (1ull << 63);
+}
+
 }  // namespace
 
 Model loadUrdfString(const std::string& xml, const std::string& source_name) {
@@ -288,7 +299,9 @@ Model loadUrdfString(const std::string& xml, const std::string& source_name) {
     throw ModelError(source_name + (where.empty() ? std::string(": ") : ":" + where + ": ") + "not a valid URDF (urdfdom)" +
                      (reasons.empty() ? std::string() : ": " + reasons.substr(2)));
   }
-  return Builder(*urdf, index, source_name).build();
+  Model model = Builder(*urdf, index, source_name).build();
+  model.id = urdfTextId(xml);
+  return model;
 }
 
 Model loadUrdfFile(const std::string& path) {

@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <functional>
+#include <sstream>
 
 #include <Eigen/Cholesky>
 
@@ -115,10 +117,22 @@ class DataPreconditions : public ::testing::Test {
   const Eigen::VectorXd q = Eigen::VectorXd::Constant(m.nv, 0.3), qd = Eigen::VectorXd::Constant(m.nv, 0.1);
 };
 
+/// justin19 with one mass changed: another Model of the same size.
+model::Model heavierJustin() {
+  std::ifstream in(test::configRobot("justin19.urdf"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const std::size_t at = xml.find("<mass value=\"") + 13;
+  xml.insert(at, "1");  // one more leading digit
+  return model::loadUrdfString(xml, "heavier_justin19.urdf");
+}
+
 TEST_F(DataPreconditions, DataOfAnotherModelIsRefused) {
-  // Same file loaded twice: two Models, same size; a Data belongs to the one it was made for.
-  const model::Model other = model::loadUrdfFile(test::configRobot("justin19.urdf"));
+  // Same size, other numbers: a Data belongs to the Model it was made for.
+  const model::Model other = heavierJustin();
   ASSERT_EQ(other.nv, m.nv);
+  ASSERT_GT(other.totalMass(), m.totalMass());
   model::Data d_other(other);
   using ::testing::HasSubstr;
   EXPECT_THAT(what([&] { model::forwardKinematics(m, d_other, q); }), AllOf(HasSubstr("forwardKinematics"), HasSubstr("another Model")));
@@ -132,6 +146,19 @@ TEST_F(DataPreconditions, DataOfAnotherModelIsRefused) {
   // A copy of a Model is the same Model (same numbers): its Data is accepted.
   const model::Model copy = other;
   EXPECT_NO_THROW(model::crba(copy, d_other));
+  // A Model built by hand has an identity of its own, too.
+  model::Model by_hand;
+  EXPECT_NE(by_hand.id, model::Model().id);
+  EXPECT_THAT(what([&] { model::forwardKinematics(by_hand, d_other, Eigen::VectorXd()); }), HasSubstr("another Model"));
+}
+
+TEST_F(DataPreconditions, TheSameFileLoadedTwiceIsTheSameModel) {
+  // The experiments read the controller's Data with their own copy of the robot.
+  const model::Model again = model::loadUrdfFile(test::configRobot("justin19.urdf"));
+  EXPECT_EQ(again.id, m.id);
+  model::Data d(m);
+  model::forwardKinematics(again, d, q);
+  EXPECT_EQ(model::crba(m, d), model::crba(again, d));
 }
 
 TEST_F(DataPreconditions, DataWithoutKinematicsIsRefused) {
