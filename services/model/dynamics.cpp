@@ -6,17 +6,17 @@
 namespace tauguard::model {
 namespace {
 
-/// World-frame body inertia from the body-frame one: mass, first moment h = m c and the
-/// rotational inertia about the world origin I_O = R I_com R^T + m (|c|^2 1 - c c^T).
-void bodyInertiaWorld(const Inertia& I, const SE3& oMk, double& m, Vector3& h, Matrix3& I_O) {
-  const Vector3 c = oMk.act(I.com);
+/// Body inertia in the world frame from the body-frame one: mass, first moment h = m c and
+/// the rotational inertia about the world origin O, I_O = R I_com R^T + m (|c|^2 1 - c c^T).
+void bodyInertiaWorld(const Inertia& I, const SE3& oMk, double& m, Vector3& h_world, Matrix3& I_O) {
+  const Vector3 com_world = oMk.act(I.com);
   m = I.mass;
-  h = I.mass * c;
+  h_world = I.mass * com_world;
   I_O.noalias() = oMk.R * I.I_com * oMk.R.transpose();
-  I_O += I.mass * (c.squaredNorm() * Matrix3::Identity() - c * c.transpose());
+  I_O += I.mass * (com_world.squaredNorm() * Matrix3::Identity() - com_world * com_world.transpose());
 }
 
-/// Spatial inertia (m, h, I_O) times a motion [v_O; w]: [m v - h x w; h x v + I_O w].
+/// Spatial inertia (m, h, I_O) times a motion [v_O; w] (both world frame): [m v - h x w; h x v + I_O w].
 inline Vector6 inertiaTimesMotion(double m, const Vector3& h, const Matrix3& I_O, const Vector6& mv) {
   Vector6 f;
   const auto v = mv.head<3>();
@@ -44,7 +44,7 @@ inline Vector6 crossForce(const Vector6& a, const Vector6& f) {
 
 void updateBodyInertias(const Model& model, Data& data) {
   for (int k = 0; k < model.nv; ++k)
-    bodyInertiaWorld(model.inertia[k], data.oMi[k], data.m_w[k], data.h_w[k], data.I_w[k]);
+    bodyInertiaWorld(model.inertia[k], data.oMi[k], data.m_body[k], data.h_world[k], data.I_world[k]);
 }
 
 }  // namespace
@@ -56,9 +56,9 @@ const MatrixX& crba(const Model& model, Data& data) {
   checkKinematics("crba", model, data);
   updateBodyInertias(model, data);
   for (int k = 0; k < model.nv; ++k) {
-    data.m_c[k] = data.m_w[k];
-    data.h_c[k] = data.h_w[k];
-    data.I_c[k] = data.I_w[k];
+    data.m_c[k] = data.m_body[k];
+    data.h_c[k] = data.h_world[k];
+    data.I_c[k] = data.I_world[k];
   }
   data.M.setZero();
   const Vector3 a0 = -model.gravity;
@@ -111,7 +111,7 @@ const VectorX& rneaImpl(const Model& model, Data& data, const Eigen::Ref<const V
   if (!inertias_ready) updateBodyInertias(model, data);
   Vector6 a_base = Vector6::Zero();
   if (with_gravity) a_base.head<3>() = -model.gravity;
-  // Forward pass: velocities and accelerations of every body, world frame at the origin.
+  // Forward pass: velocities and accelerations of every body, world frame, at O.
   for (int k = 0; k < model.nv; ++k) {
     const int p = model.parent[k];
     const Vector6 vJ = data.S.col(k) * qd[k];
@@ -124,8 +124,8 @@ const VectorX& rneaImpl(const Model& model, Data& data, const Eigen::Ref<const V
     }
     if (qdd) data.a[k] += data.S.col(k) * (*qdd)[k];
     data.a[k] += crossMotion(data.v[k], vJ);  // S-dot qd = v x (S qd)
-    const Vector6 Iv = inertiaTimesMotion(data.m_w[k], data.h_w[k], data.I_w[k], data.v[k]);
-    data.f[k] = inertiaTimesMotion(data.m_w[k], data.h_w[k], data.I_w[k], data.a[k]) + crossForce(data.v[k], Iv);
+    const Vector6 Iv = inertiaTimesMotion(data.m_body[k], data.h_world[k], data.I_world[k], data.v[k]);
+    data.f[k] = inertiaTimesMotion(data.m_body[k], data.h_world[k], data.I_world[k], data.a[k]) + crossForce(data.v[k], Iv);
   }
   // Backward pass: joint torques, forces handed to the parents.
   for (int k = model.nv - 1; k >= 0; --k) {

@@ -12,7 +12,7 @@
 namespace tauguard::model {
 
 /// \brief Joint-space inertia M(q) by the composite-rigid-body algorithm [Featherstone 2008,
-/// ch. 6], in world coordinates; also fills the gravity torques data.g from the composite
+/// ch. 6], in the world frame; also fills the gravity torques data.g from the composite
 /// masses at no extra cost. Computes for data.q, the q of the last forwardKinematics.
 ///   (1) composite inertia of subtree k: Ic_k = I_k + sum over children c of Ic_c
 ///   (2) M(j, k) = S_j^T Ic_k S_k for j = k or an ancestor of k
@@ -31,7 +31,7 @@ const VectorX& computeGravity(const Model& model, Data& data);
 /// Same, at \p q (size nv).
 const VectorX& computeGravity(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q);
 
-/// \brief Inverse dynamics by the recursive Newton-Euler algorithm in world coordinates:
+/// \brief Inverse dynamics by the recursive Newton-Euler algorithm in the world frame:
 /// tau = M qdd + c + (with_gravity ? g : 0), for data.q (after forwardKinematics).
 /// \param qd, qdd  size nv
 /// \return data.tau

@@ -15,25 +15,25 @@ const std::vector<SE3>& forwardKinematics(const Model& model, Data& data, const 
   checkSize("forwardKinematics", "q", q, model.nv);
   for (int k = 0; k < model.nv; ++k) {
     const int p = model.parent[k];
-    const SE3& X_pj = model.X_parent_joint[k];
+    const SE3& X_parent_joint = model.X_parent_joint[k];
     SE3& oMk = data.oMi[k];
     if (p < 0) {
-      oMk = X_pj;
+      oMk = X_parent_joint;
     } else {
       const SE3& oMp = data.oMi[p];
-      oMk.R.noalias() = oMp.R * X_pj.R;
-      oMk.p.noalias() = oMp.R * X_pj.p;
+      oMk.R.noalias() = oMp.R * X_parent_joint.R;
+      oMk.p.noalias() = oMp.R * X_parent_joint.p;
       oMk.p += oMp.p;
     }
-    const Vector3 w = oMk.R * model.axis[k];  // world axis (invariant under the joint's own motion)
+    const Vector3 axis_world = oMk.R * model.axis[k];  // invariant under the joint's own motion
     if (model.joints[k].type == JointType::Revolute) {
       const Matrix3 R_q = Eigen::AngleAxisd(q[k], model.axis[k]).toRotationMatrix();
       oMk.R = oMk.R * R_q;
-      data.S.col(k).head<3>() = oMk.p.cross(w);
-      data.S.col(k).tail<3>() = w;
+      data.S.col(k).head<3>() = oMk.p.cross(axis_world);
+      data.S.col(k).tail<3>() = axis_world;
     } else {
-      oMk.p += w * q[k];
-      data.S.col(k).head<3>() = w;
+      oMk.p += axis_world * q[k];
+      data.S.col(k).head<3>() = axis_world;
       data.S.col(k).tail<3>().setZero();
     }
   }
@@ -58,9 +58,9 @@ void linkJacobian(const Model& model, const Data& data, int link, Eigen::Ref<Mat
   checkIndex("linkJacobian", "link", link, 0, static_cast<long>(model.links.size()));
   checkShape("linkJacobian", "J", J, 6, model.nv);
   J.setZero();
-  const Vector3 p = linkPlacement(model, data, link).p;
+  const Vector3 p_world = linkPlacement(model, data, link).p;
   for (int k = model.links[link].body; k >= 0; k = model.parent[k]) {
-    J.col(k).head<3>() = data.S.col(k).head<3>() + data.S.col(k).tail<3>().cross(p);
+    J.col(k).head<3>() = data.S.col(k).head<3>() + data.S.col(k).tail<3>().cross(p_world);
     J.col(k).tail<3>() = data.S.col(k).tail<3>();
   }
 }
@@ -89,7 +89,7 @@ void addDirectionalJacobian(const Model& model, const Data& data, int body, cons
   checkSize("addDirectionalJacobian", "J_row", J_row, model.nv);
   checkIndex("addDirectionalJacobian", "body", body, -1, model.nv);
   checkIndex("addDirectionalJacobian", "first_body", first_body, -1, model.nv);
-  // e^T (v_O + w x p) = e.v_O + w.(p x e)
+  // e^T (v_O + w x p) = e.v_O + w.(p x e), all world frame
   const Vector3 se = sign * e;
   const Vector3 pxe = p_world.cross(se);
   for (int k = body; k >= 0 && k != first_body; k = model.parent[k])

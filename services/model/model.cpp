@@ -66,9 +66,9 @@ Data::Data(const Model& model)
       m_c(model.nv, 0.0),
       h_c(model.nv, Vector3::Zero()),
       I_c(model.nv, Matrix3::Zero()),
-      m_w(model.nv, 0.0),
-      h_w(model.nv, Vector3::Zero()),
-      I_w(model.nv, Matrix3::Zero()),
+      m_body(model.nv, 0.0),
+      h_world(model.nv, Vector3::Zero()),
+      I_world(model.nv, Matrix3::Zero()),
       v(model.nv, Vector6::Zero()),
       a(model.nv, Vector6::Zero()),
       f(model.nv, Vector6::Zero()) {}

@@ -13,11 +13,19 @@
 ///  - Joint order (= order of q, dq, tau, rows/cols of M) is depth-first over the URDF
 ///    tree, children in the order their <joint> elements appear in the file. A parent
 ///    always comes before its children: parent[k] < k.
-///  - Spatial vectors are ordered [linear; angular]. World-frame spatial motion vectors
-///    give the linear velocity of the point at the world origin; frame Jacobians give the
-///    linear velocity of the frame's origin, in world coordinates (Pinocchio's
+///  - Spatial vectors are ordered [linear; angular]. Spatial motion vectors in the world
+///    frame give the linear velocity of the point at the world origin O; frame Jacobians give
+///    the linear velocity of the frame's origin, in the world frame (Pinocchio's
 ///    LOCAL_WORLD_ALIGNED).
-///  - Poses: X_A_B is the pose of frame B in frame A (R_A_B, p_A_B); oX_... world frame.
+///  - Frame notation (one for all of tauguard; docs/model.md):
+///      X_A_B      pose of frame B in frame A (rotation R_A_B, position p_A_B): x_A = X_A_B.act(x_B)
+///      oM<B>      pose of frame B in the world frame o (Pinocchio's oMi): oMi, oMk, oMv
+///      <q>_<F>    any other quantity names the frame F of its coordinates last:
+///                 p_world, p_link, axis_world, h_world; F = world, body, link, volume, ...
+///      comments   "world frame" / "body frame" / "link frame" (not "in world", "world
+///                 coordinates", _W or ^W); "about O" = about the world origin.
+///    A member whose frame is fixed for all its entries gives it in its comment instead
+///    (Data::oMi, Inertia::com: "body frame").
 ///  - Mimic joints are modelled as independent joints (as MuJoCo's URDF import does);
 ///    the tag is recorded in JointInfo::mimic for whoever wants to couple them.
 
@@ -141,7 +149,7 @@ struct Data {
 
   // Forward kinematics (forwardKinematics):
   std::vector<SE3> oMi;          ///< world pose of body frame k, size nv
-  Matrix6X S;                    ///< 6 x nv world-frame joint motion axes (the joint Jacobian at the world origin)
+  Matrix6X S;                    ///< 6 x nv joint motion axes, world frame (the joint Jacobian at the world origin O)
 
   // Dynamics:
   MatrixX M;                     ///< nv x nv joint-space inertia (crba), full symmetric
@@ -149,14 +157,14 @@ struct Data {
   VectorX c;                     ///< nv Coriolis and centrifugal torques c(q, dq) (coriolis)
   VectorX tau;                   ///< nv result of rnea
 
-  // Workspace (world frame, at the world origin):
+  // Workspace (world frame, about the world origin O):
   std::vector<double> m_c;                        ///< composite mass of subtree k
-  std::vector<Vector3> h_c;                       ///< composite first moment m*com of subtree k
-  std::vector<Matrix3> I_c;                       ///< composite rotational inertia about the world origin
-  std::vector<double> m_w;                        ///< body mass
-  std::vector<Vector3> h_w;                       ///< body first moment
-  std::vector<Matrix3> I_w;                       ///< body rotational inertia about the world origin
-  std::vector<Vector6> v, a, f;                   ///< spatial velocity, acceleration, force per body
+  std::vector<Vector3> h_c;                       ///< composite first moment m*com of subtree k, world frame
+  std::vector<Matrix3> I_c;                       ///< composite rotational inertia about O, world frame
+  std::vector<double> m_body;                     ///< body mass
+  std::vector<Vector3> h_world;                   ///< body first moment m*com, world frame
+  std::vector<Matrix3> I_world;                   ///< body rotational inertia about O, world frame
+  std::vector<Vector6> v, a, f;                   ///< spatial velocity, acceleration, force per body, world frame
 };
 
 }  // namespace tauguard::model

@@ -64,7 +64,7 @@ TEST_P(DynamicsIdentities, PowerBalanceHolds) {
     auto energy = [&](model::Data& d, const Eigen::VectorXd& qq, const Eigen::VectorXd& vv) {
       model::computeAll(m, d, qq, vv);
       double U = 0;
-      for (int k = 0; k < m.nv; ++k) U -= d.m_w[k] * m.gravity.dot(d.h_w[k] / std::max(d.m_w[k], 1e-300));
+      for (int k = 0; k < m.nv; ++k) U -= d.m_body[k] * m.gravity.dot(d.h_world[k] / std::max(d.m_body[k], 1e-300));
       return 0.5 * vv.dot(d.M * vv) + U;
     };
     const double Ep = energy(dp, q + h * qd, qd + h * qdd);

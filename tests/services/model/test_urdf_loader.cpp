@@ -333,7 +333,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "attribute 'scale'", "decimal separator"},
         BadNumber{"MeshScaleZero", "scale=\"0.001 0.001 0.001\"", "scale=\"0.001 0 0.001\"", "<collision> #3<geometry><mesh>",
                   "attribute 'scale'", "flattens"}),
-    [](const auto& info) { return info.param.name; });
+    [](const auto& param_info) { return param_info.param.name; });
 
 TEST(UrdfStrictNumbers, UrdfdomMissingParentLinkNamesTheJointLine) {
   std::string xml = kStrict;
