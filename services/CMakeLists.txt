@@ -1,5 +1,6 @@
 # The ground floor: imports nothing above it.
 add_subdirectory(common)
+add_subdirectory(config)
 add_subdirectory(model)
 add_subdirectory(mujoco)
 add_subdirectory(latency)
