@@ -15,8 +15,8 @@ add_library(tauguard::collision ALIAS tauguard_collision)
 target_include_directories(tauguard_collision PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_collision PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard_collision
-  PUBLIC tauguard::collision_geometry tauguard::model Eigen3::Eigen fcl
-  PRIVATE yaml-cpp tinyxml2::tinyxml2)
+  PUBLIC tauguard::collision_geometry tauguard::model tauguard::config Eigen3::Eigen fcl
+  PRIVATE tinyxml2::tinyxml2)
 target_compile_definitions(tauguard_collision PRIVATE TAUGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The process: the library behind DDS.

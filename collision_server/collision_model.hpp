@@ -17,21 +17,15 @@
 /// Model/Data: CollisionModel is constant after loading; the query's buffers live in
 /// CollisionData (distance_query.hpp).
 
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "collision_server/geometry/volume.hpp"
+#include "services/config/config_reader.hpp"
 #include "services/model/model.hpp"
 
 namespace tauguard::collision {
-
-/// A bad collision description: what() names the file, the field and the reason.
-class CollisionModelError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// Upper bound on the number of reported pairs (preallocated; = the IDL's contact-pair bound).
 constexpr int kMaxReportedPairs = 64;
@@ -70,7 +64,11 @@ struct CollisionModel {
 };
 
 /// \brief Reads a YAML collision model for \p model (volumes, disable_collisions, optional srdf,
-/// reporting options) and builds the pair list. \throws CollisionModelError (file, field, reason).
+/// reporting options) and builds the pair list. Strict (services/config/config_reader.hpp):
+/// unknown keys (in every mapping, e.g. `orgin:` in a volume or `disable_colisions:` at the top),
+/// duplicate keys and keys a volume type does not take are errors. `robot:` may be present (it
+/// must then be a string); the URDF used is \p model.
+/// \throws tauguard::ConfigError (file, line, field, reason); STL and SRDF errors too.
 CollisionModel loadCollisionYaml(const model::Model& model, const std::string& yaml_path);
 
 /// \brief Collision model from the URDF's <collision> elements (sphere, box, cylinder, capsule,
@@ -78,6 +76,7 @@ CollisionModel loadCollisionYaml(const model::Model& model, const std::string& y
 CollisionModel collisionModelFromUrdf(const model::Model& model, const std::string& urdf_path);
 
 /// Adds the <disable_collisions> of an SRDF file (unknown links are an error).
+/// \throws tauguard::ConfigError (file, line of the element, element, reason)
 void readSrdfDisabled(const model::Model& model, const std::string& srdf_path, CollisionModel& cm);
 
 /// Resolves bodies and placements, builds FCL geometry and the pair list (after volumes and
@@ -93,10 +92,12 @@ struct RobotSetup {
 };
 
 /// \brief Loads a robot for the collision engine from \p path:
-///  - a `*.yaml` collision model (its `robot:` field names the URDF, relative to the YAML);
+///  - a `*.yaml` collision model (its `robot:` field names the URDF, relative to the YAML's
+///    folder; a missing or broken path is a ConfigError naming `robot`, its line and that folder);
 ///  - a `*.urdf` (volumes from its <collision> elements; `<stem>.srdf` beside it if present);
 ///  - a directory: its only `*.collision.yaml`, else its only `*.urdf`;
 ///  - a bare robot name `NAME`: `config/robots/NAME.collision.yaml` of the source tree.
+/// \throws tauguard::ConfigError for the YAML and the path forms; the URDF loader's own errors.
 RobotSetup loadRobot(const std::string& path);
 
 }  // namespace tauguard::collision

@@ -14,7 +14,7 @@ add_library(tauguard_law
 add_library(tauguard::law ALIAS tauguard_law)
 target_include_directories(tauguard_law PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_law PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_law PUBLIC tauguard::model Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(tauguard_law PUBLIC tauguard::model tauguard::config Eigen3::Eigen)
 
 # tauguard::controller_core: what the controller process computes per state (pure, no DDS).
 add_library(tauguard_controller_core controller_core.cpp scene.cpp)

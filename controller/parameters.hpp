@@ -21,28 +21,16 @@
 ///   cartesian:   enabled [req], link [req if enabled], K_t [req, >= 0], K_r [req, >= 0],
 ///                zeta [>= 0], lambda_reg [>= 0]
 ///   posture:     enabled, stiffness [>= 0], zeta [>= 0]
-/// Unknown keys are errors (they are usually typos).
+/// Unknown and duplicate keys are errors in every mapping (services/config/config_reader.hpp).
 
-#include <stdexcept>
 #include <string>
 
 #include "controller/torque_law.hpp"
+#include "services/config/config_reader.hpp"
 
 namespace tauguard::controller {
 
-/// A bad parameter: what() is "<file>: <field>: <reason>".
-class ParameterError : public std::runtime_error {
- public:
-  ParameterError(std::string file, std::string field, std::string reason);
-  const std::string& file() const { return file_; }
-  const std::string& field() const { return field_; }
-  const std::string& reason() const { return reason_; }
-
- private:
-  std::string file_, field_, reason_;
-};
-
-/// \brief Reads and validates a controller parameter file. \throws ParameterError
+/// \brief Reads and validates a controller parameter file. \throws tauguard::ConfigError (file, line, field, reason)
 Config loadConfigFile(const std::string& path);
 
 /// Same, from YAML text; \p source_name names it in messages.

@@ -2,62 +2,46 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
-#include "services/common/yaml_params.hpp"
+#include "services/config/config_reader.hpp"
 
 namespace tauguard::controller {
 
 Scene loadScene(const std::string& path, int nv) {
-  YamlSection top = YamlSection::loadFile(path);
+  const ConfigFile file = ConfigFile::load(path);
+  ConfigMap top = file.root().map();
   Scene s;
   s.source = path;
   s.name = top.text("name", "scene");
   s.start_delay = top.number("start_delay", s.start_delay, nonNegative);
   s.duration = top.number("duration", s.duration, positive);
   s.repeat = top.boolean("repeat", false);
-  const std::string controller = top.text("controller", "");
-  if (!controller.empty()) {
-    const std::filesystem::path cp = controller;
-    s.controller_config = cp.is_absolute() ? cp.string() : (std::filesystem::path(path).parent_path() / cp).string();
-    if (!std::filesystem::exists(s.controller_config)) throw ConfigError(path, "controller", "no such file: " + s.controller_config);
+  if (const std::optional<ConfigValue> controller = top.find("controller")) {
+    const std::filesystem::path cp = controller->text();
+    if (cp.empty()) controller->fail("must name a controller parameter file");
+    const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
+    s.controller_config = cp.is_absolute() ? cp.string() : (folder / cp).lexically_normal().string();
+    if (!std::filesystem::is_regular_file(s.controller_config))
+      controller->fail("no such file: '" + cp.string() + "' (resolved against the scene's folder " + folder.string() +
+                       ": " + s.controller_config + ")");
   }
-  const YAML::Node q0 = top.raw("q0");
-  if (q0) {
-    if (!q0.IsSequence()) throw ConfigError(path, "q0", "must be a list of " + std::to_string(nv) + " joint positions");
-    for (const auto& v : q0) {
-      try {
-        s.q0.push_back(v.as<double>());
-      } catch (const YAML::Exception&) {
-        throw ConfigError(path, "q0", "entries must be numbers");
-      }
-    }
-    if (static_cast<int>(s.q0.size()) != nv)
-      throw ConfigError(path, "q0", "must have " + std::to_string(nv) + " entries (the robot's DOF), has " + std::to_string(s.q0.size()));
-  }
-  const YAML::Node waypoints = top.raw("waypoints");
-  if (!waypoints || !waypoints.IsSequence() || waypoints.size() == 0)
-    throw ConfigError(path, "waypoints", "missing or empty (a list of {offset: [x, y, z], duration: s})");
-  int i = 0;
-  for (const auto& w : waypoints) {
-    const std::string field = "waypoints[" + std::to_string(i++) + "]";
-    YamlSection ws(w, path, field);
+  if (const std::optional<ConfigValue> q0 = top.find("q0")) s.q0 = q0->numbers(nv);
+  const ConfigValue waypoints = top.require("waypoints");
+  if (!waypoints.isList() || waypoints.list().empty())
+    waypoints.fail("must be a non-empty list of {offset: [x, y, z], duration: s}");
+  const ConfigList list = waypoints.list();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (list[i].isNull()) list[i].fail("must be {offset: [x, y, z], duration: s}");
+    ConfigMap ws = list[i].map();
     Waypoint wp;
-    wp.duration = ws.number("duration", 0.0, positive, true);
-    const YAML::Node offset = ws.raw("offset");
-    if (!offset || !offset.IsSequence() || offset.size() != 3) throw ConfigError(path, field + ".offset", "must be [x, y, z] in metres");
-    for (int k = 0; k < 3; ++k) {
-      try {
-        wp.offset[k] = offset[k].as<double>();
-      } catch (const YAML::Exception&) {
-        throw ConfigError(path, field + ".offset", "entries must be numbers");
-      }
-    }
-    if (!wp.offset.allFinite()) throw ConfigError(path, field + ".offset", "must be finite");
+    wp.duration = ws.requireNumber("duration", positive);
+    wp.offset = ws.require("offset").vector3();
     ws.finish();
     s.waypoints.push_back(wp);
   }
   if (s.repeat && !s.waypoints.back().offset.isZero())
-    throw ConfigError(path, "repeat", "the last waypoint must be at offset [0, 0, 0] (back at the start), or the repeating target would jump");
+    top.require("repeat").fail("the last waypoint must be at offset [0, 0, 0] (back at the start), or the repeating target would jump");
   top.finish();
   return s;
 }

@@ -32,7 +32,8 @@ struct Scene {
   std::string controller_config;     ///< controller YAML for this scene (absolute path), "" = the default
 };
 
-/// \brief Reads and validates a scene. \throws tauguard::ConfigError (file, field, reason)
+/// \brief Reads and validates a scene (unknown or duplicate keys are errors).
+/// \throws tauguard::ConfigError (file, line, field, reason)
 Scene loadScene(const std::string& path, int nv);
 
 /// The TCP target along a scene's waypoints, anchored at the TCP's initial pose.

@@ -1,28 +1,19 @@
 #include "bridge_core.hpp"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
-#include "services/common/yaml_params.hpp"
+#include "services/config/config_reader.hpp"
 #include "services/model/dynamics.hpp"
 #include "services/model/kinematics.hpp"
 
 namespace tauguard::bridge {
 
-BridgeConfig readBridgeConfig(const std::string& path);
-
 BridgeConfig loadBridgeConfig(const std::string& path) {
-  try {
-    return readBridgeConfig(path);
-  } catch (const YAML::Exception& e) {
-    // Safety net: a shape the reader did not expect is still reported as a configuration error.
-    throw ConfigError(path, "line " + std::to_string(e.mark.line + 1), "unexpected YAML: " + e.msg);
-  }
-}
-
-BridgeConfig readBridgeConfig(const std::string& path) {
-  YamlSection top = YamlSection::loadFile(path);
-  YamlSection b = top.section("bridge");
+  const ConfigFile file = ConfigFile::load(path);
+  ConfigMap top = file.root().map();
+  ConfigMap b = top.requireSection("bridge");
   BridgeConfig c;
   c.period = b.number("period", c.period, positive);
   c.watchdog_cycles = b.integer("watchdog_cycles", c.watchdog_cycles, 1, 1000);
@@ -31,8 +22,13 @@ BridgeConfig readBridgeConfig(const std::string& path) {
   c.torque_rate_limit = b.number("torque_rate_limit", c.torque_rate_limit, positive);
   c.safe_damping = b.number("safe_damping", c.safe_damping, nonNegative);
   c.lockstep_timeout = b.number("lockstep_timeout", c.lockstep_timeout, positive);
-  c.command_budget = b.number("command_budget", c.command_budget, nonNegative);
-  if (c.command_budget >= c.period) throw ConfigError(path, "bridge.command_budget", "must be shorter than bridge.period");
+  if (const std::optional<ConfigValue> budget = b.find("command_budget")) {
+    c.command_budget = budget->number(nonNegative);
+    if (c.command_budget >= c.period) budget->fail("must be shorter than bridge.period (" + std::to_string(c.period) + " s)");
+  } else if (c.command_budget >= c.period) {
+    b.fail("bridge.command_budget (default " + std::to_string(c.command_budget) + " s) must be shorter than bridge.period (" +
+           std::to_string(c.period) + " s): give command_budget");
+  }
   b.finish();
   top.finish();
   return c;

@@ -12,7 +12,7 @@
 #include "robot_bridge/bridge_core.hpp"
 #include "services/common/cli_args.hpp"
 #include "services/common/paths.hpp"
-#include "services/common/yaml_params.hpp"
+#include "services/config/config_reader.hpp"
 #include "services/model/urdf_loader.hpp"
 #include "services/node/identity.hpp"
 #include "services/node/node_runtime.hpp"

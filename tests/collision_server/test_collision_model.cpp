@@ -1,8 +1,10 @@
 // Collision model loading (YAML, URDF <collision>, SRDF), pair list, errors, default robot counts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "collision_server/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
@@ -60,8 +62,8 @@ TEST(CollisionModel, SrdfDisablesPairs) {
 TEST(CollisionModel, UnknownLinkNamesFileAndLink) {
   try {
     tc::loadRobot(kData + "bad_link.collision.yaml");
-    FAIL() << "expected CollisionModelError";
-  } catch (const tc::CollisionModelError& e) {
+    FAIL() << "expected ConfigError";
+  } catch (const tauguard::ConfigError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("bad_link.collision.yaml"), std::string::npos) << m;
     EXPECT_NE(m.find("panda_link99"), std::string::npos) << m;
@@ -70,7 +72,7 @@ TEST(CollisionModel, UnknownLinkNamesFileAndLink) {
   const tauguard::model::Model model = tauguard::model::loadUrdfFile(kPandaUrdf);
   const std::string srdf = writeTemp("bad.srdf", "<robot name='x'><disable_collisions link1='panda_link1' link2='nope'/></robot>");
   tc::CollisionModel cm;
-  EXPECT_THROW(tc::readSrdfDisabled(model, srdf, cm), tc::CollisionModelError);
+  EXPECT_THROW(tc::readSrdfDisabled(model, srdf, cm), tauguard::ConfigError);
 }
 
 TEST(CollisionModel, BadFieldsAreReported) {
@@ -79,13 +81,13 @@ TEST(CollisionModel, BadFieldsAreReported) {
     const char* yaml;
     const char* expect;
   } cases[] = {
-      {"volumes:\n  - {link: panda_link1, type: blob, radius: 1}\n", "unknown type 'blob'"},
-      {"volumes:\n  - {link: panda_link1, type: sphere}\n", "missing 'radius'"},
-      {"volumes:\n  - {link: panda_link1, type: sphere, radius: -1}\n", "radius must be"},
-      {"volumes:\n  - {link: panda_link1, type: capsule, a: [0, 0], b: [0, 0, 1], radius: 0.1}\n", "3 numbers"},
-      {"volumes:\n  - {link: panda_link1, type: sphere, radius: abc}\n", "expected a number"},
-      {"volumes: [\n", "line"},
-      {"reporting: {max_pairs: 100}\nvolumes: []\n", "max_pairs"},
+      {"volumes:\n  - {link: panda_link1, type: blob, radius: 1}\n", "volumes[0].type: must be one of sphere, capsule"},
+      {"volumes:\n  - {link: panda_link1, type: sphere}\n", "volumes[0].radius: missing (required)"},
+      {"volumes:\n  - {link: panda_link1, type: sphere, radius: -1}\n", ":2: volumes[0].radius: must be >= 0, got -1"},
+      {"volumes:\n  - {link: panda_link1, type: capsule, a: [0, 0], b: [0, 0, 1], radius: 0.1}\n", "volumes[0].a: must be a list of 3 numbers"},
+      {"volumes:\n  - {link: panda_link1, type: sphere, radius: abc}\n", "volumes[0].radius: must be a number"},
+      {"volumes: [\n", "(syntax): malformed YAML"},
+      {"reporting: {max_pairs: 100}\nvolumes: []\n", ":1: reporting.max_pairs: must be an integer in 1..64"},
   };
   int k = 0;
   for (const Case& c : cases) {
@@ -93,7 +95,7 @@ TEST(CollisionModel, BadFieldsAreReported) {
     try {
       tc::loadCollisionYaml(model, path);
       ADD_FAILURE() << "no error for: " << c.yaml;
-    } catch (const tc::CollisionModelError& e) {
+    } catch (const tauguard::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
@@ -114,8 +116,8 @@ TEST(CollisionModel, FromUrdfCollisionElements) {
 }
 
 TEST(CollisionModel, RobotPathForms) {
-  EXPECT_THROW(tc::loadRobot("/nonexistent/robot.yaml"), tc::CollisionModelError);
-  EXPECT_THROW(tc::loadRobot(kData), tc::CollisionModelError);  // two yaml files there: ambiguous
+  EXPECT_THROW(tc::loadRobot("/nonexistent/robot.yaml"), tauguard::ConfigError);
+  EXPECT_THROW(tc::loadRobot(kData), tauguard::ConfigError);  // two yaml files there: ambiguous
 }
 
 // The default robots (config/robots/). Counts are the ones stated in docs/collision.md; a missing
@@ -288,4 +290,150 @@ TEST(CollisionModel, DefaultRobotPairsAreInformative) {
       }
     }
   }
+}
+
+// ---------------------------------------------------------------------------- strict YAML
+// Issue 11 §2: keys the reader does not know, keys given twice and out-of-range values used to
+// be ignored or to pick one value silently. Each is now an error naming file, line and field.
+namespace {
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string replaceOnce(std::string s, const std::string& from, const std::string& to) {
+  const auto i = s.find(from);
+  EXPECT_NE(i, std::string::npos) << from;
+  if (i != std::string::npos) s.replace(i, from.size(), to);
+  return s;
+}
+
+/// 1-based line of the first occurrence of \p text in \p s.
+int lineOf(const std::string& s, const std::string& text) {
+  const auto i = s.find(text);
+  EXPECT_NE(i, std::string::npos) << text;
+  return 1 + static_cast<int>(std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(i), '\n'));
+}
+
+/// Loads \p yaml (written beside a copy of justin19.urdf, so `robot:` resolves) and expects a
+/// ConfigError at \p line naming \p field with \p reason in it.
+void expectYamlError(const tauguard::model::Model& model, const std::string& name, const std::string& yaml, int line,
+                     const std::string& field, const std::string& reason) {
+  const std::string path = writeTemp(name, yaml);
+  try {
+    tc::loadCollisionYaml(model, path);
+    ADD_FAILURE() << "no error for " << field;
+  } catch (const tauguard::ConfigError& e) {
+    EXPECT_EQ(e.file(), path) << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
+  }
+}
+
+const char* kSphere = "volumes:\n  - {name: h, link: head, type: sphere, radius: 0.1}\n";
+
+}  // namespace
+
+TEST(CollisionModelYaml, MisspelledDisableCollisionsIsAnError) {
+  // The real justin19 model with the section name misspelled: the 26 disabled pairs would be
+  // checked again, and at the home posture five of them penetrate.
+  const tc::RobotSetup r = tc::loadRobot("justin19");
+  const std::string text = readText(kRobots + "justin19.collision.yaml");
+  const std::string bad = replaceOnce(text, "disable_collisions:", "disable_colisions:");
+  expectYamlError(r.model, "disable_colisions.yaml", bad, lineOf(text, "disable_collisions:"), "disable_colisions",
+                  "unknown key (did you mean 'disable_collisions'?)");
+  // The correct spelling still loads to the documented count.
+  EXPECT_EQ(tc::loadCollisionYaml(r.model, writeTemp("justin19_copy.yaml", text)).pairs.size(), 283u);
+}
+
+TEST(CollisionModelYaml, MisspelledVolumeAndReportingKeysAreErrors) {
+  const tauguard::model::Model model = tc::loadRobot("justin19").model;
+  expectYamlError(model, "orgin.yaml",
+                  "volumes:\n  - name: h\n    link: head\n    type: sphere\n    radius: 0.1\n    orgin: {xyz: [0, 0, 0.1]}\n", 6,
+                  "volumes[0].orgin", "did you mean 'origin'?");
+  expectYamlError(model, "origin_xyz.yaml", "volumes:\n  - {name: h, link: head, type: sphere, radius: 0.1, origin: {xzy: [0, 0, 1]}}\n",
+                  2, "volumes[0].origin.xzy", "did you mean 'xyz'?");
+  expectYamlError(model, "margn.yaml", std::string("reporting:\n  d0: 0.1\n  margn: 0.05\n") + kSphere, 3, "reporting.margn",
+                  "did you mean 'margin'?");
+  // A key that the volume's type does not take (a box has no radius).
+  expectYamlError(model, "box_radius.yaml", "volumes:\n  - {name: b, link: head, type: box, size: [0.1, 0.1, 0.1], radius: 0.1}\n", 2,
+                  "volumes[0].radius", "unknown key");
+  // The SRDF-like list: only link1 and link2.
+  expectYamlError(model, "disable_lnk.yaml", std::string(kSphere) + "disable_collisions:\n  - {link1: head, lnk2: torso_link_3}\n", 4,
+                  "disable_collisions[0].link2", "missing (required); 'lnk2' at line 4 looks like a misspelling of it");
+  expectYamlError(model, "disable_three.yaml", std::string(kSphere) + "disable_collisions:\n  - [head, torso_link_3, torso_link_2]\n", 4,
+                  "disable_collisions[0]", "must be [link1, link2]");
+  expectYamlError(model, "origin_of_typo.yaml",
+                  "volumes:\n  - {name: n, link: neck_link_1, type: capsule, a: [0, 0, 0], b: {orgin_of: head}, radius: 0.05}\n", 2,
+                  "volumes[0].b.orgin_of", "did you mean 'origin_of'?");
+  expectYamlError(model, "origin_and_origin_of.yaml",
+                  "volumes:\n  - {name: n, link: neck_link_1, type: capsule, origin: {xyz: [0, 0, 1]}, a: [0, 0, 0], b: {origin_of: head}, radius: 0.05}\n",
+                  2, "volumes[0].b.origin_of", "cannot be combined with the volume's 'origin'");
+}
+
+TEST(CollisionModelYaml, DuplicateKeysAreErrors) {
+  const tauguard::model::Model model = tc::loadRobot("justin19").model;
+  // yaml-cpp would keep the first radius silently.
+  expectYamlError(model, "dup_radius.yaml", "volumes:\n  - name: h\n    link: head\n    type: sphere\n    radius: 0.1\n    radius: 0.2\n",
+                  6, "volumes[0].radius", "duplicate key (first given at line 5");
+  expectYamlError(model, "dup_section.yaml", std::string(kSphere) + "disable_collisions: []\ndisable_collisions: [[head, torso_link_3]]\n",
+                  4, "disable_collisions", "duplicate key (first given at line 3");
+  expectYamlError(model, "dup_reporting.yaml", std::string("reporting: {d0: 0.1, d0: 0.2}\n") + kSphere, 1, "reporting.d0",
+                  "duplicate key");
+}
+
+TEST(CollisionModelYaml, RangeErrorsNameTheBound) {
+  const tauguard::model::Model model = tc::loadRobot("justin19").model;
+  expectYamlError(model, "d0_zero.yaml", std::string("reporting:\n  d0: 0\n") + kSphere, 2, "reporting.d0", "must be > 0, got 0");
+  expectYamlError(model, "margin_neg.yaml", std::string("reporting: {margin: -0.01}\n") + kSphere, 1, "reporting.margin",
+                  "must be >= 0, got -0.01");
+  expectYamlError(model, "max_pairs_zero.yaml", std::string("reporting: {max_pairs: 0}\n") + kSphere, 1, "reporting.max_pairs",
+                  "must be an integer in 1..64, got 0");
+  expectYamlError(model, "radius_far.yaml", "volumes:\n  - {name: h, link: head, type: sphere, radius: 5000}\n", 2, "volumes[0].radius",
+                  "must be at most 1000 in magnitude");
+  expectYamlError(model, "xyz_short.yaml", "volumes:\n  - {name: h, link: head, type: sphere, radius: 0.1, origin: {xyz: [0, 1]}}\n", 2,
+                  "volumes[0].origin.xyz", "must be a list of 3 numbers, has 2 entries");
+}
+
+TEST(CollisionModelYaml, BrokenRobotPathNamesFieldLineAndFolder) {
+  const fs::path dir = fs::temp_directory_path() / "tauguard_collision_robot_path";
+  fs::create_directories(dir);
+  const std::string path = (dir / "x.collision.yaml").string();
+  std::ofstream(path) << "# a robot\nrobot: no_such_robot.urdf\n" << kSphere;
+  try {
+    tc::loadRobot(path);
+    FAIL() << "no error";
+  } catch (const tauguard::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.field(), "robot");
+    EXPECT_NE(e.reason().find("no such file 'no_such_robot.urdf'"), std::string::npos) << what;
+    EXPECT_NE(e.reason().find("resolved against the YAML's folder " + dir.string()), std::string::npos) << what;
+    EXPECT_NE(e.reason().find((dir / "no_such_robot.urdf").string()), std::string::npos) << what;
+  }
+  std::ofstream(path) << "# no robot\n" << kSphere;
+  try {
+    tc::loadRobot(path);
+    FAIL() << "no error";
+  } catch (const tauguard::ConfigError& e) {
+    EXPECT_EQ(e.field(), "robot");
+    EXPECT_NE(e.reason().find("missing (required"), std::string::npos) << e.what();
+  }
+  std::ofstream(path) << "robot: [a, b]\n" << kSphere;
+  EXPECT_THROW(tc::loadRobot(path), tauguard::ConfigError);
+  // The same folder rule for srdf: and mesh:.
+  const tauguard::model::Model model = tc::loadRobot("justin19").model;
+  std::ofstream(path) << kSphere << "srdf: missing.srdf\n";
+  try {
+    tc::loadCollisionYaml(model, path);
+    FAIL() << "no error";
+  } catch (const tauguard::ConfigError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.field(), "srdf");
+    EXPECT_NE(e.reason().find("resolved against the YAML's folder " + dir.string()), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
 }

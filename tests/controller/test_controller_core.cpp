@@ -4,7 +4,7 @@
 #include "controller/controller_core.hpp"
 #include "controller/parameters.hpp"
 #include "law_fixture.hpp"
-#include "services/common/yaml_params.hpp"
+#include "services/config/config_reader.hpp"
 #include "services/model/kinematics.hpp"
 #include "tests/support/alloc_counter.hpp"
 
@@ -52,6 +52,36 @@ TEST(Scene, ErrorsNameFileFieldReason) {
   expectError("waypoints: [{offset: [0, 0, 0], duration: -1}]\n", "waypoints[0].duration");
   expectError("waypoints: [{offset: [0, 0, 0], duration: 1}]\nspeed: 3\n", "speed");
   expectError("repeat: true\nwaypoints: [{offset: [0.1, 0, 0], duration: 1}]\n", "repeat");
+}
+
+// Issue 11 §2: a misspelled key, a key given twice, a zero duration: errors with file, line, field.
+TEST(Scene, SilentAcceptanceCasesAreErrorsWithTheirLine) {
+  const std::string path = ::testing::TempDir() + "/scene_strict.yaml";
+  auto expectError = [&](const char* text, int line, const std::string& field, const std::string& reason) {
+    FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs(text, f);
+    std::fclose(f);
+    try {
+      loadScene(path, 19);
+      ADD_FAILURE() << "no error for\n" << text;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), path) << e.what();
+      EXPECT_EQ(e.line(), line) << e.what();
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
+    }
+  };
+  expectError("waypoints:\n  - offset: [0, 0, 0]\n    duraton: 1\n", 2, "waypoints[0].duration",
+              "missing (required); 'duraton' at line 3 looks like a misspelling of it");
+  expectError("waypoints:\n  - offset: [0, 0, 0]\n    duration: 1\n    speed: 2\n", 4, "waypoints[0].speed", "unknown key");
+  expectError("start_dealy: 1\nwaypoints: [{offset: [0, 0, 0], duration: 1}]\n", 1, "start_dealy",
+              "did you mean 'start_delay'?");
+  expectError("duration: 5\nwaypoints: [{offset: [0, 0, 0], duration: 1}]\nduration: 8\n", 3, "duration",
+              "duplicate key (first given at line 1");
+  expectError("waypoints:\n  - offset: [0, 0, 0]\n    duration: 0\n", 3, "waypoints[0].duration", "must be > 0, got 0");
+  expectError("waypoints:\n  - offset: [0, 0, x]\n    duration: 1\n", 2, "waypoints[0].offset[2]", "must be a number, got 'x'");
+  expectError("controller: nowhere.yaml\nwaypoints: [{offset: [0, 0, 0], duration: 1}]\n", 1, "controller",
+              "no such file: 'nowhere.yaml' (resolved against the scene's folder");
 }
 
 TEST(Scene, ARepeatingSceneStartsItsWaypointsAgainWithoutAJump) {

@@ -78,7 +78,7 @@ TEST(ProjectedLinks, ParsedFromYaml) {
   EXPECT_THROW(loadConfigString("collision: {F_max: 30, d0: 0.1, zeta: 0.5, max_pairs: 35, project: 3}\ntransition: {z1: 0.05, z2: 0.13}\n"
                                 "cartesian: {enabled: false, K_t: 0, K_r: 0}\n",
                                 "inline.yaml"),
-               ParameterError);
+               tauguard::ConfigError);
 }
 
 }  // namespace
@@ -141,7 +141,7 @@ TEST(ProjectedLinks, ProjectPriorityFollowsTheProjectList) {
   EXPECT_THROW(loadConfigString("collision: {F_max: 30, d0: 0.1, zeta: 0.5, max_pairs: 35, priority: project}\n"
                                 "transition: {z1: 0.05, z2: 0.13}\ncartesian: {enabled: false, K_t: 0, K_r: 0}\n",
                                 "inline.yaml"),
-               ParameterError);
+               tauguard::ConfigError);
 }
 
 }  // namespace tauguard::controller

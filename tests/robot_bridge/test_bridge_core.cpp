@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "robot_bridge/bridge_core.hpp"
-#include "services/common/yaml_params.hpp"
+#include "services/config/config_reader.hpp"
 #include "services/model/dynamics.hpp"
 #include "services/model/kinematics.hpp"
 #include "services/model/urdf_loader.hpp"
@@ -150,7 +150,7 @@ TEST(BridgeConfig, BadValuesNameFileFieldReason) {
     FAIL() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "bridge.watchdog_cycle");
-    EXPECT_EQ(e.reason(), "unknown key");
+    EXPECT_EQ(e.reason().rfind("unknown key (did you mean 'watchdog_cycles'?)", 0), 0u) << e.what();
   }
   EXPECT_NO_THROW(loadBridgeConfig(std::string(TAUGUARD_SOURCE_DIR) + "/config/bridge.yaml"));
 }
@@ -251,6 +251,34 @@ TEST(AnswerWait, RealTimeWaitsTheBudgetWithoutResendOrOverrun) {
   EXPECT_TRUE(w.expired(700'000));
   EXPECT_FALSE(w.resendDue(10'000'000'000));
   EXPECT_FALSE(w.overrun(false));  // real time: missing commands are the watchdog's
+}
+
+// Issue 11 §2: a misspelled key, a key given twice, a zero period: errors with file, line, field.
+TEST(BridgeConfig, SilentAcceptanceCasesAreErrorsWithTheirLine) {
+  const std::string path = ::testing::TempDir() + "/bridge_strict.yaml";
+  auto expectError = [&](const char* text, int line, const std::string& field, const std::string& reason) {
+    FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs(text, f);
+    std::fclose(f);
+    try {
+      loadBridgeConfig(path);
+      ADD_FAILURE() << "no error for\n" << text;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), path) << e.what();
+      EXPECT_EQ(e.line(), line) << e.what();
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
+    }
+  };
+  expectError("bridge:\n  period: 0.001\n  ramp_tme: 0.3\n", 3, "bridge.ramp_tme", "did you mean 'ramp_time'?");
+  expectError("bridge:\n  period: 0.001\nbrdge:\n  ramp_time: 0.3\n", 3, "brdge", "did you mean 'bridge'?");
+  // yaml-cpp would keep the first (1 ms): the bridge would run at another rate than written.
+  expectError("bridge:\n  period: 0.001\n  period: 0.002\n", 3, "bridge.period", "duplicate key (first given at line 2");
+  expectError("bridge:\n  period: 0\n", 2, "bridge.period", "must be > 0, got 0");
+  expectError("bridge:\n  watchdog_cycles: 0\n", 2, "bridge.watchdog_cycles", "must be an integer in 1..1000, got 0");
+  expectError("bridge:\n  period: 0.001\n  command_budget: 0.002\n", 3, "bridge.command_budget", "must be shorter than bridge.period");
+  // A file without the bridge section is not silently the defaults.
+  expectError("# nothing\n", 1, "bridge", "missing (required)");
 }
 
 }  // namespace
