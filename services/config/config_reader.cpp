@@ -1,5 +1,7 @@
 #include "services/config/config_reader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -55,6 +57,20 @@ bool nearMiss(const std::string& typed, const std::string& known) {
   const std::size_t d = editDistance(typed, known);
   return d > 0 && d <= (n <= 4 ? 1u : 2u) && d < n;
 }
+
+/// Counts documents (and where the last one starts) without building them.
+struct DocumentCounter : YAML::EventHandler {
+  int last_line = 0;
+  void OnDocumentStart(const YAML::Mark& m) override { last_line = m.line >= 0 ? m.line + 1 : 1; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
 
 constexpr int kMaxDepth = 64;
 constexpr long kMaxNodes = 1'000'000;  // aliases can make a small file a huge tree
@@ -302,16 +318,23 @@ void ConfigMap::finish() const {
 // ------------------------------------------------------------------------------ ConfigFile
 
 ConfigFile ConfigFile::parse(const std::string& text, const std::string& source_name) {
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
+  int second_document_line = 0;
   try {
-    docs = YAML::LoadAll(text);
+    root = YAML::Load(text);  // the first document
+    // A second document would be ignored by Load. Not YAML::LoadAll: on some inputs (",x")
+    // yaml-cpp 0.7's parser yields empty documents forever, so at most two are asked for.
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    DocumentCounter counter;
+    if (parser.HandleNextDocument(counter) && parser.HandleNextDocument(counter)) second_document_line = counter.last_line;
   } catch (const YAML::Exception& e) {
     throw ConfigError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(syntax)", "malformed YAML: " + e.msg);
   }
-  if (docs.size() > 1)
-    throw ConfigError(source_name, lineOf(docs[1], 0), "(top level)",
-                      "more than one YAML document ('---'): a configuration file holds one");
-  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
+  if (second_document_line > 0)
+    throw ConfigError(source_name, second_document_line, "(top level)",
+                      "more than one YAML document ('---'; or a stray token yaml-cpp reads as one): a "
+                      "configuration file holds one");
   long budget = kMaxNodes;
   checkKeys(root, source_name, "(top level)", 1, 0, budget);
   return ConfigFile(root, source_name);

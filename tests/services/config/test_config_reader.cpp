@@ -155,8 +155,10 @@ TEST(ConfigReader, ListItemsHaveTheirOwnLineAndIndex) {
 TEST(ConfigReader, DocumentLevelErrors) {
   expectError([] { ConfigFile::parse("a: [1, 2\n", "t.yaml"); }, 2, "(syntax)", "malformed YAML");
   expectError([] { ConfigFile::parse("[a]: 1\n", "t.yaml"); }, 1, "(key)", "keys must be plain names");
-  expectError([] { ConfigFile::parse("a: 1\n---\nb: 2\n", "t.yaml"); }, 3, "(top level)", "more than one YAML document");
+  expectError([] { ConfigFile::parse("a: 1\n---\nb: 2\n", "t.yaml"); }, 2, "(top level)", "more than one YAML document");
   expectError([] { top("- 1\n- 2\n"); }, 1, "(top level)", "must be a mapping");
+  // Found by fuzz_bridge_config: YAML::LoadAll yields empty documents forever for this input.
+  expectError([] { ConfigFile::parse(",NULLtO ", "t.yaml"); }, 1, "(top level)", "more than one YAML document");
   std::string deep;
   for (int i = 0; i < 70; ++i) deep += "[";
   for (int i = 0; i < 70; ++i) deep += "]";
