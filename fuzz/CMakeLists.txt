@@ -49,17 +49,22 @@ tauguard_fuzz_library(fz_model
   LIBS Eigen3::Eigen ${urdfdom_LIBRARIES} tinyxml2::tinyxml2)
 target_include_directories(fz_model PRIVATE ${urdfdom_INCLUDE_DIRS})
 
+# The one config reader (services/config) under every YAML loader.
+tauguard_fuzz_library(fz_config
+  SOURCES services/config/config_reader.cpp
+  LIBS Eigen3::Eigen yaml-cpp)
+
 tauguard_fuzz_library(fz_collision
   SOURCES collision_server/collision_model.cpp collision_server/geometry/volume.cpp collision_server/geometry/ssv_distance.cpp
-  LIBS fz_model fcl yaml-cpp tinyxml2::tinyxml2)
+  LIBS fz_model fz_config fcl tinyxml2::tinyxml2)
 
 tauguard_fuzz_library(fz_params
   SOURCES controller/parameters.cpp controller/transition_shaping.cpp controller/repulsive_potential.cpp
-  LIBS fz_model yaml-cpp)
+  LIBS fz_model fz_config)
 
 tauguard_fuzz_library(fz_bridge
   SOURCES robot_bridge/bridge_core.cpp robot_bridge/udp_protocol.cpp
-  LIBS fz_model yaml-cpp)
+  LIBS fz_model fz_config)
 
 # The targets: name -> library.
 set(TAUGUARD_FUZZ_TARGETS "")

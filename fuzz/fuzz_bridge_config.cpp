@@ -17,7 +17,7 @@
 
 #include "fuzz/fuzz_common.hpp"
 #include "robot_bridge/bridge_core.hpp"
-#include "services/common/yaml_params.hpp"
+#include "services/config/config_reader.hpp"
 #include "services/model/urdf_loader.hpp"
 
 #ifndef TAUGUARD_SOURCE_DIR

@@ -7,7 +7,7 @@
 /// The model the YAML refers to: justin_hands.urdf if the input mentions "justin_hands",
 /// else justin19.urdf (both from config/robots, loaded once).
 ///
-/// Fine: a CollisionModelError. A bug: any other exception, a crash or sanitizer report, or an
+/// Fine: a tauguard::ConfigError. A bug: any other exception, a crash or sanitizer report, or an
 /// accepted model with non-finite geometry (placements, radii, sizes, core points, vertices,
 /// bounding spheres), bad pair indices, non-finite reporting options, or - for a model of sane
 /// size - a non-finite distance, point or normal between the volumes of a checked pair at q = 0.
@@ -150,7 +150,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Robot& robot = text.find("justin_hands") != std::string::npos ? *f.justin_hands : *f.justin19;
     f.dir.write("input.collision.yaml", data, size);
     collision::CollisionModel cm;
-    const bool ok = fuzz::runExpecting<collision::CollisionModelError>(
+    const bool ok = fuzz::runExpecting<ConfigError>(
         [&] { cm = collision::loadCollisionYaml(robot.model, f.yaml_path); }, "collision::loadCollisionYaml");
     if (ok) checkModel(robot, cm);
   });

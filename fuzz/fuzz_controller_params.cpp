@@ -2,7 +2,7 @@
 /// libFuzzer target: the controller parameter loader (controller/parameters.hpp,
 /// controller::loadConfigString).
 ///
-/// Fine: a ParameterError. A bug: any other exception (e.g. a yaml-cpp exception escaping the
+/// Fine: a tauguard::ConfigError. A bug: any other exception (e.g. a yaml-cpp exception escaping the
 /// loader), a crash or sanitizer report, or an accepted Config that breaks what the schema
 /// promises: finite numbers, F_max, d0 > 0, z2 > z1 >= 0 with a finite N'_max, sigma_hi > sigma_lo
 /// >= 0, max_pairs in 1..1024; and the functions the law evaluates with it - the transition
@@ -78,7 +78,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   return fuzz::entry(data, size, [&] {
     const std::string yaml(reinterpret_cast<const char*>(data), size);
     controller::Config c;
-    const bool ok = fuzz::runExpecting<controller::ParameterError>(
+    const bool ok = fuzz::runExpecting<ConfigError>(
         [&] { c = controller::loadConfigString(yaml, "fuzz_controller.yaml"); }, "controller::loadConfigString");
     if (ok) checkConfig(c);
   });
