@@ -100,7 +100,8 @@ std::string resolveBeside(const ConfigValue& v) {
     const std::string abs_folder = fs::absolute(folder.empty() ? fs::path(".") : folder, ec).lexically_normal().string();
     v.fail("no such file '" + named.string() + "' (" +
            (named.is_absolute() ? std::string("an absolute path")
-                                : "resolved against the YAML's folder " + abs_folder + ": " + resolved.string()) +
+                                : "resolved against the YAML's folder " + abs_folder + ": " +
+                                      fs::absolute(resolved, ec).lexically_normal().string()) +
            ")");
   }
   return resolved.string();
