@@ -126,16 +126,16 @@ Vec3 getPoint(const model::Model& model, int link, const ConfigValue& n, bool ha
   if (l2 < 0) o.fail("unknown link '" + other + "' in " + model.source);
   const model::Link& la = model.links[static_cast<std::size_t>(link)];
   const model::Link& lb = model.links[static_cast<std::size_t>(l2)];
-  SE3 X_body_b;  // origin of link b in la's body frame
+  SE3 X_body_linkb;  // pose of link b in the frame of la's body
   if (lb.body == la.body) {
-    X_body_b = lb.X_body_link;
+    X_body_linkb = lb.X_body_link;
   } else if (lb.body >= 0 && model.parent[static_cast<std::size_t>(lb.body)] == la.body &&
              lb.X_body_link.p.squaredNorm() < 1e-24) {
-    X_body_b = model.X_parent_joint[static_cast<std::size_t>(lb.body)];
+    X_body_linkb = model.X_parent_joint[static_cast<std::size_t>(lb.body)];
   } else {
     o.fail("'" + other + "' must be fixed to the volume's link or be the child link of one of its joints");
   }
-  return la.X_body_link.inverse().act(X_body_b.p);
+  return la.X_body_link.inverse().act(X_body_linkb.p);
 }
 
 SE3 getOrigin(ConfigMap& v) {

@@ -58,8 +58,8 @@ struct Volume {
 /// Geometry of a volume in the world frame, computed once per query.
 struct PlacedVolume {
   SE3 oMv;                      ///< world pose of the volume frame
-  SsvCore core;                 ///< SSV core in world coordinates (SSV types only)
-  Vec3 bs_center = Vec3::Zero();  ///< bounding sphere centre, world
+  SsvCore core;                 ///< SSV core in the world frame (SSV types only)
+  Vec3 bs_center = Vec3::Zero();  ///< bounding sphere centre, world frame
 };
 
 /// Places a volume given the world pose of its link.

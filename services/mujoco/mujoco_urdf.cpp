@@ -35,13 +35,13 @@ void toPrincipalAxes(tinyxml2::XMLElement* inertial) {
   auto* inertia = inertial->FirstChildElement("inertia");
   if (!inertia) return;
   const Eigen::Vector3d rpy = readTriple(origin, "rpy");
-  const Eigen::Matrix3d R_o = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+  const Eigen::Matrix3d R_link_inertial = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX())).toRotationMatrix();
   auto get = [&](const char* a) { return inertia->DoubleAttribute(a, 0.0); };
   Eigen::Matrix3d I;
   I << get("ixx"), get("ixy"), get("ixz"), get("ixy"), get("iyy"), get("iyz"), get("ixz"), get("iyz"), get("izz");
-  const Eigen::Matrix3d I_link = R_o * I * R_o.transpose();
+  const Eigen::Matrix3d I_link = R_link_inertial * I * R_link_inertial.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I_link);
   Eigen::Matrix3d V = eig.eigenvectors();
   if (V.determinant() < 0) V.col(2) = -V.col(2);
