@@ -7,18 +7,22 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <cmath>
 #include <sstream>
-#include <thread>
 
 #include <yaml-cpp/yaml.h>
 
 #include "idl/tauguard_msgsPubSubTypes.h"
+#include "apps/launch/launcher.hpp"
+#include "apps/launch/system_recorder.hpp"
+#include "collision_server/collision_model.hpp"
+#include "controller/scene.hpp"
+#include "robot_bridge/bridge_core.hpp"
 #include "services/common/cli_args.hpp"
 #include "services/common/json_writer.hpp"
 #include "services/common/paths.hpp"
 #include "services/dds/endpoints.hpp"
 #include "services/node/node_runtime.hpp"
-#include "services/node/process.hpp"
 
 namespace tauguard::cli {
 namespace {
@@ -55,70 +59,74 @@ Run runOnce(double duration, long pp_count, int domain, const std::string& secur
   Run run;
   run.secured = !security.empty();
   const char* tag = run.secured ? " (DDS Security on)" : "";
-  const std::string bin = node::executableDir();
-  const std::string dir = (std::filesystem::temp_directory_path() / ("tauguard-bench-latency-" + std::to_string(::getpid()) +
-                                                                     (run.secured ? "-secured" : "")))
-                              .string();
-  std::filesystem::create_directories(dir);
-  const std::string dom = std::to_string(domain);
-  // Every child: its domain, and with security its credentials (identity = its process name).
-  auto args = [&](std::vector<std::string> a) {
-    a.insert(a.end(), {"--domain", dom});
-    if (run.secured) a.insert(a.end(), {"--security", security});
-    return a;
-  };
+  std::FILE* progress = quiet ? stderr : stdout;
+  const collision::RobotSetup setup = collision::loadRobot("justin19");
+  const std::string scene_path = configDir() + "/scenes/exp2.yaml";
+  const controller::Scene scene = controller::loadScene(scene_path, setup.model.nv);
+  const double period = bridge::loadBridgeConfig(configDir() + "/bridge.yaml").period;
 
-  // 1. Raw ping-pong.
-  if (!quiet) std::printf("raw Fast DDS ping-pong%s, %ld round trips at 1 kHz ...\n", tag, pp_count);
-  auto pong = node::spawnProcess("pong", args({bin + "/tauguard_pingpong", "--role", "pong"}), dir + "/pong.log");
-  const std::string ping_out = dir + "/ping.json";
-  auto ping = node::spawnProcess("ping", args({bin + "/tauguard_pingpong", "--role", "ping", "--count", std::to_string(pp_count)}), ping_out);
-  node::waitProcess(ping, std::chrono::seconds(static_cast<long>(pp_count / 1000) + 120));
-  node::stopProcess(pong, SIGINT, std::chrono::seconds(5));
-  if (ping.exit_code != 0) throw std::runtime_error("ping-pong failed: see " + ping_out);
-  std::ifstream pin(ping_out);
-  std::stringstream ps;
-  ps << pin.rdbuf();
-  const YAML::Node pj = YAML::Load(ps.str().substr(ps.str().find('{')));
-  run.raw = {pj["p50_us"].as<double>(), pj["p99_us"].as<double>(), pj["max_us"].as<double>(), pj["count"].as<long>(), 0};
-  run.raw_lost = pj["lost"].as<long>();
-
-  // 2. The pipeline.
-  if (!quiet) std::printf("services pipeline%s, %.0f s at 1 kHz in real time ...\n", tag, duration);
+  // This process's reader of latency_report (with security: the monitor's identity, which
+  // reads latency_report and publishes nothing), subscribed before anything starts.
   dds::DdsOptions o;
   o.domain_id = domain;
   o.profiles_file = configDir() + "/dds_profiles.xml";
   o.security_dir = security;
-  o.security_identity = "monitor";  // reads latency_report, publishes nothing
+  o.security_identity = "monitor";
   dds::Participant participant(o, "bench");
-  dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(participant, "latency_report");
-  const std::string urdf = configDir() + "/robots/justin19.urdf", scene = configDir() + "/scenes/exp2.yaml";
-  const std::string q0 = "0,0,0,-0.60,1.40,-0.65,1.55,0.85,-0.95,0.25,0.60,1.40,0.65,1.55,-0.85,-0.95,-0.25,0,0";
-  std::vector<node::ChildProcess> procs;
-  procs.push_back(node::spawnProcess("collision_server", args({bin + "/tauguard_collision_server", "--robot", "justin19"}), dir + "/cs.log"));
-  procs.push_back(node::spawnProcess("controller", args({bin + "/tauguard_controller", "--robot", urdf, "--scene", scene}), dir + "/ctrl.log"));
-  procs.push_back(node::spawnProcess("sim_bridge", args({bin + "/tauguard_sim_bridge", "--robot", urdf, "--q0", q0, "--wait-subscribers", "2", "--steps",
-                                                         std::to_string(static_cast<long>(duration * 1000))}),
-                                     dir + "/bridge.log"));
-  std::map<std::string, msg::LatencyReport> last;
-  msg::LatencyReport lr;
-  auto& bridge = procs.back();
-  // The bridge reports once a second once its loop runs. None within 120 s: discovery (with
-  // security, a participant handshake) never completed; stop rather than wait forever.
-  const auto started = std::chrono::steady_clock::now();
-  while (!node::stopRequested() && !node::waitProcess(bridge, std::chrono::milliseconds(100))) {
-    while (reports.take(lr)) last[lr.process().data()] = lr;
-    if (!last.count("sim_bridge") && std::chrono::steady_clock::now() - started > std::chrono::seconds(120)) {
-      for (auto it = procs.rbegin(); it != procs.rend(); ++it) node::stopProcess(*it, SIGINT, std::chrono::seconds(5));
-      throw std::runtime_error(std::string("the pipeline did not start within 120 s") + tag +
-                               ": sim_bridge never found its subscribers (logs in " + dir + ")");
-    }
+  node::RecordedStreams streams;
+  streams.joint_state = streams.torque_command = false;
+  node::SystemRecorder rec(participant, static_cast<std::uint32_t>(setup.model.nv), streams);
+  launch::SystemOptions so;
+  so.domain = domain;
+  so.security_dir = security;
+  so.log_dir = (std::filesystem::temp_directory_path() / ("tauguard-bench-latency-" + std::to_string(::getpid()) + (run.secured ? "-secured" : ""))).string();
+  so.stop_timeout = std::chrono::seconds(5);
+
+  // 1. Raw ping-pong: pong serves, ping's round trips end the run.
+  std::fprintf(progress, "raw Fast DDS ping-pong%s, %ld round trips at 1 kHz ...\n", tag, pp_count);
+  std::fflush(progress);
+  std::string ping_log;
+  {
+    launch::Launcher launcher(so);
+    launch::RunPlan plan;
+    plan.services = {launch::silent(launch::service("pong", {"--role", "pong"}))};
+    plan.services[0].program = "pingpong";
+    plan.driver = launch::silent(launch::service("ping", {"--role", "ping", "--count", std::to_string(pp_count)}));
+    plan.driver.program = "pingpong";
+    plan.max_wall_s = static_cast<double>(pp_count) / 1000.0 + 120;
+    const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan);
+    if (!outcome.ok()) throw std::runtime_error("ping-pong failed: " + outcome.describe());
+    ping_log = launcher.path("ping.log");
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  while (reports.take(lr)) last[lr.process().data()] = lr;
-  for (auto it = procs.rbegin(); it != procs.rend(); ++it) node::stopProcess(*it, SIGINT, std::chrono::seconds(5));
-  if (!last.count("sim_bridge")) throw std::runtime_error("no latency report from sim_bridge (logs in " + dir + ")");
-  const msg::LatencyReport& br = last["sim_bridge"];
+  std::ifstream pin(ping_log);
+  std::stringstream ps;
+  ps << pin.rdbuf();
+  const std::size_t brace = ps.str().find('{');
+  if (brace == std::string::npos) throw std::runtime_error("ping-pong printed no result: see " + ping_log);
+  const YAML::Node pj = YAML::Load(ps.str().substr(brace));
+  run.raw = {pj["p50_us"].as<double>(), pj["p99_us"].as<double>(), pj["max_us"].as<double>(), pj["count"].as<long>(), 0};
+  run.raw_lost = pj["lost"].as<long>();
+
+  // 2. The pipeline.
+  std::fprintf(progress, "services pipeline%s, %.0f s at 1 kHz in real time ...\n", tag, duration);
+  std::fflush(progress);
+  {
+    launch::Launcher launcher(so);
+    launch::RunPlan plan;
+    plan.services = {launch::service("collision_server", {"--robot", "justin19"}),
+                     launch::service("controller", {"--robot", setup.urdf_path, "--scene", scene_path, "--period", launch::joinNumbers({period})})};
+    // The bridge waits for the joint_state readers of the collision server and the controller.
+    plan.driver = launch::service("sim_bridge", {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0), "--wait-subscribers", "2", "--steps",
+                                      std::to_string(std::lround(duration / period))});
+    // Discovery (with security, a participant handshake) must complete within 120 s.
+    plan.discovery_timeout = std::chrono::seconds(120);
+    plan.max_wall_s = duration + 120;
+    const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan);
+    if (!outcome.ok()) throw std::runtime_error(std::string("the pipeline run failed") + tag + ": " + outcome.describe());
+  }
+  const std::map<std::string, msg::LatencyReport> last = rec.reports();
+  if (!last.count("sim_bridge")) throw std::runtime_error("no latency report from sim_bridge (logs in " + so.log_dir + ")");
+  const msg::LatencyReport& br = last.at("sim_bridge");
   for (std::size_t s = 0; s < br.n_stages(); ++s)
     if (std::string(br.stages()[s].name().data()) == "e2e_all")
       run.e2e = {br.stages()[s].p50_us(), br.stages()[s].p99_us(), br.stages()[s].max_us(), static_cast<long>(br.stages()[s].count()),
@@ -129,7 +137,7 @@ Run runOnce(double duration, long pp_count, int domain, const std::string& secur
   run.bound_p50 = 1.3 * 1.5 * run.raw.p50;
   run.over_fraction = run.cycles ? static_cast<double>(run.e2e.over_1ms + (run.cycles - run.e2e.count)) / static_cast<double>(run.cycles) : 1.0;
   std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
+  std::filesystem::remove_all(so.log_dir, ec);
   return run;
 }
 

@@ -6,23 +6,27 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <cmath>
 #include <map>
-#include <thread>
 
 #include "idl/tauguard_msgsPubSubTypes.h"
+#include "apps/launch/launcher.hpp"
+#include "apps/launch/system_recorder.hpp"
+#include "collision_server/collision_model.hpp"
+#include "controller/scene.hpp"
+#include "robot_bridge/bridge_core.hpp"
 #include "services/common/cli_args.hpp"
 #include "services/common/json_writer.hpp"
 #include "services/common/paths.hpp"
 #include "services/dds/endpoints.hpp"
 #include "services/node/node_runtime.hpp"
-#include "services/node/process.hpp"
 #include "services/node/realtime.hpp"
 
 namespace tauguard::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: tauguard soak [--duration S] [--warmup S] [--domain N] [--csv FILE] [--json] [real-time options]\n";
+    "usage: tauguard soak [--duration S] [--warmup S] [--domain N] [--csv FILE] [--logs DIR] [--json] [real-time options]\n";
 constexpr const char* kHelp =
     "A long real-time run of the whole system: sim_bridge (real time, 1 kHz), collision_server, controller\n"
     "(config/scenes/soak.yaml: Experiment #2's trajectory repeated) and monitor, each its own process.\n"
@@ -30,11 +34,14 @@ constexpr const char* kHelp =
     "latency_report counters. After the run it reports, per process, the resident memory at the end of the\n"
     "warm-up, at the end and its growth, and the deadline misses after the warm-up against the bridge's cycles.\n"
     "Goals (issue 7): every process grows by less than 1 MB after warm-up; deadline misses under 0.1 % of cycles.\n"
-    "Exits 0 when the run completed (goals met or not: the figures say), 1 if a process died.\n"
+    "Prints a progress line every 10 s (standard error with --json) and keeps the processes' logs.\n"
+    "Exits 0 when the run completed (goals met or not: the figures say), 1 if a process died (named, with\n"
+    "its exit code and the end of its log).\n"
     "  --duration S   run length, default 600 (10 minutes)\n"
     "  --warmup S     memory and counters are compared from this time on, default 60\n"
     "  --domain N     DDS domain, default 88\n"
     "  --csv FILE     one row per second: t_s, then the RSS [kB] of each process\n"
+    "  --logs DIR     the processes' logs (default: a new folder tauguard-soak-PID in the temporary directory)\n"
     "  --json         the figures as one JSON object\n";
 
 /// Resident memory [kB] of \p pid, -1 if it is gone.
@@ -66,7 +73,7 @@ int soakMain(int argc, char** argv) {
   double duration = 600, warmup = 60;
   int domain = 88;
   bool json = false;
-  std::string csv_path;
+  std::string csv_path, logs;
   node::RealtimeOptions realtime;
   try {
     realtime = node::realtimeOptions(argc, argv);
@@ -80,6 +87,7 @@ int soakMain(int argc, char** argv) {
       else if (a == "--warmup") warmup = args.number(0);
       else if (a == "--domain") domain = static_cast<int>(args.whole());
       else if (a == "--csv") csv_path = args.value();
+      else if (a == "--logs") logs = args.value();
       else if (a == "--json") json = true;
       else args.unknown();
     }
@@ -90,34 +98,38 @@ int soakMain(int argc, char** argv) {
   }
   try {
     node::installStopHandlers();
-    const std::string bin = node::executableDir();
-    const std::string dir = (std::filesystem::temp_directory_path() / ("tauguard-soak-" + std::to_string(::getpid()))).string();
-    std::filesystem::create_directories(dir);
-    const std::string dom = std::to_string(domain);
-    const std::string urdf = configDir() + "/robots/justin19.urdf", scene = configDir() + "/scenes/soak.yaml";
-    const std::string q0 = "0,0,0,-0.60,1.40,-0.65,1.55,0.85,-0.95,0.25,0.60,1.40,0.65,1.55,-0.85,-0.95,-0.25,0,0";
-    const std::vector<std::string> rt = node::realtimeArguments(realtime);
+    const std::string dir = logs.empty() ? (std::filesystem::temp_directory_path() / ("tauguard-soak-" + std::to_string(::getpid()))).string() : logs;
+    const collision::RobotSetup setup = collision::loadRobot("justin19");
+    const std::string scene_path = configDir() + "/scenes/soak.yaml";
+    const controller::Scene scene = controller::loadScene(scene_path, setup.model.nv);
+    const double period = bridge::loadBridgeConfig(configDir() + "/bridge.yaml").period;
+    std::FILE* progress = json ? stderr : stdout;
 
     dds::DdsOptions o;
     o.domain_id = domain;
     o.profiles_file = configDir() + "/dds_profiles.xml";
     dds::Participant participant(o, "soak");
-    dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(participant, "latency_report");
+    node::RecordedStreams streams;  // the reports only: a long run records no control stream
+    streams.joint_state = streams.torque_command = false;
+    node::SystemRecorder rec(participant, static_cast<std::uint32_t>(setup.model.nv), streams);
 
-    std::vector<node::ChildProcess> procs;
-    auto spawn = [&](const std::string& name, std::vector<std::string> args, bool realtime_process) {
-      args.insert(args.begin(), bin + "/tauguard_" + name);
-      args.insert(args.end(), {"--domain", dom});
-      if (realtime_process) args.insert(args.end(), rt.begin(), rt.end());
-      procs.push_back(node::spawnProcess(name, args, dir + "/" + name + ".log"));
-    };
-    spawn("collision_server", {"--robot", "justin19"}, true);
-    spawn("controller", {"--robot", urdf, "--scene", scene}, true);
+    launch::SystemOptions so;
+    so.domain = domain;
+    so.log_dir = dir;
+    so.realtime_args = node::realtimeArguments(realtime);
+    launch::Launcher launcher(so);
+    launch::RunPlan plan;
     // The monitor gets no real-time priority (it must not compete with the control loop), but
     // locked memory if the others have it: its readers' history pools are then resident from
     // the start, and RSS growth means a leak, not a high-water mark of a burst.
-    spawn("monitor", realtime.lock_memory ? std::vector<std::string>{"--json", "--lock-memory"} : std::vector<std::string>{"--json"}, false);
-    spawn("sim_bridge", {"--robot", urdf, "--q0", q0, "--wait-subscribers", "3", "--steps", std::to_string(static_cast<long>(duration * 1000))}, true);
+    plan.services = {launch::service("collision_server", {"--robot", "justin19"}, true),
+                     launch::service("controller", {"--robot", setup.urdf_path, "--scene", scene_path, "--period", launch::joinNumbers({period})}, true),
+                     launch::silent(launch::service(
+                         "monitor", realtime.lock_memory ? std::vector<std::string>{"--json", "--lock-memory"} : std::vector<std::string>{"--json"}))};
+    plan.driver = launch::service("sim_bridge", {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0), "--wait-subscribers", "3", "--steps",
+                                      std::to_string(std::lround(duration / period))},
+                                  true);
+    plan.max_wall_s = duration + 120;
     const std::vector<std::string> names = {"collision_server", "controller", "monitor", "sim_bridge"};
 
     std::ofstream csv;
@@ -128,39 +140,29 @@ int soakMain(int argc, char** argv) {
       for (const auto& n : names) csv << ',' << n << "_rss_kb";
       csv << '\n';
     }
-    if (!json) std::printf("soak: %.0f s (warm-up %.0f s) on domain %d, logs in %s\n", duration, warmup, domain, dir.c_str());
+    std::fprintf(progress, "soak: %.0f s (warm-up %.0f s) on domain %d, logs in %s\n", duration, warmup, domain, dir.c_str());
+    std::fflush(progress);
 
-    std::map<std::string, msg::LatencyReport> last;
     std::map<std::string, ProcessFigures> fig;
-    msg::LatencyReport lr;
     const auto t0 = std::chrono::steady_clock::now();
-    bool warm = false, died = false;
-    std::string dead;
-    auto& bridge = procs.back();
-    for (long second = 1; !node::stopRequested(); ++second) {
-      std::this_thread::sleep_until(t0 + std::chrono::seconds(second));
-      while (reports.take(lr)) last[lr.process().data()] = lr;
+    bool warm = false;
+    long second = 0;
+    // Once a second (the launcher's tick): each process's resident memory and report counters.
+    auto tick = [&] {
+      ++second;
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!bridge.running()) break;  // the bridge ran its steps (or died: checked below)
+      std::map<std::string, msg::LatencyReport> last = rec.reports();
       if (csv.is_open()) csv << t;
-      bool bridge_done = false;
-      for (std::size_t i = 0; i < procs.size(); ++i) {
-        const long kb = residentKb(procs[i].pid);
-        if (kb < 0 || !procs[i].running()) {
-          if (&procs[i] == &bridge) {
-            bridge_done = true;  // its exit code tells below whether it ran its steps
-            break;
-          }
-          died = true;
-          dead = names[i];
+      for (std::size_t i = 0; i < launcher.size(); ++i) {
+        const long kb = residentKb(launcher.child(i).pid);
+        ProcessFigures& f = fig[launcher.child(i).name];
+        if (kb >= 0) {
+          if (warm) f.rss_max_kb = std::max(f.rss_max_kb, kb);
+          f.rss_end_kb = kb;
         }
-        ProcessFigures& f = fig[names[i]];
-        if (warm) f.rss_max_kb = std::max(f.rss_max_kb, kb);
-        f.rss_end_kb = kb;
         if (csv.is_open()) csv << ',' << kb;
       }
       if (csv.is_open()) csv << '\n';
-      if (died || bridge_done) break;
       if (!warm && t >= warmup) {
         warm = true;
         for (const auto& n : names) {
@@ -168,24 +170,23 @@ int soakMain(int argc, char** argv) {
           if (last.count(n)) fig[n].misses_warm = misses(last[n]), fig[n].cycles_warm = last[n].cycles();
         }
       }
-      if (!json && second % 60 == 0) {
-        std::printf("  t=%4.0f s:", t);
-        for (const auto& n : names) std::printf("  %s %ld kB", n.c_str(), fig[n].rss_end_kb);
-        std::printf("\n");
-        std::fflush(stdout);
+      if (second % 10 == 0) {
+        const std::uint64_t cycles = last.count("sim_bridge") ? last["sim_bridge"].cycles() : 0;
+        std::uint64_t all_misses = 0;
+        for (const auto& [n, r] : last) all_misses += misses(r);
+        std::fprintf(progress, "  t=%4.0f s of %.0f: bridge cycles %lu, deadline misses %lu;", t, duration, static_cast<unsigned long>(cycles),
+                     static_cast<unsigned long>(all_misses));
+        for (const auto& n : names) std::fprintf(progress, "  %s %ld kB", n.c_str(), fig[n].rss_end_kb);
+        std::fprintf(progress, "\n");
+        std::fflush(progress);
       }
-    }
-    node::waitProcess(bridge, std::chrono::seconds(10));
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the last reports (1 Hz)
-    while (reports.take(lr)) last[lr.process().data()] = lr;
-    for (auto it = procs.rbegin(); it != procs.rend(); ++it) node::stopProcess(*it, SIGINT, std::chrono::seconds(10));
-    for (std::size_t i = 0; i + 1 < procs.size(); ++i)
-      if (procs[i].exit_code != 0 && !died) died = true, dead = names[i];
-    if (bridge.exit_code != 0 && !died) died = true, dead = "sim_bridge";
-    if (died) {
-      std::cerr << "tauguard soak: " << dead << " stopped during the run (logs in " << dir << ")\n";
+    };
+    const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan, tick);
+    if (!outcome.ok()) {
+      std::cerr << "tauguard soak: " << outcome.describe() << "\n(logs kept in " << dir << ")\n";
       return 1;
     }
+    std::map<std::string, msg::LatencyReport> last = rec.reports();
     if (!warm) throw std::runtime_error("the run ended before the warm-up did");
 
     const std::uint64_t bridge_cycles = last.count("sim_bridge") ? last["sim_bridge"].cycles() - fig["sim_bridge"].cycles_warm : 0;
@@ -222,8 +223,7 @@ int soakMain(int argc, char** argv) {
       std::printf("goals: RSS growth < 1 MB after warm-up: %s; deadline misses < 0.1 %% of cycles in every process: %s\n", rss_met ? "met" : "NOT met",
                   misses_met ? "met" : "NOT met");
     }
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
+    std::fprintf(progress, "logs kept in %s\n", dir.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "tauguard soak: " << e.what() << "\n";

@@ -20,7 +20,7 @@
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/paths.hpp"
 #include "services/dds/endpoints.hpp"
-#include "services/node/process.hpp"
+#include "apps/launch/launcher.hpp"
 #include "apps/launch/system_recorder.hpp"
 #include "apps/pipeline/inproc_pipeline.hpp"
 
@@ -85,17 +85,6 @@ RunInfo runInproc(const RunSpec& spec, const std::function<void(const Cycle&)>& 
   return info;
 }
 
-std::string joinNumbers(const std::vector<double>& v) {
-  std::string s;
-  char buf[40];
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    std::snprintf(buf, sizeof buf, "%.17g", v[k]);
-    if (k) s += ',';
-    s += buf;
-  }
-  return s;
-}
-
 RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::function<void(const Cycle&)>& fn) {
   const auto t0 = Clock::now();
   const collision::RobotSetup setup = collision::loadRobot(spec.robot);
@@ -107,25 +96,32 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
   info.mode = "services";
   info.steps = std::lround(spec.duration / 0.001);
   info.domain = mode.domain >= 0 ? mode.domain : 150 + static_cast<int>(::getpid() % 50);
-  const std::string bin = mode.bin_dir.empty() ? node::executableDir() : mode.bin_dir;
   const bool own_logs = mode.log_dir.empty();
-  const std::filesystem::path logs =
-      own_logs ? std::filesystem::temp_directory_path() / ("tauguard-experiment-" + std::to_string(::getpid()) + "-" + std::to_string(info.domain))
-               : std::filesystem::path(mode.log_dir);
-  std::filesystem::create_directories(logs);
-  const std::string domain = std::to_string(info.domain);
-  std::vector<node::ChildProcess> children;
-  auto stopAll = [&] {
-    for (auto it = children.rbegin(); it != children.rend(); ++it)
-      if (it->pid > 0 && it->exit_code < 0) node::stopProcess(*it, SIGINT, std::chrono::seconds(5));
-  };
-  auto spawn = [&](const std::string& name, std::vector<std::string> argv) {
-    const std::string exe = bin + "/tauguard_" + name;
-    if (!std::filesystem::exists(exe)) throw std::runtime_error(exe + " not found (build it, or give the folder of the tauguard_* programs)");
-    argv.insert(argv.begin(), exe);
-    argv.insert(argv.end(), {"--domain", domain});
-    children.push_back(node::spawnProcess(name, argv, (logs / (name + ".log")).string()));
-  };
+  launch::SystemOptions so;
+  so.domain = info.domain;
+  so.bin_dir = mode.bin_dir;
+  so.log_dir = own_logs ? (std::filesystem::temp_directory_path() / ("tauguard-experiment-" + std::to_string(::getpid()) + "-" + std::to_string(info.domain))).string()
+                        : mode.log_dir;
+  so.stop_timeout = std::chrono::seconds(5);
+  launch::RunPlan plan;
+  plan.services = {launch::service("collision_server", {"--robot", spec.robot}),
+                   launch::service("controller", {"--robot", setup.urdf_path, "--scene", spec.scene, "--config", spec.controller, "--lockstep", "--status-every", "1000"})};
+  // The bridge waits for its 3 joint_state readers: collision server, controller, this recorder.
+  std::vector<std::string> bridge_args{"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0), "--lockstep", "--steps", std::to_string(info.steps),
+                                       "--wait-subscribers", "3"};
+  if (!spec.bridge_config.empty()) bridge_args.insert(bridge_args.end(), {"--config", spec.bridge_config});
+  if (!spec.dq0.empty()) bridge_args.insert(bridge_args.end(), {"--dq0", launch::joinNumbers(spec.dq0)});
+  if (!spec.locked_joints.empty()) {
+    std::string list;
+    for (const auto& n : spec.locked_joints) {
+      if (!list.empty()) list += ',';
+      list += n;
+    }
+    bridge_args.insert(bridge_args.end(), {"--lock-joints", list});
+  }
+  plan.driver = launch::service("sim_bridge", bridge_args);
+  plan.max_wall_s = mode.timeout_s;
+  plan.last_state = static_cast<std::uint64_t>(info.steps - 1);
   std::map<std::uint64_t, msg::JointState> states;
   std::map<std::uint64_t, msg::TorqueCommand> commands;
   {
@@ -135,39 +131,9 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
     o.profiles_file = configDir() + "/dds_profiles.xml";
     dds::Participant participant(o, "experiment_recorder");
     node::SystemRecorder rec(participant, static_cast<std::uint32_t>(m.nv));
-    try {
-      spawn("collision_server", {"--robot", spec.robot});
-      spawn("controller", {"--robot", setup.urdf_path, "--scene", spec.scene, "--config", spec.controller, "--lockstep", "--status-every", "1000"});
-      // The bridge waits for its 3 joint_state readers: collision server, controller, this recorder.
-      std::vector<std::string> bridge_args{"--robot", setup.urdf_path, "--q0", joinNumbers(scene.q0), "--lockstep", "--steps", std::to_string(info.steps),
-                                           "--wait-subscribers", "3"};
-      if (!spec.bridge_config.empty()) bridge_args.insert(bridge_args.end(), {"--config", spec.bridge_config});
-      if (!spec.dq0.empty()) bridge_args.insert(bridge_args.end(), {"--dq0", joinNumbers(spec.dq0)});
-      if (!spec.locked_joints.empty()) {
-        std::string list;
-        for (const auto& n : spec.locked_joints) {
-          if (!list.empty()) list += ',';
-          list += n;
-        }
-        bridge_args.insert(bridge_args.end(), {"--lock-joints", list});
-      }
-      spawn("sim_bridge", bridge_args);
-      auto& bridge = children.back();
-      const auto give_up = t0 + std::chrono::duration<double>(mode.timeout_s);
-      for (;;) {
-        if (node::waitProcess(bridge, std::chrono::milliseconds(20))) break;
-        for (auto& c : children)
-          if (&c != &bridge && node::waitProcess(c, std::chrono::milliseconds(0)))
-            throw std::runtime_error(c.name + " exited early (code " + std::to_string(c.exit_code) + "); log " + (logs / (c.name + ".log")).string());
-        if (Clock::now() > give_up) throw std::runtime_error("the lockstep run did not finish within " + fmt(mode.timeout_s, 3) + " s; logs in " + logs.string());
-      }
-      if (bridge.exit_code != 0) throw std::runtime_error("sim_bridge ended with code " + std::to_string(bridge.exit_code) + "; log " + (logs / "sim_bridge.log").string());
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last samples in flight
-    } catch (...) {
-      stopAll();
-      throw;
-    }
-    stopAll();
+    launch::Launcher launcher(so);
+    const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan);
+    if (!outcome.ok()) throw std::runtime_error("the lockstep run failed: " + outcome.describe() + "\nlogs in " + launcher.logDir());
     states = rec.states();
     commands = rec.commands();
     const auto reports = rec.reports();
@@ -175,7 +141,7 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
   }
   if (own_logs) {
     std::error_code ec;
-    std::filesystem::remove_all(logs, ec);
+    std::filesystem::remove_all(so.log_dir, ec);
   }
 
   // Replay: the law's internals for every recorded state, and the check that they are the processes'.

@@ -1,11 +1,14 @@
 #include "system_recorder.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace tauguard::node {
 
 SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t joints, RecordedStreams streams) : joints_(joints) {
   using namespace tauguard::msg;
+  if (!streams.joint_state && !streams.contact_pairs && !streams.torque_command && !streams.controller_status && !streams.latency_report)
+    throw std::invalid_argument("SystemRecorder: no stream to record");
   if (streams.joint_state) states_ = std::make_unique<dds::Reader<JointState, JointStatePubSubType>>(participant, "joint_state", "recorder.joint_state");
   if (streams.contact_pairs)
     pairs_ = std::make_unique<dds::Reader<ContactPairs, ContactPairsPubSubType>>(participant, "contact_pairs", "recorder.contact_pairs");
@@ -20,6 +23,10 @@ SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t join
 SystemRecorder::~SystemRecorder() {
   stop_ = true;
   if (states_) states_->wake();
+  else if (commands_) commands_->wake();
+  else if (pairs_) pairs_->wake();
+  else if (statuses_) statuses_->wake();
+  else reports_reader_->wake();
   thread_.join();
 }
 
@@ -45,8 +52,12 @@ void SystemRecorder::run() {
   msg::ControllerStatus cs;
   msg::LatencyReport lr;
   while (!stop_) {
+    // Blocks on the busiest stream recorded (1 ms at most: the other streams are taken too).
     if (states_) states_->waitForData(std::chrono::milliseconds(1));
-    else std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    else if (commands_) commands_->waitForData(std::chrono::milliseconds(1));
+    else if (pairs_) pairs_->waitForData(std::chrono::milliseconds(1));
+    else if (statuses_) statuses_->waitForData(std::chrono::milliseconds(1));
+    else reports_reader_->waitForData(std::chrono::milliseconds(20));
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (states_)
@@ -69,6 +80,7 @@ void SystemRecorder::run() {
         while (reports_reader_->take(lr)) {
           const std::string name = lr.process().data();
           reports_[name] = lr;
+          report_history_.push_back(lr);
           report_times_[name] = std::chrono::steady_clock::now();
         }
     }
@@ -94,6 +106,11 @@ std::map<std::string, msg::LatencyReport> SystemRecorder::reports() {
 std::map<std::string, std::chrono::steady_clock::time_point> SystemRecorder::reportTimes() {
   std::lock_guard<std::mutex> lock(mutex_);
   return report_times_;
+}
+
+std::vector<msg::LatencyReport> SystemRecorder::reportHistory() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return report_history_;
 }
 
 std::uint64_t SystemRecorder::newestState() {

@@ -25,7 +25,7 @@
 
 namespace tauguard::node {
 
-/// Which streams to record.
+/// Which streams to record (a long run without states and commands keeps only the reports).
 struct RecordedStreams {
   bool joint_state = true;
   bool contact_pairs = false;
@@ -64,6 +64,12 @@ class SystemRecorder {
   /// The latest latency_report of each process, and when it arrived (steady clock).
   std::map<std::string, msg::LatencyReport> reports();
   std::map<std::string, std::chrono::steady_clock::time_point> reportTimes();
+  /// Every latency_report received, in arrival order (1 Hz per process: small).
+  std::vector<msg::LatencyReport> reportHistory();
+  /// latency_report writers matched (one per reporting process discovered).
+  int reportWriters() const { return reports_reader_ ? reports_reader_->matched() : 0; }
+  /// Waits until \p n latency_report writers are matched: the reporting processes were discovered.
+  bool waitForReportWriters(int n, std::chrono::milliseconds timeout) { return reports_reader_ && reports_reader_->waitForMatched(n, timeout); }
 
   std::uint64_t rejectedStates() const { return rejected_states_.load(); }
   std::uint64_t rejectedCommands() const { return rejected_commands_.load(); }
@@ -81,6 +87,29 @@ class SystemRecorder {
   bool waitFor(Pred pred, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] { return pred(static_cast<const std::vector<RecordedSession>&>(sessions_)); });
+  }
+  /// Waits until \p pred(sessions, reports) holds (both under the lock; \p pred must not block),
+  /// reports being the latest of each process.
+  template <typename Pred>
+  bool waitForAll(Pred pred, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] {
+      return pred(static_cast<const std::vector<RecordedSession>&>(sessions_), static_cast<const std::map<std::string, msg::LatencyReport>&>(reports_));
+    });
+  }
+  /// Waits until a latency_report of \p process arrives at or after \p after (steady clock).
+  bool waitForReportAfter(const std::string& process, std::chrono::steady_clock::time_point after, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] {
+      const auto it = report_times_.find(process);
+      return it != report_times_.end() && it->second >= after;
+    });
+  }
+  /// Calls \p fn(sessions) under the lock (a look without copying everything); \p fn must not block.
+  template <typename Fn>
+  auto inspect(Fn fn) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return fn(static_cast<const std::vector<RecordedSession>&>(sessions_));
   }
   /// Waits until the newest session's commands satisfy \p pred.
   template <typename Pred>
@@ -113,6 +142,7 @@ class SystemRecorder {
   std::vector<RecordedSession> sessions_;
   std::map<std::string, msg::LatencyReport> reports_;
   std::map<std::string, std::chrono::steady_clock::time_point> report_times_;
+  std::vector<msg::LatencyReport> report_history_;
   std::atomic<std::uint64_t> rejected_states_{0}, rejected_commands_{0};
   std::atomic<bool> stop_{false};
   std::thread thread_;

@@ -33,6 +33,7 @@ class InprocPipeline {
 
   std::uint64_t seq() const { return seq_; }
   double time() const { return static_cast<double>(seq_) * bridge_config_.period; }
+  double period() const { return bridge_config_.period; }
   const model::Model& model() const { return setup_.model; }
   const collision::CollisionModel& collisionModel() const { return setup_.collision; }
   const collision::DistanceReport& report() const { return collision_data_->report; }

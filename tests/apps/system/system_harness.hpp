@@ -19,28 +19,26 @@
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/dds/endpoints.hpp"
 #include "services/node/process.hpp"
+#include "apps/launch/launcher.hpp"
 #include "apps/launch/system_recorder.hpp"
 
 namespace tauguard::test {
 
-inline std::string binary(const std::string& name) { return std::string(TAUGUARD_BINARY_DIR) + "/tauguard_" + name; }
 inline std::string source(const std::string& rel) { return std::string(TAUGUARD_SOURCE_DIR) + "/" + rel; }
 inline std::string homePosture() {
   return "0,0,0,-0.60,1.40,-0.65,1.55,0.85,-0.95,0.25,0.60,1.40,0.65,1.55,-0.85,-0.95,-0.25,0,0";
 }
 
-/// Processes of one test, logs in a private folder; everything still running is stopped at
-/// the end, and the logs are printed when the test failed.
+/// Processes of one test, started by the system's launcher (apps/launch/launcher.hpp), logs in
+/// a private folder; everything still running is stopped at the end (reverse order), and the
+/// logs are printed when the test failed.
 class System {
  public:
-  explicit System(int domain) : domain_(domain) {
-    dir_ = std::filesystem::temp_directory_path() / ("tauguard-test-" + std::to_string(::getpid()) + "-" + std::to_string(domain));
-    std::filesystem::create_directories(dir_);
-  }
+  explicit System(int domain) : launcher_(options(domain)) {}
   ~System() {
-    for (auto& c : children_) node::stopProcess(c, SIGINT, std::chrono::seconds(10));
+    launcher_.stopAll();
     if (::testing::Test::HasFailure()) {
-      for (const auto& e : std::filesystem::directory_iterator(dir_)) {
+      for (const auto& e : std::filesystem::directory_iterator(launcher_.logDir())) {
         std::ifstream in(e.path());
         std::stringstream s;
         s << in.rdbuf();
@@ -50,37 +48,40 @@ class System {
       }
     }
     std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
+    std::filesystem::remove_all(launcher_.logDir(), ec);
   }
-  int domain() const { return domain_; }
+  int domain() const { return launcher_.domain(); }
   /// Processes named \p name are started under \p words (its first word an absolute path),
   /// e.g. {"/usr/sbin/ip", "netns", "exec", NS} to run them in network namespace NS.
-  void prefix(const std::string& name, std::vector<std::string> words) { prefixes_[name] = std::move(words); }
+  void prefix(const std::string& name, std::vector<std::string> words) { launcher_.prefix(name, std::move(words)); }
   /// Starts tauguard_<name> with \p args (the domain is appended); returns its index.
   std::size_t start(const std::string& name, std::vector<std::string> args, const std::string& log_name = "") {
-    args.insert(args.begin(), binary(name));
-    args.insert(args.end(), {"--domain", std::to_string(domain_)});
-    if (auto p = prefixes_.find(name); p != prefixes_.end()) args.insert(args.begin(), p->second.begin(), p->second.end());
-    const std::string log = (dir_ / ((log_name.empty() ? name : log_name) + ".log")).string();
-    children_.push_back(node::spawnProcess(name, args, log));
-    return children_.size() - 1;
+    launch::ProcessSpec s = launch::service(name, std::move(args));
+    s.log_name = log_name;
+    return launcher_.start(s);
   }
   /// Starts a process that takes no DDS options (the UDP peer).
   std::size_t startPlain(const std::string& name, std::vector<std::string> args) {
-    args.insert(args.begin(), binary(name));
-    children_.push_back(node::spawnProcess(name, args, (dir_ / (name + ".log")).string()));
-    return children_.size() - 1;
+    launch::ProcessSpec s = launch::silent(launch::service(name, std::move(args)));
+    s.dds = false;
+    return launcher_.start(s);
   }
-  node::ChildProcess& child(std::size_t i) { return children_[i]; }
-  int stop(std::size_t i, int sig) { return node::stopProcess(children_[i], sig, std::chrono::seconds(10)); }
-  bool waitExit(std::size_t i, std::chrono::seconds timeout) { return node::waitProcess(children_[i], timeout); }
-  std::string path(const std::string& file) const { return (dir_ / file).string(); }
+  node::ChildProcess& child(std::size_t i) { return launcher_.child(i); }
+  int stop(std::size_t i, int sig) { return launcher_.stop(i, sig); }
+  bool waitExit(std::size_t i, std::chrono::seconds timeout) { return launcher_.waitExit(i, timeout); }
+  std::string path(const std::string& file) const { return launcher_.path(file); }
+  launch::Launcher& launcher() { return launcher_; }
 
  private:
-  int domain_;
-  std::filesystem::path dir_;
-  std::vector<node::ChildProcess> children_;
-  std::map<std::string, std::vector<std::string>> prefixes_;
+  static launch::SystemOptions options(int domain) {
+    launch::SystemOptions o;
+    o.domain = domain;
+    o.bin_dir = TAUGUARD_BINARY_DIR;
+    o.log_dir = (std::filesystem::temp_directory_path() / ("tauguard-test-" + std::to_string(::getpid()) + "-" + std::to_string(domain))).string();
+    o.stop_timeout = std::chrono::seconds(10);
+    return o;
+  }
+  launch::Launcher launcher_;
 };
 
 /// The test's recorder: a participant of its own and the library's session-aware recorder
