@@ -2,23 +2,28 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
-#include <thread>
+#include <optional>
 
 #include "idl/tauguard_msgsPubSubTypes.h"
+#include "apps/launch/launcher.hpp"
 #include "apps/launch/run_record.hpp"
+#include "apps/launch/system_recorder.hpp"
+#include "controller/parameters.hpp"
+#include "robot_bridge/bridge_core.hpp"
 #include "services/common/cli_args.hpp"
 #include "services/common/json_writer.hpp"
 #include "services/common/paths.hpp"
 #include "services/dds/endpoints.hpp"
 #include "services/node/node_runtime.hpp"
-#include "services/node/process.hpp"
 #include "apps/pipeline/inproc_pipeline.hpp"
 
 namespace tauguard::cli {
@@ -35,6 +40,12 @@ constexpr const char* kHelp =
     "DDS domain (UDP on loopback), prints one status line per second, stops them cleanly and\n"
     "writes into the output folder: summary.json, run.csv (per cycle), latency.csv (per second),\n"
     "distance.png, activations.png, torques.png, latency.png, and each process's log.\n"
+    "The watched distance is that of the link pair the scene's controller projects (collision.project,\n"
+    "Exp. #2: the hands), or of all checked pairs if it projects every pair; the control period is the\n"
+    "bridge's (config/bridge.yaml). Exits 1 if the watched links touched (distance < 0), a process died,\n"
+    "or the run failed; 2 on a usage error. With --json only the JSON summary goes to standard output\n"
+    "(the status lines to standard error). run.csv leaves min_distance empty in cycles without a pair in\n"
+    "range and the torques empty in cycles without a command (README: tauguard demo).\n"
     "  --inproc       run the same system in one process without DDS (no latency figures)\n"
     "  --out DIR      output folder (default out/demo-<date>-<time>)\n"
     "  --duration S   seconds of scene time (default: the scene's, 10)\n"
@@ -50,22 +61,30 @@ struct Options {
   int domain = -1;
 };
 
-struct Summary {
-  std::string mode;
-  double duration = 0;
-  long cycles = 0;
-  double min_link_distance = 1e9, min_distance = 1e9, max_activation = 0, max_tau_step = 0;
-  long contacts_none = 0, contacts_aged = 0, safe_cycles = 0, collisions = 0;
-  LatencySecond e2e_overall;
-  std::vector<std::string> files;
+/// What the run's law and watch are: the reference lines and titles of the plots.
+struct RunParameters {
+  double d0 = 0, z1 = 0, z2 = 0;
+  std::string watched;
+  std::optional<std::pair<std::string, std::string>> links;
 };
 
-/// Keeps the three largest activations, largest first.
-void keepLargest(double (&a)[3], double v) {
-  if (v <= a[2]) return;
-  a[2] = v;
-  if (a[2] > a[1]) std::swap(a[1], a[2]);
-  if (a[1] > a[0]) std::swap(a[0], a[1]);
+RunParameters runParameters(const controller::Config& law) {
+  RunParameters p;
+  p.d0 = law.potential.d0;
+  p.z1 = law.shaping.z1;
+  p.z2 = law.shaping.z2;
+  p.links = watchedLinks(law.projected_links);
+  p.watched = p.links ? p.links->first + "-" + p.links->second : "all checked pairs";
+  return p;
+}
+
+LinkDistance watchedDistance(const collision::RobotSetup& setup, const RunParameters& p) {
+  return p.links ? LinkDistance(setup, p.links->first, p.links->second) : LinkDistance(setup);
+}
+
+/// The scene's controller parameters, as the controller process picks them.
+controller::Config sceneLaw(const controller::Scene& scene) {
+  return controller::loadConfigFile(scene.controller_config.empty() ? configDir() + "/controller.yaml" : scene.controller_config);
 }
 
 std::string defaultOut() {
@@ -75,36 +94,23 @@ std::string defaultOut() {
   return buf;
 }
 
-Summary summarise(const std::vector<RunRow>& rows, double torque_period) {
-  Summary s;
-  const RunRow* prev = nullptr;
-  for (const auto& r : rows) {
-    if (!r.have_state) continue;
-    ++s.cycles;
-    s.min_link_distance = std::min(s.min_link_distance, r.link_distance);
-    if (r.have_status && r.min_distance >= 0) s.min_distance = std::min(s.min_distance, r.min_distance);
-    s.max_activation = std::max({s.max_activation, r.a[0], r.a[1], r.a[2]});
-    s.contacts_none += r.contacts == 2;
-    s.contacts_aged += r.contacts == 1;
-    s.safe_cycles += r.bridge_mode == 1;
-    s.collisions += r.link_distance < 0;
-    if (prev && r.have_command && prev->have_command && r.tau.size() == prev->tau.size())
-      s.max_tau_step = std::max(s.max_tau_step, (r.tau - prev->tau).cwiseAbs().maxCoeff());
-    prev = &r;
-  }
-  (void)torque_period;
-  return s;
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
 }
 
-std::string plotScript(const std::string& dir, const Summary& s, bool have_latency, int right_arm_first_col) {
+std::string plotScript(const std::string& dir, const RunSummary& s, const RunParameters& p, bool have_latency, int right_arm_first_col) {
   std::string g = "set datafile separator ','\nset terminal pngcairo size 1000,600\nset grid\nset key outside right\nset xlabel 't [s]'\n";
-  g += "set output '" + dir + "/distance.png'\nset title 'Hand-hand distance and smallest pair distance (d0 = 0.10 m, z1 = 0.05 m, z2 = 0.13 m)'\n"
-       "set ylabel '[m]'\nplot '" + dir + "/run.csv' using 1:2 with lines lw 2 title 'hand-hand', '' using 1:($3 < 0 ? NaN : $3) with lines title 'min pair',"
-       " 0.10 dt 2 title 'd0', 0.05 dt 3 title 'z1', 0.13 dt 3 title 'z2'\n";
+  // Every distance is drawn as it is, penetrations (< 0) included; empty fields are gaps.
+  g += "set output '" + dir + "/distance.png'\nset title '" + p.watched + " distance (closest: " + s.closest_pair + ", min " + num(s.min_link_distance) +
+       " m) and smallest pair distance (d0 = " + num(p.d0) + " m, z1 = " + num(p.z1) + " m, z2 = " + num(p.z2) + " m)' noenhanced\n"
+       "set ylabel '[m]'\nplot '" + dir + "/run.csv' using 1:2 with lines lw 2 title '" + p.watched + "' noenhanced, '' using 1:3 with lines title 'min pair',"
+       " " + num(p.d0) + " dt 2 title 'd0', " + num(p.z1) + " dt 3 title 'z1', " + num(p.z2) + " dt 3 title 'z2', 0 lc 'black' title 'contact'\n";
   g += "set output '" + dir + "/activations.png'\nset title 'The three largest pair activations a_i and r_{sec} = |tau_{sec,proj}| / |tau_{sec}|'\nset ylabel ''\nset yrange [-0.05:1.1]\n"
        "plot '" + dir + "/run.csv' using 1:5 with lines title 'a_1', '' using 1:6 with lines title 'a_2', '' using 1:7 with lines title 'a_3',"
        " '' using 1:8 with lines lw 2 title 'r_{sec}'\nset autoscale y\n";
-  g += "set output '" + dir + "/torques.png'\nset title 'Commanded torques, right arm'\nset ylabel '[Nm]'\nplot ";
+  g += "set output '" + dir + "/torques.png'\nset title 'Commanded torques, right arm (gaps: cycles without a command)'\nset ylabel '[Nm]'\nplot ";
   for (int k = 0; k < 7; ++k)
     g += std::string(k ? ", " : "") + "'" + dir + "/run.csv' using 1:" + std::to_string(right_arm_first_col + k) + " with lines title 'joint " +
          std::to_string(k + 1) + "'";
@@ -113,39 +119,45 @@ std::string plotScript(const std::string& dir, const Summary& s, bool have_laten
     g += "set output '" + dir + "/latency.png'\nset title 'End-to-end latency (state stamped -> command received, bridge clock), per second'\n"
          "set ylabel '[us]'\nset logscale y\nplot '" + dir + "/latency.csv' using 1:2 with linespoints title 'p50', '' using 1:3 with linespoints title 'p99',"
          " '' using 1:4 with linespoints title 'max'\nunset logscale y\n";
-  (void)s;
   return g;
 }
 
-void statusLine(double t, const RunRow& r, const LatencySecond* lat) {
-  std::printf("t=%5.1f s  hands %6.3f m  min pair %6.3f m  pairs %2d  a1 %.2f  r_sec %.2f  contacts %-5s  bridge %-7s", t, r.link_distance,
-              r.min_distance, r.n_pairs, r.a[0], r.r_sec, r.contacts == 0 ? "fresh" : r.contacts == 1 ? "aged" : "none",
-              r.bridge_mode == 0 ? "running" : r.bridge_mode == 1 ? "SAFE" : "ramping");
-  if (lat) std::printf("  e2e p50 %.0f us p99 %.0f us", lat->p50_us, lat->p99_us);
-  std::printf("\n");
-  std::fflush(stdout);
+/// One status line on \p out (standard output, or standard error with --json).
+void statusLine(std::FILE* out, double t, const RunRow& r, const LatencySecond* lat) {
+  std::fprintf(out, "t=%5.1f s  watched %6.3f m  min pair %6.3f m  pairs %2d  a1 %.2f  r_sec %.2f  contacts %-5s  bridge %-7s", t, r.link_distance,
+               r.min_distance, r.n_pairs, r.a[0], r.r_sec, r.contacts == 0 ? "fresh" : r.contacts == 1 ? "aged" : "none",
+               r.bridge_mode == 0 ? "running" : r.bridge_mode == 1 ? "SAFE" : "ramping");
+  if (lat) std::fprintf(out, "  e2e p50 %.0f us p99 %.0f us", lat->p50_us, lat->p99_us);
+  std::fprintf(out, "\n");
+  std::fflush(out);
 }
 
-int runInproc(const Options& o, const std::string& scene_path, const std::string& dir, Summary& summary, std::vector<RunRow>& rows,
-              std::vector<std::string>& joints) {
+int runInproc(const Options& o, const std::string& scene_path, RunSummary& summary, std::vector<RunRow>& rows, std::vector<std::string>& joints,
+              RunParameters& params) {
   pipeline::InprocConfig c;
   c.robot = o.robot;
   c.scene = scene_path;
   pipeline::InprocPipeline p(c);
   joints = p.model().jointNames();
   const collision::RobotSetup setup = collision::loadRobot(o.robot);
-  LinkDistance hand_distance(setup, "left_hand", "right_hand");
+  params = runParameters(p.controller().config());
+  LinkDistance watched = watchedDistance(setup, params);
   const double duration = o.duration > 0 ? o.duration : p.scene()->duration;
-  const long steps = static_cast<long>(duration / 0.001);
+  const double period = p.period();
+  const long steps = std::lround(duration / period);
+  const long per_second = std::max(1L, std::lround(1.0 / period));
   rows.reserve(static_cast<std::size_t>(steps));
+  std::vector<std::string> closest;
+  closest.reserve(static_cast<std::size_t>(steps));
   for (long k = 0; k < steps; ++k) {
     RunRow r;
     r.t = p.time();
     p.step();
     r.have_state = r.have_command = r.have_status = true;
-    r.link_distance = hand_distance(p.q());
+    r.link_distance = watched(p.q());
+    closest.push_back(watched.closest());
     const auto& law = p.controller().law();
-    r.min_distance = std::isfinite(p.controller().minDistance()) ? p.controller().minDistance() : -1;
+    r.min_distance = std::isfinite(p.controller().minDistance()) ? p.controller().minDistance() : std::numeric_limits<double>::quiet_NaN();
     r.n_pairs = law.n_pairs;
     for (int i = 0; i < law.n_pairs; ++i) keepLargest(r.a, law.pairs[static_cast<std::size_t>(i)].a_des);
     r.r_sec = law.r_sec;
@@ -155,141 +167,153 @@ int runInproc(const Options& o, const std::string& scene_path, const std::string
     r.bridge_mode = static_cast<int>(p.bridge().mode());
     r.tau = p.commanded();
     rows.push_back(r);
-    if (k % 1000 == 999) statusLine(r.t, r, nullptr);
+    if (k % per_second == per_second - 1) statusLine(o.json ? stderr : stdout, r.t, r, nullptr);
   }
-  summary = summarise(rows, 0.001);
+  summary = summariseRun(rows, closest);
   summary.mode = "inproc";
   summary.duration = duration;
-  (void)dir;
+  summary.period = period;
   return 0;
 }
 
-int runServices(const Options& o, const std::string& scene_path, const std::string& dir, Summary& summary, std::vector<RunRow>& rows,
-                std::vector<LatencySecond>& latency, std::vector<std::string>& joints) {
+/// One second of the bridge's end-to-end latency, from its latency_report (nullopt: none).
+std::optional<LatencySecond> e2eSecond(const msg::LatencyReport& lr) {
+  for (std::size_t s = 0; s < lr.n_stages(); ++s)
+    if (std::string(lr.stages()[s].name().data()) == "e2e" && lr.stages()[s].count() > 0) {
+      LatencySecond l;
+      l.t = static_cast<double>(lr.uptime_ns()) * 1e-9;
+      l.p50_us = lr.stages()[s].p50_us();
+      l.p99_us = lr.stages()[s].p99_us();
+      l.max_us = lr.stages()[s].max_us();
+      l.count = static_cast<long>(lr.stages()[s].count());
+      l.deadline_missed = static_cast<long>(lr.deadline_missed_requested() + lr.deadline_missed_offered());
+      l.overruns = static_cast<long>(lr.overruns());
+      return l;
+    }
+  return std::nullopt;
+}
+
+/// The run's row of state \p seq from what was recorded (without the watched distance).
+RunRow rowOf(const node::RecordedSession& s, std::uint64_t seq, double period, int nv) {
+  RunRow r;
+  r.t = static_cast<double>(seq) * period;
+  if (const auto it = s.states.find(seq); it != s.states.end()) {
+    r.bridge_mode = it->second.bridge_mode();
+    r.have_state = true;
+  }
+  if (const auto it = s.commands.find(seq); it != s.commands.end()) {
+    r.tau = Eigen::Map<const Eigen::VectorXd>(it->second.tau().data(), nv);
+    r.contacts = it->second.contacts();
+    r.have_command = true;
+  }
+  if (const auto it = s.statuses.find(seq); it != s.statuses.end()) {
+    const msg::ControllerStatus& cs = it->second;
+    // The status's min_distance is meaningless without a pair in range (the controller sends -1).
+    r.n_pairs = static_cast<int>(cs.n_pairs());
+    r.min_distance = cs.n_pairs() > 0 ? cs.min_distance() : std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t i = 0; i < cs.n_pairs(); ++i) keepLargest(r.a, cs.activation()[i]);
+    r.r_sec = cs.r_sec();
+    r.tau_sec = cs.tau_sec_norm();
+    r.tau_sec_proj = cs.tau_sec_proj_norm();
+    r.have_status = true;
+  }
+  return r;
+}
+
+int runServices(const Options& o, const std::string& scene_path, const std::string& dir, RunSummary& summary, std::vector<RunRow>& rows,
+                std::vector<LatencySecond>& latency, std::vector<std::string>& joints, RunParameters& params) {
   const collision::RobotSetup setup = collision::loadRobot(o.robot);
   const model::Model& m = setup.model;
   joints = m.jointNames();
   const controller::Scene scene = controller::loadScene(scene_path, m.nv);
+  params = runParameters(sceneLaw(scene));
+  const double period = bridge::loadBridgeConfig(configDir() + "/bridge.yaml").period;
   const double duration = o.duration > 0 ? o.duration : scene.duration;
+  const long steps = std::lround(duration / period) + 1;
   const int domain = o.domain >= 0 ? o.domain : 100 + static_cast<int>(::getpid() % 100);
-  const std::string bin = node::executableDir();
-  std::string q0;
-  for (std::size_t k = 0; k < scene.q0.size(); ++k) q0 += (k ? "," : "") + std::to_string(scene.q0[k]);
-  const std::string domain_s = std::to_string(domain);
-  std::vector<node::ChildProcess> children;
-  auto spawn = [&](const std::string& name, std::vector<std::string> argv) {
-    argv.insert(argv.begin(), bin + "/tauguard_" + name);
-    argv.insert(argv.end(), {"--domain", domain_s});
-    children.push_back(node::spawnProcess(name, argv, dir + "/" + name + ".log"));
-  };
+  std::FILE* status = o.json ? stderr : stdout;
 
   // The recorder (this process) subscribes before the bridge starts, so nothing is missed.
   dds::DdsOptions dds_options;
   dds_options.domain_id = domain;
   dds_options.profiles_file = configDir() + "/dds_profiles.xml";
   dds::Participant participant(dds_options, "demo");
-  dds::Reader<msg::JointState, msg::JointStatePubSubType> states(participant, "joint_state", "recorder.joint_state");
-  dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(participant, "torque_command", "recorder.torque_command");
-  dds::Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType> statuses(participant, "controller_status", "recorder.controller_status");
-  dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(participant, "latency_report");
+  node::RecordedStreams streams;
+  streams.controller_status = true;
+  node::SystemRecorder rec(participant, static_cast<std::uint32_t>(m.nv), streams);
 
-  std::printf("demo: domain %d, output %s\n", domain, dir.c_str());
-  spawn("collision_server", {"--robot", o.robot});
-  spawn("controller", {"--robot", setup.urdf_path, "--scene", scene_path, "--status-every", "1"});
-  spawn("monitor", {"--json", "--csv", dir + "/monitor_status.csv"});
+  launch::SystemOptions so;
+  so.domain = domain;
+  so.log_dir = dir;
+  so.stop_timeout = std::chrono::seconds(5);
+  launch::Launcher launcher(so);
+  launch::RunPlan plan;
+  const std::string period_s = launch::joinNumbers({period});
+  plan.services = {launch::service("collision_server", {"--robot", o.robot}),
+                   launch::service("controller", {"--robot", setup.urdf_path, "--scene", scene_path, "--status-every", "1", "--period", period_s}),
+                   launch::silent(launch::service("monitor", {"--json", "--csv", dir + "/monitor_status.csv"}))};
   // The bridge waits for its 4 joint_state readers (collision server, controller, monitor, this recorder).
-  spawn("sim_bridge", {"--robot", setup.urdf_path, "--q0", q0, "--wait-subscribers", "4", "--steps", std::to_string(static_cast<long>(duration * 1000) + 1)});
+  plan.driver = launch::service(
+      "sim_bridge", {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0), "--wait-subscribers", "4", "--steps", std::to_string(steps)});
+  plan.max_wall_s = duration + 60;
+  plan.last_state = static_cast<std::uint64_t>(steps - 1);
+  std::fprintf(status, "demo: domain %d, output %s\n", domain, dir.c_str());
 
-  LinkDistance hand_distance(setup, "left_hand", "right_hand");
-  std::map<std::uint64_t, RunRow> by_seq;
-  msg::JointState js;
-  msg::TorqueCommand tc;
-  msg::ControllerStatus cs;
-  msg::LatencyReport lr;
+  LinkDistance watched = watchedDistance(setup, params);
   Eigen::VectorXd q(m.nv);
-  const auto started = std::chrono::steady_clock::now();
-  const auto give_up = started + std::chrono::seconds(static_cast<long>(duration) + 60);
+  const long per_second = std::max(1L, std::lround(1.0 / period));
   std::uint64_t last_printed_second = 0;
-  auto& bridge = children.back();
+  // Once a second: the row of a state 50 ms old (its command and status have arrived).
+  auto tick = [&] {
+    std::optional<RunRow> row;
+    rec.inspect([&](const std::vector<node::RecordedSession>& sessions) {
+      if (sessions.empty() || sessions.back().states.empty()) return;
+      const auto& s = sessions.back();
+      const std::uint64_t newest = s.states.rbegin()->first;
+      const std::uint64_t lag = static_cast<std::uint64_t>(per_second / 20);
+      if (newest < lag || newest / static_cast<std::uint64_t>(per_second) <= last_printed_second) return;
+      const auto it = s.states.find(newest - lag);
+      if (it == s.states.end()) return;
+      last_printed_second = newest / static_cast<std::uint64_t>(per_second);
+      row = rowOf(s, it->first, period, m.nv);
+      for (int k = 0; k < m.nv; ++k) q[k] = it->second.q()[static_cast<std::size_t>(k)];
+    });
+    if (!row) return;
+    row->link_distance = watched(q);
+    std::optional<LatencySecond> lat;
+    if (const auto reports = rec.reports(); reports.count("sim_bridge")) lat = e2eSecond(reports.at("sim_bridge"));
+    statusLine(status, row->t, *row, lat ? &*lat : nullptr);
+  };
+  const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan, tick);
   int rc = 0;
-  while (!node::stopRequested()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    while (states.take(js)) {
-      RunRow& r = by_seq[js.header().seq()];
-      r.t = static_cast<double>(js.header().seq()) * 0.001;
-      for (int k = 0; k < m.nv; ++k) q[k] = js.q()[static_cast<std::size_t>(k)];
-      r.link_distance = hand_distance(q);
-      r.bridge_mode = js.bridge_mode();
-      r.have_state = true;
-    }
-    while (commands.take(tc)) {
-      RunRow& r = by_seq[tc.header().seq()];
-      r.tau = Eigen::Map<const Eigen::VectorXd>(tc.tau().data(), m.nv);
-      r.contacts = tc.contacts();
-      r.have_command = true;
-    }
-    while (statuses.take(cs)) {
-      RunRow& r = by_seq[cs.header().seq()];
-      r.min_distance = cs.min_distance();
-      r.n_pairs = static_cast<int>(cs.n_pairs());
-      for (std::size_t i = 0; i < cs.n_pairs(); ++i) keepLargest(r.a, cs.activation()[i]);
-      r.r_sec = cs.r_sec();
-      r.tau_sec = cs.tau_sec_norm();
-      r.tau_sec_proj = cs.tau_sec_proj_norm();
-      r.have_status = true;
-    }
-    while (reports.take(lr)) {
-      if (std::string(lr.process().data()) != "sim_bridge") continue;
-      for (std::size_t s = 0; s < lr.n_stages(); ++s)
-        if (std::string(lr.stages()[s].name().data()) == "e2e" && lr.stages()[s].count() > 0) {
-          LatencySecond l;
-          l.t = static_cast<double>(lr.uptime_ns()) * 1e-9;
-          l.p50_us = lr.stages()[s].p50_us();
-          l.p99_us = lr.stages()[s].p99_us();
-          l.max_us = lr.stages()[s].max_us();
-          l.count = static_cast<long>(lr.stages()[s].count());
-          l.deadline_missed = static_cast<long>(lr.deadline_missed_requested() + lr.deadline_missed_offered());
-          l.overruns = static_cast<long>(lr.overruns());
-          latency.push_back(l);
-        }
-    }
-    if (!by_seq.empty()) {
-      const std::uint64_t newest = by_seq.rbegin()->first;
-      if (newest / 1000 > last_printed_second && by_seq.count(newest - 50)) {
-        last_printed_second = newest / 1000;
-        const RunRow& r = by_seq[newest - 50];
-        statusLine(r.t, r, latency.empty() ? nullptr : &latency.back());
+  if (!outcome.ok()) {
+    summary.process_failure = outcome.describe();
+    std::fprintf(stderr, "demo: %s\n", summary.process_failure.c_str());
+    rc = 1;
+  }
+
+  const node::RecordedSession session = rec.newest();
+  std::vector<std::string> closest;
+  if (!session.states.empty())
+    for (std::uint64_t seq = session.states.begin()->first; seq <= session.states.rbegin()->first; ++seq) {
+      RunRow r = rowOf(session, seq, period, m.nv);
+      if (r.have_state) {
+        const auto& js = session.states.at(seq);
+        for (int k = 0; k < m.nv; ++k) q[k] = js.q()[static_cast<std::size_t>(k)];
+        r.link_distance = watched(q);
       }
+      closest.push_back(r.have_state ? watched.closest() : "");
+      rows.push_back(r);
     }
-    if (node::waitProcess(bridge, std::chrono::milliseconds(0))) break;  // ran its steps
-    for (auto& c : children)
-      if (&c != &bridge && node::waitProcess(c, std::chrono::milliseconds(0))) {
-        std::fprintf(stderr, "demo: %s exited early (code %d); see %s/%s.log\n", c.name.c_str(), c.exit_code, dir.c_str(), c.name.c_str());
-        rc = 1;
-      }
-    if (rc) break;
-    if (std::chrono::steady_clock::now() > give_up) {
-      std::fprintf(stderr, "demo: no end after %.0f s; stopping\n", duration + 60);
-      rc = 1;
-      break;
-    }
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last samples in flight
-  while (reports.take(lr)) {
-  }
-  for (auto it = children.rbegin(); it != children.rend(); ++it) {
-    const int code = node::stopProcess(*it, SIGINT, std::chrono::seconds(5));
-    if (code != 0) {
-      std::fprintf(stderr, "demo: %s ended with code %d (see %s.log)\n", it->name.c_str(), code, it->name.c_str());
-      rc = 1;
-    }
-  }
-  for (auto& [seq, r] : by_seq) rows.push_back(r);
-  summary = summarise(rows, 0.001);
+  for (const auto& lr : rec.reportHistory())
+    if (std::string(lr.process().data()) == "sim_bridge")
+      if (const auto l = e2eSecond(lr)) latency.push_back(*l);
+  summary = summariseRun(rows, closest);
+  summary.process_failure = outcome.ok() ? "" : outcome.describe();
   summary.mode = "services";
   summary.duration = duration;
+  summary.period = period;
   for (const auto& l : latency) {
-    summary.e2e_overall.p50_us = std::max(summary.e2e_overall.p50_us, 0.0);
     summary.e2e_overall.max_us = std::max(summary.e2e_overall.max_us, l.max_us);
     summary.e2e_overall.p99_us = std::max(summary.e2e_overall.p99_us, l.p99_us);
     summary.e2e_overall.count += l.count;
@@ -338,11 +362,13 @@ int demoMain(int argc, char** argv) {
     const std::string dir = o.out.empty() ? defaultOut() : o.out;
     fs::create_directories(dir);
     const std::string scene_path = o.scene.empty() ? configDir() + "/scenes/exp2.yaml" : o.scene;
-    Summary summary;
+    RunSummary summary;
     std::vector<RunRow> rows;
     std::vector<LatencySecond> latency;
     std::vector<std::string> joints;
-    const int rc = o.inproc ? runInproc(o, scene_path, dir, summary, rows, joints) : runServices(o, scene_path, dir, summary, rows, latency, joints);
+    RunParameters params;
+    int rc = o.inproc ? runInproc(o, scene_path, summary, rows, joints, params) : runServices(o, scene_path, dir, summary, rows, latency, joints, params);
+    summary.watched = params.watched;
     writeRunCsv(dir + "/run.csv", rows, joints);
     summary.files = {"run.csv"};
     if (!latency.empty()) {
@@ -352,18 +378,25 @@ int demoMain(int argc, char** argv) {
     int right_col = 13;
     for (std::size_t k = 0; k < joints.size(); ++k)
       if (joints[k] == "right_arm_joint_1") right_col = 13 + static_cast<int>(k);
-    if (runGnuplot(dir + "/plots.gp", plotScript(dir, summary, !latency.empty(), right_col))) {
+    if (runGnuplot(dir + "/plots.gp", plotScript(dir, summary, params, !latency.empty(), right_col))) {
       for (const char* f : {"distance.png", "activations.png", "torques.png"}) summary.files.push_back(f);
       if (!latency.empty()) summary.files.push_back("latency.png");
     }
+    if (summary.collisions > 0) rc = 1;  // the watched links touched: the demo failed its purpose
     std::ofstream js(dir + "/summary.json");
     auto writeSummary = [&](std::ostream& out) {
       JsonWriter w(out);
-      w.beginObject().key("mode").value(summary.mode).key("duration_s").value(summary.duration).key("cycles").value(summary.cycles);
-      w.key("min_hand_distance_m").value(summary.min_link_distance).key("min_pair_distance_m").value(summary.min_distance);
-      w.key("hands_touched_cycles").value(summary.collisions).key("max_activation").value(summary.max_activation);
-      w.key("max_torque_step_nm").value(summary.max_tau_step).key("cycles_without_contacts").value(summary.contacts_none);
-      w.key("cycles_with_aged_contacts").value(summary.contacts_aged).key("bridge_safe_cycles").value(summary.safe_cycles);
+      w.beginObject().key("mode").value(summary.mode).key("ok").value(rc == 0).key("duration_s").value(summary.duration);
+      w.key("period_s").value(summary.period).key("cycles").value(summary.cycles);
+      w.key("watched").value(summary.watched).key("closest_pair").value(summary.closest_pair);
+      // null: no pair was ever in the reporting range.
+      w.key("min_watched_distance_m").value(summary.min_link_distance).key("min_pair_distance_m").value(summary.min_distance);
+      w.key("touched_cycles").value(summary.collisions).key("max_activation").value(summary.max_activation);
+      w.key("max_torque_step_nm").value(summary.max_tau_step).key("cycles_without_command").value(summary.cycles_without_command);
+      w.key("cycles_without_contacts").value(summary.contacts_none);
+      w.key("cycles_with_aged_contacts").value(summary.contacts_aged).key("watchdog_trips").value(summary.watchdog_trips);
+      w.key("bridge_safe_cycles").value(summary.safe_cycles);
+      w.key("process_failure").value(summary.process_failure);
       if (summary.mode == "services") {
         w.key("e2e_latency_us").beginObject().key("p50_median_of_seconds").value(summary.e2e_overall.p50_us);
         w.key("p99_worst_second").value(summary.e2e_overall.p99_us).key("max").value(summary.e2e_overall.max_us);
@@ -374,11 +407,17 @@ int demoMain(int argc, char** argv) {
       out << "\n";
     };
     writeSummary(js);
-    if (o.json) writeSummary(std::cout);
-    else
-      std::printf("demo %s: %ld cycles, min hand-hand distance %.4f m (%s), max activation %.2f, max torque step %.3f Nm; results in %s\n",
-                  rc == 0 ? "done" : "FAILED", summary.cycles, summary.min_link_distance, summary.collisions ? "TOUCHED" : "never touched",
-                  summary.max_activation, summary.max_tau_step, dir.c_str());
+    if (o.json) {
+      writeSummary(std::cout);
+    } else {
+      std::printf("demo %s: %ld cycles, min %s distance %.4f m (%s%s), min pair distance %s m, max activation %.2f, max torque step %.3f Nm, "
+                  "watchdog trips %ld, safe-torque cycles %ld, cycles without command %ld%s; results in %s\n",
+                  rc == 0 ? "done" : "FAILED", summary.cycles, summary.watched.c_str(), summary.min_link_distance,
+                  summary.collisions ? "TOUCHED" : "never touched", summary.closest_pair.empty() ? "" : (", closest " + summary.closest_pair).c_str(),
+                  std::isnan(summary.min_distance) ? "none in range" : num(summary.min_distance).c_str(), summary.max_activation, summary.max_tau_step,
+                  summary.watchdog_trips, summary.safe_cycles, summary.cycles_without_command,
+                  summary.process_failure.empty() ? "" : ", a process FAILED", dir.c_str());
+    }
     return rc;
   } catch (const std::exception& e) {
     std::cerr << "tauguard demo: " << e.what() << "\n";

@@ -147,17 +147,22 @@ int inspectDistancesMain(int argc, char** argv) {
       model::VectorX q;
       if (!parseQ(line, model.nv, q, err)) {
         std::cerr << "tauguard inspect distances: stdin line " << lineno << ": " << err << "\n";
-        return 1;
+        return 2;
       }
       qs.push_back(q);
     }
   } else {
-    model::VectorX q;
-    if (!parseQ(qtext, model.nv, q, err)) {
-      std::cerr << "tauguard inspect distances: " << err << "\n";
-      return 1;
+    // The command line's --q: comma-separated, strictly (an empty item such as `1,,2` or a
+    // non-finite value is an error); a wrong count is a usage error (exit 2).
+    try {
+      const std::vector<double> v = parseNumberList(qtext, "--q");
+      if (static_cast<int>(v.size()) != model.nv)
+        throw UsageError("--q: expected " + std::to_string(model.nv) + " values (the model's movable joints), got " + std::to_string(v.size()));
+      qs.push_back(Eigen::Map<const model::VectorX>(v.data(), model.nv));
+    } catch (const UsageError& e) {
+      std::cerr << "tauguard inspect distances: " << e.what() << "\n" << kUsage;
+      return 2;
     }
-    qs.push_back(q);
   }
 
   CollisionData data(model, cm);

@@ -1,5 +1,6 @@
 #include "inspect_model.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -63,6 +64,7 @@ std::vector<State> readStates(const Options& o, int n) {
           used = 0;
         }
         if (used == 0 || used != tok.size()) throw UsageError("standard input line " + std::to_string(lineno) + ": '" + tok + "' is not a number");
+        if (!std::isfinite(x)) throw UsageError("standard input line " + std::to_string(lineno) + ": '" + tok + "' is not a finite number");
         v.push_back(x);
       }
       if (v.empty()) continue;

@@ -144,12 +144,12 @@ int soakMain(int argc, char** argv) {
     std::fflush(progress);
 
     std::map<std::string, ProcessFigures> fig;
-    const auto t0 = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point t0;  // the bridge's start: one tick period before the first tick
     bool warm = false;
     long second = 0;
     // Once a second (the launcher's tick): each process's resident memory and report counters.
     auto tick = [&] {
-      ++second;
+      if (++second == 1) t0 = std::chrono::steady_clock::now() - std::chrono::seconds(1);
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::map<std::string, msg::LatencyReport> last = rec.reports();
       if (csv.is_open()) csv << t;

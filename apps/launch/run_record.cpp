@@ -1,5 +1,7 @@
 #include "run_record.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -17,13 +19,77 @@ LinkDistance::LinkDistance(const collision::RobotSetup& setup, const std::string
   for (const auto& p : cm.pairs)
     if ((linkOf(p.a) == la && linkOf(p.b) == lb) || (linkOf(p.a) == lb && linkOf(p.b) == la)) pairs_.push_back(p);
   if (pairs_.empty()) throw std::runtime_error("no checked volume pair between '" + link_a + "' and '" + link_b + "'");
+  watched_ = link_a + "-" + link_b;
+}
+
+LinkDistance::LinkDistance(const collision::RobotSetup& setup) : setup_(setup), data_(setup.model, setup.collision), pairs_(setup.collision.pairs) {
+  if (pairs_.empty()) throw std::runtime_error(setup.collision.source + ": no checked volume pair");
+  watched_ = "all checked pairs";
 }
 
 double LinkDistance::operator()(const Eigen::Ref<const Eigen::VectorXd>& q) {
   collision::computeDistances(setup_.model, setup_.collision, data_, q);
   double d = std::numeric_limits<double>::infinity();
-  for (const auto& p : pairs_) d = std::min(d, collision::pairDistance(setup_.collision, data_, p).distance);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const double dk = collision::pairDistance(setup_.collision, data_, pairs_[k]).distance;
+    if (dk < d) d = dk, closest_ = k;
+  }
   return d;
+}
+
+std::string LinkDistance::closest() const {
+  const auto& cm = setup_.collision;
+  const auto& p = pairs_[closest_];
+  auto linkName = [&](int v) { return setup_.model.links[static_cast<std::size_t>(cm.volumes[static_cast<std::size_t>(v)].link)].name; };
+  return linkName(p.a) + "-" + linkName(p.b);
+}
+
+std::optional<std::pair<std::string, std::string>> watchedLinks(const std::vector<std::pair<std::string, std::string>>& projected_links) {
+  if (projected_links.empty()) return std::nullopt;
+  return projected_links.front();
+}
+
+namespace {
+/// A value, or an empty field if it is unknown (NaN).
+void field(std::ostream& out, double v) {
+  if (!std::isnan(v)) out << v;
+}
+}  // namespace
+
+void keepLargest(double (&a)[3], double v) {
+  if (v <= a[2]) return;
+  a[2] = v;
+  if (a[2] > a[1]) std::swap(a[1], a[2]);
+  if (a[1] > a[0]) std::swap(a[0], a[1]);
+}
+
+RunSummary summariseRun(const std::vector<RunRow>& rows, const std::vector<std::string>& closest) {
+  RunSummary s;
+  const RunRow* prev = nullptr;
+  int prev_mode = 1;  // the bridge starts in safe torque, before its first command: not a trip
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const RunRow& r = rows[i];
+    if (!r.have_state) continue;
+    ++s.cycles;
+    if (r.link_distance < s.min_link_distance) {
+      s.min_link_distance = r.link_distance;
+      if (i < closest.size()) s.closest_pair = closest[i];
+    }
+    // Penetrations (< 0) are kept: only "no pair in range" (NaN) is left out.
+    if (r.have_status && !std::isnan(r.min_distance)) s.min_distance = std::isnan(s.min_distance) ? r.min_distance : std::min(s.min_distance, r.min_distance);
+    s.cycles_without_command += !r.have_command;
+    s.watchdog_trips += r.bridge_mode == 1 && prev_mode != 1;  // running/ramping -> safe: the watchdog fired
+    prev_mode = r.bridge_mode;
+    s.max_activation = std::max({s.max_activation, r.a[0], r.a[1], r.a[2]});
+    s.contacts_none += r.contacts == 2;
+    s.contacts_aged += r.contacts == 1;
+    s.safe_cycles += r.bridge_mode == 1;
+    s.collisions += r.link_distance < 0;
+    if (prev && r.have_command && prev->have_command && r.tau.size() == prev->tau.size())
+      s.max_tau_step = std::max(s.max_tau_step, (r.tau - prev->tau).cwiseAbs().maxCoeff());
+    prev = &r;
+  }
+  return s;
 }
 
 void writeRunCsv(const std::string& path, const std::vector<RunRow>& rows, const std::vector<std::string>& joint_names) {
@@ -35,9 +101,14 @@ void writeRunCsv(const std::string& path, const std::vector<RunRow>& rows, const
   char buf[64];
   for (const auto& r : rows) {
     std::snprintf(buf, sizeof buf, "%.4f", r.t);
-    out << buf << ',' << r.link_distance << ',' << r.min_distance << ',' << r.n_pairs << ',' << r.a[0] << ',' << r.a[1] << ',' << r.a[2] << ','
+    out << buf << ',' << r.link_distance << ',';
+    field(out, r.min_distance);
+    out << ',' << r.n_pairs << ',' << r.a[0] << ',' << r.a[1] << ',' << r.a[2] << ','
         << r.r_sec << ',' << r.tau_sec << ',' << r.tau_sec_proj << ',' << r.contacts << ',' << r.bridge_mode;
-    for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(joint_names.size()); ++k) out << ',' << (k < r.tau.size() ? r.tau[k] : 0.0);
+    for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(joint_names.size()); ++k) {
+      out << ',';
+      if (r.have_command && k < r.tau.size()) out << r.tau[k];
+    }
     out << "\n";
   }
 }

@@ -2,6 +2,7 @@
 /// \file
 /// Command-line helpers shared by the tauguard subcommands.
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,7 @@ inline std::vector<double> parseNumberList(const std::string& text, const std::s
       used = 0;
     }
     if (used == 0 || used != item.size()) throw UsageError(what + ": '" + item + "' is not a number");
+    if (!std::isfinite(v)) throw UsageError(what + ": '" + item + "' is not a finite number");
     values.push_back(v);
     if (end == std::string::npos) break;
     start = end + 1;

@@ -79,7 +79,10 @@ int main(int argc, char** argv) {
         return 0;
       } else if (a == "--json") json = true;
       else if (a == "--csv") csv_path = args.value();
-      else if (a == "--duration") duration = args.number();
+      else if (a == "--duration") {
+        duration = args.number();
+        if (!(duration > 0)) throw UsageError("--duration must be > 0 (seconds)");
+      }
       else if (a == "--log-level") log_level = args.value();
       else args.unknown();
     }

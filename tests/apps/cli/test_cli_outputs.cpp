@@ -1,0 +1,196 @@
+// The commands' outputs tell the truth (issue 11 §5), as a user runs them: the real tauguard
+// binary, its exit codes, its standard output and error, the files it writes.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int code;
+  std::string out, err;  ///< standard output, standard error
+};
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string tempPath(const std::string& name) { return (fs::temp_directory_path() / ("tauguard_cli_" + std::to_string(::getpid()) + "_" + name)).string(); }
+
+/// Runs `tauguard ARGS` (through the shell; \p stdin_line on its standard input), standard
+/// error kept apart.
+CommandResult tauguard(const std::string& args, const std::string& stdin_line = "") {
+  const std::string err_path = tempPath("stderr");
+  std::string cmd = std::string(TAUGUARD_BINARY_DIR) + "/tauguard " + args + " 2>" + err_path;
+  if (!stdin_line.empty()) cmd = "printf '%s\\n' '" + stdin_line + "' | " + cmd;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  CommandResult r{WEXITSTATUS(status), out, readFile(err_path)};
+  fs::remove(err_path);
+  return r;
+}
+
+const std::string kJustin = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.urdf";
+const std::string kData = std::string(TAUGUARD_SOURCE_DIR) + "/tests/apps/cli/data/";
+
+std::string zeros(int n, const std::string& replace_last = "") {
+  std::string s;
+  for (int k = 0; k < n; ++k) s += std::string(k ? "," : "") + (k == n - 1 && !replace_last.empty() ? replace_last : "0");
+  return s;
+}
+
+TEST(InspectModelOutputs, NanInQIsAnError) {
+  const CommandResult r = tauguard("inspect model " + kJustin + " --q " + zeros(19, "nan"));
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("'nan' is not a finite number"), std::string::npos) << r.err;
+  EXPECT_EQ(tauguard("inspect model " + kJustin + " --q " + zeros(19, "inf")).code, 2);
+  // A configuration line on standard input too.
+  const CommandResult s = tauguard("inspect model " + kJustin + " --q -", zeros(19, "nan"));
+  EXPECT_EQ(s.code, 2) << s.out << s.err;
+}
+
+TEST(InspectModelOutputs, WrongQCountAndEmptyItemAreUsageErrors) {
+  CommandResult r = tauguard("inspect model " + kJustin + " --q 1,2");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("expected 19 values"), std::string::npos) << r.err;
+  r = tauguard("inspect model " + kJustin + " --q 1,,2");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("'' is not a number"), std::string::npos) << r.err;
+  EXPECT_EQ(tauguard("inspect model " + kJustin + " --q " + zeros(19)).code, 0);
+}
+
+TEST(InspectDistancesOutputs, WrongQCountEmptyItemAndNanAreUsageErrors) {
+  CommandResult r = tauguard("inspect distances --robot justin19 --q 1,2");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("expected 19 values"), std::string::npos) << r.err;
+  r = tauguard("inspect distances --robot justin19 --q " + zeros(18) + ",,0");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("'' is not a number"), std::string::npos) << r.err;
+  r = tauguard("inspect distances --robot justin19 --q " + zeros(19, "nan"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(tauguard("inspect distances --robot justin19 --q " + zeros(19)).code, 0);
+}
+
+TEST(MonitorOutputs, DurationZeroOrNegativeIsAUsageError) {
+  for (const char* d : {"0", "-1"}) {
+    const CommandResult r = tauguard(std::string("monitor --duration ") + d);
+    EXPECT_EQ(r.code, 2) << d << ": " << r.out << r.err;
+    EXPECT_NE(r.err.find("--duration must be > 0"), std::string::npos) << r.err;
+  }
+}
+
+TEST(BenchOutputs, BadFilterRegexIsAUsageError) {
+  const CommandResult r = tauguard("bench --filter '(' --repetitions 1");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("not a regular expression"), std::string::npos) << r.err;
+  // A good filter runs its rows (a short one: the law step of justin_hands).
+  const CommandResult ok = tauguard("bench --filter 'LawStep_JustinHands' --repetitions 1 --min-time 0.01 --json");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const YAML::Node j = YAML::Load(ok.out);
+  ASSERT_GE(j.size(), 1u);
+  EXPECT_GT(j[0]["median_ns"].as<double>(), 0.0);
+}
+
+/// The summary.json of a demo run, checked for what it must report.
+YAML::Node checkSummaryKeys(const std::string& json) {
+  const YAML::Node j = YAML::Load(json);
+  for (const char* key : {"mode", "ok", "cycles", "watched", "closest_pair", "min_watched_distance_m", "min_pair_distance_m", "touched_cycles",
+                          "watchdog_trips", "bridge_safe_cycles", "cycles_without_command", "process_failure", "files"})
+    EXPECT_TRUE(j[key].IsDefined()) << key << " missing in\n" << json;
+  return j;
+}
+
+TEST(DemoOutputs, JsonPrintsOnlyJsonOnStandardOutput) {
+  const std::string out = tempPath("demo_inproc");
+  const CommandResult r = tauguard("demo --inproc --duration 1.5 --json --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The whole of standard output is one JSON object; the status lines went to standard error.
+  ASSERT_FALSE(r.out.empty());
+  EXPECT_EQ(r.out.front(), '{') << r.out;
+  EXPECT_EQ(r.out[r.out.find_last_not_of('\n')], '}') << r.out;
+  EXPECT_EQ(r.out.find("t=  1.0 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("t=  1.0 s"), std::string::npos) << r.err;
+  const YAML::Node j = checkSummaryKeys(r.out);
+  EXPECT_EQ(j["watched"].as<std::string>(), "left_hand-right_hand");  // the pair exp2.controller.yaml projects
+  EXPECT_EQ(j["touched_cycles"].as<long>(), 0);
+  EXPECT_EQ(j["watchdog_trips"].as<long>(), 0);
+  EXPECT_EQ(j["cycles"].as<long>(), 1500);  // 1.5 s at the bridge's 1 ms period
+  // summary.json says the same.
+  EXPECT_EQ(YAML::LoadFile(out + "/summary.json")["cycles"].as<long>(), 1500);
+  // The plot titles carry the run's own parameters (Exp. #2: d0 0.1 m, z1 0.05 m, z2 0.13 m).
+  const std::string gp = readFile(out + "/plots.gp");
+  EXPECT_NE(gp.find("d0 = 0.1 m, z1 = 0.05 m, z2 = 0.13 m"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("left_hand-right_hand distance"), std::string::npos) << gp;
+  fs::remove_all(out);
+}
+
+TEST(DemoOutputs, HandsThatTouchMakeTheDemoFail) {
+  // A scene whose controller barely repels (F_max 1 mN within 2 mm) and drives the right hand
+  // into the left one.
+  const std::string out = tempPath("demo_touch");
+  const CommandResult r = tauguard("demo --inproc --scene " + kData + "touch.yaml --json --out " + out);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  const YAML::Node j = checkSummaryKeys(r.out);
+  EXPECT_GT(j["touched_cycles"].as<long>(), 0);
+  EXPECT_LT(j["min_watched_distance_m"].as<double>(), 0.0);
+  // The penetration is in summary.json, not filtered: the smallest pair distance is negative too.
+  EXPECT_LT(j["min_pair_distance_m"].as<double>(), 0.0);
+  EXPECT_FALSE(j["ok"].as<bool>());
+  fs::remove_all(out);
+}
+
+TEST(DemoOutputs, ServicesRunReportsWatchdogAndSafeCyclesAndKeepsLogs) {
+  // The real processes, for 2 s of scene time.
+  const std::string out = tempPath("demo_services");
+  const CommandResult r = tauguard("demo --duration 2 --json --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const YAML::Node j = checkSummaryKeys(r.out);
+  EXPECT_EQ(j["mode"].as<std::string>(), "services");
+  EXPECT_GE(j["cycles"].as<long>(), 1900);
+  // Every watchdog trip puts the bridge in safe torque for at least one cycle (a loaded machine
+  // may trip it: the summary must say so, whatever the count).
+  EXPECT_GE(j["bridge_safe_cycles"].as<long>(), j["watchdog_trips"].as<long>());
+  EXPECT_EQ(j["process_failure"].as<std::string>(), "");
+  EXPECT_TRUE(j["e2e_latency_us"].IsDefined());
+  for (const char* log : {"sim_bridge.log", "collision_server.log", "controller.log", "monitor.log"}) EXPECT_TRUE(fs::exists(out + "/" + log)) << log;
+  // A cycle without a command has empty torque fields in run.csv, never zeros.
+  std::ifstream csv(out + "/run.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  long rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    EXPECT_EQ(line.find(",0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0"), std::string::npos) << "zero torques written: " << line;
+  }
+  EXPECT_GE(rows, 1900);
+  fs::remove_all(out);
+}
+
+TEST(SoakOutputs, PrintsProgressEvery10SecondsAndKeepsItsLogs) {
+  const std::string logs = tempPath("soak_logs");
+  const CommandResult r = tauguard("soak --duration 12 --warmup 2 --domain 97 --logs " + logs);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("  t=  10 s of 12: bridge cycles"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("logs kept in " + logs), std::string::npos) << r.out;
+  for (const char* log : {"sim_bridge.log", "collision_server.log", "controller.log", "monitor.log"}) EXPECT_TRUE(fs::exists(logs + "/" + log)) << log;
+  fs::remove_all(logs);
+}
+
+}  // namespace
