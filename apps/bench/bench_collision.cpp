@@ -14,6 +14,8 @@
 
 #include <fcl/narrowphase/distance.h>
 
+#include "apps/bench/left_out.hpp"
+
 #include <filesystem>
 #include <algorithm>
 #include <map>
@@ -232,10 +234,21 @@ BENCHMARK(BM_CollisionQuery_Default_Random)->Name("CollisionQuery/justin19/rando
 BENCHMARK(BM_CollisionQuery_Default_Near)->Name("CollisionQuery/justin19/near");
 BENCHMARK(BM_NaiveFcl_Default_Random)->Name("NaiveFcl/justin19/random");
 BENCHMARK(BM_NaiveFcl_Default_Near)->Name("NaiveFcl/justin19/near");
-BENCHMARK(BM_CollisionQuery_Panda_Random)->Name("CollisionQuery/panda/random");
-BENCHMARK(BM_NaiveFcl_Panda_Random)->Name("NaiveFcl/panda/random");
-BENCHMARK(BM_CollisionQuery_Panda_Near)->Name("CollisionQuery/panda/near");
-BENCHMARK(BM_NaiveFcl_Panda_Near)->Name("NaiveFcl/panda/near");
+// The Panda rows need the third-party Panda of ../shared/robots (TAUGUARD_SHARED_DIR): without
+// it they are left out, with a line saying so (a clone of the project alone).
+const bool kPandaRegistered = [] {
+  const std::string urdf = std::string(TAUGUARD_SHARED_DIR) + "/robots/panda/panda_collision.urdf";
+  if (!std::filesystem::exists(urdf)) {
+    tauguard::bench::leftOut().push_back("CollisionQuery/panda/* and NaiveFcl/panda/* left out: " + urdf +
+                                         " not found (third-party robot of ../shared, TAUGUARD_SHARED_DIR)");
+    return false;
+  }
+  benchmark::RegisterBenchmark("CollisionQuery/panda/random", BM_CollisionQuery_Panda_Random);
+  benchmark::RegisterBenchmark("NaiveFcl/panda/random", BM_NaiveFcl_Panda_Random);
+  benchmark::RegisterBenchmark("CollisionQuery/panda/near", BM_CollisionQuery_Panda_Near);
+  benchmark::RegisterBenchmark("NaiveFcl/panda/near", BM_NaiveFcl_Panda_Near);
+  return true;
+}();
 BENCHMARK(BM_CollisionQuery_Hands_Random)->Name("CollisionQuery/justin_hands/random");
 BENCHMARK(BM_CollisionQuery_Hands_Near)->Name("CollisionQuery/justin_hands/near");
 BENCHMARK(BM_NaiveFcl_Hands_Random)->Name("NaiveFcl/justin_hands/random");

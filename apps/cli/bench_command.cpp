@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <regex>
 #include <string>
 #include <vector>
 
+#include "apps/bench/left_out.hpp"
 #include "services/common/cli_args.hpp"
 #include "services/common/json_writer.hpp"
 
@@ -20,7 +22,10 @@ constexpr const char* kHelp =
     "controller step, ...), each repeated N times (default 5), and prints the median per run.\n"
     "  --json            a list of {name, median_ns, mean_ns, stddev_ns, repetitions, iterations, counters}\n"
     "  --filter REGEX    only benchmarks whose name matches (Google Benchmark's --benchmark_filter)\n"
-    "  --list            list the benchmark names and exit\n";
+    "  --list            list the benchmark names and exit\n"
+    "Rows that need a third-party robot of ../shared/robots (the Panda) are left out, with one line on\n"
+    "standard error, when it is not there (a clone of the project alone). Exit 2 on a usage error (a bad\n"
+    "--filter regular expression), 1 if no benchmark matches or one failed.\n";
 
 struct Result {
   std::string name;
@@ -91,7 +96,16 @@ int benchMain(int argc, char** argv) {
         return 0;
       } else if (a == "--json") json = true;
       else if (a == "--list") list = true;
-      else if (a == "--filter") filter = args.value();
+      else if (a == "--filter") {
+        filter = args.value();
+        try {
+          // Google Benchmark matches with POSIX extended regular expressions; a bad one would
+          // only print an error and run nothing.
+          std::regex check(filter, std::regex::extended);
+        } catch (const std::regex_error& e) {
+          throw UsageError("--filter: '" + filter + "' is not a regular expression (" + e.what() + ")");
+        }
+      }
       else if (a == "--repetitions") {
         repetitions = args.value();
         if (parseNumberList(repetitions, "--repetitions").front() < 1) throw UsageError("--repetitions must be >= 1");
@@ -116,6 +130,7 @@ int benchMain(int argc, char** argv) {
     benchmark::RunSpecifiedBenchmarks();
     return 0;
   }
+  for (const std::string& line : bench::leftOut()) std::cerr << "tauguard bench: " << line << "\n";
   CollectingReporter reporter;
   const std::size_t n = benchmark::RunSpecifiedBenchmarks(&reporter);
   if (n == 0) {

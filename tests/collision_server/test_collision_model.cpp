@@ -1,6 +1,8 @@
 // Collision model loading (YAML, URDF <collision>, SRDF), pair list, errors, default robot counts.
 #include <gtest/gtest.h>
 
+#include "tests/support/robots.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +29,7 @@ std::string writeTemp(const std::string& name, const std::string& text) {
 }  // namespace
 
 TEST(CollisionModel, LoadsYamlAndBuildsThePairList) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
   const tc::RobotSetup r = tc::loadRobot(kData + "panda.collision.yaml");
   const tc::CollisionModel& cm = r.collision;
   ASSERT_EQ(cm.volumes.size(), 11u);
@@ -50,6 +53,7 @@ TEST(CollisionModel, LoadsYamlAndBuildsThePairList) {
 }
 
 TEST(CollisionModel, SrdfDisablesPairs) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
   const tc::RobotSetup r = tc::loadRobot(kData + "panda.collision.yaml");
   tc::CollisionModel cm = r.collision;
   const std::size_t before = cm.pairs.size();
@@ -60,6 +64,7 @@ TEST(CollisionModel, SrdfDisablesPairs) {
 }
 
 TEST(CollisionModel, UnknownLinkNamesFileAndLink) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
   try {
     tc::loadRobot(kData + "bad_link.collision.yaml");
     FAIL() << "expected ConfigError";
@@ -76,6 +81,7 @@ TEST(CollisionModel, UnknownLinkNamesFileAndLink) {
 }
 
 TEST(CollisionModel, BadFieldsAreReported) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
   const tauguard::model::Model model = tauguard::model::loadUrdfFile(kPandaUrdf);
   struct Case {
     const char* yaml;
@@ -103,6 +109,7 @@ TEST(CollisionModel, BadFieldsAreReported) {
 }
 
 TEST(CollisionModel, FromUrdfCollisionElements) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
   const tc::RobotSetup r = tc::loadRobot(kPandaUrdf);
   EXPECT_EQ(r.collision.volumes.size(), 39u);  // 13 cylinders + 26 spheres
   int cyl = 0, sph = 0;

@@ -3,6 +3,8 @@
 // continuity along a path.
 #include <gtest/gtest.h>
 
+#include "tests/support/robots.hpp"
+
 #include <cstdlib>
 #include <random>
 
@@ -80,6 +82,7 @@ TEST(DistanceQuery, MatchesBruteForceAndIsOrdered) {
 }
 
 TEST(DistanceQuery, TruncationOverflowAndCutoff) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
   tc::RobotSetup r = tc::loadRobot(kPanda);
   r.collision.options.max_pairs = 2;
   r.collision.options.margin = 0.5;  // many pairs in range

@@ -17,7 +17,10 @@ namespace {
 
 class BridgeCoreTest : public ::testing::Test {
  protected:
-  BridgeCoreTest() : model_(model::loadUrdfFile(test::sharedRobot("panda/panda_collision.urdf"))) {
+  // The Panda of ../shared/robots: skipped (one line saying why) in a clone without it.
+  void SetUp() override {
+    TAUGUARD_SKIP_WITHOUT_SHARED(test::sharedPanda());
+    model_ = model::loadUrdfFile(test::sharedPanda());
     config_.torque_rate_limit = 1000.0;  // 1 Nm per cycle
     config_.ramp_time = 0.05;
     q_ = Eigen::VectorXd::Zero(model_.nv);

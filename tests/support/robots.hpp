@@ -1,6 +1,9 @@
 #pragma once
 // Robot descriptions used as test inputs, and random states within their limits.
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <filesystem>
 #include <ostream>
 #include <random>
 #include <string>
@@ -19,6 +22,26 @@ struct RobotFile {
 
 inline std::string sharedRobot(const std::string& rel) { return std::string(TAUGUARD_SHARED_DIR) + "/robots/" + rel; }
 inline std::string configRobot(const std::string& rel) { return std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/" + rel; }
+
+/// Whether \p path is a third-party robot file of ../shared (TAUGUARD_SHARED_DIR) that is missing:
+/// a clone of the project alone has no ../shared. Files of the project itself never count.
+inline bool missingSharedFile(const std::string& path) {
+  const std::string shared = std::string(TAUGUARD_SHARED_DIR) + "/";
+  return path.compare(0, shared.size(), shared) == 0 && !std::filesystem::exists(path);
+}
+
+/// Skips the current test, with one line saying why, when \p path (a third-party robot of
+/// ../shared) is not there; ctest counts it as skipped.
+#define TAUGUARD_SKIP_WITHOUT_SHARED(path)                                                                       \
+  do {                                                                                                          \
+    const std::string tauguard_shared_path_ = (path);                                                           \
+    if (::tauguard::test::missingSharedFile(tauguard_shared_path_))                                             \
+      GTEST_SKIP() << tauguard_shared_path_ << " not found: a third-party robot of ../shared/robots "           \
+                   << "(TAUGUARD_SHARED_DIR), which a clone of the project alone does not have";                \
+  } while (0)
+
+/// The Panda of ../shared/robots (tests/collision_server/data/panda.collision.yaml names it).
+inline std::string sharedPanda() { return sharedRobot("panda/panda_collision.urdf"); }
 
 inline void PrintTo(const RobotFile& r, std::ostream* os) { *os << r.name; }
 

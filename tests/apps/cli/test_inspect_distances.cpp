@@ -1,6 +1,8 @@
 // `tauguard inspect distances`: JSON keys, human output, errors and exit codes.
 #include <gtest/gtest.h>
 
+#include "tests/support/robots.hpp"
+
 #include <string>
 #include <vector>
 
@@ -28,6 +30,7 @@ CliRun run(std::vector<std::string> args) {
 }  // namespace
 
 TEST(InspectDistances, JsonHasTheDocumentedKeys) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
   const CliRun r = run({"--robot", kPanda, "--q", "0,-0.5,0,-2.8,0,2.2,0.8,0.01,0.01", "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
   for (const char* key : {"\"volumes\"", "\"checked_pairs\"", "\"pairs\"", "\"overflow\"", "\"link_a\"", "\"link_b\"",
@@ -37,6 +40,7 @@ TEST(InspectDistances, JsonHasTheDocumentedKeys) {
 }
 
 TEST(InspectDistances, HumanOutputAndHelp) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
   CliRun r = run({"--robot", kPanda});
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("11 volumes"), std::string::npos) << r.out;
@@ -46,11 +50,13 @@ TEST(InspectDistances, HumanOutputAndHelp) {
 }
 
 TEST(InspectDistances, ErrorsAreClearAndNonZero) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
+  // A wrong --q is a usage error (exit 2), as in `inspect model`.
   CliRun r = run({"--robot", kPanda, "--q", "1,2"});
-  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("expected 9 values"), std::string::npos) << r.err;
   r = run({"--robot", kPanda, "--q", "0,0,0,0,x,0,0,0,0"});
-  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("'x'"), std::string::npos) << r.err;
   r = run({"--robot", "/no/such/file.yaml"});
   EXPECT_EQ(r.rc, 1);

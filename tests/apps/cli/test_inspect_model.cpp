@@ -30,6 +30,7 @@ CommandResult tauguard(const std::string& args, const std::string& stdin_text = 
 }
 
 TEST(InspectModel, JsonMatchesTheLibrary) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("yumi/yumi.urdf"));
   const std::string urdf = test::sharedRobot("yumi/yumi.urdf");
   const model::Model m = model::loadUrdfFile(urdf);
   std::mt19937 rng(1);
@@ -60,6 +61,7 @@ TEST(InspectModel, JsonMatchesTheLibrary) {
 }
 
 TEST(InspectModel, ConfigurationsFromStandardInput) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("panda/panda_collision.urdf"));
   const std::string urdf = test::sharedRobot("panda/panda_collision.urdf");
   const CommandResult r = tauguard("inspect model " + urdf + " --q - --json", "0 0 0 -1 0 1 0 0 0\\n0,0.1,0,-1,0,1,0,0,0, 1,1,1,1,1,1,1,0,0\\n");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -70,6 +72,7 @@ TEST(InspectModel, ConfigurationsFromStandardInput) {
 }
 
 TEST(InspectModel, HumanOutputListsJointsAndMass) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("panda/panda_collision.urdf"));
   const CommandResult r = tauguard("inspect model " + test::sharedRobot("panda/panda_collision.urdf"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, ::testing::HasSubstr("DOF 9"));
@@ -78,6 +81,7 @@ TEST(InspectModel, HumanOutputListsJointsAndMass) {
 }
 
 TEST(InspectModel, ErrorsNameTheProblemAndExitNonZero) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("panda/panda_collision.urdf"));
   CommandResult r = tauguard("inspect model /no/such/robot.urdf");
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, ::testing::HasSubstr("/no/such/robot.urdf: cannot open file"));

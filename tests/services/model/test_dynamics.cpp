@@ -23,6 +23,7 @@ using ::testing::AllOf;
 class DynamicsIdentities : public ::testing::TestWithParam<test::RobotFile> {};
 
 TEST_P(DynamicsIdentities, RneaEqualsMassMatrixTimesAccelerationPlusBias) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(GetParam().path);
   const model::Model m = model::loadUrdfFile(GetParam().path);
   model::Data data(m), data2(m);
   std::mt19937 rng(3);
@@ -50,6 +51,7 @@ TEST_P(DynamicsIdentities, RneaEqualsMassMatrixTimesAccelerationPlusBias) {
 // produces (power balance); with qdd = M^-1 (tau - c - g) this checks c against M's
 // configuration dependence: d/dt(1/2 qd^T M qd) = qd^T M qdd + 1/2 qd^T Mdot qd.
 TEST_P(DynamicsIdentities, PowerBalanceHolds) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(GetParam().path);
   const model::Model m = model::loadUrdfFile(GetParam().path);
   model::Data data(m), dp(m), dm(m);
   std::mt19937 rng(5);
@@ -75,6 +77,7 @@ TEST_P(DynamicsIdentities, PowerBalanceHolds) {
 }
 
 TEST_P(DynamicsIdentities, ModelUpdateAllocatesNothing) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(GetParam().path);
   const model::Model m = model::loadUrdfFile(GetParam().path);
   model::Data data(m);
   std::mt19937 rng(9);

@@ -29,6 +29,7 @@ double relErr(const Eigen::MatrixXd& ours, const Eigen::MatrixXd& ref) {
 class DynamicsVsMujoco : public ::testing::TestWithParam<test::RobotFile> {};
 
 TEST_P(DynamicsVsMujoco, MassMatrixGravityCoriolisAgree) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(GetParam().path);
   const auto& robot = GetParam();
   const model::Model m = model::loadUrdfFile(robot.path);
   model::Data data(m);
@@ -97,6 +98,7 @@ INSTANTIATE_TEST_SUITE_P(Robots, DynamicsVsMujoco, ::testing::ValuesIn(mujocoRob
                          [](const auto& param_info) { return param_info.param.name; });
 
 TEST(MujocoUrdf, TalosIsRefusedByMujocoForItsInertia) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("talos/talos_reduced_box.urdf"));
   // Documents why TALOS is not in the MuJoCo comparison: if a later MuJoCo accepts it, add it.
   EXPECT_THROW(sim::loadMujocoFromUrdf(test::sharedRobot("talos/talos_reduced_box.urdf"), {true, 0.001}), sim::MujocoLoadError);
 }

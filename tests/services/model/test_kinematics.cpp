@@ -20,6 +20,7 @@ Vector3 rotationLog(const Eigen::Matrix3d& R) {
 class KinematicsFD : public ::testing::TestWithParam<test::RobotFile> {};
 
 TEST_P(KinematicsFD, LinkJacobiansMatchFiniteDifferences) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(GetParam().path);
   const model::Model m = model::loadUrdfFile(GetParam().path);
   model::Data data(m), data_fd(m);
   std::mt19937 rng(7);
@@ -50,6 +51,7 @@ TEST_P(KinematicsFD, LinkJacobiansMatchFiniteDifferences) {
 }
 
 TEST_P(KinematicsFD, PointJacobianInLinkFrameMatchesFiniteDifferences) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(GetParam().path);
   const model::Model m = model::loadUrdfFile(GetParam().path);
   model::Data data(m), data_fd(m);
   std::mt19937 rng(11);
@@ -79,6 +81,7 @@ TEST_P(KinematicsFD, PointJacobianInLinkFrameMatchesFiniteDifferences) {
 // e^T (J_x,b - J_x,a); the columns of shared joints vanish; and the restricted rows
 // (addDirectionalJacobian with first_body = branchOff) give the same row.
 TEST_P(KinematicsFD, DistanceGradientIsRelativeJacobianAfterBranchOff) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(GetParam().path);
   const model::Model m = model::loadUrdfFile(GetParam().path);
   model::Data data(m), data_fd(m);
   std::mt19937 rng(13);

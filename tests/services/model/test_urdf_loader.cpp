@@ -39,6 +39,7 @@ std::string twoLinks(const std::string& type, const std::string& inertial) {
 const std::string kInertial = R"(<inertial><mass value="2"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)";
 
 TEST(UrdfLoader, Panda) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("panda/panda_collision.urdf"));
   const model::Model m = model::loadUrdfFile(test::sharedRobot("panda/panda_collision.urdf"));
   EXPECT_EQ(m.nv, 9);
   EXPECT_EQ(m.joints[0].name, "panda_joint1");
@@ -52,6 +53,7 @@ TEST(UrdfLoader, Panda) {
 }
 
 TEST(UrdfLoader, DualArmTreeBranches) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("yumi/yumi.urdf"));
   const model::Model m = model::loadUrdfFile(test::sharedRobot("yumi/yumi.urdf"));
   EXPECT_EQ(m.nv, 18);
   const int r = m.jointIndex("yumi_joint_1_r"), l = m.jointIndex("yumi_joint_1_l");
@@ -67,6 +69,7 @@ TEST(UrdfLoader, DualArmTreeBranches) {
 }
 
 TEST(UrdfLoader, JointOrderIsDepthFirstInFileOrder) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("yumi/yumi.urdf"));
   // YuMi declares the right arm's joints before the left's; ABB order along a chain is 1,2,7,3,4,5,6.
   const model::Model m = model::loadUrdfFile(test::sharedRobot("yumi/yumi.urdf"));
   EXPECT_LT(m.jointIndex("yumi_joint_2_r"), m.jointIndex("yumi_joint_7_r"));
@@ -74,6 +77,7 @@ TEST(UrdfLoader, JointOrderIsDepthFirstInFileOrder) {
 }
 
 TEST(UrdfLoader, TalosAcceptedWithWarningForTriangleInequality) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("talos/talos_reduced_box.urdf"));
   const model::Model m = model::loadUrdfFile(test::sharedRobot("talos/talos_reduced_box.urdf"));
   EXPECT_EQ(m.nv, 32);
   ASSERT_FALSE(m.warnings.empty());
