@@ -12,3 +12,6 @@ foreach(proc sim_bridge collision_server controller monitor)
   add_dependencies(test_mismatch tauguard_${proc})
 endforeach()
 set_tests_properties(test_mismatch PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# The launcher with shell processes standing in for the services (apps/launch/launcher.hpp).
+tauguard_add_test(test_launcher SOURCES test_launcher.cpp LIBS tauguard::launch)

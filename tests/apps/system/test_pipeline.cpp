@@ -25,6 +25,9 @@ TEST(Pipeline, LockstepTorquesEqualTheLibraries) {
   Recorder rec(sys.domain());
   sys.start("collision_server", {"--robot", "justin19"});
   sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep", "--status-every", "50"});
+  // Discovery before the run (the bridge waits only for joint_state readers): a recorder that
+  // matched the pairs writer late would miss the pairs of a 300-state run.
+  ASSERT_TRUE(rec.waitForPairsAndCommandWriters(std::chrono::seconds(60))) << "the recorder did not discover the collision server and controller";
   const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--steps",
                                                std::to_string(kSteps), "--wait-subscribers", "3"});
   ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240))) << "the lockstep run did not finish";
