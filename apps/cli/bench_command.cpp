@@ -34,6 +34,8 @@ struct Result {
   int repetitions = 0;
   std::map<std::string, double> counters;
   std::string error;
+  double single_ns = 0;  ///< the last repetition's time
+  int runs = 0;          ///< repetitions reported
 };
 
 double toNs(double t, benchmark::TimeUnit u) {
@@ -61,6 +63,8 @@ class CollectingReporter : public benchmark::BenchmarkReporter {
       if (r.run_type == Run::RT_Iteration) {
         res.iterations = static_cast<long>(r.iterations);
         res.repetitions = static_cast<int>(r.repetitions);
+        res.single_ns = toNs(r.GetAdjustedRealTime(), r.time_unit);
+        ++res.runs;
         for (const auto& [k, c] : r.counters) res.counters[k] = c.value;
         continue;
       }
@@ -133,6 +137,9 @@ int benchMain(int argc, char** argv) {
   for (const std::string& line : bench::leftOut()) std::cerr << "tauguard bench: " << line << "\n";
   CollectingReporter reporter;
   const std::size_t n = benchmark::RunSpecifiedBenchmarks(&reporter);
+  // One repetition has no aggregates: its own time is the median and the mean (never 0 ns).
+  for (auto& r : reporter.results)
+    if (r.error.empty() && r.runs == 1 && r.median_ns == 0) r.median_ns = r.mean_ns = r.single_ns;
   if (n == 0) {
     std::cerr << "tauguard bench: no benchmark matches '" << filter << "'\n";
     return 1;

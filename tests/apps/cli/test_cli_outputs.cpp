@@ -100,12 +100,12 @@ TEST(BenchOutputs, BadFilterRegexIsAUsageError) {
   const CommandResult r = tauguard("bench --filter '(' --repetitions 1");
   EXPECT_EQ(r.code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("not a regular expression"), std::string::npos) << r.err;
-  // A good filter runs its rows (a short one: the law step of justin_hands).
-  const CommandResult ok = tauguard("bench --filter 'LawStep_JustinHands' --repetitions 1 --min-time 0.01 --json");
+  // A good filter runs its rows, with a time even for one repetition (no aggregates then).
+  const CommandResult ok = tauguard("bench --filter 'CollisionQuery/justin_hands/near' --repetitions 1 --min-time 0.01 --json");
   ASSERT_EQ(ok.code, 0) << ok.err;
   const YAML::Node j = YAML::Load(ok.out);
-  ASSERT_GE(j.size(), 1u);
-  EXPECT_GT(j[0]["median_ns"].as<double>(), 0.0);
+  ASSERT_EQ(j.size(), 1u) << ok.out;
+  EXPECT_GT(j[0]["median_ns"].as<double>(), 0.0) << ok.out;
 }
 
 /// The summary.json of a demo run, checked for what it must report.
