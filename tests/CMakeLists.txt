@@ -1,7 +1,11 @@
 # Tests mirror the source tree. Each test folder has its own CMakeLists.txt.
-# Helper: tauguard_add_test(name SOURCES... LIBS...) builds a GoogleTest binary and registers it with ctest.
+# Helper: tauguard_add_test(name [SHARED_ROBOTS] SOURCES... LIBS...) builds a GoogleTest binary and
+# registers it with ctest. SHARED_ROBOTS: it uses third-party robots of ../shared/robots, whose
+# cases skip (GTEST_SKIP, one line saying why) in a clone without them; each case is then its
+# own ctest test (<name>.<case>), so ctest counts the skipped ones.
+include(GoogleTest)
 function(tauguard_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SHARED_ROBOTS" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_compile_options(${name} PRIVATE ${TAUGUARD_WARNINGS})
   target_compile_definitions(${name} PRIVATE
@@ -10,7 +14,11 @@ function(tauguard_add_test name)
     TAUGUARD_BINARY_DIR="${CMAKE_BINARY_DIR}")
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  add_test(NAME ${name} COMMAND ${name})
+  if(T_SHARED_ROBOTS)
+    gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_MODE PRE_TEST)
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+  endif()
 endfunction()
 
 add_subdirectory(support)

@@ -1,6 +1,6 @@
-tauguard_add_test(test_inspect_model SOURCES test_inspect_model.cpp LIBS tauguard::model yaml-cpp GTest::gmock)
+tauguard_add_test(test_inspect_model SHARED_ROBOTS SOURCES test_inspect_model.cpp LIBS tauguard::model yaml-cpp GTest::gmock)
 add_dependencies(test_inspect_model tauguard)
-tauguard_add_test(test_inspect_distances SOURCES test_inspect_distances.cpp LIBS tauguard::cli)
+tauguard_add_test(test_inspect_distances SHARED_ROBOTS SOURCES test_inspect_distances.cpp LIBS tauguard::cli)
 tauguard_add_test(test_documented_figures SOURCES test_documented_figures.cpp LIBS tauguard::cli yaml-cpp)
 tauguard_add_test(test_run_record SOURCES test_run_record.cpp LIBS tauguard::launch)
 # The commands' outputs and exit codes as a user sees them: the real tauguard binary (and, for
