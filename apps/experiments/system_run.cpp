@@ -16,6 +16,7 @@
 #include "collision_server/collision_model.hpp"
 #include "controller/parameters.hpp"
 #include "controller/scene.hpp"
+#include "robot_bridge/bridge_core.hpp"
 #include "apps/experiments/experiment_common.hpp"
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/paths.hpp"
@@ -66,7 +67,7 @@ RunInfo runInproc(const RunSpec& spec, const std::function<void(const Cycle&)>& 
   p.sim().setState(q0, dq0);
   RunInfo info;
   info.mode = "inproc";
-  info.steps = std::lround(spec.duration / 0.001);
+  info.steps = std::lround(spec.duration / p.period());
   for (long k = 0; k < info.steps; ++k) {
     Cycle c;
     c.seq = p.seq();
@@ -94,7 +95,9 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
   jointIndices(m, spec.locked_joints);  // unknown names fail here, not in the bridge
   RunInfo info;
   info.mode = "services";
-  info.steps = std::lround(spec.duration / 0.001);
+  // The control period is the bridge's (its config), for the steps, the controller and the replay.
+  const double period = bridge::loadBridgeConfig(spec.bridge_config.empty() ? configDir() + "/bridge.yaml" : spec.bridge_config).period;
+  info.steps = std::lround(spec.duration / period);
   info.domain = mode.domain >= 0 ? mode.domain : 150 + static_cast<int>(::getpid() % 50);
   const bool own_logs = mode.log_dir.empty();
   launch::SystemOptions so;
@@ -105,7 +108,8 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
   so.stop_timeout = std::chrono::seconds(5);
   launch::RunPlan plan;
   plan.services = {launch::service("collision_server", {"--robot", spec.robot}),
-                   launch::service("controller", {"--robot", setup.urdf_path, "--scene", spec.scene, "--config", spec.controller, "--lockstep", "--status-every", "1000"})};
+                   launch::service("controller", {"--robot", setup.urdf_path, "--scene", spec.scene, "--config", spec.controller, "--lockstep", "--status-every", "1000",
+                                                "--period", launch::joinNumbers({period})})};
   // The bridge waits for its 3 joint_state readers: collision server, controller, this recorder.
   std::vector<std::string> bridge_args{"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0), "--lockstep", "--steps", std::to_string(info.steps),
                                        "--wait-subscribers", "3"};
@@ -147,7 +151,7 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
   // Replay: the law's internals for every recorded state, and the check that they are the processes'.
   collision::CollisionData cd(m, setup.collision);
   const controller::Config law = controller::loadConfigFile(spec.controller);
-  controller::ControllerCore core(m, law, &scene, 0.001, 2.0);
+  controller::ControllerCore core(m, law, &scene, period, 2.0);
   Eigen::VectorXd q(m.nv), qd(m.nv);
   for (long k = 0; k < info.steps; ++k) {
     const auto s = states.find(static_cast<std::uint64_t>(k));
@@ -174,7 +178,7 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode, const std::functio
     if (s == states.end()) continue;
     Cycle c;
     c.seq = static_cast<std::uint64_t>(k);
-    c.t = static_cast<double>(k) * 0.001;
+    c.t = static_cast<double>(k) * period;
     c.q = &q;
     c.qd = &qd;
     c.controller = &core;
