@@ -103,7 +103,7 @@ std::optional<ProcessExit> Launcher::died(std::optional<std::size_t> except) {
 }
 
 bool RunOutcome::ok() const {
-  return (end == End::DriverFinished && driver_code == 0 || end == End::DurationReached) && failed_stop.empty();
+  return ((end == End::DriverFinished && driver_code == 0) || end == End::DurationReached) && failed_stop.empty();
 }
 
 std::string RunOutcome::describe() const {
@@ -117,7 +117,10 @@ std::string RunOutcome::describe() const {
     case End::DiscoveryFailed: s = "the services were not discovered in time (DDS discovery failed)"; break;
   }
   for (const auto& f : failed_stop)
-    if (!(end == End::ProcessDied && died && f.name == died->name)) s += "\n" + f.describe();
+    if (!(end == End::ProcessDied && died && f.name == died->name)) {
+      s += '\n';
+      s += f.describe();
+    }
   return s;
 }
 
