@@ -16,6 +16,24 @@ Config lockedConfig(Config c) {
 }
 }  // namespace
 
+const char* lawFaultName(std::uint8_t bits) {
+  switch (bits & (kInertiaNotPositiveDefinite | kImpedanceFailed)) {
+    case kLawFaultNone: return "none";
+    case kInertiaNotPositiveDefinite: return "M(q) not positive definite: safe torque g - D_safe q'";
+    case kImpedanceFailed: return "impedance damping undefined: level b dropped";
+    default: return "M(q) not positive definite and impedance failed: safe torque g - D_safe q'";
+  }
+}
+
+void ControllerCore::recordFaults(std::uint8_t bits) {
+  faults_.began = static_cast<std::uint8_t>(bits & ~faults_.faults);
+  faults_.ended = static_cast<std::uint8_t>(faults_.faults & ~bits);
+  faults_.faults = bits;
+  faults_.inertia_cycles += (bits & kInertiaNotPositiveDefinite) != 0;
+  faults_.impedance_cycles += (bits & kImpedanceFailed) != 0;
+  faults_.fault_cycles += bits != kLawFaultNone;
+}
+
 ControllerCore::ControllerCore(const model::Model& model, const Config& config, const Scene* scene, double period, double lock_damping)
     : model_(model),
       config_(config),
@@ -62,7 +80,8 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq, const Eigen::R
   shift_ = 0.0;
   if (contacts == Contacts::None) {
     tau_ = step(model_, locked_config_, locked_data_, q, qd, {}, targets);
-    tau_.noalias() -= lock_damping_ * qd;
+    recordFaults(locked_data_.faults);
+    if (!locked_data_.safeTorque()) tau_.noalias() -= lock_damping_ * qd;  // the safe torque is complete: no D_lock on top
     return tau_;
   }
   // Truncation without a jump. The server's: its report holds the n_p most critical pairs and
@@ -97,6 +116,7 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq, const Eigen::R
     shifted_.back().distance += shift_;
   }
   tau_ = step(model_, config_, data_, q, qd, std::span<const ContactPair>(shifted_.data(), shifted_.size()), targets);
+  recordFaults(data_.faults);
   return tau_;
 }
 

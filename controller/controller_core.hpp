@@ -15,6 +15,13 @@
 /// count) is handled the same way: the cutoff is then the smaller of the server's and the
 /// distance of the closest pair the controller leaves out, so no pair is dropped with force.
 ///
+/// Law faults (torque_law.hpp, "Failures act"): the core reads LawData::faults every cycle
+/// and keeps them with their start and end and per-fault cycle counts (LawFaultReport); the
+/// controller process puts the bits in every torque_command and the counts in
+/// controller_status. When the law answered with its safe torque g - D_safe q' (M(q) unusable)
+/// while the contact pairs are missing, D_lock is not added on top: the safe torque is the
+/// whole answer, the same whatever the contact state (D_safe alone, as the bridge's).
+///
 /// ContactIntake holds the rules that decide which report is used for which state (sessions,
 /// freshness, the wait for the pairs of a state); the controller process only wires it to DDS.
 
@@ -117,6 +124,20 @@ class ContactIntake {
   std::uint64_t invalid_ = 0;
 };
 
+/// The law's faults as the controller reports them: this cycle's LawFault bits, the bits that
+/// started and ended this cycle, and the cycles each fault was present since construction.
+struct LawFaultReport {
+  std::uint8_t faults = kLawFaultNone;  ///< LawFault bits of this cycle (torque_command.law_faults)
+  std::uint8_t began = kLawFaultNone;   ///< set this cycle, not the cycle before
+  std::uint8_t ended = kLawFaultNone;   ///< set the cycle before, not this one
+  std::uint64_t inertia_cycles = 0;     ///< cycles with kInertiaNotPositiveDefinite (safe torque)
+  std::uint64_t impedance_cycles = 0;   ///< cycles with kImpedanceFailed (level b dropped)
+  std::uint64_t fault_cycles = 0;       ///< cycles with any fault
+};
+
+/// "none", or what the faults in \p bits mean, e.g. "M(q) not positive definite: safe torque".
+const char* lawFaultName(std::uint8_t bits);
+
 class ControllerCore {
  public:
   /// \p scene may be null: then targets come from setTarget(). \p lock_damping is D_lock.
@@ -137,6 +158,8 @@ class ControllerCore {
 
   const LawData& law() const { return contacts_ == Contacts::None ? locked_data_ : data_; }
   Contacts contacts() const { return contacts_; }
+  /// This cycle's law faults, their start/end and counts (all cycles since construction).
+  const LawFaultReport& faults() const { return faults_; }
   const Config& config() const { return config_; }
   const CartesianTarget& target() const { return target_; }
   double sceneTime() const { return scene_time_; }
@@ -163,6 +186,8 @@ class ControllerCore {
   std::uint64_t first_seq_ = 0;
   double scene_time_ = 0.0, min_distance_ = 0.0, shift_ = 0.0;
   Contacts contacts_ = Contacts::None;
+  LawFaultReport faults_;
+  void recordFaults(std::uint8_t bits);
 };
 
 }  // namespace tauguard::controller

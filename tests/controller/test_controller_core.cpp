@@ -5,6 +5,7 @@
 #include "controller/parameters.hpp"
 #include "law_fixture.hpp"
 #include "services/config/config_reader.hpp"
+#include "services/model/dynamics.hpp"
 #include "services/model/kinematics.hpp"
 #include "tests/support/alloc_counter.hpp"
 
@@ -250,6 +251,122 @@ TEST_F(ControllerCoreTest, ComputeAllocatesNothingWithOwnTruncation) {
   test::AllocationCounter::start();
   for (std::uint64_t k = 1; k < 20; ++k) core.compute(k, q_, qd_, k % 3 ? Contacts::Fresh : Contacts::None, r);
   EXPECT_EQ(test::AllocationCounter::stop(), 0);
+}
+
+// ---- Law faults (issue 11 §6): the core reads LawData::faults every cycle and reports them --
+
+/// The model with a movable body without children made massless: M(q) has a zero row.
+model::Model withMasslessLeaf(const model::Model& m) {
+  model::Model out = m;
+  for (int k = m.nv - 1; k >= 0; --k) {
+    bool has_child = false;
+    for (int j = 0; j < m.nv; ++j) has_child = has_child || m.parent[static_cast<std::size_t>(j)] == k;
+    if (!has_child) {
+      out.inertia[static_cast<std::size_t>(k)] = model::Inertia{};
+      return out;
+    }
+  }
+  throw std::runtime_error("no leaf body");
+}
+
+TEST_F(ControllerCoreTest, ASingularMassMatrixIsReportedAndAnsweredWithTheSafeTorqueWithoutDLock) {
+  const model::Model massless = withMasslessLeaf(robot_.model);
+  Config c = config_;
+  c.safe_joint_damping = 3.0;
+  ControllerCore core(massless, c, &scene_, 0.001, 2.0);
+  model::Data md(massless);
+  model::computeAll(massless, md, q_, qd_);
+  const Eigen::VectorXd safe = md.g - 3.0 * qd_;
+  // Fresh pairs: the full law cannot run; the safe torque, the bit, its start, one cycle counted.
+  const Eigen::VectorXd fresh = core.compute(0, q_, qd_, Contacts::Fresh, report(0.15));
+  EXPECT_EQ(core.faults().faults, kInertiaNotPositiveDefinite);
+  EXPECT_EQ(core.faults().began, kInertiaNotPositiveDefinite);
+  EXPECT_EQ(core.faults().ended, kLawFaultNone);
+  EXPECT_EQ(core.faults().inertia_cycles, 1U);
+  EXPECT_EQ(core.faults().impedance_cycles, 0U);
+  EXPECT_EQ(core.faults().fault_cycles, 1U);
+  EXPECT_TRUE(fresh.isApprox(safe, 1e-14)) << (fresh - safe).norm();
+  // No contact pairs: the same safe torque; D_lock (2.0) is not added to D_safe (3.0).
+  const Eigen::VectorXd none = core.compute(1, q_, qd_, Contacts::None, {});
+  EXPECT_EQ(core.faults().faults, kInertiaNotPositiveDefinite);
+  EXPECT_EQ(core.faults().began, kLawFaultNone);  // it goes on, it did not start again
+  EXPECT_EQ(core.faults().inertia_cycles, 2U);
+  EXPECT_TRUE(none.isApprox(safe, 1e-14)) << (none - safe).norm() << " (D_lock added: " << (none - (safe - 2.0 * qd_)).norm() << ")";
+  EXPECT_EQ(lawFaultName(core.faults().faults), std::string("M(q) not positive definite: safe torque g - D_safe q'"));
+}
+
+TEST_F(ControllerCoreTest, ANonFiniteMassMatrixStartsAndEndsAFaultThatIsCounted) {
+  ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0);
+  core.compute(0, q_, qd_, Contacts::Fresh, report(0.15));
+  ASSERT_EQ(core.faults().faults, kLawFaultNone);
+  ASSERT_EQ(core.faults().fault_cycles, 0U);
+  Eigen::VectorXd q_nan = q_;
+  q_nan[3] = std::numeric_limits<double>::quiet_NaN();
+  for (std::uint64_t k = 1; k <= 3; ++k) {
+    core.compute(k, q_nan, qd_, k == 2 ? Contacts::None : Contacts::Fresh, report(0.15));  // both law instances report
+    EXPECT_EQ(core.faults().faults, kInertiaNotPositiveDefinite) << k;
+    EXPECT_EQ(core.faults().began, k == 1 ? kInertiaNotPositiveDefinite : kLawFaultNone) << k;
+  }
+  core.compute(4, q_, qd_, Contacts::Fresh, report(0.15));
+  EXPECT_EQ(core.faults().faults, kLawFaultNone);
+  EXPECT_EQ(core.faults().ended, kInertiaNotPositiveDefinite);
+  EXPECT_EQ(core.faults().inertia_cycles, 3U);
+  EXPECT_EQ(core.faults().fault_cycles, 3U);
+  EXPECT_EQ(core.law().n_pairs, 1);  // the full law again
+  core.compute(5, q_, qd_, Contacts::Fresh, report(0.15));
+  EXPECT_EQ(core.faults().ended, kLawFaultNone);
+}
+
+TEST_F(ControllerCoreTest, ANaNTargetDropsLevelBAndIsReportedUntilASoundTarget) {
+  ControllerCore core(robot_.model, config_, nullptr, 0.001, 2.0);  // no scene: targets from setTarget (task_target)
+  ASSERT_TRUE(config_.cartesian.enabled);
+  core.compute(0, q_, qd_, Contacts::Fresh, report(0.15));
+  const CartesianTarget held = core.target();
+  ASSERT_EQ(core.faults().faults, kLawFaultNone);
+  CartesianTarget bad = held;
+  bad.p.y() = std::numeric_limits<double>::quiet_NaN();
+  core.setTarget(bad);
+  const Eigen::VectorXd tau = core.compute(1, q_, qd_, Contacts::Fresh, report(0.15));
+  EXPECT_EQ(core.faults().faults, kImpedanceFailed);
+  EXPECT_EQ(core.faults().began, kImpedanceFailed);
+  EXPECT_EQ(core.faults().impedance_cycles, 1U);
+  EXPECT_EQ(core.faults().inertia_cycles, 0U);
+  EXPECT_TRUE(tau.allFinite());
+  EXPECT_TRUE(core.law().tau_b.isZero(0));
+  EXPECT_EQ(core.law().n_pairs, 1);  // the avoidance acts as usual
+  // Locked (no pairs): level b is off anyway, nothing fails; with pairs again it fails again.
+  core.compute(2, q_, qd_, Contacts::None, {});
+  EXPECT_EQ(core.faults().faults, kLawFaultNone);
+  EXPECT_EQ(core.faults().ended, kImpedanceFailed);
+  core.compute(3, q_, qd_, Contacts::Fresh, report(0.15));
+  EXPECT_EQ(core.faults().began, kImpedanceFailed);
+  core.setTarget(held);
+  core.compute(4, q_, qd_, Contacts::Fresh, report(0.15));
+  EXPECT_EQ(core.faults().faults, kLawFaultNone);
+  EXPECT_EQ(core.faults().ended, kImpedanceFailed);
+  EXPECT_EQ(core.faults().impedance_cycles, 2U);
+  EXPECT_EQ(core.faults().fault_cycles, 2U);
+  EXPECT_GT(core.law().tau_b.norm(), 0.0);
+}
+
+TEST_F(ControllerCoreTest, ReportingFaultsAllocatesNothing) {
+  const model::Model massless = withMasslessLeaf(robot_.model);
+  ControllerCore singular(massless, config_, &scene_, 0.001, 2.0);
+  ControllerCore core(robot_.model, config_, nullptr, 0.001, 2.0);
+  const ContactReport r = report(0.15);
+  singular.compute(0, q_, qd_, Contacts::Fresh, r);
+  core.compute(0, q_, qd_, Contacts::Fresh, r);
+  CartesianTarget bad = core.target(), good = core.target();
+  bad.p.x() = std::numeric_limits<double>::quiet_NaN();
+  test::AllocationCounter::start();
+  for (std::uint64_t k = 1; k < 30; ++k) {
+    singular.compute(k, q_, qd_, k % 3 ? Contacts::Fresh : Contacts::None, r);
+    core.setTarget(k % 2 ? bad : good);
+    core.compute(k, q_, qd_, Contacts::Fresh, r);
+  }
+  EXPECT_EQ(test::AllocationCounter::stop(), 0);
+  EXPECT_EQ(singular.faults().inertia_cycles, 30U);
+  EXPECT_EQ(core.faults().impedance_cycles, 15U);  // k = 1, 3, ..., 29
 }
 
 // ---- ContactIntake: which report is used for which state ----------------------------------
