@@ -1,7 +1,9 @@
 // controller: the torque law (45) behind DDS (DESIGN.md §1). On joint_state k it uses the
 // contact pairs of state k if they arrive within the budget, else the newest ones not older
 // than the maximum age, else the safe behaviour (no lower-priority task); each torque_command
-// says which. Targets come from a scene (config/scenes/*.yaml) or the task_target topic.
+// says which, and which faults of the law acted (law_faults: the safe torque, level b dropped;
+// logged when they start and end, counted in controller_status). Targets come from a scene
+// (config/scenes/*.yaml) or the task_target topic.
 #include <iostream>
 #include <thread>
 
@@ -12,13 +14,18 @@
 #include "services/common/paths.hpp"
 #include "services/model/urdf_loader.hpp"
 #include "services/node/identity.hpp"
+#include "services/node/law_faults.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/transition_log.hpp"
 #include "services/node/validation.hpp"
 
 using namespace tauguard;
 namespace tc = tauguard::controller;
 
 namespace {
+
+static_assert(tc::kInertiaNotPositiveDefinite == node::kLawFaultSafeTorque && tc::kImpedanceFailed == node::kLawFaultLevelBDropped,
+              "torque_command.law_faults carries the law's LawFault bits");
 
 constexpr const char* kUsage =
     "usage: tauguard_controller --robot URDF [--config YAML] [--scene YAML] [--lockstep] [--period S]\n"
@@ -168,6 +175,9 @@ int main(int argc, char** argv) {
     command.n(static_cast<std::uint32_t>(n));
     std::uint64_t cycles = 0;
     tc::Contacts last_contacts = tc::Contacts::Fresh;
+    // Law faults (the safe torque, level b dropped): a line when one starts and when it ends,
+    // at most one a second; a fault flickering at the control rate is counted, not logged per cycle.
+    node::ThrottledTransitions fault_log(1'000'000'000);
 
     auto takePairs = [&]() {
       while (pairs_reader.take(incoming)) {
@@ -269,7 +279,21 @@ int main(int argc, char** argv) {
       command.compute_ns(dt);
       command.contacts(static_cast<std::uint8_t>(contacts));
       command.mode(config.mode == tc::ProjectionMode::Classical ? 1 : 0);
+      const tc::LawFaultReport& faults = core.faults();
+      command.law_faults(faults.faults);
       command_writer.write(command);
+      if (fault_log.update(faults.faults, node::monotonicNs())) {
+        const std::uint8_t now_bits = fault_log.current(), was = fault_log.previous();
+        if (now_bits == was)
+          spdlog::warn("state {}: law faults came and went ({} changes since the last line), now: {}; cycles so far: M(q) not SPD {}, impedance failed {}",
+                       seq, fault_log.changes(), tc::lawFaultName(now_bits), faults.inertia_cycles, faults.impedance_cycles);
+        else if (now_bits != tc::kLawFaultNone)
+          spdlog::warn("state {}: law fault: {} (before: {}, {} change(s)); cycles so far: M(q) not SPD {}, impedance failed {}", seq,
+                       tc::lawFaultName(now_bits), tc::lawFaultName(was), fault_log.changes(), faults.inertia_cycles, faults.impedance_cycles);
+        else
+          spdlog::info("state {}: law fault ended: {} ({} change(s)); the full law again; cycles so far: M(q) not SPD {}, impedance failed {}", seq,
+                       tc::lawFaultName(was), fault_log.changes(), faults.inertia_cycles, faults.impedance_cycles);
+      }
       stages.record(st_step, dt);
       ++cycles;
 
@@ -291,6 +315,10 @@ int main(int argc, char** argv) {
         status.min_distance(std::isfinite(core.minDistance()) ? core.minDistance() : -1.0);
         status.contacts(static_cast<std::uint8_t>(contacts));
         status.mode(command.mode());
+        status.law_faults(faults.faults);
+        status.inertia_fault_cycles(faults.inertia_cycles);
+        status.impedance_fault_cycles(faults.impedance_cycles);
+        status.fault_cycles(faults.fault_cycles);
         status_writer.write(status);
       }
       counters.cycles = cycles;
@@ -300,7 +328,9 @@ int main(int argc, char** argv) {
       counters.mode = static_cast<std::uint8_t>(contacts);
       reporter.maybePublish(node::monotonicNs(), stages, counters);
     }
-    spdlog::info("stopped after {} commands; invalid states {}, invalid pair reports {}", cycles, counters.samples_invalid, intake.invalid());
+    spdlog::info("stopped after {} commands; invalid states {}, invalid pair reports {}; law faults: {} cycles (M(q) not SPD, safe torque {}, impedance failed {})",
+                 cycles, counters.samples_invalid, intake.invalid(), core.faults().fault_cycles, core.faults().inertia_cycles,
+                 core.faults().impedance_cycles);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "controller: " << e.what() << "\n";

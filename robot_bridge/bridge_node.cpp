@@ -15,7 +15,9 @@
 #include "services/config/config_reader.hpp"
 #include "services/model/urdf_loader.hpp"
 #include "services/node/identity.hpp"
+#include "services/node/law_faults.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/transition_log.hpp"
 
 namespace tauguard::bridge {
 namespace {
@@ -128,6 +130,12 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
     spdlog::info("{} DOF, {}, period {} ms, watchdog {} cycles", n, o.lockstep ? "lockstep" : "real time", config.period * 1e3,
                  config.watchdog_cycles);
 
+    // The controller's law faults (torque_command.law_faults) of the commands applied: logged
+    // when they start and end, at most a line a second, and counted.
+    node::ThrottledTransitions law_fault_log(1'000'000'000);
+    std::uint8_t law_faults = 0;
+    std::uint64_t law_fault_commands = 0;
+
     core.beginSession(bridge_id);
     auto takeCommands = [&]() {
       bool answered = false;
@@ -145,6 +153,10 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
         const std::int64_t e2e = node::monotonicNs() - command.header().stamp_ns();
         stages.record(st_e2e, e2e);
         stages.record(st_e2e_all, e2e);
+        if (a == Answer::Current) {
+          law_faults = command.law_faults();
+          law_fault_commands += law_faults != 0;
+        }
         answered = answered || a == Answer::Current;
       }
       return answered;
@@ -191,6 +203,14 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
       stages.record(st_cycle, node::monotonicNs() - t0);
       ++counters.cycles;
 
+      if (law_fault_log.update(law_faults, node::monotonicNs())) {  // of the newest command answering its state
+        if (law_fault_log.current() != 0)
+          spdlog::warn("state {}: the controller reports a law fault: {} ({} change(s)); commands with law faults so far {}", seq,
+                       node::lawFaultsName(law_fault_log.current()), law_fault_log.changes(), law_fault_commands);
+        else
+          spdlog::info("state {}: the controller's law faults ended{} ({} change(s)); commands with law faults so far {}", seq,
+                       law_fault_log.previous() != 0 ? "" : " (they came and went)", law_fault_log.changes(), law_fault_commands);
+      }
       if (core.mode() != last_mode) {
         if (core.mode() == BridgeMode::Safe) spdlog::warn("state {}: no valid command for {} cycles: safe torque", seq, config.watchdog_cycles);
         else spdlog::info("state {}: {}", seq, modeName(core.mode()));
@@ -213,8 +233,8 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
       }
     }
     reporter.publishNow(node::monotonicNs(), stages, counters);
-    spdlog::info("stopped after {} cycles; watchdog trips {}, invalid commands {}, stale {}", counters.cycles, core.watchdogTrips(),
-                 counters.samples_invalid, core.commandsStale());
+    spdlog::info("stopped after {} cycles; watchdog trips {}, invalid commands {}, stale {}, commands with law faults {}", counters.cycles,
+                 core.watchdogTrips(), counters.samples_invalid, core.commandsStale(), law_fault_commands);
     return 0;
   } catch (const UsageError& e) {
     std::cerr << o.process << ": " << e.what() << "\n";

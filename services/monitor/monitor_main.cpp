@@ -1,6 +1,7 @@
 // tauguard_monitor: subscribes to everything and shows, once a second, the rates, the
 // end-to-end latency, deadline misses, dropped/invalid samples, active pairs, the minimum
-// distance and the controller mode. --json prints one JSON object per second instead of the
+// distance, the controller mode and the law's faults (a FAULT line while commands carry
+// law_faults: the safe torque, level b dropped). --json prints one JSON object per second instead of the
 // table; --csv FILE records every controller_status sample; --duration S stops after S seconds.
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "services/common/json_writer.hpp"
 #include "services/dds/endpoints.hpp"
 #include "services/node/identity.hpp"
+#include "services/node/law_faults.hpp"
 #include "services/node/node_runtime.hpp"
 
 using namespace tauguard;
@@ -70,10 +72,15 @@ int main(int argc, char** argv) {
                      "are shown as MISMATCH lines (\"mismatches\" in JSON), a controller's refusal to run too.\n"
                      "A process whose latency_report is older than 2.5 s is shown SILENT (\"silent\": true in JSON):\n"
                      "that is how an outage of a process shows; a bridge restart shows in \"restarts\" (seq back to 0).\n"
+                     "Law faults (torque_command.law_faults: M(q) not positive definite -> safe torque; the impedance's\n"
+                     "damping undefined -> level b dropped) show as a FAULT line for every second in which a command\n"
+                     "carried one, with the controller's cycle counts since its start (\"law_faults\" in JSON).\n"
                      "  --json        one JSON object per second (keys: t, rates, gaps, restarts, bridge_mode, processes\n"
-                     "                [process, report_age_s, silent, counters, stages], controller)\n"
+                     "                [process, report_age_s, silent, counters, stages], mismatches, law_faults [now,\n"
+                     "                seen, commands, commands_with_faults (this second), inertia_fault_cycles,\n"
+                     "                impedance_fault_cycles, fault_cycles (since the controller started)], controller)\n"
                      "  --csv FILE    record every controller_status sample (t_s, seq, min_distance, n_pairs, a_1..a_3,\n"
-                     "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode)\n"
+                     "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode, law_faults)\n"
                      "  --duration S  stop after S seconds (default: until SIGINT/SIGTERM)\n\n"
                   << node::processOptionsHelp();
         return 0;
@@ -118,7 +125,7 @@ int main(int argc, char** argv) {
     if (!csv_path.empty()) {
       csv.open(csv_path);
       if (!csv) throw std::runtime_error(csv_path + ": cannot open for writing");
-      csv << "t_s,seq,min_distance,n_pairs,a_1,a_2,a_3,r_sec,tau_sec_norm,tau_sec_proj_norm,contacts,mode\n";
+      csv << "t_s,seq,min_distance,n_pairs,a_1,a_2,a_3,r_sec,tau_sec_norm,tau_sec_proj_norm,contacts,mode,law_faults\n";
     }
 
     msg::JointState js;
@@ -131,6 +138,9 @@ int main(int argc, char** argv) {
     std::map<std::string, std::int64_t> last_report_ns;  // when each process last reported (local clock)
     constexpr double kSilentAfterS = 2.5;                 // reports come at 1 Hz
     bool have_status = false;
+    // Law faults carried by torque_command this second: commands, those with faults, the bits seen.
+    std::uint64_t fault_commands = 0, commands_this_second = 0;
+    std::uint8_t faults_seen = 0, faults_now = 0;
     int bridge_mode = -1;
     const std::int64_t start = node::monotonicNs();
     std::int64_t next_print = start + 1'000'000'000;
@@ -140,7 +150,13 @@ int main(int argc, char** argv) {
         r_state.sample(js.header().seq());
         bridge_mode = js.bridge_mode();
       }
-      while (commands.take(tc)) r_command.sample(tc.header().seq());
+      while (commands.take(tc)) {
+        r_command.sample(tc.header().seq());
+        ++commands_this_second;
+        faults_now = tc.law_faults();
+        faults_seen |= faults_now;
+        fault_commands += faults_now != 0;
+      }
       while (pairs.take(cp)) r_pairs.sample(cp.header().seq());
       while (status.take(cs)) {
         r_status.sample(cs.header().seq());
@@ -149,7 +165,7 @@ int main(int argc, char** argv) {
           csv << (node::monotonicNs() - start) * 1e-9 << ',' << cs.header().seq() << ',' << cs.min_distance() << ',' << cs.n_pairs();
           for (std::size_t k = 0; k < 3; ++k) csv << ',' << (k < cs.n_pairs() ? cs.activation()[k] : 0.0);
           csv << ',' << cs.r_sec() << ',' << cs.tau_sec_norm() << ',' << cs.tau_sec_proj_norm() << ',' << int(cs.contacts()) << ','
-              << int(cs.mode()) << '\n';
+              << int(cs.mode()) << ',' << int(cs.law_faults()) << '\n';
         }
       }
       while (reports.take(lr)) {
@@ -216,6 +232,14 @@ int main(int argc, char** argv) {
         w.key("mismatches").beginArray();
         for (const auto& m : mismatches) w.value(m);
         w.endArray();
+        w.key("law_faults").beginObject().key("now").value(node::lawFaultsName(faults_now)).key("seen").value(node::lawFaultsName(faults_seen));
+        w.key("commands").value(static_cast<long>(commands_this_second)).key("commands_with_faults").value(static_cast<long>(fault_commands));
+        if (have_status) {
+          w.key("inertia_fault_cycles").value(static_cast<long>(cs.inertia_fault_cycles()));
+          w.key("impedance_fault_cycles").value(static_cast<long>(cs.impedance_fault_cycles()));
+          w.key("fault_cycles").value(static_cast<long>(cs.fault_cycles()));
+        }
+        w.endObject();
         if (have_status) {
           w.key("controller").beginObject().key("n_pairs").value(static_cast<long>(cs.n_pairs())).key("min_distance").value(cs.min_distance());
           w.key("r_sec").value(cs.r_sec()).key("contacts").value(contactsName(cs.contacts())).key("mode").value(static_cast<int>(cs.mode())).endObject();
@@ -240,11 +264,21 @@ int main(int argc, char** argv) {
           }
         }
         for (const auto& m : mismatches) std::printf("  MISMATCH: %s\n", m.c_str());
+        if (fault_commands > 0)
+          std::printf("  FAULT: law: %s in %lu of %lu commands this second (now: %s)%s\n", node::lawFaultsName(faults_seen),
+                      static_cast<unsigned long>(fault_commands), static_cast<unsigned long>(commands_this_second), node::lawFaultsName(faults_now),
+                      have_status ? "" : "; no controller_status yet");
+        if (have_status && cs.fault_cycles() > 0)
+          std::printf("  law fault cycles since the controller started: %lu (M(q) not SPD, safe torque %lu; impedance failed, level b dropped %lu)\n",
+                      static_cast<unsigned long>(cs.fault_cycles()), static_cast<unsigned long>(cs.inertia_fault_cycles()),
+                      static_cast<unsigned long>(cs.impedance_fault_cycles()));
         if (have_status)
           std::printf("  controller: %u pairs, min distance %.4f m, r_sec %.3f, contacts %s, mode %s\n", cs.n_pairs(), cs.min_distance(), cs.r_sec(),
                       contactsName(cs.contacts()), cs.mode() ? "classical" : "shaped");
         std::fflush(stdout);
       }
+      fault_commands = commands_this_second = 0;
+      faults_seen = 0;
       if (duration > 0 && t >= duration) break;
     }
     return 0;
