@@ -5,3 +5,10 @@ foreach(proc sim_bridge collision_server controller monitor)
   add_dependencies(test_kill_restart tauguard_${proc})
 endforeach()
 set_tests_properties(test_kill_restart PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# Law faults reported to every reader: the real processes (domain 230).
+tauguard_add_test(test_law_fault_report SOURCES test_law_fault_report.cpp LIBS tauguard::launch tauguard::model)
+foreach(proc sim_bridge collision_server controller monitor)
+  add_dependencies(test_law_fault_report tauguard_${proc})
+endforeach()
+set_tests_properties(test_law_fault_report PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
