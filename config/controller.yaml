@@ -26,6 +26,8 @@ transition:
 mode: shaped           # shaped | classical (Eqs. (24)-(31), hard switch, comparison only)
 classical_epsilon: 0.001
 gravity_compensation: true
+safe_joint_damping: 2.0   # [Nms/rad] D_safe: M(q) not positive definite -> tau = g(q) - D_safe dq (as the bridge's
+                          # safe torque); the controller's --lock-damping (D_lock) is not added to it
 
 joint_limits:          # upper level a: unilateral joint-limit constraints
   enabled: true

@@ -117,6 +117,7 @@ Config parse(const ConfigFile& file) {
                                                                                   : ProjectionMode::Shaped;
   c.classical_epsilon = root.number("classical_epsilon", c.classical_epsilon, positive);
   c.gravity_compensation = root.boolean("gravity_compensation", c.gravity_compensation);
+  c.safe_joint_damping = root.number("safe_joint_damping", c.safe_joint_damping, nonNegative);
 
   // joint_limits
   {

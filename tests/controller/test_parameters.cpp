@@ -54,6 +54,12 @@ TEST(Parameters, DefaultFileIsTableIIIExperiment2) {
   EXPECT_EQ(c.form, PairForm::TwoRow);
   EXPECT_EQ(c.priority, PriorityOrder::Identity);
   EXPECT_GE(c.max_pairs, 35);
+  EXPECT_DOUBLE_EQ(c.safe_joint_damping, 2.0);  // D_safe, as the bridge's safe torque
+}
+
+TEST(Parameters, SafeJointDampingIsRead) {
+  EXPECT_DOUBLE_EQ(loadConfigString(std::string(kMinimal) + "safe_joint_damping: 3.5\n", "x").safe_joint_damping, 3.5);
+  EXPECT_DOUBLE_EQ(loadConfigString(kMinimal, "x").safe_joint_damping, Config{}.safe_joint_damping);
 }
 
 TEST(Parameters, AlternativeTransitionSpecifications) {
@@ -87,6 +93,8 @@ TEST(Parameters, BadValuesNameFileFieldAndReason) {
   expectError(replace(kMinimal, "z2: 0.13", "torque_rate: {tau_dot_max: 60, z_dot_max: 0, tau_sec_max: 2}"),
               "transition.torque_rate.z_dot_max", "must be > 0");
   expectError(std::string(kMinimal) + "mode: hard\n", "mode", "must be one of shaped, classical");
+  expectError(std::string(kMinimal) + "safe_joint_damping: -1\n", "safe_joint_damping", "must be >= 0");
+  expectError(std::string(kMinimal) + "safe_joint_damping: .inf\n", "safe_joint_damping", "finite");
   expectError(std::string(kMinimal) + "joint_limits: {z1: 0.3, z2: 0.2}\n", "joint_limits.z2", "must be >");
   expectError("collision: [1, 2", "(syntax)", "malformed YAML");
 }
