@@ -42,7 +42,8 @@ constexpr const char* kHelp =
     "  --period S               control period for scene time (default 0.001)\n"
     "  --contact-budget-us U    real time: wait this long for the pairs of the current state (default 400)\n"
     "  --max-contact-age N      otherwise use pairs at most N states old (default 5); older: no lower tasks\n"
-    "  --lock-damping D         joint damping while lower tasks are locked [Nms/rad] (default 2)\n"
+    "  --lock-damping D         joint damping while lower tasks are locked [Nms/rad] (default 2); not added\n"
+    "                           to the law's safe torque g - D_safe q' (D_safe: safe_joint_damping in the YAML)\n"
     "  --status-every N         publish controller_status every N states (default 10)\n";
 
 }  // namespace
