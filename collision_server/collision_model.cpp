@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& file, int line, const std::string& field, const std::string& reason) {
+[[noreturn]] void fail(const std::string& file, int line, const std::string& field,
+                       const std::string& reason) {
   throw ConfigError(file, line, field, reason);
 }
 
@@ -30,7 +31,9 @@ struct Where {
   std::string field;
   explicit Where(const ConfigValue& v) : file(v.file()), line(v.line()), field(v.field()) {}
   Where(std::string f, int l, std::string fd) : file(std::move(f)), line(l), field(std::move(fd)) {}
-  [[noreturn]] void fail(const std::string& reason) const { throw ConfigError(file, line, field, reason); }
+  [[noreturn]] void fail(const std::string& reason) const {
+    throw ConfigError(file, line, field, reason);
+  }
 };
 
 model::Matrix3 rpyToMatrix(const Vec3& rpy) {
@@ -42,15 +45,14 @@ model::Matrix3 rpyToMatrix(const Vec3& rpy) {
 // ---------------------------------------------------------------------------- STL meshes
 
 /// Vertices and triangles of a binary or ASCII STL file, scaled.
-void readStl(const std::string& path, const Vec3& scale, std::vector<Vec3>& vertices, std::vector<int>& faces,
-             const Where& where) {
+void readStl(const std::string& path, const Vec3& scale, std::vector<Vec3>& vertices,
+             std::vector<int>& faces, const Where& where) {
   std::ifstream in(path, std::ios::binary);
   if (!in) where.fail("cannot open mesh '" + path + "'");
   std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto add = [&](const Vec3& v) {
-    vertices.push_back(v.cwiseProduct(scale));
-  };
-  const bool ascii = content.compare(0, 5, "solid") == 0 && content.find("facet") != std::string::npos;
+  auto add = [&](const Vec3& v) { vertices.push_back(v.cwiseProduct(scale)); };
+  const bool ascii =
+      content.compare(0, 5, "solid") == 0 && content.find("facet") != std::string::npos;
   if (ascii) {
     std::istringstream s(content);
     std::string tok;
@@ -75,7 +77,8 @@ void readStl(const std::string& path, const Vec3& scale, std::vector<Vec3>& vert
       }
     }
   }
-  if (vertices.size() < 4 || vertices.size() % 3 != 0) where.fail("'" + path + "' has too few triangles");
+  if (vertices.size() < 4 || vertices.size() % 3 != 0)
+    where.fail("'" + path + "' has too few triangles");
   for (int t = 0; t < static_cast<int>(vertices.size()) / 3; ++t) {
     faces.insert(faces.end(), {3, 3 * t, 3 * t + 1, 3 * t + 2});
   }
@@ -84,9 +87,15 @@ void readStl(const std::string& path, const Vec3& scale, std::vector<Vec3>& vert
 // ---------------------------------------------------------------------------- YAML
 
 /// Finite and of robot size: coordinates beyond a kilometre are typos and overflow the bounds.
-std::string robotSized(double v) { return std::abs(v) <= 1e3 ? "" : "must be at most 1000 in magnitude"; }
-std::string robotSizedPositive(double v) { return v > 0 ? robotSized(v) : "must be > 0"; }
-std::string robotSizedNonNegative(double v) { return v >= 0 ? robotSized(v) : "must be >= 0"; }
+std::string robotSized(double v) {
+  return std::abs(v) <= 1e3 ? "" : "must be at most 1000 in magnitude";
+}
+std::string robotSizedPositive(double v) {
+  return v > 0 ? robotSized(v) : "must be > 0";
+}
+std::string robotSizedNonNegative(double v) {
+  return v >= 0 ? robotSized(v) : "must be >= 0";
+}
 
 /// A file named in the YAML, relative to the YAML's folder; an error names the field, its line
 /// and the folder it was resolved from.
@@ -97,7 +106,8 @@ std::string resolveBeside(const ConfigValue& v) {
   const fs::path resolved = named.is_absolute() ? named : folder / named;
   std::error_code ec;
   if (!fs::is_regular_file(resolved, ec)) {
-    const std::string abs_folder = fs::absolute(folder.empty() ? fs::path(".") : folder, ec).lexically_normal().string();
+    const std::string abs_folder =
+        fs::absolute(folder.empty() ? fs::path(".") : folder, ec).lexically_normal().string();
     v.fail("no such file '" + named.string() + "' (" +
            (named.is_absolute() ? std::string("an absolute path")
                                 : "resolved against the YAML's folder " + abs_folder + ": " +
@@ -120,7 +130,8 @@ Vec3 getPoint(const model::Model& model, int link, const ConfigValue& n, bool ha
   m.allow("origin_of");
   m.finish();  // {orgin_of: ...} names the key it meant
   const ConfigValue o = m.require("origin_of");
-  if (has_origin) o.fail("cannot be combined with the volume's 'origin' (origin_of is in the link frame)");
+  if (has_origin)
+    o.fail("cannot be combined with the volume's 'origin' (origin_of is in the link frame)");
   const std::string other = o.text();
   const int l2 = model.linkIndex(other);
   if (l2 < 0) o.fail("unknown link '" + other + "' in " + model.source);
@@ -133,7 +144,8 @@ Vec3 getPoint(const model::Model& model, int link, const ConfigValue& n, bool ha
              lb.X_body_link.p.squaredNorm() < 1e-24) {
     X_body_linkb = model.X_parent_joint[static_cast<std::size_t>(lb.body)];
   } else {
-    o.fail("'" + other + "' must be fixed to the volume's link or be the child link of one of its joints");
+    o.fail("'" + other +
+           "' must be fixed to the volume's link or be the child link of one of its joints");
   }
   return la.X_body_link.inverse().act(X_body_linkb.p);
 }
@@ -142,7 +154,8 @@ SE3 getOrigin(ConfigMap& v) {
   SE3 X;
   ConfigMap o = v.section("origin");
   if (const std::optional<ConfigValue> xyz = o.find("xyz")) X.p = xyz->vector3(robotSized);
-  if (const std::optional<ConfigValue> rpy = o.find("rpy")) X.R = rpyToMatrix(rpy->vector3(robotSized));
+  if (const std::optional<ConfigValue> rpy = o.find("rpy"))
+    X.R = rpyToMatrix(rpy->vector3(robotSized));
   o.finish();
   return X;
 }
@@ -157,15 +170,18 @@ Volume readYamlVolume(const model::Model& model, const ConfigValue& item, int in
   if (link == "@root") link = model.root_link;  // the URDF's root link, whatever its name
   vol.link = model.linkIndex(link);
   if (vol.link < 0) link_value.fail("unknown link '" + link + "' in " + model.source);
-  const std::string type =
-      v.require("type").choice({"sphere", "capsule", "swept_triangle", "box", "cylinder", "convex", "halfspace"});
+  const std::string type = v.require("type").choice(
+      {"sphere", "capsule", "swept_triangle", "box", "cylinder", "convex", "halfspace"});
   const bool has_origin = v.has("origin");
   vol.X_link_volume = getOrigin(v);
   auto radius = [&] { return v.requireNumber("radius", robotSizedNonNegative); };
-  auto point = [&](const char* key) { return getPoint(model, vol.link, v.require(key), has_origin); };
+  auto point = [&](const char* key) {
+    return getPoint(model, vol.link, v.require(key), has_origin);
+  };
   if (type == "sphere") {
     vol.type = VolumeType::Sphere;
-    if (const std::optional<ConfigValue> c = v.find("center")) vol.core.v[0] = getPoint(model, vol.link, *c, has_origin);
+    if (const std::optional<ConfigValue> c = v.find("center"))
+      vol.core.v[0] = getPoint(model, vol.link, *c, has_origin);
     vol.radius = radius();
   } else if (type == "capsule") {
     vol.type = VolumeType::Capsule;
@@ -182,7 +198,8 @@ Volume readYamlVolume(const model::Model& model, const ConfigValue& item, int in
     vol.type = VolumeType::SweptTriangle;
     const ConfigValue vs = v.require("vertices");
     if (!vs.isList() || vs.list().size() != 3) vs.fail("must be a list of 3 vertices");
-    for (int i = 0; i < 3; ++i) vol.core.v[i] = getPoint(model, vol.link, vs.list()[static_cast<std::size_t>(i)], has_origin);
+    for (int i = 0; i < 3; ++i)
+      vol.core.v[i] = getPoint(model, vol.link, vs.list()[static_cast<std::size_t>(i)], has_origin);
     vol.radius = radius();
   } else if (type == "box") {
     vol.type = VolumeType::Box;
@@ -216,8 +233,8 @@ Volume readYamlVolume(const model::Model& model, const ConfigValue& item, int in
   return vol;
 }
 
-void addDisabled(const model::Model& model, CollisionModel& cm, const std::string& a, const std::string& b,
-                 const Where& where) {
+void addDisabled(const model::Model& model, CollisionModel& cm, const std::string& a,
+                 const std::string& b, const Where& where) {
   const int la = model.linkIndex(a == "@root" ? model.root_link : a);
   const int lb = model.linkIndex(b == "@root" ? model.root_link : b);
   if (la < 0) where.fail("unknown link '" + a + "' in " + model.source);
@@ -226,7 +243,8 @@ void addDisabled(const model::Model& model, CollisionModel& cm, const std::strin
 }
 
 /// `disable_collisions:` entries: [link1, link2] or {link1: ..., link2: ...} (the SRDF's names).
-void readYamlDisabled(const model::Model& model, const ConfigValue& list_value, CollisionModel& cm) {
+void readYamlDisabled(const model::Model& model, const ConfigValue& list_value,
+                      CollisionModel& cm) {
   const ConfigList list = list_value.list();
   for (std::size_t i = 0; i < list.size(); ++i) {
     const ConfigValue item = list[i];
@@ -260,7 +278,8 @@ void readSrdfDisabled(const model::Model& model, const std::string& srdf_path, C
     fail(srdf_path, doc.ErrorLineNum(), "<robot>", std::string("cannot parse: ") + doc.ErrorStr());
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) fail(srdf_path, 0, "<robot>", "missing root element");
-  for (const auto* e = robot->FirstChildElement("disable_collisions"); e; e = e->NextSiblingElement("disable_collisions")) {
+  for (const auto* e = robot->FirstChildElement("disable_collisions"); e;
+       e = e->NextSiblingElement("disable_collisions")) {
     const char* a = e->Attribute("link1");
     const char* b = e->Attribute("link2");
     const Where where(srdf_path, e->GetLineNum(), "<disable_collisions>");
@@ -339,10 +358,13 @@ CollisionModel loadCollisionYaml(const model::Model& model, const std::string& y
   for (std::size_t i = 0; i < vols.size(); ++i) {
     cm.volumes.push_back(readYamlVolume(model, vols[i], static_cast<int>(i)));
     if (!names.insert(cm.volumes.back().name).second)
-      fail(yaml_path, vols[i].line(), vols[i].field() + ".name", "duplicate volume name '" + cm.volumes.back().name + "'");
+      fail(yaml_path, vols[i].line(), vols[i].field() + ".name",
+           "duplicate volume name '" + cm.volumes.back().name + "'");
   }
-  if (const std::optional<ConfigValue> d = root.find("disable_collisions")) readYamlDisabled(model, *d, cm);
-  if (const std::optional<ConfigValue> s = root.find("srdf")) readSrdfDisabled(model, resolveBeside(*s), cm);
+  if (const std::optional<ConfigValue> d = root.find("disable_collisions"))
+    readYamlDisabled(model, *d, cm);
+  if (const std::optional<ConfigValue> s = root.find("srdf"))
+    readSrdfDisabled(model, resolveBeside(*s), cm);
   root.finish();
   finalizeCollisionModel(model, cm);
   return cm;
@@ -365,17 +387,23 @@ CollisionModel collisionModelFromUrdf(const model::Model& model, const std::stri
   };
   auto num = [&](const tinyxml2::XMLElement* e, const char* attr, const Where& where) {
     double x = 0.0;
-    if (e->QueryDoubleAttribute(attr, &x) != tinyxml2::XML_SUCCESS) where.fail(std::string("missing or bad '") + attr + "'");
+    if (e->QueryDoubleAttribute(attr, &x) != tinyxml2::XML_SUCCESS)
+      where.fail(std::string("missing or bad '") + attr + "'");
     return x;
   };
   for (const auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     const std::string lname = l->Attribute("name") ? l->Attribute("name") : "";
     const int link = model.linkIndex(lname);
-    if (link < 0) fail(urdf_path, l->GetLineNum(), "<link name='" + lname + "'>", "not in the model");
+    if (link < 0)
+      fail(urdf_path, l->GetLineNum(), "<link name='" + lname + "'>", "not in the model");
     int k = 0;
-    for (const auto* col = l->FirstChildElement("collision"); col; col = col->NextSiblingElement("collision"), ++k) {
-      const Where field(urdf_path, col->GetLineNum(), "<link name='" + lname + "'>/<collision> #" + std::to_string(k));
-      auto at = [&](const std::string& what) { return Where(urdf_path, col->GetLineNum(), field.field + what); };
+    for (const auto* col = l->FirstChildElement("collision"); col;
+         col = col->NextSiblingElement("collision"), ++k) {
+      const Where field(urdf_path, col->GetLineNum(),
+                        "<link name='" + lname + "'>/<collision> #" + std::to_string(k));
+      auto at = [&](const std::string& what) {
+        return Where(urdf_path, col->GetLineNum(), field.field + what);
+      };
       Volume v;
       v.name = lname + "/" + std::to_string(k);
       v.link = link;
@@ -408,14 +436,17 @@ CollisionModel collisionModelFromUrdf(const model::Model& model, const std::stri
         const char* fn = s->Attribute("filename");
         if (!fn) field.fail("mesh without filename");
         std::string f = fn;
-        if (f.rfind("package://", 0) == 0) field.fail("package:// URIs are not supported: '" + f + "'");
+        if (f.rfind("package://", 0) == 0)
+          field.fail("package:// URIs are not supported: '" + f + "'");
         if (f.rfind("file://", 0) == 0) f = f.substr(7);
         std::string lower = f;
         std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
         if (lower.size() < 4 || lower.substr(lower.size() - 4) != ".stl")
           field.fail("only STL meshes are supported: '" + f + "'");
-        const Vec3 scale = s->Attribute("scale") ? vec(s->Attribute("scale"), at("/mesh scale")) : Vec3(1, 1, 1);
-        readStl((fs::path(urdf_path).parent_path() / f).string(), scale, v.vertices, v.faces, field);
+        const Vec3 scale =
+            s->Attribute("scale") ? vec(s->Attribute("scale"), at("/mesh scale")) : Vec3(1, 1, 1);
+        readStl((fs::path(urdf_path).parent_path() / f).string(), scale, v.vertices, v.faces,
+                field);
       } else {
         field.fail("unsupported geometry <" + t + ">");
       }
@@ -453,9 +484,10 @@ RobotSetup loadRobot(const std::string& path_in) {
     } else if (yamls.empty() && urdfs.size() == 1) {
       path = urdfs[0];
     } else {
-      fail(path.string(), 0, "--robot", "directory must hold exactly one *.collision.yaml (found " +
-                                         std::to_string(yamls.size()) + ") or, without one, exactly one *.urdf (found " +
-                                         std::to_string(urdfs.size()) + ")");
+      fail(path.string(), 0, "--robot",
+           "directory must hold exactly one *.collision.yaml (found " +
+               std::to_string(yamls.size()) + ") or, without one, exactly one *.urdf (found " +
+               std::to_string(urdfs.size()) + ")");
     }
   }
   RobotSetup r;
@@ -466,12 +498,15 @@ RobotSetup loadRobot(const std::string& path_in) {
     r.collision = collisionModelFromUrdf(r.model, r.urdf_path);
     return r;
   }
-  if (ext != ".yaml" && ext != ".yml") fail(path.string(), 0, "--robot", "expected a .yaml, a .urdf or a directory");
+  if (ext != ".yaml" && ext != ".yml")
+    fail(path.string(), 0, "--robot", "expected a .yaml, a .urdf or a directory");
   r.collision_path = path.string();
   {
     const ConfigFile file = ConfigFile::load(r.collision_path);
     ConfigMap top = file.root().map();
-    if (!top.has("robot")) top.failMissing("robot", "missing (required: the robot's URDF file, relative to this YAML's folder)");
+    if (!top.has("robot"))
+      top.failMissing("robot",
+                      "missing (required: the robot's URDF file, relative to this YAML's folder)");
     r.urdf_path = resolveBeside(top.require("robot"));
   }
   r.model = model::loadUrdfFile(r.urdf_path);

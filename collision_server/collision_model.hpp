@@ -47,16 +47,17 @@ struct VolumePair {
 };
 
 struct CollisionModel {
-  std::string source;                  ///< file(s) it was read from (for messages)
+  std::string source;  ///< file(s) it was read from (for messages)
   std::vector<Volume> volumes;
-  std::vector<int> volume_body;        ///< model body of each volume (-1: base)
-  std::vector<SE3> X_body_volume;      ///< volume frame in its body frame
-  std::vector<FclVolume> fcl;          ///< FCL geometry per volume (non-SSV pairs, and reference/bench)
-  std::vector<VolumePair> pairs;       ///< checked pairs
-  std::vector<std::pair<int, int>> disabled_links;  ///< user-disabled link pairs (model link indices)
-  int candidate_pairs = 0;             ///< volume pairs on different links before exclusions
-  int excluded_adjacent = 0;           ///< excluded: same or adjacent bodies
-  int excluded_disabled = 0;           ///< excluded: disabled link pairs (YAML / SRDF)
+  std::vector<int> volume_body;    ///< model body of each volume (-1: base)
+  std::vector<SE3> X_body_volume;  ///< volume frame in its body frame
+  std::vector<FclVolume> fcl;      ///< FCL geometry per volume (non-SSV pairs, and reference/bench)
+  std::vector<VolumePair> pairs;   ///< checked pairs
+  std::vector<std::pair<int, int>>
+      disabled_links;         ///< user-disabled link pairs (model link indices)
+  int candidate_pairs = 0;    ///< volume pairs on different links before exclusions
+  int excluded_adjacent = 0;  ///< excluded: same or adjacent bodies
+  int excluded_disabled = 0;  ///< excluded: disabled link pairs (YAML / SRDF)
   QueryOptions options;
 
   /// Index of a volume by name, -1 if absent.

@@ -15,7 +15,9 @@
 using namespace tauguard;
 
 int main(int argc, char** argv) {
-  constexpr const char* kUsage = "usage: tauguard_collision_server --robot <collision yaml | urdf | dir | name> [--log-level L] [DDS options]\n";
+  constexpr const char* kUsage =
+      "usage: tauguard_collision_server --robot <collision yaml | urdf | dir | name> [--log-level "
+      "L] [DDS options]\n";
   std::string robot = "justin19", log_level;
   node::ProcessOptions options;
   try {
@@ -24,18 +26,25 @@ int main(int argc, char** argv) {
     while (args.next()) {
       const std::string& a = args.arg();
       if (args.isHelp()) {
-        std::cout << kUsage
-                  << "For every joint_state: forward kinematics of the collision volumes, the bounding test, exact\n"
-                     "distances, and the n_p most critical contact-point pairs, published on contact_pairs with the\n"
-                     "state's seq and stamp (see docs/collision.md for the model and --robot forms).\n"
-                     "  --robot R      collision model: a *.collision.yaml, a URDF (its <collision> elements), a folder,\n"
-                     "                 or a name in config/robots (default justin19)\n"
-                     "  --log-level L  trace, debug, info, warn, error\n\n"
-                  << node::processOptionsHelp();
+        std::cout
+            << kUsage
+            << "For every joint_state: forward kinematics of the collision volumes, the bounding "
+               "test, exact\n"
+               "distances, and the n_p most critical contact-point pairs, published on "
+               "contact_pairs with the\n"
+               "state's seq and stamp (see docs/collision.md for the model and --robot forms).\n"
+               "  --robot R      collision model: a *.collision.yaml, a URDF (its <collision> "
+               "elements), a folder,\n"
+               "                 or a name in config/robots (default justin19)\n"
+               "  --log-level L  trace, debug, info, warn, error\n\n"
+            << node::processOptionsHelp();
         return 0;
-      } else if (a == "--robot") robot = args.value();
-      else if (a == "--log-level") log_level = args.value();
-      else args.unknown();
+      } else if (a == "--robot")
+        robot = args.value();
+      else if (a == "--log-level")
+        log_level = args.value();
+      else
+        args.unknown();
     }
   } catch (const std::exception& e) {
     std::cerr << "collision_server: " << e.what() << "\n" << kUsage;
@@ -48,19 +57,24 @@ int main(int argc, char** argv) {
     const model::Model& model = setup.model;
     const collision::CollisionModel& cm = setup.collision;
     collision::CollisionData data(model, cm);
-    spdlog::info("{}: {} DOF, {} volumes, {} checked pairs, reporting distance {:.3f} m, n_p {}", setup.collision_path.empty() ? setup.urdf_path : setup.collision_path,
-                 model.nv, cm.volumes.size(), cm.pairs.size(), cm.options.reportingDistance(), cm.options.max_pairs);
+    spdlog::info("{}: {} DOF, {} volumes, {} checked pairs, reporting distance {:.3f} m, n_p {}",
+                 setup.collision_path.empty() ? setup.urdf_path : setup.collision_path, model.nv,
+                 cm.volumes.size(), cm.pairs.size(), cm.options.reportingDistance(),
+                 cm.options.max_pairs);
 
     const node::CollisionIdentity identity = collision::collisionIdentity(setup);
-    spdlog::info("robot '{}' ({} joints, {} links, id {:016x}), collision model id {:016x}", identity.robot.name, identity.robot.joints.size(),
-                 identity.robot.links.size(), identity.robot.id, identity.model_id);
+    spdlog::info("robot '{}' ({} joints, {} links, id {:016x}), collision model id {:016x}",
+                 identity.robot.name, identity.robot.joints.size(), identity.robot.links.size(),
+                 identity.robot.id, identity.model_id);
 
     node::applyRealtime(options.realtime);
     tauguard::dds::Participant participant(options.dds, "collision_server");
-    // Start-up exchange (services/node/identity.hpp): what this server reports on; the bridge's robot.
-    tauguard::dds::Writer<msg::CollisionDescription, msg::CollisionDescriptionPubSubType> description_writer(participant, "collision_description",
-                                                                                                            "robot_description");
-    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_reader(participant, "robot_description");
+    // Start-up exchange (services/node/identity.hpp): what this server reports on; the bridge's
+    // robot.
+    tauguard::dds::Writer<msg::CollisionDescription, msg::CollisionDescriptionPubSubType>
+        description_writer(participant, "collision_description", "robot_description");
+    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_reader(
+        participant, "robot_description");
     {
       msg::CollisionDescription d;
       d.robot(identity.robot.name);
@@ -76,8 +90,10 @@ int main(int argc, char** argv) {
       description_writer.write(d);
     }
     msg::RobotDescription bridge_description;
-    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant, "joint_state");
-    tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer(participant, "contact_pairs");
+    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant,
+                                                                                   "joint_state");
+    tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer(
+        participant, "contact_pairs");
     node::LatencyReporter reporter(participant, "collision_server");
     latency::StageLatencies stages;
     const int st_query = stages.addStage("query");
@@ -91,19 +107,24 @@ int main(int argc, char** argv) {
     std::uint64_t last_seq = 0;
     bool have_last = false;
     msg::JointState scratch;
-    auto validState = [&](const msg::JointState& st) { return node::validJointState(st, model.nv); };
+    auto validState = [&](const msg::JointState& st) {
+      return node::validJointState(st, model.nv);
+    };
     while (!node::stopRequested()) {
       while (robot_reader.take(bridge_description)) {
-        const std::string mismatch =
-            node::robotMismatch("the bridge's robot", node::robotIdentity(bridge_description.name(), bridge_description.joint_names(),
-                                                                           bridge_description.link_names(), bridge_description.robot_id()),
-                                "the collision model's robot (" + identity.source + ")", identity.robot);
+        const std::string mismatch = node::robotMismatch(
+            "the bridge's robot",
+            node::robotIdentity(bridge_description.name(), bridge_description.joint_names(),
+                                bridge_description.link_names(), bridge_description.robot_id()),
+            "the collision model's robot (" + identity.source + ")", identity.robot);
         if (!mismatch.empty()) {
           spdlog::error("refusing to run: {}", mismatch);
-          std::this_thread::sleep_for(std::chrono::seconds(1));  // the description reaches the monitor before the exit
+          std::this_thread::sleep_for(
+              std::chrono::seconds(1));  // the description reaches the monitor before the exit
           return 1;
         }
-        spdlog::info("the bridge's robot '{}' matches the collision model's", bridge_description.name());
+        spdlog::info("the bridge's robot '{}' matches the collision model's",
+                     bridge_description.name());
       }
       state_reader.waitForData(std::chrono::milliseconds(100));
       // Every waiting state is validated; the newest valid one is answered (NaN/Inf/wrong
@@ -113,7 +134,8 @@ int main(int argc, char** argv) {
         counters.samples_received += state_reader.received() - received_before;
         stages.record(st_state_age, node::monotonicNs() - state.header().stamp_ns());
         for (int k = 0; k < model.nv; ++k) q[k] = state.q()[static_cast<std::size_t>(k)];
-        if (have_last && state.header().seq() > last_seq + 1) counters.samples_lost += state.header().seq() - last_seq - 1;
+        if (have_last && state.header().seq() > last_seq + 1)
+          counters.samples_lost += state.header().seq() - last_seq - 1;
         last_seq = state.header().seq();
         have_last = true;
 
@@ -152,7 +174,8 @@ int main(int argc, char** argv) {
       counters.deadline_missed_offered = pairs_writer.deadlineMissed();
       reporter.maybePublish(node::monotonicNs(), stages, counters);
     }
-    spdlog::info("stopped after {} queries; invalid states {}", counters.cycles, counters.samples_invalid);
+    spdlog::info("stopped after {} queries; invalid states {}", counters.cycles,
+                 counters.samples_invalid);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "collision_server: " << e.what() << "\n";

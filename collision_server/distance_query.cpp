@@ -14,7 +14,8 @@ CollisionData::CollisionData(const model::Model& model, const CollisionModel& cm
   for (int body : cm.volume_body) nb = std::max(nb, body + 1);
   nb = std::max(nb, model.nv);
   // Body bounding spheres (body frame) around the volumes' bounding spheres; half-spaces excluded.
-  std::vector<Vec3> lo(static_cast<std::size_t>(nb + 1), Vec3::Constant(1e300)), hi(lo.size(), Vec3::Constant(-1e300));
+  std::vector<Vec3> lo(static_cast<std::size_t>(nb + 1), Vec3::Constant(1e300)),
+      hi(lo.size(), Vec3::Constant(-1e300));
   std::vector<Vec3> c_body(nv);
   for (std::size_t i = 0; i < nv; ++i) {
     if (cm.volumes[i].type == VolumeType::Halfspace) continue;
@@ -31,7 +32,8 @@ CollisionData::CollisionData(const model::Model& model, const CollisionModel& cm
   for (std::size_t i = 0; i < nv; ++i) {
     if (cm.volumes[i].type == VolumeType::Halfspace) continue;
     const auto k = static_cast<std::size_t>(cm.volume_body[i] + 1);
-    body_radius[k] = std::max(body_radius[k], (c_body[i] - body_center[k]).norm() + cm.volumes[i].bs_radius);
+    body_radius[k] =
+        std::max(body_radius[k], (c_body[i] - body_center[k]).norm() + cm.volumes[i].bs_radius);
   }
   bs_world.assign(nv, Eigen::Vector4d::Zero());
   box_lo.assign(nv, Eigen::Vector4d::Constant(-1e300));
@@ -49,12 +51,14 @@ CollisionData::CollisionData(const model::Model& model, const CollisionModel& cm
     GroupPair g;
     g.pair = static_cast<int>(k);
     Key key{cm.volume_body[ua], cm.volume_body[ub], -1};
-    if (cm.volumes[ua].type == VolumeType::Halfspace || cm.volumes[ub].type == VolumeType::Halfspace) {
+    if (cm.volumes[ua].type == VolumeType::Halfspace ||
+        cm.volumes[ub].type == VolumeType::Halfspace) {
       const bool a_hs = cm.volumes[ua].type == VolumeType::Halfspace;
       g.a = a_hs ? p.a : p.b;
       g.b = a_hs ? p.b : p.a;
       g.radius_sum = cm.volumes[static_cast<std::size_t>(g.b)].bs_radius;
-      key = {cm.volume_body[static_cast<std::size_t>(g.a)], cm.volume_body[static_cast<std::size_t>(g.b)], g.a};
+      key = {cm.volume_body[static_cast<std::size_t>(g.a)],
+             cm.volume_body[static_cast<std::size_t>(g.b)], g.a};
     } else {
       g.a = p.a;
       g.b = p.b;
@@ -63,7 +67,8 @@ CollisionData::CollisionData(const model::Model& model, const CollisionModel& cm
     }
     all.emplace_back(key, g);
   }
-  std::stable_sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::stable_sort(all.begin(), all.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
   group_pairs.reserve(all.size());
   for (std::size_t k = 0; k < all.size(); ++k) {
     if (k == 0 || all[k].first < all[k - 1].first || all[k - 1].first < all[k].first) {
@@ -88,9 +93,11 @@ CollisionData::CollisionData(const model::Model& model, const CollisionModel& cm
   }
 }
 
-SsvResult pairDistance(const CollisionModel& cm, const CollisionData& data, const VolumePair& pair) {
+SsvResult pairDistance(const CollisionModel& cm, const CollisionData& data,
+                       const VolumePair& pair) {
   const auto a = static_cast<std::size_t>(pair.a), b = static_cast<std::size_t>(pair.b);
-  return volumeDistance(cm.volumes[a], data.placed[a], cm.volumes[b], data.placed[b], &cm.fcl[a], &cm.fcl[b]);
+  return volumeDistance(cm.volumes[a], data.placed[a], cm.volumes[b], data.placed[b], &cm.fcl[a],
+                        &cm.fcl[b]);
 }
 
 namespace {
@@ -109,7 +116,8 @@ inline std::uint64_t orderedBits(double d) {
 
 }  // namespace
 
-const DistanceReport& computeDistancesFromKinematics(const model::Model& model, const CollisionModel& cm,
+const DistanceReport& computeDistancesFromKinematics(const model::Model& model,
+                                                     const CollisionModel& cm,
                                                      CollisionData& data) {
   // Step 1: world geometry of every volume, and the bounding spheres (volumes, bodies).
   const std::size_t nv = cm.volumes.size();
@@ -118,7 +126,8 @@ const DistanceReport& computeDistancesFromKinematics(const model::Model& model, 
     if (body < 0) {
       placeVolumeFrame(cm.volumes[i], cm.X_body_volume[i], data.placed[i]);  // base = world
     } else {
-      placeVolumeFrame(cm.volumes[i], data.kin.oMi[static_cast<std::size_t>(body)] * cm.X_body_volume[i],
+      placeVolumeFrame(cm.volumes[i],
+                       data.kin.oMi[static_cast<std::size_t>(body)] * cm.X_body_volume[i],
                        data.placed[i]);
     }
     data.bs_world[i].head<3>() = data.placed[i].bs_center;
@@ -169,16 +178,18 @@ const DistanceReport& computeDistancesFromKinematics(const model::Model& model, 
       continue;
     }
     const std::size_t ka = bodyIndex(g.body_a);
-    if ((data.body_center_world[ka] - data.body_center_world[kb]).squaredNorm() > g.limit * g.limit) continue;
+    if ((data.body_center_world[ka] - data.body_center_world[kb]).squaredNorm() > g.limit * g.limit)
+      continue;
     for (int j = g.begin; j < g.end; ++j) {
       const CollisionData::GroupPair& p = gp[j];
       const double lim = d_rep + p.radius_sum;
       if ((bs[p.a] - bs[p.b]).head<3>().squaredNorm() > lim * lim) continue;
       // Axis-aligned boxes: the largest gap along an axis is a lower bound of the distance
       // (boxes of non-SSV volumes are infinite, so this never culls them).
-      const Eigen::Vector4d gap = (data.box_lo[static_cast<std::size_t>(p.a)] - data.box_hi[static_cast<std::size_t>(p.b)])
-                                      .cwiseMax(data.box_lo[static_cast<std::size_t>(p.b)] -
-                                                data.box_hi[static_cast<std::size_t>(p.a)]);
+      const Eigen::Vector4d gap =
+          (data.box_lo[static_cast<std::size_t>(p.a)] - data.box_hi[static_cast<std::size_t>(p.b)])
+              .cwiseMax(data.box_lo[static_cast<std::size_t>(p.b)] -
+                        data.box_hi[static_cast<std::size_t>(p.a)]);
       if (gap.head<3>().maxCoeff() > d_rep) continue;
       ++checked;
       const SsvResult r = pairDistance(cm, data, cm.pairs[static_cast<std::size_t>(p.pair)]);
@@ -201,19 +212,24 @@ const DistanceReport& computeDistancesFromKinematics(const model::Model& model, 
   auto first = data.order.begin();
   if (nc > np) {
     std::nth_element(first, first + np, first + nc,
-                     [](const CollisionData::SortKey& x, const CollisionData::SortKey& y) { return moreCritical(x, y); });
-    rep.cutoff_distance =
-        data.candidates[static_cast<std::size_t>(data.order[static_cast<std::size_t>(np)].candidate)].result.distance;
+                     [](const CollisionData::SortKey& x, const CollisionData::SortKey& y) {
+                       return moreCritical(x, y);
+                     });
+    rep.cutoff_distance = data.candidates[static_cast<std::size_t>(
+                                              data.order[static_cast<std::size_t>(np)].candidate)]
+                              .result.distance;
   } else {
     rep.cutoff_distance = d_rep;
   }
   std::sort(first, first + np,
-            [](const CollisionData::SortKey& x, const CollisionData::SortKey& y) { return moreCritical(x, y); });
+            [](const CollisionData::SortKey& x, const CollisionData::SortKey& y) {
+              return moreCritical(x, y);
+            });
   rep.num_pairs = np;
   rep.overflow = nc - np;
   for (int i = 0; i < np; ++i) {
-    const CollisionData::Candidate& c =
-        data.candidates[static_cast<std::size_t>(data.order[static_cast<std::size_t>(i)].candidate)];
+    const CollisionData::Candidate& c = data.candidates[static_cast<std::size_t>(
+        data.order[static_cast<std::size_t>(i)].candidate)];
     const VolumePair& p = cm.pairs[static_cast<std::size_t>(c.pair)];
     const Volume& va = cm.volumes[static_cast<std::size_t>(p.a)];
     const Volume& vb = cm.volumes[static_cast<std::size_t>(p.b)];
@@ -238,7 +254,8 @@ const DistanceReport& computeDistancesFromKinematics(const model::Model& model, 
   return rep;
 }
 
-const DistanceReport& computeDistances(const model::Model& model, const CollisionModel& cm, CollisionData& data,
+const DistanceReport& computeDistances(const model::Model& model, const CollisionModel& cm,
+                                       CollisionData& data,
                                        const Eigen::Ref<const model::VectorX>& q) {
   model::forwardKinematics(model, data.kin, q);
   return computeDistancesFromKinematics(model, cm, data);

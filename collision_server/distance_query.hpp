@@ -40,12 +40,13 @@ namespace tauguard::collision {
 /// What the query reports.
 struct DistanceReport {
   std::array<ContactPair, kMaxReportedPairs> pairs;  ///< [0, num_pairs): most critical first
-  int num_pairs = 0;            ///< reported pairs, <= options.max_pairs
-  int in_range = 0;             ///< pairs with d <= reporting_distance (reported or not)
-  int overflow = 0;             ///< in_range - num_pairs: pairs in range left out by n_p
-  int exact_checked = 0;        ///< pairs that passed the bounding test
+  int num_pairs = 0;                                 ///< reported pairs, <= options.max_pairs
+  int in_range = 0;                 ///< pairs with d <= reporting_distance (reported or not)
+  int overflow = 0;                 ///< in_range - num_pairs: pairs in range left out by n_p
+  int exact_checked = 0;            ///< pairs that passed the bounding test
   double reporting_distance = 0.0;  ///< max(d0, z2) + margin [m]
-  double cutoff_distance = 0.0;     ///< distance of the most critical pair left out (reporting_distance if none)
+  double cutoff_distance =
+      0.0;  ///< distance of the most critical pair left out (reporting_distance if none)
 };
 
 /// Every buffer the query writes, sized once from the models, and the query's acceleration
@@ -53,13 +54,14 @@ struct DistanceReport {
 struct CollisionData {
   CollisionData(const model::Model& model, const CollisionModel& cm);
 
-  model::Data kin;                      ///< robot kinematics (forwardKinematics)
-  std::vector<PlacedVolume> placed;     ///< per volume: world pose, world core, bounding centre
+  model::Data kin;                   ///< robot kinematics (forwardKinematics)
+  std::vector<PlacedVolume> placed;  ///< per volume: world pose, world core, bounding centre
   struct Candidate {
     int pair = -1;
     SsvResult result;
   };
-  std::vector<Candidate> candidates;    ///< [0, num_candidates): pairs in range (unordered); capacity = checked pairs
+  std::vector<Candidate>
+      candidates;  ///< [0, num_candidates): pairs in range (unordered); capacity = checked pairs
   int num_candidates = 0;
   DistanceReport report;
 
@@ -68,39 +70,43 @@ struct CollisionData {
   /// bounding spheres are farther apart than the reporting distance (a lower bound of every
   /// pair distance in it), before the per-volume bounding spheres are tested.
   struct PairGroup {
-    int body_a = -1, body_b = -1;       ///< bodies (-1: base); body_b is the other body for half-space groups
-    int halfspace = -1;                 ///< half-space volume of every pair in the group, -1 if none
-    int begin = 0, end = 0;             ///< range in group_pairs
-    double limit = 0.0;                 ///< body spheres' culling distance: reporting distance + R_a + R_b
+    int body_a = -1,
+        body_b = -1;         ///< bodies (-1: base); body_b is the other body for half-space groups
+    int halfspace = -1;      ///< half-space volume of every pair in the group, -1 if none
+    int begin = 0, end = 0;  ///< range in group_pairs
+    double limit = 0.0;      ///< body spheres' culling distance: reporting distance + R_a + R_b
   };
   struct GroupPair {
-    int pair = -1;                      ///< index in cm.pairs
-    int a = -1, b = -1;                 ///< volumes (for half-space groups: b = the non-half-space volume)
-    double radius_sum = 0.0;            ///< R_a + R_b (half-space groups: R_b)
+    int pair = -1;            ///< index in cm.pairs
+    int a = -1, b = -1;       ///< volumes (for half-space groups: b = the non-half-space volume)
+    double radius_sum = 0.0;  ///< R_a + R_b (half-space groups: R_b)
   };
   std::vector<PairGroup> groups;
   std::vector<GroupPair> group_pairs;
-  std::vector<Vec3> body_center;        ///< per body + 1 (index 0 = base): bounding centre, body frame
-  std::vector<double> body_radius;      ///< bounding radius [m] (-1: no SSV volume on the body)
+  std::vector<Vec3> body_center;    ///< per body + 1 (index 0 = base): bounding centre, body frame
+  std::vector<double> body_radius;  ///< bounding radius [m] (-1: no SSV volume on the body)
   std::vector<Vec3> body_center_world;  ///< per query
-  std::vector<Eigen::Vector4d> bs_world;  ///< per volume: world bounding centre (xyz) and radius (w)
-  std::vector<Eigen::Vector4d> box_lo, box_hi;  ///< per volume: world axis-aligned bounding box (xyz)
+  std::vector<Eigen::Vector4d>
+      bs_world;  ///< per volume: world bounding centre (xyz) and radius (w)
+  std::vector<Eigen::Vector4d> box_lo,
+      box_hi;  ///< per volume: world axis-aligned bounding box (xyz)
   struct SortKey {
-    std::uint64_t key;                  ///< the distance's bits mapped so that integer order = double order
+    std::uint64_t key;  ///< the distance's bits mapped so that integer order = double order
     int pair, candidate;
   };
-  std::vector<SortKey> order;           ///< candidates' sort keys (small, cheap to sort)
+  std::vector<SortKey> order;  ///< candidates' sort keys (small, cheap to sort)
 };
 
 /// \brief The full query: forward kinematics at \p q, then placeVolumes and the pair distances.
 /// \param q configuration, size model.nv
 /// \return data.report
-const DistanceReport& computeDistances(const model::Model& model, const CollisionModel& cm, CollisionData& data,
+const DistanceReport& computeDistances(const model::Model& model, const CollisionModel& cm,
+                                       CollisionData& data,
                                        const Eigen::Ref<const model::VectorX>& q);
 
 /// Same, when data.kin already holds the forward kinematics of the current q.
-const DistanceReport& computeDistancesFromKinematics(const model::Model& model, const CollisionModel& cm,
-                                                     CollisionData& data);
+const DistanceReport& computeDistancesFromKinematics(const model::Model& model,
+                                                     const CollisionModel& cm, CollisionData& data);
 
 /// Signed distance of one checked pair after the volumes are placed (used by tests / tools).
 SsvResult pairDistance(const CollisionModel& cm, const CollisionData& data, const VolumePair& pair);

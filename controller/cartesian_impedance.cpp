@@ -6,8 +6,7 @@
 
 namespace tauguard::controller {
 
-CartesianImpedanceData::CartesianImpedanceData(int nv)
-    : J(6, nv), MinvJt(nv, 6), tmp_n(nv) {
+CartesianImpedanceData::CartesianImpedanceData(int nv) : J(6, nv), MinvJt(nv, 6), tmp_n(nv) {
   J.setZero();
   MinvJt.setZero();
   Lambda_inv.setZero();
@@ -21,10 +20,10 @@ CartesianImpedanceData::CartesianImpedanceData(int nv)
   tmp_n.setZero();
 }
 
-bool cartesianImpedance(const model::Model& model, const model::Data& mdata, const Eigen::MatrixXd& Minv,
-                        int link, const CartesianImpedanceParams& p, const CartesianTarget& target,
-                        const Eigen::Ref<const Eigen::VectorXd>& qd, CartesianImpedanceData& d,
-                        Eigen::Ref<Eigen::VectorXd> tau) {
+bool cartesianImpedance(const model::Model& model, const model::Data& mdata,
+                        const Eigen::MatrixXd& Minv, int link, const CartesianImpedanceParams& p,
+                        const CartesianTarget& target, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                        CartesianImpedanceData& d, Eigen::Ref<Eigen::VectorXd> tau) {
   model::linkJacobian(model, mdata, link, d.J);
   const model::SE3 X = model::linkPlacement(model, mdata, link);
   // Pose error, world frame.
@@ -50,7 +49,8 @@ bool cartesianImpedance(const model::Model& model, const model::Data& mdata, con
   if (ok) {
     d.Lambda.setIdentity();
     d.llt.solveInPlace(d.Lambda);
-    ok = d.Lambda.allFinite() && doubleDiagonalization<6>(d.Lambda, d.K, p.zeta, d.D) &&  // Eq. (22) reused
+    ok = d.Lambda.allFinite() &&
+         doubleDiagonalization<6>(d.Lambda, d.K, p.zeta, d.D) &&  // Eq. (22) reused
          d.D.allFinite();
   }
   if (!ok) {
@@ -80,9 +80,10 @@ void projectImpedanceNullSpace(const Eigen::MatrixXd& /*Minv*/, CartesianImpedan
   x.noalias() -= d.J.transpose() * d.wrench;
 }
 
-void postureTorque(const PostureParams& p, const Eigen::MatrixXd& M, const Eigen::Ref<const Eigen::VectorXd>& q,
-                   const Eigen::Ref<const Eigen::VectorXd>& q_d, const Eigen::Ref<const Eigen::VectorXd>& qd,
-                   Eigen::Ref<Eigen::VectorXd> tau) {
+void postureTorque(const PostureParams& p, const Eigen::MatrixXd& M,
+                   const Eigen::Ref<const Eigen::VectorXd>& q,
+                   const Eigen::Ref<const Eigen::VectorXd>& q_d,
+                   const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> tau) {
   for (Eigen::Index k = 0; k < q.size(); ++k)
     tau[k] = p.stiffness * (q_d[k] - q[k]) - scalarDamping(M(k, k), p.stiffness, p.zeta) * qd[k];
 }

@@ -36,7 +36,7 @@ struct CartesianImpedanceParams {
 
 struct PostureParams {
   bool enabled = false;
-  double stiffness = 10.0;         ///< [Nm/rad]
+  double stiffness = 10.0;  ///< [Nm/rad]
   double zeta = 0.7;
 };
 
@@ -53,12 +53,12 @@ using Vector6 = Eigen::Matrix<double, 6, 1>;
 /// Workspace of the impedance, sized once for n joints.
 struct CartesianImpedanceData {
   explicit CartesianImpedanceData(int nv);
-  model::Matrix6X J;                                  ///< 6 x n TCP Jacobian
-  Eigen::Matrix<double, Eigen::Dynamic, 6> MinvJt;    ///< n x 6, M^-1 J^T
+  model::Matrix6X J;                                ///< 6 x n TCP Jacobian
+  Eigen::Matrix<double, Eigen::Dynamic, 6> MinvJt;  ///< n x 6, M^-1 J^T
   Matrix6 Lambda_inv, Lambda, K, D;
   Eigen::LLT<Matrix6> llt;
   Vector6 error, xdot, wrench, tmp6;
-  Eigen::VectorXd tmp_n;                              ///< n
+  Eigen::VectorXd tmp_n;  ///< n
 };
 
 /// \brief tau_imp = J^T (K e + D (x'_d - x')) into \p tau (overwritten). Requires
@@ -67,18 +67,19 @@ struct CartesianImpedanceData {
 /// Lambda^-1 = J M^-1 J^T or Lambda is not positive definite or not finite, or the double
 /// diagonalization (22) fails, or the torque is not finite (a non-finite target or q'). Then
 /// the null space (projectImpedanceNullSpace) is undefined.
-bool cartesianImpedance(const model::Model& model, const model::Data& mdata, const Eigen::MatrixXd& Minv,
-                        int link, const CartesianImpedanceParams& p, const CartesianTarget& target,
-                        const Eigen::Ref<const Eigen::VectorXd>& qd, CartesianImpedanceData& data,
-                        Eigen::Ref<Eigen::VectorXd> tau);
+bool cartesianImpedance(const model::Model& model, const model::Data& mdata,
+                        const Eigen::MatrixXd& Minv, int link, const CartesianImpedanceParams& p,
+                        const CartesianTarget& target, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                        CartesianImpedanceData& data, Eigen::Ref<Eigen::VectorXd> tau);
 
 /// \brief x <- (I - J^T Lambda J M^-1) x, using the last cartesianImpedance() call's J, Lambda.
 void projectImpedanceNullSpace(const Eigen::MatrixXd& Minv, CartesianImpedanceData& data,
                                Eigen::Ref<Eigen::VectorXd> x);
 
 /// \brief Posture torque tau_p = K_p (q_d - q) - D_p q' into \p tau (overwritten).
-void postureTorque(const PostureParams& p, const Eigen::MatrixXd& M, const Eigen::Ref<const Eigen::VectorXd>& q,
-                   const Eigen::Ref<const Eigen::VectorXd>& q_d, const Eigen::Ref<const Eigen::VectorXd>& qd,
-                   Eigen::Ref<Eigen::VectorXd> tau);
+void postureTorque(const PostureParams& p, const Eigen::MatrixXd& M,
+                   const Eigen::Ref<const Eigen::VectorXd>& q,
+                   const Eigen::Ref<const Eigen::VectorXd>& q_d,
+                   const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> tau);
 
 }  // namespace tauguard::controller

@@ -43,7 +43,8 @@ struct PairSupport {
 
 /// \brief Same as above, and the joints of each row into \p support (its idx has room for nv).
 void pairJacobians(const model::Model& model, const model::Data& data, const ContactPair& p,
-                   Eigen::Ref<Eigen::RowVectorXd> J_i, Eigen::Ref<Eigen::RowVectorXd> J_j, PairSupport& support);
+                   Eigen::Ref<Eigen::RowVectorXd> J_i, Eigen::Ref<Eigen::RowVectorXd> J_j,
+                   PairSupport& support);
 
 /// \brief (11), (21), (22): 2 x 2 damping of a pair from the inverse reflected masses.
 void pairDamping(double minv_i, double minv_j, double k, double zeta, Eigen::Matrix2d& D);

@@ -18,10 +18,14 @@ Config lockedConfig(Config c) {
 
 const char* lawFaultName(std::uint8_t bits) {
   switch (bits & (kInertiaNotPositiveDefinite | kImpedanceFailed)) {
-    case kLawFaultNone: return "none";
-    case kInertiaNotPositiveDefinite: return "M(q) not positive definite: safe torque g - D_safe q'";
-    case kImpedanceFailed: return "impedance damping undefined: level b dropped";
-    default: return "M(q) not positive definite and impedance failed: safe torque g - D_safe q'";
+    case kLawFaultNone:
+      return "none";
+    case kInertiaNotPositiveDefinite:
+      return "M(q) not positive definite: safe torque g - D_safe q'";
+    case kImpedanceFailed:
+      return "impedance damping undefined: level b dropped";
+    default:
+      return "M(q) not positive definite and impedance failed: safe torque g - D_safe q'";
   }
 }
 
@@ -34,7 +38,8 @@ void ControllerCore::recordFaults(std::uint8_t bits) {
   faults_.fault_cycles += bits != kLawFaultNone;
 }
 
-ControllerCore::ControllerCore(const model::Model& model, const Config& config, const Scene* scene, double period, double lock_damping)
+ControllerCore::ControllerCore(const model::Model& model, const Config& config, const Scene* scene,
+                               double period, double lock_damping)
     : model_(model),
       config_(config),
       locked_config_(lockedConfig(config)),
@@ -47,11 +52,14 @@ ControllerCore::ControllerCore(const model::Model& model, const Config& config, 
       tau_(Eigen::VectorXd::Zero(model.nv)) {
   shifted_.reserve(static_cast<std::size_t>(config.max_pairs));
   closest_.reserve(static_cast<std::size_t>(config.max_pairs) + 1);
-  if (scene && !scene->q0.empty()) q_posture_ = Eigen::Map<const Eigen::VectorXd>(scene->q0.data(), model.nv);
+  if (scene && !scene->q0.empty())
+    q_posture_ = Eigen::Map<const Eigen::VectorXd>(scene->q0.data(), model.nv);
 }
 
-const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                               const Eigen::Ref<const Eigen::VectorXd>& qd, Contacts contacts, const ContactReport& report) {
+const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
+                                               const Eigen::Ref<const Eigen::VectorXd>& q,
+                                               const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                               Contacts contacts, const ContactReport& report) {
   if (!started_) {
     // Anchor the scene at the first state: the TCP's initial pose, the posture to hold.
     started_ = true;
@@ -67,8 +75,10 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq, const Eigen::R
     if (!scene_ || scene_->q0.empty()) q_posture_ = q;
   }
   scene_time_ = static_cast<double>(seq - first_seq_) * period_;
-  if (trajectory_) target_ = trajectory_->at(scene_time_);
-  else if (have_external_) target_ = external_target_;
+  if (trajectory_)
+    target_ = trajectory_->at(scene_time_);
+  else if (have_external_)
+    target_ = external_target_;
 
   // Pairs reported only up to less than the law's reach would enter with a force: not usable.
   if (contacts != Contacts::None && !reportCoversLaw(report)) contacts = Contacts::None;
@@ -81,7 +91,8 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq, const Eigen::R
   if (contacts == Contacts::None) {
     tau_ = step(model_, locked_config_, locked_data_, q, qd, {}, targets);
     recordFaults(locked_data_.faults);
-    if (!locked_data_.safeTorque()) tau_.noalias() -= lock_damping_ * qd;  // the safe torque is complete: no D_lock on top
+    if (!locked_data_.safeTorque())
+      tau_.noalias() -= lock_damping_ * qd;  // the safe torque is complete: no D_lock on top
     return tau_;
   }
   // Truncation without a jump. The server's: its report holds the n_p most critical pairs and
@@ -103,7 +114,8 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq, const Eigen::R
       } else {
         closest_.push_back(p.distance);
       }
-      for (std::size_t k = closest_.size() - 1; k > 0 && closest_[k] < closest_[k - 1]; --k) std::swap(closest_[k], closest_[k - 1]);
+      for (std::size_t k = closest_.size() - 1; k > 0 && closest_[k] < closest_[k - 1]; --k)
+        std::swap(closest_[k], closest_[k - 1]);
     }
     keep_below = closest_[cap];
     cutoff = std::min(cutoff, keep_below);
@@ -111,19 +123,25 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq, const Eigen::R
   shift_ = std::max(0.0, report.reporting_distance - cutoff);
   shifted_.clear();
   for (const ContactPair& p : report.pairs) {
-    if (report.pairs.size() > cap && !(p.distance < keep_below)) continue;  // left out (at most cap are kept)
+    if (report.pairs.size() > cap && !(p.distance < keep_below))
+      continue;             // left out (at most cap are kept)
     shifted_.push_back(p);  // within the reserved capacity: no allocation
     shifted_.back().distance += shift_;
   }
-  tau_ = step(model_, config_, data_, q, qd, std::span<const ContactPair>(shifted_.data(), shifted_.size()), targets);
+  tau_ = step(model_, config_, data_, q, qd,
+              std::span<const ContactPair>(shifted_.data(), shifted_.size()), targets);
   recordFaults(data_.faults);
   return tau_;
 }
 
 ContactIntake::ContactIntake(const model::Model& model, int max_age, std::int64_t budget_ns)
     : model_(model), max_age_(max_age), budget_ns_(budget_ns) {
-  if (max_age < 0) throw std::invalid_argument("controller: the maximum contact age must be >= 0 states, got " + std::to_string(max_age));
-  if (budget_ns < 0) throw std::invalid_argument("controller: the contact budget must be >= 0, got " + std::to_string(budget_ns) + " ns");
+  if (max_age < 0)
+    throw std::invalid_argument("controller: the maximum contact age must be >= 0 states, got " +
+                                std::to_string(max_age));
+  if (budget_ns < 0)
+    throw std::invalid_argument("controller: the contact budget must be >= 0, got " +
+                                std::to_string(budget_ns) + " ns");
   held_.reserve(kMaxReportPairs);
 }
 
@@ -134,25 +152,32 @@ bool ContactIntake::beginState(StateId state) {
   return restarted;
 }
 
-bool ContactIntake::valid(std::uint32_t n, std::span<const ContactPair> pairs, double reporting, double cutoff) const {
-  if (n > pairs.size() || n > kMaxReportPairs || !std::isfinite(reporting) || !std::isfinite(cutoff)) return false;
+bool ContactIntake::valid(std::uint32_t n, std::span<const ContactPair> pairs, double reporting,
+                          double cutoff) const {
+  if (n > pairs.size() || n > kMaxReportPairs || !std::isfinite(reporting) ||
+      !std::isfinite(cutoff))
+    return false;
   const int links = static_cast<int>(model_.links.size());
   for (std::size_t p = 0; p < n; ++p) {
     const ContactPair& c = pairs[p];
-    if (c.link_a < 0 || c.link_b < 0 || c.link_a >= links || c.link_b >= links || !std::isfinite(c.distance)) return false;
+    if (c.link_a < 0 || c.link_b < 0 || c.link_a >= links || c.link_b >= links ||
+        !std::isfinite(c.distance))
+      return false;
     if (!c.point_a.allFinite() || !c.point_b.allFinite() || !c.normal.allFinite()) return false;
   }
   return true;
 }
 
-PairsOffer ContactIntake::offer(StateId from, std::uint32_t n, std::span<const ContactPair> pairs, double reporting_distance,
-                                double cutoff_distance, std::uint32_t overflow) {
+PairsOffer ContactIntake::offer(StateId from, std::uint32_t n, std::span<const ContactPair> pairs,
+                                double reporting_distance, double cutoff_distance,
+                                std::uint32_t overflow) {
   if (!valid(n, pairs, reporting_distance, cutoff_distance)) {
     ++invalid_;
     return PairsOffer::Invalid;
   }
   const bool same_session = have_ && from.session == held_id_.session;
-  const bool take = !have_ || (same_session && from.seq >= held_id_.seq) || (!same_session && have_state_ && from.session == state_.session);
+  const bool take = !have_ || (same_session && from.seq >= held_id_.seq) ||
+                    (!same_session && have_state_ && from.session == state_.session);
   if (!take) return PairsOffer::Superseded;
   held_.resize(n);  // within the reserved capacity: no allocation
   for (std::size_t p = 0; p < n; ++p) {

@@ -91,14 +91,18 @@ class ContactIntake {
 
   /// Offers a received report of \p n pairs (the first n of \p pairs; n > pairs.size() is
   /// invalid). Body indices are filled in from the model. No allocation.
-  PairsOffer offer(StateId from, std::uint32_t n, std::span<const ContactPair> pairs, double reporting_distance,
-                   double cutoff_distance, std::uint32_t overflow);
+  PairsOffer offer(StateId from, std::uint32_t n, std::span<const ContactPair> pairs,
+                   double reporting_distance, double cutoff_distance, std::uint32_t overflow);
 
   /// Whether the held report is of the current session and of the current state or newer (the
   /// wait for the current state is over).
-  bool haveCurrent() const { return have_ && held_id_.session == state_.session && held_id_.seq >= state_.seq; }
+  bool haveCurrent() const {
+    return have_ && held_id_.session == state_.session && held_id_.seq >= state_.seq;
+  }
   /// Whether the held report is exactly of the current state.
-  bool haveExact() const { return have_ && held_id_.session == state_.session && held_id_.seq == state_.seq; }
+  bool haveExact() const {
+    return have_ && held_id_.session == state_.session && held_id_.seq == state_.seq;
+  }
   /// Nanoseconds still to wait at \p now_ns for the pairs of the current state, the wait having
   /// started at \p start_ns: 0 once they are held or the budget is spent.
   std::int64_t waitLeft(std::int64_t start_ns, std::int64_t now_ns) const;
@@ -112,7 +116,8 @@ class ContactIntake {
   std::int64_t budgetNs() const { return budget_ns_; }
 
  private:
-  bool valid(std::uint32_t n, std::span<const ContactPair> pairs, double reporting, double cutoff) const;
+  bool valid(std::uint32_t n, std::span<const ContactPair> pairs, double reporting,
+             double cutoff) const;
   const model::Model& model_;
   int max_age_;
   std::int64_t budget_ns_;
@@ -142,19 +147,26 @@ class ControllerCore {
  public:
   /// \p scene may be null: then targets come from setTarget(). \p lock_damping is D_lock.
   /// \throws std::invalid_argument (bad sizes, TCP link unknown).
-  ControllerCore(const model::Model& model, const Config& config, const Scene* scene, double period, double lock_damping);
+  ControllerCore(const model::Model& model, const Config& config, const Scene* scene, double period,
+                 double lock_damping);
 
   /// Sets the Cartesian target (used when there is no scene).
-  void setTarget(const CartesianTarget& target) { external_target_ = target; have_external_ = true; }
+  void setTarget(const CartesianTarget& target) {
+    external_target_ = target;
+    have_external_ = true;
+  }
 
   /// One cycle. \p seq: the state's sequence number (scene time = (seq - first seq) * period).
   /// \p contacts: Fresh/Aged with \p report, or None; a report that does not cover the law's
   /// reach (reportCoversLaw) counts as None. No allocation.
-  const Eigen::VectorXd& compute(std::uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
-                                 Contacts contacts, const ContactReport& report);
+  const Eigen::VectorXd& compute(std::uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& qd, Contacts contacts,
+                                 const ContactReport& report);
 
   /// A report is usable only if it covers the law's reach: reporting_distance >= max(d0, z2).
-  bool reportCoversLaw(const ContactReport& report) const { return report.reporting_distance >= reachDistance(config_) - 1e-12; }
+  bool reportCoversLaw(const ContactReport& report) const {
+    return report.reporting_distance >= reachDistance(config_) - 1e-12;
+  }
 
   const LawData& law() const { return contacts_ == Contacts::None ? locked_data_ : data_; }
   Contacts contacts() const { return contacts_; }
@@ -178,8 +190,8 @@ class ControllerCore {
   const Scene* scene_;
   std::optional<TcpTrajectory> trajectory_;
   double period_, lock_damping_;
-  std::vector<ContactPair> shifted_;   ///< capacity max_pairs
-  std::vector<double> closest_;        ///< capacity max_pairs + 1: the closest distances (own truncation)
+  std::vector<ContactPair> shifted_;  ///< capacity max_pairs
+  std::vector<double> closest_;  ///< capacity max_pairs + 1: the closest distances (own truncation)
   Eigen::VectorXd q_posture_, tau_;
   CartesianTarget target_, external_target_;
   bool have_external_ = false, started_ = false;

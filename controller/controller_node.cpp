@@ -24,26 +24,36 @@ namespace tc = tauguard::controller;
 
 namespace {
 
-static_assert(tc::kInertiaNotPositiveDefinite == node::kLawFaultSafeTorque && tc::kImpedanceFailed == node::kLawFaultLevelBDropped,
+static_assert(tc::kInertiaNotPositiveDefinite == node::kLawFaultSafeTorque &&
+                  tc::kImpedanceFailed == node::kLawFaultLevelBDropped,
               "torque_command.law_faults carries the law's LawFault bits");
 
 constexpr const char* kUsage =
-    "usage: tauguard_controller --robot URDF [--config YAML] [--scene YAML] [--lockstep] [--period S]\n"
+    "usage: tauguard_controller --robot URDF [--config YAML] [--scene YAML] [--lockstep] [--period "
+    "S]\n"
     "                           [--contact-budget-us U] [--max-contact-age N] [--lock-damping D]\n"
     "                           [--status-every N] [--log-level L] [DDS options]\n";
 constexpr const char* kHelp =
-    "The whole-body torque law (45): gravity compensation, joint-limit level, self-collision avoidance\n"
+    "The whole-body torque law (45): gravity compensation, joint-limit level, self-collision "
+    "avoidance\n"
     "with transition-shaped null-space projection, Cartesian impedance (and posture) below it.\n"
     "  --robot URDF             the robot (the same file as the bridge's)\n"
-    "  --config YAML            law parameters (default: the scene's `controller:`, else config/controller.yaml)\n"
+    "  --config YAML            law parameters (default: the scene's `controller:`, else "
+    "config/controller.yaml)\n"
     "  --scene YAML             TCP trajectory and posture (config/scenes/*.yaml); without it the\n"
-    "                           Cartesian target comes from the task_target topic (initially: hold)\n"
-    "  --lockstep               wait for the contact pairs of each state (up to 2 s): reproducible runs\n"
+    "                           Cartesian target comes from the task_target topic (initially: "
+    "hold)\n"
+    "  --lockstep               wait for the contact pairs of each state (up to 2 s): reproducible "
+    "runs\n"
     "  --period S               control period for scene time (default 0.001)\n"
-    "  --contact-budget-us U    real time: wait this long for the pairs of the current state (default 400)\n"
-    "  --max-contact-age N      otherwise use pairs at most N states old (default 5); older: no lower tasks\n"
-    "  --lock-damping D         joint damping while lower tasks are locked [Nms/rad] (default 2); not added\n"
-    "                           to the law's safe torque g - D_safe q' (D_safe: safe_joint_damping in the YAML)\n"
+    "  --contact-budget-us U    real time: wait this long for the pairs of the current state "
+    "(default 400)\n"
+    "  --max-contact-age N      otherwise use pairs at most N states old (default 5); older: no "
+    "lower tasks\n"
+    "  --lock-damping D         joint damping while lower tasks are locked [Nms/rad] (default 2); "
+    "not added\n"
+    "                           to the law's safe torque g - D_safe q' (D_safe: safe_joint_damping "
+    "in the YAML)\n"
     "  --status-every N         publish controller_status every N states (default 10)\n";
 
 }  // namespace
@@ -62,20 +72,29 @@ int main(int argc, char** argv) {
       if (args.isHelp()) {
         std::cout << kUsage << "\n" << kHelp << "\n" << node::processOptionsHelp();
         return 0;
-      } else if (a == "--robot") robot = args.value();
-      else if (a == "--config") config_path = args.value();
-      else if (a == "--scene") scene_path = args.value();
-      else if (a == "--lockstep") lockstep = true;
-      else if (a == "--period") period = args.number(1e-6);
-      else if (a == "--contact-budget-us") budget_us = args.number(0);
-      else if (a == "--max-contact-age") max_age = static_cast<int>(args.whole());
-      else if (a == "--lock-damping") lock_damping = args.number(0);
+      } else if (a == "--robot")
+        robot = args.value();
+      else if (a == "--config")
+        config_path = args.value();
+      else if (a == "--scene")
+        scene_path = args.value();
+      else if (a == "--lockstep")
+        lockstep = true;
+      else if (a == "--period")
+        period = args.number(1e-6);
+      else if (a == "--contact-budget-us")
+        budget_us = args.number(0);
+      else if (a == "--max-contact-age")
+        max_age = static_cast<int>(args.whole());
+      else if (a == "--lock-damping")
+        lock_damping = args.number(0);
       else if (a == "--status-every") {
         status_every = static_cast<int>(args.whole());
         if (status_every < 1) throw UsageError("--status-every must be >= 1");
-      }
-      else if (a == "--log-level") log_level = args.value();
-      else args.unknown();
+      } else if (a == "--log-level")
+        log_level = args.value();
+      else
+        args.unknown();
     }
     if (robot.empty()) throw UsageError("--robot is required");
   } catch (const std::exception& e) {
@@ -88,7 +107,9 @@ int main(int argc, char** argv) {
     const model::Model model = model::loadUrdfFile(robot);
     std::optional<tc::Scene> scene;
     if (!scene_path.empty()) scene = tc::loadScene(scene_path, model.nv);
-    if (config_path.empty()) config_path = scene && !scene->controller_config.empty() ? scene->controller_config : configDir() + "/controller.yaml";
+    if (config_path.empty())
+      config_path = scene && !scene->controller_config.empty() ? scene->controller_config
+                                                               : configDir() + "/controller.yaml";
     const tc::Config config = tc::loadConfigFile(config_path);
     spdlog::info("parameters {}", config_path);
     tc::ControllerCore core(model, config, scene ? &*scene : nullptr, period, lock_damping);
@@ -96,21 +117,28 @@ int main(int argc, char** argv) {
     node::applyRealtime(options.realtime);
 
     tauguard::dds::Participant participant(options.dds, "controller");
-    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant, "joint_state");
-    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_reader(participant, "contact_pairs");
-    tauguard::dds::Reader<msg::TaskTarget, msg::TaskTargetPubSubType> target_reader(participant, "task_target");
-    tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_writer(participant, "torque_command");
-    tauguard::dds::Writer<msg::ControllerStatus, msg::ControllerStatusPubSubType> status_writer(participant, "controller_status");
+    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant,
+                                                                                   "joint_state");
+    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_reader(
+        participant, "contact_pairs");
+    tauguard::dds::Reader<msg::TaskTarget, msg::TaskTargetPubSubType> target_reader(participant,
+                                                                                    "task_target");
+    tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_writer(
+        participant, "torque_command");
+    tauguard::dds::Writer<msg::ControllerStatus, msg::ControllerStatusPubSubType> status_writer(
+        participant, "controller_status");
     node::LatencyReporter reporter(participant, "controller");
 
     // Start-up exchange (services/node/identity.hpp): what this controller needs; the bridge's
     // robot and the collision server's report. A mismatch is an error: the process refuses to run.
-    node::ControllerNeeds needs{node::robotIdentity(model), tc::reachDistance(config), config.max_pairs};
-    tauguard::dds::Writer<msg::ControllerDescription, msg::ControllerDescriptionPubSubType> description_writer(participant, "controller_description",
-                                                                                                              "robot_description");
-    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_reader(participant, "robot_description");
-    tauguard::dds::Reader<msg::CollisionDescription, msg::CollisionDescriptionPubSubType> collision_reader(participant, "collision_description",
-                                                                                                         "robot_description");
+    node::ControllerNeeds needs{node::robotIdentity(model), tc::reachDistance(config),
+                                config.max_pairs};
+    tauguard::dds::Writer<msg::ControllerDescription, msg::ControllerDescriptionPubSubType>
+        description_writer(participant, "controller_description", "robot_description");
+    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_reader(
+        participant, "robot_description");
+    tauguard::dds::Reader<msg::CollisionDescription, msg::CollisionDescriptionPubSubType>
+        collision_reader(participant, "collision_description", "robot_description");
     msg::ControllerDescription own_description;
     own_description.robot(needs.robot.name);
     own_description.robot_id(needs.robot.id);
@@ -125,12 +153,15 @@ int main(int argc, char** argv) {
     msg::CollisionDescription server_msg;
     auto checkDescriptions = [&]() {
       while (robot_reader.take(bridge_msg) && refusal.empty())
-        refusal = node::robotMismatch("the bridge's robot",
-                                      node::robotIdentity(bridge_msg.name(), bridge_msg.joint_names(), bridge_msg.link_names(), bridge_msg.robot_id()),
-                                      "the controller's robot (" + robot + ")", needs.robot);
+        refusal =
+            node::robotMismatch("the bridge's robot",
+                                node::robotIdentity(bridge_msg.name(), bridge_msg.joint_names(),
+                                                    bridge_msg.link_names(), bridge_msg.robot_id()),
+                                "the controller's robot (" + robot + ")", needs.robot);
       while (collision_reader.take(server_msg) && refusal.empty()) {
         node::CollisionIdentity c;
-        c.robot = node::robotIdentity(server_msg.robot(), server_msg.joint_names(), server_msg.link_names(), server_msg.robot_id());
+        c.robot = node::robotIdentity(server_msg.robot(), server_msg.joint_names(),
+                                      server_msg.link_names(), server_msg.robot_id());
         c.source = server_msg.source();
         c.model_id = server_msg.collision_model_id();
         c.reporting_distance = server_msg.reporting_distance();
@@ -138,9 +169,13 @@ int main(int argc, char** argv) {
         for (const std::string& m : node::systemMismatches(nullptr, &c, &needs))
           if (refusal.empty()) refusal = m;
         if (refusal.empty()) {
-          spdlog::info("collision server {}: model {:016x}, reporting distance {:.3f} m >= reach {:.3f} m, n_p {}{}", c.source, c.model_id,
-                       c.reporting_distance, needs.reach, c.max_pairs,
-                       c.max_pairs > needs.max_pairs ? " > max_pairs " + std::to_string(needs.max_pairs) + ": the controller truncates continuously" : "");
+          spdlog::info(
+              "collision server {}: model {:016x}, reporting distance {:.3f} m >= reach {:.3f} m, "
+              "n_p {}{}",
+              c.source, c.model_id, c.reporting_distance, needs.reach, c.max_pairs,
+              c.max_pairs > needs.max_pairs ? " > max_pairs " + std::to_string(needs.max_pairs) +
+                                                  ": the controller truncates continuously"
+                                            : "");
         }
         server = c;
       }
@@ -149,7 +184,8 @@ int main(int argc, char** argv) {
       spdlog::error("refusing to run: {}", refusal);
       own_description.refused(refusal);
       description_writer.write(own_description);
-      std::this_thread::sleep_for(std::chrono::seconds(1));  // the refusal reaches the monitor before the exit
+      std::this_thread::sleep_for(
+          std::chrono::seconds(1));  // the refusal reaches the monitor before the exit
       return 1;
     };
     latency::StageLatencies stages;
@@ -160,8 +196,9 @@ int main(int argc, char** argv) {
     const int st_state_age = stages.addStage("state_age");
     const int st_pairs_age = stages.addStage("pairs_age");
     node::ReportCounters counters;
-    spdlog::info("{} DOF, {}, scene {}, contact budget {} us, max age {}", n, lockstep ? "lockstep" : "real time",
-                 scene ? scene->name : "none (task_target)", budget_us, max_age);
+    spdlog::info("{} DOF, {}, scene {}, contact budget {} us, max age {}", n,
+                 lockstep ? "lockstep" : "real time", scene ? scene->name : "none (task_target)",
+                 budget_us, max_age);
 
     msg::JointState state, scratch_state;
     auto validState = [&](const msg::JointState& st) { return node::validJointState(st, n); };
@@ -170,14 +207,18 @@ int main(int argc, char** argv) {
     msg::TorqueCommand command;
     msg::ControllerStatus status;
     // Which report is used for which state (sessions, freshness, the wait): the core's rules.
-    tc::ContactIntake intake(model, max_age, lockstep ? tc::ContactIntake::kLockstepBudgetNs : static_cast<std::int64_t>(budget_us * 1e3));
-    std::vector<ContactPair> received(msg::MAX_PAIRS);  // the report being offered, before the intake takes it
+    tc::ContactIntake intake(model, max_age,
+                             lockstep ? tc::ContactIntake::kLockstepBudgetNs
+                                      : static_cast<std::int64_t>(budget_us * 1e3));
+    std::vector<ContactPair> received(
+        msg::MAX_PAIRS);  // the report being offered, before the intake takes it
     Eigen::VectorXd q(n), qd(n);
     command.n(static_cast<std::uint32_t>(n));
     std::uint64_t cycles = 0;
     tc::Contacts last_contacts = tc::Contacts::Fresh;
     // Law faults (the safe torque, level b dropped): a line when one starts and when it ends,
-    // at most one a second; a fault flickering at the control rate is counted, not logged per cycle.
+    // at most one a second; a fault flickering at the control rate is counted, not logged per
+    // cycle.
     node::ThrottledTransitions fault_log(1'000'000'000);
 
     auto takePairs = [&]() {
@@ -199,21 +240,28 @@ int main(int argc, char** argv) {
         }
         // Every report says whose robot its link indices are and how far it reports.
         if (refusal.empty() && incoming.robot_id() != needs.robot.id) {
-          if (server) refusal = node::robotMismatch("the collision model's robot", server->robot, "the controller's robot (" + robot + ")", needs.robot);
+          if (server)
+            refusal = node::robotMismatch("the collision model's robot", server->robot,
+                                          "the controller's robot (" + robot + ")", needs.robot);
           if (refusal.empty())
-            refusal = fmt::format("contact_pairs come from a collision server of robot id {:016x} but the controller's robot ({}) is '{}' (id {:016x})",
-                                  incoming.robot_id(), robot, needs.robot.name, needs.robot.id);
+            refusal = fmt::format(
+                "contact_pairs come from a collision server of robot id {:016x} but the "
+                "controller's robot ({}) is '{}' (id {:016x})",
+                incoming.robot_id(), robot, needs.robot.name, needs.robot.id);
         }
-        if (refusal.empty() && std::isfinite(incoming.reporting_distance()) && incoming.reporting_distance() < needs.reach - 1e-12) {
-          node::CollisionIdentity c = server.value_or(node::CollisionIdentity{});  // only on the way out: no allocation per report
+        if (refusal.empty() && std::isfinite(incoming.reporting_distance()) &&
+            incoming.reporting_distance() < needs.reach - 1e-12) {
+          node::CollisionIdentity c = server.value_or(
+              node::CollisionIdentity{});  // only on the way out: no allocation per report
           if (!server) c.source = "?";
           c.reporting_distance = incoming.reporting_distance();
           refusal = node::reachMismatch(needs, c);
         }
         if (!refusal.empty()) continue;
         const tc::StateId from{incoming.header().bridge_id(), incoming.header().seq()};
-        if (intake.offer(from, incoming.n(), std::span<const ContactPair>(received.data(), np), incoming.reporting_distance(),
-                         incoming.cutoff_distance(), incoming.overflow()) == tc::PairsOffer::Invalid)
+        if (intake.offer(from, incoming.n(), std::span<const ContactPair>(received.data(), np),
+                         incoming.reporting_distance(), incoming.cutoff_distance(),
+                         incoming.overflow()) == tc::PairsOffer::Invalid)
           ++counters.samples_invalid;
       }
     };
@@ -238,7 +286,8 @@ int main(int argc, char** argv) {
       // Every waiting state is validated; the newest valid one is answered (NaN/Inf/wrong
       // size: dropped and counted, never answered).
       const std::uint64_t received_before = state_reader.received();
-      if (!state_reader.takeLatestValid(state, scratch_state, validState, counters.samples_invalid)) {
+      if (!state_reader.takeLatestValid(state, scratch_state, validState,
+                                        counters.samples_invalid)) {
         counters.samples_received += state_reader.received() - received_before;
         takePairs();
         continue;
@@ -250,25 +299,32 @@ int main(int argc, char** argv) {
       }
       const std::uint64_t seq = state.header().seq();
       if (intake.beginState({state.header().bridge_id(), seq}))
-        spdlog::warn("state {}: a new bridge session (the bridge restarted); contact pairs of the old one are dropped", seq);
+        spdlog::warn(
+            "state {}: a new bridge session (the bridge restarted); contact pairs of the old one "
+            "are dropped",
+            seq);
       stages.record(st_state_age, node::monotonicNs() - state.header().stamp_ns());
 
       // Contact pairs of this state, within the budget.
       const std::int64_t wait_start = node::monotonicNs();
       takePairs();
-      for (std::int64_t left; (left = intake.waitLeft(wait_start, node::monotonicNs())) > 0 && !node::stopRequested();) {
+      for (std::int64_t left; (left = intake.waitLeft(wait_start, node::monotonicNs())) > 0 &&
+                              !node::stopRequested();) {
         pairs_reader.waitForData(std::chrono::nanoseconds(left));
         takePairs();
       }
       stages.record(st_wait, node::monotonicNs() - wait_start);
-      if (intake.haveExact()) stages.record(st_pairs_age, node::monotonicNs() - state.header().stamp_ns());
+      if (intake.haveExact())
+        stages.record(st_pairs_age, node::monotonicNs() - state.header().stamp_ns());
 
       if (!refusal.empty()) return refuse();
       tc::ContactReport report;
       tc::Contacts contacts = intake.select(report);
       if (contacts != last_contacts) {
-        if (contacts == tc::Contacts::None) spdlog::warn("state {}: no usable contact pairs: lower-priority tasks locked", seq);
-        else if (last_contacts == tc::Contacts::None) spdlog::info("state {}: contact pairs back: tasks resume", seq);
+        if (contacts == tc::Contacts::None)
+          spdlog::warn("state {}: no usable contact pairs: lower-priority tasks locked", seq);
+        else if (last_contacts == tc::Contacts::None)
+          spdlog::info("state {}: contact pairs back: tasks resume", seq);
         last_contacts = contacts;
       }
 
@@ -286,14 +342,23 @@ int main(int argc, char** argv) {
       if (fault_log.update(faults.faults, node::monotonicNs())) {
         const std::uint8_t now_bits = fault_log.current(), was = fault_log.previous();
         if (now_bits == was)
-          spdlog::warn("state {}: law faults came and went ({} changes since the last line), now: {}; cycles so far: M(q) not SPD {}, impedance failed {}",
-                       seq, fault_log.changes(), tc::lawFaultName(now_bits), faults.inertia_cycles, faults.impedance_cycles);
+          spdlog::warn(
+              "state {}: law faults came and went ({} changes since the last line), now: {}; "
+              "cycles so far: M(q) not SPD {}, impedance failed {}",
+              seq, fault_log.changes(), tc::lawFaultName(now_bits), faults.inertia_cycles,
+              faults.impedance_cycles);
         else if (now_bits != tc::kLawFaultNone)
-          spdlog::warn("state {}: law fault: {} (before: {}, {} change(s)); cycles so far: M(q) not SPD {}, impedance failed {}", seq,
-                       tc::lawFaultName(now_bits), tc::lawFaultName(was), fault_log.changes(), faults.inertia_cycles, faults.impedance_cycles);
+          spdlog::warn(
+              "state {}: law fault: {} (before: {}, {} change(s)); cycles so far: M(q) not SPD {}, "
+              "impedance failed {}",
+              seq, tc::lawFaultName(now_bits), tc::lawFaultName(was), fault_log.changes(),
+              faults.inertia_cycles, faults.impedance_cycles);
         else
-          spdlog::info("state {}: law fault ended: {} ({} change(s)); the full law again; cycles so far: M(q) not SPD {}, impedance failed {}", seq,
-                       tc::lawFaultName(was), fault_log.changes(), faults.inertia_cycles, faults.impedance_cycles);
+          spdlog::info(
+              "state {}: law fault ended: {} ({} change(s)); the full law again; cycles so far: "
+              "M(q) not SPD {}, impedance failed {}",
+              seq, tc::lawFaultName(was), fault_log.changes(), faults.inertia_cycles,
+              faults.impedance_cycles);
       }
       stages.record(st_step, dt);
       ++cycles;
@@ -324,14 +389,17 @@ int main(int argc, char** argv) {
       }
       counters.cycles = cycles;
       counters.samples_lost = state_reader.lost();
-      counters.deadline_missed_requested = state_reader.deadlineMissed() + pairs_reader.deadlineMissed();
+      counters.deadline_missed_requested =
+          state_reader.deadlineMissed() + pairs_reader.deadlineMissed();
       counters.deadline_missed_offered = command_writer.deadlineMissed();
       counters.mode = static_cast<std::uint8_t>(contacts);
       reporter.maybePublish(node::monotonicNs(), stages, counters);
     }
-    spdlog::info("stopped after {} commands; invalid states {}, invalid pair reports {}; law faults: {} cycles (M(q) not SPD, safe torque {}, impedance failed {})",
-                 cycles, counters.samples_invalid, intake.invalid(), core.faults().fault_cycles, core.faults().inertia_cycles,
-                 core.faults().impedance_cycles);
+    spdlog::info(
+        "stopped after {} commands; invalid states {}, invalid pair reports {}; law faults: {} "
+        "cycles (M(q) not SPD, safe torque {}, impedance failed {})",
+        cycles, counters.samples_invalid, intake.invalid(), core.faults().fault_cycles,
+        core.faults().inertia_cycles, core.faults().impedance_cycles);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "controller: " << e.what() << "\n";

@@ -23,12 +23,14 @@ bool doubleDiagonalization(const SquareMatrix<N>& M, const SquareMatrix<N>& K,
   }
   const auto L = llt.matrixL();
   // A = L^-1 K L^-T  (two triangular solves, then symmetrised against round-off).
-  SquareMatrix<N> X = L.solve(K);                                  // L^-1 K
-  SquareMatrix<N> A = L.solve(X.transpose()).transpose();           // L^-1 K L^-T
+  SquareMatrix<N> X = L.solve(K);                          // L^-1 K
+  SquareMatrix<N> A = L.solve(X.transpose()).transpose();  // L^-1 K L^-T
   A = 0.5 * (A + A.transpose()).eval();
   Eigen::SelfAdjointEigenSolver<SquareMatrix<N>> es;
-  if constexpr (N == 2 || N == 3) es.computeDirect(A);
-  else es.compute(A);
+  if constexpr (N == 2 || N == 3)
+    es.computeDirect(A);
+  else
+    es.compute(A);
   if (es.info() != Eigen::Success) {
     D.setZero();
     return false;

@@ -58,4 +58,3 @@ extern template bool doubleDiagonalization<6>(const SquareMatrix<6>&, const Squa
                                               const ColumnVector<6>&, SquareMatrix<6>&);
 
 }  // namespace tauguard::controller
-

@@ -6,8 +6,9 @@
 
 namespace tauguard::controller {
 
-void jointLimitAvoidance(const model::Model& model, const Eigen::MatrixXd& Minv, const JointLimitParams& p,
-                         const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+void jointLimitAvoidance(const model::Model& model, const Eigen::MatrixXd& Minv,
+                         const JointLimitParams& p, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& qd,
                          Eigen::Ref<Eigen::VectorXd> tau_a, Eigen::Ref<Eigen::VectorXd> a) {
   tau_a.setZero();
   a.setZero();
@@ -16,10 +17,10 @@ void jointLimitAvoidance(const model::Model& model, const Eigen::MatrixXd& Minv,
     const auto& jt = model.joints[static_cast<std::size_t>(k)];
     if (jt.continuous || !(jt.upper > jt.lower)) continue;
     const double z_lo = q[k] - jt.lower, z_hi = jt.upper - q[k];
-    const RepulsiveEval lo = evaluateRepulsive(p.field, z_lo);   // Eqs. (7), (8)
+    const RepulsiveEval lo = evaluateRepulsive(p.field, z_lo);  // Eqs. (7), (8)
     const RepulsiveEval hi = evaluateRepulsive(p.field, z_hi);
     const double kk = lo.k + hi.k;
-    const double m = Minv(k, k) > 0.0 ? 1.0 / Minv(k, k) : 0.0;  // Eq. (18) with J = e_k^T
+    const double m = Minv(k, k) > 0.0 ? 1.0 / Minv(k, k) : 0.0;     // Eq. (18) with J = e_k^T
     tau_a[k] = lo.F - hi.F - scalarDamping(m, kk, p.zeta) * qd[k];  // Eqs. (22), (23)
     a[k] = std::max(activation(p.shaping, z_lo), activation(p.shaping, z_hi));  // Eq. (34)
   }

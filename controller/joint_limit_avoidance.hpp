@@ -20,18 +20,20 @@ namespace tauguard::controller {
 
 struct JointLimitParams {
   bool enabled = true;
-  RepulsiveParams field{10.0, 0.15};          ///< F_max [Nm], d0 [rad]
+  RepulsiveParams field{10.0, 0.15};  ///< F_max [Nm], d0 [rad]
   double zeta = 0.7;
   TransitionShaping shaping{TransitionShape::Cubic, 0.05, 0.20};  ///< z in [rad] from the limit
 };
 
 /// \brief tau_a (overwritten) and activations a (size n) of the joint-limit level.
-void jointLimitAvoidance(const model::Model& model, const Eigen::MatrixXd& Minv, const JointLimitParams& p,
-                         const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+void jointLimitAvoidance(const model::Model& model, const Eigen::MatrixXd& Minv,
+                         const JointLimitParams& p, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& qd,
                          Eigen::Ref<Eigen::VectorXd> tau_a, Eigen::Ref<Eigen::VectorXd> a);
 
 /// x <- N_a x = diag(1 - a) x.
-inline void applyJointLimitProjector(const Eigen::Ref<const Eigen::VectorXd>& a, Eigen::Ref<Eigen::VectorXd> x) {
+inline void applyJointLimitProjector(const Eigen::Ref<const Eigen::VectorXd>& a,
+                                     Eigen::Ref<Eigen::VectorXd> x) {
   x.array() *= (1.0 - a.array());
 }
 

@@ -29,8 +29,9 @@ struct SomeIndices {
 };
 
 template <class Indices>
-void twoRowImpl(const Eigen::Ref<const Eigen::RowVectorXd>& J_i, const Eigen::Ref<const Eigen::RowVectorXd>& J_j,
-                double a_des, const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs,
+void twoRowImpl(const Eigen::Ref<const Eigen::RowVectorXd>& J_i,
+                const Eigen::Ref<const Eigen::RowVectorXd>& J_j, double a_des,
+                const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs,
                 const Indices& I) {
   dirs = ProjectorDirections{};
   const Eigen::Index m_idx = I.size();
@@ -105,19 +106,21 @@ void applyImpl(const Eigen::Ref<const Eigen::MatrixXd>& V, const ProjectorDirect
 
 void pairProjectorTwoRow(const Eigen::Ref<const Eigen::RowVectorXd>& J_i,
                          const Eigen::Ref<const Eigen::RowVectorXd>& J_j, double a_des,
-                         const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs) {
+                         const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V,
+                         ProjectorDirections& dirs) {
   twoRowImpl(J_i, J_j, a_des, rank, V, dirs, AllIndices{J_i.size()});
 }
 
 void pairProjectorTwoRow(const Eigen::Ref<const Eigen::RowVectorXd>& J_i,
                          const Eigen::Ref<const Eigen::RowVectorXd>& J_j, double a_des,
-                         const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs,
-                         std::span<const int> support) {
+                         const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V,
+                         ProjectorDirections& dirs, std::span<const int> support) {
   twoRowImpl(J_i, J_j, a_des, rank, V, dirs, SomeIndices{support});
 }
 
 void pairProjectorRelative(const Eigen::Ref<const Eigen::RowVectorXd>& J_rel, double a_des,
-                           const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs) {
+                           const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V,
+                           ProjectorDirections& dirs) {
   dirs = ProjectorDirections{};
   const double s = J_rel.norm();
   if (s <= 0.0) return;

@@ -49,18 +49,20 @@ struct ProjectorDirections {
 /// \p V (n x 2), effective activations from \p a_des and the rank shaping.
 void pairProjectorTwoRow(const Eigen::Ref<const Eigen::RowVectorXd>& J_i,
                          const Eigen::Ref<const Eigen::RowVectorXd>& J_j, double a_des,
-                         const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs);
+                         const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V,
+                         ProjectorDirections& dirs);
 
 /// \brief Same, when J_i and J_j are known to vanish off \p support (the pair's joints below
 /// the branch-off point): O(|support|) instead of O(n); V is zero off the support.
 void pairProjectorTwoRow(const Eigen::Ref<const Eigen::RowVectorXd>& J_i,
                          const Eigen::Ref<const Eigen::RowVectorXd>& J_j, double a_des,
-                         const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs,
-                         std::span<const int> support);
+                         const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V,
+                         ProjectorDirections& dirs, std::span<const int> support);
 
 /// \brief One-row relative form: v = J_rel^T/|J_rel| into column 0 of \p V.
 void pairProjectorRelative(const Eigen::Ref<const Eigen::RowVectorXd>& J_rel, double a_des,
-                           const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V, ProjectorDirections& dirs);
+                           const RankShaping& rank, Eigen::Ref<Eigen::MatrixXd> V,
+                           ProjectorDirections& dirs);
 
 /// \brief x <- N x = x - sum_k a_k v_k (v_k^T x)  (N symmetric, so also x^T N).
 void applyProjector(const Eigen::Ref<const Eigen::MatrixXd>& V, const ProjectorDirections& dirs,

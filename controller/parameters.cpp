@@ -30,7 +30,8 @@ Config parse(const ConfigFile& file) {
         const ConfigList pairs = pr->list();
         for (std::size_t i = 0; i < pairs.size(); ++i) {
           const ConfigValue p = pairs[i];
-          if (!p.isList() || p.list().size() != 2) p.fail("must be a pair [link_a, link_b] of link names");
+          if (!p.isList() || p.list().size() != 2)
+            p.fail("must be a pair [link_a, link_b] of link names");
           c.projected_links.emplace_back(p.list()[0].text(), p.list()[1].text());
         }
       }
@@ -46,10 +47,14 @@ Config parse(const ConfigFile& file) {
     c.form = form == "relative" ? PairForm::Relative : PairForm::TwoRow;
     if (const std::optional<ConfigValue> pv = n.find("priority")) {
       const std::string s = pv->choice({"identity", "distance", "input", "project"});
-      if (s == "identity") c.priority = PriorityOrder::Identity;
-      else if (s == "distance") c.priority = PriorityOrder::Distance;
-      else if (s == "input") c.priority = PriorityOrder::Input;
-      else c.priority = PriorityOrder::Project;
+      if (s == "identity")
+        c.priority = PriorityOrder::Identity;
+      else if (s == "distance")
+        c.priority = PriorityOrder::Distance;
+      else if (s == "input")
+        c.priority = PriorityOrder::Input;
+      else
+        c.priority = PriorityOrder::Project;
       if (c.priority == PriorityOrder::Project && c.projected_links.empty())
         pv->fail("'project' orders by the collision.project list, which is missing or empty");
     }
@@ -64,7 +69,8 @@ Config parse(const ConfigFile& file) {
     c.shaping.z1 = n.requireNumber("z1", nonNegative);
     const std::optional<ConfigValue> z2v = n.find("z2");
     const double z2 = z2v ? z2v->number() : 0.0;
-    if (z2v && !(z2 > c.shaping.z1)) z2v->fail("must be > transition.z1 (" + str(c.shaping.z1) + "), got " + str(z2));
+    if (z2v && !(z2 > c.shaping.z1))
+      z2v->fail("must be > transition.z1 (" + str(c.shaping.z1) + "), got " + str(z2));
     const std::optional<double> Np = n.optionalNumber("N_prime_max", positive);
     std::optional<double> Np_rate;
     std::optional<ConfigValue> rate_value = n.find("torque_rate");
@@ -91,13 +97,15 @@ Config parse(const ConfigFile& file) {
       c.shaping = shapingFromMaxSlope(c.shaping.shape, c.shaping.z1, *Np_rate);
       N_ref = *Np_rate;
     }
-    if (!(std::isfinite(c.shaping.z2) && c.shaping.z2 > c.shaping.z1 && std::isfinite(maxSlope(c.shaping))))
-      ref.fail("gives a transition interval [z1, z2] = [" + str(c.shaping.z1) + ", " + str(c.shaping.z2) +
-               "] that is empty or infinite");
+    if (!(std::isfinite(c.shaping.z2) && c.shaping.z2 > c.shaping.z1 &&
+          std::isfinite(maxSlope(c.shaping))))
+      ref.fail("gives a transition interval [z1, z2] = [" + str(c.shaping.z1) + ", " +
+               str(c.shaping.z2) + "] that is empty or infinite");
     auto agree = [&](const std::optional<double>& N, const char* key) {
       if (!N || n.field(key) == ref.field()) return;
       if (std::abs(*N - N_ref) > 0.01 * N_ref)
-        n.find(key)->fail("N'_max " + str(*N) + " 1/m contradicts " + ref.field() + " (N'_max " + str(N_ref) + " 1/m)");
+        n.find(key)->fail("N'_max " + str(*N) + " 1/m contradicts " + ref.field() + " (N'_max " +
+                          str(N_ref) + " 1/m)");
     };
     agree(Np, "N_prime_max");
     agree(Np_rate, "torque_rate");
@@ -105,7 +113,8 @@ Config parse(const ConfigFile& file) {
     const std::optional<ConfigValue> hi = n.find("sigma_hi");
     if (hi) c.rank.sigma_hi = hi->number();
     if (!(c.rank.sigma_hi > c.rank.sigma_lo)) {
-      const std::string why = "must be > transition.sigma_lo (" + str(c.rank.sigma_lo) + "), got " + str(c.rank.sigma_hi);
+      const std::string why = "must be > transition.sigma_lo (" + str(c.rank.sigma_lo) + "), got " +
+                              str(c.rank.sigma_hi);
       if (hi) hi->fail(why);
       throw ConfigError(file.file(), n.line(), "transition.sigma_hi", why + " (the default)");
     }
@@ -113,8 +122,9 @@ Config parse(const ConfigFile& file) {
   }
 
   // mode
-  c.mode = root.choice("mode", "shaped", {"shaped", "classical"}) == "classical" ? ProjectionMode::Classical
-                                                                                  : ProjectionMode::Shaped;
+  c.mode = root.choice("mode", "shaped", {"shaped", "classical"}) == "classical"
+               ? ProjectionMode::Classical
+               : ProjectionMode::Shaped;
   c.classical_epsilon = root.number("classical_epsilon", c.classical_epsilon, positive);
   c.gravity_compensation = root.boolean("gravity_compensation", c.gravity_compensation);
   c.safe_joint_damping = root.number("safe_joint_damping", c.safe_joint_damping, nonNegative);
@@ -131,7 +141,8 @@ Config parse(const ConfigFile& file) {
     const std::optional<ConfigValue> z2 = n.find("z2");
     if (z2) j.shaping.z2 = z2->number();
     if (!(j.shaping.z2 > j.shaping.z1)) {
-      const std::string why = "must be > joint_limits.z1 (" + str(j.shaping.z1) + "), got " + str(j.shaping.z2);
+      const std::string why =
+          "must be > joint_limits.z1 (" + str(j.shaping.z1) + "), got " + str(j.shaping.z2);
       if (z2) z2->fail(why);
       throw ConfigError(file.file(), n.line(), "joint_limits.z2", why + " (the default)");
     }
@@ -177,6 +188,8 @@ Config loadConfigString(const std::string& yaml, const std::string& source_name)
   return parse(ConfigFile::parse(yaml, source_name));
 }
 
-Config loadConfigFile(const std::string& path) { return parse(ConfigFile::load(path)); }
+Config loadConfigFile(const std::string& path) {
+  return parse(ConfigFile::load(path));
+}
 
 }  // namespace tauguard::controller

@@ -30,7 +30,8 @@
 
 namespace tauguard::controller {
 
-/// \brief Reads and validates a controller parameter file. \throws tauguard::ConfigError (file, line, field, reason)
+/// \brief Reads and validates a controller parameter file. \throws tauguard::ConfigError (file,
+/// line, field, reason)
 Config loadConfigFile(const std::string& path);
 
 /// Same, from YAML text; \p source_name names it in messages.

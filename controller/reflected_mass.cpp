@@ -61,7 +61,8 @@ bool computeInverseInertia(const Eigen::MatrixXd& M, Eigen::LLT<Eigen::MatrixXd>
   return true;
 }
 
-double inverseReflectedMass(const Eigen::MatrixXd& Minv, const Eigen::Ref<const Eigen::RowVectorXd>& J,
+double inverseReflectedMass(const Eigen::MatrixXd& Minv,
+                            const Eigen::Ref<const Eigen::RowVectorXd>& J,
                             Eigen::Ref<Eigen::VectorXd> w) {
   // Eq. (18). J_i is nonzero only on the joints after the branch-off point: use the sparsity
   // (a chain of ~7 joints instead of n^2) when the row is short enough to index on the stack.
@@ -85,11 +86,13 @@ double inverseReflectedMass(const Eigen::MatrixXd& Minv, const Eigen::Ref<const 
   return s;
 }
 
-double inverseReflectedMass(const Eigen::MatrixXd& Minv, const Eigen::Ref<const Eigen::RowVectorXd>& J,
-                            const int* idx, int count) {
+double inverseReflectedMass(const Eigen::MatrixXd& Minv,
+                            const Eigen::Ref<const Eigen::RowVectorXd>& J, const int* idx,
+                            int count) {
   double s = 0.0;
   for (int a = 0; a < count; ++a) {
-    const double* col = Minv.data() + static_cast<Eigen::Index>(idx[a]) * Minv.rows();  // M^-1 symmetric
+    const double* col =
+        Minv.data() + static_cast<Eigen::Index>(idx[a]) * Minv.rows();  // M^-1 symmetric
     double row = 0.0;
     for (int b = 0; b < count; ++b) row += col[idx[b]] * J[idx[b]];
     s += J[idx[a]] * row;

@@ -29,12 +29,14 @@ bool computeInverseInertia(const Eigen::MatrixXd& M, Eigen::LLT<Eigen::MatrixXd>
 
 /// \brief (18): J M^-1 J^T for one row J (1 x n), exploiting the zeros of J (joints not
 /// after the branch-off point). \p w (size n) is scratch for long dense rows.
-double inverseReflectedMass(const Eigen::MatrixXd& Minv, const Eigen::Ref<const Eigen::RowVectorXd>& J,
+double inverseReflectedMass(const Eigen::MatrixXd& Minv,
+                            const Eigen::Ref<const Eigen::RowVectorXd>& J,
                             Eigen::Ref<Eigen::VectorXd> w);
 
 /// \brief (18) when the joints J can be nonzero on are known: J M^-1 J^T over \p idx[0..count)
 /// only (the chain below the branch-off point, collision_torque.hpp), O(count^2).
-double inverseReflectedMass(const Eigen::MatrixXd& Minv, const Eigen::Ref<const Eigen::RowVectorXd>& J,
-                            const int* idx, int count);
+double inverseReflectedMass(const Eigen::MatrixXd& Minv,
+                            const Eigen::Ref<const Eigen::RowVectorXd>& J, const int* idx,
+                            int count);
 
 }  // namespace tauguard::controller

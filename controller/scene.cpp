@@ -21,10 +21,11 @@ Scene loadScene(const std::string& path, int nv) {
     const std::filesystem::path cp = controller->text();
     if (cp.empty()) controller->fail("must name a controller parameter file");
     const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
-    s.controller_config = cp.is_absolute() ? cp.string() : (folder / cp).lexically_normal().string();
+    s.controller_config =
+        cp.is_absolute() ? cp.string() : (folder / cp).lexically_normal().string();
     if (!std::filesystem::is_regular_file(s.controller_config))
-      controller->fail("no such file: '" + cp.string() + "' (resolved against the scene's folder " + folder.string() +
-                       ": " + s.controller_config + ")");
+      controller->fail("no such file: '" + cp.string() + "' (resolved against the scene's folder " +
+                       folder.string() + ": " + s.controller_config + ")");
   }
   if (const std::optional<ConfigValue> q0 = top.find("q0")) s.q0 = q0->numbers(nv);
   const ConfigValue waypoints = top.require("waypoints");
@@ -41,12 +42,15 @@ Scene loadScene(const std::string& path, int nv) {
     s.waypoints.push_back(wp);
   }
   if (s.repeat && !s.waypoints.back().offset.isZero())
-    top.require("repeat").fail("the last waypoint must be at offset [0, 0, 0] (back at the start), or the repeating target would jump");
+    top.require("repeat").fail(
+        "the last waypoint must be at offset [0, 0, 0] (back at the start), or the repeating "
+        "target would jump");
   top.finish();
   return s;
 }
 
-TcpTrajectory::TcpTrajectory(const Scene& scene, const Eigen::Vector3d& p_start, const Eigen::Matrix3d& R_start)
+TcpTrajectory::TcpTrajectory(const Scene& scene, const Eigen::Vector3d& p_start,
+                             const Eigen::Matrix3d& R_start)
     : start_delay_(scene.start_delay), R_(R_start) {
   points_.push_back(p_start);
   double t = scene.start_delay;

@@ -24,12 +24,13 @@ struct Waypoint {
 struct Scene {
   std::string source;
   std::string name;
-  std::vector<double> q0;            ///< initial posture, model joint order
-  double start_delay = 0.5;          ///< hold the initial pose this long first [s]
+  std::vector<double> q0;    ///< initial posture, model joint order
+  double start_delay = 0.5;  ///< hold the initial pose this long first [s]
   std::vector<Waypoint> waypoints;
-  double duration = 10.0;            ///< total scene time [s] (demo / experiment length)
-  bool repeat = false;               ///< after the last waypoint, start the waypoints again (soak runs)
-  std::string controller_config;     ///< controller YAML for this scene (absolute path), "" = the default
+  double duration = 10.0;  ///< total scene time [s] (demo / experiment length)
+  bool repeat = false;     ///< after the last waypoint, start the waypoints again (soak runs)
+  std::string
+      controller_config;  ///< controller YAML for this scene (absolute path), "" = the default
 };
 
 /// \brief Reads and validates a scene (unknown or duplicate keys are errors).

@@ -17,7 +17,8 @@ namespace {
 int checkedCapacity(const Config& c) {
   // 0 would leave no slot to keep the most critical pair in (selectPairs reads order[0]).
   if (c.max_pairs < 1)
-    throw std::invalid_argument("controller: max_pairs must be >= 1 (got " + std::to_string(c.max_pairs) + ")");
+    throw std::invalid_argument("controller: max_pairs must be >= 1 (got " +
+                                std::to_string(c.max_pairs) + ")");
   if (!(c.safe_joint_damping >= 0.0) || !std::isfinite(c.safe_joint_damping))
     throw std::invalid_argument("controller: safe_joint_damping must be finite and >= 0 (got " +
                                 std::to_string(c.safe_joint_damping) + ")");
@@ -37,31 +38,41 @@ LawData::LawData(const model::Model& model, const Config& config)
       support(static_cast<std::size_t>(config.max_pairs) * static_cast<std::size_t>(model.nv)),
       cartesian(model.nv),
       w(model.nv),
-      tau_g(model.nv), tau_a(model.nv), a_joint(model.nv), tau_coll(model.nv), tau_imp(model.nv),
-      tau_posture(model.nv), tau_b(model.nv), tau_b_proj(model.nv), tau_cmd(model.nv) {
+      tau_g(model.nv),
+      tau_a(model.nv),
+      a_joint(model.nv),
+      tau_coll(model.nv),
+      tau_imp(model.nv),
+      tau_posture(model.nv),
+      tau_b(model.nv),
+      tau_b_proj(model.nv),
+      tau_cmd(model.nv) {
   if (config.cartesian.enabled) {
     tcp_link = model.linkIndex(config.cartesian.link);
     if (tcp_link < 0)
-      throw std::invalid_argument("controller: cartesian.link '" + config.cartesian.link + "' is not a link of " +
-                                  model.source);
+      throw std::invalid_argument("controller: cartesian.link '" + config.cartesian.link +
+                                  "' is not a link of " + model.source);
   }
   for (const auto& [a, b] : config.projected_links) {
     const int la = model.linkIndex(a), lb = model.linkIndex(b);
     if (la < 0 || lb < 0)
-      throw std::invalid_argument("controller: collision.project: '" + (la < 0 ? a : b) + "' is not a link of " + model.source);
+      throw std::invalid_argument("controller: collision.project: '" + (la < 0 ? a : b) +
+                                  "' is not a link of " + model.source);
     projected.emplace_back(std::min(la, lb), std::max(la, lb));
   }
   Minv.setZero();
   J_rows.setZero();
   V.setZero();
-  for (auto* v : {&w, &tau_g, &tau_a, &a_joint, &tau_coll, &tau_imp, &tau_posture, &tau_b, &tau_b_proj, &tau_cmd})
+  for (auto* v : {&w, &tau_g, &tau_a, &a_joint, &tau_coll, &tau_imp, &tau_posture, &tau_b,
+                  &tau_b_proj, &tau_cmd})
     v->setZero();
   // Unused until written: NaN makes misuse visible.
   tau_cmd.setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
 double reachDistance(const Config& c) {
-  return c.mode == ProjectionMode::Classical ? c.potential.d0 : std::max(c.potential.d0, c.shaping.z2);
+  return c.mode == ProjectionMode::Classical ? c.potential.d0
+                                             : std::max(c.potential.d0, c.shaping.z2);
 }
 
 namespace {
@@ -144,13 +155,16 @@ void selectPairs(const Config& c, LawData& d, std::span<const ContactPair> pairs
 }  // namespace
 
 const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData& d,
-                            const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                            const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& qd,
                             std::span<const ContactPair> pairs, const Targets& targets) {
   // Model update and M^-1 (once per cycle, Sec. II-B-1).
   model::computeAll(model, d.model_data, q, qd);
   d.faults = kLawFaultNone;
-  if (c.gravity_compensation) d.tau_g = d.model_data.g;
-  else d.tau_g.setZero();
+  if (c.gravity_compensation)
+    d.tau_g = d.model_data.g;
+  else
+    d.tau_g.setZero();
   if (!computeInverseInertia(d.model_data.M, d.llt, d.Minv)) {
     // No M^-1: no reflected mass, damping, joint-limit level or impedance. Safe torque
     // g - D_safe q' (torque_law.hpp); the M^-1 of an earlier cycle is not reused.
@@ -160,7 +174,9 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
     d.n_pairs = 0;
     d.pairs_dropped = 0;
     d.overflow = false;
-    for (auto* v : {&d.tau_a, &d.a_joint, &d.tau_coll, &d.tau_imp, &d.tau_posture, &d.tau_b, &d.tau_b_proj}) v->setZero();
+    for (auto* v :
+         {&d.tau_a, &d.a_joint, &d.tau_coll, &d.tau_imp, &d.tau_posture, &d.tau_b, &d.tau_b_proj})
+      v->setZero();
     d.r_sec = 0.0;
     d.tau_cmd = d.tau_g;
     d.tau_cmd.noalias() -= c.safe_joint_damping * qd;
@@ -182,7 +198,8 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
     auto J_j = d.J_rows.row(2 * s + 1);
     // Rows (6), (16) and the joints they can be nonzero on (below the branch-off point):
     // everything per pair below is O(those joints), not O(n).
-    PairSupport sup{d.support.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(d.nv)};
+    PairSupport sup{d.support.data() +
+                    static_cast<std::size_t>(s) * static_cast<std::size_t>(d.nv)};
     pairJacobians(model, d.model_data, p, J_i, J_j, sup);
     st.n_support_i = sup.n_i;
     st.n_support_j = sup.n_j;
@@ -190,21 +207,25 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
     const int* idx_j = sup.idx + sup.n_i;
     const std::span<const int> idx(sup.idx, static_cast<std::size_t>(sup.size()));
     auto Vp = d.V.middleCols(2 * s, 2);
-    if (c.mode == ProjectionMode::Shaped) st.a_des = activation(c.shaping, p.distance);  // Eq. (34)
-    else st.a_des = 1.0;
+    if (c.mode == ProjectionMode::Shaped)
+      st.a_des = activation(c.shaping, p.distance);  // Eq. (34)
+    else
+      st.a_des = 1.0;
     bool projects = d.projected.empty();
     for (const auto& [la, lb] : d.projected)
-      projects = projects || (std::min(p.link_a, p.link_b) == la && std::max(p.link_a, p.link_b) == lb);
+      projects =
+          projects || (std::min(p.link_a, p.link_b) == la && std::max(p.link_a, p.link_b) == lb);
     if (!projects) st.a_des = 0.0;  // repels, but its projector is the identity
 
     if (!relative) {
       for (int t = 0; t < sup.n_i; ++t) st.ddot_i += J_i[idx_i[t]] * qd[idx_i[t]];
       for (int t = 0; t < sup.n_j; ++t) st.ddot_j += J_j[idx_j[t]] * qd[idx_j[t]];
       if (st.field.F > 0.0 || st.field.k > 0.0) {
-        st.minv_i = inverseReflectedMass(d.Minv, J_i, idx_i, sup.n_i);   // Eq. (18)
+        st.minv_i = inverseReflectedMass(d.Minv, J_i, idx_i, sup.n_i);  // Eq. (18)
         st.minv_j = inverseReflectedMass(d.Minv, J_j, idx_j, sup.n_j);
         pairDamping(st.minv_i, st.minv_j, st.field.k, c.zeta, st.D);  // Eqs. (11), (21), (22)
-        const double f_i = -st.field.F - (st.D(0, 0) * st.ddot_i + st.D(0, 1) * st.ddot_j);  // Eq. (23)
+        const double f_i =
+            -st.field.F - (st.D(0, 0) * st.ddot_i + st.D(0, 1) * st.ddot_j);  // Eq. (23)
         const double f_j = st.field.F - (st.D(1, 0) * st.ddot_i + st.D(1, 1) * st.ddot_j);
         for (int t = 0; t < sup.n_i; ++t) d.tau_coll[idx_i[t]] += f_i * J_i[idx_i[t]];
         for (int t = 0; t < sup.n_j; ++t) d.tau_coll[idx_j[t]] += f_j * J_j[idx_j[t]];
@@ -229,8 +250,10 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
     }
     if (c.mode == ProjectionMode::Classical) {
       // Eqs. (24)-(31): J_c = (F/F_max) [J_i; J_j], hard threshold eps on its singular values.
-      if (projects) classicalActivation(st.field.F / c.potential.F_max, c.classical_epsilon, st.dirs);
-      else st.dirs.count = 0;
+      if (projects)
+        classicalActivation(st.field.F / c.potential.F_max, c.classical_epsilon, st.dirs);
+      else
+        st.dirs.count = 0;
       st.a_des = st.dirs.count > 0 ? st.dirs.a[0] : 0.0;
     }
   }
@@ -243,8 +266,8 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
   d.tau_posture.setZero();
   bool impedance_ok = true;
   if (c.cartesian.enabled) {
-    impedance_ok = cartesianImpedance(model, d.model_data, d.Minv, d.tcp_link, c.cartesian, targets.cartesian, qd,
-                                      d.cartesian, d.tau_imp);
+    impedance_ok = cartesianImpedance(model, d.model_data, d.Minv, d.tcp_link, c.cartesian,
+                                      targets.cartesian, qd, d.cartesian, d.tau_imp);
     d.tau_b += d.tau_imp;
   }
   if (!impedance_ok) {
@@ -262,8 +285,9 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
   d.tau_b_proj = d.tau_b;
   for (int s = d.n_pairs - 1; s >= 0; --s) {
     const PairStatus& st = d.pairs[static_cast<std::size_t>(s)];
-    const std::span<const int> idx(d.support.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(d.nv),
-                                   static_cast<std::size_t>(st.n_support_i + st.n_support_j));
+    const std::span<const int> idx(
+        d.support.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(d.nv),
+        static_cast<std::size_t>(st.n_support_i + st.n_support_j));
     applyProjector(d.V.middleCols(2 * s, 2), st.dirs, d.tau_b_proj, idx);
   }
   const double nb = d.tau_b.norm();

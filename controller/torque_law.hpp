@@ -89,15 +89,15 @@ enum class PairForm { TwoRow, Relative };
 enum class PriorityOrder { Identity, Distance, Input, Project };
 
 struct Config {
-  int max_pairs = 64;                 ///< capacity of the pair workspace, >= 1
+  int max_pairs = 64;                     ///< capacity of the pair workspace, >= 1
   RepulsiveParams potential{30.0, 0.10};  ///< Table III #2: F_max 30 N, d0 0.10 m
-  double zeta = 0.5;                  ///< Table III: damping ratio of the contact pairs
+  double zeta = 0.5;                      ///< Table III: damping ratio of the contact pairs
   TransitionShaping shaping{TransitionShape::Cubic, 0.05, 0.13};  ///< Table III #2
-  RankShaping rank;                   ///< rank-deficiency shaping of the pair projectors
+  RankShaping rank;  ///< rank-deficiency shaping of the pair projectors
   PairForm form = PairForm::TwoRow;
   PriorityOrder priority = PriorityOrder::Identity;
   ProjectionMode mode = ProjectionMode::Shaped;
-  double classical_epsilon = 1e-3;    ///< eps of (31) in classical mode [m/rad]
+  double classical_epsilon = 1e-3;  ///< eps of (31) in classical mode [m/rad]
   bool gravity_compensation = true;
   /// D_safe [Nms/rad] of the safe torque g(q) - D_safe q' the law answers with when M(q) is
   /// not positive definite (as the bridge's safe torque and ControllerCore's D_lock, 2.0).
@@ -119,59 +119,65 @@ struct Targets {
 
 /// Per used pair, in priority order (index 0 = most critical).
 struct PairStatus {
-  int input_index = -1;      ///< index into the pairs passed to step()
+  int input_index = -1;  ///< index into the pairs passed to step()
   double distance = 0.0;
-  RepulsiveEval field;       ///< V, F, k at the distance
-  double ddot_i = 0.0, ddot_j = 0.0;   ///< (16), relative form: ddot_j = d', ddot_i = 0
-  double minv_i = 0.0, minv_j = 0.0;   ///< (18) inverse reflected masses (relative form: minv_i)
+  RepulsiveEval field;                ///< V, F, k at the distance
+  double ddot_i = 0.0, ddot_j = 0.0;  ///< (16), relative form: ddot_j = d', ddot_i = 0
+  double minv_i = 0.0, minv_j = 0.0;  ///< (18) inverse reflected masses (relative form: minv_i)
   Eigen::Matrix2d D = Eigen::Matrix2d::Zero();  ///< (22); relative form: D(0,0)
-  double a_des = 0.0;        ///< (34) activation from the shaping (or classical switch)
-  ProjectorDirections dirs;  ///< projector directions and effective activations
+  double a_des = 0.0;                    ///< (34) activation from the shaping (or classical switch)
+  ProjectorDirections dirs;              ///< projector directions and effective activations
   int n_support_i = 0, n_support_j = 0;  ///< joints of J_i, J_j (LawData::support)
 };
 
 /// Why (part of) the law could not be evaluated this cycle; bits of LawData::faults.
 enum LawFault : std::uint8_t {
   kLawFaultNone = 0,
-  kInertiaNotPositiveDefinite = 1U << 0,    ///< M(q) not SPD / not finite: tau_cmd = safe torque
+  kInertiaNotPositiveDefinite = 1U << 0,  ///< M(q) not SPD / not finite: tau_cmd = safe torque
   kImpedanceFailed = 1U << 1,  ///< J M^-1 J^T, Lambda not SPD, or tau_imp not finite: no level b
 };
 
 /// Every buffer of the law, sized once.
 struct LawData {
-  LawData(const model::Model& model, const Config& config);  ///< throws std::invalid_argument (unknown TCP link, max_pairs < 1)
+  LawData(
+      const model::Model& model,
+      const Config& config);  ///< throws std::invalid_argument (unknown TCP link, max_pairs < 1)
 
   model::Data model_data;
   int nv = 0;
   int tcp_link = -1;
   std::vector<std::pair<int, int>> projected;  ///< resolved projected_links (link indices, a < b)
   Eigen::LLT<Eigen::MatrixXd> llt;
-  Eigen::MatrixXd Minv;          ///< n x n, M^-1 of this cycle
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J_rows;  ///< 2 max_pairs x n: J_i, J_j (relative: J_rel, 0)
-  Eigen::MatrixXd V;             ///< n x 2 max_pairs: projector directions
-  std::vector<PairStatus> pairs; ///< capacity max_pairs; first n_pairs valid
-  std::vector<int> order;        ///< capacity max_pairs (selection workspace)
-  std::vector<int> support;      ///< max_pairs x n: pair s's joints (J_i's, then J_j's) from s * n on
-  int n_pairs = 0;               ///< pairs used this cycle
-  bool overflow = false;         ///< more pairs in range than max_pairs
+  Eigen::MatrixXd Minv;  ///< n x n, M^-1 of this cycle
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>
+      J_rows;                     ///< 2 max_pairs x n: J_i, J_j (relative: J_rel, 0)
+  Eigen::MatrixXd V;              ///< n x 2 max_pairs: projector directions
+  std::vector<PairStatus> pairs;  ///< capacity max_pairs; first n_pairs valid
+  std::vector<int> order;         ///< capacity max_pairs (selection workspace)
+  std::vector<int> support;  ///< max_pairs x n: pair s's joints (J_i's, then J_j's) from s * n on
+  int n_pairs = 0;           ///< pairs used this cycle
+  bool overflow = false;     ///< more pairs in range than max_pairs
   int pairs_dropped = 0;
   std::uint8_t faults = kLawFaultNone;  ///< LawFault bits of this cycle (0: the full law (45) ran)
-  std::uint64_t inertia_fault_cycles = 0;    ///< cycles with kInertiaNotPositiveDefinite since construction
+  std::uint64_t inertia_fault_cycles =
+      0;  ///< cycles with kInertiaNotPositiveDefinite since construction
   std::uint64_t impedance_fault_cycles = 0;  ///< cycles with kImpedanceFailed
   /// tau_cmd is the safe torque g - D_safe q' (M(q) unusable this cycle).
   bool safeTorque() const { return (faults & kInertiaNotPositiveDefinite) != 0; }
 
   CartesianImpedanceData cartesian;
-  Eigen::VectorXd w;             ///< n, M^-1 J^T scratch
+  Eigen::VectorXd w;  ///< n, M^-1 J^T scratch
   Eigen::VectorXd tau_g, tau_a, a_joint, tau_coll, tau_imp, tau_posture, tau_b, tau_b_proj, tau_cmd;
-  double r_sec = 1.0;            ///< ||tau_b,proj|| / ||tau_b|| (1 when tau_b = 0; 0 when a fault dropped level b)
+  double r_sec =
+      1.0;  ///< ||tau_b,proj|| / ||tau_b|| (1 when tau_b = 0; 0 when a fault dropped level b)
 };
 
 /// \brief One control cycle: model update (computeAll), M^-1, collision torques (23),
 /// projectors (42)-(44), joint-limit level, impedance and law (45).
 /// \return data.tau_cmd (size n)
 const Eigen::VectorXd& step(const model::Model& model, const Config& config, LawData& data,
-                            const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                            const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& qd,
                             std::span<const ContactPair> pairs, const Targets& targets);
 
 /// Largest distance at which a pair still has an effect: max(d0, z2) (shaped) or d0 (classical).

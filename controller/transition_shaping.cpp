@@ -5,8 +5,8 @@
 namespace tauguard::controller {
 
 double nullSpaceGain(const TransitionShaping& s, double z) {
-  if (z < s.z1) return 0.0;   // Eq. (37), fully locked
-  if (z > s.z2) return 1.0;   // Eq. (37), free
+  if (z < s.z1) return 0.0;  // Eq. (37), fully locked
+  if (z > s.z2) return 1.0;  // Eq. (37), free
   const double t = (z - s.z1) / (s.z2 - s.z1);
   if (s.shape == TransitionShape::Affine) return t;
   return t * t * (3.0 - 2.0 * t);  // Eq. (38) with the conditions of Table II

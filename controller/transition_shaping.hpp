@@ -33,7 +33,9 @@ double nullSpaceGain(const TransitionShaping& s, double z);
 /// dN_des/dz.
 double nullSpaceGainSlope(const TransitionShaping& s, double z);
 /// (34): a_des(z) = 1 - N_des(z).
-inline double activation(const TransitionShaping& s, double z) { return 1.0 - nullSpaceGain(s, z); }
+inline double activation(const TransitionShaping& s, double z) {
+  return 1.0 - nullSpaceGain(s, z);
+}
 /// N'_max = max dN_des/dz: 1.5/(z2-z1) (cubic) or 1/(z2-z1) (affine).
 double maxSlope(const TransitionShaping& s);
 /// Interval width z2 - z1 that gives the slope \p N_prime_max [1/unit of z].

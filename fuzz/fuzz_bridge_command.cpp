@@ -34,14 +34,16 @@ using tauguard::fuzz::require;
 namespace {
 
 const model::Model& robot() {
-  static const model::Model m = model::loadUrdfFile(std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.urdf");
+  static const model::Model m =
+      model::loadUrdfFile(std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.urdf");
   return m;
 }
 
 void run(const std::uint8_t* data, std::size_t size) {
   const model::Model& m = robot();
   bridge::BridgeConfig config;  // the defaults (= config/bridge.yaml) ...
-  config.ramp_time = 5 * config.period;  // ... with a short ramp: Safe -> Ramping -> Running in 5 cycles
+  config.ramp_time =
+      5 * config.period;  // ... with a short ramp: Safe -> Ramping -> Running in 5 cycles
   bridge::BridgeCore core(m, config);
   fuzz::ByteReader in(data, size);
   const int nv = m.nv;
@@ -68,21 +70,24 @@ void run(const std::uint8_t* data, std::size_t size) {
         // check() reads n entries only when n == nv <= 128; a shorter buffer for a larger n
         // is safe only if it looks at n first (an ASan report otherwise: a real bug).
         const double* p = tau.empty() ? nullptr : tau.data();
-        const bridge::CommandCheck expected = static_cast<int>(n) != nv ? bridge::CommandCheck::WrongSize
-                                              : [&] {
-                                                  for (int k = 0; k < nv; ++k)
-                                                    if (!std::isfinite(tau[static_cast<std::size_t>(k)]))
-                                                      return bridge::CommandCheck::NotFinite;
-                                                  return bridge::CommandCheck::Ok;
-                                                }();
-        require(core.check(n, p) == expected, "BridgeCore::check disagrees with its contract (size == nv, all finite)");
+        const bridge::CommandCheck expected =
+            static_cast<int>(n) != nv ? bridge::CommandCheck::WrongSize : [&] {
+              for (int k = 0; k < nv; ++k)
+                if (!std::isfinite(tau[static_cast<std::size_t>(k)]))
+                  return bridge::CommandCheck::NotFinite;
+              return bridge::CommandCheck::Ok;
+            }();
+        require(core.check(n, p) == expected,
+                "BridgeCore::check disagrees with its contract (size == nv, all finite)");
         const std::uint64_t invalid = core.commandsInvalid(), stale = core.commandsStale();
         const bool accepted = core.offerCommand(answered, n, p);
         if (expected != bridge::CommandCheck::Ok) {
           require(!accepted, "offerCommand accepted a command that check() refuses");
-          require(core.commandsInvalid() == invalid + 1, "offerCommand did not count an invalid command");
+          require(core.commandsInvalid() == invalid + 1,
+                  "offerCommand did not count an invalid command");
         } else if (!accepted) {
-          require(core.commandsStale() == stale + 1, "offerCommand refused a valid command without counting it stale");
+          require(core.commandsStale() == stale + 1,
+                  "offerCommand refused a valid command without counting it stale");
         }
         break;
       }
@@ -97,13 +102,16 @@ void run(const std::uint8_t* data, std::size_t size) {
         }
         const Eigen::VectorXd& out = core.update(q, qd);
         require(out.size() == nv, "applied torque has the wrong size");
-        fuzz::requireAllFinite(out, "applied torque (mode " + std::string(bridge::modeName(core.mode())) + ")");
+        fuzz::requireAllFinite(
+            out, "applied torque (mode " + std::string(bridge::modeName(core.mode())) + ")");
         for (int k = 0; k < nv; ++k) {
           const double effort = m.joints[static_cast<std::size_t>(k)].effort_limit;
-          require(std::abs(out[k]) <= effort, "applied torque above the effort limit of joint " + std::to_string(k));
+          require(std::abs(out[k]) <= effort,
+                  "applied torque above the effort limit of joint " + std::to_string(k));
           if (updated)
-            require(std::abs(out[k] - prev[k]) <= max_step * (1 + 1e-12) + 1e-12,
-                    "applied torque of joint " + std::to_string(k) + " jumps more than the rate limit");
+            require(
+                std::abs(out[k] - prev[k]) <= max_step * (1 + 1e-12) + 1e-12,
+                "applied torque of joint " + std::to_string(k) + " jumps more than the rate limit");
         }
         prev = out;
         updated = true;
@@ -121,5 +129,6 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return fuzz::entry(data, size, [&] { fuzz::runExpecting<>([&] { run(data, size); }, "BridgeCore"); });
+  return fuzz::entry(data, size,
+                     [&] { fuzz::runExpecting<>([&] { run(data, size); }, "BridgeCore"); });
 }

@@ -31,7 +31,8 @@ namespace {
 
 struct Fixture {
   fuzz::ScratchDir dir{"bridge-config"};
-  model::Model model = model::loadUrdfFile(std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.urdf");
+  model::Model model =
+      model::loadUrdfFile(std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.urdf");
   std::string path = dir.file("bridge.yaml");
 };
 Fixture* g_fixture = nullptr;
@@ -42,15 +43,17 @@ void checkConfig(const bridge::BridgeConfig& c) {
   fuzz::requireFinite(c.torque_rate_limit, "torque_rate_limit");
   fuzz::requireFinite(c.safe_damping, "safe_damping");
   fuzz::requireFinite(c.lockstep_timeout, "lockstep_timeout");
-  require(c.period > 0 && c.ramp_time > 0 && c.torque_rate_limit > 0 && c.lockstep_timeout > 0, "a value that must be > 0 is not");
+  require(c.period > 0 && c.ramp_time > 0 && c.torque_rate_limit > 0 && c.lockstep_timeout > 0,
+          "a value that must be > 0 is not");
   require(c.safe_damping >= 0, "safe_damping < 0");
   require(c.watchdog_cycles >= 1 && c.max_command_age_cycles >= 0, "cycle counts out of range");
 }
 
 void runCore(const model::Model& m, const bridge::BridgeConfig& c) {
   std::unique_ptr<bridge::BridgeCore> core;
-  if (!fuzz::runExpecting<std::invalid_argument>([&] { core = std::make_unique<bridge::BridgeCore>(m, c); },
-                                                 "bridge::BridgeCore::BridgeCore"))
+  if (!fuzz::runExpecting<std::invalid_argument>(
+          [&] { core = std::make_unique<bridge::BridgeCore>(m, c); },
+          "bridge::BridgeCore::BridgeCore"))
     return;
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv), qd = Eigen::VectorXd::Zero(m.nv);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
@@ -62,9 +65,11 @@ void runCore(const model::Model& m, const bridge::BridgeConfig& c) {
     const Eigen::VectorXd& tau = core->update(q, qd);
     fuzz::requireAllFinite(tau, "applied torque");
     for (int k = 0; k < m.nv; ++k) {
-      require(std::abs(tau[k]) <= m.joints[static_cast<std::size_t>(k)].effort_limit, "applied torque above the effort limit");
+      require(std::abs(tau[k]) <= m.joints[static_cast<std::size_t>(k)].effort_limit,
+              "applied torque above the effort limit");
       if (seq > 0)
-        require(std::abs(tau[k] - prev[k]) <= max_step * (1 + 1e-12) + 1e-12, "applied torque jumps more than the rate limit");
+        require(std::abs(tau[k] - prev[k]) <= max_step * (1 + 1e-12) + 1e-12,
+                "applied torque jumps more than the rate limit");
     }
     prev = tau;
   }
@@ -83,7 +88,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Fixture& f = *g_fixture;
     f.dir.write("bridge.yaml", data, size);
     bridge::BridgeConfig c;
-    if (!fuzz::runExpecting<ConfigError>([&] { c = bridge::loadBridgeConfig(f.path); }, "bridge::loadBridgeConfig")) return;
+    if (!fuzz::runExpecting<ConfigError>([&] { c = bridge::loadBridgeConfig(f.path); },
+                                         "bridge::loadBridgeConfig"))
+      return;
     checkConfig(c);
     runCore(f.model, c);
   });

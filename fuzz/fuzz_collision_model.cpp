@@ -72,7 +72,8 @@ struct Fixture {
 Fixture* g_fixture = nullptr;
 
 double magnitude(const collision::Volume& v) {
-  double m = std::max({v.X_link_volume.p.cwiseAbs().maxCoeff(), v.radius, v.length, v.half_extents.cwiseAbs().maxCoeff()});
+  double m = std::max({v.X_link_volume.p.cwiseAbs().maxCoeff(), v.radius, v.length,
+                       v.half_extents.cwiseAbs().maxCoeff()});
   for (int i = 0; i < 3; ++i) m = std::max(m, v.core.v[i].cwiseAbs().maxCoeff());
   for (const auto& x : v.vertices) m = std::max(m, x.cwiseAbs().maxCoeff());
   return m;
@@ -88,8 +89,10 @@ void checkModel(const Robot& robot, const collision::CollisionModel& cm) {
   for (std::size_t i = 0; i < nv; ++i) {
     const collision::Volume& v = cm.volumes[i];
     const std::string w = "volume " + std::to_string(i) + " '" + v.name + "'";
-    require(v.link >= 0 && v.link < static_cast<int>(m.links.size()), w + ": link index out of range");
-    require(cm.volume_body[i] == m.links[static_cast<std::size_t>(v.link)].body, w + ": body is not its link's body");
+    require(v.link >= 0 && v.link < static_cast<int>(m.links.size()),
+            w + ": link index out of range");
+    require(cm.volume_body[i] == m.links[static_cast<std::size_t>(v.link)].body,
+            w + ": body is not its link's body");
     fuzz::requireAllFinite(v.X_link_volume.R, w + " origin rotation");
     fuzz::requireAllFinite(v.X_link_volume.p, w + " origin xyz");
     fuzz::requireAllFinite(cm.X_body_volume[i].R, w + " X_body_volume rotation");
@@ -97,9 +100,11 @@ void checkModel(const Robot& robot, const collision::CollisionModel& cm) {
     fuzz::requireFinite(v.radius, w + " radius");
     fuzz::requireFinite(v.length, w + " length");
     fuzz::requireAllFinite(v.half_extents, w + " half extents");
-    for (int k = 0; k < 3; ++k) fuzz::requireAllFinite(v.core.v[k], w + " core point " + std::to_string(k));
+    for (int k = 0; k < 3; ++k)
+      fuzz::requireAllFinite(v.core.v[k], w + " core point " + std::to_string(k));
     for (const auto& x : v.vertices) fuzz::requireAllFinite(x, w + " mesh vertex");
-    require(v.radius >= 0.0 && v.length >= 0.0 && (v.half_extents.array() >= 0.0).all(), w + ": negative size");
+    require(v.radius >= 0.0 && v.length >= 0.0 && (v.half_extents.array() >= 0.0).all(),
+            w + ": negative size");
     if (v.type != VolumeType::Halfspace) {
       fuzz::requireAllFinite(v.bs_center, w + " bounding sphere centre");
       fuzz::requireFinite(v.bs_radius, w + " bounding sphere radius");
@@ -108,26 +113,30 @@ void checkModel(const Robot& robot, const collision::CollisionModel& cm) {
     biggest = std::max(biggest, magnitude(v));
   }
   for (const auto& p : cm.pairs)
-    require(p.a >= 0 && p.a < p.b && p.b < static_cast<int>(nv), "pair indices out of order or range");
+    require(p.a >= 0 && p.a < p.b && p.b < static_cast<int>(nv),
+            "pair indices out of order or range");
   const auto& o = cm.options;
   fuzz::requireFinite(o.d0, "reporting.d0");
   fuzz::requireFinite(o.z2, "reporting.z2");
   fuzz::requireFinite(o.margin, "reporting.margin");
   fuzz::requireFinite(o.reportingDistance(), "reporting distance max(d0, z2) + margin");
-  require(o.max_pairs >= 1 && o.max_pairs <= collision::kMaxReportedPairs, "max_pairs out of range");
+  require(o.max_pairs >= 1 && o.max_pairs <= collision::kMaxReportedPairs,
+          "max_pairs out of range");
 
   // Distances at q = 0 between the volumes of checked pairs (closed form, FCL for the rest).
   if (biggest > 1e6) return;  // huge sizes may overflow in products: not the loader's business
   std::vector<collision::PlacedVolume> placed(nv);
   for (std::size_t i = 0; i < nv; ++i)
-    collision::placeVolume(cm.volumes[i], model::linkPlacement(m, robot.data, cm.volumes[i].link), placed[i]);
+    collision::placeVolume(cm.volumes[i], model::linkPlacement(m, robot.data, cm.volumes[i].link),
+                           placed[i]);
   const std::size_t stride = cm.pairs.size() > 300 ? cm.pairs.size() / 300 : 1;
   for (std::size_t s = 0; s < cm.pairs.size(); s += stride) {
     const auto [a, b] = cm.pairs[s];
     const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
-    const collision::SsvResult r =
-        collision::volumeDistance(cm.volumes[ia], placed[ia], cm.volumes[ib], placed[ib], &cm.fcl[ia], &cm.fcl[ib]);
-    const std::string w = "distance of pair ('" + cm.volumes[ia].name + "', '" + cm.volumes[ib].name + "')";
+    const collision::SsvResult r = collision::volumeDistance(
+        cm.volumes[ia], placed[ia], cm.volumes[ib], placed[ib], &cm.fcl[ia], &cm.fcl[ib]);
+    const std::string w =
+        "distance of pair ('" + cm.volumes[ia].name + "', '" + cm.volumes[ib].name + "')";
     fuzz::requireFinite(r.distance, w);
     fuzz::requireAllFinite(r.x_a, w + " point a");
     fuzz::requireAllFinite(r.x_b, w + " point b");
@@ -147,11 +156,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   return fuzz::entry(data, size, [&] {
     Fixture& f = *g_fixture;
     const std::string text(reinterpret_cast<const char*>(data), size);
-    const Robot& robot = text.find("justin_hands") != std::string::npos ? *f.justin_hands : *f.justin19;
+    const Robot& robot =
+        text.find("justin_hands") != std::string::npos ? *f.justin_hands : *f.justin19;
     f.dir.write("input.collision.yaml", data, size);
     collision::CollisionModel cm;
     const bool ok = fuzz::runExpecting<ConfigError>(
-        [&] { cm = collision::loadCollisionYaml(robot.model, f.yaml_path); }, "collision::loadCollisionYaml");
+        [&] { cm = collision::loadCollisionYaml(robot.model, f.yaml_path); },
+        "collision::loadCollisionYaml");
     if (ok) checkModel(robot, cm);
   });
 }

@@ -59,13 +59,17 @@ inline std::size_t& currentSize() {
   // Messages that differ only in numbers are the same bug.
   std::string key;
   for (char c : what)
-    if (!(c >= '0' && c <= '9') || key.empty() || key.back() != '#') key += (c >= '0' && c <= '9') ? '#' : c;
+    if (!(c >= '0' && c <= '9') || key.empty() || key.back() != '#')
+      key += (c >= '0' && c <= '9') ? '#' : c;
   if (seen.insert(key).second) {
     const char* dir = std::getenv("TAUGUARD_FUZZ_CONTINUE_DIR");
-    const std::string path = std::string(dir && *dir ? dir : ".") + "/bug-" + std::to_string(seen.size());
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(currentData()),
-                                                static_cast<std::streamsize>(currentSize()));
-    std::fprintf(stderr, "\n==tauguard-fuzz== BUG (continuing): %s  [input: %s]\n", what.c_str(), path.c_str());
+    const std::string path =
+        std::string(dir && *dir ? dir : ".") + "/bug-" + std::to_string(seen.size());
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(currentData()),
+               static_cast<std::streamsize>(currentSize()));
+    std::fprintf(stderr, "\n==tauguard-fuzz== BUG (continuing): %s  [input: %s]\n", what.c_str(),
+                 path.c_str());
     std::fflush(stderr);
   }
   throw Continue{};
@@ -120,18 +124,20 @@ bool runExpecting(F&& f, const char* api) {
   } catch (const std::exception& e) {
     // Allowed types are tested by rethrowing: a catch clause per type, in order.
     bool allowed = false;
-    ((allowed = allowed || [] {
-        try {
-          throw;
-        } catch (const Allowed&) {
-          return true;
-        } catch (...) {
-          return false;
-        }
-      }()),
+    ((allowed = allowed ||
+                [] {
+                  try {
+                    throw;
+                  } catch (const Allowed&) {
+                    return true;
+                  } catch (...) {
+                    return false;
+                  }
+                }()),
      ...);
     if (allowed) return false;
-    bug(std::string(api) + " threw an undocumented exception " + currentExceptionType() + ": " + e.what());
+    bug(std::string(api) + " threw an undocumented exception " + currentExceptionType() + ": " +
+        e.what());
   } catch (...) {
     bug(std::string(api) + " threw a non-std exception " + currentExceptionType());
   }
@@ -143,7 +149,8 @@ class ScratchDir {
  public:
   explicit ScratchDir(const std::string& tag) {
     const char* base = std::getenv("TAUGUARD_FUZZ_TMPDIR");
-    std::string tmpl = std::string(base && *base ? base : "/dev/shm") + "/tauguard-fuzz-" + tag + "-XXXXXX";
+    std::string tmpl =
+        std::string(base && *base ? base : "/dev/shm") + "/tauguard-fuzz-" + tag + "-XXXXXX";
     if (!mkdtemp(tmpl.data())) {
       std::perror(("mkdtemp " + tmpl).c_str());
       std::abort();

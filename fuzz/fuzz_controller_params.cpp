@@ -2,8 +2,8 @@
 /// libFuzzer target: the controller parameter loader (controller/parameters.hpp,
 /// controller::loadConfigString).
 ///
-/// Fine: a tauguard::ConfigError. A bug: any other exception (e.g. a yaml-cpp exception escaping the
-/// loader), a crash or sanitizer report, or an accepted Config that breaks what the schema
+/// Fine: a tauguard::ConfigError. A bug: any other exception (e.g. a yaml-cpp exception escaping
+/// the loader), a crash or sanitizer report, or an accepted Config that breaks what the schema
 /// promises: finite numbers, F_max, d0 > 0, z2 > z1 >= 0 with a finite N'_max, sigma_hi > sigma_lo
 /// >= 0, max_pairs in 1..1024; and the functions the law evaluates with it - the transition
 /// shaping N_des(z) in [0, 1] with a finite slope, the repulsive field V, F, k - finite over
@@ -27,12 +27,14 @@ void checkShaping(const controller::TransitionShaping& s, const std::string& w) 
   fuzz::requireFinite(s.z2, w + ".z2");
   require(s.z1 >= 0.0 && s.z2 > s.z1, w + ": must have z2 > z1 >= 0");
   fuzz::requireFinite(controller::maxSlope(s), w + ": N'_max");
-  const double zs[] = {0.0, s.z1, 0.5 * (s.z1 + s.z2), s.z1 + 0.25 * (s.z2 - s.z1), s.z2, 2.0 * s.z2 + 1.0};
+  const double zs[] = {
+      0.0, s.z1, 0.5 * (s.z1 + s.z2), s.z1 + 0.25 * (s.z2 - s.z1), s.z2, 2.0 * s.z2 + 1.0};
   for (double z : zs) {
     const double N = controller::nullSpaceGain(s, z);
     fuzz::requireFinite(N, w + ": N_des(" + std::to_string(z) + ")");
     require(N >= 0.0 && N <= 1.0, w + ": N_des outside [0, 1]");
-    fuzz::requireFinite(controller::nullSpaceGainSlope(s, z), w + ": dN_des/dz(" + std::to_string(z) + ")");
+    fuzz::requireFinite(controller::nullSpaceGainSlope(s, z),
+                        w + ": dN_des/dz(" + std::to_string(z) + ")");
   }
 }
 
@@ -58,14 +60,15 @@ void checkConfig(const controller::Config& c) {
   checkShaping(c.shaping, "transition");
   fuzz::requireFinite(c.rank.sigma_lo, "transition.sigma_lo");
   fuzz::requireFinite(c.rank.sigma_hi, "transition.sigma_hi");
-  require(c.rank.sigma_lo >= 0.0 && c.rank.sigma_hi > c.rank.sigma_lo, "transition: must have sigma_hi > sigma_lo >= 0");
+  require(c.rank.sigma_lo >= 0.0 && c.rank.sigma_hi > c.rank.sigma_lo,
+          "transition: must have sigma_hi > sigma_lo >= 0");
   fuzz::requireFinite(c.classical_epsilon, "classical_epsilon");
   require(c.classical_epsilon > 0.0, "classical_epsilon <= 0");
   checkField(c.joint_limits.field, "joint_limits");
   fuzz::requireFinite(c.joint_limits.zeta, "joint_limits.zeta");
   checkShaping(c.joint_limits.shaping, "joint_limits");
-  for (double v : {c.cartesian.K_t, c.cartesian.K_r, c.cartesian.zeta, c.cartesian.lambda_reg, c.posture.stiffness,
-                   c.posture.zeta}) {
+  for (double v : {c.cartesian.K_t, c.cartesian.K_r, c.cartesian.zeta, c.cartesian.lambda_reg,
+                   c.posture.stiffness, c.posture.zeta}) {
     fuzz::requireFinite(v, "cartesian/posture gain");
     require(v >= 0.0, "cartesian/posture gain < 0");
   }
@@ -79,7 +82,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string yaml(reinterpret_cast<const char*>(data), size);
     controller::Config c;
     const bool ok = fuzz::runExpecting<ConfigError>(
-        [&] { c = controller::loadConfigString(yaml, "fuzz_controller.yaml"); }, "controller::loadConfigString");
+        [&] { c = controller::loadConfigString(yaml, "fuzz_controller.yaml"); },
+        "controller::loadConfigString");
     if (ok) checkConfig(c);
   });
 }

@@ -33,20 +33,25 @@ void run(const std::uint8_t* data, std::size_t size) {
 
   udp::State s;
   if (udp::decode(buf, n, expected_n, s)) {
-    require(expected_n >= 0 && expected_n <= udp::kMaxJoints, "State accepted for an impossible expected_n");
-    require(n == udp::stateSize(expected_n) && s.n == expected_n, "State accepted with a wrong size or n");
+    require(expected_n >= 0 && expected_n <= udp::kMaxJoints,
+            "State accepted for an impossible expected_n");
+    require(n == udp::stateSize(expected_n) && s.n == expected_n,
+            "State accepted with a wrong size or n");
     for (int k = 0; k < s.n; ++k) {
       fuzz::requireFinite(s.q[k], "State q");
       fuzz::requireFinite(s.dq[k], "State dq");
       fuzz::requireFinite(s.tau_measured[k], "State tau_measured");
     }
-    require(udp::encode(s, out) == n && std::memcmp(out, buf, n) == 0, "State: encode(decode(x)) != x");
+    require(udp::encode(s, out) == n && std::memcmp(out, buf, n) == 0,
+            "State: encode(decode(x)) != x");
   }
 
   udp::Torque t;
   if (udp::decode(buf, n, expected_n, t)) {
-    require(expected_n >= 0 && expected_n <= udp::kMaxJoints, "Torque accepted for an impossible expected_n");
-    require(n == udp::torqueSize(expected_n) && t.n == expected_n, "Torque accepted with a wrong size or n");
+    require(expected_n >= 0 && expected_n <= udp::kMaxJoints,
+            "Torque accepted for an impossible expected_n");
+    require(n == udp::torqueSize(expected_n) && t.n == expected_n,
+            "Torque accepted with a wrong size or n");
     for (int k = 0; k < t.n; ++k) fuzz::requireFinite(t.tau[k], "Torque tau");
     require(udp::encode(t, out) == n, "Torque: encoded size differs");
     require(std::memcmp(out, buf, 17) == 0 && std::memcmp(out + 24, buf + 24, n - 24) == 0,
@@ -57,5 +62,6 @@ void run(const std::uint8_t* data, std::size_t size) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return fuzz::entry(data, size, [&] { fuzz::runExpecting<>([&] { run(data, size); }, "udp::decode"); });
+  return fuzz::entry(data, size,
+                     [&] { fuzz::runExpecting<>([&] { run(data, size); }, "udp::decode"); });
 }

@@ -21,7 +21,9 @@ using tauguard::fuzz::require;
 
 namespace {
 
-double magnitude(const model::SE3& X) { return std::max(X.R.cwiseAbs().maxCoeff(), X.p.cwiseAbs().maxCoeff()); }
+double magnitude(const model::SE3& X) {
+  return std::max(X.R.cwiseAbs().maxCoeff(), X.p.cwiseAbs().maxCoeff());
+}
 
 void requirePlacement(const model::SE3& X, const std::string& what) {
   fuzz::requireAllFinite(X.R, what + " rotation");
@@ -33,13 +35,14 @@ void requirePlacement(const model::SE3& X, const std::string& what) {
 void checkModel(const model::Model& m) {
   const auto n = static_cast<std::size_t>(m.nv);
   require(m.nv >= 0, "nv < 0");
-  require(m.joints.size() == n && m.parent.size() == n && m.X_parent_joint.size() == n && m.axis.size() == n &&
-              m.inertia.size() == n && m.depth.size() == n,
+  require(m.joints.size() == n && m.parent.size() == n && m.X_parent_joint.size() == n &&
+              m.axis.size() == n && m.inertia.size() == n && m.depth.size() == n,
           "per-joint vectors do not have nv entries");
   double biggest = 0.0;  // largest absolute number in the model
   for (std::size_t k = 0; k < n; ++k) {
     const std::string j = "joint " + std::to_string(k) + " '" + m.joints[k].name + "'";
-    require(m.parent[k] >= -1 && m.parent[k] < static_cast<int>(k), j + ": parent[k] must be in [-1, k)");
+    require(m.parent[k] >= -1 && m.parent[k] < static_cast<int>(k),
+            j + ": parent[k] must be in [-1, k)");
     requirePlacement(m.X_parent_joint[k], j + " X_parent_joint");
     biggest = std::max(biggest, magnitude(m.X_parent_joint[k]));
     fuzz::requireAllFinite(m.axis[k], j + " axis");
@@ -49,11 +52,13 @@ void checkModel(const model::Model& m) {
     require(I.mass >= 0.0, j + " body mass < 0");
     fuzz::requireAllFinite(I.com, j + " body com");
     fuzz::requireAllFinite(I.I_com, j + " body inertia");
-    biggest = std::max({biggest, I.mass, I.com.cwiseAbs().maxCoeff(), I.I_com.cwiseAbs().maxCoeff()});
+    biggest =
+        std::max({biggest, I.mass, I.com.cwiseAbs().maxCoeff(), I.I_com.cwiseAbs().maxCoeff()});
     const model::JointInfo& ji = m.joints[k];
     require(!std::isnan(ji.lower) && !std::isnan(ji.upper), j + " limits are NaN");
     require(ji.lower <= ji.upper, j + " lower > upper");
-    require(!std::isnan(ji.velocity_limit) && ji.velocity_limit >= 0.0, j + " velocity limit NaN or < 0");
+    require(!std::isnan(ji.velocity_limit) && ji.velocity_limit >= 0.0,
+            j + " velocity limit NaN or < 0");
     require(!std::isnan(ji.effort_limit) && ji.effort_limit >= 0.0, j + " effort limit NaN or < 0");
     require(!std::isnan(ji.damping) && !std::isnan(ji.friction), j + " damping/friction NaN");
   }
@@ -82,8 +87,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   return fuzz::entry(data, size, [&] {
     const std::string xml(reinterpret_cast<const char*>(data), size);
     model::Model m;
-    const bool ok = fuzz::runExpecting<model::ModelError>([&] { m = model::loadUrdfString(xml, "fuzz.urdf"); },
-                                                          "model::loadUrdfString");
+    const bool ok = fuzz::runExpecting<model::ModelError>(
+        [&] { m = model::loadUrdfString(xml, "fuzz.urdf"); }, "model::loadUrdfString");
     if (ok) checkModel(m);
   });
 }

@@ -24,10 +24,12 @@ BridgeConfig loadBridgeConfig(const std::string& path) {
   c.lockstep_timeout = b.number("lockstep_timeout", c.lockstep_timeout, positive);
   if (const std::optional<ConfigValue> budget = b.find("command_budget")) {
     c.command_budget = budget->number(nonNegative);
-    if (c.command_budget >= c.period) budget->fail("must be shorter than bridge.period (" + std::to_string(c.period) + " s)");
+    if (c.command_budget >= c.period)
+      budget->fail("must be shorter than bridge.period (" + std::to_string(c.period) + " s)");
   } else if (c.command_budget >= c.period) {
-    b.fail("bridge.command_budget (default " + std::to_string(c.command_budget) + " s) must be shorter than bridge.period (" +
-           std::to_string(c.period) + " s): give command_budget");
+    b.fail("bridge.command_budget (default " + std::to_string(c.command_budget) +
+           " s) must be shorter than bridge.period (" + std::to_string(c.period) +
+           " s): give command_budget");
   }
   b.finish();
   top.finish();
@@ -36,9 +38,12 @@ BridgeConfig loadBridgeConfig(const std::string& path) {
 
 const char* modeName(BridgeMode m) {
   switch (m) {
-    case BridgeMode::Running: return "running";
-    case BridgeMode::Safe: return "safe";
-    case BridgeMode::Ramping: return "ramping";
+    case BridgeMode::Running:
+      return "running";
+    case BridgeMode::Safe:
+      return "safe";
+    case BridgeMode::Ramping:
+      return "ramping";
   }
   return "?";
 }
@@ -55,11 +60,14 @@ BridgeCore::BridgeCore(const model::Model& model, const BridgeConfig& config)
   for (int k = 0; k < model.nv; ++k) {
     effort_[k] = model.joints[k].effort_limit;
     if (!(effort_[k] > 0))
-      throw std::invalid_argument(model.source + ": <joint name=\"" + model.joints[k].name +
-                                  "\"> <limit effort>: the bridge saturates torques to the effort limit and needs one > 0");
+      throw std::invalid_argument(
+          model.source + ": <joint name=\"" + model.joints[k].name +
+          "\"> <limit effort>: the bridge saturates torques to the effort limit and needs one > 0");
   }
-  if (!(config.period > 0) || !(config.torque_rate_limit > 0) || !(config.ramp_time > 0) || config.watchdog_cycles < 1)
-    throw std::invalid_argument("bridge config: period, torque_rate_limit and ramp_time must be > 0, watchdog_cycles >= 1");
+  if (!(config.period > 0) || !(config.torque_rate_limit > 0) || !(config.ramp_time > 0) ||
+      config.watchdog_cycles < 1)
+    throw std::invalid_argument(
+        "bridge config: period, torque_rate_limit and ramp_time must be > 0, watchdog_cycles >= 1");
 }
 
 CommandCheck BridgeCore::check(std::uint32_t n, const double* tau) const {
@@ -69,7 +77,8 @@ CommandCheck BridgeCore::check(std::uint32_t n, const double* tau) const {
   return CommandCheck::Ok;
 }
 
-Answer BridgeCore::offerAnswer(std::uint64_t session, std::uint64_t answered_seq, std::uint32_t n, const double* tau) {
+Answer BridgeCore::offerAnswer(std::uint64_t session, std::uint64_t answered_seq, std::uint32_t n,
+                               const double* tau) {
   if (check(n, tau) != CommandCheck::Ok) {
     ++invalid_;
     return Answer::Invalid;
@@ -87,7 +96,8 @@ bool BridgeCore::offerCommand(std::uint64_t answered_seq, std::uint32_t n, const
     ++invalid_;
     return false;
   }
-  if (answered_seq + static_cast<std::uint64_t>(config_.max_command_age_cycles) < current_seq_ || answered_seq > current_seq_) {
+  if (answered_seq + static_cast<std::uint64_t>(config_.max_command_age_cycles) < current_seq_ ||
+      answered_seq > current_seq_) {
     ++stale_;  // answers a state that is too old, or one this bridge never sent (another run)
     return false;
   }
@@ -98,14 +108,17 @@ bool BridgeCore::offerCommand(std::uint64_t answered_seq, std::uint32_t n, const
   return true;
 }
 
-const Eigen::VectorXd& BridgeCore::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) {
+const Eigen::VectorXd& BridgeCore::update(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                          const Eigen::Ref<const Eigen::VectorXd>& qd) {
   // Safe torque: gravity compensation plus joint damping.
   model::forwardKinematics(model_, data_, q);
   model::computeGravity(model_, data_);
   tau_safe_ = data_.g - config_.safe_damping * qd;
 
-  if (fresh_) missed_ = 0;
-  else ++missed_;
+  if (fresh_)
+    missed_ = 0;
+  else
+    ++missed_;
   fresh_ = false;
 
   switch (mode_) {

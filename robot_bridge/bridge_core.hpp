@@ -21,14 +21,15 @@
 namespace tauguard::bridge {
 
 struct BridgeConfig {
-  double period = 0.001;              ///< control period [s]
-  int watchdog_cycles = 3;            ///< consecutive cycles without a fresh valid command -> safe torque
+  double period = 0.001;    ///< control period [s]
+  int watchdog_cycles = 3;  ///< consecutive cycles without a fresh valid command -> safe torque
   int max_command_age_cycles = 3;     ///< a command answering a state older than this is stale
   double ramp_time = 0.2;             ///< safe -> running blend [s]
   double torque_rate_limit = 2000.0;  ///< per joint [Nm/s | N/s]
   double safe_damping = 2.0;          ///< D_safe per joint [Nms/rad | Ns/m]
   double lockstep_timeout = 2.0;      ///< lockstep: wait this long for the command of a state [s]
-  double command_budget = 0.0007;     ///< real time: wait this long in a cycle for the command answering its state [s]
+  double command_budget =
+      0.0007;  ///< real time: wait this long in a cycle for the command answering its state [s]
 };
 
 /// \brief Reads the `bridge:` section of a YAML file. \throws tauguard::ConfigError
@@ -43,9 +44,11 @@ enum class CommandCheck { Ok, WrongSize, NotFinite };
 /// What became of a received torque_command (BridgeCore::offerAnswer).
 enum class Answer : std::uint8_t {
   Current,  ///< valid, answers the state of this cycle: applied, the wait is over
-  Older,    ///< valid, answers an older state within max_command_age_cycles: applied until a newer one comes
+  Older,    ///< valid, answers an older state within max_command_age_cycles: applied until a newer
+            ///< one comes
   Invalid,  ///< NaN/Inf or the wrong number of joints: dropped, never applied
-  Foreign,  ///< answers a state this bridge did not send (another session, or a seq ahead of this cycle)
+  Foreign,  ///< answers a state this bridge did not send (another session, or a seq ahead of this
+            ///< cycle)
   Stale,    ///< answers a state of this session older than max_command_age_cycles
 };
 
@@ -59,7 +62,9 @@ class AnswerWait {
   /// \p stamp_ns: when the cycle's state was sampled (the wait is measured from it).
   AnswerWait(const BridgeConfig& config, bool lockstep, std::int64_t stamp_ns)
       : lockstep_(lockstep),
-        give_up_(stamp_ns + static_cast<std::int64_t>((lockstep ? config.lockstep_timeout : config.command_budget) * 1e9)),
+        give_up_(stamp_ns +
+                 static_cast<std::int64_t>(
+                     (lockstep ? config.lockstep_timeout : config.command_budget) * 1e9)),
         resend_(lockstep ? stamp_ns + kResendNs : give_up_) {}
   /// The wait is over at \p now_ns (unanswered).
   bool expired(std::int64_t now_ns) const { return now_ns >= give_up_; }
@@ -70,7 +75,9 @@ class AnswerWait {
     return true;
   }
   /// How long to block for commands at \p now_ns: until the next resend or the end of the wait.
-  std::int64_t blockNs(std::int64_t now_ns) const { return std::max<std::int64_t>(0, std::min(give_up_, resend_) - now_ns); }
+  std::int64_t blockNs(std::int64_t now_ns) const {
+    return std::max<std::int64_t>(0, std::min(give_up_, resend_) - now_ns);
+  }
   /// Whether an unanswered cycle counts as an overrun (lockstep only).
   bool overrun(bool answered) const { return lockstep_ && !answered; }
 
@@ -99,10 +106,11 @@ class BridgeCore {
   /// The answer selection: a torque_command of \p session answering state \p answered_seq
   /// is checked (size, finiteness), then its session and seq against this cycle's state
   /// (another session or a seq ahead: Foreign), then its age (offerCommand). Counted by kind.
-  Answer offerAnswer(std::uint64_t session, std::uint64_t answered_seq, std::uint32_t n, const double* tau);
+  Answer offerAnswer(std::uint64_t session, std::uint64_t answered_seq, std::uint32_t n,
+                     const double* tau);
 
-  /// Offers a command of this session received since the last cycle, answering state \p answered_seq.
-  /// Invalid or stale commands are counted and ignored. Returns true if accepted.
+  /// Offers a command of this session received since the last cycle, answering state \p
+  /// answered_seq. Invalid or stale commands are counted and ignored. Returns true if accepted.
   bool offerCommand(std::uint64_t answered_seq, std::uint32_t n, const double* tau);
 
   /// Ends the cycle begun with beginCycle: the torque to apply, after safety, saturation and
@@ -132,7 +140,8 @@ class BridgeCore {
   int missed_ = 0;
   double ramp_s_ = 0.0;
   std::uint64_t session_ = 0;
-  std::uint64_t invalid_ = 0, stale_ = 0, foreign_ = 0, trips_ = 0, saturated_ = 0, rate_limited_ = 0;
+  std::uint64_t invalid_ = 0, stale_ = 0, foreign_ = 0, trips_ = 0, saturated_ = 0,
+                rate_limited_ = 0;
   std::uint64_t current_seq_ = 0;
 };
 

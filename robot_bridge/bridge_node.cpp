@@ -25,8 +25,10 @@ namespace {
 constexpr const char* kCommonHelp =
     "  --robot URDF             the robot description (the controller uses the same file)\n"
     "  --config YAML            bridge parameters (section `bridge:`; default config/bridge.yaml)\n"
-    "  --lockstep               state k waits for the command answering it (reproducible runs); the\n"
-    "                           state is offered again every 50 ms until answered or lockstep_timeout\n"
+    "  --lockstep               state k waits for the command answering it (reproducible runs); "
+    "the\n"
+    "                           state is offered again every 50 ms until answered or "
+    "lockstep_timeout\n"
     "  --steps N                stop after N cycles (default: until SIGINT/SIGTERM)\n"
     "  --wait-subscribers N     before the first cycle, wait until N joint_state readers match\n"
     "  --collision-model FILE   collision model text to publish in robot_description\n"
@@ -42,8 +44,9 @@ std::string readFile(const std::string& path) {
 
 }  // namespace
 
-int parseBridgeArgs(int argc, char** argv, const std::string& process, const std::string& usage, const std::string& backend_help,
-                    const std::vector<std::string>& extra_options, BridgeNodeOptions& o) {
+int parseBridgeArgs(int argc, char** argv, const std::string& process, const std::string& usage,
+                    const std::string& backend_help, const std::vector<std::string>& extra_options,
+                    BridgeNodeOptions& o) {
   o.process = process;
   o.config = configDir() + "/bridge.yaml";
   try {
@@ -52,18 +55,30 @@ int parseBridgeArgs(int argc, char** argv, const std::string& process, const std
     while (args.next()) {
       const std::string& a = args.arg();
       if (args.isHelp()) {
-        std::cout << usage << "\n" << kCommonHelp << backend_help << "\n" << node::processOptionsHelp();
+        std::cout << usage << "\n"
+                  << kCommonHelp << backend_help << "\n"
+                  << node::processOptionsHelp();
         return 0;
-      } else if (a == "--robot") o.robot = args.value();
-      else if (a == "--config") o.config = args.value();
-      else if (a == "--lockstep") o.lockstep = true;
-      else if (a == "--steps") o.steps = args.whole();
-      else if (a == "--q0") o.q0 = parseNumberList(args.value(), a);
-      else if (a == "--wait-subscribers") o.wait_subscribers = static_cast<int>(args.whole());
-      else if (a == "--collision-model") o.collision_model = args.value();
-      else if (a == "--log-level") o.log_level = args.value();
-      else if (std::find(extra_options.begin(), extra_options.end(), a) != extra_options.end()) o.extra.emplace_back(a, args.value());
-      else args.unknown();
+      } else if (a == "--robot")
+        o.robot = args.value();
+      else if (a == "--config")
+        o.config = args.value();
+      else if (a == "--lockstep")
+        o.lockstep = true;
+      else if (a == "--steps")
+        o.steps = args.whole();
+      else if (a == "--q0")
+        o.q0 = parseNumberList(args.value(), a);
+      else if (a == "--wait-subscribers")
+        o.wait_subscribers = static_cast<int>(args.whole());
+      else if (a == "--collision-model")
+        o.collision_model = args.value();
+      else if (a == "--log-level")
+        o.log_level = args.value();
+      else if (std::find(extra_options.begin(), extra_options.end(), a) != extra_options.end())
+        o.extra.emplace_back(a, args.value());
+      else
+        args.unknown();
     }
     if (o.robot.empty()) throw UsageError("--robot is required");
   } catch (const std::exception& e) {
@@ -73,8 +88,9 @@ int parseBridgeArgs(int argc, char** argv, const std::string& process, const std
   return -1;
 }
 
-int runBridge(const BridgeNodeOptions& o, bool robot_paces,
-              const std::function<std::unique_ptr<RobotInterface>(const model::Model&)>& make_robot) {
+int runBridge(
+    const BridgeNodeOptions& o, bool robot_paces,
+    const std::function<std::unique_ptr<RobotInterface>(const model::Model&)>& make_robot) {
   try {
     node::setupLogging(o.process, o.log_level);
     node::installStopHandlers();
@@ -83,24 +99,31 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
     BridgeCore core(model, config);
     const int n = model.nv;
     if (n > static_cast<int>(msg::MAX_JOINTS))
-      throw std::runtime_error(o.robot + ": " + std::to_string(n) + " joints; messages carry at most " + std::to_string(msg::MAX_JOINTS));
+      throw std::runtime_error(o.robot + ": " + std::to_string(n) +
+                               " joints; messages carry at most " +
+                               std::to_string(msg::MAX_JOINTS));
     if (!o.q0.empty() && static_cast<int>(o.q0.size()) != n)
-      throw UsageError("--q0: expected " + std::to_string(n) + " values, got " + std::to_string(o.q0.size()));
+      throw UsageError("--q0: expected " + std::to_string(n) + " values, got " +
+                       std::to_string(o.q0.size()));
     std::unique_ptr<RobotInterface> robot = make_robot(model);
     robot->configure(model);
     node::applyRealtime(o.common.realtime);
 
     dds::Participant participant(o.common.dds, o.process);
-    dds::Writer<msg::JointState, msg::JointStatePubSubType> state_writer(participant, "joint_state");
-    dds::Writer<msg::RobotDescription, msg::RobotDescriptionPubSubType> description_writer(participant, "robot_description");
-    dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_reader(participant, "torque_command");
+    dds::Writer<msg::JointState, msg::JointStatePubSubType> state_writer(participant,
+                                                                         "joint_state");
+    dds::Writer<msg::RobotDescription, msg::RobotDescriptionPubSubType> description_writer(
+        participant, "robot_description");
+    dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_reader(participant,
+                                                                                 "torque_command");
     node::LatencyReporter reporter(participant, o.process);
 
     msg::RobotDescription description;
     description.name(model.name);
     description.urdf(readFile(o.robot));
     if (!o.collision_model.empty()) description.collision_model(readFile(o.collision_model));
-    const node::RobotIdentity identity = node::robotIdentity(model);  // the start-up exchange (services/node/identity.hpp)
+    const node::RobotIdentity identity =
+        node::robotIdentity(model);  // the start-up exchange (services/node/identity.hpp)
     description.robot_id(identity.id);
     description.joint_names(node::joinNames(identity.joints));
     description.link_names(node::joinNames(identity.links));
@@ -108,7 +131,8 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
 
     if (o.wait_subscribers > 0) {
       spdlog::info("waiting for {} joint_state subscriber(s)", o.wait_subscribers);
-      while (!node::stopRequested() && !state_writer.waitForMatched(o.wait_subscribers, std::chrono::milliseconds(200))) {
+      while (!node::stopRequested() &&
+             !state_writer.waitForMatched(o.wait_subscribers, std::chrono::milliseconds(200))) {
       }
     }
 
@@ -127,7 +151,8 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(config.period * 1e9));
     auto next_wake = std::chrono::steady_clock::now();
     BridgeMode last_mode = core.mode();
-    spdlog::info("{} DOF, {}, period {} ms, watchdog {} cycles", n, o.lockstep ? "lockstep" : "real time", config.period * 1e3,
+    spdlog::info("{} DOF, {}, period {} ms, watchdog {} cycles", n,
+                 o.lockstep ? "lockstep" : "real time", config.period * 1e3,
                  config.watchdog_cycles);
 
     // The controller's law faults (torque_command.law_faults) of the commands applied: logged
@@ -141,7 +166,8 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
       bool answered = false;
       while (command_reader.take(command)) {
         ++counters.samples_received;
-        const Answer a = core.offerAnswer(command.header().bridge_id(), command.header().seq(), command.n(), command.tau().data());
+        const Answer a = core.offerAnswer(command.header().bridge_id(), command.header().seq(),
+                                          command.n(), command.tau().data());
         if (a == Answer::Invalid) {
           ++counters.samples_invalid;  // NaN/Inf/wrong size: dropped, never applied
           continue;
@@ -162,7 +188,8 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
       return answered;
     };
 
-    for (std::uint64_t seq = 0; !node::stopRequested() && (o.steps < 0 || static_cast<long>(seq) < o.steps); ++seq) {
+    for (std::uint64_t seq = 0;
+         !node::stopRequested() && (o.steps < 0 || static_cast<long>(seq) < o.steps); ++seq) {
       if (!robot->read(q, qd, tau_meas)) {
         spdlog::warn("no state from the robot: holding");
         --seq;
@@ -190,7 +217,8 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
         while (!answered && !node::stopRequested()) {
           const std::int64_t now = node::monotonicNs();
           if (wait.expired(now)) break;
-          if (wait.resendDue(now)) state_writer.write(state);  // a lost sample or a late discovery: offer the state again
+          if (wait.resendDue(now))
+            state_writer.write(state);  // a lost sample or a late discovery: offer the state again
           command_reader.waitForData(std::chrono::nanoseconds(wait.blockNs(now)));
           answered = takeCommands();
         }
@@ -203,17 +231,27 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
       stages.record(st_cycle, node::monotonicNs() - t0);
       ++counters.cycles;
 
-      if (law_fault_log.update(law_faults, node::monotonicNs())) {  // of the newest command answering its state
+      if (law_fault_log.update(law_faults,
+                               node::monotonicNs())) {  // of the newest command answering its state
         if (law_fault_log.current() != 0)
-          spdlog::warn("state {}: the controller reports a law fault: {} ({} change(s)); commands with law faults so far {}", seq,
-                       node::lawFaultsName(law_fault_log.current()), law_fault_log.changes(), law_fault_commands);
+          spdlog::warn(
+              "state {}: the controller reports a law fault: {} ({} change(s)); commands with law "
+              "faults so far {}",
+              seq, node::lawFaultsName(law_fault_log.current()), law_fault_log.changes(),
+              law_fault_commands);
         else
-          spdlog::info("state {}: the controller's law faults ended{} ({} change(s)); commands with law faults so far {}", seq,
-                       law_fault_log.previous() != 0 ? "" : " (they came and went)", law_fault_log.changes(), law_fault_commands);
+          spdlog::info(
+              "state {}: the controller's law faults ended{} ({} change(s)); commands with law "
+              "faults so far {}",
+              seq, law_fault_log.previous() != 0 ? "" : " (they came and went)",
+              law_fault_log.changes(), law_fault_commands);
       }
       if (core.mode() != last_mode) {
-        if (core.mode() == BridgeMode::Safe) spdlog::warn("state {}: no valid command for {} cycles: safe torque", seq, config.watchdog_cycles);
-        else spdlog::info("state {}: {}", seq, modeName(core.mode()));
+        if (core.mode() == BridgeMode::Safe)
+          spdlog::warn("state {}: no valid command for {} cycles: safe torque", seq,
+                       config.watchdog_cycles);
+        else
+          spdlog::info("state {}: {}", seq, modeName(core.mode()));
         last_mode = core.mode();
       }
       counters.mode = static_cast<std::uint8_t>(core.mode());
@@ -233,8 +271,11 @@ int runBridge(const BridgeNodeOptions& o, bool robot_paces,
       }
     }
     reporter.publishNow(node::monotonicNs(), stages, counters);
-    spdlog::info("stopped after {} cycles; watchdog trips {}, invalid commands {}, stale {}, commands with law faults {}", counters.cycles,
-                 core.watchdogTrips(), counters.samples_invalid, core.commandsStale(), law_fault_commands);
+    spdlog::info(
+        "stopped after {} cycles; watchdog trips {}, invalid commands {}, stale {}, commands with "
+        "law faults {}",
+        counters.cycles, core.watchdogTrips(), counters.samples_invalid, core.commandsStale(),
+        law_fault_commands);
     return 0;
   } catch (const UsageError& e) {
     std::cerr << o.process << ": " << e.what() << "\n";

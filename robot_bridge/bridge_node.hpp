@@ -22,7 +22,7 @@ struct BridgeNodeOptions {
   std::string config;           ///< bridge YAML
   std::string collision_model;  ///< published in robot_description
   std::string log_level;
-  std::vector<double> q0;       ///< initial posture (simulator only)
+  std::vector<double> q0;  ///< initial posture (simulator only)
   bool lockstep = false;
   long steps = -1;
   int wait_subscribers = 0;
@@ -33,13 +33,15 @@ struct BridgeNodeOptions {
 
 /// Parses the common bridge options; \p extra_options are backend options that take a value.
 /// Returns -1 to go on, else the exit code (after --help or a usage error).
-int parseBridgeArgs(int argc, char** argv, const std::string& process, const std::string& usage, const std::string& backend_help,
-                    const std::vector<std::string>& extra_options, BridgeNodeOptions& out);
+int parseBridgeArgs(int argc, char** argv, const std::string& process, const std::string& usage,
+                    const std::string& backend_help, const std::vector<std::string>& extra_options,
+                    BridgeNodeOptions& out);
 
 /// Runs the bridge until SIGINT/SIGTERM or --steps. \p robot_paces: the backend's read()
 /// blocks until the next state (a real robot), so the loop does not sleep.
 /// \p make_robot builds the backend once the model is loaded. Returns the exit code.
-int runBridge(const BridgeNodeOptions& options, bool robot_paces,
-              const std::function<std::unique_ptr<RobotInterface>(const model::Model&)>& make_robot);
+int runBridge(
+    const BridgeNodeOptions& options, bool robot_paces,
+    const std::function<std::unique_ptr<RobotInterface>(const model::Model&)>& make_robot);
 
 }  // namespace tauguard::bridge

@@ -40,13 +40,15 @@ class MujocoRobot : public RobotInterface {
   MujocoRobot(const std::string& urdf_path, double period);
   /// Resolves the model's joints by name. Brakes set before stay on (same model).
   void configure(const model::Model& model) override;
-  bool read(Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd, Eigen::Ref<Eigen::VectorXd> tau_measured) override;
+  bool read(Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd,
+            Eigen::Ref<Eigen::VectorXd> tau_measured) override;
   void write(const Eigen::Ref<const Eigen::VectorXd>& tau) override;
   double time() const override { return data_->time; }
 
   /// Sets the state (model joint order), e.g. the initial posture. Locked joints stay at
   /// their lock position at rest whatever \p q and \p qd say for them.
-  void setState(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
+  void setState(const Eigen::Ref<const Eigen::VectorXd>& q,
+                const Eigen::Ref<const Eigen::VectorXd>& qd);
   /// Brakes on the joints \p joints (model indices, after configure()), held at q_lock[k]
   /// (size nv; entries of free joints unused) from now on, at rest. Replaces earlier locks;
   /// an empty list releases every brake. \throws std::invalid_argument on a bad index or size.
@@ -63,7 +65,8 @@ class MujocoRobot : public RobotInterface {
   sim::MujocoModelPtr model_;
   sim::MujocoDataPtr data_;
   std::vector<int> qadr_, dadr_;
-  std::vector<double> dof_armature0_;  ///< MuJoCo's own armature per MuJoCo DOF (restored on release)
+  std::vector<double>
+      dof_armature0_;  ///< MuJoCo's own armature per MuJoCo DOF (restored on release)
   std::vector<int> locked_;
   Eigen::VectorXd q_lock_;
   Eigen::VectorXd last_tau_;

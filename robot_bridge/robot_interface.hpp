@@ -17,7 +17,8 @@ class RobotInterface {
   /// Resolves the model's joints in the hardware; throws with the joint name on a mismatch.
   virtual void configure(const model::Model& model) = 0;
   /// Reads the current state. Returns false if no state is available (e.g. a UDP time-out).
-  virtual bool read(Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd, Eigen::Ref<Eigen::VectorXd> tau_measured) = 0;
+  virtual bool read(Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd,
+                    Eigen::Ref<Eigen::VectorXd> tau_measured) = 0;
   /// Applies a torque for one control period (the simulator steps here).
   virtual void write(const Eigen::Ref<const Eigen::VectorXd>& tau) = 0;
   /// Simulated or hardware time [s].

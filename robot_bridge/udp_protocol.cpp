@@ -61,19 +61,24 @@ std::size_t encode(const Torque& t, std::uint8_t* buf) {
 bool decode(const std::uint8_t* buf, std::size_t size, int expected_n, State& out) {
   if (expected_n < 0 || expected_n > kMaxJoints || size != stateSize(expected_n)) return false;
   const std::uint8_t* p = buf;
-  if (get<std::uint32_t>(p) != kStateMagic || get<std::uint16_t>(p) != kVersion || get<std::uint16_t>(p) != expected_n) return false;
+  if (get<std::uint32_t>(p) != kStateMagic || get<std::uint16_t>(p) != kVersion ||
+      get<std::uint16_t>(p) != expected_n)
+    return false;
   out.n = expected_n;
   out.seq = get<std::uint64_t>(p);
   out.stamp_ns = get<std::int64_t>(p);
   for (double* a : {out.q, out.dq, out.tau_measured})
     for (int k = 0; k < expected_n; ++k) a[k] = get<double>(p);
-  return finite(out.q, expected_n) && finite(out.dq, expected_n) && finite(out.tau_measured, expected_n);
+  return finite(out.q, expected_n) && finite(out.dq, expected_n) &&
+         finite(out.tau_measured, expected_n);
 }
 
 bool decode(const std::uint8_t* buf, std::size_t size, int expected_n, Torque& out) {
   if (expected_n < 0 || expected_n > kMaxJoints || size != torqueSize(expected_n)) return false;
   const std::uint8_t* p = buf;
-  if (get<std::uint32_t>(p) != kTorqueMagic || get<std::uint16_t>(p) != kVersion || get<std::uint16_t>(p) != expected_n) return false;
+  if (get<std::uint32_t>(p) != kTorqueMagic || get<std::uint16_t>(p) != kVersion ||
+      get<std::uint16_t>(p) != expected_n)
+    return false;
   out.n = expected_n;
   out.seq = get<std::uint64_t>(p);
   out.mode = get<std::uint8_t>(p);
@@ -88,9 +93,11 @@ Socket::Socket(const char* bind_host, int bind_port) {
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<std::uint16_t>(bind_port));
-  if (inet_pton(AF_INET, bind_host, &a.sin_addr) != 1) throw std::runtime_error(std::string("udp: bad address ") + bind_host);
+  if (inet_pton(AF_INET, bind_host, &a.sin_addr) != 1)
+    throw std::runtime_error(std::string("udp: bad address ") + bind_host);
   if (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) < 0)
-    throw std::runtime_error(std::string("udp: bind ") + bind_host + ":" + std::to_string(bind_port) + ": " + std::strerror(errno));
+    throw std::runtime_error(std::string("udp: bind ") + bind_host + ":" +
+                             std::to_string(bind_port) + ": " + std::strerror(errno));
   socklen_t len = sizeof a;
   getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
   port_ = ntohs(a.sin_port);
@@ -104,7 +111,8 @@ void Socket::setPeer(const char* host, int peer_port) {
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<std::uint16_t>(peer_port));
-  if (inet_pton(AF_INET, host, &a.sin_addr) != 1) throw std::runtime_error(std::string("udp: bad peer address ") + host);
+  if (inet_pton(AF_INET, host, &a.sin_addr) != 1)
+    throw std::runtime_error(std::string("udp: bad peer address ") + host);
   static_assert(sizeof(a) <= sizeof(peer_));
   std::memcpy(peer_, &a, sizeof a);
   have_peer_ = true;
@@ -112,7 +120,8 @@ void Socket::setPeer(const char* host, int peer_port) {
 
 bool Socket::send(const std::uint8_t* data, std::size_t size) {
   if (!have_peer_) return false;
-  return ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(peer_), sizeof(sockaddr_in)) == static_cast<ssize_t>(size);
+  return ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(peer_),
+                  sizeof(sockaddr_in)) == static_cast<ssize_t>(size);
 }
 
 long Socket::receive(std::uint8_t* buf, std::size_t capacity, std::int64_t timeout_ns) {

@@ -26,8 +26,12 @@ constexpr std::uint32_t kTorqueMagic = 0x54475451;
 constexpr std::uint16_t kVersion = 1;
 constexpr int kMaxJoints = 64;
 
-constexpr std::size_t stateSize(int n) { return 24 + 24 * static_cast<std::size_t>(n); }
-constexpr std::size_t torqueSize(int n) { return 24 + 8 * static_cast<std::size_t>(n); }
+constexpr std::size_t stateSize(int n) {
+  return 24 + 24 * static_cast<std::size_t>(n);
+}
+constexpr std::size_t torqueSize(int n) {
+  return 24 + 8 * static_cast<std::size_t>(n);
+}
 
 struct State {
   std::uint64_t seq = 0;

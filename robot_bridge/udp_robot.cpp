@@ -5,21 +5,27 @@
 
 namespace tauguard::bridge {
 
-UdpRobot::UdpRobot(const std::string& bind_host, int bind_port, const std::string& robot_host, int robot_port, double timeout_s)
-    : socket_(bind_host.c_str(), bind_port), timeout_ns_(static_cast<std::int64_t>(timeout_s * 1e9)) {
+UdpRobot::UdpRobot(const std::string& bind_host, int bind_port, const std::string& robot_host,
+                   int robot_port, double timeout_s)
+    : socket_(bind_host.c_str(), bind_port),
+      timeout_ns_(static_cast<std::int64_t>(timeout_s * 1e9)) {
   if (robot_port > 0) socket_.setPeer(robot_host.c_str(), robot_port);
 }
 
 void UdpRobot::configure(const model::Model& model) {
-  if (model.nv > udp::kMaxJoints) throw std::runtime_error("udp: the protocol carries at most 64 joints");
+  if (model.nv > udp::kMaxJoints)
+    throw std::runtime_error("udp: the protocol carries at most 64 joints");
   n_ = model.nv;
   torque_.n = n_;
 }
 
-bool UdpRobot::read(Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd, Eigen::Ref<Eigen::VectorXd> tau_measured) {
+bool UdpRobot::read(Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd,
+                    Eigen::Ref<Eigen::VectorXd> tau_measured) {
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::nanoseconds(timeout_ns_);
   while (true) {
-    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(give_up - std::chrono::steady_clock::now()).count();
+    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          give_up - std::chrono::steady_clock::now())
+                          .count();
     if (left <= 0) return false;
     const long size = socket_.receive(buf_, sizeof buf_, left);
     if (size < 0) return false;

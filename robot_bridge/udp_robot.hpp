@@ -14,9 +14,11 @@ class UdpRobot : public RobotInterface {
  public:
   /// Listens on bind_host:bind_port; sends to robot_host:robot_port (or, if robot_port is 0,
   /// to wherever the first state came from). \p timeout_s: read() gives up after it.
-  UdpRobot(const std::string& bind_host, int bind_port, const std::string& robot_host, int robot_port, double timeout_s);
+  UdpRobot(const std::string& bind_host, int bind_port, const std::string& robot_host,
+           int robot_port, double timeout_s);
   void configure(const model::Model& model) override;
-  bool read(Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd, Eigen::Ref<Eigen::VectorXd> tau_measured) override;
+  bool read(Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd,
+            Eigen::Ref<Eigen::VectorXd> tau_measured) override;
   void write(const Eigen::Ref<const Eigen::VectorXd>& tau) override;
   double time() const override { return static_cast<double>(state_.stamp_ns) * 1e-9; }
   void setMode(std::uint8_t mode) { mode_ = mode; }

@@ -18,9 +18,11 @@ using namespace tauguard::bridge;
 
 int main(int argc, char** argv) {
   constexpr const char* kUsage =
-      "usage: tauguard_udp_sim_peer --robot URDF --bridge-address HOST:PORT [--port P] [--lockstep] [--steps N]\n"
+      "usage: tauguard_udp_sim_peer --robot URDF --bridge-address HOST:PORT [--port P] "
+      "[--lockstep] [--steps N]\n"
       "                             [--q0 a,b,...] [--period S]\n"
-      "A MuJoCo robot speaking the UDP joint-torque protocol: sends a state packet per period to the\n"
+      "A MuJoCo robot speaking the UDP joint-torque protocol: sends a state packet per period to "
+      "the\n"
       "bridge and applies the torque that answers it. --lockstep: each step waits for the torque\n"
       "answering the last state (re-sent every 50 ms).\n";
   std::string robot, bridge_host = "127.0.0.1";
@@ -36,21 +38,29 @@ int main(int argc, char** argv) {
       if (args.isHelp()) {
         std::cout << kUsage;
         return 0;
-      } else if (a == "--robot") robot = args.value();
-      else if (a == "--port") port = std::atoi(args.value().c_str());
-      else if (a == "--lockstep") lockstep = true;
-      else if (a == "--steps") steps = args.whole();
-      else if (a == "--period") period = args.number();
-      else if (a == "--q0") q0 = parseNumberList(args.value(), a);
+      } else if (a == "--robot")
+        robot = args.value();
+      else if (a == "--port")
+        port = std::atoi(args.value().c_str());
+      else if (a == "--lockstep")
+        lockstep = true;
+      else if (a == "--steps")
+        steps = args.whole();
+      else if (a == "--period")
+        period = args.number();
+      else if (a == "--q0")
+        q0 = parseNumberList(args.value(), a);
       else if (a == "--bridge-address") {
         const std::string v = args.value();
         const auto colon = v.rfind(':');
         if (colon == std::string::npos) throw UsageError("--bridge-address must be HOST:PORT");
         bridge_host = v.substr(0, colon);
         bridge_port = std::atoi(v.c_str() + colon + 1);
-      } else args.unknown();
+      } else
+        args.unknown();
     }
-    if (robot.empty() || bridge_port <= 0) throw UsageError("--robot and --bridge-address are required");
+    if (robot.empty() || bridge_port <= 0)
+      throw UsageError("--robot and --bridge-address are required");
   } catch (const std::exception& e) {
     std::cerr << "udp_sim_peer: " << e.what() << "\n" << kUsage;
     return 2;
@@ -62,7 +72,8 @@ int main(int argc, char** argv) {
     sim.configure(m);
     const int n = m.nv;
     if (!q0.empty()) {
-      if (static_cast<int>(q0.size()) != n) throw UsageError("--q0: expected " + std::to_string(n) + " values");
+      if (static_cast<int>(q0.size()) != n)
+        throw UsageError("--q0: expected " + std::to_string(n) + " values");
       sim.setState(Eigen::Map<const Eigen::VectorXd>(q0.data(), n), Eigen::VectorXd::Zero(n));
     }
     udp::Socket socket("127.0.0.1", port);
@@ -75,14 +86,17 @@ int main(int argc, char** argv) {
     bool have_torque = false;
     std::uint64_t invalid = 0;
     auto next_wake = std::chrono::steady_clock::now();
-    for (std::uint64_t seq = 0; !node::stopRequested() && (steps < 0 || static_cast<long>(seq) < steps);) {
+    for (std::uint64_t seq = 0;
+         !node::stopRequested() && (steps < 0 || static_cast<long>(seq) < steps);) {
       sim.read(q, qd, tm);
       state.seq = seq;
       state.stamp_ns = node::monotonicNs();
-      for (int k = 0; k < n; ++k) state.q[k] = q[k], state.dq[k] = qd[k], state.tau_measured[k] = tm[k];
+      for (int k = 0; k < n; ++k)
+        state.q[k] = q[k], state.dq[k] = qd[k], state.tau_measured[k] = tm[k];
       socket.send(buf, udp::encode(state, buf));
       bool answered = false;
-      const std::int64_t wait_ns = lockstep ? 50'000'000 : static_cast<std::int64_t>(period * 0.8e9);
+      const std::int64_t wait_ns =
+          lockstep ? 50'000'000 : static_cast<std::int64_t>(period * 0.8e9);
       const std::int64_t until = node::monotonicNs() + wait_ns;
       while (!answered) {
         const std::int64_t left = until - node::monotonicNs();

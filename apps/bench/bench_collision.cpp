@@ -54,22 +54,28 @@ bool homePosture(const tgm::Model& m, tgm::VectorX& q) {
   return found == 14;
 }
 
-bool startsWith(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
+bool startsWith(const std::string& s, const char* p) {
+  return s.rfind(p, 0) == 0;
+}
 
 /// Closest distance between a volume on a left_* link and one on a right_* link (reported pairs).
 double leftRightDistance(const tc::RobotSetup& r, const tc::DistanceReport& rep) {
   double d = 1e9;
   for (int i = 0; i < rep.num_pairs; ++i) {
-    const std::string& a = r.model.links[static_cast<std::size_t>(rep.pairs[static_cast<std::size_t>(i)].link_a)].name;
-    const std::string& b = r.model.links[static_cast<std::size_t>(rep.pairs[static_cast<std::size_t>(i)].link_b)].name;
-    if ((startsWith(a, "left_") && startsWith(b, "right_")) || (startsWith(a, "right_") && startsWith(b, "left_")))
+    const std::string& a =
+        r.model.links[static_cast<std::size_t>(rep.pairs[static_cast<std::size_t>(i)].link_a)].name;
+    const std::string& b =
+        r.model.links[static_cast<std::size_t>(rep.pairs[static_cast<std::size_t>(i)].link_b)].name;
+    if ((startsWith(a, "left_") && startsWith(b, "right_")) ||
+        (startsWith(a, "right_") && startsWith(b, "left_")))
       d = std::min(d, rep.pairs[static_cast<std::size_t>(i)].distance);
   }
   return d;
 }
 
 std::string robotFile(const std::string& name) {
-  if (name == "panda") return std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
+  if (name == "panda")
+    return std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
   return std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/" + name + ".collision.yaml";
 }
 
@@ -103,7 +109,8 @@ Fixture& fixture(const std::string& name) {
   tgm::VectorX home;
   const bool has_home = homePosture(f->robot.model, home);
   std::uniform_real_distribution<double> noise(-0.25, 0.25);
-  for (int tries = 0; tries < 200000 && (f->random_q.size() < 256 || f->near_q.size() < 256); ++tries) {
+  for (int tries = 0; tries < 200000 && (f->random_q.size() < 256 || f->near_q.size() < 256);
+       ++tries) {
     const tgm::VectorX q = randomQ(f->robot.model, gen);
     if (f->random_q.size() < 256) f->random_q.push_back(q);
     if (f->near_q.size() >= 256) continue;
@@ -113,12 +120,15 @@ Fixture& fixture(const std::string& name) {
         const tgm::JointInfo& j = f->robot.model.joints[static_cast<std::size_t>(k)];
         qn[k] = std::clamp(qn[k] + noise(gen), j.lower, j.upper);
       }
-      const tc::DistanceReport& rep = tc::computeDistances(f->robot.model, f->robot.collision, data, qn);
+      const tc::DistanceReport& rep =
+          tc::computeDistances(f->robot.model, f->robot.collision, data, qn);
       const double d = leftRightDistance(f->robot, rep);
       if (d < 0.05 && d > -0.05) f->near_q.push_back(qn);
     } else {
-      const tc::DistanceReport& rep = tc::computeDistances(f->robot.model, f->robot.collision, data, q);
-      if (rep.num_pairs > 0 && rep.pairs[0].distance < 0.03 && rep.pairs[0].distance > -0.05) f->near_q.push_back(q);
+      const tc::DistanceReport& rep =
+          tc::computeDistances(f->robot.model, f->robot.collision, data, q);
+      if (rep.num_pairs > 0 && rep.pairs[0].distance < 0.03 && rep.pairs[0].distance > -0.05)
+        f->near_q.push_back(q);
     }
   }
   // Same answers as FCL on every checked pair of every configuration.
@@ -134,7 +144,8 @@ Fixture& fixture(const std::string& name) {
           ++f->penetrating;
           continue;
         }
-        const double ref = tc::fclVolumeDistance(data.placed[a], cm.fcl[a], data.placed[b], cm.fcl[b]).distance;
+        const double ref =
+            tc::fclVolumeDistance(data.placed[a], cm.fcl[a], data.placed[b], cm.fcl[b]).distance;
         f->fcl_max_diff = std::max(f->fcl_max_diff, std::abs(ours - ref));
         ++f->compared;
       }
@@ -145,7 +156,8 @@ Fixture& fixture(const std::string& name) {
   return *f;
 }
 
-void runQuery(benchmark::State& state, const std::string& robot, bool near, int max_pair_count = -1) {
+void runQuery(benchmark::State& state, const std::string& robot, bool near,
+              int max_pair_count = -1) {
   Fixture& f = fixture(robot);
   if (!f.ok) {
     state.SkipWithError(("robot '" + robot + "' not available").c_str());
@@ -167,23 +179,28 @@ void runQuery(benchmark::State& state, const std::string& robot, bool near, int 
   }
   state.counters["pairs"] = static_cast<double>(cm.pairs.size());
   state.counters["volumes"] = static_cast<double>(cm.volumes.size());
-  state.counters["reported"] = benchmark::Counter(static_cast<double>(reported), benchmark::Counter::kAvgIterations);
-  state.counters["exact"] = benchmark::Counter(static_cast<double>(exact), benchmark::Counter::kAvgIterations);
+  state.counters["reported"] =
+      benchmark::Counter(static_cast<double>(reported), benchmark::Counter::kAvgIterations);
+  state.counters["exact"] =
+      benchmark::Counter(static_cast<double>(exact), benchmark::Counter::kAvgIterations);
   state.counters["near_set"] = static_cast<double>(f.near_q.size());
   state.counters["fcl_max_diff"] = f.fcl_max_diff;
   state.counters["fcl_compared"] = static_cast<double>(f.compared);
 }
 
 /// Naive FCL: FK, place volumes, fcl::distance (enable_nearest_points) on every checked pair.
-void runNaiveFcl(benchmark::State& state, const std::string& robot, bool near, int max_pair_count = -1) {
+void runNaiveFcl(benchmark::State& state, const std::string& robot, bool near,
+                 int max_pair_count = -1) {
   Fixture& f = fixture(robot);
   if (!f.ok) {
     state.SkipWithError(("robot '" + robot + "' not available").c_str());
     return;
   }
   const tc::CollisionModel& cm = f.robot.collision;
-  const std::size_t npairs = max_pair_count > 0 ? std::min<std::size_t>(static_cast<std::size_t>(max_pair_count), cm.pairs.size())
-                                                : cm.pairs.size();
+  const std::size_t npairs =
+      max_pair_count > 0
+          ? std::min<std::size_t>(static_cast<std::size_t>(max_pair_count), cm.pairs.size())
+          : cm.pairs.size();
   tc::CollisionData data(f.robot.model, cm);
   const auto& qs = near ? f.near_q : f.random_q;
   std::vector<fcl::Transform3d> T(cm.volumes.size());
@@ -194,7 +211,9 @@ void runNaiveFcl(benchmark::State& state, const std::string& robot, bool near, i
     tgm::forwardKinematics(f.robot.model, data.kin, qs[i]);
     for (std::size_t v = 0; v < cm.volumes.size(); ++v) {
       const int body = cm.volume_body[v];
-      const tc::SE3 oMv = body < 0 ? cm.X_body_volume[v] : data.kin.oMi[static_cast<std::size_t>(body)] * cm.X_body_volume[v];
+      const tc::SE3 oMv = body < 0
+                              ? cm.X_body_volume[v]
+                              : data.kin.oMi[static_cast<std::size_t>(body)] * cm.X_body_volume[v];
       const tc::SE3 X = oMv * cm.fcl[v].X_volume_geometry;
       T[v].linear() = X.R;
       T[v].translation() = X.p;
@@ -203,9 +222,10 @@ void runNaiveFcl(benchmark::State& state, const std::string& robot, bool near, i
     for (std::size_t k = 0; k < npairs; ++k) {
       const tc::VolumePair& p = cm.pairs[k];
       result.clear();
-      fcl::distance(cm.fcl[static_cast<std::size_t>(p.a)].geometry.get(), T[static_cast<std::size_t>(p.a)],
-                    cm.fcl[static_cast<std::size_t>(p.b)].geometry.get(), T[static_cast<std::size_t>(p.b)], request,
-                    result);
+      fcl::distance(cm.fcl[static_cast<std::size_t>(p.a)].geometry.get(),
+                    T[static_cast<std::size_t>(p.a)],
+                    cm.fcl[static_cast<std::size_t>(p.b)].geometry.get(),
+                    T[static_cast<std::size_t>(p.b)], request, result);
       dmin = std::min(dmin, result.min_distance);
     }
     benchmark::DoNotOptimize(dmin);
@@ -214,19 +234,45 @@ void runNaiveFcl(benchmark::State& state, const std::string& robot, bool near, i
   state.counters["pairs"] = static_cast<double>(npairs);
 }
 
-void BM_CollisionQuery_Default_Random(benchmark::State& s) { runQuery(s, "justin19", false); }
-void BM_CollisionQuery_Default_Near(benchmark::State& s) { runQuery(s, "justin19", true); }
-void BM_NaiveFcl_Default_Random(benchmark::State& s) { runNaiveFcl(s, "justin19", false); }
-void BM_NaiveFcl_Default_Near(benchmark::State& s) { runNaiveFcl(s, "justin19", true); }
-void BM_CollisionQuery_Panda_Random(benchmark::State& s) { runQuery(s, "panda", false); }
-void BM_NaiveFcl_Panda_Random(benchmark::State& s) { runNaiveFcl(s, "panda", false); }
-void BM_CollisionQuery_Panda_Near(benchmark::State& s) { runQuery(s, "panda", true); }
-void BM_NaiveFcl_Panda_Near(benchmark::State& s) { runNaiveFcl(s, "panda", true); }
-void BM_CollisionQuery_Hands_Random(benchmark::State& s) { runQuery(s, "justin_hands", false); }
-void BM_CollisionQuery_Hands_Near(benchmark::State& s) { runQuery(s, "justin_hands", true); }
-void BM_NaiveFcl_Hands_Random(benchmark::State& s) { runNaiveFcl(s, "justin_hands", false); }
-void BM_CollisionQueryScale(benchmark::State& s) { runQuery(s, "justin_hands", false, static_cast<int>(s.range(0))); }
-void BM_NaiveFclScale(benchmark::State& s) { runNaiveFcl(s, "justin_hands", false, static_cast<int>(s.range(0))); }
+void BM_CollisionQuery_Default_Random(benchmark::State& s) {
+  runQuery(s, "justin19", false);
+}
+void BM_CollisionQuery_Default_Near(benchmark::State& s) {
+  runQuery(s, "justin19", true);
+}
+void BM_NaiveFcl_Default_Random(benchmark::State& s) {
+  runNaiveFcl(s, "justin19", false);
+}
+void BM_NaiveFcl_Default_Near(benchmark::State& s) {
+  runNaiveFcl(s, "justin19", true);
+}
+void BM_CollisionQuery_Panda_Random(benchmark::State& s) {
+  runQuery(s, "panda", false);
+}
+void BM_NaiveFcl_Panda_Random(benchmark::State& s) {
+  runNaiveFcl(s, "panda", false);
+}
+void BM_CollisionQuery_Panda_Near(benchmark::State& s) {
+  runQuery(s, "panda", true);
+}
+void BM_NaiveFcl_Panda_Near(benchmark::State& s) {
+  runNaiveFcl(s, "panda", true);
+}
+void BM_CollisionQuery_Hands_Random(benchmark::State& s) {
+  runQuery(s, "justin_hands", false);
+}
+void BM_CollisionQuery_Hands_Near(benchmark::State& s) {
+  runQuery(s, "justin_hands", true);
+}
+void BM_NaiveFcl_Hands_Random(benchmark::State& s) {
+  runNaiveFcl(s, "justin_hands", false);
+}
+void BM_CollisionQueryScale(benchmark::State& s) {
+  runQuery(s, "justin_hands", false, static_cast<int>(s.range(0)));
+}
+void BM_NaiveFclScale(benchmark::State& s) {
+  runNaiveFcl(s, "justin_hands", false, static_cast<int>(s.range(0)));
+}
 
 }  // namespace
 
@@ -239,8 +285,9 @@ BENCHMARK(BM_NaiveFcl_Default_Near)->Name("NaiveFcl/justin19/near");
 const bool kPandaRegistered = [] {
   const std::string urdf = std::string(TAUGUARD_SHARED_DIR) + "/robots/panda/panda_collision.urdf";
   if (!std::filesystem::exists(urdf)) {
-    tauguard::bench::leftOut().push_back("CollisionQuery/panda/* and NaiveFcl/panda/* left out: " + urdf +
-                                         " not found (third-party robot of ../shared, TAUGUARD_SHARED_DIR)");
+    tauguard::bench::leftOut().push_back(
+        "CollisionQuery/panda/* and NaiveFcl/panda/* left out: " + urdf +
+        " not found (third-party robot of ../shared, TAUGUARD_SHARED_DIR)");
     return false;
   }
   benchmark::RegisterBenchmark("CollisionQuery/panda/random", BM_CollisionQuery_Panda_Random);
@@ -252,5 +299,17 @@ const bool kPandaRegistered = [] {
 BENCHMARK(BM_CollisionQuery_Hands_Random)->Name("CollisionQuery/justin_hands/random");
 BENCHMARK(BM_CollisionQuery_Hands_Near)->Name("CollisionQuery/justin_hands/near");
 BENCHMARK(BM_NaiveFcl_Hands_Random)->Name("NaiveFcl/justin_hands/random");
-BENCHMARK(BM_CollisionQueryScale)->Name("CollisionQueryScale")->Arg(100)->Arg(300)->Arg(600)->Arg(1000)->Arg(100000);
-BENCHMARK(BM_NaiveFclScale)->Name("NaiveFclScale")->Arg(100)->Arg(300)->Arg(600)->Arg(1000)->Arg(100000);
+BENCHMARK(BM_CollisionQueryScale)
+    ->Name("CollisionQueryScale")
+    ->Arg(100)
+    ->Arg(300)
+    ->Arg(600)
+    ->Arg(1000)
+    ->Arg(100000);
+BENCHMARK(BM_NaiveFclScale)
+    ->Name("NaiveFclScale")
+    ->Arg(100)
+    ->Arg(300)
+    ->Arg(600)
+    ->Arg(1000)
+    ->Arg(100000);

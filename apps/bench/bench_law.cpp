@@ -82,7 +82,8 @@ void runStep(benchmark::State& state, const std::string& urdf, const std::string
     return;
   }
   for (auto _ : state) {
-    const auto& tau = controller::step(f->model, f->config, *f->data, f->q, f->qd, f->pairs, f->targets);
+    const auto& tau =
+        controller::step(f->model, f->config, *f->data, f->q, f->qd, f->pairs, f->targets);
     benchmark::DoNotOptimize(tau.data());
     benchmark::ClobberMemory();
   }
@@ -92,9 +93,19 @@ void runStep(benchmark::State& state, const std::string& urdf, const std::string
 
 const std::string kRobots = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/";
 
-void BM_LawStep_Justin19_35pairs(benchmark::State& s) { runStep(s, kRobots + "justin19.urdf", "right_tcp"); }
-void BM_LawStep_JustinHands_35pairs(benchmark::State& s) { runStep(s, kRobots + "justin_hands.urdf", "right_tcp"); }
+void BM_LawStep_Justin19_35pairs(benchmark::State& s) {
+  runStep(s, kRobots + "justin19.urdf", "right_tcp");
+}
+void BM_LawStep_JustinHands_35pairs(benchmark::State& s) {
+  runStep(s, kRobots + "justin_hands.urdf", "right_tcp");
+}
 }  // namespace
 
-BENCHMARK(BM_LawStep_Justin19_35pairs)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_LawStep_JustinHands_35pairs)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_LawStep_Justin19_35pairs)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_LawStep_JustinHands_35pairs)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);

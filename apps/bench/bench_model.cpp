@@ -70,8 +70,10 @@ void modelUpdateMujoco(benchmark::State& state, const std::string& robot) {
   const sim::MujocoDataPtr d(mj_makeData(mj.get()));
   const States s = randomStates(m);
   // Bodies carrying the TCPs (fused into the hands); located by the hands' joints' bodies.
-  const int left_body = mj->jnt_bodyid[mj_name2id(mj.get(), mjOBJ_JOINT, m.joints[m.links[m.linkIndex("left_tcp")].body].name.c_str())];
-  const int right_body = mj->jnt_bodyid[mj_name2id(mj.get(), mjOBJ_JOINT, m.joints[m.links[m.linkIndex("right_tcp")].body].name.c_str())];
+  const int left_body = mj->jnt_bodyid[mj_name2id(
+      mj.get(), mjOBJ_JOINT, m.joints[m.links[m.linkIndex("left_tcp")].body].name.c_str())];
+  const int right_body = mj->jnt_bodyid[mj_name2id(
+      mj.get(), mjOBJ_JOINT, m.joints[m.links[m.linkIndex("right_tcp")].body].name.c_str())];
   std::vector<mjtNum> jacp(3 * mj->nv), jacr(3 * mj->nv);
   std::vector<int> qadr(m.nv), dadr(m.nv);
   for (int k = 0; k < m.nv; ++k) {

@@ -16,7 +16,8 @@
 using namespace tauguard;
 
 int main(int argc, char** argv) {
-  constexpr const char* kUsage = "usage: tauguard_pingpong --role ping|pong [--count N] [--period S] [DDS options]\n";
+  constexpr const char* kUsage =
+      "usage: tauguard_pingpong --role ping|pong [--count N] [--period S] [DDS options]\n";
   std::string role;
   long count = 10000;
   double period = 0.001;
@@ -28,14 +29,20 @@ int main(int argc, char** argv) {
       const std::string& a = args.arg();
       if (args.isHelp()) {
         std::cout << kUsage
-                  << "Raw Fast DDS round trip with the control streams' QoS and message sizes (the latency\n"
-                     "benchmark's baseline). ping prints {count, lost, p50_us, p99_us, max_us} as JSON.\n\n"
+                  << "Raw Fast DDS round trip with the control streams' QoS and message sizes (the "
+                     "latency\n"
+                     "benchmark's baseline). ping prints {count, lost, p50_us, p99_us, max_us} as "
+                     "JSON.\n\n"
                   << node::processOptionsHelp();
         return 0;
-      } else if (a == "--role") role = args.value();
-      else if (a == "--count") count = args.whole();
-      else if (a == "--period") period = args.number();
-      else args.unknown();
+      } else if (a == "--role")
+        role = args.value();
+      else if (a == "--count")
+        count = args.whole();
+      else if (a == "--period")
+        period = args.number();
+      else
+        args.unknown();
     }
     if (role != "ping" && role != "pong") throw UsageError("--role must be ping or pong");
   } catch (const std::exception& e) {
@@ -51,8 +58,10 @@ int main(int argc, char** argv) {
     ping.n(19);
     pong.n(19);
     if (role == "pong") {
-      tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> in(participant, "bench_ping", "joint_state");
-      tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> out(participant, "bench_pong", "torque_command");
+      tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> in(
+          participant, "bench_ping", "joint_state");
+      tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> out(
+          participant, "bench_pong", "torque_command");
       while (!node::stopRequested()) {
         in.waitForData(std::chrono::milliseconds(100));
         while (in.take(ping)) {
@@ -62,13 +71,17 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> out(participant, "bench_ping", "joint_state");
-    tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> in(participant, "bench_pong", "torque_command");
-    if (!out.waitForMatched(1, std::chrono::seconds(30)) || !in.waitForMatched(1, std::chrono::seconds(30))) {
+    tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> out(participant, "bench_ping",
+                                                                          "joint_state");
+    tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> in(
+        participant, "bench_pong", "torque_command");
+    if (!out.waitForMatched(1, std::chrono::seconds(30)) ||
+        !in.waitForMatched(1, std::chrono::seconds(30))) {
       std::cerr << "pingpong: no pong matched within 30 s\n";
       return 1;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the pong's writer match us too
+    std::this_thread::sleep_for(
+        std::chrono::milliseconds(200));  // let the pong's writer match us too
     latency::LatencyHistogram rtt;
     long lost = 0;
     auto next = std::chrono::steady_clock::now();
@@ -95,7 +108,13 @@ int main(int argc, char** argv) {
     }
     JsonWriter w(std::cout);
     w.beginObject().key("count").value(static_cast<long>(rtt.count())).key("lost").value(lost);
-    w.key("p50_us").value(rtt.quantileUs(0.5)).key("p99_us").value(rtt.quantileUs(0.99)).key("max_us").value(rtt.maxUs()).endObject();
+    w.key("p50_us")
+        .value(rtt.quantileUs(0.5))
+        .key("p99_us")
+        .value(rtt.quantileUs(0.99))
+        .key("max_us")
+        .value(rtt.maxUs())
+        .endObject();
     std::cout << std::endl;
     return 0;
   } catch (const std::exception& e) {

@@ -16,15 +16,21 @@
 namespace tauguard::cli {
 namespace {
 
-constexpr const char* kUsage = "usage: tauguard bench [--json] [--filter REGEX] [--repetitions N] [--min-time SECONDS]\n";
+constexpr const char* kUsage =
+    "usage: tauguard bench [--json] [--filter REGEX] [--repetitions N] [--min-time SECONDS]\n";
 constexpr const char* kHelp =
-    "Runs every benchmark built into tauguard (model update vs MuJoCo, distance query vs naive FCL,\n"
+    "Runs every benchmark built into tauguard (model update vs MuJoCo, distance query vs naive "
+    "FCL,\n"
     "controller step, ...), each repeated N times (default 5), and prints the median per run.\n"
-    "  --json            a list of {name, median_ns, mean_ns, stddev_ns, repetitions, iterations, counters}\n"
-    "  --filter REGEX    only benchmarks whose name matches (Google Benchmark's --benchmark_filter)\n"
+    "  --json            a list of {name, median_ns, mean_ns, stddev_ns, repetitions, iterations, "
+    "counters}\n"
+    "  --filter REGEX    only benchmarks whose name matches (Google Benchmark's "
+    "--benchmark_filter)\n"
     "  --list            list the benchmark names and exit\n"
-    "Rows that need a third-party robot of ../shared/robots (the Panda) are left out, with one line on\n"
-    "standard error, when it is not there (a clone of the project alone). Exit 2 on a usage error (a bad\n"
+    "Rows that need a third-party robot of ../shared/robots (the Panda) are left out, with one "
+    "line on\n"
+    "standard error, when it is not there (a clone of the project alone). Exit 2 on a usage error "
+    "(a bad\n"
     "--filter regular expression), 1 if no benchmark matches or one failed.\n";
 
 struct Result {
@@ -40,10 +46,14 @@ struct Result {
 
 double toNs(double t, benchmark::TimeUnit u) {
   switch (u) {
-    case benchmark::kNanosecond: return t;
-    case benchmark::kMicrosecond: return t * 1e3;
-    case benchmark::kMillisecond: return t * 1e6;
-    case benchmark::kSecond: return t * 1e9;
+    case benchmark::kNanosecond:
+      return t;
+    case benchmark::kMicrosecond:
+      return t * 1e3;
+    case benchmark::kMillisecond:
+      return t * 1e6;
+    case benchmark::kSecond:
+      return t * 1e9;
   }
   return t;
 }
@@ -69,9 +79,12 @@ class CollectingReporter : public benchmark::BenchmarkReporter {
         continue;
       }
       const double t = toNs(r.GetAdjustedRealTime(), r.time_unit);
-      if (r.aggregate_name == "median") res.median_ns = t;
-      else if (r.aggregate_name == "mean") res.mean_ns = t;
-      else if (r.aggregate_name == "stddev") res.stddev_ns = t;
+      if (r.aggregate_name == "median")
+        res.median_ns = t;
+      else if (r.aggregate_name == "mean")
+        res.mean_ns = t;
+      else if (r.aggregate_name == "stddev")
+        res.stddev_ns = t;
     }
   }
   std::vector<Result> results;
@@ -98,8 +111,10 @@ int benchMain(int argc, char** argv) {
       if (args.isHelp()) {
         std::cout << kUsage << "\n" << kHelp;
         return 0;
-      } else if (a == "--json") json = true;
-      else if (a == "--list") list = true;
+      } else if (a == "--json")
+        json = true;
+      else if (a == "--list")
+        list = true;
       else if (a == "--filter") {
         filter = args.value();
         try {
@@ -107,22 +122,26 @@ int benchMain(int argc, char** argv) {
           // only print an error and run nothing.
           std::regex check(filter, std::regex::extended);
         } catch (const std::regex_error& e) {
-          throw UsageError("--filter: '" + filter + "' is not a regular expression (" + e.what() + ")");
+          throw UsageError("--filter: '" + filter + "' is not a regular expression (" + e.what() +
+                           ")");
         }
-      }
-      else if (a == "--repetitions") {
+      } else if (a == "--repetitions") {
         repetitions = args.value();
-        if (parseNumberList(repetitions, "--repetitions").front() < 1) throw UsageError("--repetitions must be >= 1");
+        if (parseNumberList(repetitions, "--repetitions").front() < 1)
+          throw UsageError("--repetitions must be >= 1");
       } else if (a == "--min-time") {
         min_time = args.value();
-        if (!(parseNumberList(min_time, "--min-time").front() > 0)) throw UsageError("--min-time must be > 0");
-      } else args.unknown();
+        if (!(parseNumberList(min_time, "--min-time").front() > 0))
+          throw UsageError("--min-time must be > 0");
+      } else
+        args.unknown();
     }
   } catch (const UsageError& e) {
     std::cerr << "tauguard bench: " << e.what() << "\n" << kUsage;
     return 2;
   }
-  std::vector<std::string> args = {"tauguard-bench", "--benchmark_filter=" + filter, "--benchmark_repetitions=" + repetitions,
+  std::vector<std::string> args = {"tauguard-bench", "--benchmark_filter=" + filter,
+                                   "--benchmark_repetitions=" + repetitions,
                                    "--benchmark_report_aggregates_only=false"};
   if (!min_time.empty()) args.push_back("--benchmark_min_time=" + min_time);
   if (list) args.push_back("--benchmark_list_tests=true");
@@ -149,8 +168,19 @@ int benchMain(int argc, char** argv) {
     JsonWriter w(std::cout);
     w.beginArray();
     for (const auto& r : reporter.results) {
-      w.beginObject().key("name").value(r.name).key("median_ns").value(r.median_ns).key("mean_ns").value(r.mean_ns);
-      w.key("stddev_ns").value(r.stddev_ns).key("repetitions").value(r.repetitions).key("iterations").value(r.iterations);
+      w.beginObject()
+          .key("name")
+          .value(r.name)
+          .key("median_ns")
+          .value(r.median_ns)
+          .key("mean_ns")
+          .value(r.mean_ns);
+      w.key("stddev_ns")
+          .value(r.stddev_ns)
+          .key("repetitions")
+          .value(r.repetitions)
+          .key("iterations")
+          .value(r.iterations);
       w.key("counters").beginObject();
       for (const auto& [k, v] : r.counters) w.key(k).value(v);
       w.endObject();
@@ -162,8 +192,11 @@ int benchMain(int argc, char** argv) {
   } else {
     std::printf("%-60s %14s %14s %12s\n", "benchmark", "median [ns]", "mean [ns]", "stddev [ns]");
     for (const auto& r : reporter.results) {
-      if (!r.error.empty()) std::printf("%-60s error: %s\n", r.name.c_str(), r.error.c_str());
-      else std::printf("%-60s %14.1f %14.1f %12.1f\n", r.name.c_str(), r.median_ns, r.mean_ns, r.stddev_ns);
+      if (!r.error.empty())
+        std::printf("%-60s error: %s\n", r.name.c_str(), r.error.c_str());
+      else
+        std::printf("%-60s %14.1f %14.1f %12.1f\n", r.name.c_str(), r.median_ns, r.mean_ns,
+                    r.stddev_ns);
     }
   }
   for (const auto& r : reporter.results) failures += !r.error.empty();

@@ -32,19 +32,27 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
-    "usage: tauguard demo [--inproc] [--out DIR] [--duration S] [--scene YAML] [--robot NAME] [--domain N] [--json]\n";
+    "usage: tauguard demo [--inproc] [--out DIR] [--duration S] [--scene YAML] [--robot NAME] "
+    "[--domain N] [--json]\n";
 constexpr const char* kHelp =
-    "The main job: the paper's Experiment #2 scene (the right hand moves along a 0.8 m trajectory past the\n"
+    "The main job: the paper's Experiment #2 scene (the right hand moves along a 0.8 m trajectory "
+    "past the\n"
     "left hand and back) on the 19-DOF robot in MuJoCo, for about 10 s in real time.\n"
-    "It starts sim_bridge, collision_server, controller and monitor as separate OS processes on a private\n"
+    "It starts sim_bridge, collision_server, controller and monitor as separate OS processes on a "
+    "private\n"
     "DDS domain (UDP on loopback), prints one status line per second, stops them cleanly and\n"
     "writes into the output folder: summary.json, run.csv (per cycle), latency.csv (per second),\n"
     "distance.png, activations.png, torques.png, latency.png, and each process's log.\n"
-    "The watched distance is that of the link pair the scene's controller projects (collision.project,\n"
-    "Exp. #2: the hands), or of all checked pairs if it projects every pair; the control period is the\n"
-    "bridge's (config/bridge.yaml). Exits 1 if the watched links touched (distance < 0), a process died,\n"
-    "or the run failed; 2 on a usage error. With --json only the JSON summary goes to standard output\n"
-    "(the status lines to standard error). run.csv leaves min_distance empty in cycles without a pair in\n"
+    "The watched distance is that of the link pair the scene's controller projects "
+    "(collision.project,\n"
+    "Exp. #2: the hands), or of all checked pairs if it projects every pair; the control period is "
+    "the\n"
+    "bridge's (config/bridge.yaml). Exits 1 if the watched links touched (distance < 0), a process "
+    "died,\n"
+    "or the run failed; 2 on a usage error. With --json only the JSON summary goes to standard "
+    "output\n"
+    "(the status lines to standard error). run.csv leaves min_distance empty in cycles without a "
+    "pair in\n"
     "range and the torques empty in cycles without a command (README: tauguard demo).\n"
     "  --inproc       run the same system in one process without DDS (no latency figures)\n"
     "  --out DIR      output folder (default out/demo-<date>-<time>)\n"
@@ -84,7 +92,8 @@ LinkDistance watchedDistance(const collision::RobotSetup& setup, const RunParame
 
 /// The scene's controller parameters, as the controller process picks them.
 controller::Config sceneLaw(const controller::Scene& scene) {
-  return controller::loadConfigFile(scene.controller_config.empty() ? configDir() + "/controller.yaml" : scene.controller_config);
+  return controller::loadConfigFile(
+      scene.controller_config.empty() ? configDir() + "/controller.yaml" : scene.controller_config);
 }
 
 std::string defaultOut() {
@@ -100,40 +109,70 @@ std::string num(double v) {
   return buf;
 }
 
-std::string plotScript(const std::string& dir, const RunSummary& s, const RunParameters& p, bool have_latency, int right_arm_first_col) {
-  std::string g = "set datafile separator ','\nset terminal pngcairo size 1000,600\nset grid\nset key outside right\nset xlabel 't [s]'\n";
+std::string plotScript(const std::string& dir, const RunSummary& s, const RunParameters& p,
+                       bool have_latency, int right_arm_first_col) {
+  std::string g =
+      "set datafile separator ','\nset terminal pngcairo size 1000,600\nset grid\nset key outside "
+      "right\nset xlabel 't [s]'\n";
   // Every distance is drawn as it is, penetrations (< 0) included; empty fields are gaps.
-  g += "set output '" + dir + "/distance.png'\nset title '" + p.watched + " distance (closest: " + s.closest_pair + ", min " + num(s.min_link_distance) +
-       " m) and smallest pair distance (d0 = " + num(p.d0) + " m, z1 = " + num(p.z1) + " m, z2 = " + num(p.z2) + " m)' noenhanced\n"
-       "set ylabel '[m]'\nplot '" + dir + "/run.csv' using 1:2 with lines lw 2 title '" + p.watched + "' noenhanced, '' using 1:3 with lines title 'min pair',"
-       " " + num(p.d0) + " dt 2 title 'd0', " + num(p.z1) + " dt 3 title 'z1', " + num(p.z2) + " dt 3 title 'z2', 0 lc 'black' title 'contact'\n";
-  g += "set output '" + dir + "/activations.png'\nset title 'The three largest pair activations a_i and r_{sec} = |tau_{sec,proj}| / |tau_{sec}|'\nset ylabel ''\nset yrange [-0.05:1.1]\n"
-       "plot '" + dir + "/run.csv' using 1:5 with lines title 'a_1', '' using 1:6 with lines title 'a_2', '' using 1:7 with lines title 'a_3',"
+  g += "set output '" + dir + "/distance.png'\nset title '" + p.watched +
+       " distance (closest: " + s.closest_pair + ", min " + num(s.min_link_distance) +
+       " m) and smallest pair distance (d0 = " + num(p.d0) + " m, z1 = " + num(p.z1) +
+       " m, z2 = " + num(p.z2) +
+       " m)' noenhanced\n"
+       "set ylabel '[m]'\nplot '" +
+       dir + "/run.csv' using 1:2 with lines lw 2 title '" + p.watched +
+       "' noenhanced, '' using 1:3 with lines title 'min pair',"
+       " " +
+       num(p.d0) + " dt 2 title 'd0', " + num(p.z1) + " dt 3 title 'z1', " + num(p.z2) +
+       " dt 3 title 'z2', 0 lc 'black' title 'contact'\n";
+  g += "set output '" + dir +
+       "/activations.png'\nset title 'The three largest pair activations a_i and r_{sec} = "
+       "|tau_{sec,proj}| / |tau_{sec}|'\nset ylabel ''\nset yrange [-0.05:1.1]\n"
+       "plot '" +
+       dir +
+       "/run.csv' using 1:5 with lines title 'a_1', '' using 1:6 with lines title 'a_2', '' using "
+       "1:7 with lines title 'a_3',"
        " '' using 1:8 with lines lw 2 title 'r_{sec}'\nset autoscale y\n";
-  g += "set output '" + dir + "/torques.png'\nset title 'Commanded torques, right arm (gaps: cycles without a command)'\nset ylabel '[Nm]'\nplot ";
+  g += "set output '" + dir +
+       "/torques.png'\nset title 'Commanded torques, right arm (gaps: cycles without a "
+       "command)'\nset ylabel '[Nm]'\nplot ";
   for (int k = 0; k < 7; ++k)
-    g += std::string(k ? ", " : "") + "'" + dir + "/run.csv' using 1:" + std::to_string(right_arm_first_col + k) + " with lines title 'joint " +
-         std::to_string(k + 1) + "'";
+    g += std::string(k ? ", " : "") + "'" + dir +
+         "/run.csv' using 1:" + std::to_string(right_arm_first_col + k) +
+         " with lines title 'joint " + std::to_string(k + 1) + "'";
   g += "\n";
   if (have_latency)
-    g += "set output '" + dir + "/latency.png'\nset title 'End-to-end latency (state stamped -> command received, bridge clock), per second'\n"
-         "set ylabel '[us]'\nset logscale y\nplot '" + dir + "/latency.csv' using 1:2 with linespoints title 'p50', '' using 1:3 with linespoints title 'p99',"
+    g += "set output '" + dir +
+         "/latency.png'\nset title 'End-to-end latency (state stamped -> command received, bridge "
+         "clock), per second'\n"
+         "set ylabel '[us]'\nset logscale y\nplot '" +
+         dir +
+         "/latency.csv' using 1:2 with linespoints title 'p50', '' using 1:3 with linespoints "
+         "title 'p99',"
          " '' using 1:4 with linespoints title 'max'\nunset logscale y\n";
   return g;
 }
 
 /// One status line on \p out (standard output, or standard error with --json).
 void statusLine(std::FILE* out, double t, const RunRow& r, const LatencySecond* lat) {
-  std::fprintf(out, "t=%5.1f s  watched %6.3f m  min pair %6.3f m  pairs %2d  a1 %.2f  r_sec %.2f  contacts %-5s  bridge %-7s", t, r.link_distance,
-               r.min_distance, r.n_pairs, r.a[0], r.r_sec, r.contacts == 0 ? "fresh" : r.contacts == 1 ? "aged" : "none",
-               r.bridge_mode == 0 ? "running" : r.bridge_mode == 1 ? "SAFE" : "ramping");
+  std::fprintf(out,
+               "t=%5.1f s  watched %6.3f m  min pair %6.3f m  pairs %2d  a1 %.2f  r_sec %.2f  "
+               "contacts %-5s  bridge %-7s",
+               t, r.link_distance, r.min_distance, r.n_pairs, r.a[0], r.r_sec,
+               r.contacts == 0   ? "fresh"
+               : r.contacts == 1 ? "aged"
+                                 : "none",
+               r.bridge_mode == 0   ? "running"
+               : r.bridge_mode == 1 ? "SAFE"
+                                    : "ramping");
   if (lat) std::fprintf(out, "  e2e p50 %.0f us p99 %.0f us", lat->p50_us, lat->p99_us);
   std::fprintf(out, "\n");
   std::fflush(out);
 }
 
-int runInproc(const Options& o, const std::string& scene_path, RunSummary& summary, std::vector<RunRow>& rows, std::vector<std::string>& joints,
-              RunParameters& params) {
+int runInproc(const Options& o, const std::string& scene_path, RunSummary& summary,
+              std::vector<RunRow>& rows, std::vector<std::string>& joints, RunParameters& params) {
   pipeline::InprocConfig c;
   c.robot = o.robot;
   c.scene = scene_path;
@@ -157,9 +196,12 @@ int runInproc(const Options& o, const std::string& scene_path, RunSummary& summa
     r.link_distance = watched(p.q());
     closest.push_back(watched.closest());
     const auto& law = p.controller().law();
-    r.min_distance = std::isfinite(p.controller().minDistance()) ? p.controller().minDistance() : std::numeric_limits<double>::quiet_NaN();
+    r.min_distance = std::isfinite(p.controller().minDistance())
+                         ? p.controller().minDistance()
+                         : std::numeric_limits<double>::quiet_NaN();
     r.n_pairs = law.n_pairs;
-    for (int i = 0; i < law.n_pairs; ++i) keepLargest(r.a, law.pairs[static_cast<std::size_t>(i)].a_des);
+    for (int i = 0; i < law.n_pairs; ++i)
+      keepLargest(r.a, law.pairs[static_cast<std::size_t>(i)].a_des);
     r.r_sec = law.r_sec;
     r.tau_sec = law.tau_b.norm();
     r.tau_sec_proj = law.tau_b_proj.norm();
@@ -186,7 +228,8 @@ std::optional<LatencySecond> e2eSecond(const msg::LatencyReport& lr) {
       l.p99_us = lr.stages()[s].p99_us();
       l.max_us = lr.stages()[s].max_us();
       l.count = static_cast<long>(lr.stages()[s].count());
-      l.deadline_missed = static_cast<long>(lr.deadline_missed_requested() + lr.deadline_missed_offered());
+      l.deadline_missed =
+          static_cast<long>(lr.deadline_missed_requested() + lr.deadline_missed_offered());
       l.overruns = static_cast<long>(lr.overruns());
       return l;
     }
@@ -210,7 +253,8 @@ RunRow rowOf(const node::RecordedSession& s, std::uint64_t seq, double period, i
     const msg::ControllerStatus& cs = it->second;
     // The status's min_distance is meaningless without a pair in range (the controller sends -1).
     r.n_pairs = static_cast<int>(cs.n_pairs());
-    r.min_distance = cs.n_pairs() > 0 ? cs.min_distance() : std::numeric_limits<double>::quiet_NaN();
+    r.min_distance =
+        cs.n_pairs() > 0 ? cs.min_distance() : std::numeric_limits<double>::quiet_NaN();
     for (std::size_t i = 0; i < cs.n_pairs(); ++i) keepLargest(r.a, cs.activation()[i]);
     r.r_sec = cs.r_sec();
     r.tau_sec = cs.tau_sec_norm();
@@ -220,8 +264,9 @@ RunRow rowOf(const node::RecordedSession& s, std::uint64_t seq, double period, i
   return r;
 }
 
-int runServices(const Options& o, const std::string& scene_path, const std::string& dir, RunSummary& summary, std::vector<RunRow>& rows,
-                std::vector<LatencySecond>& latency, std::vector<std::string>& joints, RunParameters& params) {
+int runServices(const Options& o, const std::string& scene_path, const std::string& dir,
+                RunSummary& summary, std::vector<RunRow>& rows, std::vector<LatencySecond>& latency,
+                std::vector<std::string>& joints, RunParameters& params) {
   const collision::RobotSetup setup = collision::loadRobot(o.robot);
   const model::Model& m = setup.model;
   joints = m.jointNames();
@@ -249,12 +294,16 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   launch::Launcher launcher(so);
   launch::RunPlan plan;
   const std::string period_s = launch::joinNumbers({period});
-  plan.services = {launch::service("collision_server", {"--robot", o.robot}),
-                   launch::service("controller", {"--robot", setup.urdf_path, "--scene", scene_path, "--status-every", "1", "--period", period_s}),
-                   launch::silent(launch::service("monitor", {"--json", "--csv", dir + "/monitor_status.csv"}))};
-  // The bridge waits for its 4 joint_state readers (collision server, controller, monitor, this recorder).
-  plan.driver = launch::service(
-      "sim_bridge", {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0), "--wait-subscribers", "4", "--steps", std::to_string(steps)});
+  plan.services = {
+      launch::service("collision_server", {"--robot", o.robot}),
+      launch::service("controller", {"--robot", setup.urdf_path, "--scene", scene_path,
+                                     "--status-every", "1", "--period", period_s}),
+      launch::silent(launch::service("monitor", {"--json", "--csv", dir + "/monitor_status.csv"}))};
+  // The bridge waits for its 4 joint_state readers (collision server, controller, monitor, this
+  // recorder).
+  plan.driver = launch::service("sim_bridge",
+                                {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0),
+                                 "--wait-subscribers", "4", "--steps", std::to_string(steps)});
   plan.max_wall_s = duration + 60;
   plan.last_state = static_cast<std::uint64_t>(steps - 1);
   std::fprintf(status, "demo: domain %d, output %s\n", domain, dir.c_str());
@@ -271,7 +320,8 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
       const auto& s = sessions.back();
       const std::uint64_t newest = s.states.rbegin()->first;
       const std::uint64_t lag = static_cast<std::uint64_t>(per_second / 20);
-      if (newest < lag || newest / static_cast<std::uint64_t>(per_second) <= last_printed_second) return;
+      if (newest < lag || newest / static_cast<std::uint64_t>(per_second) <= last_printed_second)
+        return;
       const auto it = s.states.find(newest - lag);
       if (it == s.states.end()) return;
       last_printed_second = newest / static_cast<std::uint64_t>(per_second);
@@ -281,7 +331,8 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
     if (!row) return;
     row->link_distance = watched(q);
     std::optional<LatencySecond> lat;
-    if (const auto reports = rec.reports(); reports.count("sim_bridge")) lat = e2eSecond(reports.at("sim_bridge"));
+    if (const auto reports = rec.reports(); reports.count("sim_bridge"))
+      lat = e2eSecond(reports.at("sim_bridge"));
     statusLine(status, row->t, *row, lat ? &*lat : nullptr);
   };
   const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan, tick);
@@ -295,7 +346,8 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   const node::RecordedSession session = rec.newest();
   std::vector<std::string> closest;
   if (!session.states.empty())
-    for (std::uint64_t seq = session.states.begin()->first; seq <= session.states.rbegin()->first; ++seq) {
+    for (std::uint64_t seq = session.states.begin()->first; seq <= session.states.rbegin()->first;
+         ++seq) {
       RunRow r = rowOf(session, seq, period, m.nv);
       if (r.have_state) {
         const auto& js = session.states.at(seq);
@@ -317,7 +369,8 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
     summary.e2e_overall.max_us = std::max(summary.e2e_overall.max_us, l.max_us);
     summary.e2e_overall.p99_us = std::max(summary.e2e_overall.p99_us, l.p99_us);
     summary.e2e_overall.count += l.count;
-    summary.e2e_overall.deadline_missed = std::max(summary.e2e_overall.deadline_missed, l.deadline_missed);
+    summary.e2e_overall.deadline_missed =
+        std::max(summary.e2e_overall.deadline_missed, l.deadline_missed);
     summary.e2e_overall.overruns = std::max(summary.e2e_overall.overruns, l.overruns);
   }
   if (!latency.empty()) {
@@ -340,18 +393,24 @@ int demoMain(int argc, char** argv) {
       if (args.isHelp()) {
         std::cout << kUsage << "\n" << kHelp;
         return 0;
-      } else if (a == "--inproc") o.inproc = true;
-      else if (a == "--json") o.json = true;
-      else if (a == "--out") o.out = args.value();
-      else if (a == "--scene") o.scene = args.value();
-      else if (a == "--robot") o.robot = args.value();
+      } else if (a == "--inproc")
+        o.inproc = true;
+      else if (a == "--json")
+        o.json = true;
+      else if (a == "--out")
+        o.out = args.value();
+      else if (a == "--scene")
+        o.scene = args.value();
+      else if (a == "--robot")
+        o.robot = args.value();
       else if (a == "--duration") {
         o.duration = args.number();
         if (!(o.duration > 0)) throw UsageError("--duration must be > 0");
       } else if (a == "--domain") {
         o.domain = static_cast<int>(args.number());
         if (o.domain < 0 || o.domain > 232) throw UsageError("--domain must be in 0..232");
-      } else args.unknown();
+      } else
+        args.unknown();
     }
   } catch (const UsageError& e) {
     std::cerr << "tauguard demo: " << e.what() << "\n" << kUsage;
@@ -367,7 +426,8 @@ int demoMain(int argc, char** argv) {
     std::vector<LatencySecond> latency;
     std::vector<std::string> joints;
     RunParameters params;
-    int rc = o.inproc ? runInproc(o, scene_path, summary, rows, joints, params) : runServices(o, scene_path, dir, summary, rows, latency, joints, params);
+    int rc = o.inproc ? runInproc(o, scene_path, summary, rows, joints, params)
+                      : runServices(o, scene_path, dir, summary, rows, latency, joints, params);
     summary.watched = params.watched;
     writeRunCsv(dir + "/run.csv", rows, joints);
     summary.files = {"run.csv"};
@@ -378,30 +438,59 @@ int demoMain(int argc, char** argv) {
     int right_col = 13;
     for (std::size_t k = 0; k < joints.size(); ++k)
       if (joints[k] == "right_arm_joint_1") right_col = 13 + static_cast<int>(k);
-    if (runGnuplot(dir + "/plots.gp", plotScript(dir, summary, params, !latency.empty(), right_col))) {
-      for (const char* f : {"distance.png", "activations.png", "torques.png"}) summary.files.push_back(f);
+    if (runGnuplot(dir + "/plots.gp",
+                   plotScript(dir, summary, params, !latency.empty(), right_col))) {
+      for (const char* f : {"distance.png", "activations.png", "torques.png"})
+        summary.files.push_back(f);
       if (!latency.empty()) summary.files.push_back("latency.png");
     }
     if (summary.collisions > 0) rc = 1;  // the watched links touched: the demo failed its purpose
     std::ofstream js(dir + "/summary.json");
     auto writeSummary = [&](std::ostream& out) {
       JsonWriter w(out);
-      w.beginObject().key("mode").value(summary.mode).key("ok").value(rc == 0).key("duration_s").value(summary.duration);
+      w.beginObject()
+          .key("mode")
+          .value(summary.mode)
+          .key("ok")
+          .value(rc == 0)
+          .key("duration_s")
+          .value(summary.duration);
       w.key("period_s").value(summary.period).key("cycles").value(summary.cycles);
       w.key("watched").value(summary.watched).key("closest_pair").value(summary.closest_pair);
       // null: no pair was ever in the reporting range.
-      w.key("min_watched_distance_m").value(summary.min_link_distance).key("min_pair_distance_m").value(summary.min_distance);
-      w.key("touched_cycles").value(summary.collisions).key("max_activation").value(summary.max_activation);
-      w.key("max_torque_step_nm").value(summary.max_tau_step).key("cycles_without_command").value(summary.cycles_without_command);
+      w.key("min_watched_distance_m")
+          .value(summary.min_link_distance)
+          .key("min_pair_distance_m")
+          .value(summary.min_distance);
+      w.key("touched_cycles")
+          .value(summary.collisions)
+          .key("max_activation")
+          .value(summary.max_activation);
+      w.key("max_torque_step_nm")
+          .value(summary.max_tau_step)
+          .key("cycles_without_command")
+          .value(summary.cycles_without_command);
       w.key("cycles_without_contacts").value(summary.contacts_none);
-      w.key("cycles_with_aged_contacts").value(summary.contacts_aged).key("watchdog_trips").value(summary.watchdog_trips);
+      w.key("cycles_with_aged_contacts")
+          .value(summary.contacts_aged)
+          .key("watchdog_trips")
+          .value(summary.watchdog_trips);
       w.key("bridge_safe_cycles").value(summary.safe_cycles);
       w.key("process_failure").value(summary.process_failure);
       if (summary.mode == "services") {
-        w.key("e2e_latency_us").beginObject().key("p50_median_of_seconds").value(summary.e2e_overall.p50_us);
-        w.key("p99_worst_second").value(summary.e2e_overall.p99_us).key("max").value(summary.e2e_overall.max_us);
+        w.key("e2e_latency_us")
+            .beginObject()
+            .key("p50_median_of_seconds")
+            .value(summary.e2e_overall.p50_us);
+        w.key("p99_worst_second")
+            .value(summary.e2e_overall.p99_us)
+            .key("max")
+            .value(summary.e2e_overall.max_us);
         w.key("samples").value(summary.e2e_overall.count).endObject();
-        w.key("deadline_missed").value(summary.e2e_overall.deadline_missed).key("bridge_overruns").value(summary.e2e_overall.overruns);
+        w.key("deadline_missed")
+            .value(summary.e2e_overall.deadline_missed)
+            .key("bridge_overruns")
+            .value(summary.e2e_overall.overruns);
       }
       w.key("output").value(dir).key("files").strings(summary.files).endObject();
       out << "\n";
@@ -410,13 +499,18 @@ int demoMain(int argc, char** argv) {
     if (o.json) {
       writeSummary(std::cout);
     } else {
-      std::printf("demo %s: %ld cycles, min %s distance %.4f m (%s%s), min pair distance %s m, max activation %.2f, max torque step %.3f Nm, "
-                  "watchdog trips %ld, safe-torque cycles %ld, cycles without command %ld%s; results in %s\n",
-                  rc == 0 ? "done" : "FAILED", summary.cycles, summary.watched.c_str(), summary.min_link_distance,
-                  summary.collisions ? "TOUCHED" : "never touched", summary.closest_pair.empty() ? "" : (", closest " + summary.closest_pair).c_str(),
-                  std::isnan(summary.min_distance) ? "none in range" : num(summary.min_distance).c_str(), summary.max_activation, summary.max_tau_step,
-                  summary.watchdog_trips, summary.safe_cycles, summary.cycles_without_command,
-                  summary.process_failure.empty() ? "" : ", a process FAILED", dir.c_str());
+      std::printf(
+          "demo %s: %ld cycles, min %s distance %.4f m (%s%s), min pair distance %s m, max "
+          "activation %.2f, max torque step %.3f Nm, "
+          "watchdog trips %ld, safe-torque cycles %ld, cycles without command %ld%s; results in "
+          "%s\n",
+          rc == 0 ? "done" : "FAILED", summary.cycles, summary.watched.c_str(),
+          summary.min_link_distance, summary.collisions ? "TOUCHED" : "never touched",
+          summary.closest_pair.empty() ? "" : (", closest " + summary.closest_pair).c_str(),
+          std::isnan(summary.min_distance) ? "none in range" : num(summary.min_distance).c_str(),
+          summary.max_activation, summary.max_tau_step, summary.watchdog_trips, summary.safe_cycles,
+          summary.cycles_without_command,
+          summary.process_failure.empty() ? "" : ", a process FAILED", dir.c_str());
     }
     return rc;
   } catch (const std::exception& e) {

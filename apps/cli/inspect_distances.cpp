@@ -17,7 +17,8 @@ namespace tauguard::collision {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: tauguard inspect distances --robot <path> [--q a,b,c | --q -] [--json] [--max-pairs N]\n"
+    "usage: tauguard inspect distances --robot <path> [--q a,b,c | --q -] [--json] [--max-pairs "
+    "N]\n"
     "\n"
     "Reports the collision model (volumes, checked pairs) and, for each configuration, the\n"
     "contact-point pairs within the reporting distance max(d0, z2) + margin, most critical first.\n"
@@ -58,7 +59,13 @@ std::string str(const std::string& s) {
 std::string vec(const Eigen::Vector3d& v) {
   std::string s;
   s.reserve(48);
-  s.append(1, '[').append(num(v.x())).append(", ").append(num(v.y())).append(", ").append(num(v.z())).append(1, ']');
+  s.append(1, '[')
+      .append(num(v.x()))
+      .append(", ")
+      .append(num(v.y()))
+      .append(", ")
+      .append(num(v.z()))
+      .append(1, ']');
   return s;
 }
 
@@ -81,7 +88,8 @@ bool parseQ(const std::string& text, int nv, model::VectorX& q, std::string& err
     }
   }
   if (static_cast<int>(vals.size()) != nv) {
-    err = "--q: expected " + std::to_string(nv) + " values (the model's movable joints), got " + std::to_string(vals.size());
+    err = "--q: expected " + std::to_string(nv) + " values (the model's movable joints), got " +
+          std::to_string(vals.size());
     return false;
   }
   q = Eigen::Map<model::VectorX>(vals.data(), nv);
@@ -110,7 +118,8 @@ int inspectDistancesMain(int argc, char** argv) {
       } else if (args.is("--max-pairs")) {
         max_pairs = static_cast<int>(args.whole());
         if (max_pairs < 1 || max_pairs > kMaxReportedPairs)
-          throw UsageError("--max-pairs must be an integer in [1, " + std::to_string(kMaxReportedPairs) + "]");
+          throw UsageError("--max-pairs must be an integer in [1, " +
+                           std::to_string(kMaxReportedPairs) + "]");
       } else {
         args.unknown();
       }
@@ -157,7 +166,8 @@ int inspectDistancesMain(int argc, char** argv) {
     try {
       const std::vector<double> v = parseNumberList(qtext, "--q");
       if (static_cast<int>(v.size()) != model.nv)
-        throw UsageError("--q: expected " + std::to_string(model.nv) + " values (the model's movable joints), got " + std::to_string(v.size()));
+        throw UsageError("--q: expected " + std::to_string(model.nv) +
+                         " values (the model's movable joints), got " + std::to_string(v.size()));
       qs.push_back(Eigen::Map<const model::VectorX>(v.data(), model.nv));
     } catch (const UsageError& e) {
       std::cerr << "tauguard inspect distances: " << e.what() << "\n" << kUsage;
@@ -172,21 +182,25 @@ int inspectDistancesMain(int argc, char** argv) {
         << ",\n  \"collision_model\": " << str(setup.collision_path) << ",\n  \"volumes\": [";
     for (std::size_t i = 0; i < cm.volumes.size(); ++i) {
       const Volume& v = cm.volumes[i];
-      out << (i ? "," : "") << "\n    {\"name\": " << str(v.name) << ", \"link\": "
-          << str(model.links[static_cast<std::size_t>(v.link)].name) << ", \"type\": " << str(volumeTypeName(v.type))
-          << "}";
+      out << (i ? "," : "") << "\n    {\"name\": " << str(v.name)
+          << ", \"link\": " << str(model.links[static_cast<std::size_t>(v.link)].name)
+          << ", \"type\": " << str(volumeTypeName(v.type)) << "}";
     }
-    out << "\n  ],\n  \"checked_pairs\": " << cm.pairs.size() << ",\n  \"candidate_pairs\": " << cm.candidate_pairs
-        << ",\n  \"excluded_adjacent\": " << cm.excluded_adjacent << ",\n  \"excluded_disabled\": "
-        << cm.excluded_disabled << ",\n  \"max_pairs\": " << cm.options.max_pairs << ",\n  \"reporting_distance\": "
-        << num(cm.options.reportingDistance()) << ",\n  \"configurations\": [";
+    out << "\n  ],\n  \"checked_pairs\": " << cm.pairs.size()
+        << ",\n  \"candidate_pairs\": " << cm.candidate_pairs
+        << ",\n  \"excluded_adjacent\": " << cm.excluded_adjacent
+        << ",\n  \"excluded_disabled\": " << cm.excluded_disabled
+        << ",\n  \"max_pairs\": " << cm.options.max_pairs
+        << ",\n  \"reporting_distance\": " << num(cm.options.reportingDistance())
+        << ",\n  \"configurations\": [";
   } else {
     out << "robot " << model.name << " (" << setup.urdf_path << ")\n"
         << "collision model: " << cm.source << "\n"
-        << cm.volumes.size() << " volumes, " << cm.pairs.size() << " checked pairs (" << cm.candidate_pairs
-        << " on different links; excluded " << cm.excluded_adjacent << " adjacent, " << cm.excluded_disabled
-        << " disabled)\n"
-        << "reporting distance " << cm.options.reportingDistance() << " m, n_p max " << cm.options.max_pairs << "\n";
+        << cm.volumes.size() << " volumes, " << cm.pairs.size() << " checked pairs ("
+        << cm.candidate_pairs << " on different links; excluded " << cm.excluded_adjacent
+        << " adjacent, " << cm.excluded_disabled << " disabled)\n"
+        << "reporting distance " << cm.options.reportingDistance() << " m, n_p max "
+        << cm.options.max_pairs << "\n";
   }
   for (std::size_t c = 0; c < qs.size(); ++c) {
     const DistanceReport& rep = computeDistances(model, cm, data, qs[c]);
@@ -198,25 +212,30 @@ int inspectDistancesMain(int argc, char** argv) {
       out << "],\n      \"pairs\": [";
       for (int i = 0; i < rep.num_pairs; ++i) {
         const ContactPair& p = rep.pairs[static_cast<std::size_t>(i)];
-        out << (i ? "," : "") << "\n        {\"link_a\": " << str(linkName(p.link_a)) << ", \"link_b\": "
-            << str(linkName(p.link_b)) << ", \"volume_a\": " << str(volName(p.volume_a)) << ", \"volume_b\": "
-            << str(volName(p.volume_b)) << ", \"distance\": " << num(p.distance) << ", \"point_a\": " << vec(p.point_a)
+        out << (i ? "," : "") << "\n        {\"link_a\": " << str(linkName(p.link_a))
+            << ", \"link_b\": " << str(linkName(p.link_b))
+            << ", \"volume_a\": " << str(volName(p.volume_a))
+            << ", \"volume_b\": " << str(volName(p.volume_b))
+            << ", \"distance\": " << num(p.distance) << ", \"point_a\": " << vec(p.point_a)
             << ", \"point_b\": " << vec(p.point_b) << ", \"normal\": " << vec(p.normal) << "}";
       }
       out << (rep.num_pairs ? "\n      " : "") << "],\n      \"in_range\": " << rep.in_range
-          << ",\n      \"overflow\": " << rep.overflow << ",\n      \"cutoff_distance\": " << num(rep.cutoff_distance)
+          << ",\n      \"overflow\": " << rep.overflow
+          << ",\n      \"cutoff_distance\": " << num(rep.cutoff_distance)
           << ",\n      \"exact_checked\": " << rep.exact_checked << "\n    }";
     } else {
       out << "\nq = [";
       for (int k = 0; k < model.nv; ++k) out << (k ? ", " : "") << num(qs[c][k]);
-      out << "]\n" << rep.num_pairs << " pairs reported (" << rep.in_range << " in range, overflow " << rep.overflow
-          << ", " << rep.exact_checked << " exact distances)\n";
+      out << "]\n"
+          << rep.num_pairs << " pairs reported (" << rep.in_range << " in range, overflow "
+          << rep.overflow << ", " << rep.exact_checked << " exact distances)\n";
       char line[512];
       for (int i = 0; i < rep.num_pairs; ++i) {
         const ContactPair& p = rep.pairs[static_cast<std::size_t>(i)];
-        std::snprintf(line, sizeof line, "  %2d  %-22s %-22s d = %+8.4f m  e = [%+.3f %+.3f %+.3f]\n", i,
-                      volName(p.volume_a).c_str(), volName(p.volume_b).c_str(), p.distance, p.normal.x(),
-                      p.normal.y(), p.normal.z());
+        std::snprintf(line, sizeof line,
+                      "  %2d  %-22s %-22s d = %+8.4f m  e = [%+.3f %+.3f %+.3f]\n", i,
+                      volName(p.volume_a).c_str(), volName(p.volume_b).c_str(), p.distance,
+                      p.normal.x(), p.normal.y(), p.normal.z());
         out << line;
       }
     }
@@ -227,10 +246,11 @@ int inspectDistancesMain(int argc, char** argv) {
     out << "\n  ],\n  \"pairs\": [";
     for (int i = 0; i < rep.num_pairs; ++i) {
       const ContactPair& p = rep.pairs[static_cast<std::size_t>(i)];
-      out << (i ? "," : "") << "\n    {\"link_a\": " << str(model.links[static_cast<std::size_t>(p.link_a)].name)
+      out << (i ? "," : "")
+          << "\n    {\"link_a\": " << str(model.links[static_cast<std::size_t>(p.link_a)].name)
           << ", \"link_b\": " << str(model.links[static_cast<std::size_t>(p.link_b)].name)
-          << ", \"volume_a\": " << str(cm.volumes[static_cast<std::size_t>(p.volume_a)].name) << ", \"volume_b\": "
-          << str(cm.volumes[static_cast<std::size_t>(p.volume_b)].name)
+          << ", \"volume_a\": " << str(cm.volumes[static_cast<std::size_t>(p.volume_a)].name)
+          << ", \"volume_b\": " << str(cm.volumes[static_cast<std::size_t>(p.volume_b)].name)
           << ", \"distance\": " << num(p.distance) << ", \"point_a\": " << vec(p.point_a)
           << ", \"point_b\": " << vec(p.point_b) << ", \"normal\": " << vec(p.normal) << "}";
     }

@@ -15,13 +15,17 @@ namespace tauguard::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: tauguard inspect model <urdf> [--q a,b,... | --q -] [--dq a,b,...] [--frame LINK] [--json]\n";
+    "usage: tauguard inspect model <urdf> [--q a,b,... | --q -] [--dq a,b,...] [--frame LINK] "
+    "[--json]\n";
 constexpr const char* kHelp =
     "Loads a URDF into tauguard's rigid-body model and prints its joints, limits and total mass.\n"
-    "With a configuration, also the mass matrix M(q), gravity torques g(q), Coriolis torques c(q, dq)\n"
-    "and, with --frame, the world pose and 6 x n Jacobian ([linear; angular], world axes) of a link.\n\n"
+    "With a configuration, also the mass matrix M(q), gravity torques g(q), Coriolis torques c(q, "
+    "dq)\n"
+    "and, with --frame, the world pose and 6 x n Jacobian ([linear; angular], world axes) of a "
+    "link.\n\n"
     "  --q a,b,...   joint positions, one per movable joint in the model's order [rad, m]\n"
-    "  --q -         read configurations from standard input, one per line: q then dq (2n numbers,\n"
+    "  --q -         read configurations from standard input, one per line: q then dq (2n "
+    "numbers,\n"
     "                separated by spaces or commas; n numbers mean dq = 0)\n"
     "  --dq a,b,...  joint velocities for --q (default 0)\n"
     "  --frame LINK  a link name; its pose and Jacobian at each configuration\n"
@@ -39,7 +43,8 @@ struct State {
 
 Eigen::VectorXd toVector(const std::vector<double>& v, int n, const std::string& what) {
   if (static_cast<int>(v.size()) != n)
-    throw UsageError(what + ": expected " + std::to_string(n) + " values (the model's movable joints), got " + std::to_string(v.size()));
+    throw UsageError(what + ": expected " + std::to_string(n) +
+                     " values (the model's movable joints), got " + std::to_string(v.size()));
   return Eigen::Map<const Eigen::VectorXd>(v.data(), n);
 }
 
@@ -63,14 +68,19 @@ std::vector<State> readStates(const Options& o, int n) {
         } catch (const std::exception&) {
           used = 0;
         }
-        if (used == 0 || used != tok.size()) throw UsageError("standard input line " + std::to_string(lineno) + ": '" + tok + "' is not a number");
-        if (!std::isfinite(x)) throw UsageError("standard input line " + std::to_string(lineno) + ": '" + tok + "' is not a finite number");
+        if (used == 0 || used != tok.size())
+          throw UsageError("standard input line " + std::to_string(lineno) + ": '" + tok +
+                           "' is not a number");
+        if (!std::isfinite(x))
+          throw UsageError("standard input line " + std::to_string(lineno) + ": '" + tok +
+                           "' is not a finite number");
         v.push_back(x);
       }
       if (v.empty()) continue;
       if (static_cast<int>(v.size()) != n && static_cast<int>(v.size()) != 2 * n)
-        throw UsageError("standard input line " + std::to_string(lineno) + ": expected " + std::to_string(n) + " (q) or " +
-                         std::to_string(2 * n) + " (q then dq) numbers, got " + std::to_string(v.size()));
+        throw UsageError("standard input line " + std::to_string(lineno) + ": expected " +
+                         std::to_string(n) + " (q) or " + std::to_string(2 * n) +
+                         " (q then dq) numbers, got " + std::to_string(v.size()));
       State s{Eigen::Map<Eigen::VectorXd>(v.data(), n), Eigen::VectorXd::Zero(n)};
       if (static_cast<int>(v.size()) == 2 * n) s.dq = Eigen::Map<Eigen::VectorXd>(v.data() + n, n);
       states.push_back(s);
@@ -92,13 +102,17 @@ const char* typeName(const model::JointInfo& j) {
 
 void printHuman(const model::Model& m, const std::vector<State>& states, int frame) {
   std::printf("robot %s (%s)\n", m.name.c_str(), m.source.c_str());
-  std::printf("DOF %d, links %zu, total mass %.4f kg (%.4f kg on the fixed base)\n", m.nv, m.links.size(), m.totalMass(), m.baseMass);
-  std::printf("%-4s %-28s %-10s %12s %12s %10s %10s %s\n", "#", "joint", "type", "lower", "upper", "velocity", "effort", "parent");
+  std::printf("DOF %d, links %zu, total mass %.4f kg (%.4f kg on the fixed base)\n", m.nv,
+              m.links.size(), m.totalMass(), m.baseMass);
+  std::printf("%-4s %-28s %-10s %12s %12s %10s %10s %s\n", "#", "joint", "type", "lower", "upper",
+              "velocity", "effort", "parent");
   for (int k = 0; k < m.nv; ++k) {
     const auto& j = m.joints[k];
-    std::printf("%-4d %-28s %-10s %12.4f %12.4f %10.3f %10.3f %s%s\n", k, j.name.c_str(), typeName(j), j.lower, j.upper, j.velocity_limit,
-                j.effort_limit, m.parent[k] < 0 ? "(base)" : m.joints[m.parent[k]].name.c_str(),
-                j.mimic.empty() ? "" : ("  mimics " + j.mimic + " (modelled as independent)").c_str());
+    std::printf(
+        "%-4d %-28s %-10s %12.4f %12.4f %10.3f %10.3f %s%s\n", k, j.name.c_str(), typeName(j),
+        j.lower, j.upper, j.velocity_limit, j.effort_limit,
+        m.parent[k] < 0 ? "(base)" : m.joints[m.parent[k]].name.c_str(),
+        j.mimic.empty() ? "" : ("  mimics " + j.mimic + " (modelled as independent)").c_str());
   }
   for (const auto& w : m.warnings) std::printf("warning: %s\n", w.c_str());
   model::Data data(m);
@@ -114,8 +128,10 @@ void printHuman(const model::Model& m, const std::vector<State>& states, int fra
       const model::SE3 X = model::linkPlacement(m, data, frame);
       model::Matrix6X J(6, m.nv);
       model::linkJacobian(m, data, frame, J);
-      std::cout << "frame " << m.links[frame].name << " position [m]: " << X.p.transpose() << "\nrotation:\n"
-                << X.R.format(fmt) << "\nJacobian [linear; angular], world axes:\n" << J.format(fmt) << "\n";
+      std::cout << "frame " << m.links[frame].name << " position [m]: " << X.p.transpose()
+                << "\nrotation:\n"
+                << X.R.format(fmt) << "\nJacobian [linear; angular], world axes:\n"
+                << J.format(fmt) << "\n";
     }
   }
 }
@@ -143,12 +159,23 @@ void printJson(const model::Model& m, const std::vector<State>& states, int fram
     model::computeAll(m, data, s.q, s.dq);
     w.beginObject();
     w.key("q").vector(s.q).key("dq").vector(s.dq);
-    w.key("mass_matrix").matrix(data.M).key("gravity").vector(data.g).key("coriolis").vector(data.c);
+    w.key("mass_matrix")
+        .matrix(data.M)
+        .key("gravity")
+        .vector(data.g)
+        .key("coriolis")
+        .vector(data.c);
     if (frame >= 0) {
       const model::SE3 X = model::linkPlacement(m, data, frame);
       model::linkJacobian(m, data, frame, J);
       w.key("frame").beginObject().key("name").value(m.links[frame].name);
-      w.key("position").vector(X.p).key("rotation").matrix(X.R).key("jacobian").matrix(J).endObject();
+      w.key("position")
+          .vector(X.p)
+          .key("rotation")
+          .matrix(X.R)
+          .key("jacobian")
+          .matrix(J)
+          .endObject();
     }
     w.endObject();
   }
@@ -189,7 +216,8 @@ int inspectModelMain(int argc, char** argv) {
       }
     }
     if (o.urdf.empty()) throw UsageError("missing <urdf>");
-    if (o.q_stdin && !o.dq_text.empty()) throw UsageError("--dq cannot be combined with --q - (give dq on each line)");
+    if (o.q_stdin && !o.dq_text.empty())
+      throw UsageError("--dq cannot be combined with --q - (give dq on each line)");
     const model::Model m = model::loadUrdfFile(o.urdf);
     int frame = -1;
     if (!o.frame.empty()) {
@@ -197,8 +225,10 @@ int inspectModelMain(int argc, char** argv) {
       if (frame < 0) throw UsageError("--frame: " + o.urdf + " has no link '" + o.frame + "'");
     }
     const std::vector<State> states = readStates(o, m.nv);
-    if (o.json) printJson(m, states, frame);
-    else printHuman(m, states, frame);
+    if (o.json)
+      printJson(m, states, frame);
+    else
+      printHuman(m, states, frame);
     return 0;
   } catch (const UsageError& e) {
     std::cerr << "tauguard inspect model: " << e.what() << "\n" << kUsage;

@@ -1,5 +1,6 @@
 #pragma once
 namespace tauguard::cli {
-/// `tauguard inspect model <urdf> [--q ...] [--dq ...] [--frame NAME] [--json]`; argv[0] is "model".
+/// `tauguard inspect model <urdf> [--q ...] [--dq ...] [--frame NAME] [--json]`; argv[0] is
+/// "model".
 int inspectModelMain(int argc, char** argv);
 }  // namespace tauguard::cli

@@ -23,24 +23,31 @@ constexpr const char* kUsage =
     "usage: tauguard <command> [options]   (tauguard <command> --help for each)\n\n"
     "commands:\n"
     "  demo                 the main job: a self-collision-avoidance demo (see --help)\n"
-    "  inspect model        a URDF in tauguard's rigid-body model: joints, limits, M, g, c, Jacobians\n"
-    "  inspect distances    the collision model and the reported contact-point pairs at a configuration\n"
-    "  bench                the benchmarks (model update vs MuJoCo, distance query, controller step)\n"
+    "  inspect model        a URDF in tauguard's rigid-body model: joints, limits, M, g, c, "
+    "Jacobians\n"
+    "  inspect distances    the collision model and the reported contact-point pairs at a "
+    "configuration\n"
+    "  bench                the benchmarks (model update vs MuJoCo, distance query, controller "
+    "step)\n"
     "  bench latency        end-to-end latency of the services vs a raw Fast DDS ping-pong (60 s)\n"
-    "  soak                 the whole system in real time for 10 minutes: memory growth, deadline misses\n"
-    "  run <process>        run one service process (sim_bridge, robot_bridge, collision_server, controller)\n"
+    "  soak                 the whole system in real time for 10 minutes: memory growth, deadline "
+    "misses\n"
+    "  run <process>        run one service process (sim_bridge, robot_bridge, collision_server, "
+    "controller)\n"
     "  monitor              the live latency/activation monitor\n"
     "  experiment <name>    the paper's experiments\n";
 
 /// `tauguard run <process> ...` and `tauguard monitor ...`: replace this process by the
 /// process's own executable, installed beside tauguard.
 int execProcess(const std::string& process, int argc, char** argv) {
-  static const char* kProcesses[] = {"sim_bridge", "robot_bridge", "collision_server", "controller", "monitor", "udp_sim_peer"};
+  static const char* kProcesses[] = {"sim_bridge", "robot_bridge", "collision_server",
+                                     "controller", "monitor",      "udp_sim_peer"};
   bool known = false;
   for (const char* p : kProcesses) known = known || process == p;
   if (!known) {
-    std::cerr << "tauguard run: unknown process '" << process
-              << "' (sim_bridge, robot_bridge, collision_server, controller, monitor, udp_sim_peer)\n";
+    std::cerr
+        << "tauguard run: unknown process '" << process
+        << "' (sim_bridge, robot_bridge, collision_server, controller, monitor, udp_sim_peer)\n";
     return 2;
   }
   const std::string exe = tauguard::node::executableDir() + "/tauguard_" + process;
@@ -56,14 +63,16 @@ int execProcess(const std::string& process, int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+      !std::strcmp(argv[1], "help")) {
     std::cout << kUsage;
     return argc < 2 ? 2 : 0;
   }
   const std::string cmd = argv[1];
   if (cmd == "inspect") {
     if (argc < 3 || !std::strcmp(argv[2], "--help") || !std::strcmp(argv[2], "-h")) {
-      std::cout << "usage: tauguard inspect model <urdf> ... | tauguard inspect distances --robot ... (each with --help)\n";
+      std::cout << "usage: tauguard inspect model <urdf> ... | tauguard inspect distances --robot "
+                   "... (each with --help)\n";
       return argc < 3 ? 2 : 0;
     }
     const std::string what = argv[2];
@@ -74,15 +83,19 @@ int main(int argc, char** argv) {
   }
   if (cmd == "soak") return tauguard::cli::soakMain(argc - 1, argv + 1);
   if (cmd == "bench") {
-    if (argc >= 3 && !std::strcmp(argv[2], "latency")) return tauguard::cli::benchLatencyMain(argc - 2, argv + 2);
+    if (argc >= 3 && !std::strcmp(argv[2], "latency"))
+      return tauguard::cli::benchLatencyMain(argc - 2, argv + 2);
     return tauguard::cli::benchMain(argc - 1, argv + 1);
   }
   if (cmd == "demo") return tauguard::cli::demoMain(argc - 1, argv + 1);
   if (cmd == "experiment") return tauguard::experiments::experimentMain(argc - 1, argv + 1);
   if (cmd == "run") {
     if (argc < 3 || !std::strcmp(argv[2], "--help") || !std::strcmp(argv[2], "-h")) {
-      std::cout << "usage: tauguard run <sim_bridge|robot_bridge|collision_server|controller|monitor|udp_sim_peer> [options]\n"
-                   "Runs one service process in the foreground (tauguard run <process> --help for its options).\n";
+      std::cout << "usage: tauguard run "
+                   "<sim_bridge|robot_bridge|collision_server|controller|monitor|udp_sim_peer> "
+                   "[options]\n"
+                   "Runs one service process in the foreground (tauguard run <process> --help for "
+                   "its options).\n";
       return argc < 3 ? 2 : 0;
     }
     return execProcess(argv[2], argc - 3, argv + 3);

@@ -26,22 +26,32 @@ namespace tauguard::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: tauguard soak [--duration S] [--warmup S] [--domain N] [--csv FILE] [--logs DIR] [--json] [real-time options]\n";
+    "usage: tauguard soak [--duration S] [--warmup S] [--domain N] [--csv FILE] [--logs DIR] "
+    "[--json] [real-time options]\n";
 constexpr const char* kHelp =
-    "A long real-time run of the whole system: sim_bridge (real time, 1 kHz), collision_server, controller\n"
-    "(config/scenes/soak.yaml: Experiment #2's trajectory repeated) and monitor, each its own process.\n"
-    "Every second it reads each process's resident memory (VmRSS of /proc/PID/status) and the processes'\n"
-    "latency_report counters. After the run it reports, per process, the resident memory at the end of the\n"
-    "warm-up, at the end and its growth, and the deadline misses after the warm-up against the bridge's cycles.\n"
-    "Goals (issue 7): every process grows by less than 1 MB after warm-up; deadline misses under 0.1 % of cycles.\n"
-    "Prints a progress line every 10 s (standard error with --json) and keeps the processes' logs.\n"
-    "Exits 0 when the run completed (goals met or not: the figures say), 1 if a process died (named, with\n"
+    "A long real-time run of the whole system: sim_bridge (real time, 1 kHz), collision_server, "
+    "controller\n"
+    "(config/scenes/soak.yaml: Experiment #2's trajectory repeated) and monitor, each its own "
+    "process.\n"
+    "Every second it reads each process's resident memory (VmRSS of /proc/PID/status) and the "
+    "processes'\n"
+    "latency_report counters. After the run it reports, per process, the resident memory at the "
+    "end of the\n"
+    "warm-up, at the end and its growth, and the deadline misses after the warm-up against the "
+    "bridge's cycles.\n"
+    "Goals (issue 7): every process grows by less than 1 MB after warm-up; deadline misses under "
+    "0.1 % of cycles.\n"
+    "Prints a progress line every 10 s (standard error with --json) and keeps the processes' "
+    "logs.\n"
+    "Exits 0 when the run completed (goals met or not: the figures say), 1 if a process died "
+    "(named, with\n"
     "its exit code and the end of its log).\n"
     "  --duration S   run length, default 600 (10 minutes)\n"
     "  --warmup S     memory and counters are compared from this time on, default 60\n"
     "  --domain N     DDS domain, default 88\n"
     "  --csv FILE     one row per second: t_s, then the RSS [kB] of each process\n"
-    "  --logs DIR     the processes' logs (default: a new folder tauguard-soak-PID in the temporary directory)\n"
+    "  --logs DIR     the processes' logs (default: a new folder tauguard-soak-PID in the "
+    "temporary directory)\n"
     "  --json         the figures as one JSON object\n";
 
 /// Resident memory [kB] of \p pid, -1 if it is gone.
@@ -65,7 +75,9 @@ struct ProcessFigures {
   std::uint64_t cycles_warm = 0, cycles_end = 0;
 };
 
-std::uint64_t misses(const msg::LatencyReport& r) { return r.deadline_missed_requested() + r.deadline_missed_offered(); }
+std::uint64_t misses(const msg::LatencyReport& r) {
+  return r.deadline_missed_requested() + r.deadline_missed_offered();
+}
 
 }  // namespace
 
@@ -81,15 +93,24 @@ int soakMain(int argc, char** argv) {
     while (args.next()) {
       const std::string& a = args.arg();
       if (args.isHelp()) {
-        std::cout << kUsage << "\n" << kHelp << "\n" << node::realtimeOptionsHelp() << "  (passed on to the four processes)\n";
+        std::cout << kUsage << "\n"
+                  << kHelp << "\n"
+                  << node::realtimeOptionsHelp() << "  (passed on to the four processes)\n";
         return 0;
-      } else if (a == "--duration") duration = args.number(1);
-      else if (a == "--warmup") warmup = args.number(0);
-      else if (a == "--domain") domain = static_cast<int>(args.whole());
-      else if (a == "--csv") csv_path = args.value();
-      else if (a == "--logs") logs = args.value();
-      else if (a == "--json") json = true;
-      else args.unknown();
+      } else if (a == "--duration")
+        duration = args.number(1);
+      else if (a == "--warmup")
+        warmup = args.number(0);
+      else if (a == "--domain")
+        domain = static_cast<int>(args.whole());
+      else if (a == "--csv")
+        csv_path = args.value();
+      else if (a == "--logs")
+        logs = args.value();
+      else if (a == "--json")
+        json = true;
+      else
+        args.unknown();
     }
     if (warmup >= duration) throw UsageError("--warmup must be shorter than --duration");
   } catch (const std::exception& e) {
@@ -98,7 +119,10 @@ int soakMain(int argc, char** argv) {
   }
   try {
     node::installStopHandlers();
-    const std::string dir = logs.empty() ? (std::filesystem::temp_directory_path() / ("tauguard-soak-" + std::to_string(::getpid()))).string() : logs;
+    const std::string dir = logs.empty() ? (std::filesystem::temp_directory_path() /
+                                            ("tauguard-soak-" + std::to_string(::getpid())))
+                                               .string()
+                                         : logs;
     const collision::RobotSetup setup = collision::loadRobot("justin19");
     const std::string scene_path = configDir() + "/scenes/soak.yaml";
     const controller::Scene scene = controller::loadScene(scene_path, setup.model.nv);
@@ -122,15 +146,23 @@ int soakMain(int argc, char** argv) {
     // The monitor gets no real-time priority (it must not compete with the control loop), but
     // locked memory if the others have it: its readers' history pools are then resident from
     // the start, and RSS growth means a leak, not a high-water mark of a burst.
-    plan.services = {launch::service("collision_server", {"--robot", "justin19"}, true),
-                     launch::service("controller", {"--robot", setup.urdf_path, "--scene", scene_path, "--period", launch::joinNumbers({period})}, true),
-                     launch::silent(launch::service(
-                         "monitor", realtime.lock_memory ? std::vector<std::string>{"--json", "--lock-memory"} : std::vector<std::string>{"--json"}))};
-    plan.driver = launch::service("sim_bridge", {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0), "--wait-subscribers", "3", "--steps",
-                                      std::to_string(std::lround(duration / period))},
-                                  true);
+    plan.services = {
+        launch::service("collision_server", {"--robot", "justin19"}, true),
+        launch::service("controller",
+                        {"--robot", setup.urdf_path, "--scene", scene_path, "--period",
+                         launch::joinNumbers({period})},
+                        true),
+        launch::silent(launch::service(
+            "monitor", realtime.lock_memory ? std::vector<std::string>{"--json", "--lock-memory"}
+                                            : std::vector<std::string>{"--json"}))};
+    plan.driver = launch::service(
+        "sim_bridge",
+        {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0), "--wait-subscribers",
+         "3", "--steps", std::to_string(std::lround(duration / period))},
+        true);
     plan.max_wall_s = duration + 120;
-    const std::vector<std::string> names = {"collision_server", "controller", "monitor", "sim_bridge"};
+    const std::vector<std::string> names = {"collision_server", "controller", "monitor",
+                                            "sim_bridge"};
 
     std::ofstream csv;
     if (!csv_path.empty()) {
@@ -140,11 +172,13 @@ int soakMain(int argc, char** argv) {
       for (const auto& n : names) csv << ',' << n << "_rss_kb";
       csv << '\n';
     }
-    std::fprintf(progress, "soak: %.0f s (warm-up %.0f s) on domain %d, logs in %s\n", duration, warmup, domain, dir.c_str());
+    std::fprintf(progress, "soak: %.0f s (warm-up %.0f s) on domain %d, logs in %s\n", duration,
+                 warmup, domain, dir.c_str());
     std::fflush(progress);
 
     std::map<std::string, ProcessFigures> fig;
-    std::chrono::steady_clock::time_point t0;  // the bridge's start: one tick period before the first tick
+    std::chrono::steady_clock::time_point
+        t0;  // the bridge's start: one tick period before the first tick
     bool warm = false;
     long second = 0;
     // Once a second (the launcher's tick): each process's resident memory and report counters.
@@ -167,16 +201,19 @@ int soakMain(int argc, char** argv) {
         warm = true;
         for (const auto& n : names) {
           fig[n].rss_warm_kb = fig[n].rss_max_kb = fig[n].rss_end_kb;
-          if (last.count(n)) fig[n].misses_warm = misses(last[n]), fig[n].cycles_warm = last[n].cycles();
+          if (last.count(n))
+            fig[n].misses_warm = misses(last[n]), fig[n].cycles_warm = last[n].cycles();
         }
       }
       if (second % 10 == 0) {
         const std::uint64_t cycles = last.count("sim_bridge") ? last["sim_bridge"].cycles() : 0;
         std::uint64_t all_misses = 0;
         for (const auto& [n, r] : last) all_misses += misses(r);
-        std::fprintf(progress, "  t=%4.0f s of %.0f: bridge cycles %lu, deadline misses %lu;", t, duration, static_cast<unsigned long>(cycles),
+        std::fprintf(progress, "  t=%4.0f s of %.0f: bridge cycles %lu, deadline misses %lu;", t,
+                     duration, static_cast<unsigned long>(cycles),
                      static_cast<unsigned long>(all_misses));
-        for (const auto& n : names) std::fprintf(progress, "  %s %ld kB", n.c_str(), fig[n].rss_end_kb);
+        for (const auto& n : names)
+          std::fprintf(progress, "  %s %ld kB", n.c_str(), fig[n].rss_end_kb);
         std::fprintf(progress, "\n");
         std::fflush(progress);
       }
@@ -189,39 +226,73 @@ int soakMain(int argc, char** argv) {
     std::map<std::string, msg::LatencyReport> last = rec.reports();
     if (!warm) throw std::runtime_error("the run ended before the warm-up did");
 
-    const std::uint64_t bridge_cycles = last.count("sim_bridge") ? last["sim_bridge"].cycles() - fig["sim_bridge"].cycles_warm : 0;
+    const std::uint64_t bridge_cycles =
+        last.count("sim_bridge") ? last["sim_bridge"].cycles() - fig["sim_bridge"].cycles_warm : 0;
     bool rss_met = true, misses_met = true;
     std::uint64_t all_misses = 0;
     for (const auto& n : names) {
       ProcessFigures& f = fig[n];
       if (last.count(n)) f.misses_end = misses(last[n]), f.cycles_end = last[n].cycles();
-      rss_met = rss_met && f.rss_end_kb - f.rss_warm_kb < 1024 && f.rss_max_kb - f.rss_warm_kb < 1024;
+      rss_met =
+          rss_met && f.rss_end_kb - f.rss_warm_kb < 1024 && f.rss_max_kb - f.rss_warm_kb < 1024;
       all_misses += f.misses_end - f.misses_warm;
     }
-    for (const auto& n : names) misses_met = misses_met && (fig[n].misses_end - fig[n].misses_warm) < 0.001 * static_cast<double>(bridge_cycles);
+    for (const auto& n : names)
+      misses_met = misses_met && (fig[n].misses_end - fig[n].misses_warm) <
+                                     0.001 * static_cast<double>(bridge_cycles);
     if (json) {
       JsonWriter w(std::cout);
-      w.beginObject().key("duration_s").value(duration).key("warmup_s").value(warmup).key("bridge_cycles_after_warmup").value(bridge_cycles);
+      w.beginObject()
+          .key("duration_s")
+          .value(duration)
+          .key("warmup_s")
+          .value(warmup)
+          .key("bridge_cycles_after_warmup")
+          .value(bridge_cycles);
       w.key("processes").beginObject();
       for (const auto& n : names) {
         const ProcessFigures& f = fig[n];
-        w.key(n).beginObject().key("rss_warm_kb").value(f.rss_warm_kb).key("rss_end_kb").value(f.rss_end_kb).key("rss_max_kb").value(f.rss_max_kb);
-        w.key("rss_growth_kb").value(f.rss_end_kb - f.rss_warm_kb).key("deadline_misses_after_warmup").value(f.misses_end - f.misses_warm).endObject();
+        w.key(n)
+            .beginObject()
+            .key("rss_warm_kb")
+            .value(f.rss_warm_kb)
+            .key("rss_end_kb")
+            .value(f.rss_end_kb)
+            .key("rss_max_kb")
+            .value(f.rss_max_kb);
+        w.key("rss_growth_kb")
+            .value(f.rss_end_kb - f.rss_warm_kb)
+            .key("deadline_misses_after_warmup")
+            .value(f.misses_end - f.misses_warm)
+            .endObject();
       }
-      w.endObject().key("goals").beginObject().key("rss_growth_under_1mb").value(rss_met).key("deadline_misses_under_0_1_percent").value(misses_met);
+      w.endObject()
+          .key("goals")
+          .beginObject()
+          .key("rss_growth_under_1mb")
+          .value(rss_met)
+          .key("deadline_misses_under_0_1_percent")
+          .value(misses_met);
       w.endObject().endObject();
       std::cout << std::endl;
     } else {
-      std::printf("%-18s %12s %12s %12s %12s %16s\n", "process", "RSS warm kB", "RSS end kB", "max kB", "growth kB", "deadline misses");
+      std::printf("%-18s %12s %12s %12s %12s %16s\n", "process", "RSS warm kB", "RSS end kB",
+                  "max kB", "growth kB", "deadline misses");
       for (const auto& n : names) {
         const ProcessFigures& f = fig[n];
-        std::printf("%-18s %12ld %12ld %12ld %12ld %16lu\n", n.c_str(), f.rss_warm_kb, f.rss_end_kb, f.rss_max_kb, f.rss_end_kb - f.rss_warm_kb,
+        std::printf("%-18s %12ld %12ld %12ld %12ld %16lu\n", n.c_str(), f.rss_warm_kb, f.rss_end_kb,
+                    f.rss_max_kb, f.rss_end_kb - f.rss_warm_kb,
                     static_cast<unsigned long>(f.misses_end - f.misses_warm));
       }
-      std::printf("bridge cycles after warm-up %lu; all deadline misses %lu (%.3f %% of cycles)\n", static_cast<unsigned long>(bridge_cycles),
-                  static_cast<unsigned long>(all_misses), bridge_cycles ? 100.0 * static_cast<double>(all_misses) / static_cast<double>(bridge_cycles) : 0.0);
-      std::printf("goals: RSS growth < 1 MB after warm-up: %s; deadline misses < 0.1 %% of cycles in every process: %s\n", rss_met ? "met" : "NOT met",
-                  misses_met ? "met" : "NOT met");
+      std::printf("bridge cycles after warm-up %lu; all deadline misses %lu (%.3f %% of cycles)\n",
+                  static_cast<unsigned long>(bridge_cycles), static_cast<unsigned long>(all_misses),
+                  bridge_cycles
+                      ? 100.0 * static_cast<double>(all_misses) / static_cast<double>(bridge_cycles)
+                      : 0.0);
+      std::printf(
+          "goals: RSS growth < 1 MB after warm-up: %s; deadline misses < 0.1 %% of cycles in every "
+          "process: %s\n",
+          rss_met ? "met" : "NOT met", misses_met ? "met" : "NOT met");
     }
     std::fprintf(progress, "logs kept in %s\n", dir.c_str());
     return 0;

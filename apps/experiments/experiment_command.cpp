@@ -18,32 +18,48 @@ namespace tauguard::experiments {
 
 namespace {
 
-constexpr const char* kUsage = "usage: tauguard experiment <fig8|planar3|exp1|exp2|exp3|all> [--inproc] [--domain N] [--out DIR] [--json] [--no-plots]\n";
+constexpr const char* kUsage =
+    "usage: tauguard experiment <fig8|planar3|exp1|exp2|exp3|all> [--inproc] [--domain N] [--out "
+    "DIR] [--json] [--no-plots]\n";
 constexpr const char* kHelp =
-    "The paper's experiments and figures (Dietrich et al., T-RO 2012), each printing its metrics next to the\n"
-    "paper's, checking the properties the paper claims, and writing CSV, gnuplot scripts and PNG plots.\n"
-    "  fig8      transition shapes N_des(z), dN/dz for N'max = 2, 5, 20 (Fig. 8); pure computation\n"
-    "  planar3   planar 3-link arm, singularity avoidance over a Cartesian impedance, shaped vs classical\n"
+    "The paper's experiments and figures (Dietrich et al., T-RO 2012), each printing its metrics "
+    "next to the\n"
+    "paper's, checking the properties the paper claims, and writing CSV, gnuplot scripts and PNG "
+    "plots.\n"
+    "  fig8      transition shapes N_des(z), dN/dz for N'max = 2, 5, 20 (Fig. 8); pure "
+    "computation\n"
+    "  planar3   planar 3-link arm, singularity avoidance over a Cartesian impedance, shaped vs "
+    "classical\n"
     "            projection (Sec. III-G, Figs. 10-12); pure simulation, no processes\n"
-    "  exp1      Exp. #1 on justin19: left arm thrown onto the right arm, zeta = 0, 0.7, 1.0, 1.3 (Table I, Fig. 6)\n"
-    "  exp2      Exp. #2 on justin19: the right TCP 0.8 m past the left hand and back (Table III #2, Figs. 13, 14)\n"
-    "  exp3      Exp. #3 on justin19: the right TCP into the left hand, three pairs as three levels (Table III #3, Fig. 17)\n"
-    "  all       every experiment above that can run, plus report.md comparing each figure with the paper\n"
-    "  --inproc     run exp1..3 in one process (apps/pipeline). Default: the real processes in lockstep\n"
-    "               (tauguard_sim_bridge --lockstep, tauguard_collision_server, tauguard_controller --lockstep)\n"
-    "               on a private DDS domain, recorded over DDS (exp1: the bridge with --lock-joints and --dq0)\n"
+    "  exp1      Exp. #1 on justin19: left arm thrown onto the right arm, zeta = 0, 0.7, 1.0, 1.3 "
+    "(Table I, Fig. 6)\n"
+    "  exp2      Exp. #2 on justin19: the right TCP 0.8 m past the left hand and back (Table III "
+    "#2, Figs. 13, 14)\n"
+    "  exp3      Exp. #3 on justin19: the right TCP into the left hand, three pairs as three "
+    "levels (Table III #3, Fig. 17)\n"
+    "  all       every experiment above that can run, plus report.md comparing each figure with "
+    "the paper\n"
+    "  --inproc     run exp1..3 in one process (apps/pipeline). Default: the real processes in "
+    "lockstep\n"
+    "               (tauguard_sim_bridge --lockstep, tauguard_collision_server, "
+    "tauguard_controller --lockstep)\n"
+    "               on a private DDS domain, recorded over DDS (exp1: the bridge with "
+    "--lock-joints and --dq0)\n"
     "  --domain N   DDS domain of the multi-process runs (default 150 + pid % 50)\n"
     "  --bin DIR    folder of the tauguard_* programs (default: next to this executable)\n"
-    "  --out DIR    output folder (default out/experiment-<name>-<date>-<time>); `all` writes DIR/<name>/...\n"
-    "  --json       print the metrics as JSON on stdout (one object; `all`: {passed, experiments: [...]})\n"
+    "  --out DIR    output folder (default out/experiment-<name>-<date>-<time>); `all` writes "
+    "DIR/<name>/...\n"
+    "  --json       print the metrics as JSON on stdout (one object; `all`: {passed, experiments: "
+    "[...]})\n"
     "  --no-plots   skip gnuplot\n"
-    "Exit codes: 0 every check passed, 1 a check failed or the run failed, 2 bad usage, 3 mode not available\n"
+    "Exit codes: 0 every check passed, 1 a check failed or the run failed, 2 bad usage, 3 mode not "
+    "available\n"
     "(no experiment lacks a mode at present).\n";
 
 struct Entry {
   std::string name;
-  bool humanoid;     ///< runs the robot: inproc or services
-  bool services;     ///< the multi-process variant exists
+  bool humanoid;  ///< runs the robot: inproc or services
+  bool services;  ///< the multi-process variant exists
   std::function<ExperimentResult(const OutputOptions&, const RunMode&)> run;
 };
 
@@ -51,11 +67,12 @@ std::vector<Entry> entries() {
   auto pure = [](ExperimentResult (*f)(const OutputOptions&)) {
     return [f](const OutputOptions& o, const RunMode&) { return f(o); };
   };
-  return {{"fig8", false, false, pure(runFig8)},
-          {"planar3", false, false, pure(runPlanar3)},
-          {"exp1", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp1(o, m); }},
-          {"exp2", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp2(o, m); }},
-          {"exp3", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp3(o, m); }}};
+  return {
+      {"fig8", false, false, pure(runFig8)},
+      {"planar3", false, false, pure(runPlanar3)},
+      {"exp1", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp1(o, m); }},
+      {"exp2", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp2(o, m); }},
+      {"exp3", true, true, [](const OutputOptions& o, const RunMode& m) { return runExp3(o, m); }}};
 }
 
 std::string defaultOut(const std::string& name) {
@@ -111,7 +128,9 @@ int experimentMain(int argc, char** argv) {
     } else if (name.empty()) {
       name = a;
     } else {
-      std::cerr << "tauguard experiment: one experiment at a time ('" << name << "', '" << a << "')\n" << kUsage;
+      std::cerr << "tauguard experiment: one experiment at a time ('" << name << "', '" << a
+                << "')\n"
+                << kUsage;
       return 2;
     }
   }
@@ -133,13 +152,15 @@ int experimentMain(int argc, char** argv) {
   std::vector<std::string> skipped, notes;
   for (const auto& e : todo) {
     if (e.humanoid && !inproc && !e.services) {
-      const std::string why = e.name + ": the multi-process mode cannot reproduce its set-up; run it with --inproc";
+      const std::string why =
+          e.name + ": the multi-process mode cannot reproduce its set-up; run it with --inproc";
       if (name != "all") {
         std::cerr << "tauguard experiment: " << why << "\n";
         return 3;
       }
       human << "-- " << why << ": `all` runs it in process\n";
-      notes.push_back(e.name + " ran in process: the multi-process mode cannot reproduce its set-up");
+      notes.push_back(e.name +
+                      " ran in process: the multi-process mode cannot reproduce its set-up");
     }
     OutputOptions o;
     o.dir = name == "all" ? out + "/" + e.name : out;

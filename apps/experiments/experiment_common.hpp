@@ -14,7 +14,7 @@ namespace tauguard::experiments {
 
 /// One measured figure and what the paper reports for it.
 struct Metric {
-  std::string name;   ///< stable key (JSON)
+  std::string name;  ///< stable key (JSON)
   double value = 0;
   std::string unit;
   std::string paper;  ///< the paper's value or claim ("" if the paper gives none)
@@ -38,13 +38,13 @@ struct Claim {
   std::string claim;     ///< the paper's statement, with its figure/section
   std::string measured;  ///< the numbers measured here
   ClaimStatus status = ClaimStatus::NotReproduced;
-  std::string why;       ///< for approximated / not reproduced: the reason, measured
+  std::string why;  ///< for approximated / not reproduced: the reason, measured
 };
 
 struct ExperimentResult {
-  std::string name;     ///< fig8, planar3, exp1, exp2, exp3
+  std::string name;  ///< fig8, planar3, exp1, exp2, exp3
   std::string title;
-  std::string mode;     ///< pure | inproc | services
+  std::string mode;  ///< pure | inproc | services
   std::vector<Metric> metrics;
   std::vector<Check> checks;
   std::vector<Claim> claims;
@@ -53,18 +53,21 @@ struct ExperimentResult {
   std::string discussion;          ///< Markdown: measured vs the paper, deviations
 
   bool passed() const;
-  void metric(const std::string& n, double v, const std::string& unit, const std::string& paper = "") {
+  void metric(const std::string& n, double v, const std::string& unit,
+              const std::string& paper = "") {
     metrics.push_back({n, v, unit, paper});
   }
-  void check(const std::string& n, bool ok, const std::string& detail) { checks.push_back({n, ok, detail}); }
+  void check(const std::string& n, bool ok, const std::string& detail) {
+    checks.push_back({n, ok, detail});
+  }
   void check(Check c) { checks.push_back(std::move(c)); }
   void claim(Claim c) { claims.push_back(std::move(c)); }
 };
 
 /// Where and whether to write files.
 struct OutputOptions {
-  std::string dir;       ///< output folder; "" = write nothing (tests)
-  bool plots = true;     ///< run gnuplot (pngcairo) on the CSVs
+  std::string dir;    ///< output folder; "" = write nothing (tests)
+  bool plots = true;  ///< run gnuplot (pngcairo) on the CSVs
 };
 
 /// A column table written as CSV (header line, then rows; %.9g).
@@ -75,11 +78,12 @@ struct Table {
 };
 
 /// Writes \p t to dir/name and records it in \p r. \throws std::runtime_error on I/O failure.
-void writeTable(const OutputOptions& o, const std::string& name, const Table& t, ExperimentResult& r);
+void writeTable(const OutputOptions& o, const std::string& name, const Table& t,
+                ExperimentResult& r);
 /// Writes dir/<stem>.gp, runs gnuplot, records the script and the PNGs (\p pngs, file names)
 /// in \p r. Returns false if gnuplot failed (the reason is on stderr).
-bool plot(const OutputOptions& o, const std::string& stem, const std::string& script, const std::vector<std::string>& pngs,
-          ExperimentResult& r);
+bool plot(const OutputOptions& o, const std::string& stem, const std::string& script,
+          const std::vector<std::string>& pngs, ExperimentResult& r);
 /// gnuplot preamble: CSV separator, pngcairo terminal of the given size, grid.
 std::string gnuplotHeader(int width = 1000, int height = 700);
 

@@ -11,10 +11,10 @@
 namespace tauguard::experiments {
 
 struct Fig8Shape {
-  double N_prime_max = 0;        ///< requested maximum slope [1/unit of z]
-  double z1 = 0, z2 = 0;         ///< from shapingFromMaxSlope
-  double interval = 0;           ///< z2 - z1
-  double max_slope = 0;          ///< max over a fine grid of the finite-difference slope of N_des
+  double N_prime_max = 0;  ///< requested maximum slope [1/unit of z]
+  double z1 = 0, z2 = 0;   ///< from shapingFromMaxSlope
+  double interval = 0;     ///< z2 - z1
+  double max_slope = 0;    ///< max over a fine grid of the finite-difference slope of N_des
   double z_at_max_slope = 0;
   double slope_at_z1 = 0, slope_at_z2 = 0;  ///< one-sided finite differences from inside [z1, z2]
   double slope_below_z1 = 0, slope_above_z2 = 0;  ///< one-sided from outside
@@ -28,7 +28,8 @@ struct Fig8Data {
 };
 
 /// Measures the three shapes (pure, fast). \p grid: samples per unit of z for the max search.
-Fig8Data computeFig8(double z1 = 0.2, const std::vector<double>& N_prime = {2.0, 5.0, 20.0}, int grid = 200000);
+Fig8Data computeFig8(double z1 = 0.2, const std::vector<double>& N_prime = {2.0, 5.0, 20.0},
+                     int grid = 200000);
 
 /// The command: metrics, checks, CSV (fig8.csv) and fig8.png.
 ExperimentResult runFig8(const OutputOptions& out);

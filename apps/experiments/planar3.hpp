@@ -27,44 +27,50 @@
 namespace tauguard::experiments {
 
 struct Planar3Params {
-  std::string urdf;               ///< "" -> config/experiments/planar3.urdf
-  double period = 0.001;          ///< [s]
-  double duration = 8.0;          ///< [s]
-  double friction = 0.3;          ///< viscous joint friction b [Nms/rad] (the only damping of the self-motion)
-  double K = 100.0;               ///< impedance stiffness [N/m]
-  double D = 1.0;                  ///< impedance damping [Ns/m]: ~5 % of critical, so the transition is crossed several times
-  double m0 = 0.12;               ///< manipulability threshold = z2 [m^2]
-  double N_prime_max = 30.0;      ///< [1/m^2]: z1 = m0 - 1.5/30 = m0 - 0.05
-  double k_s = 25.0;              ///< gain of V_sing [J/(m^2)^2]
-  double classical_eps = 1e-3;    ///< threshold of (31) on |tau_prim| [Nm]
+  std::string urdf;       ///< "" -> config/experiments/planar3.urdf
+  double period = 0.001;  ///< [s]
+  double duration = 8.0;  ///< [s]
+  double friction =
+      0.3;           ///< viscous joint friction b [Nms/rad] (the only damping of the self-motion)
+  double K = 100.0;  ///< impedance stiffness [N/m]
+  double D = 1.0;    ///< impedance damping [Ns/m]: ~5 % of critical, so the transition is crossed
+                     ///< several times
+  double m0 = 0.12;  ///< manipulability threshold = z2 [m^2]
+  double N_prime_max = 30.0;          ///< [1/m^2]: z1 = m0 - 1.5/30 = m0 - 0.05
+  double k_s = 25.0;                  ///< gain of V_sing [J/(m^2)^2]
+  double classical_eps = 1e-3;        ///< threshold of (31) on |tau_prim| [Nm]
   Eigen::Vector3d q0{0.3, 1.3, 1.2};  ///< initial configuration [rad]
-  double goal_angle = -0.35;      ///< the TCP goal: fully stretched arm at this angle [rad]
-  double goal_reach = 1.0;        ///< fraction of the total reach (1: the singular configuration itself)
+  double goal_angle = -0.35;          ///< the TCP goal: fully stretched arm at this angle [rad]
+  double goal_reach = 1.0;  ///< fraction of the total reach (1: the singular configuration itself)
   double t_start = 0.5, t_move = 1.0;  ///< reference: hold, then a cubic to the goal [s]
 };
 
 /// One simulation run, sampled at every control period.
 struct Planar3Run {
   bool classical = false;
-  std::vector<double> t, z, a, tau_prim_norm, along_sec, along_proj;  ///< along_*: v^T tau (Fig. 11)
+  std::vector<double> t, z, a, tau_prim_norm, along_sec,
+      along_proj;  ///< along_*: v^T tau (Fig. 11)
   std::vector<Eigen::Vector3d> q, tau_sec, tau_proj, tau_prim, tau_cmd;
   std::vector<Eigen::Vector2d> x, x_d;
   // Summary
-  double max_cmd_step = 0;        ///< max_k |tau_cmd[k] - tau_cmd[k-1]|_inf [Nm]
+  double max_cmd_step = 0;  ///< max_k |tau_cmd[k] - tau_cmd[k-1]|_inf [Nm]
   double max_cmd_step_t = 0;
-  double max_proj_rate = 0;       ///< max |d tau_sec,proj / dt|_inf [Nm/s]
-  int switches = 0;               ///< steps where a changed between 0 and 1 (classical) or left 0 / reached 1 (shaped)
-  double min_switch_step = 0;     ///< smallest |tau_cmd step|_inf over the switches
-  /// Per switch: step / largest step within +-10 samples (others); min over switches with |v^T tau_sec| >= 0.1 Nm.
+  double max_proj_rate = 0;  ///< max |d tau_sec,proj / dt|_inf [Nm/s]
+  int switches =
+      0;  ///< steps where a changed between 0 and 1 (classical) or left 0 / reached 1 (shaped)
+  double min_switch_step = 0;  ///< smallest |tau_cmd step|_inf over the switches
+  /// Per switch: step / largest step within +-10 samples (others); min over switches with |v^T
+  /// tau_sec| >= 0.1 Nm.
   double min_jump_ratio = 0;
-  int jump_events = 0;            ///< switches with |v^T tau_sec| >= 0.1 Nm (where a jump must be visible)
+  int jump_events = 0;  ///< switches with |v^T tau_sec| >= 0.1 Nm (where a jump must be visible)
   std::vector<double> switch_times;
-  int entries = 0;                ///< times z entered the transition interval from above (a left 0)
-  int full_steps = 0;             ///< samples with a = 1
-  double max_along_proj_full = 0; ///< max |v^T tau_sec,proj| over a = 1 [Nm]
-  double max_along_sec_full = 0;  ///< max |v^T tau_sec| over a = 1 (for scale) [Nm]
-  double max_slope_ratio = 0;     ///< max |da| / |dz| over the run (<= N'max)
-  double max_shaping_rate = 0;    ///< max |da/dt| |v^T tau_sec| [Nm/s]: the projector's part of the torque rate (36)
+  int entries = 0;     ///< times z entered the transition interval from above (a left 0)
+  int full_steps = 0;  ///< samples with a = 1
+  double max_along_proj_full = 0;  ///< max |v^T tau_sec,proj| over a = 1 [Nm]
+  double max_along_sec_full = 0;   ///< max |v^T tau_sec| over a = 1 (for scale) [Nm]
+  double max_slope_ratio = 0;      ///< max |da| / |dz| over the run (<= N'max)
+  double max_shaping_rate =
+      0;  ///< max |da/dt| |v^T tau_sec| [Nm/s]: the projector's part of the torque rate (36)
   double shaping_rate_bound = 0;  ///< (39): N'max * max|dz/dt| * max|v^T tau_sec| [Nm/s]
   double min_z = 0, final_z = 0;
 };

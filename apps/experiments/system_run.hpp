@@ -41,43 +41,46 @@ struct RunMode {
 };
 
 struct RunSpec {
-  std::string robot = "justin19";   ///< collision_server::loadRobot form (name or *.collision.yaml)
-  std::string scene;                ///< scene YAML (q0, trajectory)
-  std::string controller;           ///< controller YAML
-  double duration = 1.0;            ///< [s] of scene time
-  std::string bridge_config;        ///< bridge YAML ("" = config/bridge.yaml)
-  std::vector<std::string> locked_joints;  ///< brakes: these joints stay at the scene's q0 at rest (MujocoRobot::lockJoints)
-  std::vector<double> dq0;          ///< initial joint velocity (size nv; empty = at rest), e.g. a throw
+  std::string robot = "justin19";  ///< collision_server::loadRobot form (name or *.collision.yaml)
+  std::string scene;               ///< scene YAML (q0, trajectory)
+  std::string controller;          ///< controller YAML
+  double duration = 1.0;           ///< [s] of scene time
+  std::string bridge_config;       ///< bridge YAML ("" = config/bridge.yaml)
+  std::vector<std::string> locked_joints;  ///< brakes: these joints stay at the scene's q0 at rest
+                                           ///< (MujocoRobot::lockJoints)
+  std::vector<double> dq0;  ///< initial joint velocity (size nv; empty = at rest), e.g. a throw
 };
 
 /// What one cycle shows.
 struct Cycle {
   std::uint64_t seq = 0;
-  double t = 0;                                   ///< state time [s]
+  double t = 0;  ///< state time [s]
   const Eigen::VectorXd* q = nullptr;
   const Eigen::VectorXd* qd = nullptr;
   const controller::ControllerCore* controller = nullptr;  ///< law() and target() of this state
   const collision::DistanceReport* report = nullptr;
-  int mujoco_contacts = -1;                       ///< inproc: MuJoCo contacts this cycle; services: unknown (-1)
+  int mujoco_contacts = -1;  ///< inproc: MuJoCo contacts this cycle; services: unknown (-1)
 };
 
 struct RunInfo {
-  std::string mode;                ///< inproc | services
-  long steps = 0;                  ///< cycles the system ran
-  long cycles_seen = 0;            ///< cycles passed to the callback
-  long states_missing = 0;         ///< services: states the recorder did not receive (best effort)
-  long commands_compared = 0;      ///< services: recorded commands compared with the replay
+  std::string mode;            ///< inproc | services
+  long steps = 0;              ///< cycles the system ran
+  long cycles_seen = 0;        ///< cycles passed to the callback
+  long states_missing = 0;     ///< services: states the recorder did not receive (best effort)
+  long commands_compared = 0;  ///< services: recorded commands compared with the replay
   double max_command_difference = 0;  ///< services: max |tau_process - tau_replay| [Nm]
-  long commands_not_fresh = 0;     ///< services: commands not computed with the pairs of their state
-  long bridge_overruns = -1;       ///< services: states the bridge gave up on (-1 unknown)
-  long reports_short = 0;          ///< cycles whose report did not reach max(d0, z2) of the law (pairs in the gap unseen)
+  long commands_not_fresh = 0;  ///< services: commands not computed with the pairs of their state
+  long bridge_overruns = -1;    ///< services: states the bridge gave up on (-1 unknown)
+  long reports_short =
+      0;  ///< cycles whose report did not reach max(d0, z2) of the law (pairs in the gap unseen)
   int domain = -1;
   double wall_s = 0;
 };
 
 /// Runs \p spec in \p mode and calls \p fn once per cycle, in order.
 /// \throws std::runtime_error if a process fails or the run does not finish in time.
-RunInfo runSystem(const RunSpec& spec, const RunMode& mode, const std::function<void(const Cycle&)>& fn);
+RunInfo runSystem(const RunSpec& spec, const RunMode& mode,
+                  const std::function<void(const Cycle&)>& fn);
 
 /// Checks of a services run (every recorded command = the replay, fresh pairs, few losses),
 /// as ExperimentResult checks; nothing for inproc.

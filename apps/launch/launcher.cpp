@@ -27,29 +27,41 @@ std::string ProcessExit::describe() const {
 Launcher::Launcher(SystemOptions options) : options_(std::move(options)) {
   bin_dir_ = options_.bin_dir.empty() ? node::executableDir() : options_.bin_dir;
   if (options_.log_dir.empty()) {
-    log_dir_ = (fs::temp_directory_path() / ("tauguard-" + std::to_string(::getpid()) + "-" + std::to_string(options_.domain))).string();
+    log_dir_ = (fs::temp_directory_path() /
+                ("tauguard-" + std::to_string(::getpid()) + "-" + std::to_string(options_.domain)))
+                   .string();
   } else {
     log_dir_ = options_.log_dir;
   }
   fs::create_directories(log_dir_);
 }
 
-Launcher::~Launcher() { stopAll(); }
+Launcher::~Launcher() {
+  stopAll();
+}
 
 std::size_t Launcher::start(const ProcessSpec& spec) {
   const std::string program = spec.program.empty() ? spec.name : spec.program;
-  const std::string exe = !program.empty() && program[0] == '/' ? program : bin_dir_ + "/tauguard_" + program;
-  if (!fs::exists(exe)) throw std::runtime_error(exe + " not found (build it, or give the folder of the tauguard_* programs)");
+  const std::string exe =
+      !program.empty() && program[0] == '/' ? program : bin_dir_ + "/tauguard_" + program;
+  if (!fs::exists(exe))
+    throw std::runtime_error(
+        exe + " not found (build it, or give the folder of the tauguard_* programs)");
   std::vector<std::string> argv = spec.args;
   argv.insert(argv.begin(), exe);
   if (spec.dds) {
     argv.insert(argv.end(), {"--domain", std::to_string(options_.domain)});
-    if (!options_.security_dir.empty()) argv.insert(argv.end(), {"--security", options_.security_dir});
+    if (!options_.security_dir.empty())
+      argv.insert(argv.end(), {"--security", options_.security_dir});
   }
-  if (spec.realtime) argv.insert(argv.end(), options_.realtime_args.begin(), options_.realtime_args.end());
-  if (const auto p = options_.prefixes.find(spec.name); p != options_.prefixes.end()) argv.insert(argv.begin(), p->second.begin(), p->second.end());
+  if (spec.realtime)
+    argv.insert(argv.end(), options_.realtime_args.begin(), options_.realtime_args.end());
+  if (const auto p = options_.prefixes.find(spec.name); p != options_.prefixes.end())
+    argv.insert(argv.begin(), p->second.begin(), p->second.end());
   specs_.push_back(spec);
-  const std::string log = (fs::path(log_dir_) / ((spec.log_name.empty() ? spec.name : spec.log_name) + ".log")).string();
+  const std::string log =
+      (fs::path(log_dir_) / ((spec.log_name.empty() ? spec.name : spec.log_name) + ".log"))
+          .string();
   children_.push_back(node::spawnProcess(spec.name, argv, log));
   stopped_.push_back(false);
   return children_.size() - 1;
@@ -60,7 +72,9 @@ std::string Launcher::logPath(std::size_t i) const {
   return (fs::path(log_dir_) / ((s.log_name.empty() ? s.name : s.log_name) + ".log")).string();
 }
 
-std::string Launcher::path(const std::string& file) const { return (fs::path(log_dir_) / file).string(); }
+std::string Launcher::path(const std::string& file) const {
+  return (fs::path(log_dir_) / file).string();
+}
 
 std::string Launcher::logTail(std::size_t i, int lines) const {
   std::ifstream in(logPath(i));
@@ -75,7 +89,9 @@ std::string Launcher::logTail(std::size_t i, int lines) const {
   return s;
 }
 
-ProcessExit Launcher::exitOf(std::size_t i) const { return {children_.at(i).name, children_.at(i).exit_code, logPath(i), logTail(i)}; }
+ProcessExit Launcher::exitOf(std::size_t i) const {
+  return {children_.at(i).name, children_.at(i).exit_code, logPath(i), logTail(i)};
+}
 
 int Launcher::stop(std::size_t i, int signal) {
   stopped_.at(i) = true;
@@ -103,18 +119,31 @@ std::optional<ProcessExit> Launcher::died(std::optional<std::size_t> except) {
 }
 
 bool RunOutcome::ok() const {
-  return ((end == End::DriverFinished && driver_code == 0) || end == End::DurationReached) && failed_stop.empty();
+  return ((end == End::DriverFinished && driver_code == 0) || end == End::DurationReached) &&
+         failed_stop.empty();
 }
 
 std::string RunOutcome::describe() const {
   std::string s;
   switch (end) {
-    case End::DriverFinished: s = "the bridge ran its steps (code " + std::to_string(driver_code) + ")"; break;
-    case End::DurationReached: s = "the run reached its duration"; break;
-    case End::StopRequested: s = "stopped on request"; break;
-    case End::TimedOut: s = "the run did not end in time"; break;
-    case End::ProcessDied: s = "a process died during the run: " + (died ? died->describe() : std::string("?")); break;
-    case End::DiscoveryFailed: s = "the services were not discovered in time (DDS discovery failed)"; break;
+    case End::DriverFinished:
+      s = "the bridge ran its steps (code " + std::to_string(driver_code) + ")";
+      break;
+    case End::DurationReached:
+      s = "the run reached its duration";
+      break;
+    case End::StopRequested:
+      s = "stopped on request";
+      break;
+    case End::TimedOut:
+      s = "the run did not end in time";
+      break;
+    case End::ProcessDied:
+      s = "a process died during the run: " + (died ? died->describe() : std::string("?"));
+      break;
+    case End::DiscoveryFailed:
+      s = "the services were not discovered in time (DDS discovery failed)";
+      break;
   }
   for (const auto& f : failed_stop)
     if (!(end == End::ProcessDied && died && f.name == died->name)) {
@@ -129,9 +158,11 @@ namespace {
 /// Waits for \p until on the recorder's condition variable while watching the processes: returns
 /// false (and sets out.died) if one other than \p except ended, or when \p deadline passes.
 template <typename Until>
-bool waitWatching(Launcher& l, Until until, Clock::time_point deadline, std::optional<std::size_t> except, RunOutcome& out) {
+bool waitWatching(Launcher& l, Until until, Clock::time_point deadline,
+                  std::optional<std::size_t> except, RunOutcome& out) {
   while (Clock::now() < deadline) {
-    const auto slice = std::min<Clock::duration>(deadline - Clock::now(), std::chrono::milliseconds(100));
+    const auto slice =
+        std::min<Clock::duration>(deadline - Clock::now(), std::chrono::milliseconds(100));
     if (until(std::chrono::duration_cast<std::chrono::milliseconds>(slice))) return true;
     if (auto d = l.died(except)) {
       out.end = RunOutcome::End::ProcessDied;
@@ -148,11 +179,13 @@ bool waitWatching(Launcher& l, Until until, Clock::time_point deadline, std::opt
 
 }  // namespace
 
-RunOutcome runSystem(Launcher& l, node::SystemRecorder& rec, const RunPlan& plan, const std::function<void()>& on_tick) {
+RunOutcome runSystem(Launcher& l, node::SystemRecorder& rec, const RunPlan& plan,
+                     const std::function<void()>& on_tick) {
   const auto t0 = Clock::now();
   RunOutcome out;
   auto finish = [&] {
-    out.failed_stop = l.stopAll();  // every process that did not end with code 0, the driver included
+    out.failed_stop =
+        l.stopAll();  // every process that did not end with code 0, the driver included
     out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
     return out;
   };
@@ -164,18 +197,25 @@ RunOutcome runSystem(Launcher& l, node::SystemRecorder& rec, const RunPlan& plan
   // Discovery: the recorder matched the latency_report writer of every reporting service.
   if (reporting > 0) {
     const bool found = waitWatching(
-        l, [&](std::chrono::milliseconds slice) { return rec.waitForReportWriters(reporting, slice); }, t0 + plan.discovery_timeout, std::nullopt, out);
+        l,
+        [&](std::chrono::milliseconds slice) { return rec.waitForReportWriters(reporting, slice); },
+        t0 + plan.discovery_timeout, std::nullopt, out);
     if (!found) {
-      if (!out.died && out.end != RunOutcome::End::StopRequested) out.end = RunOutcome::End::DiscoveryFailed;
+      if (!out.died && out.end != RunOutcome::End::StopRequested)
+        out.end = RunOutcome::End::DiscoveryFailed;
       return finish();
     }
   }
   const std::size_t driver = l.start(plan.driver);
   const auto driver_start = Clock::now();
-  const auto wall_limit = plan.max_wall_s > 0 ? driver_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(plan.max_wall_s))
-                                              : Clock::time_point::max();
-  const auto duration_end = plan.duration_s > 0 ? driver_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(plan.duration_s))
-                                                : Clock::time_point::max();
+  const auto wall_limit = plan.max_wall_s > 0
+                              ? driver_start + std::chrono::duration_cast<Clock::duration>(
+                                                   std::chrono::duration<double>(plan.max_wall_s))
+                              : Clock::time_point::max();
+  const auto duration_end = plan.duration_s > 0
+                                ? driver_start + std::chrono::duration_cast<Clock::duration>(
+                                                     std::chrono::duration<double>(plan.duration_s))
+                                : Clock::time_point::max();
   auto next_tick = driver_start + plan.tick;
   Clock::time_point driver_last_running = driver_start;
   for (;;) {
@@ -209,8 +249,11 @@ RunOutcome runSystem(Launcher& l, node::SystemRecorder& rec, const RunPlan& plan
     }
     // Blocks on the recorder's condition variable until the next tick, the end, or 100 ms (the
     // processes are looked at again then).
-    const auto wake = std::min({next_tick, duration_end, wall_limit, now + std::chrono::milliseconds(100)});
-    rec.waitFor([](const std::vector<node::RecordedSession>&) { return false; }, std::chrono::duration_cast<std::chrono::milliseconds>(wake - now) + std::chrono::milliseconds(1));
+    const auto wake =
+        std::min({next_tick, duration_end, wall_limit, now + std::chrono::milliseconds(100)});
+    rec.waitFor([](const std::vector<node::RecordedSession>&) { return false; },
+                std::chrono::duration_cast<std::chrono::milliseconds>(wake - now) +
+                    std::chrono::milliseconds(1));
   }
   if (out.end == RunOutcome::End::DriverFinished && out.driver_code != 0) {
     out.end = RunOutcome::End::ProcessDied;
@@ -223,12 +266,15 @@ RunOutcome runSystem(Launcher& l, node::SystemRecorder& rec, const RunPlan& plan
       const std::uint64_t last = *plan.last_state;
       rec.waitFor(
           [&](const std::vector<node::RecordedSession>& s) {
-            return !s.empty() && s.back().states.count(last) && (s.back().commands.empty() || s.back().commands.count(last));
+            return !s.empty() && s.back().states.count(last) &&
+                   (s.back().commands.empty() || s.back().commands.count(last));
           },
           std::chrono::duration_cast<std::chrono::milliseconds>(settle - Clock::now()));
     }
     if (plan.driver.reports_latency)
-      rec.waitForReportAfter(plan.driver.name, driver_last_running, std::chrono::duration_cast<std::chrono::milliseconds>(settle - Clock::now()));
+      rec.waitForReportAfter(
+          plan.driver.name, driver_last_running,
+          std::chrono::duration_cast<std::chrono::milliseconds>(settle - Clock::now()));
   }
   return finish();
 }

@@ -27,13 +27,14 @@ namespace tauguard::launch {
 
 /// One process of the system.
 struct ProcessSpec {
-  std::string name;               ///< its name: messages, the log file <log_name or name>.log, prefixes
-  std::string program;            ///< tauguard_<program> in the launcher's bin folder ("" = name), or an absolute path
+  std::string name;     ///< its name: messages, the log file <log_name or name>.log, prefixes
+  std::string program;  ///< tauguard_<program> in the launcher's bin folder ("" = name), or an
+                        ///< absolute path
   std::vector<std::string> args;  ///< its own arguments
-  bool dds = true;                ///< takes the DDS options: --domain N (and --security DIR) are appended
-  bool realtime = false;          ///< takes the system's real-time options (appended)
-  bool reports_latency = true;    ///< publishes latency_report: runSystem() awaits its discovery
-  std::string log_name;           ///< "" = name
+  bool dds = true;        ///< takes the DDS options: --domain N (and --security DIR) are appended
+  bool realtime = false;  ///< takes the system's real-time options (appended)
+  bool reports_latency = true;  ///< publishes latency_report: runSystem() awaits its discovery
+  std::string log_name;         ///< "" = name
 };
 
 /// tauguard_<name> with \p args (a DDS process that reports latency).
@@ -44,18 +45,21 @@ inline ProcessSpec service(std::string name, std::vector<std::string> args, bool
   s.realtime = realtime;
   return s;
 }
-/// \p s as a process that publishes no latency_report (monitor, ping-pong): its discovery is not awaited.
+/// \p s as a process that publishes no latency_report (monitor, ping-pong): its discovery is not
+/// awaited.
 inline ProcessSpec silent(ProcessSpec s) {
   s.reports_latency = false;
   return s;
 }
 
 struct SystemOptions {
-  int domain = 0;                      ///< DDS domain of every process
-  std::string bin_dir;                 ///< folder of the tauguard_* programs; "" = next to this executable
-  std::string log_dir;                 ///< process logs; "" = a fresh folder in the temporary directory
-  std::string security_dir;            ///< DDS Security credentials ("" = none): --security DIR to every DDS process
-  std::vector<std::string> realtime_args;  ///< real-time options for the processes with ProcessSpec::realtime
+  int domain = 0;       ///< DDS domain of every process
+  std::string bin_dir;  ///< folder of the tauguard_* programs; "" = next to this executable
+  std::string log_dir;  ///< process logs; "" = a fresh folder in the temporary directory
+  std::string
+      security_dir;  ///< DDS Security credentials ("" = none): --security DIR to every DDS process
+  std::vector<std::string>
+      realtime_args;  ///< real-time options for the processes with ProcessSpec::realtime
   /// Command words put in front of a process's command line, by process name (first word an
   /// absolute path), e.g. {"/usr/sbin/ip", "netns", "exec", "NS"}.
   std::map<std::string, std::vector<std::string>> prefixes;
@@ -65,9 +69,9 @@ struct SystemOptions {
 /// How a process ended, with what a reader needs to find out why.
 struct ProcessExit {
   std::string name;
-  int code = -1;       ///< exit status, 128 + signal if killed
-  std::string log;     ///< its log file
-  std::string tail;    ///< the last lines of the log
+  int code = -1;     ///< exit status, 128 + signal if killed
+  std::string log;   ///< its log file
+  std::string tail;  ///< the last lines of the log
   /// "NAME exited with code C (log FILE):\n<tail>"
   std::string describe() const;
 };
@@ -84,13 +88,17 @@ class Launcher {
   /// or cannot be started.
   std::size_t start(const ProcessSpec& spec);
   /// From now on, processes named \p name start under \p words (SystemOptions::prefixes).
-  void prefix(const std::string& name, std::vector<std::string> words) { options_.prefixes[name] = std::move(words); }
+  void prefix(const std::string& name, std::vector<std::string> words) {
+    options_.prefixes[name] = std::move(words);
+  }
   std::size_t size() const { return children_.size(); }
   node::ChildProcess& child(std::size_t i) { return children_.at(i); }
   const ProcessSpec& spec(std::size_t i) const { return specs_.at(i); }
   /// Sends \p signal (then SIGKILL after the stop timeout); returns the exit code.
   int stop(std::size_t i, int signal);
-  bool waitExit(std::size_t i, std::chrono::milliseconds timeout) { return node::waitProcess(children_.at(i), timeout); }
+  bool waitExit(std::size_t i, std::chrono::milliseconds timeout) {
+    return node::waitProcess(children_.at(i), timeout);
+  }
   /// Stops every process still running, in reverse start order (SIGINT); returns those whose
   /// exit code was not 0 (including those that had ended before).
   std::vector<ProcessExit> stopAll();
@@ -119,9 +127,11 @@ class Launcher {
 struct RunPlan {
   std::vector<ProcessSpec> services;
   ProcessSpec driver;
-  std::chrono::milliseconds discovery_timeout{60000};  ///< the services' latency_report writers discovered within this
-  double max_wall_s = 0;       ///< > 0: the run gives up after this long (wall clock, from the driver's start)
-  double duration_s = 0;       ///< > 0: the run ends (driver stopped with SIGINT) after this long
+  std::chrono::milliseconds discovery_timeout{
+      60000};  ///< the services' latency_report writers discovered within this
+  double max_wall_s =
+      0;  ///< > 0: the run gives up after this long (wall clock, from the driver's start)
+  double duration_s = 0;  ///< > 0: the run ends (driver stopped with SIGINT) after this long
   std::chrono::milliseconds tick{1000};  ///< on_tick period
   /// The last state the driver publishes (its --steps - 1); once it ended, runSystem waits (up
   /// to settle_timeout) until the recorder has it and its command: the last samples in flight.
@@ -130,13 +140,21 @@ struct RunPlan {
 };
 
 struct RunOutcome {
-  enum class End { DriverFinished, DurationReached, StopRequested, TimedOut, ProcessDied, DiscoveryFailed };
+  enum class End {
+    DriverFinished,
+    DurationReached,
+    StopRequested,
+    TimedOut,
+    ProcessDied,
+    DiscoveryFailed
+  };
   End end = End::DriverFinished;
   int driver_code = -1;
   std::optional<ProcessExit> died;       ///< End::ProcessDied: which, how
   std::vector<ProcessExit> failed_stop;  ///< processes that did not end with code 0 when stopped
   double wall_s = 0;                     ///< from the first start to the end of the stop
-  /// The driver finished (code 0) or the duration was reached, and every process stopped with code 0.
+  /// The driver finished (code 0) or the duration was reached, and every process stopped with code
+  /// 0.
   bool ok() const;
   /// One paragraph saying how the run ended and which process failed (with its log tail).
   std::string describe() const;
@@ -148,7 +166,8 @@ struct RunOutcome {
 /// or a process dies; calls \p on_tick every plan.tick while running; waits for the last
 /// samples (plan.last_state, the driver's final latency report) and stops all in reverse order.
 /// \p recorder must record latency_report.
-RunOutcome runSystem(Launcher& launcher, node::SystemRecorder& recorder, const RunPlan& plan, const std::function<void()>& on_tick = {});
+RunOutcome runSystem(Launcher& launcher, node::SystemRecorder& recorder, const RunPlan& plan,
+                     const std::function<void()>& on_tick = {});
 
 /// Joins numbers with commas at full precision (--q0 and friends).
 std::string joinNumbers(const std::vector<double>& v);

@@ -10,19 +10,25 @@
 
 namespace tauguard::cli {
 
-LinkDistance::LinkDistance(const collision::RobotSetup& setup, const std::string& link_a, const std::string& link_b)
+LinkDistance::LinkDistance(const collision::RobotSetup& setup, const std::string& link_a,
+                           const std::string& link_b)
     : setup_(setup), data_(setup.model, setup.collision) {
   const int la = setup.model.linkIndex(link_a), lb = setup.model.linkIndex(link_b);
-  if (la < 0 || lb < 0) throw std::runtime_error("robot has no link '" + (la < 0 ? link_a : link_b) + "'");
+  if (la < 0 || lb < 0)
+    throw std::runtime_error("robot has no link '" + (la < 0 ? link_a : link_b) + "'");
   const auto& cm = setup.collision;
   auto linkOf = [&](int v) { return cm.volumes[static_cast<std::size_t>(v)].link; };
   for (const auto& p : cm.pairs)
-    if ((linkOf(p.a) == la && linkOf(p.b) == lb) || (linkOf(p.a) == lb && linkOf(p.b) == la)) pairs_.push_back(p);
-  if (pairs_.empty()) throw std::runtime_error("no checked volume pair between '" + link_a + "' and '" + link_b + "'");
+    if ((linkOf(p.a) == la && linkOf(p.b) == lb) || (linkOf(p.a) == lb && linkOf(p.b) == la))
+      pairs_.push_back(p);
+  if (pairs_.empty())
+    throw std::runtime_error("no checked volume pair between '" + link_a + "' and '" + link_b +
+                             "'");
   watched_ = link_a + "-" + link_b;
 }
 
-LinkDistance::LinkDistance(const collision::RobotSetup& setup) : setup_(setup), data_(setup.model, setup.collision), pairs_(setup.collision.pairs) {
+LinkDistance::LinkDistance(const collision::RobotSetup& setup)
+    : setup_(setup), data_(setup.model, setup.collision), pairs_(setup.collision.pairs) {
   if (pairs_.empty()) throw std::runtime_error(setup.collision.source + ": no checked volume pair");
   watched_ = "all checked pairs";
 }
@@ -40,11 +46,16 @@ double LinkDistance::operator()(const Eigen::Ref<const Eigen::VectorXd>& q) {
 std::string LinkDistance::closest() const {
   const auto& cm = setup_.collision;
   const auto& p = pairs_[closest_];
-  auto linkName = [&](int v) { return setup_.model.links[static_cast<std::size_t>(cm.volumes[static_cast<std::size_t>(v)].link)].name; };
+  auto linkName = [&](int v) {
+    return setup_.model
+        .links[static_cast<std::size_t>(cm.volumes[static_cast<std::size_t>(v)].link)]
+        .name;
+  };
   return linkName(p.a) + "-" + linkName(p.b);
 }
 
-std::optional<std::pair<std::string, std::string>> watchedLinks(const std::vector<std::pair<std::string, std::string>>& projected_links) {
+std::optional<std::pair<std::string, std::string>> watchedLinks(
+    const std::vector<std::pair<std::string, std::string>>& projected_links) {
   if (projected_links.empty()) return std::nullopt;
   return projected_links.front();
 }
@@ -76,9 +87,12 @@ RunSummary summariseRun(const std::vector<RunRow>& rows, const std::vector<std::
       if (i < closest.size()) s.closest_pair = closest[i];
     }
     // Penetrations (< 0) are kept: only "no pair in range" (NaN) is left out.
-    if (r.have_status && !std::isnan(r.min_distance)) s.min_distance = std::isnan(s.min_distance) ? r.min_distance : std::min(s.min_distance, r.min_distance);
+    if (r.have_status && !std::isnan(r.min_distance))
+      s.min_distance =
+          std::isnan(s.min_distance) ? r.min_distance : std::min(s.min_distance, r.min_distance);
     s.cycles_without_command += !r.have_command;
-    s.watchdog_trips += r.bridge_mode == 1 && prev_mode != 1;  // running/ramping -> safe: the watchdog fired
+    s.watchdog_trips +=
+        r.bridge_mode == 1 && prev_mode != 1;  // running/ramping -> safe: the watchdog fired
     prev_mode = r.bridge_mode;
     s.max_activation = std::max({s.max_activation, r.a[0], r.a[1], r.a[2]});
     s.contacts_none += r.contacts == 2;
@@ -92,10 +106,12 @@ RunSummary summariseRun(const std::vector<RunRow>& rows, const std::vector<std::
   return s;
 }
 
-void writeRunCsv(const std::string& path, const std::vector<RunRow>& rows, const std::vector<std::string>& joint_names) {
+void writeRunCsv(const std::string& path, const std::vector<RunRow>& rows,
+                 const std::vector<std::string>& joint_names) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << "t,link_distance,min_distance,n_pairs,a_1,a_2,a_3,r_sec,tau_sec,tau_sec_proj,contacts,bridge_mode";
+  out << "t,link_distance,min_distance,n_pairs,a_1,a_2,a_3,r_sec,tau_sec,tau_sec_proj,contacts,"
+         "bridge_mode";
   for (const auto& j : joint_names) out << ",tau_" << j;
   out << "\n";
   char buf[64];
@@ -103,8 +119,8 @@ void writeRunCsv(const std::string& path, const std::vector<RunRow>& rows, const
     std::snprintf(buf, sizeof buf, "%.4f", r.t);
     out << buf << ',' << r.link_distance << ',';
     field(out, r.min_distance);
-    out << ',' << r.n_pairs << ',' << r.a[0] << ',' << r.a[1] << ',' << r.a[2] << ','
-        << r.r_sec << ',' << r.tau_sec << ',' << r.tau_sec_proj << ',' << r.contacts << ',' << r.bridge_mode;
+    out << ',' << r.n_pairs << ',' << r.a[0] << ',' << r.a[1] << ',' << r.a[2] << ',' << r.r_sec
+        << ',' << r.tau_sec << ',' << r.tau_sec_proj << ',' << r.contacts << ',' << r.bridge_mode;
     for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(joint_names.size()); ++k) {
       out << ',';
       if (r.have_command && k < r.tau.size()) out << r.tau[k];
@@ -118,7 +134,8 @@ void writeLatencyCsv(const std::string& path, const std::vector<LatencySecond>& 
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
   out << "t,e2e_p50_us,e2e_p99_us,e2e_max_us,count,deadline_missed,overruns\n";
   for (const auto& r : rows)
-    out << r.t << ',' << r.p50_us << ',' << r.p99_us << ',' << r.max_us << ',' << r.count << ',' << r.deadline_missed << ',' << r.overruns << "\n";
+    out << r.t << ',' << r.p50_us << ',' << r.p99_us << ',' << r.max_us << ',' << r.count << ','
+        << r.deadline_missed << ',' << r.overruns << "\n";
 }
 
 bool runGnuplot(const std::string& script_path, const std::string& script) {

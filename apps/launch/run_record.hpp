@@ -17,16 +17,18 @@
 namespace tauguard::cli {
 
 struct RunRow {
-  double t = 0;                 ///< scene time [s]
-  double link_distance = 0;     ///< distance between the two watched links (e.g. the hands) [m], < 0: penetration
+  double t = 0;  ///< scene time [s]
+  double link_distance =
+      0;  ///< distance between the two watched links (e.g. the hands) [m], < 0: penetration
   /// Smallest reported pair distance [m] (< 0: penetration); NaN when no pair was in range or
   /// the cycle's status is unknown (written as an empty field).
   double min_distance = std::numeric_limits<double>::quiet_NaN();
   int n_pairs = 0;
-  double a[3] = {0, 0, 0};      ///< activations of the three most critical pairs
+  double a[3] = {0, 0, 0};  ///< activations of the three most critical pairs
   double r_sec = 1, tau_sec = 0, tau_sec_proj = 0;
   int contacts = 0, bridge_mode = 0;
-  Eigen::VectorXd tau;          ///< commanded torque (only if have_command; the tau fields are empty otherwise)
+  Eigen::VectorXd
+      tau;  ///< commanded torque (only if have_command; the tau fields are empty otherwise)
   bool have_status = false, have_command = false, have_state = false;
 };
 
@@ -40,7 +42,8 @@ struct LatencySecond {
 /// the closest pair at the last call.
 class LinkDistance {
  public:
-  LinkDistance(const collision::RobotSetup& setup, const std::string& link_a, const std::string& link_b);
+  LinkDistance(const collision::RobotSetup& setup, const std::string& link_a,
+               const std::string& link_b);
   /// All checked pairs of the robot.
   explicit LinkDistance(const collision::RobotSetup& setup);
   double operator()(const Eigen::Ref<const Eigen::VectorXd>& q);
@@ -60,20 +63,22 @@ class LinkDistance {
 /// The link pair a run watches: the first pair of the controller's collision.project
 /// (Config::projected_links: the pair the scene is about, e.g. Exp. #2's hands), or none
 /// (nullopt: the run watches all checked pairs) if the controller projects every pair.
-std::optional<std::pair<std::string, std::string>> watchedLinks(const std::vector<std::pair<std::string, std::string>>& projected_links);
+std::optional<std::pair<std::string, std::string>> watchedLinks(
+    const std::vector<std::pair<std::string, std::string>>& projected_links);
 
 /// What a run amounts to (summary.json): penetrations kept, unknowns as NaN.
 struct RunSummary {
   std::string mode;
   double duration = 0, period = 0.001;
   long cycles = 0;
-  std::string watched;                 ///< the watched link pair ("left_hand-right_hand") or "all checked pairs"
-  std::string closest_pair;            ///< the link pair at the smallest watched distance
+  std::string watched;  ///< the watched link pair ("left_hand-right_hand") or "all checked pairs"
+  std::string closest_pair;  ///< the link pair at the smallest watched distance
   double min_link_distance = std::numeric_limits<double>::infinity();
   double min_distance = std::numeric_limits<double>::quiet_NaN();  ///< NaN: no pair ever in range
   double max_activation = 0, max_tau_step = 0;
-  long contacts_none = 0, contacts_aged = 0, safe_cycles = 0, watchdog_trips = 0, collisions = 0, cycles_without_command = 0;
-  std::string process_failure;         ///< "" or what failed (which process, its code, its log)
+  long contacts_none = 0, contacts_aged = 0, safe_cycles = 0, watchdog_trips = 0, collisions = 0,
+       cycles_without_command = 0;
+  std::string process_failure;  ///< "" or what failed (which process, its code, its log)
   LatencySecond e2e_overall;
   std::vector<std::string> files;
 };
@@ -89,7 +94,8 @@ RunSummary summariseRun(const std::vector<RunRow>& rows, const std::vector<std::
 /// Writes rows as CSV (t, link_distance, min_distance, n_pairs, a_1..a_3, r_sec, tau_sec,
 /// tau_sec_proj, contacts, bridge_mode, tau_<joint>...). Unknown values are empty fields:
 /// min_distance without a pair in range, the torques of a cycle without a command.
-void writeRunCsv(const std::string& path, const std::vector<RunRow>& rows, const std::vector<std::string>& joint_names);
+void writeRunCsv(const std::string& path, const std::vector<RunRow>& rows,
+                 const std::vector<std::string>& joint_names);
 void writeLatencyCsv(const std::string& path, const std::vector<LatencySecond>& rows);
 
 /// Runs gnuplot on \p script (written next to the PNGs). Returns false (and says why on stderr)

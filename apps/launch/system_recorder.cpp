@@ -5,28 +5,43 @@
 
 namespace tauguard::node {
 
-SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t joints, RecordedStreams streams) : joints_(joints) {
+SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t joints,
+                               RecordedStreams streams)
+    : joints_(joints) {
   using namespace tauguard::msg;
-  if (!streams.joint_state && !streams.contact_pairs && !streams.torque_command && !streams.controller_status && !streams.latency_report)
+  if (!streams.joint_state && !streams.contact_pairs && !streams.torque_command &&
+      !streams.controller_status && !streams.latency_report)
     throw std::invalid_argument("SystemRecorder: no stream to record");
-  if (streams.joint_state) states_ = std::make_unique<dds::Reader<JointState, JointStatePubSubType>>(participant, "joint_state", "recorder.joint_state");
+  if (streams.joint_state)
+    states_ = std::make_unique<dds::Reader<JointState, JointStatePubSubType>>(
+        participant, "joint_state", "recorder.joint_state");
   if (streams.contact_pairs)
-    pairs_ = std::make_unique<dds::Reader<ContactPairs, ContactPairsPubSubType>>(participant, "contact_pairs", "recorder.contact_pairs");
+    pairs_ = std::make_unique<dds::Reader<ContactPairs, ContactPairsPubSubType>>(
+        participant, "contact_pairs", "recorder.contact_pairs");
   if (streams.torque_command)
-    commands_ = std::make_unique<dds::Reader<TorqueCommand, TorqueCommandPubSubType>>(participant, "torque_command", "recorder.torque_command");
+    commands_ = std::make_unique<dds::Reader<TorqueCommand, TorqueCommandPubSubType>>(
+        participant, "torque_command", "recorder.torque_command");
   if (streams.controller_status)
-    statuses_ = std::make_unique<dds::Reader<ControllerStatus, ControllerStatusPubSubType>>(participant, "controller_status", "recorder.controller_status");
-  if (streams.latency_report) reports_reader_ = std::make_unique<dds::Reader<LatencyReport, LatencyReportPubSubType>>(participant, "latency_report");
+    statuses_ = std::make_unique<dds::Reader<ControllerStatus, ControllerStatusPubSubType>>(
+        participant, "controller_status", "recorder.controller_status");
+  if (streams.latency_report)
+    reports_reader_ = std::make_unique<dds::Reader<LatencyReport, LatencyReportPubSubType>>(
+        participant, "latency_report");
   thread_ = std::thread([this] { run(); });
 }
 
 SystemRecorder::~SystemRecorder() {
   stop_ = true;
-  if (states_) states_->wake();
-  else if (commands_) commands_->wake();
-  else if (pairs_) pairs_->wake();
-  else if (statuses_) statuses_->wake();
-  else reports_reader_->wake();
+  if (states_)
+    states_->wake();
+  else if (commands_)
+    commands_->wake();
+  else if (pairs_)
+    pairs_->wake();
+  else if (statuses_)
+    statuses_->wake();
+  else
+    reports_reader_->wake();
   thread_.join();
 }
 
@@ -53,29 +68,39 @@ void SystemRecorder::run() {
   msg::LatencyReport lr;
   while (!stop_) {
     // Blocks on the busiest stream recorded (1 ms at most: the other streams are taken too).
-    if (states_) states_->waitForData(std::chrono::milliseconds(1));
-    else if (commands_) commands_->waitForData(std::chrono::milliseconds(1));
-    else if (pairs_) pairs_->waitForData(std::chrono::milliseconds(1));
-    else if (statuses_) statuses_->waitForData(std::chrono::milliseconds(1));
-    else reports_reader_->waitForData(std::chrono::milliseconds(20));
+    if (states_)
+      states_->waitForData(std::chrono::milliseconds(1));
+    else if (commands_)
+      commands_->waitForData(std::chrono::milliseconds(1));
+    else if (pairs_)
+      pairs_->waitForData(std::chrono::milliseconds(1));
+    else if (statuses_)
+      statuses_->waitForData(std::chrono::milliseconds(1));
+    else
+      reports_reader_->waitForData(std::chrono::milliseconds(20));
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (states_)
         while (states_->take(js)) {
-          if (systemSample(js.q(), js.n()) && systemSample(js.dq(), js.n()) && systemSample(js.tau_measured(), js.n()))
+          if (systemSample(js.q(), js.n()) && systemSample(js.dq(), js.n()) &&
+              systemSample(js.tau_measured(), js.n()))
             session(js.header().bridge_id()).states.emplace(js.header().seq(), js);
           else
             ++rejected_states_;
         }
       if (pairs_)
-        while (pairs_->take(cp)) session(cp.header().bridge_id()).pairs.emplace(cp.header().seq(), cp);
+        while (pairs_->take(cp))
+          session(cp.header().bridge_id()).pairs.emplace(cp.header().seq(), cp);
       if (commands_)
         while (commands_->take(tc)) {
-          if (systemSample(tc.tau(), tc.n())) session(tc.header().bridge_id()).commands.emplace(tc.header().seq(), tc);
-          else ++rejected_commands_;
+          if (systemSample(tc.tau(), tc.n()))
+            session(tc.header().bridge_id()).commands.emplace(tc.header().seq(), tc);
+          else
+            ++rejected_commands_;
         }
       if (statuses_)
-        while (statuses_->take(cs)) session(cs.header().bridge_id()).statuses.emplace(cs.header().seq(), cs);
+        while (statuses_->take(cs))
+          session(cs.header().bridge_id()).statuses.emplace(cs.header().seq(), cs);
       if (reports_reader_)
         while (reports_reader_->take(lr)) {
           const std::string name = lr.process().data();
@@ -115,16 +140,22 @@ std::vector<msg::LatencyReport> SystemRecorder::reportHistory() {
 
 std::uint64_t SystemRecorder::newestState() {
   std::lock_guard<std::mutex> lock(mutex_);
-  return sessions_.empty() || sessions_.back().states.empty() ? 0 : sessions_.back().states.rbegin()->first;
+  return sessions_.empty() || sessions_.back().states.empty()
+             ? 0
+             : sessions_.back().states.rbegin()->first;
 }
 
 bool SystemRecorder::waitForWriters(std::chrono::milliseconds timeout) {
-  return (!pairs_ || pairs_->waitForMatched(1, timeout)) && (!commands_ || commands_->waitForMatched(1, timeout));
+  return (!pairs_ || pairs_->waitForMatched(1, timeout)) &&
+         (!commands_ || commands_->waitForMatched(1, timeout));
 }
 
 bool SystemRecorder::waitForState(std::uint64_t seq, std::chrono::milliseconds timeout) {
-  return waitFor([&](const std::vector<RecordedSession>& s) { return !s.empty() && !s.back().states.empty() && s.back().states.rbegin()->first >= seq; },
-                 timeout);
+  return waitFor(
+      [&](const std::vector<RecordedSession>& s) {
+        return !s.empty() && !s.back().states.empty() && s.back().states.rbegin()->first >= seq;
+      },
+      timeout);
 }
 
 }  // namespace tauguard::node

@@ -69,7 +69,9 @@ class SystemRecorder {
   /// latency_report writers matched (one per reporting process discovered).
   int reportWriters() const { return reports_reader_ ? reports_reader_->matched() : 0; }
   /// Waits until \p n latency_report writers are matched: the reporting processes were discovered.
-  bool waitForReportWriters(int n, std::chrono::milliseconds timeout) { return reports_reader_ && reports_reader_->waitForMatched(n, timeout); }
+  bool waitForReportWriters(int n, std::chrono::milliseconds timeout) {
+    return reports_reader_ && reports_reader_->waitForMatched(n, timeout);
+  }
 
   std::uint64_t rejectedStates() const { return rejected_states_.load(); }
   std::uint64_t rejectedCommands() const { return rejected_commands_.load(); }
@@ -86,7 +88,9 @@ class SystemRecorder {
   template <typename Pred>
   bool waitFor(Pred pred, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, timeout, [&] { return pred(static_cast<const std::vector<RecordedSession>&>(sessions_)); });
+    return cv_.wait_for(lock, timeout, [&] {
+      return pred(static_cast<const std::vector<RecordedSession>&>(sessions_));
+    });
   }
   /// Waits until \p pred(sessions, reports) holds (both under the lock; \p pred must not block),
   /// reports being the latest of each process.
@@ -94,18 +98,21 @@ class SystemRecorder {
   bool waitForAll(Pred pred, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] {
-      return pred(static_cast<const std::vector<RecordedSession>&>(sessions_), static_cast<const std::map<std::string, msg::LatencyReport>&>(reports_));
+      return pred(static_cast<const std::vector<RecordedSession>&>(sessions_),
+                  static_cast<const std::map<std::string, msg::LatencyReport>&>(reports_));
     });
   }
   /// Waits until a latency_report of \p process arrives at or after \p after (steady clock).
-  bool waitForReportAfter(const std::string& process, std::chrono::steady_clock::time_point after, std::chrono::milliseconds timeout) {
+  bool waitForReportAfter(const std::string& process, std::chrono::steady_clock::time_point after,
+                          std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] {
       const auto it = report_times_.find(process);
       return it != report_times_.end() && it->second >= after;
     });
   }
-  /// Calls \p fn(sessions) under the lock (a look without copying everything); \p fn must not block.
+  /// Calls \p fn(sessions) under the lock (a look without copying everything); \p fn must not
+  /// block.
   template <typename Fn>
   auto inspect(Fn fn) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -114,7 +121,11 @@ class SystemRecorder {
   /// Waits until the newest session's commands satisfy \p pred.
   template <typename Pred>
   bool waitForCommands(Pred pred, std::chrono::milliseconds timeout) {
-    return waitFor([&](const std::vector<RecordedSession>& s) { return !s.empty() && pred(s.back().commands); }, timeout);
+    return waitFor(
+        [&](const std::vector<RecordedSession>& s) {
+          return !s.empty() && pred(s.back().commands);
+        },
+        timeout);
   }
   /// Waits until \p process has published a latency report with \p pred(report) true.
   template <typename Pred>

@@ -9,7 +9,8 @@ namespace tauguard::pipeline {
 
 InprocPipeline::InprocPipeline(const InprocConfig& c)
     : setup_(collision::loadRobot(c.robot)),
-      bridge_config_(bridge::loadBridgeConfig(c.bridge_config.empty() ? configDir() + "/bridge.yaml" : c.bridge_config)) {
+      bridge_config_(bridge::loadBridgeConfig(c.bridge_config.empty() ? configDir() + "/bridge.yaml"
+                                                                      : c.bridge_config)) {
   const model::Model& m = setup_.model;
   if (!c.scene.empty()) scene_ = controller::loadScene(c.scene, m.nv);
   // Controller parameters: given, else the scene's, else the default file.
@@ -18,25 +19,32 @@ InprocPipeline::InprocPipeline(const InprocConfig& c)
   if (law_path.empty()) law_path = configDir() + "/controller.yaml";
   law_config_ = controller::loadConfigFile(law_path);
   if (setup_.collision.options.reportingDistance() < controller::reachDistance(law_config_))
-    throw std::invalid_argument(setup_.collision.source + ": reports pairs up to " + std::to_string(setup_.collision.options.reportingDistance()) +
-                                " m, but " + law_path + " acts up to max(d0, z2) = " + std::to_string(controller::reachDistance(law_config_)) +
-                                " m: raise the collision model's d0/z2/margin");
+    throw std::invalid_argument(
+        setup_.collision.source + ": reports pairs up to " +
+        std::to_string(setup_.collision.options.reportingDistance()) + " m, but " + law_path +
+        " acts up to max(d0, z2) = " + std::to_string(controller::reachDistance(law_config_)) +
+        " m: raise the collision model's d0/z2/margin");
   collision_data_ = std::make_unique<collision::CollisionData>(m, setup_.collision);
-  controller_ = std::make_unique<controller::ControllerCore>(m, law_config_, scene_ ? &*scene_ : nullptr, bridge_config_.period, c.lock_damping);
+  controller_ = std::make_unique<controller::ControllerCore>(
+      m, law_config_, scene_ ? &*scene_ : nullptr, bridge_config_.period, c.lock_damping);
   bridge_ = std::make_unique<bridge::BridgeCore>(m, bridge_config_);
   sim_ = std::make_unique<bridge::MujocoRobot>(setup_.urdf_path, bridge_config_.period);
   sim_->configure(m);
   q_ = qd_ = tau_meas_ = tau_cmd_ = Eigen::VectorXd::Zero(m.nv);
-  if (scene_ && !scene_->q0.empty()) sim_->setState(Eigen::Map<const Eigen::VectorXd>(scene_->q0.data(), m.nv), Eigen::VectorXd::Zero(m.nv));
+  if (scene_ && !scene_->q0.empty())
+    sim_->setState(Eigen::Map<const Eigen::VectorXd>(scene_->q0.data(), m.nv),
+                   Eigen::VectorXd::Zero(m.nv));
 }
 
 const Eigen::VectorXd& InprocPipeline::step() {
   const model::Model& m = setup_.model;
   sim_->read(q_, qd_, tau_meas_);
   bridge_->beginCycle(seq_);
-  const collision::DistanceReport& r = collision::computeDistances(m, setup_.collision, *collision_data_, q_);
+  const collision::DistanceReport& r =
+      collision::computeDistances(m, setup_.collision, *collision_data_, q_);
   controller::ContactReport report;
-  report.pairs = std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs));
+  report.pairs =
+      std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs));
   report.reporting_distance = r.reporting_distance;
   report.cutoff_distance = r.cutoff_distance;
   report.overflow = r.overflow;

@@ -17,10 +17,10 @@
 namespace tauguard::pipeline {
 
 struct InprocConfig {
-  std::string robot = "justin19";           ///< collision_server::loadRobot form (name, yaml, urdf, dir)
-  std::string controller_config;            ///< controller YAML
-  std::string bridge_config;                ///< bridge YAML
-  std::string scene;                        ///< scene YAML ("" -> hold the initial pose)
+  std::string robot = "justin19";  ///< collision_server::loadRobot form (name, yaml, urdf, dir)
+  std::string controller_config;   ///< controller YAML
+  std::string bridge_config;       ///< bridge YAML
+  std::string scene;               ///< scene YAML ("" -> hold the initial pose)
   double lock_damping = 2.0;
 };
 

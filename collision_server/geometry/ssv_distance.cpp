@@ -19,9 +19,12 @@ constexpr double kTiny2 = 1e-24;
 /// Core distances below this [m] leave the normal undefined (cores touch or intersect).
 constexpr double kTouch = 1e-12;
 
-inline double clamp01(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
+inline double clamp01(double x) {
+  return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
+}
 
-inline void keepBest(CoreClosest& best, double d2, const Vec3& ca, const Vec3& cb, double& best_d2) {
+inline void keepBest(CoreClosest& best, double d2, const Vec3& ca, const Vec3& cb,
+                     double& best_d2) {
   if (d2 < best_d2) {
     best_d2 = d2;
     best.c_a = ca;
@@ -271,12 +274,18 @@ CoreClosest coreDistance(const SsvCore& a, const SsvCore& b) {
     return r;
   }
   switch (a.n * 4 + b.n) {
-    case 1 * 4 + 1: return finish(a.v[0], b.v[0]);
-    case 1 * 4 + 2: return pointSegment(a.v[0], b.v[0], b.v[1]);
-    case 1 * 4 + 3: return finish(a.v[0], closestPointTriangle(a.v[0], b.v[0], b.v[1], b.v[2]));
-    case 2 * 4 + 2: return segmentSegment(a.v[0], a.v[1], b.v[0], b.v[1]);
-    case 2 * 4 + 3: return segmentTriangle(a.v[0], a.v[1], b.v);
-    default: return triangleTriangle(a.v, b.v);
+    case 1 * 4 + 1:
+      return finish(a.v[0], b.v[0]);
+    case 1 * 4 + 2:
+      return pointSegment(a.v[0], b.v[0], b.v[1]);
+    case 1 * 4 + 3:
+      return finish(a.v[0], closestPointTriangle(a.v[0], b.v[0], b.v[1], b.v[2]));
+    case 2 * 4 + 2:
+      return segmentSegment(a.v[0], a.v[1], b.v[0], b.v[1]);
+    case 2 * 4 + 3:
+      return segmentTriangle(a.v[0], a.v[1], b.v);
+    default:
+      return triangleTriangle(a.v, b.v);
   }
 }
 

@@ -37,35 +37,38 @@ using Vec3 = Eigen::Vector3d;
 
 /// The core of a swept-sphere volume, in whatever frame its vertices are given.
 struct SsvCore {
-  int n = 1;     ///< number of vertices: 1 point, 2 segment, 3 triangle
+  int n = 1;  ///< number of vertices: 1 point, 2 segment, 3 triangle
   Vec3 v[3] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
 };
 
 /// Closest points between two cores (unsigned core distance).
 struct CoreClosest {
-  double distance = 0.0;   ///< ||c_b - c_a|| >= 0
+  double distance = 0.0;    ///< ||c_b - c_a|| >= 0
   Vec3 c_a = Vec3::Zero();  ///< closest point on core a
   Vec3 c_b = Vec3::Zero();  ///< closest point on core b
 };
 
 /// Result of a signed SSV distance (conventions (1)-(3) above).
 struct SsvResult {
-  double distance = 0.0;    ///< signed distance d
-  Vec3 x_a = Vec3::Zero();   ///< surface point of a
-  Vec3 x_b = Vec3::Zero();   ///< surface point of b
+  double distance = 0.0;        ///< signed distance d
+  Vec3 x_a = Vec3::Zero();      ///< surface point of a
+  Vec3 x_b = Vec3::Zero();      ///< surface point of b
   Vec3 normal = Vec3::UnitZ();  ///< unit e, a -> b
 };
 
-/// Closest point on segment [a, b] to p; returns the parameter t in [0, 1] (0 for a zero-length segment).
+/// Closest point on segment [a, b] to p; returns the parameter t in [0, 1] (0 for a zero-length
+/// segment).
 double closestPointSegment(const Vec3& p, const Vec3& a, const Vec3& b, Vec3& c);
 
-/// Closest point on triangle (a, b, c) to p (degenerate triangles are handled as their longest edge).
+/// Closest point on triangle (a, b, c) to p (degenerate triangles are handled as their longest
+/// edge).
 Vec3 closestPointTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// Segment [p0, p1] - segment [q0, q1]. Parallel overlapping segments: middle of the overlap.
 CoreClosest segmentSegment(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1);
 
-/// Segment [p0, p1] - triangle t. Segment parallel to the plane over the triangle: middle of the clipped part.
+/// Segment [p0, p1] - triangle t. Segment parallel to the plane over the triangle: middle of the
+/// clipped part.
 CoreClosest segmentTriangle(const Vec3& p0, const Vec3& p1, const Vec3 t[3]);
 
 /// Triangle - triangle. Parallel overlapping triangles: centroid of the overlap polygon.
@@ -74,7 +77,8 @@ CoreClosest triangleTriangle(const Vec3 s[3], const Vec3 t[3]);
 /// Closest points between any two cores (dispatch on the vertex counts).
 CoreClosest coreDistance(const SsvCore& a, const SsvCore& b);
 
-/// Signed distance between SSV (core a, radius ra) and SSV (core b, radius rb), conventions (1)-(3).
+/// Signed distance between SSV (core a, radius ra) and SSV (core b, radius rb), conventions
+/// (1)-(3).
 SsvResult ssvDistance(const SsvCore& a, double ra, const SsvCore& b, double rb);
 
 /// Signed distance between SSV (core a, radius ra) and the half-space {x : n.x <= offset}

@@ -15,13 +15,20 @@ namespace tauguard::collision {
 
 const char* volumeTypeName(VolumeType t) {
   switch (t) {
-    case VolumeType::Sphere: return "sphere";
-    case VolumeType::Capsule: return "capsule";
-    case VolumeType::SweptTriangle: return "swept_triangle";
-    case VolumeType::Box: return "box";
-    case VolumeType::Cylinder: return "cylinder";
-    case VolumeType::Convex: return "convex";
-    case VolumeType::Halfspace: return "halfspace";
+    case VolumeType::Sphere:
+      return "sphere";
+    case VolumeType::Capsule:
+      return "capsule";
+    case VolumeType::SweptTriangle:
+      return "swept_triangle";
+    case VolumeType::Box:
+      return "box";
+    case VolumeType::Cylinder:
+      return "cylinder";
+    case VolumeType::Convex:
+      return "convex";
+    case VolumeType::Halfspace:
+      return "halfspace";
   }
   return "?";
 }
@@ -32,10 +39,17 @@ void Volume::finalize() {
       throw std::invalid_argument(std::string(what) + " must be finite and >= 0");
   };
   switch (type) {
-    case VolumeType::Sphere: core.n = 1; break;
-    case VolumeType::Capsule: core.n = 2; break;
-    case VolumeType::SweptTriangle: core.n = 3; break;
-    default: break;
+    case VolumeType::Sphere:
+      core.n = 1;
+      break;
+    case VolumeType::Capsule:
+      core.n = 2;
+      break;
+    case VolumeType::SweptTriangle:
+      core.n = 3;
+      break;
+    default:
+      break;
   }
   if (isSsv(type)) {
     positive(radius, "radius");
@@ -93,14 +107,16 @@ FclVolume makeFclVolume(const Volume& v) {
         f.geometry = std::make_shared<fcl::Sphered>(v.radius);
       } else {
         f.geometry = std::make_shared<fcl::Capsuled>(v.radius, L);
-        f.X_volume_geometry.R = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d / L).toRotationMatrix();
+        f.X_volume_geometry.R =
+            Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d / L).toRotationMatrix();
       }
       break;
     }
     case VolumeType::SweptTriangle:
       // FCL 0.7 has no distance for TriangleP: the core triangle as a flat convex polytope.
       f.geometry = std::make_shared<fcl::Convexd>(
-          std::make_shared<std::vector<fcl::Vector3d>>(std::vector<fcl::Vector3d>{v.core.v[0], v.core.v[1], v.core.v[2]}),
+          std::make_shared<std::vector<fcl::Vector3d>>(
+              std::vector<fcl::Vector3d>{v.core.v[0], v.core.v[1], v.core.v[2]}),
           2, std::make_shared<std::vector<int>>(std::vector<int>{3, 0, 1, 2, 3, 0, 2, 1}));
       f.extra_radius = v.radius;
       break;
@@ -111,10 +127,12 @@ FclVolume makeFclVolume(const Volume& v) {
       f.geometry = std::make_shared<fcl::Cylinderd>(v.radius, v.length);
       break;
     case VolumeType::Convex: {
-      auto verts = std::make_shared<std::vector<fcl::Vector3d>>(v.vertices.begin(), v.vertices.end());
+      auto verts =
+          std::make_shared<std::vector<fcl::Vector3d>>(v.vertices.begin(), v.vertices.end());
       auto faces = std::make_shared<std::vector<int>>(v.faces);
       int nf = 0;
-      for (std::size_t i = 0; i < v.faces.size(); i += static_cast<std::size_t>(v.faces[i]) + 1) ++nf;
+      for (std::size_t i = 0; i < v.faces.size(); i += static_cast<std::size_t>(v.faces[i]) + 1)
+        ++nf;
       f.geometry = std::make_shared<fcl::Convexd>(verts, nf, faces);
       break;
     }
@@ -150,19 +168,20 @@ SsvResult swapped(const SsvResult& r) {
 
 constexpr double kPenetrationTolerance = 1e-6;  // [m]
 
-SsvResult fclVolumeDistance(const PlacedVolume& pa, const FclVolume& fa, const PlacedVolume& pb, const FclVolume& fb,
-                            double distance_tolerance) {
+SsvResult fclVolumeDistance(const PlacedVolume& pa, const FclVolume& fa, const PlacedVolume& pb,
+                            const FclVolume& fb, double distance_tolerance) {
   // Unsigned first (FCL's closed forms for sphere/capsule pairs are only used without
   // enable_signed_distance); signed (GJK + EPA) only when the volumes overlap.
-  const fcl::Transform3d Ta = toFcl(pa.oMv * fa.X_volume_geometry), Tb = toFcl(pb.oMv * fb.X_volume_geometry);
+  const fcl::Transform3d Ta = toFcl(pa.oMv * fa.X_volume_geometry),
+                         Tb = toFcl(pb.oMv * fb.X_volume_geometry);
   fcl::DistanceRequestd request(true, false);
   request.distance_tolerance = distance_tolerance;
   fcl::DistanceResultd result;
   fcl::distance(fa.geometry.get(), Ta, fb.geometry.get(), Tb, request, result);
   if (result.min_distance <= 0.0) {
     // EPA with a 1e-9 tolerance can run for minutes on some overlapping pairs (a capsule in a
-    // cylinder: fuzz/regressions; 0.5 s under ASan at 1e-6); a penetration depth to 1 um is plenty for a field of
-    // d0 = 0.1 m, and the law's force continues linearly below d = 0.
+    // cylinder: fuzz/regressions; 0.5 s under ASan at 1e-6); a penetration depth to 1 um is plenty
+    // for a field of d0 = 0.1 m, and the law's force continues linearly below d = 0.
     request.enable_signed_distance = true;
     request.distance_tolerance = std::max(distance_tolerance, kPenetrationTolerance);
     result.clear();
@@ -184,8 +203,8 @@ SsvResult fclVolumeDistance(const PlacedVolume& pa, const FclVolume& fa, const P
   return r;
 }
 
-SsvResult volumeDistance(const Volume& a, const PlacedVolume& pa, const Volume& b, const PlacedVolume& pb,
-                         const FclVolume* fa, const FclVolume* fb) {
+SsvResult volumeDistance(const Volume& a, const PlacedVolume& pa, const Volume& b,
+                         const PlacedVolume& pb, const FclVolume* fa, const FclVolume* fb) {
   const bool sa = isSsv(a.type), sb = isSsv(b.type);
   if (sa && sb) return ssvDistance(pa.core, a.radius, pb.core, b.radius);
   if (sa && b.type == VolumeType::Halfspace) {
@@ -196,7 +215,8 @@ SsvResult volumeDistance(const Volume& a, const PlacedVolume& pa, const Volume& 
     const Vec3 n = pa.oMv.R.col(2);
     return swapped(ssvHalfspaceDistance(pb.core, b.radius, n, n.dot(pa.oMv.p)));
   }
-  if (fa == nullptr || fb == nullptr) throw std::logic_error("volumeDistance: FCL geometry required for this pair");
+  if (fa == nullptr || fb == nullptr)
+    throw std::logic_error("volumeDistance: FCL geometry required for this pair");
   return fclVolumeDistance(pa, *fa, pb, *fb);
 }
 

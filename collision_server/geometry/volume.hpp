@@ -16,7 +16,8 @@
 #include "services/model/model.hpp"
 
 namespace fcl {
-template <typename S> class CollisionGeometry;
+template <typename S>
+class CollisionGeometry;
 }
 
 namespace tauguard::collision {
@@ -40,16 +41,16 @@ inline bool isSsv(VolumeType t) {
 struct Volume {
   std::string name;
   VolumeType type = VolumeType::Sphere;
-  int link = -1;                ///< model link index
-  SE3 X_link_volume;            ///< pose of the volume frame in the link frame
-  SsvCore core;                 ///< SSV core, volume frame
-  double radius = 0.0;          ///< SSV / cylinder radius [m]
-  double length = 0.0;          ///< cylinder length [m]
+  int link = -1;                     ///< model link index
+  SE3 X_link_volume;                 ///< pose of the volume frame in the link frame
+  SsvCore core;                      ///< SSV core, volume frame
+  double radius = 0.0;               ///< SSV / cylinder radius [m]
+  double length = 0.0;               ///< cylinder length [m]
   Vec3 half_extents = Vec3::Zero();  ///< box half sizes [m]
-  std::vector<Vec3> vertices;   ///< convex mesh vertices, volume frame
-  std::vector<int> faces;       ///< convex mesh faces: n, i0..in-1, n, ... (FCL's Convex format)
+  std::vector<Vec3> vertices;        ///< convex mesh vertices, volume frame
+  std::vector<int> faces;         ///< convex mesh faces: n, i0..in-1, n, ... (FCL's Convex format)
   Vec3 bs_center = Vec3::Zero();  ///< bounding sphere centre, volume frame (not for halfspace)
-  double bs_radius = 0.0;       ///< bounding sphere radius [m]
+  double bs_radius = 0.0;         ///< bounding sphere radius [m]
 
   /// Computes bs_center / bs_radius from the geometry; throws std::invalid_argument on bad sizes.
   void finalize();
@@ -57,8 +58,8 @@ struct Volume {
 
 /// Geometry of a volume in the world frame, computed once per query.
 struct PlacedVolume {
-  SE3 oMv;                      ///< world pose of the volume frame
-  SsvCore core;                 ///< SSV core in the world frame (SSV types only)
+  SE3 oMv;                        ///< world pose of the volume frame
+  SsvCore core;                   ///< SSV core in the world frame (SSV types only)
   Vec3 bs_center = Vec3::Zero();  ///< bounding sphere centre, world frame
 };
 
@@ -72,20 +73,21 @@ void placeVolumeFrame(const Volume& v, const SE3& oMv, PlacedVolume& out);
 /// radius subtracted afterwards. Built once at set-up.
 struct FclVolume {
   std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
-  SE3 X_volume_geometry;        ///< pose of the FCL shape's frame in the volume frame
-  double extra_radius = 0.0;    ///< radius to subtract from FCL's distance (swept triangle)
+  SE3 X_volume_geometry;      ///< pose of the FCL shape's frame in the volume frame
+  double extra_radius = 0.0;  ///< radius to subtract from FCL's distance (swept triangle)
 };
 FclVolume makeFclVolume(const Volume& v);
 
 /// Signed distance between two placed volumes (conventions of ssv_distance.hpp: normal a -> b,
 /// x_b - x_a = d e). Uses the closed forms when both are SSV / half-space, FCL otherwise
 /// (fa, fb must then be given).
-SsvResult volumeDistance(const Volume& a, const PlacedVolume& pa, const Volume& b, const PlacedVolume& pb,
-                         const FclVolume* fa = nullptr, const FclVolume* fb = nullptr);
+SsvResult volumeDistance(const Volume& a, const PlacedVolume& pa, const Volume& b,
+                         const PlacedVolume& pb, const FclVolume* fa = nullptr,
+                         const FclVolume* fb = nullptr);
 
 /// Same through FCL for any types (also used as the reference in tests and benchmarks):
 /// fcl::distance with enable_nearest_points and enable_signed_distance.
-SsvResult fclVolumeDistance(const PlacedVolume& pa, const FclVolume& fa, const PlacedVolume& pb, const FclVolume& fb,
-                            double distance_tolerance = 1e-9);
+SsvResult fclVolumeDistance(const PlacedVolume& pa, const FclVolume& fa, const PlacedVolume& pb,
+                            const FclVolume& fb, double distance_tolerance = 1e-9);
 
 }  // namespace tauguard::collision

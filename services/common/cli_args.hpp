@@ -22,7 +22,8 @@ inline std::vector<double> parseNumberList(const std::string& text, const std::s
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t end = text.find(',', start);
-    const std::string item = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    const std::string item =
+        text.substr(start, end == std::string::npos ? std::string::npos : end - start);
     std::size_t used = 0;
     double v = 0;
     try {
@@ -30,7 +31,8 @@ inline std::vector<double> parseNumberList(const std::string& text, const std::s
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != item.size()) throw UsageError(what + ": '" + item + "' is not a number");
+    if (used == 0 || used != item.size())
+      throw UsageError(what + ": '" + item + "' is not a number");
     if (!std::isfinite(v)) throw UsageError(what + ": '" + item + "' is not a finite number");
     values.push_back(v);
     if (end == std::string::npos) break;
@@ -93,11 +95,13 @@ class ArgReader {
   long whole() {
     const std::string option = arg_;
     const double v = parseNumberList(value(), option).front();
-    if (v < 0 || v != static_cast<double>(static_cast<long>(v))) throw UsageError(option + " must be a whole number >= 0");
+    if (v < 0 || v != static_cast<double>(static_cast<long>(v)))
+      throw UsageError(option + " must be a whole number >= 0");
     return static_cast<long>(v);
   }
   [[noreturn]] void unknown() const {
-    throw UsageError((arg_.size() > 1 && arg_[0] == '-' ? "unknown option " : "unexpected argument ") + arg_);
+    throw UsageError(
+        (arg_.size() > 1 && arg_[0] == '-' ? "unknown option " : "unexpected argument ") + arg_);
   }
 
  private:

@@ -14,6 +14,8 @@ inline std::string configDir() {
 }
 
 /// A default robot description in config/robots/.
-inline std::string defaultRobotUrdf(const std::string& name) { return configDir() + "/robots/" + name + ".urdf"; }
+inline std::string defaultRobotUrdf(const std::string& name) {
+  return configDir() + "/robots/" + name + ".urdf";
+}
 
 }  // namespace tauguard

@@ -14,8 +14,10 @@ namespace tauguard {
 
 namespace {
 
-std::string describe(const std::string& file, int line, const std::string& field, const std::string& reason) {
-  return file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + field + ": " + reason;
+std::string describe(const std::string& file, int line, const std::string& field,
+                     const std::string& reason) {
+  return file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + field + ": " +
+         reason;
 }
 
 std::string str(double v) {
@@ -43,8 +45,10 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
   for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   }
   return d[a.size()][b.size()];
@@ -65,10 +69,13 @@ struct DocumentCounter : YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
   void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
   void OnMapEnd() override {}
 };
 
@@ -76,18 +83,21 @@ constexpr int kMaxDepth = 64;
 constexpr long kMaxNodes = 1'000'000;  // aliases can make a small file a huge tree
 
 /// Rejects duplicate and non-scalar keys in every mapping below \p n.
-void checkKeys(const YAML::Node& n, const std::string& file, const std::string& field, int line, int depth,
-               long& budget) {
-  if (--budget < 0) throw ConfigError(file, line, field, "more than 1000000 values (alias expansion?)");
+void checkKeys(const YAML::Node& n, const std::string& file, const std::string& field, int line,
+               int depth, long& budget) {
+  if (--budget < 0)
+    throw ConfigError(file, line, field, "more than 1000000 values (alias expansion?)");
   if (depth > kMaxDepth) throw ConfigError(file, line, field, "nested deeper than 64 levels");
   if (n.IsSequence()) {
     for (std::size_t i = 0; i < n.size(); ++i)
-      checkKeys(n[i], file, field + "[" + std::to_string(i) + "]", lineOf(n[i], line), depth + 1, budget);
+      checkKeys(n[i], file, field + "[" + std::to_string(i) + "]", lineOf(n[i], line), depth + 1,
+                budget);
   } else if (n.IsMap()) {
     std::vector<std::pair<std::string, int>> keys;
     for (const auto& kv : n) {
       const int kline = lineOf(kv.first, line);
-      if (!kv.first.IsScalar()) throw ConfigError(file, kline, join(field, "(key)"), "keys must be plain names");
+      if (!kv.first.IsScalar())
+        throw ConfigError(file, kline, join(field, "(key)"), "keys must be plain names");
       const std::string& k = kv.first.Scalar();
       for (const auto& [seen, seen_line] : keys) {
         if (seen == k)
@@ -110,10 +120,16 @@ ConfigError::ConfigError(std::string file, int line, std::string field, std::str
       field_(std::move(field)),
       reason_(std::move(reason)) {}
 
-std::string positive(double v) { return v > 0 ? "" : "must be > 0"; }
-std::string nonNegative(double v) { return v >= 0 ? "" : "must be >= 0"; }
+std::string positive(double v) {
+  return v > 0 ? "" : "must be > 0";
+}
+std::string nonNegative(double v) {
+  return v >= 0 ? "" : "must be >= 0";
+}
 NumberCheck magnitudeAtMost(double bound) {
-  return [bound](double v) { return std::abs(v) <= bound ? "" : "must be at most " + str(bound) + " in magnitude"; };
+  return [bound](double v) {
+    return std::abs(v) <= bound ? "" : "must be at most " + str(bound) + " in magnitude";
+  };
 }
 
 // ------------------------------------------------------------------------------ ConfigValue
@@ -121,7 +137,9 @@ NumberCheck magnitudeAtMost(double bound) {
 ConfigValue::ConfigValue(YAML::Node node, std::string file, std::string field, int line)
     : node_(std::move(node)), file_(std::move(file)), field_(std::move(field)), line_(line) {}
 
-void ConfigValue::fail(const std::string& reason) const { throw ConfigError(file_, line_, field_, reason); }
+void ConfigValue::fail(const std::string& reason) const {
+  throw ConfigError(file_, line_, field_, reason);
+}
 
 std::string ConfigValue::scalarText() const {
   if (isNull()) return "(nothing)";
@@ -130,8 +148,12 @@ std::string ConfigValue::scalarText() const {
   return "'" + node_.Scalar() + "'";
 }
 
-ConfigMap ConfigValue::map() const { return ConfigMap(*this); }
-ConfigList ConfigValue::list() const { return ConfigList(*this); }
+ConfigMap ConfigValue::map() const {
+  return ConfigMap(*this);
+}
+ConfigList ConfigValue::list() const {
+  return ConfigList(*this);
+}
 
 double ConfigValue::number(const NumberCheck& check) const {
   double v = 0.0;
@@ -187,7 +209,8 @@ std::string ConfigValue::choice(std::initializer_list<const char*> allowed) cons
 }
 
 std::vector<double> ConfigValue::numbers(int size, const NumberCheck& check) const {
-  const std::string shape = size >= 0 ? "a list of " + std::to_string(size) + " numbers" : "a list of numbers";
+  const std::string shape =
+      size >= 0 ? "a list of " + std::to_string(size) + " numbers" : "a list of numbers";
   if (!isList()) fail("must be " + shape + ", got " + scalarText());
   const ConfigList l(*this);
   if (size >= 0 && static_cast<int>(l.size()) != size)
@@ -220,7 +243,9 @@ ConfigMap::ConfigMap(const ConfigValue& value) : value_(value) {
   if (!value.isNull() && !value.isMap()) value.fail("must be a mapping");
 }
 
-std::string ConfigMap::field(const std::string& key) const { return join(value_.field(), key); }
+std::string ConfigMap::field(const std::string& key) const {
+  return join(value_.field(), key);
+}
 
 bool ConfigMap::has(const std::string& key) const {
   if (!value_.isMap()) return false;
@@ -251,7 +276,8 @@ void ConfigMap::failMissing(const std::string& key, const std::string& reason) c
     for (const auto& kv : value_.node()) {
       const std::string& k = kv.first.Scalar();
       if (!seen_.count(k) && nearMiss(k, key)) {
-        why += "; '" + k + "' at line " + std::to_string(lineOf(kv.first, value_.line())) + " looks like a misspelling of it";
+        why += "; '" + k + "' at line " + std::to_string(lineOf(kv.first, value_.line())) +
+               " looks like a misspelling of it";
         break;
       }
     }
@@ -264,12 +290,16 @@ ConfigMap ConfigMap::section(const std::string& key) {
   return ConfigMap(ConfigValue(YAML::Node(), value_.file(), field(key), value_.line()));
 }
 
-ConfigMap ConfigMap::requireSection(const std::string& key) { return require(key).map(); }
+ConfigMap ConfigMap::requireSection(const std::string& key) {
+  return require(key).map();
+}
 
 double ConfigMap::number(const std::string& key, double fallback, const NumberCheck& check) {
   return optionalNumber(key, check).value_or(fallback);
 }
-double ConfigMap::requireNumber(const std::string& key, const NumberCheck& check) { return require(key).number(check); }
+double ConfigMap::requireNumber(const std::string& key, const NumberCheck& check) {
+  return require(key).number(check);
+}
 std::optional<double> ConfigMap::optionalNumber(const std::string& key, const NumberCheck& check) {
   if (std::optional<ConfigValue> v = find(key)) return v->number(check);
   return std::nullopt;
@@ -278,17 +308,23 @@ int ConfigMap::integer(const std::string& key, int fallback, int lo, int hi) {
   if (std::optional<ConfigValue> v = find(key)) return v->integer(lo, hi);
   return fallback;
 }
-int ConfigMap::requireInteger(const std::string& key, int lo, int hi) { return require(key).integer(lo, hi); }
+int ConfigMap::requireInteger(const std::string& key, int lo, int hi) {
+  return require(key).integer(lo, hi);
+}
 bool ConfigMap::boolean(const std::string& key, bool fallback) {
   if (std::optional<ConfigValue> v = find(key)) return v->boolean();
   return fallback;
 }
-bool ConfigMap::requireBoolean(const std::string& key) { return require(key).boolean(); }
+bool ConfigMap::requireBoolean(const std::string& key) {
+  return require(key).boolean();
+}
 std::string ConfigMap::text(const std::string& key, const std::string& fallback) {
   if (std::optional<ConfigValue> v = find(key)) return v->text();
   return fallback;
 }
-std::string ConfigMap::requireText(const std::string& key) { return require(key).text(); }
+std::string ConfigMap::requireText(const std::string& key) {
+  return require(key).text();
+}
 std::string ConfigMap::choice(const std::string& key, const std::string& fallback,
                               std::initializer_list<const char*> allowed) {
   if (std::optional<ConfigValue> v = find(key)) return v->choice(allowed);
@@ -327,14 +363,17 @@ ConfigFile ConfigFile::parse(const std::string& text, const std::string& source_
     std::istringstream stream(text);
     YAML::Parser parser(stream);
     DocumentCounter counter;
-    if (parser.HandleNextDocument(counter) && parser.HandleNextDocument(counter)) second_document_line = counter.last_line;
+    if (parser.HandleNextDocument(counter) && parser.HandleNextDocument(counter))
+      second_document_line = counter.last_line;
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(syntax)", "malformed YAML: " + e.msg);
+    throw ConfigError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(syntax)",
+                      "malformed YAML: " + e.msg);
   }
   if (second_document_line > 0)
-    throw ConfigError(source_name, second_document_line, "(top level)",
-                      "more than one YAML document ('---'; or a stray token yaml-cpp reads as one): a "
-                      "configuration file holds one");
+    throw ConfigError(
+        source_name, second_document_line, "(top level)",
+        "more than one YAML document ('---'; or a stray token yaml-cpp reads as one): a "
+        "configuration file holds one");
   long budget = kMaxNodes;
   checkKeys(root, source_name, "(top level)", 1, 0, budget);
   return ConfigFile(root, source_name);
@@ -342,15 +381,19 @@ ConfigFile ConfigFile::parse(const std::string& text, const std::string& source_
 
 ConfigFile ConfigFile::load(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path, 0, "(file)", "is a directory, not a YAML file");
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError(path, 0, "(file)", "is a directory, not a YAML file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, 0, "(file)", std::string("cannot open: ") + std::strerror(errno));
+  if (!in)
+    throw ConfigError(path, 0, "(file)", std::string("cannot open: ") + std::strerror(errno));
   std::stringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw ConfigError(path, 0, "(file)", "cannot read");
   return parse(ss.str(), path);
 }
 
-ConfigValue ConfigFile::root() const { return ConfigValue(root_, file_, "(top level)", 1); }
+ConfigValue ConfigFile::root() const {
+  return ConfigValue(root_, file_, "(top level)", 1);
+}
 
 }  // namespace tauguard

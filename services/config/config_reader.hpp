@@ -90,7 +90,7 @@ class ConfigValue {
   double number(const NumberCheck& check = {}) const;
   /// An integer in [lo, hi].
   int integer(int lo, int hi) const;
-  bool boolean() const;  ///< true | false
+  bool boolean() const;      ///< true | false
   std::string text() const;  ///< a scalar (string); null is not a string
   /// A string out of \p allowed.
   std::string choice(std::initializer_list<const char*> allowed) const;
@@ -157,7 +157,8 @@ class ConfigMap {
   bool requireBoolean(const std::string& key);
   std::string text(const std::string& key, const std::string& fallback);
   std::string requireText(const std::string& key);
-  std::string choice(const std::string& key, const std::string& fallback, std::initializer_list<const char*> allowed);
+  std::string choice(const std::string& key, const std::string& fallback,
+                     std::initializer_list<const char*> allowed);
 
   /// \throws ConfigError for the first key (in file order) not read: "unknown key", with the
   /// closest known key if one is near ("did you mean 'origin'?") and the list of known keys.

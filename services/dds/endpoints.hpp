@@ -24,11 +24,13 @@ template <typename T, typename PubSubType>
 class Writer : private eprosima::fastdds::dds::DataWriterListener {
  public:
   /// QoS from the profile named \p profile, by default the topic's name.
-  Writer(Participant& p, const std::string& topic_name, const std::string& profile = "") : participant_(p) {
+  Writer(Participant& p, const std::string& topic_name, const std::string& profile = "")
+      : participant_(p) {
     const std::string prof = profile.empty() ? topic_name : profile;
     auto* t = p.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     writer_ = p.publisher()->create_datawriter_with_profile(t, prof, this);
-    if (!writer_) throw DdsError("create writer for " + topic_name + " with profile '" + prof + "' failed");
+    if (!writer_)
+      throw DdsError("create writer for " + topic_name + " with profile '" + prof + "' failed");
   }
   ~Writer() override {
     if (writer_) {
@@ -43,7 +45,8 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
   int matched() const { return matched_.load(); }
   /// Reliable writers: waits until every matched reader acknowledged what was written.
   bool waitForAcknowledgments(std::chrono::milliseconds timeout) {
-    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<double>(timeout.count()) * 1e-3)) == ReturnCode_t::RETCODE_OK;
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<double>(timeout.count()) * 1e-3)) == ReturnCode_t::RETCODE_OK;
   }
   /// Waits until at least \p n readers match; false on time-out.
   bool waitForMatched(int n, std::chrono::milliseconds timeout) {
@@ -53,14 +56,17 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
   std::uint64_t deadlineMissed() const { return deadline_missed_.load(); }
 
  private:
-  void on_publication_matched(eprosima::fastdds::dds::DataWriter*, const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       matched_ = s.current_count;
     }
     cv_.notify_all();
   }
-  void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*, const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) override {
+  void on_offered_deadline_missed(
+      eprosima::fastdds::dds::DataWriter*,
+      const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) override {
     ++deadline_missed_;
   }
 
@@ -76,11 +82,13 @@ template <typename T, typename PubSubType>
 class Reader : private eprosima::fastdds::dds::DataReaderListener {
  public:
   /// QoS from the profile named \p profile, by default the topic's name.
-  Reader(Participant& p, const std::string& topic_name, const std::string& profile = "") : participant_(p) {
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile = "")
+      : participant_(p) {
     const std::string prof = profile.empty() ? topic_name : profile;
     auto* t = p.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     reader_ = p.subscriber()->create_datareader_with_profile(t, prof, this);
-    if (!reader_) throw DdsError("create reader for " + topic_name + " with profile '" + prof + "' failed");
+    if (!reader_)
+      throw DdsError("create reader for " + topic_name + " with profile '" + prof + "' failed");
   }
   ~Reader() override {
     if (reader_) {
@@ -152,17 +160,22 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
 
  private:
   void on_data_available(eprosima::fastdds::dds::DataReader*) override { wake(); }
-  void on_subscription_matched(eprosima::fastdds::dds::DataReader*, const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       matched_ = s.current_count;
     }
     cv_.notify_all();
   }
-  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*, const eprosima::fastrtps::RequestedDeadlineMissedStatus&) override {
+  void on_requested_deadline_missed(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastrtps::RequestedDeadlineMissedStatus&) override {
     ++deadline_missed_;
   }
-  void on_sample_lost(eprosima::fastdds::dds::DataReader*, const eprosima::fastdds::dds::SampleLostStatus& s) override {
+  void on_sample_lost(eprosima::fastdds::dds::DataReader*,
+                      const eprosima::fastdds::dds::SampleLostStatus& s) override {
     lost_ = static_cast<std::uint64_t>(s.total_count);
   }
 

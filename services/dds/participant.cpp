@@ -25,21 +25,30 @@ DdsOptions ddsOptions(int& argc, char** argv) {
     char* end = nullptr;
     const long v = std::strtol(text.c_str(), &end, 10);
     if (text.empty() || *end != '\0' || v < 0 || v > 232)
-      throw std::invalid_argument(from + ": domain id must be an integer in 0..232, got '" + text + "'");
+      throw std::invalid_argument(from + ": domain id must be an integer in 0..232, got '" + text +
+                                  "'");
     return static_cast<int>(v);
   };
-  if (const char* e = std::getenv("TAUGUARD_DOMAIN_ID"); e && *e) o.domain_id = parseDomain(e, "TAUGUARD_DOMAIN_ID");
+  if (const char* e = std::getenv("TAUGUARD_DOMAIN_ID"); e && *e)
+    o.domain_id = parseDomain(e, "TAUGUARD_DOMAIN_ID");
   if (const char* e = std::getenv("TAUGUARD_DDS_PROFILES"); e && *e) o.profiles_file = e;
-  if (const char* e = std::getenv("TAUGUARD_PARTICIPANT_PROFILE"); e && *e) o.participant_profile = e;
+  if (const char* e = std::getenv("TAUGUARD_PARTICIPANT_PROFILE"); e && *e)
+    o.participant_profile = e;
   if (const char* e = std::getenv("TAUGUARD_SECURITY_DIR"); e && *e) o.security_dir = e;
   if (const char* e = std::getenv("TAUGUARD_SECURITY_IDENTITY"); e && *e) o.security_identity = e;
   consumeOptions(argc, argv, [&](const std::string& a, auto value) {
-    if (a == "--domain") o.domain_id = parseDomain(value(), "--domain");
-    else if (a == "--profiles") o.profiles_file = value();
-    else if (a == "--participant-profile") o.participant_profile = value();
-    else if (a == "--security") o.security_dir = value();
-    else if (a == "--security-identity") o.security_identity = value();
-    else return false;
+    if (a == "--domain")
+      o.domain_id = parseDomain(value(), "--domain");
+    else if (a == "--profiles")
+      o.profiles_file = value();
+    else if (a == "--participant-profile")
+      o.participant_profile = value();
+    else if (a == "--security")
+      o.security_dir = value();
+    else if (a == "--security-identity")
+      o.security_identity = value();
+    else
+      return false;
     return true;
   });
   return o;
@@ -48,12 +57,17 @@ DdsOptions ddsOptions(int& argc, char** argv) {
 const char* ddsOptionsHelp() {
   return "DDS options (also from the environment):\n"
          "  --domain N                   DDS domain id (TAUGUARD_DOMAIN_ID, default 0)\n"
-         "  --profiles FILE              Fast DDS XML profiles (TAUGUARD_DDS_PROFILES, default config/dds_profiles.xml)\n"
-         "  --participant-profile NAME   participant profile (TAUGUARD_PARTICIPANT_PROFILE, default tauguard_local:\n"
+         "  --profiles FILE              Fast DDS XML profiles (TAUGUARD_DDS_PROFILES, default "
+         "config/dds_profiles.xml)\n"
+         "  --participant-profile NAME   participant profile (TAUGUARD_PARTICIPANT_PROFILE, "
+         "default tauguard_local:\n"
          "                               UDP on loopback; tauguard_network for several hosts)\n"
-         "  --security DIR               DDS Security on (TAUGUARD_SECURITY_DIR): authentication, access control and\n"
-         "                               encryption with the credentials scripts/make_security.sh DIR wrote\n"
-         "  --security-identity NAME     identity in DIR (TAUGUARD_SECURITY_IDENTITY, default: the process name)\n";
+         "  --security DIR               DDS Security on (TAUGUARD_SECURITY_DIR): authentication, "
+         "access control and\n"
+         "                               encryption with the credentials scripts/make_security.sh "
+         "DIR wrote\n"
+         "  --security-identity NAME     identity in DIR (TAUGUARD_SECURITY_IDENTITY, default: the "
+         "process name)\n";
 }
 
 namespace {
@@ -80,19 +94,25 @@ void setProperty(DomainParticipantQos& qos, const std::string& name, const std::
 SecurityFiles securityFiles(const std::string& dir, const std::string& identity) {
   namespace fs = std::filesystem;
   if (!validIdentity(identity))
-    throw DdsError("DDS Security: identity '" + identity + "' is not a name (letters, digits, _ and - only)");
+    throw DdsError("DDS Security: identity '" + identity +
+                   "' is not a name (letters, digits, _ and - only)");
   std::error_code ec;
   const fs::path root = fs::absolute(dir, ec);
   if (ec || !fs::is_directory(root))
-    throw DdsError("DDS Security: " + dir + ": no such credentials folder (generate it with scripts/make_security.sh " + dir + ")");
+    throw DdsError("DDS Security: " + dir +
+                   ": no such credentials folder (generate it with scripts/make_security.sh " +
+                   dir + ")");
   if (!fs::is_directory(root / identity))
-    throw DdsError("DDS Security: no identity '" + identity + "' in " + root.string() + " (" + (root / identity).string() +
-                   " is missing; scripts/make_security.sh makes one per config/security/permissions/<name>.xml; "
+    throw DdsError("DDS Security: no identity '" + identity + "' in " + root.string() + " (" +
+                   (root / identity).string() +
+                   " is missing; scripts/make_security.sh makes one per "
+                   "config/security/permissions/<name>.xml; "
                    "--security-identity NAME chooses another)");
   auto file = [&](const fs::path& p) {
     std::ifstream in(p);
     if (!fs::is_regular_file(p) || !in)
-      throw DdsError("DDS Security: " + p.string() + ": " + (fs::exists(p) ? "cannot be read" : "missing") + " (identity '" + identity +
+      throw DdsError("DDS Security: " + p.string() + ": " +
+                     (fs::exists(p) ? "cannot be read" : "missing") + " (identity '" + identity +
                      "'; scripts/make_security.sh " + root.string() + " writes it)");
     return p.string();
   };
@@ -106,18 +126,24 @@ SecurityFiles securityFiles(const std::string& dir, const std::string& identity)
   return f;
 }
 
-Participant::Participant(const DdsOptions& options, const std::string& process_name) : options_(options), name_(process_name) {
+Participant::Participant(const DdsOptions& options, const std::string& process_name)
+    : options_(options), name_(process_name) {
   auto* factory = DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(options.profiles_file) != ReturnCode_t::RETCODE_OK)
-    throw DdsError(options.profiles_file + ": cannot load Fast DDS XML profiles (missing file or invalid XML; Fast DDS logs the reason)");
+    throw DdsError(options.profiles_file +
+                   ": cannot load Fast DDS XML profiles (missing file or invalid XML; Fast DDS "
+                   "logs the reason)");
   DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK)
-    throw DdsError("create participant: no participant profile '" + options.participant_profile + "' in " + options.profiles_file);
+  if (factory->get_participant_qos_from_profile(options.participant_profile, qos) !=
+      ReturnCode_t::RETCODE_OK)
+    throw DdsError("create participant: no participant profile '" + options.participant_profile +
+                   "' in " + options.profiles_file);
   if (!options.security_dir.empty()) {
 #if HAVE_SECURITY
     identity_ = options.security_identity.empty() ? process_name : options.security_identity;
     const SecurityFiles f = securityFiles(options.security_dir, identity_);
-    const std::string auth = "dds.sec.auth.builtin.PKI-DH.", access = "dds.sec.access.builtin.Access-Permissions.";
+    const std::string auth = "dds.sec.auth.builtin.PKI-DH.",
+                      access = "dds.sec.access.builtin.Access-Permissions.";
     setProperty(qos, "dds.sec.auth.plugin", "builtin.PKI-DH");
     setProperty(qos, auth + "identity_ca", "file://" + f.identity_ca);
     setProperty(qos, auth + "identity_certificate", "file://" + f.certificate);
@@ -128,16 +154,19 @@ Participant::Participant(const DdsOptions& options, const std::string& process_n
     setProperty(qos, access + "permissions", "file://" + f.permissions);
     setProperty(qos, "dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 #else
-    throw DdsError("DDS Security requested (" + options.security_dir + ") but this Fast DDS was built without security (-DSECURITY=ON)");
+    throw DdsError("DDS Security requested (" + options.security_dir +
+                   ") but this Fast DDS was built without security (-DSECURITY=ON)");
 #endif
   }
   participant_ = factory->create_participant(static_cast<DomainId_t>(options.domain_id), qos);
   if (!participant_) {
-    std::string what = "create participant: profile '" + options.participant_profile + "' in " + options.profiles_file + " on domain " +
-                       std::to_string(options.domain_id) + " failed";
+    std::string what = "create participant: profile '" + options.participant_profile + "' in " +
+                       options.profiles_file + " on domain " + std::to_string(options.domain_id) +
+                       " failed";
     if (!identity_.empty())
       what += " with DDS Security identity '" + identity_ + "' from " + options.security_dir +
-              " (Fast DDS logs the reason: a certificate not from the identity CA, a document not signed by the permissions CA, a"
+              " (Fast DDS logs the reason: a certificate not from the identity CA, a document not "
+              "signed by the permissions CA, a"
               " permissions subject that is not the certificate's, or no grant for this domain)";
     throw DdsError(what);
   }

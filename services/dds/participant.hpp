@@ -40,8 +40,8 @@ struct DdsOptions {
 
 /// The files of one identity in a credentials folder (scripts/make_security.sh's layout).
 struct SecurityFiles {
-  std::string identity_ca, permissions_ca, governance;    ///< shared by every identity
-  std::string certificate, private_key, permissions;     ///< the identity's own
+  std::string identity_ca, permissions_ca, governance;  ///< shared by every identity
+  std::string certificate, private_key, permissions;    ///< the identity's own
 };
 
 /// The credential files of \p identity in \p dir (absolute paths).
@@ -68,7 +68,8 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   /// The topic of that name, created (and its type registered) on first use.
-  eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::Topic* topic(const std::string& name,
+                                       eprosima::fastdds::dds::TypeSupport type);
 
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }

@@ -12,8 +12,10 @@ void LatencyHistogram::record(std::int64_t ns) {
   sum_ns_ += ns;
   max_ns_ = std::max(max_ns_, ns);
   const std::int64_t bin = ns / kBinNs;
-  if (bin >= kBins) ++overflow_;
-  else ++bins_[static_cast<std::size_t>(bin)];
+  if (bin >= kBins)
+    ++overflow_;
+  else
+    ++bins_[static_cast<std::size_t>(bin)];
 }
 
 void LatencyHistogram::reset() {
@@ -24,17 +26,20 @@ void LatencyHistogram::reset() {
 
 double LatencyHistogram::quantileUs(double p) const {
   if (count_ == 0) return 0.0;
-  const auto rank = static_cast<std::uint64_t>(std::ceil(std::clamp(p, 0.0, 1.0) * static_cast<double>(count_)));
+  const auto rank =
+      static_cast<std::uint64_t>(std::ceil(std::clamp(p, 0.0, 1.0) * static_cast<double>(count_)));
   std::uint64_t seen = 0;
   for (int b = 0; b < kBins; ++b) {
     seen += bins_[static_cast<std::size_t>(b)];
-    if (seen >= std::max<std::uint64_t>(rank, 1)) return std::min(static_cast<double>(b + 1) * kBinNs * 1e-3, maxUs());
+    if (seen >= std::max<std::uint64_t>(rank, 1))
+      return std::min(static_cast<double>(b + 1) * kBinNs * 1e-3, maxUs());
   }
   return maxUs();
 }
 
 void LatencyHistogram::merge(const LatencyHistogram& other) {
-  for (int b = 0; b < kBins; ++b) bins_[static_cast<std::size_t>(b)] += other.bins_[static_cast<std::size_t>(b)];
+  for (int b = 0; b < kBins; ++b)
+    bins_[static_cast<std::size_t>(b)] += other.bins_[static_cast<std::size_t>(b)];
   count_ += other.count_;
   overflow_ += other.overflow_;
   sum_ns_ += other.sum_ns_;
@@ -42,14 +47,17 @@ void LatencyHistogram::merge(const LatencyHistogram& other) {
 }
 
 std::uint64_t LatencyHistogram::countAbove(double us) const {
-  const auto first = static_cast<std::int64_t>(std::floor(us * 1e3 / kBinNs));  // bins entirely above us start after this one
+  const auto first = static_cast<std::int64_t>(
+      std::floor(us * 1e3 / kBinNs));  // bins entirely above us start after this one
   std::uint64_t n = overflow_;
-  for (std::int64_t b = std::max<std::int64_t>(first + 1, 0); b < kBins; ++b) n += bins_[static_cast<std::size_t>(b)];
+  for (std::int64_t b = std::max<std::int64_t>(first + 1, 0); b < kBins; ++b)
+    n += bins_[static_cast<std::size_t>(b)];
   return n;
 }
 
 int StageLatencies::addStage(const std::string& stage_name, bool cumulative) {
-  if (n_ >= kMaxStages) throw std::length_error("at most " + std::to_string(kMaxStages) + " latency stages");
+  if (n_ >= kMaxStages)
+    throw std::length_error("at most " + std::to_string(kMaxStages) + " latency stages");
   names_[static_cast<std::size_t>(n_)] = stage_name;
   cumulative_[static_cast<std::size_t>(n_)] = cumulative;
   return n_++;

@@ -11,8 +11,8 @@ namespace tauguard::latency {
 
 class LatencyHistogram {
  public:
-  static constexpr int kBinNs = 1000;      ///< bin width: 1 µs
-  static constexpr int kBins = 20000;      ///< 0 .. 20 ms
+  static constexpr int kBinNs = 1000;  ///< bin width: 1 µs
+  static constexpr int kBins = 20000;  ///< 0 .. 20 ms
 
   void record(std::int64_t ns);
   void reset();
@@ -22,7 +22,9 @@ class LatencyHistogram {
   /// samples beyond 20 ms count as the maximum. 0 when empty.
   double quantileUs(double p) const;
   double maxUs() const { return static_cast<double>(max_ns_) * 1e-3; }
-  double meanUs() const { return count_ ? static_cast<double>(sum_ns_) * 1e-3 / static_cast<double>(count_) : 0.0; }
+  double meanUs() const {
+    return count_ ? static_cast<double>(sum_ns_) * 1e-3 / static_cast<double>(count_) : 0.0;
+  }
   /// Number of samples above \p us (at 1 us resolution).
   std::uint64_t countAbove(double us) const;
   /// Adds another histogram's samples into this one.

@@ -13,9 +13,10 @@ namespace tauguard::model::detail {
 
 [[noreturn]] void throwOtherModel(const char* function, const Model& model, const Data& data);
 [[noreturn]] void throwNoKinematics(const char* function, const Model& model);
-[[noreturn]] void throwSize(const char* function, const char* argument, long rows, long cols, long expected_rows,
-                            long expected_cols);
-[[noreturn]] void throwIndex(const char* function, const char* what, long index, long lowest, long end);
+[[noreturn]] void throwSize(const char* function, const char* argument, long rows, long cols,
+                            long expected_rows, long expected_cols);
+[[noreturn]] void throwIndex(const char* function, const char* what, long index, long lowest,
+                             long end);
 
 /// Data was sized for this Model.
 inline void checkModel(const char* function, const Model& model, const Data& data) {
@@ -39,7 +40,8 @@ inline void checkSize(const char* function, const char* argument, const V& v, lo
 
 /// A matrix argument is rows x cols.
 template <class M>
-inline void checkShape(const char* function, const char* argument, const M& m, long rows, long cols) {
+inline void checkShape(const char* function, const char* argument, const M& m, long rows,
+                       long cols) {
   if (m.rows() != rows || m.cols() != cols) [[unlikely]]
     throwSize(function, argument, m.rows(), m.cols(), rows, cols);
 }

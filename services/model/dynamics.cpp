@@ -13,11 +13,14 @@ void bodyInertiaWorld(const Inertia& I, const SE3& oMk, double& m, Vector3& h_wo
   m = I.mass;
   h_world = I.mass * com_world;
   I_O.noalias() = oMk.R * I.I_com * oMk.R.transpose();
-  I_O += I.mass * (com_world.squaredNorm() * Matrix3::Identity() - com_world * com_world.transpose());
+  I_O +=
+      I.mass * (com_world.squaredNorm() * Matrix3::Identity() - com_world * com_world.transpose());
 }
 
-/// Spatial inertia (m, h, I_O) times a motion [v_O; w] (both world frame): [m v - h x w; h x v + I_O w].
-inline Vector6 inertiaTimesMotion(double m, const Vector3& h, const Matrix3& I_O, const Vector6& mv) {
+/// Spatial inertia (m, h, I_O) times a motion [v_O; w] (both world frame): [m v - h x w; h x v +
+/// I_O w].
+inline Vector6 inertiaTimesMotion(double m, const Vector3& h, const Matrix3& I_O,
+                                  const Vector6& mv) {
   Vector6 f;
   const auto v = mv.head<3>();
   const auto w = mv.tail<3>();
@@ -44,7 +47,8 @@ inline Vector6 crossForce(const Vector6& a, const Vector6& f) {
 
 void updateBodyInertias(const Model& model, Data& data) {
   for (int k = 0; k < model.nv; ++k)
-    bodyInertiaWorld(model.inertia[k], data.oMi[k], data.m_body[k], data.h_world[k], data.I_world[k]);
+    bodyInertiaWorld(model.inertia[k], data.oMi[k], data.m_body[k], data.h_world[k],
+                     data.I_world[k]);
 }
 
 }  // namespace
@@ -71,7 +75,8 @@ const MatrixX& crba(const Model& model, Data& data) {
       data.M(k, j) = data.M(j, k);
     }
     // Eq. (3): the subtree's weight, [m_c a0; h_c x a0], seen through the joint axis.
-    data.g[k] = data.S.col(k).head<3>().dot(data.m_c[k] * a0) + data.S.col(k).tail<3>().dot(data.h_c[k].cross(a0));
+    data.g[k] = data.S.col(k).head<3>().dot(data.m_c[k] * a0) +
+                data.S.col(k).tail<3>().dot(data.h_c[k].cross(a0));
     const int p = model.parent[k];
     if (p >= 0) {
       data.m_c[p] += data.m_c[k];
@@ -91,7 +96,8 @@ const VectorX& computeGravity(const Model& model, Data& data) {
   }
   const Vector3 a0 = -model.gravity;
   for (int k = model.nv - 1; k >= 0; --k) {
-    data.g[k] = data.S.col(k).head<3>().dot(data.m_c[k] * a0) + data.S.col(k).tail<3>().dot(data.h_c[k].cross(a0));
+    data.g[k] = data.S.col(k).head<3>().dot(data.m_c[k] * a0) +
+                data.S.col(k).tail<3>().dot(data.h_c[k].cross(a0));
     const int p = model.parent[k];
     if (p >= 0) {
       data.m_c[p] += data.m_c[k];
@@ -124,8 +130,10 @@ const VectorX& rneaImpl(const Model& model, Data& data, const Eigen::Ref<const V
     }
     if (qdd) data.a[k] += data.S.col(k) * (*qdd)[k];
     data.a[k] += crossMotion(data.v[k], vJ);  // S-dot qd = v x (S qd)
-    const Vector6 Iv = inertiaTimesMotion(data.m_body[k], data.h_world[k], data.I_world[k], data.v[k]);
-    data.f[k] = inertiaTimesMotion(data.m_body[k], data.h_world[k], data.I_world[k], data.a[k]) + crossForce(data.v[k], Iv);
+    const Vector6 Iv =
+        inertiaTimesMotion(data.m_body[k], data.h_world[k], data.I_world[k], data.v[k]);
+    data.f[k] = inertiaTimesMotion(data.m_body[k], data.h_world[k], data.I_world[k], data.a[k]) +
+                crossForce(data.v[k], Iv);
   }
   // Backward pass: joint torques, forces handed to the parents.
   for (int k = model.nv - 1; k >= 0; --k) {
@@ -157,7 +165,8 @@ const VectorX& computeGravity(const Model& model, Data& data, const Eigen::Ref<c
 }
 
 const VectorX& rnea(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q,
-                    const Eigen::Ref<const VectorX>& qd, const Eigen::Ref<const VectorX>& qdd, bool with_gravity) {
+                    const Eigen::Ref<const VectorX>& qd, const Eigen::Ref<const VectorX>& qdd,
+                    bool with_gravity) {
   forwardKinematics(model, data, q);
   return rnea(model, data, qd, qdd, with_gravity);
 }

@@ -10,7 +10,8 @@ using detail::checkModel;
 using detail::checkShape;
 using detail::checkSize;
 
-const std::vector<SE3>& forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q) {
+const std::vector<SE3>& forwardKinematics(const Model& model, Data& data,
+                                          const Eigen::Ref<const VectorX>& q) {
   checkModel("forwardKinematics", model, data);
   checkSize("forwardKinematics", "q", q, model.nv);
   for (int k = 0; k < model.nv; ++k) {
@@ -76,10 +77,12 @@ void pointJacobianWorld(const Model& model, const Data& data, int body, const Ve
     J.col(k) = data.S.col(k).head<3>() + data.S.col(k).tail<3>().cross(p_world);
 }
 
-void pointJacobian(const Model& model, const Data& data, int link, const Vector3& p_link, Eigen::Ref<Matrix3X> J) {
+void pointJacobian(const Model& model, const Data& data, int link, const Vector3& p_link,
+                   Eigen::Ref<Matrix3X> J) {
   checkKinematics("pointJacobian", model, data);
   checkIndex("pointJacobian", "link", link, 0, static_cast<long>(model.links.size()));
-  pointJacobianWorld(model, data, model.links[link].body, pointPosition(model, data, link, p_link), J);
+  pointJacobianWorld(model, data, model.links[link].body, pointPosition(model, data, link, p_link),
+                     J);
 }
 
 void addDirectionalJacobian(const Model& model, const Data& data, int body, const Vector3& p_world,

@@ -17,7 +17,8 @@ namespace tauguard::model {
 /// \param q  configuration, size model.nv (recorded in data.q)
 /// \return   data.oMi
 /// \throws std::invalid_argument if the Data is of another Model or q has the wrong size
-const std::vector<SE3>& forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q);
+const std::vector<SE3>& forwardKinematics(const Model& model, Data& data,
+                                          const Eigen::Ref<const VectorX>& q);
 
 /// World pose of a link, oX_link (after forwardKinematics).
 SE3 linkPlacement(const Model& model, const Data& data, int link);
@@ -38,7 +39,8 @@ void pointJacobianWorld(const Model& model, const Data& data, int body, const Ve
                         Eigen::Ref<Matrix3X> J, int first_body = -1);
 
 /// Same, for a point given in a link frame.
-void pointJacobian(const Model& model, const Data& data, int link, const Vector3& p_link, Eigen::Ref<Matrix3X> J);
+void pointJacobian(const Model& model, const Data& data, int link, const Vector3& p_link,
+                   Eigen::Ref<Matrix3X> J);
 
 /// \brief Row vector e^T J_x (1 x nv) of a point on \p body at \p p_world along the direction
 /// \p e (world frame), restricted to joints strictly below \p first_body (-1: whole chain).

@@ -42,8 +42,10 @@ int Model::branchOff(int a, int b) const {
   // Walk the deeper chain up until both meet; parent[k] < k makes "larger index" a safe
   // proxy for "not above", so no depth table is needed.
   while (a != b) {
-    if (a > b) a = parent[a];
-    else b = parent[b];
+    if (a > b)
+      a = parent[a];
+    else
+      b = parent[b];
   }
   return a;
 }
@@ -78,28 +80,34 @@ Data::Data(const Model& model)
 namespace tauguard::model::detail {
 
 void throwOtherModel(const char* function, const Model& model, const Data& data) {
-  throw std::invalid_argument(std::string(function) + ": the Data was made for another Model (Model id " +
-                              std::to_string(data.model_id) + ", nv " + std::to_string(data.q.size()) +
-                              ") than the one given ('" + model.name + "', id " + std::to_string(model.id) +
-                              ", nv " + std::to_string(model.nv) + "): make one Data per Model with Data(model)");
+  throw std::invalid_argument(
+      std::string(function) + ": the Data was made for another Model (Model id " +
+      std::to_string(data.model_id) + ", nv " + std::to_string(data.q.size()) +
+      ") than the one given ('" + model.name + "', id " + std::to_string(model.id) + ", nv " +
+      std::to_string(model.nv) + "): make one Data per Model with Data(model)");
 }
 
 void throwNoKinematics(const char* function, const Model& model) {
-  throw std::invalid_argument(std::string(function) + ": the Data of '" + model.name +
-                              "' holds no kinematics: call forwardKinematics(model, data, q) first, or the "
-                              "overload that takes q");
+  throw std::invalid_argument(
+      std::string(function) + ": the Data of '" + model.name +
+      "' holds no kinematics: call forwardKinematics(model, data, q) first, or the "
+      "overload that takes q");
 }
 
 void throwSize(const char* function, const char* argument, long rows, long cols, long expected_rows,
                long expected_cols) {
-  auto shape = [](long r, long c) { return c == 1 ? std::to_string(r) : std::to_string(r) + " x " + std::to_string(c); };
-  throw std::invalid_argument(std::string(function) + ": " + argument + " has size " + shape(rows, cols) +
-                              ", the model needs " + shape(expected_rows, expected_cols));
+  auto shape = [](long r, long c) {
+    return c == 1 ? std::to_string(r) : std::to_string(r) + " x " + std::to_string(c);
+  };
+  throw std::invalid_argument(std::string(function) + ": " + argument + " has size " +
+                              shape(rows, cols) + ", the model needs " +
+                              shape(expected_rows, expected_cols));
 }
 
 void throwIndex(const char* function, const char* what, long index, long lowest, long end) {
   throw std::invalid_argument(std::string(function) + ": " + what + " " + std::to_string(index) +
-                              " is out of range [" + std::to_string(lowest) + ", " + std::to_string(end) + ")");
+                              " is out of range [" + std::to_string(lowest) + ", " +
+                              std::to_string(end) + ")");
 }
 
 }  // namespace tauguard::model::detail

@@ -18,9 +18,9 @@
 ///    the linear velocity of the frame's origin, in the world frame (Pinocchio's
 ///    LOCAL_WORLD_ALIGNED).
 ///  - Frame notation (one for all of tauguard; docs/model.md):
-///      X_A_B      pose of frame B in frame A (rotation R_A_B, position p_A_B): x_A = X_A_B.act(x_B)
-///      oM<B>      pose of frame B in the world frame o (Pinocchio's oMi): oMi, oMk, oMv
-///      <q>_<F>    any other quantity names the frame F of its coordinates last:
+///      X_A_B      pose of frame B in frame A (rotation R_A_B, position p_A_B): x_A =
+///      X_A_B.act(x_B) oM<B>      pose of frame B in the world frame o (Pinocchio's oMi): oMi, oMk,
+///      oMv <q>_<F>    any other quantity names the frame F of its coordinates last:
 ///                 p_world, p_link, axis_world, h_world; F = world, body, link, volume, ...
 ///      comments   "world frame" / "body frame" / "link frame" (not "in world", "world
 ///                 coordinates", _W or ^W); "about O" = about the world origin.
@@ -60,8 +60,8 @@ struct SE3 {
 /// Mass properties of a body in its own (joint) frame.
 struct Inertia {
   double mass = 0.0;
-  Vector3 com = Vector3::Zero();             ///< centre of mass, body frame
-  Matrix3 I_com = Matrix3::Zero();           ///< rotational inertia about the com, body frame axes
+  Vector3 com = Vector3::Zero();    ///< centre of mass, body frame
+  Matrix3 I_com = Matrix3::Zero();  ///< rotational inertia about the com, body frame axes
 };
 
 enum class JointType { Revolute, Prismatic };
@@ -69,21 +69,21 @@ enum class JointType { Revolute, Prismatic };
 struct JointInfo {
   std::string name;
   JointType type = JointType::Revolute;
-  bool continuous = false;       ///< revolute without position limits
-  double lower = 0.0, upper = 0.0;   ///< position limits [rad or m] (±inf when continuous)
-  double velocity_limit = 0.0;   ///< [rad/s or m/s], 0 when the URDF gives none
-  double effort_limit = 0.0;     ///< [Nm or N], 0 when the URDF gives none
-  double damping = 0.0;          ///< URDF <dynamics damping>, [Nms/rad]
-  double friction = 0.0;         ///< URDF <dynamics friction>
-  std::string mimic;             ///< URDF <mimic joint>, empty if none (modelled as independent)
+  bool continuous = false;          ///< revolute without position limits
+  double lower = 0.0, upper = 0.0;  ///< position limits [rad or m] (±inf when continuous)
+  double velocity_limit = 0.0;      ///< [rad/s or m/s], 0 when the URDF gives none
+  double effort_limit = 0.0;        ///< [Nm or N], 0 when the URDF gives none
+  double damping = 0.0;             ///< URDF <dynamics damping>, [Nms/rad]
+  double friction = 0.0;            ///< URDF <dynamics friction>
+  std::string mimic;                ///< URDF <mimic joint>, empty if none (modelled as independent)
   std::string parent_link, child_link;
 };
 
 /// A URDF link, located on a body: pose of the link frame in the body's joint frame.
 struct Link {
   std::string name;
-  int body = -1;                 ///< movable joint index that moves it, -1 for the base
-  SE3 X_body_link;               ///< pose of the link frame in the body frame
+  int body = -1;    ///< movable joint index that moves it, -1 for the base
+  SE3 X_body_link;  ///< pose of the link frame in the body frame
 };
 
 /// A fresh identity for every Model constructed (see Model::id).
@@ -96,19 +96,19 @@ struct Model {
   /// loader is deterministic): a controller's Data may be read with another copy of the robot
   /// loaded from the same file. Any other Model gets a fresh number (newModelId); copies keep it.
   std::uint64_t id = newModelId();
-  std::string name;              ///< robot name from the URDF
-  std::string source;            ///< file it was loaded from (for messages)
-  int nv = 0;                    ///< number of movable joints = size of q, dq, tau
+  std::string name;    ///< robot name from the URDF
+  std::string source;  ///< file it was loaded from (for messages)
+  int nv = 0;          ///< number of movable joints = size of q, dq, tau
 
   // Per movable joint / body k (size nv):
   std::vector<JointInfo> joints;
-  std::vector<int> parent;       ///< parent body, -1 for the base; parent[k] < k
+  std::vector<int> parent;          ///< parent body, -1 for the base; parent[k] < k
   std::vector<SE3> X_parent_joint;  ///< joint frame at q=0 in the parent body frame
-  std::vector<Vector3> axis;     ///< unit joint axis in the joint frame
+  std::vector<Vector3> axis;        ///< unit joint axis in the joint frame
   std::vector<Inertia> inertia;  ///< body inertia (child link + fixed-attached links), body frame
   std::vector<int> depth;        ///< number of movable ancestors (0 for a child of the base)
 
-  std::vector<Link> links;       ///< every URDF link (including massless, fixed-attached ones)
+  std::vector<Link> links;  ///< every URDF link (including massless, fixed-attached ones)
   std::string root_link;
   Vector3 gravity{0.0, 0.0, -9.81};  ///< world frame [m/s^2]
 
@@ -125,8 +125,9 @@ struct Model {
   int branchOff(int a, int b) const;
   /// Total mass of all bodies and of the base [kg].
   double totalMass() const;
-  double baseMass = 0.0;         ///< mass fixed to the world (not in any body)
-  std::vector<std::string> warnings;  ///< questionable but accepted data (e.g. inertia triangle inequality)
+  double baseMass = 0.0;  ///< mass fixed to the world (not in any body)
+  std::vector<std::string>
+      warnings;  ///< questionable but accepted data (e.g. inertia triangle inequality)
 };
 
 /// Every buffer the algorithms write, sized once from the Model.
@@ -143,28 +144,28 @@ struct Data {
   explicit Data(const Model& model);
 
   // Identity (checked by every algorithm; written by the constructor and forwardKinematics):
-  std::uint64_t model_id;        ///< Model::id of the Model this Data was sized for
-  bool kinematics_valid = false; ///< forwardKinematics has filled oMi and S (for q)
-  VectorX q;                     ///< nv configuration of the last forwardKinematics (NaN before)
+  std::uint64_t model_id;         ///< Model::id of the Model this Data was sized for
+  bool kinematics_valid = false;  ///< forwardKinematics has filled oMi and S (for q)
+  VectorX q;                      ///< nv configuration of the last forwardKinematics (NaN before)
 
   // Forward kinematics (forwardKinematics):
-  std::vector<SE3> oMi;          ///< world pose of body frame k, size nv
-  Matrix6X S;                    ///< 6 x nv joint motion axes, world frame (the joint Jacobian at the world origin O)
+  std::vector<SE3> oMi;  ///< world pose of body frame k, size nv
+  Matrix6X S;  ///< 6 x nv joint motion axes, world frame (the joint Jacobian at the world origin O)
 
   // Dynamics:
-  MatrixX M;                     ///< nv x nv joint-space inertia (crba), full symmetric
-  VectorX g;                     ///< nv gravity torques (computeGravity / crba)
-  VectorX c;                     ///< nv Coriolis and centrifugal torques c(q, dq) (coriolis)
-  VectorX tau;                   ///< nv result of rnea
+  MatrixX M;    ///< nv x nv joint-space inertia (crba), full symmetric
+  VectorX g;    ///< nv gravity torques (computeGravity / crba)
+  VectorX c;    ///< nv Coriolis and centrifugal torques c(q, dq) (coriolis)
+  VectorX tau;  ///< nv result of rnea
 
   // Workspace (world frame, about the world origin O):
-  std::vector<double> m_c;                        ///< composite mass of subtree k
-  std::vector<Vector3> h_c;                       ///< composite first moment m*com of subtree k, world frame
-  std::vector<Matrix3> I_c;                       ///< composite rotational inertia about O, world frame
-  std::vector<double> m_body;                     ///< body mass
-  std::vector<Vector3> h_world;                   ///< body first moment m*com, world frame
-  std::vector<Matrix3> I_world;                   ///< body rotational inertia about O, world frame
-  std::vector<Vector6> v, a, f;                   ///< spatial velocity, acceleration, force per body, world frame
+  std::vector<double> m_c;       ///< composite mass of subtree k
+  std::vector<Vector3> h_c;      ///< composite first moment m*com of subtree k, world frame
+  std::vector<Matrix3> I_c;      ///< composite rotational inertia about O, world frame
+  std::vector<double> m_body;    ///< body mass
+  std::vector<Vector3> h_world;  ///< body first moment m*com, world frame
+  std::vector<Matrix3> I_world;  ///< body rotational inertia about O, world frame
+  std::vector<Vector6> v, a, f;  ///< spatial velocity, acceleration, force per body, world frame
 };
 
 }  // namespace tauguard::model

@@ -65,7 +65,7 @@ struct XmlIndex {
   std::map<std::string, int> joint_order;  // joint name -> position in the file
   std::map<std::string, int> joint_line;
   std::map<std::string, int> link_line;
-  UrdfNumbers numbers;                     // every number tauguard uses, read strictly
+  UrdfNumbers numbers;  // every number tauguard uses, read strictly
 };
 
 class Builder {
@@ -85,7 +85,8 @@ class Builder {
     for (int k = 0; k < model_.nv; ++k) model_.inertia[k] = sums_[k].toInertia();
     model_.baseMass = base_sum_.m;
     model_.depth.resize(model_.nv);
-    for (int k = 0; k < model_.nv; ++k) model_.depth[k] = model_.parent[k] < 0 ? 0 : model_.depth[model_.parent[k]] + 1;
+    for (int k = 0; k < model_.nv; ++k)
+      model_.depth[k] = model_.parent[k] < 0 ? 0 : model_.depth[model_.parent[k]] + 1;
     checkSubtreeMasses();
     return std::move(model_);
   }
@@ -109,21 +110,25 @@ class Builder {
     const auto it = xml_.numbers.inertial.find(link.name);
     if (it == xml_.numbers.inertial.end()) return;  // no <inertial>: massless link
     if (!link.inertial)
-      fail(linkElement(link.name) + " <inertial>", "urdfdom dropped this <inertial> although its numbers read well");
+      fail(linkElement(link.name) + " <inertial>",
+           "urdfdom dropped this <inertial> although its numbers read well");
     const InertialNumbers& in = it->second;
     Matrix3 I;
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-    if (!I.allFinite()) fail(linkElement(link.name) + " <inertial><inertia>", "inertia has non-finite entries");
+    if (!I.allFinite())
+      fail(linkElement(link.name) + " <inertial><inertia>", "inertia has non-finite entries");
     const double scale = std::max(1.0, I.cwiseAbs().maxCoeff());
     const Eigen::SelfAdjointEigenSolver<Matrix3> eig(I);
     const Vector3 lambda = eig.eigenvalues();
     if (lambda.minCoeff() < -1e-12 * scale)
-      fail(linkElement(link.name) + " <inertial><inertia>", "inertia is not positive semi-definite (smallest principal moment " +
-                                                          std::to_string(lambda.minCoeff()) + ")");
+      fail(linkElement(link.name) + " <inertial><inertia>",
+           "inertia is not positive semi-definite (smallest principal moment " +
+               std::to_string(lambda.minCoeff()) + ")");
     if (lambda[0] + lambda[1] < lambda[2] * (1.0 - 1e-9))
-      model_.warnings.push_back(linkElement(link.name) + ": principal moments violate the triangle inequality A + B >= C (" +
-                                std::to_string(lambda[0]) + ", " + std::to_string(lambda[1]) + ", " + std::to_string(lambda[2]) +
-                                "); used as given");
+      model_.warnings.push_back(linkElement(link.name) +
+                                ": principal moments violate the triangle inequality A + B >= C (" +
+                                std::to_string(lambda[0]) + ", " + std::to_string(lambda[1]) +
+                                ", " + std::to_string(lambda[2]) + "); used as given");
     const SE3 X_link_inertial = toSE3(in.xyz, in.rpy);
     const SE3 X_body_inertial = X_body_link * X_link_inertial;
     const Matrix3 I_body = X_body_inertial.R * I * X_body_inertial.R.transpose();
@@ -135,14 +140,16 @@ class Builder {
     addLinkInertia(*link, body, X_body_link);
 
     std::vector<urdf::JointSharedPtr> children = link->child_joints;
-    std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) {
-      return order(a->name) < order(b->name);
-    });
+    std::sort(children.begin(), children.end(),
+              [&](const auto& a, const auto& b) { return order(a->name) < order(b->name); });
     for (const auto& joint : children) {
       auto child = urdf_.getLink(joint->child_link_name);
-      if (!child) fail(jointElement(joint->name), "child link '" + joint->child_link_name + "' does not exist");
+      if (!child)
+        fail(jointElement(joint->name),
+             "child link '" + joint->child_link_name + "' does not exist");
       const auto numbers = xml_.numbers.joints.find(joint->name);
-      if (numbers == xml_.numbers.joints.end()) fail(jointElement(joint->name), "not found in the XML");
+      if (numbers == xml_.numbers.joints.end())
+        fail(jointElement(joint->name), "not found in the XML");
       const JointNumbers& jn = numbers->second;
       const SE3 X_body_joint = X_body_link * toSE3(jn.xyz, jn.rpy);
       switch (joint->type) {
@@ -157,7 +164,8 @@ class Builder {
           info.name = joint->name;
           info.parent_link = link->name;
           info.child_link = child->name;
-          info.type = joint->type == urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
+          info.type =
+              joint->type == urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
           info.continuous = joint->type == urdf::Joint::CONTINUOUS;
           const double inf = std::numeric_limits<double>::infinity();
           info.lower = info.continuous ? -inf : (jn.has_limit ? jn.lower : -inf);
@@ -167,8 +175,9 @@ class Builder {
             info.effort_limit = jn.effort;
           }
           if (!info.continuous && info.lower > info.upper)
-            fail(jointElement(joint->name) + " <limit>", "lower limit " + std::to_string(info.lower) +
-                                                          " is above upper limit " + std::to_string(info.upper));
+            fail(jointElement(joint->name) + " <limit>",
+                 "lower limit " + std::to_string(info.lower) + " is above upper limit " +
+                     std::to_string(info.upper));
           info.damping = jn.damping;
           info.friction = jn.friction;
           if (jn.has_mimic) info.mimic = jn.mimic_joint;
@@ -182,11 +191,16 @@ class Builder {
           break;
         }
         case urdf::Joint::FLOATING:
-          fail(jointElement(joint->name), "joint type 'floating' is not supported (supported: revolute, continuous, prismatic, fixed)");
+          fail(jointElement(joint->name),
+               "joint type 'floating' is not supported (supported: revolute, continuous, "
+               "prismatic, fixed)");
         case urdf::Joint::PLANAR:
-          fail(jointElement(joint->name), "joint type 'planar' is not supported (supported: revolute, continuous, prismatic, fixed)");
+          fail(jointElement(joint->name),
+               "joint type 'planar' is not supported (supported: revolute, continuous, prismatic, "
+               "fixed)");
         default:
-          fail(jointElement(joint->name), "unknown joint type (supported: revolute, continuous, prismatic, fixed)");
+          fail(jointElement(joint->name),
+               "unknown joint type (supported: revolute, continuous, prismatic, fixed)");
       }
     }
   }
@@ -207,7 +221,8 @@ class Builder {
       if (!(subtree[k] > 0.0))
         fail(jointElement(model_.joints[k].name),
              "moves link '" + model_.joints[k].child_link +
-                 "' and its subtree, which carry no mass (<inertial> missing or zero): the mass matrix would be singular");
+                 "' and its subtree, which carry no mass (<inertial> missing or zero): the mass "
+                 "matrix would be singular");
   }
 
   const urdf::ModelInterface& urdf_;
@@ -221,18 +236,23 @@ class Builder {
 XmlIndex indexXml(const std::string& xml, const std::string& source) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
-    throw ModelError(source + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " + doc.ErrorStr());
+    throw ModelError(source + ":" + std::to_string(doc.ErrorLineNum()) +
+                     ": malformed XML: " + doc.ErrorStr());
   const auto* robot = doc.FirstChildElement("robot");
   if (!robot) throw ModelError(source + ": no <robot> element: not a URDF file");
   XmlIndex index;
   int n = 0;
   for (const auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
     const char* name = e->Attribute("name");
-    if (!name) throw ModelError(source + ":" + std::to_string(e->GetLineNum()) + ": <joint>: missing attribute 'name'");
+    if (!name)
+      throw ModelError(source + ":" + std::to_string(e->GetLineNum()) +
+                       ": <joint>: missing attribute 'name'");
     index.joint_order[name] = n++;
     index.joint_line[name] = e->GetLineNum();
     const char* type = e->Attribute("type");
-    if (!type) throw ModelError(source + ":" + std::to_string(e->GetLineNum()) + ": <joint name=\"" + name + "\">: missing attribute 'type'");
+    if (!type)
+      throw ModelError(source + ":" + std::to_string(e->GetLineNum()) + ": <joint name=\"" + name +
+                       "\">: missing attribute 'type'");
   }
   for (const auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link"))
     if (const char* name = e->Attribute("name")) index.link_line[name] = e->GetLineNum();
@@ -296,7 +316,8 @@ Model loadUrdfString(const std::string& xml, const std::string& source_name) {
       if (where.empty()) where = locateUrdfdomMessage(m, index);
       reasons += "; " + m;
     }
-    throw ModelError(source_name + (where.empty() ? std::string(": ") : ":" + where + ": ") + "not a valid URDF (urdfdom)" +
+    throw ModelError(source_name + (where.empty() ? std::string(": ") : ":" + where + ": ") +
+                     "not a valid URDF (urdfdom)" +
                      (reasons.empty() ? std::string() : ": " + reasons.substr(2)));
   }
   Model model = Builder(*urdf, index, source_name).build();

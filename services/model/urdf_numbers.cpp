@@ -14,7 +14,9 @@
 namespace tauguard::model {
 namespace {
 
-bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+bool isSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
 
 /// Reads one number from the whole of \p token; on failure \p why says what is wrong.
 bool parseNumber(std::string_view token, double& x, std::string& why) {
@@ -35,8 +37,10 @@ bool parseNumber(std::string_view token, double& x, std::string& why) {
   }
   if (ec != std::errc() || ptr != end) {
     why = quoted + " is not a number";
-    if (token.find(',') != std::string_view::npos) why += " (the decimal separator is '.'; numbers are separated by spaces)";
-    else if (ec == std::errc()) why += " (a number followed by '" + std::string(ptr, end) + "')";
+    if (token.find(',') != std::string_view::npos)
+      why += " (the decimal separator is '.'; numbers are separated by spaces)";
+    else if (ec == std::errc())
+      why += " (a number followed by '" + std::string(ptr, end) + "')";
     return false;
   }
   if (!std::isfinite(x)) {
@@ -46,7 +50,9 @@ bool parseNumber(std::string_view token, double& x, std::string& why) {
   return true;
 }
 
-std::string values(std::size_t n) { return std::to_string(n) + (n == 1 ? " value" : " values"); }
+std::string values(std::size_t n) {
+  return std::to_string(n) + (n == 1 ? " value" : " values");
+}
 
 std::vector<std::string_view> tokens(std::string_view s) {
   std::vector<std::string_view> out;
@@ -68,12 +74,13 @@ class ElementReader {
       : e_(e), where_(std::move(where)), source_(source) {}
 
   [[noreturn]] void fail(const std::string& reason) const {
-    throw ModelError(source_ + ":" + std::to_string(e_.GetLineNum()) + ": " + where_ + ": " + reason);
+    throw ModelError(source_ + ":" + std::to_string(e_.GetLineNum()) + ": " + where_ + ": " +
+                     reason);
   }
   [[noreturn]] void failAttribute(const char* name, const std::string& reason) const {
     const char* value = e_.Attribute(name);
-    fail(std::string("attribute '") + name + "'" + (value ? std::string("=\"") + value + "\"" : std::string()) + ": " +
-         reason);
+    fail(std::string("attribute '") + name + "'" +
+         (value ? std::string("=\"") + value + "\"" : std::string()) + ": " + reason);
   }
 
   /// Every attribute of the element is one of \p known.
@@ -84,7 +91,8 @@ class ElementReader {
       if (ok) continue;
       std::string list;
       for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
-      fail(std::string("unknown attribute '") + a->Name() + "' (" + e_.Name() + " takes " + list + ")");
+      fail(std::string("unknown attribute '") + a->Name() + "' (" + e_.Name() + " takes " + list +
+           ")");
     }
   }
 
@@ -100,17 +108,20 @@ class ElementReader {
     if (!parseNumber(t[0], x, why)) failAttribute(name, why);
     return x;
   }
-  double number(const char* name, double fallback) const { return has(name) ? number(name) : fallback; }
+  double number(const char* name, double fallback) const {
+    return has(name) ? number(name) : fallback;
+  }
 
   Vector3 vector3(const char* name) const {
     const char* text = e_.Attribute(name);
     if (!text) failAttribute(name, "missing (three numbers are required)");
     const auto t = tokens(text);
     if (t.size() != 3)
-      failAttribute(name, "expected 3 numbers separated by spaces, got " + values(t.size()) +
-                              (std::string_view(text).find(',') != std::string_view::npos
-                                   ? " (numbers are separated by spaces; the decimal separator is '.')"
-                                   : ""));
+      failAttribute(name,
+                    "expected 3 numbers separated by spaces, got " + values(t.size()) +
+                        (std::string_view(text).find(',') != std::string_view::npos
+                             ? " (numbers are separated by spaces; the decimal separator is '.')"
+                             : ""));
     Vector3 v;
     for (int i = 0; i < 3; ++i) {
       std::string why;
@@ -118,7 +129,9 @@ class ElementReader {
     }
     return v;
   }
-  Vector3 vector3(const char* name, const Vector3& fallback) const { return has(name) ? vector3(name) : fallback; }
+  Vector3 vector3(const char* name, const Vector3& fallback) const {
+    return has(name) ? vector3(name) : fallback;
+  }
 
   double positive(const char* name) const {
     const double x = number(name);
@@ -145,20 +158,21 @@ std::string nameOf(const tinyxml2::XMLElement& e) {
 }
 
 /// At most one child element called \p name; returns it or nullptr.
-const tinyxml2::XMLElement* single(const tinyxml2::XMLElement& parent, const char* name, const std::string& where,
-                                   const std::string& source) {
+const tinyxml2::XMLElement* single(const tinyxml2::XMLElement& parent, const char* name,
+                                   const std::string& where, const std::string& source) {
   const tinyxml2::XMLElement* first = parent.FirstChildElement(name);
   if (first) {
     if (const tinyxml2::XMLElement* second = first->NextSiblingElement(name))
-      throw ModelError(source + ":" + std::to_string(second->GetLineNum()) + ": " + where + ": a second <" + name +
-                       "> (the first is on line " + std::to_string(first->GetLineNum()) +
+      throw ModelError(source + ":" + std::to_string(second->GetLineNum()) + ": " + where +
+                       ": a second <" + name + "> (the first is on line " +
+                       std::to_string(first->GetLineNum()) +
                        "); URDF readers keep only one, so the other's numbers would be lost");
   }
   return first;
 }
 
-void readOrigin(const tinyxml2::XMLElement* origin, const std::string& where, const std::string& source, Vector3& xyz,
-                Vector3& rpy) {
+void readOrigin(const tinyxml2::XMLElement* origin, const std::string& where,
+                const std::string& source, Vector3& xyz, Vector3& rpy) {
   if (!origin) return;
   const ElementReader r(*origin, where + "<origin>", source);
   r.onlyAttributes({"xyz", "rpy"});
@@ -166,20 +180,24 @@ void readOrigin(const tinyxml2::XMLElement* origin, const std::string& where, co
   rpy = r.vector3("rpy", Vector3::Zero());
 }
 
-InertialNumbers readInertial(const tinyxml2::XMLElement& inertial, const std::string& link_where, const std::string& source) {
+InertialNumbers readInertial(const tinyxml2::XMLElement& inertial, const std::string& link_where,
+                             const std::string& source) {
   const std::string where = link_where + "<inertial>";
   InertialNumbers n;
   n.line = inertial.GetLineNum();
-  for (const tinyxml2::XMLElement* c = inertial.FirstChildElement(); c; c = c->NextSiblingElement()) {
+  for (const tinyxml2::XMLElement* c = inertial.FirstChildElement(); c;
+       c = c->NextSiblingElement()) {
     const std::string_view name = c->Name();
     if (name != "origin" && name != "mass" && name != "inertia")
-      throw ModelError(source + ":" + std::to_string(c->GetLineNum()) + ": " + where + ": unknown element <" +
-                       std::string(name) + "> (<inertial> holds <origin>, <mass> and <inertia>)");
+      throw ModelError(source + ":" + std::to_string(c->GetLineNum()) + ": " + where +
+                       ": unknown element <" + std::string(name) +
+                       "> (<inertial> holds <origin>, <mass> and <inertia>)");
   }
   readOrigin(single(inertial, "origin", where, source), where, source, n.xyz, n.rpy);
   const tinyxml2::XMLElement* mass = single(inertial, "mass", where, source);
   if (!mass)
-    throw ModelError(source + ":" + std::to_string(n.line) + ": " + where + ": missing <mass value=\"...\"/>");
+    throw ModelError(source + ":" + std::to_string(n.line) + ": " + where +
+                     ": missing <mass value=\"...\"/>");
   {
     const ElementReader r(*mass, where + "<mass>", source);
     r.onlyAttributes({"value"});
@@ -201,8 +219,10 @@ InertialNumbers readInertial(const tinyxml2::XMLElement& inertial, const std::st
   return n;
 }
 
-void readGeometry(const tinyxml2::XMLElement& geometry, const std::string& where, const std::string& source) {
-  for (const tinyxml2::XMLElement* shape = geometry.FirstChildElement(); shape; shape = shape->NextSiblingElement()) {
+void readGeometry(const tinyxml2::XMLElement& geometry, const std::string& where,
+                  const std::string& source) {
+  for (const tinyxml2::XMLElement* shape = geometry.FirstChildElement(); shape;
+       shape = shape->NextSiblingElement()) {
     const std::string_view type = shape->Name();
     const ElementReader r(*shape, where + "<" + std::string(type) + ">", source);
     if (type == "box") {
@@ -216,13 +236,16 @@ void readGeometry(const tinyxml2::XMLElement& geometry, const std::string& where
       r.onlyAttributes({"radius", "length"});
       r.positive("radius");
       if (!r.has("length")) r.failAttribute("length", "missing (a number is required)");
-      if (type == "cylinder") r.positive("length");
-      else r.nonNegative("length", 0.0);  // a capsule of length 0 is a sphere
+      if (type == "cylinder")
+        r.positive("length");
+      else
+        r.nonNegative("length", 0.0);  // a capsule of length 0 is a sphere
     } else if (type == "mesh") {
       r.onlyAttributes({"filename", "scale"});
       if (!r.has("filename")) r.failAttribute("filename", "missing");
       const Vector3 scale = r.vector3("scale", Vector3::Ones());
-      if (!(scale.cwiseAbs().minCoeff() > 0.0)) r.failAttribute("scale", "a scale factor of 0 flattens the mesh");
+      if (!(scale.cwiseAbs().minCoeff() > 0.0))
+        r.failAttribute("scale", "a scale factor of 0 flattens the mesh");
     }
     // Other shapes are refused by urdfdom (and by the collision model) with their own message.
   }
@@ -239,8 +262,9 @@ JointNumbers readJoint(const tinyxml2::XMLElement& joint, const std::string& sou
     n.axis = r.vector3("xyz", Vector3::UnitX());
     // A fixed joint's axis is unused (TALOS writes 0 0 0 there); a moving one needs a direction.
     const char* type = joint.Attribute("type");
-    const bool moves = type && (std::string_view(type) == "revolute" || std::string_view(type) == "continuous" ||
-                                std::string_view(type) == "prismatic");
+    const bool moves =
+        type && (std::string_view(type) == "revolute" || std::string_view(type) == "continuous" ||
+                 std::string_view(type) == "prismatic");
     if (moves && !(n.axis.norm() > 1e-12)) r.failAttribute("xyz", "axis must be a non-zero vector");
   }
   if (const tinyxml2::XMLElement* limit = single(joint, "limit", where, source)) {
@@ -252,7 +276,8 @@ JointNumbers readJoint(const tinyxml2::XMLElement& joint, const std::string& sou
     n.effort = r.number("effort");
     n.velocity = r.number("velocity");
     if (!(n.effort >= 0.0)) r.failAttribute("effort", "effort and velocity limits must be >= 0");
-    if (!(n.velocity >= 0.0)) r.failAttribute("velocity", "effort and velocity limits must be >= 0");
+    if (!(n.velocity >= 0.0))
+      r.failAttribute("velocity", "effort and velocity limits must be >= 0");
   }
   if (const tinyxml2::XMLElement* dynamics = single(joint, "dynamics", where, source)) {
     const ElementReader r(*dynamics, where + "<dynamics>", source);
@@ -276,7 +301,8 @@ JointNumbers readJoint(const tinyxml2::XMLElement& joint, const std::string& sou
 
 UrdfNumbers readUrdfNumbers(const tinyxml2::XMLElement& robot, const std::string& source) {
   UrdfNumbers numbers;
-  for (const tinyxml2::XMLElement* link = robot.FirstChildElement("link"); link; link = link->NextSiblingElement("link")) {
+  for (const tinyxml2::XMLElement* link = robot.FirstChildElement("link"); link;
+       link = link->NextSiblingElement("link")) {
     const std::string where = "<link name=\"" + nameOf(*link) + "\">";
     if (const tinyxml2::XMLElement* inertial = single(*link, "inertial", where, source))
       numbers.inertial[nameOf(*link)] = readInertial(*inertial, where, source);
@@ -290,7 +316,8 @@ UrdfNumbers readUrdfNumbers(const tinyxml2::XMLElement& robot, const std::string
         readGeometry(*geometry, cwhere + "<geometry>", source);
     }
   }
-  for (const tinyxml2::XMLElement* joint = robot.FirstChildElement("joint"); joint; joint = joint->NextSiblingElement("joint"))
+  for (const tinyxml2::XMLElement* joint = robot.FirstChildElement("joint"); joint;
+       joint = joint->NextSiblingElement("joint"))
     numbers.joints[nameOf(*joint)] = readJoint(*joint, source);
   return numbers;
 }

@@ -34,19 +34,19 @@ namespace tauguard::model {
 
 /// The numbers of one `<inertial>` as written (link frame).
 struct InertialNumbers {
-  int line = 0;                          ///< line of the <inertial> element
-  double mass = 0.0;                     ///< [kg]
-  Vector3 xyz = Vector3::Zero();         ///< centre of mass in the link frame [m]
-  Vector3 rpy = Vector3::Zero();         ///< orientation of the inertia axes in the link frame [rad]
+  int line = 0;                   ///< line of the <inertial> element
+  double mass = 0.0;              ///< [kg]
+  Vector3 xyz = Vector3::Zero();  ///< centre of mass in the link frame [m]
+  Vector3 rpy = Vector3::Zero();  ///< orientation of the inertia axes in the link frame [rad]
   double ixx = 0, ixy = 0, ixz = 0, iyy = 0, iyz = 0, izz = 0;  ///< about the com [kg m^2]
 };
 
 /// The numbers of one `<joint>` as written, with URDF's defaults where an element is absent.
 struct JointNumbers {
-  int line = 0;                          ///< line of the <joint> element
-  Vector3 xyz = Vector3::Zero();         ///< joint frame origin in the parent link frame [m]
-  Vector3 rpy = Vector3::Zero();         ///< joint frame orientation in the parent link frame [rad]
-  Vector3 axis = Vector3::UnitX();       ///< joint axis in the joint frame (URDF default 1 0 0)
+  int line = 0;                     ///< line of the <joint> element
+  Vector3 xyz = Vector3::Zero();    ///< joint frame origin in the parent link frame [m]
+  Vector3 rpy = Vector3::Zero();    ///< joint frame orientation in the parent link frame [rad]
+  Vector3 axis = Vector3::UnitX();  ///< joint axis in the joint frame (URDF default 1 0 0)
   bool has_limit = false;
   double lower = 0.0, upper = 0.0, effort = 0.0, velocity = 0.0;
   double damping = 0.0, friction = 0.0;
@@ -56,8 +56,9 @@ struct JointNumbers {
 };
 
 struct UrdfNumbers {
-  std::map<std::string, InertialNumbers> inertial;  ///< by link name (links without <inertial> absent)
-  std::map<std::string, JointNumbers> joints;       ///< by joint name
+  std::map<std::string, InertialNumbers>
+      inertial;                                ///< by link name (links without <inertial> absent)
+  std::map<std::string, JointNumbers> joints;  ///< by joint name
 };
 
 /// \brief Reads every number listed in the file comment from the children of \p robot.

@@ -1,8 +1,9 @@
 // tauguard_monitor: subscribes to everything and shows, once a second, the rates, the
 // end-to-end latency, deadline misses, dropped/invalid samples, active pairs, the minimum
 // distance, the controller mode and the law's faults (a FAULT line while commands carry
-// law_faults: the safe torque, level b dropped). --json prints one JSON object per second instead of the
-// table; --csv FILE records every controller_status sample; --duration S stops after S seconds.
+// law_faults: the safe torque, level b dropped). --json prints one JSON object per second instead
+// of the table; --csv FILE records every controller_status sample; --duration S stops after S
+// seconds.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -26,10 +27,15 @@ using namespace tauguard;
 
 namespace {
 
-constexpr const char* kUsage = "usage: tauguard_monitor [--json] [--csv FILE] [--duration S] [--log-level L] [DDS options]\n";
+constexpr const char* kUsage =
+    "usage: tauguard_monitor [--json] [--csv FILE] [--duration S] [--log-level L] [DDS options]\n";
 
-const char* contactsName(int c) { return c == 0 ? "fresh" : c == 1 ? "aged" : "none"; }
-const char* bridgeModeName(int m) { return m == 0 ? "running" : m == 1 ? "SAFE" : "ramping"; }
+const char* contactsName(int c) {
+  return c == 0 ? "fresh" : c == 1 ? "aged" : "none";
+}
+const char* bridgeModeName(int m) {
+  return m == 0 ? "running" : m == 1 ? "SAFE" : "ramping";
+}
 
 struct TopicRate {
   std::uint64_t count = 0, last_count = 0;
@@ -63,35 +69,55 @@ int main(int argc, char** argv) {
       const std::string& a = args.arg();
       if (args.isHelp()) {
         std::cout << kUsage
-                  << "Watches a running tauguard system over DDS: topic rates, end-to-end latency (the bridge's\n"
-                     "latency_report: state stamp -> command received, on the bridge's clock), per-process stage\n"
-                     "latencies p50/p99/max, deadline misses, dropped/invalid samples, active pairs, minimum distance\n"
+                  << "Watches a running tauguard system over DDS: topic rates, end-to-end latency "
+                     "(the bridge's\n"
+                     "latency_report: state stamp -> command received, on the bridge's clock), "
+                     "per-process stage\n"
+                     "latencies p50/p99/max, deadline misses, dropped/invalid samples, active "
+                     "pairs, minimum distance\n"
                      "and controller mode, refreshed once a second.\n"
-                     "Processes that disagree (services/node/identity.hpp: the bridge's, the collision server's and the\n"
-                     "controller's robot; the controller's reach max(d0, z2) against the server's reporting distance)\n"
-                     "are shown as MISMATCH lines (\"mismatches\" in JSON), a controller's refusal to run too.\n"
-                     "A process whose latency_report is older than 2.5 s is shown SILENT (\"silent\": true in JSON):\n"
-                     "that is how an outage of a process shows; a bridge restart shows in \"restarts\" (seq back to 0).\n"
-                     "Law faults (torque_command.law_faults: M(q) not positive definite -> safe torque; the impedance's\n"
-                     "damping undefined -> level b dropped) show as a FAULT line for every second in which a command\n"
-                     "carried one, with the controller's cycle counts since its start (\"law_faults\" in JSON).\n"
-                     "  --json        one JSON object per second (keys: t, rates, gaps, restarts, bridge_mode, processes\n"
-                     "                [process, report_age_s, silent, counters, stages], mismatches, law_faults [now,\n"
-                     "                seen, commands, commands_with_faults (this second), inertia_fault_cycles,\n"
-                     "                impedance_fault_cycles, fault_cycles (since the controller started)], controller)\n"
-                     "  --csv FILE    record every controller_status sample (t_s, seq, min_distance, n_pairs, a_1..a_3,\n"
-                     "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode, law_faults)\n"
+                     "Processes that disagree (services/node/identity.hpp: the bridge's, the "
+                     "collision server's and the\n"
+                     "controller's robot; the controller's reach max(d0, z2) against the server's "
+                     "reporting distance)\n"
+                     "are shown as MISMATCH lines (\"mismatches\" in JSON), a controller's refusal "
+                     "to run too.\n"
+                     "A process whose latency_report is older than 2.5 s is shown SILENT "
+                     "(\"silent\": true in JSON):\n"
+                     "that is how an outage of a process shows; a bridge restart shows in "
+                     "\"restarts\" (seq back to 0).\n"
+                     "Law faults (torque_command.law_faults: M(q) not positive definite -> safe "
+                     "torque; the impedance's\n"
+                     "damping undefined -> level b dropped) show as a FAULT line for every second "
+                     "in which a command\n"
+                     "carried one, with the controller's cycle counts since its start "
+                     "(\"law_faults\" in JSON).\n"
+                     "  --json        one JSON object per second (keys: t, rates, gaps, restarts, "
+                     "bridge_mode, processes\n"
+                     "                [process, report_age_s, silent, counters, stages], "
+                     "mismatches, law_faults [now,\n"
+                     "                seen, commands, commands_with_faults (this second), "
+                     "inertia_fault_cycles,\n"
+                     "                impedance_fault_cycles, fault_cycles (since the controller "
+                     "started)], controller)\n"
+                     "  --csv FILE    record every controller_status sample (t_s, seq, "
+                     "min_distance, n_pairs, a_1..a_3,\n"
+                     "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode, "
+                     "law_faults)\n"
                      "  --duration S  stop after S seconds (default: until SIGINT/SIGTERM)\n\n"
                   << node::processOptionsHelp();
         return 0;
-      } else if (a == "--json") json = true;
-      else if (a == "--csv") csv_path = args.value();
+      } else if (a == "--json")
+        json = true;
+      else if (a == "--csv")
+        csv_path = args.value();
       else if (a == "--duration") {
         duration = args.number();
         if (!(duration > 0)) throw UsageError("--duration must be > 0 (seconds)");
-      }
-      else if (a == "--log-level") log_level = args.value();
-      else args.unknown();
+      } else if (a == "--log-level")
+        log_level = args.value();
+      else
+        args.unknown();
     }
   } catch (const std::exception& e) {
     std::cerr << "monitor: " << e.what() << "\n" << kUsage;
@@ -102,17 +128,23 @@ int main(int argc, char** argv) {
     node::installStopHandlers();
     node::applyRealtime(options.realtime);
     tauguard::dds::Participant participant(options.dds, "monitor");
-    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> states(participant, "joint_state", "monitor.joint_state");
-    tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(participant, "torque_command", "monitor.torque_command");
-    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs(participant, "contact_pairs", "monitor.contact_pairs");
-    tauguard::dds::Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType> status(participant, "controller_status", "monitor.controller_status");
-    tauguard::dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(participant, "latency_report");
+    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> states(
+        participant, "joint_state", "monitor.joint_state");
+    tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(
+        participant, "torque_command", "monitor.torque_command");
+    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs(
+        participant, "contact_pairs", "monitor.contact_pairs");
+    tauguard::dds::Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType> status(
+        participant, "controller_status", "monitor.controller_status");
+    tauguard::dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(
+        participant, "latency_report");
     // The start-up exchange: kept after their writers left (a process that refused to run).
-    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_desc(participant, "robot_description");
-    tauguard::dds::Reader<msg::CollisionDescription, msg::CollisionDescriptionPubSubType> collision_desc(participant, "collision_description",
-                                                                                                       "robot_description");
-    tauguard::dds::Reader<msg::ControllerDescription, msg::ControllerDescriptionPubSubType> controller_desc(participant, "controller_description",
-                                                                                                          "robot_description");
+    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_desc(
+        participant, "robot_description");
+    tauguard::dds::Reader<msg::CollisionDescription, msg::CollisionDescriptionPubSubType>
+        collision_desc(participant, "collision_description", "robot_description");
+    tauguard::dds::Reader<msg::ControllerDescription, msg::ControllerDescriptionPubSubType>
+        controller_desc(participant, "controller_description", "robot_description");
     std::optional<node::RobotIdentity> bridge_id;
     std::optional<node::CollisionIdentity> collision_id;
     std::optional<node::ControllerNeeds> controller_id;
@@ -125,7 +157,8 @@ int main(int argc, char** argv) {
     if (!csv_path.empty()) {
       csv.open(csv_path);
       if (!csv) throw std::runtime_error(csv_path + ": cannot open for writing");
-      csv << "t_s,seq,min_distance,n_pairs,a_1,a_2,a_3,r_sec,tau_sec_norm,tau_sec_proj_norm,contacts,mode,law_faults\n";
+      csv << "t_s,seq,min_distance,n_pairs,a_1,a_2,a_3,r_sec,tau_sec_norm,tau_sec_proj_norm,"
+             "contacts,mode,law_faults\n";
     }
 
     msg::JointState js;
@@ -135,8 +168,9 @@ int main(int argc, char** argv) {
     msg::LatencyReport lr;
     TopicRate r_state, r_command, r_pairs, r_status;
     std::map<std::string, msg::LatencyReport> last_report;
-    std::map<std::string, std::int64_t> last_report_ns;  // when each process last reported (local clock)
-    constexpr double kSilentAfterS = 2.5;                 // reports come at 1 Hz
+    std::map<std::string, std::int64_t>
+        last_report_ns;                    // when each process last reported (local clock)
+    constexpr double kSilentAfterS = 2.5;  // reports come at 1 Hz
     bool have_status = false;
     // Law faults carried by torque_command this second: commands, those with faults, the bits seen.
     std::uint64_t fault_commands = 0, commands_this_second = 0;
@@ -162,10 +196,13 @@ int main(int argc, char** argv) {
         r_status.sample(cs.header().seq());
         have_status = true;
         if (csv.is_open()) {
-          csv << (node::monotonicNs() - start) * 1e-9 << ',' << cs.header().seq() << ',' << cs.min_distance() << ',' << cs.n_pairs();
-          for (std::size_t k = 0; k < 3; ++k) csv << ',' << (k < cs.n_pairs() ? cs.activation()[k] : 0.0);
-          csv << ',' << cs.r_sec() << ',' << cs.tau_sec_norm() << ',' << cs.tau_sec_proj_norm() << ',' << int(cs.contacts()) << ','
-              << int(cs.mode()) << ',' << int(cs.law_faults()) << '\n';
+          csv << (node::monotonicNs() - start) * 1e-9 << ',' << cs.header().seq() << ','
+              << cs.min_distance() << ',' << cs.n_pairs();
+          for (std::size_t k = 0; k < 3; ++k)
+            csv << ',' << (k < cs.n_pairs() ? cs.activation()[k] : 0.0);
+          csv << ',' << cs.r_sec() << ',' << cs.tau_sec_norm() << ',' << cs.tau_sec_proj_norm()
+              << ',' << int(cs.contacts()) << ',' << int(cs.mode()) << ',' << int(cs.law_faults())
+              << '\n';
         }
       }
       while (reports.take(lr)) {
@@ -173,7 +210,9 @@ int main(int argc, char** argv) {
         last_report_ns[std::string(lr.process().data())] = node::monotonicNs();
       }
 
-      while (robot_desc.take(rd)) bridge_id = node::robotIdentity(rd.name(), rd.joint_names(), rd.link_names(), rd.robot_id());
+      while (robot_desc.take(rd))
+        bridge_id =
+            node::robotIdentity(rd.name(), rd.joint_names(), rd.link_names(), rd.robot_id());
       while (collision_desc.take(cd)) {
         node::CollisionIdentity c;
         c.robot = node::robotIdentity(cd.robot(), cd.joint_names(), cd.link_names(), cd.robot_id());
@@ -184,16 +223,19 @@ int main(int argc, char** argv) {
         collision_id = c;
       }
       while (controller_desc.take(ctd)) {
-        controller_id = node::ControllerNeeds{node::robotIdentity(ctd.robot(), ctd.joint_names(), ctd.link_names(), ctd.robot_id()), ctd.reach(),
-                                              static_cast<int>(ctd.pair_capacity())};
+        controller_id = node::ControllerNeeds{
+            node::robotIdentity(ctd.robot(), ctd.joint_names(), ctd.link_names(), ctd.robot_id()),
+            ctd.reach(), static_cast<int>(ctd.pair_capacity())};
         controller_refused = ctd.refused();
       }
 
       const std::int64_t now = node::monotonicNs();
       if (now < next_print) continue;
-      std::vector<std::string> mismatches = node::systemMismatches(bridge_id ? &*bridge_id : nullptr, collision_id ? &*collision_id : nullptr,
-                                                                   controller_id ? &*controller_id : nullptr);
-      if (!controller_refused.empty() && std::find(mismatches.begin(), mismatches.end(), controller_refused) == mismatches.end())
+      std::vector<std::string> mismatches = node::systemMismatches(
+          bridge_id ? &*bridge_id : nullptr, collision_id ? &*collision_id : nullptr,
+          controller_id ? &*controller_id : nullptr);
+      if (!controller_refused.empty() &&
+          std::find(mismatches.begin(), mismatches.end(), controller_refused) == mismatches.end())
         mismatches.push_back("the controller refused to run: " + controller_refused);
       const double dt = 1.0 + static_cast<double>(now - next_print) * 1e-9;
       next_print = now + 1'000'000'000;
@@ -202,29 +244,63 @@ int main(int argc, char** argv) {
       if (json) {
         JsonWriter w(std::cout);
         w.beginObject().key("t").value(t);
-        w.key("rates").beginObject().key("joint_state").value(r_state.rate).key("torque_command").value(r_command.rate);
-        w.key("contact_pairs").value(r_pairs.rate).key("controller_status").value(r_status.rate).endObject();
-        w.key("gaps").beginObject().key("joint_state").value(r_state.gaps).key("torque_command").value(r_command.gaps);
+        w.key("rates")
+            .beginObject()
+            .key("joint_state")
+            .value(r_state.rate)
+            .key("torque_command")
+            .value(r_command.rate);
+        w.key("contact_pairs")
+            .value(r_pairs.rate)
+            .key("controller_status")
+            .value(r_status.rate)
+            .endObject();
+        w.key("gaps")
+            .beginObject()
+            .key("joint_state")
+            .value(r_state.gaps)
+            .key("torque_command")
+            .value(r_command.gaps);
         w.key("contact_pairs").value(r_pairs.gaps).endObject();
-        w.key("restarts").beginObject().key("joint_state").value(r_state.restarts).key("torque_command").value(r_command.restarts);
+        w.key("restarts")
+            .beginObject()
+            .key("joint_state")
+            .value(r_state.restarts)
+            .key("torque_command")
+            .value(r_command.restarts);
         w.key("contact_pairs").value(r_pairs.restarts).endObject();
         w.key("bridge_mode").value(bridge_mode < 0 ? "unknown" : bridgeModeName(bridge_mode));
         w.key("processes").beginArray();
         for (const auto& [name, rep] : last_report) {
           const double age = static_cast<double>(now - last_report_ns[name]) * 1e-9;
-          w.beginObject().key("process").value(name).key("mode").value(static_cast<int>(rep.mode()));
+          w.beginObject().key("process").value(name).key("mode").value(
+              static_cast<int>(rep.mode()));
           w.key("report_age_s").value(age).key("silent").value(age > kSilentAfterS);
-          w.key("deadline_missed_requested").value(static_cast<long>(rep.deadline_missed_requested()));
+          w.key("deadline_missed_requested")
+              .value(static_cast<long>(rep.deadline_missed_requested()));
           w.key("deadline_missed_offered").value(static_cast<long>(rep.deadline_missed_offered()));
           w.key("samples_invalid").value(static_cast<long>(rep.samples_invalid()));
           w.key("samples_lost").value(static_cast<long>(rep.samples_lost()));
           w.key("samples_foreign").value(static_cast<long>(rep.samples_foreign()));
-          w.key("cycles").value(static_cast<long>(rep.cycles())).key("overruns").value(static_cast<long>(rep.overruns()));
+          w.key("cycles")
+              .value(static_cast<long>(rep.cycles()))
+              .key("overruns")
+              .value(static_cast<long>(rep.overruns()));
           w.key("stages").beginArray();
           for (std::size_t s = 0; s < rep.n_stages(); ++s) {
             const auto& st = rep.stages()[s];
-            w.beginObject().key("name").value(std::string(st.name().data())).key("count").value(static_cast<long>(st.count()));
-            w.key("p50_us").value(st.p50_us()).key("p99_us").value(st.p99_us()).key("max_us").value(st.max_us()).endObject();
+            w.beginObject()
+                .key("name")
+                .value(std::string(st.name().data()))
+                .key("count")
+                .value(static_cast<long>(st.count()));
+            w.key("p50_us")
+                .value(st.p50_us())
+                .key("p99_us")
+                .value(st.p99_us())
+                .key("max_us")
+                .value(st.max_us())
+                .endObject();
           }
           w.endArray().endObject();
         }
@@ -232,8 +308,16 @@ int main(int argc, char** argv) {
         w.key("mismatches").beginArray();
         for (const auto& m : mismatches) w.value(m);
         w.endArray();
-        w.key("law_faults").beginObject().key("now").value(node::lawFaultsName(faults_now)).key("seen").value(node::lawFaultsName(faults_seen));
-        w.key("commands").value(static_cast<long>(commands_this_second)).key("commands_with_faults").value(static_cast<long>(fault_commands));
+        w.key("law_faults")
+            .beginObject()
+            .key("now")
+            .value(node::lawFaultsName(faults_now))
+            .key("seen")
+            .value(node::lawFaultsName(faults_seen));
+        w.key("commands")
+            .value(static_cast<long>(commands_this_second))
+            .key("commands_with_faults")
+            .value(static_cast<long>(fault_commands));
         if (have_status) {
           w.key("inertia_fault_cycles").value(static_cast<long>(cs.inertia_fault_cycles()));
           w.key("impedance_fault_cycles").value(static_cast<long>(cs.impedance_fault_cycles()));
@@ -241,40 +325,69 @@ int main(int argc, char** argv) {
         }
         w.endObject();
         if (have_status) {
-          w.key("controller").beginObject().key("n_pairs").value(static_cast<long>(cs.n_pairs())).key("min_distance").value(cs.min_distance());
-          w.key("r_sec").value(cs.r_sec()).key("contacts").value(contactsName(cs.contacts())).key("mode").value(static_cast<int>(cs.mode())).endObject();
+          w.key("controller")
+              .beginObject()
+              .key("n_pairs")
+              .value(static_cast<long>(cs.n_pairs()))
+              .key("min_distance")
+              .value(cs.min_distance());
+          w.key("r_sec")
+              .value(cs.r_sec())
+              .key("contacts")
+              .value(contactsName(cs.contacts()))
+              .key("mode")
+              .value(static_cast<int>(cs.mode()))
+              .endObject();
         }
         w.endObject();
         std::cout << std::endl;
       } else {
-        std::printf("\n[t=%6.1f s] rates [Hz]: state %.0f  command %.0f  pairs %.0f  status %.0f   gaps: state %lu command %lu   bridge %s\n", t,
-                    r_state.rate, r_command.rate, r_pairs.rate, r_status.rate, static_cast<unsigned long>(r_state.gaps),
-                    static_cast<unsigned long>(r_command.gaps), bridge_mode < 0 ? "?" : bridgeModeName(bridge_mode));
-        std::printf("  %-18s %-8s %9s %9s %9s %8s %8s %8s %8s\n", "process", "stage", "p50[us]", "p99[us]", "max[us]", "dl-miss", "invalid", "lost", "overrun");
+        std::printf(
+            "\n[t=%6.1f s] rates [Hz]: state %.0f  command %.0f  pairs %.0f  status %.0f   gaps: "
+            "state %lu command %lu   bridge %s\n",
+            t, r_state.rate, r_command.rate, r_pairs.rate, r_status.rate,
+            static_cast<unsigned long>(r_state.gaps), static_cast<unsigned long>(r_command.gaps),
+            bridge_mode < 0 ? "?" : bridgeModeName(bridge_mode));
+        std::printf("  %-18s %-8s %9s %9s %9s %8s %8s %8s %8s\n", "process", "stage", "p50[us]",
+                    "p99[us]", "max[us]", "dl-miss", "invalid", "lost", "overrun");
         for (const auto& [name, rep] : last_report) {
           const double age = static_cast<double>(now - last_report_ns[name]) * 1e-9;
-          if (age > kSilentAfterS) std::printf("  %-18s SILENT: no latency_report for %.1f s (the values below are its last)\n", name.c_str(), age);
+          if (age > kSilentAfterS)
+            std::printf(
+                "  %-18s SILENT: no latency_report for %.1f s (the values below are its last)\n",
+                name.c_str(), age);
           for (std::size_t s = 0; s < std::max<std::size_t>(rep.n_stages(), 1); ++s) {
             const bool has = s < rep.n_stages();
-            std::printf("  %-18s %-8s %9.1f %9.1f %9.1f %8lu %8lu %8lu %8lu\n", s ? "" : name.c_str(), has ? rep.stages()[s].name().data() : "-",
-                        has ? rep.stages()[s].p50_us() : 0.0, has ? rep.stages()[s].p99_us() : 0.0, has ? rep.stages()[s].max_us() : 0.0,
-                        static_cast<unsigned long>(rep.deadline_missed_requested() + rep.deadline_missed_offered()),
-                        static_cast<unsigned long>(rep.samples_invalid()), static_cast<unsigned long>(rep.samples_lost()),
+            std::printf("  %-18s %-8s %9.1f %9.1f %9.1f %8lu %8lu %8lu %8lu\n",
+                        s ? "" : name.c_str(), has ? rep.stages()[s].name().data() : "-",
+                        has ? rep.stages()[s].p50_us() : 0.0, has ? rep.stages()[s].p99_us() : 0.0,
+                        has ? rep.stages()[s].max_us() : 0.0,
+                        static_cast<unsigned long>(rep.deadline_missed_requested() +
+                                                   rep.deadline_missed_offered()),
+                        static_cast<unsigned long>(rep.samples_invalid()),
+                        static_cast<unsigned long>(rep.samples_lost()),
                         static_cast<unsigned long>(rep.overruns()));
           }
         }
         for (const auto& m : mismatches) std::printf("  MISMATCH: %s\n", m.c_str());
         if (fault_commands > 0)
-          std::printf("  FAULT: law: %s in %lu of %lu commands this second (now: %s)%s\n", node::lawFaultsName(faults_seen),
-                      static_cast<unsigned long>(fault_commands), static_cast<unsigned long>(commands_this_second), node::lawFaultsName(faults_now),
+          std::printf("  FAULT: law: %s in %lu of %lu commands this second (now: %s)%s\n",
+                      node::lawFaultsName(faults_seen), static_cast<unsigned long>(fault_commands),
+                      static_cast<unsigned long>(commands_this_second),
+                      node::lawFaultsName(faults_now),
                       have_status ? "" : "; no controller_status yet");
         if (have_status && cs.fault_cycles() > 0)
-          std::printf("  law fault cycles since the controller started: %lu (M(q) not SPD, safe torque %lu; impedance failed, level b dropped %lu)\n",
-                      static_cast<unsigned long>(cs.fault_cycles()), static_cast<unsigned long>(cs.inertia_fault_cycles()),
-                      static_cast<unsigned long>(cs.impedance_fault_cycles()));
+          std::printf(
+              "  law fault cycles since the controller started: %lu (M(q) not SPD, safe torque "
+              "%lu; impedance failed, level b dropped %lu)\n",
+              static_cast<unsigned long>(cs.fault_cycles()),
+              static_cast<unsigned long>(cs.inertia_fault_cycles()),
+              static_cast<unsigned long>(cs.impedance_fault_cycles()));
         if (have_status)
-          std::printf("  controller: %u pairs, min distance %.4f m, r_sec %.3f, contacts %s, mode %s\n", cs.n_pairs(), cs.min_distance(), cs.r_sec(),
-                      contactsName(cs.contacts()), cs.mode() ? "classical" : "shaped");
+          std::printf(
+              "  controller: %u pairs, min distance %.4f m, r_sec %.3f, contacts %s, mode %s\n",
+              cs.n_pairs(), cs.min_distance(), cs.r_sec(), contactsName(cs.contacts()),
+              cs.mode() ? "classical" : "shaped");
         std::fflush(stdout);
       }
       fault_commands = commands_this_second = 0;

@@ -36,11 +36,13 @@ void toPrincipalAxes(tinyxml2::XMLElement* inertial) {
   if (!inertia) return;
   const Eigen::Vector3d rpy = readTriple(origin, "rpy");
   const Eigen::Matrix3d R_link_inertial = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX())).toRotationMatrix();
+                                           Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+                                           Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+                                              .toRotationMatrix();
   auto get = [&](const char* a) { return inertia->DoubleAttribute(a, 0.0); };
   Eigen::Matrix3d I;
-  I << get("ixx"), get("ixy"), get("ixz"), get("ixy"), get("iyy"), get("iyz"), get("ixz"), get("iyz"), get("izz");
+  I << get("ixx"), get("ixy"), get("ixz"), get("ixy"), get("iyy"), get("iyz"), get("ixz"),
+      get("iyz"), get("izz");
   const Eigen::Matrix3d I_link = R_link_inertial * I * R_link_inertial.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I_link);
   Eigen::Matrix3d V = eig.eigenvectors();
@@ -67,13 +69,15 @@ MujocoModelPtr loadMujocoFromUrdf(const std::string& urdf_path, const MujocoUrdf
   namespace fs = std::filesystem;
   tinyxml2::XMLDocument doc;
   if (doc.LoadFile(urdf_path.c_str()) != tinyxml2::XML_SUCCESS)
-    throw MujocoLoadError(urdf_path + ":" + std::to_string(doc.ErrorLineNum()) + ": " + doc.ErrorStr());
+    throw MujocoLoadError(urdf_path + ":" + std::to_string(doc.ErrorLineNum()) + ": " +
+                          doc.ErrorStr());
   auto* robot = doc.FirstChildElement("robot");
   if (!robot) throw MujocoLoadError(urdf_path + ": no <robot> element");
 
   while (auto* old = robot->FirstChildElement("mujoco")) robot->DeleteChild(old);
   if (options.strip_geometry) {
-    for (auto* link = robot->FirstChildElement("link"); link; link = link->NextSiblingElement("link")) {
+    for (auto* link = robot->FirstChildElement("link"); link;
+         link = link->NextSiblingElement("link")) {
       while (auto* e = link->FirstChildElement("collision")) link->DeleteChild(e);
       while (auto* e = link->FirstChildElement("visual")) link->DeleteChild(e);
     }
@@ -106,7 +110,9 @@ MujocoModelPtr loadMujocoFromUrdf(const std::string& urdf_path, const MujocoUrdf
   char error[1000] = "";
   mjModel* m = mj_loadXML(tmpl, nullptr, error, sizeof(error));
   std::remove(tmpl);
-  if (!m) throw MujocoLoadError(urdf_path + ": MuJoCo " + mj_versionString() + " cannot load it: " + error);
+  if (!m)
+    throw MujocoLoadError(urdf_path + ": MuJoCo " + mj_versionString() +
+                          " cannot load it: " + error);
   m->opt.timestep = options.timestep;
   m->opt.gravity[0] = 0.0;
   m->opt.gravity[1] = 0.0;

@@ -53,6 +53,7 @@ struct MujocoUrdfOptions {
 
 /// Loads a URDF file into MuJoCo with the conventions above. Relative mesh paths resolve
 /// against the URDF's folder. \throws MujocoLoadError with MuJoCo's message and the file.
-MujocoModelPtr loadMujocoFromUrdf(const std::string& urdf_path, const MujocoUrdfOptions& options = {});
+MujocoModelPtr loadMujocoFromUrdf(const std::string& urdf_path,
+                                  const MujocoUrdfOptions& options = {});
 
 }  // namespace tauguard::sim

@@ -42,10 +42,12 @@ struct RobotIdentity {
   std::uint64_t id = 0;             ///< robotId(name, joints, links)
 };
 
-std::uint64_t robotId(const std::string& name, const std::vector<std::string>& joints, const std::vector<std::string>& links);
+std::uint64_t robotId(const std::string& name, const std::vector<std::string>& joints,
+                      const std::vector<std::string>& links);
 RobotIdentity robotIdentity(const model::Model& model);
 /// From the fields of a description message (names comma-separated); the id as received.
-RobotIdentity robotIdentity(const std::string& name, const std::string& joints, const std::string& links, std::uint64_t id);
+RobotIdentity robotIdentity(const std::string& name, const std::string& joints,
+                            const std::string& links, std::uint64_t id);
 
 /// "a,b,c" and back (names contain no comma: URDF names in this project never do).
 std::string joinNames(const std::vector<std::string>& names);
@@ -68,13 +70,16 @@ struct ControllerNeeds {
 /// "" if \p a and \p b are the same robot, else a sentence naming both (robot names, joint
 /// and link counts, the first joint or link that differs). \p what_a / \p what_b name the
 /// sides, e.g. "the bridge's robot", "the collision model's robot".
-std::string robotMismatch(const std::string& what_a, const RobotIdentity& a, const std::string& what_b, const RobotIdentity& b);
+std::string robotMismatch(const std::string& what_a, const RobotIdentity& a,
+                          const std::string& what_b, const RobotIdentity& b);
 
 /// "" if the collision server's report covers the controller's law, else why not (both values).
 std::string reachMismatch(const ControllerNeeds& controller, const CollisionIdentity& collision);
 
 /// Every mismatch among what is known (null: not (yet) known), one sentence each: bridge vs
 /// collision server, bridge vs controller, controller vs collision server (robot, then reach).
-std::vector<std::string> systemMismatches(const RobotIdentity* bridge, const CollisionIdentity* collision, const ControllerNeeds* controller);
+std::vector<std::string> systemMismatches(const RobotIdentity* bridge,
+                                          const CollisionIdentity* collision,
+                                          const ControllerNeeds* controller);
 
 }  // namespace tauguard::node

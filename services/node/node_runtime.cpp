@@ -15,10 +15,14 @@ ProcessOptions processOptions(int& argc, char** argv) {
   return o;
 }
 
-std::string processOptionsHelp() { return std::string(dds::ddsOptionsHelp()) + realtimeOptionsHelp(); }
+std::string processOptionsHelp() {
+  return std::string(dds::ddsOptionsHelp()) + realtimeOptionsHelp();
+}
 namespace {
 std::atomic<bool> g_stop{false};
-extern "C" void onSignal(int) { g_stop.store(true); }
+extern "C" void onSignal(int) {
+  g_stop.store(true);
+}
 }  // namespace
 
 void installStopHandlers() {
@@ -28,8 +32,12 @@ void installStopHandlers() {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 }
-bool stopRequested() { return g_stop.load(); }
-void requestStop() { g_stop.store(true); }
+bool stopRequested() {
+  return g_stop.load();
+}
+void requestStop() {
+  g_stop.store(true);
+}
 
 void setupLogging(const std::string& process, const std::string& level) {
   std::string lvl = level;
@@ -39,12 +47,14 @@ void setupLogging(const std::string& process, const std::string& level) {
   auto logger = spdlog::stderr_color_mt(process);
   logger->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
   const auto parsed = spdlog::level::from_str(lvl);
-  if (parsed == spdlog::level::off && lvl != "off") throw std::invalid_argument("--log-level: unknown level '" + lvl + "'");
+  if (parsed == spdlog::level::off && lvl != "off")
+    throw std::invalid_argument("--log-level: unknown level '" + lvl + "'");
   logger->set_level(parsed);
   spdlog::set_default_logger(logger);
 }
 
-LatencyReporter::LatencyReporter(dds::Participant& participant, const std::string& process, double interval_s)
+LatencyReporter::LatencyReporter(dds::Participant& participant, const std::string& process,
+                                 double interval_s)
     : writer_(participant, "latency_report"),
       process_(process),
       interval_ns_(static_cast<std::int64_t>(interval_s * 1e9)),
@@ -53,13 +63,15 @@ LatencyReporter::LatencyReporter(dds::Participant& participant, const std::strin
   std::strncpy(report_.process().data(), process.c_str(), report_.process().size() - 1);
 }
 
-void LatencyReporter::publishNow(std::int64_t now_ns, latency::StageLatencies& stages, const ReportCounters& c) {
+void LatencyReporter::publishNow(std::int64_t now_ns, latency::StageLatencies& stages,
+                                 const ReportCounters& c) {
   next_ns_ = now_ns;
   maybePublish(now_ns, stages, c);
   writer_.waitForAcknowledgments(std::chrono::milliseconds(500));
 }
 
-bool LatencyReporter::maybePublish(std::int64_t now_ns, latency::StageLatencies& stages, const ReportCounters& c) {
+bool LatencyReporter::maybePublish(std::int64_t now_ns, latency::StageLatencies& stages,
+                                   const ReportCounters& c) {
   if (now_ns < next_ns_) return false;
   next_ns_ = now_ns + interval_ns_;
   report_.uptime_ns(now_ns - start_ns_);

@@ -37,7 +37,9 @@ void requestStop();
 
 /// Monotonic clock [ns] (steady_clock); the bridge stamps states with it.
 inline std::int64_t monotonicNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 /// spdlog: "[time] [process] [level] message" on stderr; level from --log-level or
@@ -58,11 +60,14 @@ struct ReportCounters {
 /// covers the last interval).
 class LatencyReporter {
  public:
-  LatencyReporter(dds::Participant& participant, const std::string& process, double interval_s = 1.0);
+  LatencyReporter(dds::Participant& participant, const std::string& process,
+                  double interval_s = 1.0);
   /// Publishes if the interval has passed. Returns true if it published.
-  bool maybePublish(std::int64_t now_ns, latency::StageLatencies& stages, const ReportCounters& counters);
+  bool maybePublish(std::int64_t now_ns, latency::StageLatencies& stages,
+                    const ReportCounters& counters);
   /// Publishes now (e.g. the last report at shutdown) and waits briefly until it is sent.
-  void publishNow(std::int64_t now_ns, latency::StageLatencies& stages, const ReportCounters& counters);
+  void publishNow(std::int64_t now_ns, latency::StageLatencies& stages,
+                  const ReportCounters& counters);
 
  private:
   dds::Writer<msg::LatencyReport, msg::LatencyReportPubSubType> writer_;

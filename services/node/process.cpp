@@ -15,13 +15,16 @@ extern char** environ;
 
 namespace tauguard::node {
 
-bool ChildProcess::running() const { return pid > 0 && ::kill(pid, 0) == 0 && exit_code < 0; }
+bool ChildProcess::running() const {
+  return pid > 0 && ::kill(pid, 0) == 0 && exit_code < 0;
+}
 
-ChildProcess spawnProcess(const std::string& name, const std::vector<std::string>& argv, const std::string& log_path,
-                          const std::vector<std::string>& env_extra) {
+ChildProcess spawnProcess(const std::string& name, const std::vector<std::string>& argv,
+                          const std::string& log_path, const std::vector<std::string>& env_extra) {
   if (argv.empty()) throw std::runtime_error("spawn " + name + ": empty command");
   int status_pipe[2];
-  if (::pipe2(status_pipe, O_CLOEXEC) != 0) throw std::runtime_error("spawn " + name + ": pipe: " + std::strerror(errno));
+  if (::pipe2(status_pipe, O_CLOEXEC) != 0)
+    throw std::runtime_error("spawn " + name + ": pipe: " + std::strerror(errno));
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -44,7 +47,9 @@ ChildProcess spawnProcess(const std::string& name, const std::vector<std::string
         ::close(fd);
       }
     }
-    ::setpgid(0, 0);  // own process group: a terminal's Ctrl-C reaches the parent, which stops us in order
+    ::setpgid(
+        0,
+        0);  // own process group: a terminal's Ctrl-C reaches the parent, which stops us in order
     ::execve(args[0], args.data(), envp.data());
     const int err = errno;
     (void)!::write(status_pipe[1], &err, sizeof err);
@@ -94,6 +99,8 @@ int stopProcess(ChildProcess& child, int signal, std::chrono::milliseconds timeo
   return child.exit_code;
 }
 
-std::string executableDir() { return std::filesystem::canonical("/proc/self/exe").parent_path().string(); }
+std::string executableDir() {
+  return std::filesystem::canonical("/proc/self/exe").parent_path().string();
+}
 
 }  // namespace tauguard::node

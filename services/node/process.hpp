@@ -13,14 +13,15 @@ namespace tauguard::node {
 struct ChildProcess {
   std::string name;
   pid_t pid = -1;
-  int exit_code = -1;   ///< after wait: exit status, or 128 + signal
+  int exit_code = -1;  ///< after wait: exit status, or 128 + signal
   bool running() const;
 };
 
 /// Starts \p argv (argv[0]: the executable path) with stdout and stderr appended to
 /// \p log_path ("" keeps the parent's) and \p env_extra ("NAME=value") added to the environment.
 /// \throws std::runtime_error if fork/exec fails (the exec error is reported through a pipe).
-ChildProcess spawnProcess(const std::string& name, const std::vector<std::string>& argv, const std::string& log_path,
+ChildProcess spawnProcess(const std::string& name, const std::vector<std::string>& argv,
+                          const std::string& log_path,
                           const std::vector<std::string>& env_extra = {});
 
 /// Sends \p signal, then waits up to \p timeout for the exit; SIGKILL after that.

@@ -15,9 +15,9 @@
 namespace tauguard::node {
 
 struct RealtimeOptions {
-  int fifo_priority = 0;   ///< 0: normal scheduling; 1..99: SCHED_FIFO at this priority
+  int fifo_priority = 0;  ///< 0: normal scheduling; 1..99: SCHED_FIFO at this priority
   bool lock_memory = false;
-  std::vector<int> cpus;   ///< empty: any CPU
+  std::vector<int> cpus;  ///< empty: any CPU
 };
 
 /// Fills RealtimeOptions from the environment (TAUGUARD_RT_PRIORITY, TAUGUARD_LOCK_MEMORY=1,

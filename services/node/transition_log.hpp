@@ -11,7 +11,8 @@ namespace tauguard::node {
 class ThrottledTransitions {
  public:
   /// \p interval_ns between two lines; \p initial: the state taken as logged at the start.
-  explicit ThrottledTransitions(std::int64_t interval_ns, std::uint8_t initial = 0) : interval_ns_(interval_ns), logged_(initial), state_(initial) {}
+  explicit ThrottledTransitions(std::int64_t interval_ns, std::uint8_t initial = 0)
+      : interval_ns_(interval_ns), logged_(initial), state_(initial) {}
 
   /// The state of this cycle at \p now_ns. Returns true if a line is due now: the state
   /// differs from the last logged one, or it changed and changed back since, and the interval

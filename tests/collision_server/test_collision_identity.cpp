@@ -7,7 +7,9 @@
 namespace tauguard::collision {
 namespace {
 
-RobotSetup justin() { return loadRobot("justin19"); }
+RobotSetup justin() {
+  return loadRobot("justin19");
+}
 
 TEST(CollisionIdentity, TheSameModelGivesTheSameIdAndItsReportingFigures) {
   const RobotSetup a = justin(), b = justin();

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 const std::string kData = std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/";
-const std::string kPandaUrdf = std::string(TAUGUARD_SHARED_DIR) + "/robots/panda/panda_collision.urdf";
+const std::string kPandaUrdf =
+    std::string(TAUGUARD_SHARED_DIR) + "/robots/panda/panda_collision.urdf";
 const std::string kRobots = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/";
 
 std::string writeTemp(const std::string& name, const std::string& text) {
@@ -47,7 +48,8 @@ TEST(CollisionModel, LoadsYamlAndBuildsThePairList) {
     }
     EXPECT_LT(p.a, p.b);
   }
-  EXPECT_EQ(cm.candidate_pairs, static_cast<int>(cm.pairs.size()) + cm.excluded_adjacent + cm.excluded_disabled);
+  EXPECT_EQ(cm.candidate_pairs,
+            static_cast<int>(cm.pairs.size()) + cm.excluded_adjacent + cm.excluded_disabled);
   EXPECT_EQ(cm.excluded_disabled, 2);  // base-link2 and floor-link2
   EXPECT_DOUBLE_EQ(cm.options.reportingDistance(), 0.15);
 }
@@ -75,7 +77,8 @@ TEST(CollisionModel, UnknownLinkNamesFileAndLink) {
     EXPECT_NE(m.find("volumes[1]"), std::string::npos) << m;
   }
   const tauguard::model::Model model = tauguard::model::loadUrdfFile(kPandaUrdf);
-  const std::string srdf = writeTemp("bad.srdf", "<robot name='x'><disable_collisions link1='panda_link1' link2='nope'/></robot>");
+  const std::string srdf = writeTemp(
+      "bad.srdf", "<robot name='x'><disable_collisions link1='panda_link1' link2='nope'/></robot>");
   tc::CollisionModel cm;
   EXPECT_THROW(tc::readSrdfDisabled(model, srdf, cm), tauguard::ConfigError);
 }
@@ -87,13 +90,19 @@ TEST(CollisionModel, BadFieldsAreReported) {
     const char* yaml;
     const char* expect;
   } cases[] = {
-      {"volumes:\n  - {link: panda_link1, type: blob, radius: 1}\n", "volumes[0].type: must be one of sphere, capsule"},
-      {"volumes:\n  - {link: panda_link1, type: sphere}\n", "volumes[0].radius: missing (required)"},
-      {"volumes:\n  - {link: panda_link1, type: sphere, radius: -1}\n", ":2: volumes[0].radius: must be >= 0, got -1"},
-      {"volumes:\n  - {link: panda_link1, type: capsule, a: [0, 0], b: [0, 0, 1], radius: 0.1}\n", "volumes[0].a: must be a list of 3 numbers"},
-      {"volumes:\n  - {link: panda_link1, type: sphere, radius: abc}\n", "volumes[0].radius: must be a number"},
+      {"volumes:\n  - {link: panda_link1, type: blob, radius: 1}\n",
+       "volumes[0].type: must be one of sphere, capsule"},
+      {"volumes:\n  - {link: panda_link1, type: sphere}\n",
+       "volumes[0].radius: missing (required)"},
+      {"volumes:\n  - {link: panda_link1, type: sphere, radius: -1}\n",
+       ":2: volumes[0].radius: must be >= 0, got -1"},
+      {"volumes:\n  - {link: panda_link1, type: capsule, a: [0, 0], b: [0, 0, 1], radius: 0.1}\n",
+       "volumes[0].a: must be a list of 3 numbers"},
+      {"volumes:\n  - {link: panda_link1, type: sphere, radius: abc}\n",
+       "volumes[0].radius: must be a number"},
       {"volumes: [\n", "(syntax): malformed YAML"},
-      {"reporting: {max_pairs: 100}\nvolumes: []\n", ":1: reporting.max_pairs: must be an integer in 1..64"},
+      {"reporting: {max_pairs: 100}\nvolumes: []\n",
+       ":1: reporting.max_pairs: must be an integer in 1..64"},
   };
   int k = 0;
   for (const Case& c : cases) {
@@ -138,11 +147,15 @@ TEST(CollisionModel, DefaultRobotCounts) {
   EXPECT_EQ(c.excluded_adjacent, 31);
   EXPECT_EQ(c.excluded_disabled, 26);
   EXPECT_EQ(c.pairs.size(), 283u);
-  EXPECT_EQ(c.candidate_pairs - c.excluded_adjacent - c.excluded_disabled, static_cast<int>(c.pairs.size()));
-  std::printf("justin19: %zu volumes, %zu checked pairs (%d candidates, %d adjacent, %d disabled)\n", c.volumes.size(),
-              c.pairs.size(), c.candidate_pairs, c.excluded_adjacent, c.excluded_disabled);
+  EXPECT_EQ(c.candidate_pairs - c.excluded_adjacent - c.excluded_disabled,
+            static_cast<int>(c.pairs.size()));
+  std::printf(
+      "justin19: %zu volumes, %zu checked pairs (%d candidates, %d adjacent, %d disabled)\n",
+      c.volumes.size(), c.pairs.size(), c.candidate_pairs, c.excluded_adjacent,
+      c.excluded_disabled);
   // The directory form resolves to the same model.
-  EXPECT_EQ(tc::loadRobot(kRobots + "justin19.collision.yaml").collision.pairs.size(), c.pairs.size());
+  EXPECT_EQ(tc::loadRobot(kRobots + "justin19.collision.yaml").collision.pairs.size(),
+            c.pairs.size());
 
   const tc::RobotSetup h = tc::loadRobot("justin_hands");
   const tc::CollisionModel& ch = h.collision;
@@ -152,8 +165,10 @@ TEST(CollisionModel, DefaultRobotCounts) {
   EXPECT_EQ(ch.excluded_adjacent, 83);
   EXPECT_EQ(ch.excluded_disabled, 104);
   EXPECT_EQ(ch.pairs.size(), 1630u);
-  std::printf("justin_hands: %zu volumes, %zu checked pairs (%d candidates, %d adjacent, %d disabled)\n",
-              ch.volumes.size(), ch.pairs.size(), ch.candidate_pairs, ch.excluded_adjacent, ch.excluded_disabled);
+  std::printf(
+      "justin_hands: %zu volumes, %zu checked pairs (%d candidates, %d adjacent, %d disabled)\n",
+      ch.volumes.size(), ch.pairs.size(), ch.candidate_pairs, ch.excluded_adjacent,
+      ch.excluded_disabled);
 }
 
 namespace {
@@ -205,11 +220,13 @@ std::vector<tc::Vec3> surfaceSamples(const tc::Volume& v, const tc::PlacedVolume
     for (int i = 0; i < n; ++i)
       for (int k = 0; k <= 4; ++k) {
         const double t = 2 * M_PI * i / n;
-        pts.push_back(world(tc::Vec3(v.radius * std::cos(t), v.radius * std::sin(t), v.length * (k / 4.0 - 0.5))));
+        pts.push_back(world(
+            tc::Vec3(v.radius * std::cos(t), v.radius * std::sin(t), v.length * (k / 4.0 - 0.5))));
       }
   } else if (v.type == tc::VolumeType::Sphere) {
     for (int i = 0; i < 200; ++i) {  // Fibonacci sphere
-      const double z = 1.0 - 2.0 * (i + 0.5) / 200, rho = std::sqrt(1 - z * z), t = i * M_PI * (3 - std::sqrt(5.0));
+      const double z = 1.0 - 2.0 * (i + 0.5) / 200, rho = std::sqrt(1 - z * z),
+                   t = i * M_PI * (3 - std::sqrt(5.0));
       pts.push_back(pv.core.v[0] + v.radius * tc::Vec3(rho * std::cos(t), rho * std::sin(t), z));
     }
   }
@@ -236,7 +253,9 @@ TEST(CollisionModel, DefaultRobotEnclosesUrdfGeometry) {
       for (std::size_t i = 0; i < u.volumes.size(); ++i) {
         const int body = u.volume_body[i];
         tc::placeVolumeFrame(u.volumes[i],
-                             body < 0 ? u.X_body_volume[i] : dy.kin.oMi[static_cast<std::size_t>(body)] * u.X_body_volume[i],
+                             body < 0
+                                 ? u.X_body_volume[i]
+                                 : dy.kin.oMi[static_cast<std::size_t>(body)] * u.X_body_volume[i],
                              placed[i]);
       }
       for (std::size_t i = 0; i < u.volumes.size(); ++i) {
@@ -251,12 +270,13 @@ TEST(CollisionModel, DefaultRobotEnclosesUrdfGeometry) {
           for (std::size_t k = 0; k < y.collision.volumes.size(); ++k) {
             const tc::Volume& yv = y.collision.volumes[k];
             if (!tc::isSsv(yv.type) || y.collision.volume_body[k] != u.volume_body[i]) continue;
-            best = std::min(best, tc::ssvDistance(point, 0.0, dy.placed[k].core, yv.radius).distance);
+            best =
+                std::min(best, tc::ssvDistance(point, 0.0, dy.placed[k].core, yv.radius).distance);
           }
           worst = std::max(worst, best);
         }
-        EXPECT_LE(worst, 1e-9) << name << ": URDF collision '" << uv.name << "' sticks out of the YAML volumes by "
-                               << worst << " m";
+        EXPECT_LE(worst, 1e-9) << name << ": URDF collision '" << uv.name
+                               << "' sticks out of the YAML volumes by " << worst << " m";
       }
     }
   }
@@ -288,12 +308,14 @@ TEST(CollisionModel, DefaultRobotPairsAreInformative) {
       EXPECT_FALSE(hi[k] - lo[k] < 1e-9 && lo[k] <= c.options.reportingDistance())
           << name << ": " << pn << " has a fixed distance " << lo[k] << " in the reporting range";
     }
-    for (const Eigen::VectorXd& q : {homePosture(r), Eigen::VectorXd(Eigen::VectorXd::Zero(r.model.nv))}) {
+    for (const Eigen::VectorXd& q :
+         {homePosture(r), Eigen::VectorXd(Eigen::VectorXd::Zero(r.model.nv))}) {
       tc::computeDistances(r.model, c, d, q);
       for (std::size_t k = 0; k < np; ++k) {
         EXPECT_GT(tc::pairDistance(c, d, c.pairs[k]).distance, 0.0)
             << name << ": " << c.volumes[static_cast<std::size_t>(c.pairs[k].a)].name << " - "
-            << c.volumes[static_cast<std::size_t>(c.pairs[k].b)].name << " penetrates at q = " << q.transpose();
+            << c.volumes[static_cast<std::size_t>(c.pairs[k].b)].name
+            << " penetrates at q = " << q.transpose();
       }
     }
   }
@@ -320,13 +342,15 @@ std::string replaceOnce(std::string s, const std::string& from, const std::strin
 int lineOf(const std::string& s, const std::string& text) {
   const auto i = s.find(text);
   EXPECT_NE(i, std::string::npos) << text;
-  return 1 + static_cast<int>(std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(i), '\n'));
+  return 1 +
+         static_cast<int>(std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(i), '\n'));
 }
 
 /// Loads \p yaml (written beside a copy of justin19.urdf, so `robot:` resolves) and expects a
 /// ConfigError at \p line naming \p field with \p reason in it.
-void expectYamlError(const tauguard::model::Model& model, const std::string& name, const std::string& yaml, int line,
-                     const std::string& field, const std::string& reason) {
+void expectYamlError(const tauguard::model::Model& model, const std::string& name,
+                     const std::string& yaml, int line, const std::string& field,
+                     const std::string& reason) {
   const std::string path = writeTemp(name, yaml);
   try {
     tc::loadCollisionYaml(model, path);
@@ -349,59 +373,83 @@ TEST(CollisionModelYaml, MisspelledDisableCollisionsIsAnError) {
   const tc::RobotSetup r = tc::loadRobot("justin19");
   const std::string text = readText(kRobots + "justin19.collision.yaml");
   const std::string bad = replaceOnce(text, "disable_collisions:", "disable_colisions:");
-  expectYamlError(r.model, "disable_colisions.yaml", bad, lineOf(text, "disable_collisions:"), "disable_colisions",
-                  "unknown key (did you mean 'disable_collisions'?)");
+  expectYamlError(r.model, "disable_colisions.yaml", bad, lineOf(text, "disable_collisions:"),
+                  "disable_colisions", "unknown key (did you mean 'disable_collisions'?)");
   // The correct spelling still loads to the documented count.
-  EXPECT_EQ(tc::loadCollisionYaml(r.model, writeTemp("justin19_copy.yaml", text)).pairs.size(), 283u);
+  EXPECT_EQ(tc::loadCollisionYaml(r.model, writeTemp("justin19_copy.yaml", text)).pairs.size(),
+            283u);
 }
 
 TEST(CollisionModelYaml, MisspelledVolumeAndReportingKeysAreErrors) {
   const tauguard::model::Model model = tc::loadRobot("justin19").model;
   expectYamlError(model, "orgin.yaml",
-                  "volumes:\n  - name: h\n    link: head\n    type: sphere\n    radius: 0.1\n    orgin: {xyz: [0, 0, 0.1]}\n", 6,
-                  "volumes[0].orgin", "did you mean 'origin'?");
-  expectYamlError(model, "origin_xyz.yaml", "volumes:\n  - {name: h, link: head, type: sphere, radius: 0.1, origin: {xzy: [0, 0, 1]}}\n",
-                  2, "volumes[0].origin.xzy", "did you mean 'xyz'?");
-  expectYamlError(model, "margn.yaml", std::string("reporting:\n  d0: 0.1\n  margn: 0.05\n") + kSphere, 3, "reporting.margn",
-                  "did you mean 'margin'?");
+                  "volumes:\n  - name: h\n    link: head\n    type: sphere\n    radius: 0.1\n    "
+                  "orgin: {xyz: [0, 0, 0.1]}\n",
+                  6, "volumes[0].orgin", "did you mean 'origin'?");
+  expectYamlError(
+      model, "origin_xyz.yaml",
+      "volumes:\n  - {name: h, link: head, type: sphere, radius: 0.1, origin: {xzy: [0, 0, 1]}}\n",
+      2, "volumes[0].origin.xzy", "did you mean 'xyz'?");
+  expectYamlError(model, "margn.yaml",
+                  std::string("reporting:\n  d0: 0.1\n  margn: 0.05\n") + kSphere, 3,
+                  "reporting.margn", "did you mean 'margin'?");
   // A key that the volume's type does not take (a box has no radius).
-  expectYamlError(model, "box_radius.yaml", "volumes:\n  - {name: b, link: head, type: box, size: [0.1, 0.1, 0.1], radius: 0.1}\n", 2,
-                  "volumes[0].radius", "unknown key");
+  expectYamlError(
+      model, "box_radius.yaml",
+      "volumes:\n  - {name: b, link: head, type: box, size: [0.1, 0.1, 0.1], radius: 0.1}\n", 2,
+      "volumes[0].radius", "unknown key");
   // The SRDF-like list: only link1 and link2.
-  expectYamlError(model, "disable_lnk.yaml", std::string(kSphere) + "disable_collisions:\n  - {link1: head, lnk2: torso_link_3}\n", 4,
-                  "disable_collisions[0].link2", "missing (required); 'lnk2' at line 4 looks like a misspelling of it");
-  expectYamlError(model, "disable_three.yaml", std::string(kSphere) + "disable_collisions:\n  - [head, torso_link_3, torso_link_2]\n", 4,
-                  "disable_collisions[0]", "must be [link1, link2]");
+  expectYamlError(
+      model, "disable_lnk.yaml",
+      std::string(kSphere) + "disable_collisions:\n  - {link1: head, lnk2: torso_link_3}\n", 4,
+      "disable_collisions[0].link2",
+      "missing (required); 'lnk2' at line 4 looks like a misspelling of it");
+  expectYamlError(
+      model, "disable_three.yaml",
+      std::string(kSphere) + "disable_collisions:\n  - [head, torso_link_3, torso_link_2]\n", 4,
+      "disable_collisions[0]", "must be [link1, link2]");
   expectYamlError(model, "origin_of_typo.yaml",
-                  "volumes:\n  - {name: n, link: neck_link_1, type: capsule, a: [0, 0, 0], b: {orgin_of: head}, radius: 0.05}\n", 2,
-                  "volumes[0].b.orgin_of", "did you mean 'origin_of'?");
+                  "volumes:\n  - {name: n, link: neck_link_1, type: capsule, a: [0, 0, 0], b: "
+                  "{orgin_of: head}, radius: 0.05}\n",
+                  2, "volumes[0].b.orgin_of", "did you mean 'origin_of'?");
   expectYamlError(model, "origin_and_origin_of.yaml",
-                  "volumes:\n  - {name: n, link: neck_link_1, type: capsule, origin: {xyz: [0, 0, 1]}, a: [0, 0, 0], b: {origin_of: head}, radius: 0.05}\n",
+                  "volumes:\n  - {name: n, link: neck_link_1, type: capsule, origin: {xyz: [0, 0, "
+                  "1]}, a: [0, 0, 0], b: {origin_of: head}, radius: 0.05}\n",
                   2, "volumes[0].b.origin_of", "cannot be combined with the volume's 'origin'");
 }
 
 TEST(CollisionModelYaml, DuplicateKeysAreErrors) {
   const tauguard::model::Model model = tc::loadRobot("justin19").model;
   // yaml-cpp would keep the first radius silently.
-  expectYamlError(model, "dup_radius.yaml", "volumes:\n  - name: h\n    link: head\n    type: sphere\n    radius: 0.1\n    radius: 0.2\n",
-                  6, "volumes[0].radius", "duplicate key (first given at line 5");
-  expectYamlError(model, "dup_section.yaml", std::string(kSphere) + "disable_collisions: []\ndisable_collisions: [[head, torso_link_3]]\n",
-                  4, "disable_collisions", "duplicate key (first given at line 3");
-  expectYamlError(model, "dup_reporting.yaml", std::string("reporting: {d0: 0.1, d0: 0.2}\n") + kSphere, 1, "reporting.d0",
+  expectYamlError(
+      model, "dup_radius.yaml",
+      "volumes:\n  - name: h\n    link: head\n    type: sphere\n    radius: 0.1\n    radius: 0.2\n",
+      6, "volumes[0].radius", "duplicate key (first given at line 5");
+  expectYamlError(
+      model, "dup_section.yaml",
+      std::string(kSphere) + "disable_collisions: []\ndisable_collisions: [[head, torso_link_3]]\n",
+      4, "disable_collisions", "duplicate key (first given at line 3");
+  expectYamlError(model, "dup_reporting.yaml",
+                  std::string("reporting: {d0: 0.1, d0: 0.2}\n") + kSphere, 1, "reporting.d0",
                   "duplicate key");
 }
 
 TEST(CollisionModelYaml, RangeErrorsNameTheBound) {
   const tauguard::model::Model model = tc::loadRobot("justin19").model;
-  expectYamlError(model, "d0_zero.yaml", std::string("reporting:\n  d0: 0\n") + kSphere, 2, "reporting.d0", "must be > 0, got 0");
-  expectYamlError(model, "margin_neg.yaml", std::string("reporting: {margin: -0.01}\n") + kSphere, 1, "reporting.margin",
-                  "must be >= 0, got -0.01");
-  expectYamlError(model, "max_pairs_zero.yaml", std::string("reporting: {max_pairs: 0}\n") + kSphere, 1, "reporting.max_pairs",
+  expectYamlError(model, "d0_zero.yaml", std::string("reporting:\n  d0: 0\n") + kSphere, 2,
+                  "reporting.d0", "must be > 0, got 0");
+  expectYamlError(model, "margin_neg.yaml", std::string("reporting: {margin: -0.01}\n") + kSphere,
+                  1, "reporting.margin", "must be >= 0, got -0.01");
+  expectYamlError(model, "max_pairs_zero.yaml",
+                  std::string("reporting: {max_pairs: 0}\n") + kSphere, 1, "reporting.max_pairs",
                   "must be an integer in 1..64, got 0");
-  expectYamlError(model, "radius_far.yaml", "volumes:\n  - {name: h, link: head, type: sphere, radius: 5000}\n", 2, "volumes[0].radius",
-                  "must be at most 1000 in magnitude");
-  expectYamlError(model, "xyz_short.yaml", "volumes:\n  - {name: h, link: head, type: sphere, radius: 0.1, origin: {xyz: [0, 1]}}\n", 2,
-                  "volumes[0].origin.xyz", "must be a list of 3 numbers, has 2 entries");
+  expectYamlError(model, "radius_far.yaml",
+                  "volumes:\n  - {name: h, link: head, type: sphere, radius: 5000}\n", 2,
+                  "volumes[0].radius", "must be at most 1000 in magnitude");
+  expectYamlError(
+      model, "xyz_short.yaml",
+      "volumes:\n  - {name: h, link: head, type: sphere, radius: 0.1, origin: {xyz: [0, 1]}}\n", 2,
+      "volumes[0].origin.xyz", "must be a list of 3 numbers, has 2 entries");
 }
 
 TEST(CollisionModelYaml, BrokenRobotPathNamesFieldLineAndFolder) {
@@ -418,7 +466,9 @@ TEST(CollisionModelYaml, BrokenRobotPathNamesFieldLineAndFolder) {
     EXPECT_EQ(e.line(), 2);
     EXPECT_EQ(e.field(), "robot");
     EXPECT_NE(e.reason().find("no such file 'no_such_robot.urdf'"), std::string::npos) << what;
-    EXPECT_NE(e.reason().find("resolved against the YAML's folder " + dir.string()), std::string::npos) << what;
+    EXPECT_NE(e.reason().find("resolved against the YAML's folder " + dir.string()),
+              std::string::npos)
+        << what;
     EXPECT_NE(e.reason().find((dir / "no_such_robot.urdf").string()), std::string::npos) << what;
   }
   std::ofstream(path) << "# no robot\n" << kSphere;
@@ -440,7 +490,9 @@ TEST(CollisionModelYaml, BrokenRobotPathNamesFieldLineAndFolder) {
   } catch (const tauguard::ConfigError& e) {
     EXPECT_EQ(e.line(), 3);
     EXPECT_EQ(e.field(), "srdf");
-    EXPECT_NE(e.reason().find("resolved against the YAML's folder " + dir.string()), std::string::npos) << e.what();
+    EXPECT_NE(e.reason().find("resolved against the YAML's folder " + dir.string()),
+              std::string::npos)
+        << e.what();
   }
   fs::remove_all(dir);
 }

@@ -17,18 +17,23 @@ namespace tgm = tauguard::model;
 
 namespace {
 
-const std::string kPanda = std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
-const std::string kJustin = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.collision.yaml";
+const std::string kPanda =
+    std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
+const std::string kJustin =
+    std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.collision.yaml";
 
 /// Robots to run every query test on: the Panda test model and the default robot (whose files
 /// must exist: a missing one makes loadRobot throw and the test fail).
-std::vector<std::string> robots() { return {kPanda, kJustin}; }
+std::vector<std::string> robots() {
+  return {kPanda, kJustin};
+}
 
 tgm::VectorX randomQ(const tgm::Model& m, std::mt19937_64& gen, double shrink = 1.0) {
   tgm::VectorX q(m.nv);
   for (int k = 0; k < m.nv; ++k) {
     const tgm::JointInfo& j = m.joints[k];
-    double lo = std::isfinite(j.lower) ? j.lower : -M_PI, hi = std::isfinite(j.upper) ? j.upper : M_PI;
+    double lo = std::isfinite(j.lower) ? j.lower : -M_PI,
+           hi = std::isfinite(j.upper) ? j.upper : M_PI;
     if (hi <= lo) {
       lo = -1.0;
       hi = 1.0;
@@ -70,8 +75,12 @@ TEST(DistanceQuery, MatchesBruteForceAndIsOrdered) {
         // Conventions: unit normal a -> b, x_b - x_a = d e, link-frame points consistent.
         ASSERT_NEAR(p.normal.norm(), 1.0, 1e-12);
         ASSERT_LT((p.point_b - p.point_a - p.distance * p.normal).norm(), 1e-12);
-        ASSERT_LT((tgm::pointPosition(r.model, data.kin, p.link_a, p.point_a_link) - p.point_a).norm(), 1e-12);
-        ASSERT_LT((tgm::pointPosition(r.model, data.kin, p.link_b, p.point_b_link) - p.point_b).norm(), 1e-12);
+        ASSERT_LT(
+            (tgm::pointPosition(r.model, data.kin, p.link_a, p.point_a_link) - p.point_a).norm(),
+            1e-12);
+        ASSERT_LT(
+            (tgm::pointPosition(r.model, data.kin, p.link_b, p.point_b_link) - p.point_b).norm(),
+            1e-12);
         ASSERT_EQ(p.body_a, r.model.links[p.link_a].body);
         ASSERT_EQ(p.body_b, r.model.links[p.link_b].body);
       }
@@ -113,8 +122,10 @@ TEST(DistanceQuery, FiniteDifferenceOfDistanceMatchesJacobian) {
         tc::VolumePair vp{p.volume_a, p.volume_b};
         Eigen::RowVectorXd J = Eigen::RowVectorXd::Zero(m.nv);
         const int branch = m.branchOff(p.body_a, p.body_b);
-        if (p.body_b >= 0) tgm::addDirectionalJacobian(m, data.kin, p.body_b, p.point_b, p.normal, +1.0, J, branch);
-        if (p.body_a >= 0) tgm::addDirectionalJacobian(m, data.kin, p.body_a, p.point_a, p.normal, -1.0, J, branch);
+        if (p.body_b >= 0)
+          tgm::addDirectionalJacobian(m, data.kin, p.body_b, p.point_b, p.normal, +1.0, J, branch);
+        if (p.body_a >= 0)
+          tgm::addDirectionalJacobian(m, data.kin, p.body_a, p.point_a, p.normal, -1.0, J, branch);
         const double eps = 1e-6;
         for (int k = 0; k < m.nv; ++k) {
           tgm::VectorX qp = q, qm = q;
@@ -129,7 +140,8 @@ TEST(DistanceQuery, FiniteDifferenceOfDistanceMatchesJacobian) {
           const double fd = (dp - dm) / (2 * eps);
           ASSERT_NEAR(J[k], fd, 1e-5 * std::max(1.0, std::abs(fd)))
               << path << " pair " << r.collision.volumes[p.volume_a].name << "-"
-              << r.collision.volumes[p.volume_b].name << " joint " << m.joints[k].name << " d=" << p.distance;
+              << r.collision.volumes[p.volume_b].name << " joint " << m.joints[k].name
+              << " d=" << p.distance;
           // Shared joints (up to the branch-off) cannot change d: e^T (J_b - J_a) vanishes there.
           if (branch >= 0 && m.isAncestor(k, branch)) {
             ASSERT_EQ(J[k], 0.0);
@@ -152,7 +164,8 @@ TEST(DistanceQuery, NoHeapAllocationAfterSetup) {
     for (int i = 0; i < 200; ++i) qs.push_back(randomQ(r.model, gen));
     int reported = 0;
     tauguard::test::AllocationCounter::start();
-    for (const tgm::VectorX& q : qs) reported += tc::computeDistances(r.model, r.collision, data, q).num_pairs;
+    for (const tgm::VectorX& q : qs)
+      reported += tc::computeDistances(r.model, r.collision, data, q).num_pairs;
     const long allocations = tauguard::test::AllocationCounter::stop();
     EXPECT_EQ(allocations, 0) << path;
     EXPECT_GT(reported, 0);

@@ -16,7 +16,7 @@ namespace tauguard::test {
 
 struct TestRobot {
   model::Model model;
-  std::string tcp;                                   ///< link for the Cartesian impedance
+  std::string tcp;  ///< link for the Cartesian impedance
   std::vector<std::pair<std::string, std::string>> link_pairs;  ///< candidate contact links
 };
 
@@ -28,9 +28,12 @@ inline TestRobot loadTwoArmRobot() {
     throw std::runtime_error("controller test robot not found: " + justin);
   TestRobot r;
   r.model = model::loadUrdfFile(justin);
-  if (r.model.nv != 19) throw std::runtime_error(justin + ": expected 19 DOF, got " + std::to_string(r.model.nv));
+  if (r.model.nv != 19)
+    throw std::runtime_error(justin + ": expected 19 DOF, got " + std::to_string(r.model.nv));
   r.tcp = "right_tcp";
-  r.link_pairs = {{"left_hand", "right_hand"}, {"left_tcp", "right_hand"}, {"head", "right_hand"},
+  r.link_pairs = {{"left_hand", "right_hand"},
+                  {"left_tcp", "right_hand"},
+                  {"head", "right_hand"},
                   {"left_hand", "right_tcp"}};
   for (const auto& [a, b] : r.link_pairs)
     if (r.model.linkIndex(a) < 0 || r.model.linkIndex(b) < 0)
@@ -41,8 +44,9 @@ inline TestRobot loadTwoArmRobot() {
 /// Two spheres of radius r_a, r_b centred at link-fixed points.
 struct SpherePair {
   int link_a = -1, link_b = -1;
-  Eigen::Vector3d c_a = Eigen::Vector3d::Zero(), c_b = Eigen::Vector3d::Zero();  ///< in the link frames
-  double radius = 0.0;  ///< r_a + r_b
+  Eigen::Vector3d c_a = Eigen::Vector3d::Zero(),
+                  c_b = Eigen::Vector3d::Zero();  ///< in the link frames
+  double radius = 0.0;                            ///< r_a + r_b
 };
 
 inline ContactPair makeContact(const model::Model& m, const model::Data& d, const SpherePair& s) {

@@ -47,13 +47,15 @@ TEST(CollisionTorque, DistanceGradientEqualsRelativeJacobianRow) {
   std::vector<std::pair<int, int>> lp;
   for (int a = 0; a < static_cast<int>(m.links.size()); ++a)
     for (int b = a + 1; b < static_cast<int>(m.links.size()); ++b)
-      if (m.links[static_cast<std::size_t>(a)].body != m.links[static_cast<std::size_t>(b)].body) lp.push_back({a, b});
+      if (m.links[static_cast<std::size_t>(a)].body != m.links[static_cast<std::size_t>(b)].body)
+        lp.push_back({a, b});
   ASSERT_GT(lp.size(), 10u);
   int checked = 0, with_shared = 0;
   for (std::size_t t = 0; t < lp.size(); t += 3) {
     const auto [la, lb] = lp[t];
     const Eigen::VectorXd q = randomConfiguration(m, rng);
-    test::SpherePair s{la, lb, Eigen::Vector3d(u(rng), u(rng), u(rng)), Eigen::Vector3d(u(rng), u(rng), u(rng)), 0.0};
+    test::SpherePair s{la, lb, Eigen::Vector3d(u(rng), u(rng), u(rng)),
+                       Eigen::Vector3d(u(rng), u(rng), u(rng)), 0.0};
     model::forwardKinematics(m, d, q);
     const ContactPair p = test::makeContact(m, d, s);
     if (p.distance < 1e-3) continue;
@@ -67,11 +69,13 @@ TEST(CollisionTorque, DistanceGradientEqualsRelativeJacobianRow) {
       Eigen::VectorXd qp = q, qm = q;
       qp[k] += h;
       qm[k] -= h;
-      fd[k] = (pointDistance(m, d, qp, la, s.c_a, lb, s.c_b) - pointDistance(m, d, qm, la, s.c_a, lb, s.c_b)) / (2 * h);
+      fd[k] = (pointDistance(m, d, qp, la, s.c_a, lb, s.c_b) -
+               pointDistance(m, d, qm, la, s.c_a, lb, s.c_b)) /
+              (2 * h);
     }
-    EXPECT_TRUE((fd - Jrel).isZero(1e-6)) << m.links[static_cast<std::size_t>(la)].name << " - "
-                                          << m.links[static_cast<std::size_t>(lb)].name << "\nfd   " << fd
-                                          << "\nJrel " << Jrel;
+    EXPECT_TRUE((fd - Jrel).isZero(1e-6))
+        << m.links[static_cast<std::size_t>(la)].name << " - "
+        << m.links[static_cast<std::size_t>(lb)].name << "\nfd   " << fd << "\nJrel " << Jrel;
     // Shared joints: with the full point Jacobians (independent of addDirectionalJacobian),
     // e^T (J_x,j - J_x,i) vanishes on every joint at or above the branch-off body.
     model::forwardKinematics(m, d, q);
@@ -107,7 +111,8 @@ TEST(CollisionTorque, ReflectedMassAndImmobilePoints) {
   EXPECT_TRUE((Minv * d.M - Eigen::MatrixXd::Identity(m.nv, m.nv)).isZero(1e-9));
   // (18) against the reflected mass from the constrained kinetic energy: the minimum of
   // 1/2 qd^T M qd subject to J qd = 1 is 1/2 M_d,i.
-  const int la = m.linkIndex(robot.link_pairs[0].first), lb = m.linkIndex(robot.link_pairs[0].second);
+  const int la = m.linkIndex(robot.link_pairs[0].first),
+            lb = m.linkIndex(robot.link_pairs[0].second);
   ASSERT_GE(la, 0);
   ASSERT_GE(lb, 0);
   test::SpherePair s{la, lb, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};

@@ -30,7 +30,8 @@ TEST(Scene, CubicTimeScalingReachesEachWaypointAtRestWithPeak15TimesTheMean) {
   EXPECT_NEAR(traj.at(t0 + T / 2).twist.head<3>().norm(), 1.5 * w.offset.norm() / T, 1e-12);
   // Finite differences of the position equal the twist.
   const double h = 1e-6, t = t0 + 0.3 * T;
-  EXPECT_LE(((traj.at(t + h).p - traj.at(t - h).p) / (2 * h) - traj.at(t).twist.head<3>()).norm(), 1e-6);
+  EXPECT_LE(((traj.at(t + h).p - traj.at(t - h).p) / (2 * h) - traj.at(t).twist.head<3>()).norm(),
+            1e-6);
 }
 
 TEST(Scene, ErrorsNameFileFieldReason) {
@@ -58,7 +59,8 @@ TEST(Scene, ErrorsNameFileFieldReason) {
 // Issue 11 §2: a misspelled key, a key given twice, a zero duration: errors with file, line, field.
 TEST(Scene, SilentAcceptanceCasesAreErrorsWithTheirLine) {
   const std::string path = ::testing::TempDir() + "/scene_strict.yaml";
-  auto expectError = [&](const char* text, int line, const std::string& field, const std::string& reason) {
+  auto expectError = [&](const char* text, int line, const std::string& field,
+                         const std::string& reason) {
     FILE* f = std::fopen(path.c_str(), "w");
     std::fputs(text, f);
     std::fclose(f);
@@ -74,24 +76,29 @@ TEST(Scene, SilentAcceptanceCasesAreErrorsWithTheirLine) {
   };
   expectError("waypoints:\n  - offset: [0, 0, 0]\n    duraton: 1\n", 2, "waypoints[0].duration",
               "missing (required); 'duraton' at line 3 looks like a misspelling of it");
-  expectError("waypoints:\n  - offset: [0, 0, 0]\n    duration: 1\n    speed: 2\n", 4, "waypoints[0].speed", "unknown key");
+  expectError("waypoints:\n  - offset: [0, 0, 0]\n    duration: 1\n    speed: 2\n", 4,
+              "waypoints[0].speed", "unknown key");
   expectError("start_dealy: 1\nwaypoints: [{offset: [0, 0, 0], duration: 1}]\n", 1, "start_dealy",
               "did you mean 'start_delay'?");
-  expectError("duration: 5\nwaypoints: [{offset: [0, 0, 0], duration: 1}]\nduration: 8\n", 3, "duration",
-              "duplicate key (first given at line 1");
-  expectError("waypoints:\n  - offset: [0, 0, 0]\n    duration: 0\n", 3, "waypoints[0].duration", "must be > 0, got 0");
-  expectError("waypoints:\n  - offset: [0, 0, x]\n    duration: 1\n", 2, "waypoints[0].offset[2]", "must be a number, got 'x'");
-  expectError("controller: nowhere.yaml\nwaypoints: [{offset: [0, 0, 0], duration: 1}]\n", 1, "controller",
-              "no such file: 'nowhere.yaml' (resolved against the scene's folder");
+  expectError("duration: 5\nwaypoints: [{offset: [0, 0, 0], duration: 1}]\nduration: 8\n", 3,
+              "duration", "duplicate key (first given at line 1");
+  expectError("waypoints:\n  - offset: [0, 0, 0]\n    duration: 0\n", 3, "waypoints[0].duration",
+              "must be > 0, got 0");
+  expectError("waypoints:\n  - offset: [0, 0, x]\n    duration: 1\n", 2, "waypoints[0].offset[2]",
+              "must be a number, got 'x'");
+  expectError("controller: nowhere.yaml\nwaypoints: [{offset: [0, 0, 0], duration: 1}]\n", 1,
+              "controller", "no such file: 'nowhere.yaml' (resolved against the scene's folder");
 }
 
 TEST(Scene, ARepeatingSceneStartsItsWaypointsAgainWithoutAJump) {
   const test::TestRobot robot = test::loadTwoArmRobot();
   const Scene once = loadScene(kScene, robot.model.nv);
-  const Scene soak = loadScene(std::string(TAUGUARD_SOURCE_DIR) + "/config/scenes/soak.yaml", robot.model.nv);
+  const Scene soak =
+      loadScene(std::string(TAUGUARD_SOURCE_DIR) + "/config/scenes/soak.yaml", robot.model.nv);
   ASSERT_TRUE(soak.repeat);
   const Eigen::Vector3d p0(0.6, -0.1, 1.1);
-  const TcpTrajectory a(once, p0, Eigen::Matrix3d::Identity()), b(soak, p0, Eigen::Matrix3d::Identity());
+  const TcpTrajectory a(once, p0, Eigen::Matrix3d::Identity()),
+      b(soak, p0, Eigen::Matrix3d::Identity());
   double loop = 0;
   for (const auto& w : soak.waypoints) loop += w.duration;
   // The first pass is exp2's; later passes repeat it; the seam is continuous in p and twist.
@@ -109,7 +116,10 @@ TEST(Scene, ARepeatingSceneStartsItsWaypointsAgainWithoutAJump) {
 
 class ControllerCoreTest : public ::testing::Test {
  protected:
-  ControllerCoreTest() : robot_(test::loadTwoArmRobot()), scene_(loadScene(kScene, robot_.model.nv)), config_(loadConfigFile(scene_.controller_config)) {
+  ControllerCoreTest()
+      : robot_(test::loadTwoArmRobot()),
+        scene_(loadScene(kScene, robot_.model.nv)),
+        config_(loadConfigFile(scene_.controller_config)) {
     q_ = Eigen::Map<const Eigen::VectorXd>(scene_.q0.data(), robot_.model.nv);
     qd_ = Eigen::VectorXd::Constant(robot_.model.nv, 0.05);
     model::Data d(robot_.model);
@@ -118,11 +128,15 @@ class ControllerCoreTest : public ::testing::Test {
     hands.link_a = robot_.model.linkIndex("left_hand");
     hands.link_b = robot_.model.linkIndex("right_hand");
     const Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-    const double gap = (model::pointPosition(robot_.model, d, hands.link_a, origin) - model::pointPosition(robot_.model, d, hands.link_b, origin)).norm();
+    const double gap = (model::pointPosition(robot_.model, d, hands.link_a, origin) -
+                        model::pointPosition(robot_.model, d, hands.link_b, origin))
+                           .norm();
     hands.radius = gap - 0.07;  // d = 0.07 m: inside d0 and the transition
     pairs_ = {test::makeContact(robot_.model, d, hands)};
   }
-  ContactReport report(double reporting) const { return {std::span<const ContactPair>(pairs_), reporting, reporting, 0}; }
+  ContactReport report(double reporting) const {
+    return {std::span<const ContactPair>(pairs_), reporting, reporting, 0};
+  }
   test::TestRobot robot_;
   Scene scene_;
   Config config_;
@@ -151,7 +165,8 @@ TEST_F(ControllerCoreTest, NoContactsLocksLowerTasksAndDamps) {
 TEST_F(ControllerCoreTest, AReportShorterThanTheLawsReachIsNotUsed) {
   ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0);
   ASSERT_GT(reachDistance(config_), 0.12);
-  core.compute(0, q_, qd_, Contacts::Fresh, report(0.12));  // pairs between 0.12 m and z2 would be missing
+  core.compute(0, q_, qd_, Contacts::Fresh,
+               report(0.12));  // pairs between 0.12 m and z2 would be missing
   EXPECT_EQ(core.contacts(), Contacts::None);
   core.compute(1, q_, qd_, Contacts::Fresh, report(reachDistance(config_)));
   EXPECT_EQ(core.contacts(), Contacts::Fresh);
@@ -159,7 +174,8 @@ TEST_F(ControllerCoreTest, AReportShorterThanTheLawsReachIsNotUsed) {
 
 TEST_F(ControllerCoreTest, TruncationShiftsDistancesByReportingMinusCutoff) {
   ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0);
-  ContactReport r{std::span<const ContactPair>(pairs_), 0.15, 0.09, 3};  // overflowed: the 4th pair was at 0.09 m
+  ContactReport r{std::span<const ContactPair>(pairs_), 0.15, 0.09,
+                  3};  // overflowed: the 4th pair was at 0.09 m
   core.compute(0, q_, qd_, Contacts::Fresh, r);
   EXPECT_NEAR(core.law().pairs[0].distance, pairs_[0].distance + 0.06, 1e-15);
   EXPECT_NEAR(core.minDistance(), pairs_[0].distance, 1e-15);  // reported as measured
@@ -168,13 +184,15 @@ TEST_F(ControllerCoreTest, TruncationShiftsDistancesByReportingMinusCutoff) {
 // ---- Controller-side truncation (issue 11 §6): max_pairs below the report's count --------
 
 /// Three pairs of distinct links at chosen distances, inside the law's reach.
-std::vector<ContactPair> threePairs(const test::TestRobot& robot, const Eigen::VectorXd& q, double d_a, double d_b, double d_c) {
+std::vector<ContactPair> threePairs(const test::TestRobot& robot, const Eigen::VectorXd& q,
+                                    double d_a, double d_b, double d_c) {
   model::Data d(robot.model);
   model::forwardKinematics(robot.model, d, q);
   std::vector<ContactPair> out;
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& [a, b] = robot.link_pairs[i];
-    test::SpherePair s{robot.model.linkIndex(a), robot.model.linkIndex(b), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+    test::SpherePair s{robot.model.linkIndex(a), robot.model.linkIndex(b), Eigen::Vector3d::Zero(),
+                       Eigen::Vector3d::Zero(), 0.0};
     out.push_back(test::makeContact(robot.model, d, s));
   }
   out[0].distance = d_a, out[1].distance = d_b, out[2].distance = d_c;
@@ -202,8 +220,10 @@ TEST_F(ControllerCoreTest, OwnTruncationShiftsByTheClosestPairLeftOut) {
   // Equals the server having truncated to the same two pairs with the same cutoff.
   ControllerCore wide(robot_.model, config_, &scene_, 0.001, 2.0);
   const std::vector<ContactPair> kept = {pairs[0], pairs[1]};
-  const Eigen::VectorXd a = core.compute(2, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(pairs), R, R, 0});
-  const Eigen::VectorXd b = wide.compute(2, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(kept), R, R - 0.04, 1});
+  const Eigen::VectorXd a =
+      core.compute(2, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(pairs), R, R, 0});
+  const Eigen::VectorXd b = wide.compute(2, q_, qd_, Contacts::Fresh,
+                                         {std::span<const ContactPair>(kept), R, R - 0.04, 1});
   EXPECT_LE((a - b).cwiseAbs().maxCoeff(), 1e-12);
 }
 
@@ -217,25 +237,33 @@ TEST_F(ControllerCoreTest, APairCrossingTheControllersLimitEntersWithoutAJump) {
   const double R = reachDistance(config_);
   auto tauAt = [&](double d_c) {
     const std::vector<ContactPair> p = threePairs(robot_, q_, 0.04, 0.07, d_c);
-    return Eigen::VectorXd(core.compute(0, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(p), R, R, 0}));
+    return Eigen::VectorXd(
+        core.compute(0, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(p), R, R, 0}));
   };
   // The difference across the switch shrinks with the step (a jump would stay): ~sqrt(h) here.
   auto across = [&](double h) { return (tauAt(0.07 - h) - tauAt(0.07 + h)).norm(); };
   EXPECT_LT(across(1e-9), 0.03 * across(1e-5)) << across(1e-9) << " vs " << across(1e-5);
   EXPECT_LT(across(1e-9), 1e-3);
-  // The closer pair is the one kept: at d_c = 0.05 the pairs at 0.04 and 0.05 act, 0.07 is left out.
+  // The closer pair is the one kept: at d_c = 0.05 the pairs at 0.04 and 0.05 act, 0.07 is left
+  // out.
   tauAt(0.05);
   const std::vector<ContactPair> p3 = threePairs(robot_, q_, 0.04, 0.07, 0.05);
   ASSERT_EQ(core.law().n_pairs, 2);
-  for (int i = 0; i < 2; ++i) EXPECT_NE(core.usedPair(static_cast<std::size_t>(i)).link_a * 1000 + core.usedPair(static_cast<std::size_t>(i)).link_b, p3[1].link_a * 1000 + p3[1].link_b);
+  for (int i = 0; i < 2; ++i)
+    EXPECT_NE(core.usedPair(static_cast<std::size_t>(i)).link_a * 1000 +
+                  core.usedPair(static_cast<std::size_t>(i)).link_b,
+              p3[1].link_a * 1000 + p3[1].link_b);
   // And the pairs do act: without them the torque differs by much more than that.
-  const Eigen::VectorXd none = core.compute(0, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(), R, R, 0});
+  const Eigen::VectorXd none =
+      core.compute(0, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(), R, R, 0});
   const std::vector<ContactPair> p = threePairs(robot_, q_, 0.04, 0.07, 0.5);
-  const Eigen::VectorXd one = core.compute(0, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(p.data(), 1), R, R, 0});
+  const Eigen::VectorXd one = core.compute(0, q_, qd_, Contacts::Fresh,
+                                           {std::span<const ContactPair>(p.data(), 1), R, R, 0});
   EXPECT_GT((one - none).norm(), 1.0);
 }
 
-TEST_F(ControllerCoreTest, MaxPairsBelowOneIsRefused) {  // by LawData, before the truncation buffers are sized
+TEST_F(ControllerCoreTest,
+       MaxPairsBelowOneIsRefused) {  // by LawData, before the truncation buffers are sized
   Config zero = config_;
   zero.max_pairs = 0;
   EXPECT_THROW(ControllerCore(robot_.model, zero, &scene_, 0.001, 2.0), std::invalid_argument);
@@ -249,7 +277,8 @@ TEST_F(ControllerCoreTest, ComputeAllocatesNothingWithOwnTruncation) {
   const ContactReport r{std::span<const ContactPair>(p), 0.15, 0.15, 0};
   core.compute(0, q_, qd_, Contacts::Fresh, r);
   test::AllocationCounter::start();
-  for (std::uint64_t k = 1; k < 20; ++k) core.compute(k, q_, qd_, k % 3 ? Contacts::Fresh : Contacts::None, r);
+  for (std::uint64_t k = 1; k < 20; ++k)
+    core.compute(k, q_, qd_, k % 3 ? Contacts::Fresh : Contacts::None, r);
   EXPECT_EQ(test::AllocationCounter::stop(), 0);
 }
 
@@ -260,7 +289,8 @@ model::Model withMasslessLeaf(const model::Model& m) {
   model::Model out = m;
   for (int k = m.nv - 1; k >= 0; --k) {
     bool has_child = false;
-    for (int j = 0; j < m.nv; ++j) has_child = has_child || m.parent[static_cast<std::size_t>(j)] == k;
+    for (int j = 0; j < m.nv; ++j)
+      has_child = has_child || m.parent[static_cast<std::size_t>(j)] == k;
     if (!has_child) {
       out.inertia[static_cast<std::size_t>(k)] = model::Inertia{};
       return out;
@@ -291,8 +321,10 @@ TEST_F(ControllerCoreTest, ASingularMassMatrixIsReportedAndAnsweredWithTheSafeTo
   EXPECT_EQ(core.faults().faults, kInertiaNotPositiveDefinite);
   EXPECT_EQ(core.faults().began, kLawFaultNone);  // it goes on, it did not start again
   EXPECT_EQ(core.faults().inertia_cycles, 2U);
-  EXPECT_TRUE(none.isApprox(safe, 1e-14)) << (none - safe).norm() << " (D_lock added: " << (none - (safe - 2.0 * qd_)).norm() << ")";
-  EXPECT_EQ(lawFaultName(core.faults().faults), std::string("M(q) not positive definite: safe torque g - D_safe q'"));
+  EXPECT_TRUE(none.isApprox(safe, 1e-14))
+      << (none - safe).norm() << " (D_lock added: " << (none - (safe - 2.0 * qd_)).norm() << ")";
+  EXPECT_EQ(lawFaultName(core.faults().faults),
+            std::string("M(q) not positive definite: safe torque g - D_safe q'"));
 }
 
 TEST_F(ControllerCoreTest, ANonFiniteMassMatrixStartsAndEndsAFaultThatIsCounted) {
@@ -303,7 +335,8 @@ TEST_F(ControllerCoreTest, ANonFiniteMassMatrixStartsAndEndsAFaultThatIsCounted)
   Eigen::VectorXd q_nan = q_;
   q_nan[3] = std::numeric_limits<double>::quiet_NaN();
   for (std::uint64_t k = 1; k <= 3; ++k) {
-    core.compute(k, q_nan, qd_, k == 2 ? Contacts::None : Contacts::Fresh, report(0.15));  // both law instances report
+    core.compute(k, q_nan, qd_, k == 2 ? Contacts::None : Contacts::Fresh,
+                 report(0.15));  // both law instances report
     EXPECT_EQ(core.faults().faults, kInertiaNotPositiveDefinite) << k;
     EXPECT_EQ(core.faults().began, k == 1 ? kInertiaNotPositiveDefinite : kLawFaultNone) << k;
   }
@@ -318,7 +351,8 @@ TEST_F(ControllerCoreTest, ANonFiniteMassMatrixStartsAndEndsAFaultThatIsCounted)
 }
 
 TEST_F(ControllerCoreTest, ANaNTargetDropsLevelBAndIsReportedUntilASoundTarget) {
-  ControllerCore core(robot_.model, config_, nullptr, 0.001, 2.0);  // no scene: targets from setTarget (task_target)
+  ControllerCore core(robot_.model, config_, nullptr, 0.001,
+                      2.0);  // no scene: targets from setTarget (task_target)
   ASSERT_TRUE(config_.cartesian.enabled);
   core.compute(0, q_, qd_, Contacts::Fresh, report(0.15));
   const CartesianTarget held = core.target();
@@ -373,7 +407,8 @@ TEST_F(ControllerCoreTest, ReportingFaultsAllocatesNothing) {
 
 class ContactIntakeTest : public ControllerCoreTest {
  protected:
-  PairsOffer offer(ContactIntake& in, std::uint64_t session, std::uint64_t seq, double distance = 0.07) {
+  PairsOffer offer(ContactIntake& in, std::uint64_t session, std::uint64_t seq,
+                   double distance = 0.07) {
     std::vector<ContactPair> p = pairs_;
     p[0].distance = distance;
     p[0].body_a = p[0].body_b = -7;  // filled in by the intake from the model
@@ -425,9 +460,11 @@ TEST_F(ContactIntakeTest, ANewBridgeSessionDropsTheOldSessionsPairs) {
   offer(in, 1, 500);
   EXPECT_TRUE(in.beginState({2, 0}));  // the bridge restarted: seq back to 0
   ContactReport r;
-  EXPECT_EQ(in.select(r), Contacts::None);  // pairs of state 500 of the old session: not for state 0
+  EXPECT_EQ(in.select(r),
+            Contacts::None);  // pairs of state 500 of the old session: not for state 0
   EXPECT_FALSE(in.haveCurrent());
-  EXPECT_EQ(offer(in, 2, 0), PairsOffer::Taken);  // the current session replaces the old one's, seq smaller
+  EXPECT_EQ(offer(in, 2, 0),
+            PairsOffer::Taken);  // the current session replaces the old one's, seq smaller
   EXPECT_EQ(in.select(r), Contacts::Fresh);
   EXPECT_EQ(offer(in, 1, 501), PairsOffer::Superseded);  // the old session is gone for good
   EXPECT_EQ(offer(in, 3, 7), PairsOffer::Superseded);    // a session no state came from
@@ -452,19 +489,32 @@ TEST_F(ContactIntakeTest, InvalidReportsAreDroppedCountedAndKeepTheHeldOne) {
     std::uint32_t n = 1;
     double reporting = 0.15, cutoff = 0.15;
     mutate(p, n, reporting, cutoff);
-    EXPECT_EQ(in.offer({1, 2}, n, std::span<const ContactPair>(p), reporting, cutoff, 0), PairsOffer::Invalid) << what;
+    EXPECT_EQ(in.offer({1, 2}, n, std::span<const ContactPair>(p), reporting, cutoff, 0),
+              PairsOffer::Invalid)
+        << what;
   };
-  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  expectInvalid([](auto&, std::uint32_t& n, double&, double&) { n = 2; }, "count beyond the pairs given");
-  expectInvalid([&](auto& p, std::uint32_t& n, double&, double&) { p.resize(65, p[0]), n = 65; }, "count beyond msg::MAX_PAIRS");
-  expectInvalid([&](auto&, std::uint32_t&, double& r, double&) { r = nan; }, "reporting distance NaN");
+  const double nan = std::numeric_limits<double>::quiet_NaN(),
+               inf = std::numeric_limits<double>::infinity();
+  expectInvalid([](auto&, std::uint32_t& n, double&, double&) { n = 2; },
+                "count beyond the pairs given");
+  expectInvalid([&](auto& p, std::uint32_t& n, double&, double&) { p.resize(65, p[0]), n = 65; },
+                "count beyond msg::MAX_PAIRS");
+  expectInvalid([&](auto&, std::uint32_t&, double& r, double&) { r = nan; },
+                "reporting distance NaN");
   expectInvalid([&](auto&, std::uint32_t&, double&, double& c) { c = inf; }, "cutoff distance Inf");
-  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].link_a = -1; }, "negative link");
-  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].link_b = static_cast<int>(robot_.model.links.size()); }, "link beyond the model");
-  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].distance = nan; }, "distance NaN");
-  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].point_a.x() = inf; }, "point_a Inf");
-  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].point_b.y() = nan; }, "point_b NaN");
-  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].normal.z() = nan; }, "normal NaN");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].link_a = -1; },
+                "negative link");
+  expectInvalid([&](auto& p, std::uint32_t&, double&,
+                    double&) { p[0].link_b = static_cast<int>(robot_.model.links.size()); },
+                "link beyond the model");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].distance = nan; },
+                "distance NaN");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].point_a.x() = inf; },
+                "point_a Inf");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].point_b.y() = nan; },
+                "point_b NaN");
+  expectInvalid([&](auto& p, std::uint32_t&, double&, double&) { p[0].normal.z() = nan; },
+                "normal NaN");
   EXPECT_EQ(in.invalid(), 10u);
   in.beginState({1, 2});
   ContactReport r;
@@ -521,7 +571,8 @@ TEST_F(ContactIntakeTest, OfferAndSelectAllocateNothing) {
   test::AllocationCounter::start();
   for (std::uint64_t k = 1; k < 50; ++k) {
     in.beginState({1, k});
-    in.offer({1, k}, static_cast<std::uint32_t>(1 + k % 64), std::span<const ContactPair>(p), 0.15, 0.15, 0);
+    in.offer({1, k}, static_cast<std::uint32_t>(1 + k % 64), std::span<const ContactPair>(p), 0.15,
+             0.15, 0);
     in.select(r);
   }
   EXPECT_EQ(test::AllocationCounter::stop(), 0);

@@ -26,8 +26,9 @@ SquareMatrix<N> randomSpd(std::mt19937& rng, double shift) {
 
 /// RK4 for x'' = -M^-1 (D x' + K x); returns the trajectory of r = c^T x sampled each step.
 template <int N>
-std::vector<double> simulate(const SquareMatrix<N>& M, const SquareMatrix<N>& D, const SquareMatrix<N>& K,
-                             ColumnVector<N> x, ColumnVector<N> v, const ColumnVector<N>& c, double dt, int steps) {
+std::vector<double> simulate(const SquareMatrix<N>& M, const SquareMatrix<N>& D,
+                             const SquareMatrix<N>& K, ColumnVector<N> x, ColumnVector<N> v,
+                             const ColumnVector<N>& c, double dt, int steps) {
   const SquareMatrix<N> Mi = M.inverse();
   auto acc = [&](const ColumnVector<N>& xx, const ColumnVector<N>& vv) -> ColumnVector<N> {
     return -Mi * (D * vv + K * xx);
@@ -37,8 +38,10 @@ std::vector<double> simulate(const SquareMatrix<N>& M, const SquareMatrix<N>& D,
   r.push_back(c.dot(x));
   for (int s = 0; s < steps; ++s) {
     const ColumnVector<N> k1x = v, k1v = acc(x, v);
-    const ColumnVector<N> k2x = v + 0.5 * dt * k1v, k2v = acc(x + 0.5 * dt * k1x, v + 0.5 * dt * k1v);
-    const ColumnVector<N> k3x = v + 0.5 * dt * k2v, k3v = acc(x + 0.5 * dt * k2x, v + 0.5 * dt * k2v);
+    const ColumnVector<N> k2x = v + 0.5 * dt * k1v,
+                          k2v = acc(x + 0.5 * dt * k1x, v + 0.5 * dt * k1v);
+    const ColumnVector<N> k3x = v + 0.5 * dt * k2v,
+                          k3v = acc(x + 0.5 * dt * k2x, v + 0.5 * dt * k2v);
     const ColumnVector<N> k4x = v + dt * k3v, k4v = acc(x + dt * k3x, v + dt * k3v);
     x += dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
     v += dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
@@ -93,13 +96,15 @@ TEST(DoubleDiagonalization, ModalDampingAgainstGeneralizedEigenSolver) {
     SquareMatrix<6> D;
     ASSERT_TRUE(doubleDiagonalization<6>(M, K, zeta, D));
     EXPECT_TRUE(D.isApprox(D.transpose(), 1e-12));
-    Eigen::GeneralizedSelfAdjointEigenSolver<SquareMatrix<6>> ges(K, M);  // K phi = lambda M phi, phi^T M phi = 1
+    Eigen::GeneralizedSelfAdjointEigenSolver<SquareMatrix<6>> ges(
+        K, M);  // K phi = lambda M phi, phi^T M phi = 1
     const SquareMatrix<6> Phi = ges.eigenvectors();
     const SquareMatrix<6> Dm = Phi.transpose() * D * Phi;
     for (int i = 0; i < 6; ++i) {
       const double lam = std::max(ges.eigenvalues()[i], 0.0);
       // sqrt amplifies round-off of zero eigenvalues (1e-16 -> 1e-8): absolute slack 1e-7
-      EXPECT_NEAR(Dm(i, i), 2 * zeta[i] * std::sqrt(lam), 1e-8 * (1 + std::sqrt(lam)) + 1e-7) << trial << "," << i;
+      EXPECT_NEAR(Dm(i, i), 2 * zeta[i] * std::sqrt(lam), 1e-8 * (1 + std::sqrt(lam)) + 1e-7)
+          << trial << "," << i;
       for (int j = 0; j < 6; ++j)
         if (j != i) {
           EXPECT_NEAR(Dm(i, j), 0.0, 1e-8 * (1 + D.norm()) + 1e-7);
@@ -132,8 +137,8 @@ TEST(DoubleDiagonalization, OneDofSimulationShowsCommandedDamping) {
     K << k;
     ASSERT_TRUE(doubleDiagonalization<1>(M, K, zeta, D));
     EXPECT_NEAR(D(0, 0), scalarDamping(m, k, zeta), 1e-12);
-    const auto r = simulate<1>(M, D, K, ColumnVector<1>(0.02), ColumnVector<1>(0.0), ColumnVector<1>(1.0), dt,
-                               static_cast<int>(8.0 / w / dt));
+    const auto r = simulate<1>(M, D, K, ColumnVector<1>(0.02), ColumnVector<1>(0.0),
+                               ColumnVector<1>(1.0), dt, static_cast<int>(8.0 / w / dt));
     checkResponse(r, dt, w, zeta);
   }
 }
@@ -141,7 +146,8 @@ TEST(DoubleDiagonalization, OneDofSimulationShowsCommandedDamping) {
 TEST(DoubleDiagonalization, TwoBodyContactSimulationShowsCommandedDamping) {
   // (19)-(21): M_d = diag(M_d,i, M_d,j), K_d = k [1 -1; -1 1]. The distance r = d_j - d_i
   // is the stiff mode, with reduced mass mu and eigenfrequency sqrt(k/mu).
-  const double mi = 1.5, mj = 4.0, k = 2 * 30.0 * (0.10 - 0.04) / 0.01;  // local stiffness at d = 4 cm
+  const double mi = 1.5, mj = 4.0,
+               k = 2 * 30.0 * (0.10 - 0.04) / 0.01;  // local stiffness at d = 4 cm
   const double mu = mi * mj / (mi + mj), w = std::sqrt(k / mu), dt = 1e-5;
   for (double zeta : {0.3, 0.7, 1.0}) {
     SquareMatrix<2> M = Eigen::Vector2d(mi, mj).asDiagonal(), K, D;

@@ -48,7 +48,8 @@ struct LawSetup {
     targets.cartesian.p = X.p + Eigen::Vector3d(0.1, -0.05, 0.05);
     targets.cartesian.R = X.R;
     const auto& [a, b] = robot.link_pairs[0];
-    test::SpherePair sp{m.linkIndex(a), m.linkIndex(b), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+    test::SpherePair sp{m.linkIndex(a), m.linkIndex(b), Eigen::Vector3d::Zero(),
+                        Eigen::Vector3d::Zero(), 0.0};
     pairs.push_back(test::makeContact(m, md, sp));
     pairs[0].distance = 0.07;  // inside d0 and the transition: repels and projects
   }
@@ -58,7 +59,8 @@ struct LawSetup {
 int leafBody(const model::Model& m) {
   for (int k = m.nv - 1; k >= 0; --k) {
     bool has_child = false;
-    for (int j = 0; j < m.nv; ++j) has_child = has_child || m.parent[static_cast<std::size_t>(j)] == k;
+    for (int j = 0; j < m.nv; ++j)
+      has_child = has_child || m.parent[static_cast<std::size_t>(j)] == k;
     if (!has_child) return k;
   }
   throw std::runtime_error("no leaf body");
@@ -82,11 +84,11 @@ TEST(LawFaults, SingularInertiaAnswersWithTheSafeTorque) {
   model::computeAll(massless, md, S.q, S.qd);
   ASSERT_TRUE(md.g.allFinite());
   EXPECT_TRUE(tau.isApprox(md.g - 3.0 * S.qd, 1e-14)) << (tau - (md.g - 3.0 * S.qd)).norm();
-  EXPECT_EQ(d.n_pairs, 0);               // no reflected mass, no damping: no pair is used
+  EXPECT_EQ(d.n_pairs, 0);  // no reflected mass, no damping: no pair is used
   EXPECT_TRUE(d.tau_coll.isZero(0));
   EXPECT_TRUE(d.tau_b.isZero(0));
   EXPECT_EQ(d.r_sec, 0.0);
-  EXPECT_FALSE(d.Minv.allFinite());      // no M^-1 to reuse
+  EXPECT_FALSE(d.Minv.allFinite());  // no M^-1 to reuse
   // Without gravity compensation the safe torque is the damping alone.
   Config no_g = S.config;
   no_g.gravity_compensation = false;
@@ -164,7 +166,8 @@ TEST(LawFaults, ImpedanceReportsAnIndefiniteOrNonFiniteInverseInertia) {
   const Eigen::MatrixXd Minv = md.M.inverse();
   ASSERT_TRUE(cartesianImpedance(m, md, Minv, tcp, p, S.targets.cartesian, S.qd, data, tau));
   EXPECT_GT(data.D.norm(), 0.0);
-  const Eigen::MatrixXd indefinite = -Minv, not_finite = Eigen::MatrixXd::Constant(m.nv, m.nv, kNaN);
+  const Eigen::MatrixXd indefinite = -Minv,
+                        not_finite = Eigen::MatrixXd::Constant(m.nv, m.nv, kNaN);
   for (const Eigen::MatrixXd* bad : {&indefinite, &not_finite}) {
     tau.setConstant(7.0);
     EXPECT_FALSE(cartesianImpedance(m, md, *bad, tcp, p, S.targets.cartesian, S.qd, data, tau));

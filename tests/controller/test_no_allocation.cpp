@@ -47,7 +47,8 @@ TEST(NoAllocation, ControlStepDoesNotAllocate) {
   std::vector<ContactPair> pairs;
   for (int i = 0; i < 12; ++i) {
     const auto& [a, b] = robot.link_pairs[static_cast<std::size_t>(i) % robot.link_pairs.size()];
-    test::SpherePair s{m.linkIndex(a), m.linkIndex(b), Eigen::Vector3d(0.01 * i, 0, 0), Eigen::Vector3d::Zero(), 0.0};
+    test::SpherePair s{m.linkIndex(a), m.linkIndex(b), Eigen::Vector3d(0.01 * i, 0, 0),
+                       Eigen::Vector3d::Zero(), 0.0};
     ContactPair p = test::makeContact(m, md, s);
     p.distance = -0.01 + 0.012 * i;  // penetration, locked, transition, free, out of range
     pairs.push_back(p);
@@ -57,7 +58,8 @@ TEST(NoAllocation, ControlStepDoesNotAllocate) {
   targets.q_posture = &q_post;
   for (auto form : {PairForm::TwoRow, PairForm::Relative})
     for (auto mode : {ProjectionMode::Shaped, ProjectionMode::Classical})
-      for (auto prio : {PriorityOrder::Identity, PriorityOrder::Distance, PriorityOrder::Input, PriorityOrder::Project})
+      for (auto prio : {PriorityOrder::Identity, PriorityOrder::Distance, PriorityOrder::Input,
+                        PriorityOrder::Project})
         for (int cap : {64, 5}) {  // 5: overflow path
           Config c;
           c.cartesian.link = robot.tcp;
@@ -65,7 +67,8 @@ TEST(NoAllocation, ControlStepDoesNotAllocate) {
           c.form = form;
           c.mode = mode;
           c.priority = prio;
-          if (prio == PriorityOrder::Project) c.projected_links = {{"right_hand", "left_hand"}, {"head", "right_hand"}};
+          if (prio == PriorityOrder::Project)
+            c.projected_links = {{"right_hand", "left_hand"}, {"head", "right_hand"}};
           c.max_pairs = cap;
           LawData data(m, c);
           step(m, c, data, q, qd, pairs, targets);  // warm-up
@@ -75,8 +78,9 @@ TEST(NoAllocation, ControlStepDoesNotAllocate) {
             step(m, c, data, q, qd, pairs, targets);
           }
           const long allocations = test::AllocationCounter::stop();
-          EXPECT_EQ(allocations, 0) << "form " << static_cast<int>(form) << " mode " << static_cast<int>(mode)
-                                             << " priority " << static_cast<int>(prio) << " cap " << cap;
+          EXPECT_EQ(allocations, 0)
+              << "form " << static_cast<int>(form) << " mode " << static_cast<int>(mode)
+              << " priority " << static_cast<int>(prio) << " cap " << cap;
           EXPECT_TRUE(data.tau_cmd.allFinite());
           EXPECT_EQ(data.overflow, cap == 5);
         }
@@ -87,7 +91,8 @@ TEST(NoAllocation, ControlStepDoesNotAllocate) {
 TEST(NoAllocation, FailurePathsDoNotAllocate) {
   const auto robot = test::loadTwoArmRobot();
   const auto& m = robot.model;
-  Eigen::VectorXd q = Eigen::VectorXd::Constant(m.nv, 0.2), qd = Eigen::VectorXd::Constant(m.nv, 0.1), q_bad = q;
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(m.nv, 0.2),
+                  qd = Eigen::VectorXd::Constant(m.nv, 0.1), q_bad = q;
   q_bad[1] = std::numeric_limits<double>::quiet_NaN();
   Config c;
   c.cartesian.link = robot.tcp;

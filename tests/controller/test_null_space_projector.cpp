@@ -31,7 +31,10 @@ TEST(NullSpaceProjector, TwoRowFormSatisfiesProperty46) {
   const int n = 7;
   for (double a : {0.0, 0.37, 0.8, 1.0}) {
     Eigen::RowVectorXd Ji(n), Jj(n);
-    for (int k = 0; k < n; ++k) { Ji[k] = g(rng); Jj[k] = g(rng); }
+    for (int k = 0; k < n; ++k) {
+      Ji[k] = g(rng);
+      Jj[k] = g(rng);
+    }
     Eigen::MatrixXd V(n, 2);
     ProjectorDirections dirs;
     pairProjectorTwoRow(Ji, Jj, a, RankShaping{}, V, dirs);
@@ -74,7 +77,8 @@ TEST(NullSpaceProjector, RelativeFormSatisfiesProperty46) {
   ASSERT_EQ(dirs.count, 1);
   const Eigen::MatrixXd N = projectorMatrix(V, dirs, n);
   // (41): N = I - a J^T J / |J|^2
-  const Eigen::MatrixXd Nref = Eigen::MatrixXd::Identity(n, n) - 0.6 * Jr.transpose() * Jr / Jr.squaredNorm();
+  const Eigen::MatrixXd Nref =
+      Eigen::MatrixXd::Identity(n, n) - 0.6 * Jr.transpose() * Jr / Jr.squaredNorm();
   EXPECT_TRUE(N.isApprox(Nref, 1e-12));
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(Jr), Eigen::ComputeFullV);
   for (int i = 0; i < n; ++i) {
@@ -91,7 +95,8 @@ TEST(NullSpaceProjector, ImmobilePointGivesOneDirection) {
   ProjectorDirections dirs;
   pairProjectorTwoRow(Ji, Jj, 1.0, RankShaping{}, V, dirs);
   ASSERT_EQ(dirs.count, 1);
-  EXPECT_TRUE(V.col(0).isApprox(Jj.transpose().normalized()) || V.col(0).isApprox(-Jj.transpose().normalized()));
+  EXPECT_TRUE(V.col(0).isApprox(Jj.transpose().normalized()) ||
+              V.col(0).isApprox(-Jj.transpose().normalized()));
   Eigen::MatrixXd Vz(n, 2);
   pairProjectorTwoRow(Ji, Ji, 1.0, RankShaping{}, Vz, dirs);
   EXPECT_EQ(dirs.count, 0);
@@ -118,7 +123,8 @@ TEST(NullSpaceProjector, RankLossIsContinuousButClassicalThresholdJumps) {
     applyProjector(V, dirs, xs);
     Eigen::MatrixXd J(2, n);
     J << Ji, Jj;
-    const Eigen::VectorXd xc = classicalProjectorMatrix(J, rank.sigma_hi) * x0;  // hard rank threshold (31)
+    const Eigen::VectorXd xc =
+        classicalProjectorMatrix(J, rank.sigma_hi) * x0;  // hard rank threshold (31)
     if (prev_s.size()) {
       max_step_shaped = std::max(max_step_shaped, (xs - prev_s).norm());
       max_step_classical = std::max(max_step_classical, (xc - prev_c).norm());

@@ -10,8 +10,12 @@ using namespace tauguard::controller;
 
 namespace {
 const RepulsiveParams kP{30.0, 0.10};  // Table III
-double Vf(double d) { return repulsivePotential(kP, d); }
-double Ff(double d) { return repulsiveForce(kP, d); }
+double Vf(double d) {
+  return repulsivePotential(kP, d);
+}
+double Ff(double d) {
+  return repulsiveForce(kP, d);
+}
 }  // namespace
 
 TEST(RepulsivePotential, ForceAtContactIsFmaxAndZeroOutside) {

@@ -25,7 +25,8 @@ struct Trajectory {
   Eigen::VectorXd q0, A[3], w[3], phi[3];
   Eigen::VectorXd q(double t) const {
     Eigen::VectorXd r = q0;
-    for (int m = 0; m < 3; ++m) r += (A[m].array() * (w[m].array() * t + phi[m].array()).sin()).matrix();
+    for (int m = 0; m < 3; ++m)
+      r += (A[m].array() * (w[m].array() * t + phi[m].array()).sin()).matrix();
     return r;
   }
   Eigen::VectorXd qd(double t) const {
@@ -43,7 +44,8 @@ Trajectory randomTrajectory(const model::Model& m, unsigned seed, double amplitu
   T.q0.resize(m.nv);
   for (int k = 0; k < m.nv; ++k) {
     const auto& j = m.joints[static_cast<std::size_t>(k)];
-    T.q0[k] = j.continuous ? 0.0 : 0.5 * (j.lower + j.upper) + 0.2 * (u(rng) - 0.5) * (j.upper - j.lower);
+    T.q0[k] =
+        j.continuous ? 0.0 : 0.5 * (j.lower + j.upper) + 0.2 * (u(rng) - 0.5) * (j.upper - j.lower);
   }
   for (int h = 0; h < 3; ++h) {
     T.A[h].resize(m.nv);
@@ -75,7 +77,8 @@ Scenario makeScenario(unsigned seed) {
   s.traj = randomTrajectory(m, seed, 0.25);
   model::Data d(m);
   for (const auto& [a, b] : s.robot.link_pairs) {
-    test::SpherePair sp{m.linkIndex(a), m.linkIndex(b), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+    test::SpherePair sp{m.linkIndex(a), m.linkIndex(b), Eigen::Vector3d::Zero(),
+                        Eigen::Vector3d::Zero(), 0.0};
     double lo = 1e9, hi = -1e9;
     for (double t = 0; t <= s.T_end; t += 0.01) {
       model::forwardKinematics(m, d, s.traj.q(t));
@@ -102,10 +105,10 @@ Config baseConfig(const Scenario& s) {
 }
 
 struct RunStats {
-  double max_step = 0.0;        ///< max ||delta tau_cmd|| per step
+  double max_step = 0.0;  ///< max ||delta tau_cmd|| per step
   double max_tau_b = 0.0;
   double max_bound_excess = -1e9;  ///< max of ||dtau|| - bound (shaped check)
-  int transition_samples = 0;   ///< samples with some 0 < a < 1
+  int transition_samples = 0;      ///< samples with some 0 < a < 1
   int activation_rate_violations = 0;
   double max_rate_ratio = 0.0;  ///< max |da| / (N'max |dd|)
 };
@@ -116,12 +119,14 @@ struct RunStats {
 /// tau_free is the same law with every activation forced to 0 (no transition at all).
 /// \p server_order: pass the pairs sorted by distance, most critical first, as the collision
 /// server reports them (then only for check_bound = false: the input indices move).
-RunStats run(const Scenario& s, const Config& c, double dt, bool check_bound, bool server_order = false) {
+RunStats run(const Scenario& s, const Config& c, double dt, bool check_bound,
+             bool server_order = false) {
   const auto& m = s.robot.model;
   LawData data(m, c), data_free(m, c);
   Config c_free = c;
   c_free.mode = ProjectionMode::Shaped;
-  c_free.shaping = {TransitionShape::Cubic, -2.0, -1.0};  // a = 0 for every d >= -1: nothing projected
+  c_free.shaping = {TransitionShape::Cubic, -2.0,
+                    -1.0};  // a = 0 for every d >= -1: nothing projected
   model::Data md(m);
   std::vector<ContactPair> pairs(s.spheres.size());
   Targets targets;
@@ -134,9 +139,12 @@ RunStats run(const Scenario& s, const Config& c, double dt, bool check_bound, bo
     const double t = k * dt;
     const Eigen::VectorXd q = s.traj.q(t), qd = s.traj.qd(t);
     model::forwardKinematics(m, md, q);
-    for (std::size_t i = 0; i < pairs.size(); ++i) pairs[i] = test::makeContact(m, md, s.spheres[i]);
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      pairs[i] = test::makeContact(m, md, s.spheres[i]);
     if (server_order)
-      std::stable_sort(pairs.begin(), pairs.end(), [](const ContactPair& x, const ContactPair& y) { return x.distance < y.distance; });
+      std::stable_sort(pairs.begin(), pairs.end(), [](const ContactPair& x, const ContactPair& y) {
+        return x.distance < y.distance;
+      });
     const Eigen::VectorXd tau = step(m, c, data, q, qd, pairs, targets);
     const Eigen::VectorXd tau_free = step(m, c_free, data_free, q, qd, pairs, targets);
     std::vector<double> a(pairs.size(), 0.0);
@@ -205,8 +213,8 @@ TEST(TorqueLaw, ShapedLawIsContinuousAndClassicalJumps) {
   EXPECT_GT(s4.max_step, 10.0 * a4.max_step);
   EXPECT_LT(s1.max_step / s4.max_step, 1.5);
   std::printf("distance-sorted: max step %.4g (dt) %.4g (dt/4)\n", s1.max_step, s4.max_step);
-  std::printf("shaped: max step %.4g (dt) %.4g (dt/4); classical: %.4g %.4g; max ||tau_b|| %.4g\n", a1.max_step,
-              a4.max_step, c1.max_step, c4.max_step, a1.max_tau_b);
+  std::printf("shaped: max step %.4g (dt) %.4g (dt/4); classical: %.4g %.4g; max ||tau_b|| %.4g\n",
+              a1.max_step, a4.max_step, c1.max_step, c4.max_step, a1.max_tau_b);
 }
 
 // `priority: input` keeps the caller's order. The collision server reports its pairs sorted by
@@ -222,9 +230,11 @@ TEST(TorqueLaw, InputPriorityIsDistanceOrderWhenTheServerSorts) {
   Config by_identity = by_input;
   by_identity.priority = PriorityOrder::Identity;
   const double dt = 1e-3;
-  const RunStats in1 = run(s, by_input, dt, false, true), in4 = run(s, by_input, dt / 4, false, true);
+  const RunStats in1 = run(s, by_input, dt, false, true),
+                 in4 = run(s, by_input, dt / 4, false, true);
   const RunStats ds4 = run(s, by_distance, dt / 4, false, true);
-  const RunStats id1 = run(s, by_identity, dt, false, true), id4 = run(s, by_identity, dt / 4, false, true);
+  const RunStats id1 = run(s, by_identity, dt, false, true),
+                 id4 = run(s, by_identity, dt / 4, false, true);
   const RunStats id4_fixed = run(s, by_identity, dt / 4, false, false);
   // Input on server-sorted pairs = distance order: the same jump, not shrinking with the step.
   EXPECT_NEAR(in4.max_step, ds4.max_step, 1e-9 * ds4.max_step);
@@ -234,10 +244,11 @@ TEST(TorqueLaw, InputPriorityIsDistanceOrderWhenTheServerSorts) {
   EXPECT_GT(id1.max_step / id4.max_step, 1.8);
   EXPECT_NEAR(id4.max_step, id4_fixed.max_step, 1e-9 * id4_fixed.max_step);
   // Input with a fixed caller order (the pairs in the same order every cycle) is continuous.
-  const RunStats in4_fixed = run(s, by_input, dt / 4, false, false), in1_fixed = run(s, by_input, dt, false, false);
+  const RunStats in4_fixed = run(s, by_input, dt / 4, false, false),
+                 in1_fixed = run(s, by_input, dt, false, false);
   EXPECT_GT(in1_fixed.max_step / in4_fixed.max_step, 1.8);
-  std::printf("input on server order: max step %.4g (dt) %.4g (dt/4); identity %.4g (dt/4)\n", in1.max_step, in4.max_step,
-              id4.max_step);
+  std::printf("input on server order: max step %.4g (dt) %.4g (dt/4); identity %.4g (dt/4)\n",
+              in1.max_step, in4.max_step, id4.max_step);
 }
 
 TEST(TorqueLaw, MaxPairsBelowOneIsRejected) {
@@ -250,7 +261,9 @@ TEST(TorqueLaw, MaxPairsBelowOneIsRejected) {
       LawData d(robot.model, c);
       ADD_FAILURE() << "max_pairs " << bad << " accepted";
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("max_pairs must be >= 1 (got " + std::to_string(bad) + ")"), std::string::npos)
+      EXPECT_NE(
+          std::string(e.what()).find("max_pairs must be >= 1 (got " + std::to_string(bad) + ")"),
+          std::string::npos)
           << e.what();
     }
   }
@@ -259,11 +272,14 @@ TEST(TorqueLaw, MaxPairsBelowOneIsRejected) {
   c.max_pairs = 1;  // the smallest workspace works: the closest pair in range is kept
   LawData d(robot.model, c);
   model::Data md(robot.model);
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.model.nv), qd = Eigen::VectorXd::Zero(robot.model.nv);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.model.nv),
+                  qd = Eigen::VectorXd::Zero(robot.model.nv);
   model::forwardKinematics(robot.model, md, q);
   const auto& [a, b] = robot.link_pairs[0];
-  test::SpherePair sp{robot.model.linkIndex(a), robot.model.linkIndex(b), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
-  std::vector<ContactPair> pairs{test::makeContact(robot.model, md, sp), test::makeContact(robot.model, md, sp)};
+  test::SpherePair sp{robot.model.linkIndex(a), robot.model.linkIndex(b), Eigen::Vector3d::Zero(),
+                      Eigen::Vector3d::Zero(), 0.0};
+  std::vector<ContactPair> pairs{test::makeContact(robot.model, md, sp),
+                                 test::makeContact(robot.model, md, sp)};
   pairs[0].distance = 0.08;
   pairs[1].distance = 0.06;
   Targets targets;
@@ -293,14 +309,17 @@ struct Static {
   ContactPair pair(int idx, double distance) {
     const auto& m = robot.model;
     const auto& [a, b] = robot.link_pairs[static_cast<std::size_t>(idx)];
-    test::SpherePair sp{m.linkIndex(a), m.linkIndex(b), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+    test::SpherePair sp{m.linkIndex(a), m.linkIndex(b), Eigen::Vector3d::Zero(),
+                        Eigen::Vector3d::Zero(), 0.0};
     ContactPair p = test::makeContact(m, md, sp);
     p.distance = distance;
     return p;
   }
 };
 
-Eigen::MatrixXd pairRows(const LawData& d, int s) { return d.J_rows.middleRows(2 * s, 2); }
+Eigen::MatrixXd pairRows(const LawData& d, int s) {
+  return d.J_rows.middleRows(2 * s, 2);
+}
 }  // namespace
 
 TEST(TorqueLaw, FullActivationBlocksLowerLevelAlongConstraint) {
@@ -316,8 +335,8 @@ TEST(TorqueLaw, FullActivationBlocksLowerLevelAlongConstraint) {
   ASSERT_EQ(d.pairs[0].dirs.count, 2);
   ASSERT_GT(d.pairs[0].dirs.sigma[1], c.rank.sigma_hi);
   const Eigen::MatrixXd J = pairRows(d, 0);
-  EXPECT_GT((J * d.tau_b).norm(), 1e-3);          // the impedance does push along the pair
-  EXPECT_LT((J * d.tau_b_proj).norm(), 1e-10);    // ... and none of it passes
+  EXPECT_GT((J * d.tau_b).norm(), 1e-3);        // the impedance does push along the pair
+  EXPECT_LT((J * d.tau_b_proj).norm(), 1e-10);  // ... and none of it passes
   // At a = 0 (d > z2) everything passes.
   pairs[0].distance = 0.2;
   step(S.robot.model, c, d, S.q, S.qd, pairs, S.targets);
@@ -361,10 +380,14 @@ TEST(TorqueLaw, PriorityOrderIsExplicit) {
   step(m, c, d, S.q, S.qd, pairs, S.targets);
   EXPECT_EQ(d.pairs[0].input_index, 0);
   EXPECT_LT(blocked(0), 1e-10);
-  c.priority = PriorityOrder::Identity;  // fixed by (link_a, link_b): input order reversed -> same order
+  c.priority =
+      PriorityOrder::Identity;  // fixed by (link_a, link_b): input order reversed -> same order
   std::swap(pairs[0], pairs[1]);
   step(m, c, d, S.q, S.qd, pairs, S.targets);
-  const int first = pairs[0].link_a < pairs[1].link_a || (pairs[0].link_a == pairs[1].link_a && pairs[0].link_b < pairs[1].link_b) ? 0 : 1;
+  const int first = pairs[0].link_a < pairs[1].link_a || (pairs[0].link_a == pairs[1].link_a &&
+                                                          pairs[0].link_b < pairs[1].link_b)
+                        ? 0
+                        : 1;
   EXPECT_EQ(d.pairs[0].input_index, first);
   EXPECT_LT(blocked(first), 1e-10);
 }
@@ -428,7 +451,8 @@ TEST(TorqueLaw, JointLimitLevelLocksTheJointForLowerLevels) {
   step(m, c, d, q, S.qd, pairs, S.targets);
   EXPECT_EQ(d.a_joint[k], 1.0);
   EXPECT_GT(d.tau_a[k] + 0.0, -1e9);
-  EXPECT_NEAR(d.tau_cmd[k], d.model_data.g[k] + d.tau_a[k], 1e-12);  // N_a removes lower levels on joint k
+  EXPECT_NEAR(d.tau_cmd[k], d.model_data.g[k] + d.tau_a[k],
+              1e-12);  // N_a removes lower levels on joint k
   EXPECT_GT(repulsiveForce(c.joint_limits.field, 0.02), 0.0);
   // the repulsion pushes away from the lower limit (at rest)
   step(m, c, d, q, Eigen::VectorXd::Zero(m.nv), pairs, S.targets);

@@ -55,7 +55,8 @@ TEST(TransitionShaping, CubicMatchesIndependentSolutionOfTableII) {
       3 * z2 * z2, 2 * z2, 1, 0;
   const Eigen::Vector4d k = A.fullPivLu().solve(b);
   const auto kc = cubicCoefficients(z1, z2);
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(kc[static_cast<std::size_t>(i)], k[i], 1e-9 * std::max(1.0, std::abs(k[i])));
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(kc[static_cast<std::size_t>(i)], k[i], 1e-9 * std::max(1.0, std::abs(k[i])));
   const TransitionShaping s{TransitionShape::Cubic, z1, z2};
   for (double z = z1; z <= z2; z += 0.001) {
     const double g = ((k[0] * z + k[1]) * z + k[2]) * z + k[3];
@@ -67,7 +68,8 @@ TEST(TransitionShaping, CubicMatchesIndependentSolutionOfTableII) {
 }
 
 TEST(TransitionShaping, TableIIINumbers) {
-  const TransitionShaping e2{TransitionShape::Cubic, 0.05, 0.13}, e3{TransitionShape::Cubic, 0.02, 0.18};
+  const TransitionShaping e2{TransitionShape::Cubic, 0.05, 0.13},
+      e3{TransitionShape::Cubic, 0.02, 0.18};
   EXPECT_DOUBLE_EQ(std::round(maxSlope(e2) * 10) / 10, 18.8);  // 18.75, printed as 18.8
   EXPECT_DOUBLE_EQ(std::round(maxSlope(e3) * 10) / 10, 9.4);   // 9.375, printed as 9.4
   EXPECT_NEAR(shapingFromMaxSlope(TransitionShape::Cubic, 0.05, 18.75).z2, 0.13, 1e-12);
@@ -82,7 +84,8 @@ TEST(TransitionShaping, AffineAlternativeHasTwoThirdsTheInterval) {
   const auto c = shapingFromMaxSlope(TransitionShape::Cubic, 0.05, Np);
   const auto a = shapingFromMaxSlope(TransitionShape::Affine, 0.05, Np);
   EXPECT_NEAR((a.z2 - a.z1) / (c.z2 - c.z1), 2.0 / 3.0, 1e-12);
-  for (double z = a.z1 + 1e-4; z < a.z2 - 1e-4; z += 1e-3) EXPECT_NEAR(fdSlope(a, z), Np, 1e-5 * Np);
+  for (double z = a.z1 + 1e-4; z < a.z2 - 1e-4; z += 1e-3)
+    EXPECT_NEAR(fdSlope(a, z), Np, 1e-5 * Np);
   EXPECT_NEAR(nullSpaceGain(a, 0.5 * (a.z1 + a.z2)), 0.5, 1e-12);
 }
 
@@ -90,7 +93,8 @@ TEST(TransitionShaping, MaxSlopeFromTorqueRateLimit) {
   // (39): N' = taudot_max / |zdot tau_sec|  = 60 / (0.25 * 20) = 12 1/m
   EXPECT_NEAR(maxSlopeFromTorqueRate(60.0, 0.25, 20.0), 12.0, 1e-12);
   EXPECT_NEAR(maxSlopeFromTorqueRate(60.0, -0.25, 20.0), 12.0, 1e-12);
-  const auto s = shapingFromMaxSlope(TransitionShape::Cubic, 0.05, maxSlopeFromTorqueRate(60.0, 0.25, 20.0));
+  const auto s =
+      shapingFromMaxSlope(TransitionShape::Cubic, 0.05, maxSlopeFromTorqueRate(60.0, 0.25, 20.0));
   EXPECT_NEAR(s.z2, 0.05 + 0.125, 1e-12);
   // Moving through the transition at zdot with tau_sec: the projected torque rate is bounded
   // by taudot_max (the purpose of (39)).

@@ -100,8 +100,10 @@ TEST_F(BridgeCoreTest, InvalidCommandsAreDroppedAndCounted) {
 TEST_F(BridgeCoreTest, StaleCommandsAreIgnored) {
   BridgeCore core(model_, config_);
   for (std::uint64_t s = 0; s < 20; ++s) core.beginCycle(s), core.update(q_, qd_);
-  EXPECT_FALSE(core.offerCommand(10, static_cast<std::uint32_t>(model_.nv), command_.data()));  // answers state 10, now 19
-  EXPECT_FALSE(core.offerCommand(25, static_cast<std::uint32_t>(model_.nv), command_.data()));  // a state never sent
+  EXPECT_FALSE(core.offerCommand(10, static_cast<std::uint32_t>(model_.nv),
+                                 command_.data()));  // answers state 10, now 19
+  EXPECT_FALSE(core.offerCommand(25, static_cast<std::uint32_t>(model_.nv),
+                                 command_.data()));  // a state never sent
   EXPECT_EQ(core.commandsStale(), 2u);
 }
 
@@ -115,7 +117,8 @@ TEST_F(BridgeCoreTest, SaturatesToEffortLimits) {
     core.offerCommand(s, static_cast<std::uint32_t>(model_.nv), huge.data());
     core.update(q_, qd_);
   }
-  for (int k = 0; k < model_.nv; ++k) EXPECT_DOUBLE_EQ(core.applied()[k], model_.joints[k].effort_limit);
+  for (int k = 0; k < model_.nv; ++k)
+    EXPECT_DOUBLE_EQ(core.applied()[k], model_.joints[k].effort_limit);
   EXPECT_GT(core.saturatedCycles(), 0u);
 }
 
@@ -167,9 +170,11 @@ TEST_F(BridgeCoreTest, TheCommandAnsweringThisCycleEndsTheWait) {
   const auto n = static_cast<std::uint32_t>(model_.nv);
   EXPECT_EQ(core.offerAnswer(42, 7, n, command_.data()), Answer::Current);
   core.beginCycle(8);
-  EXPECT_EQ(core.offerAnswer(42, 7, n, command_.data()), Answer::Older);  // late, within max age: applied
+  EXPECT_EQ(core.offerAnswer(42, 7, n, command_.data()),
+            Answer::Older);  // late, within max age: applied
   core.beginCycle(7 + static_cast<std::uint64_t>(config_.max_command_age_cycles) + 1);
-  EXPECT_EQ(core.offerAnswer(42, 7, n, command_.data()), Answer::Stale);  // too old: counted, ignored
+  EXPECT_EQ(core.offerAnswer(42, 7, n, command_.data()),
+            Answer::Stale);  // too old: counted, ignored
   EXPECT_EQ(core.commandsStale(), 1u);
 }
 
@@ -178,8 +183,10 @@ TEST_F(BridgeCoreTest, AnswersToStatesThisBridgeDidNotSendAreForeign) {
   core.beginSession(42);
   core.beginCycle(100);
   const auto n = static_cast<std::uint32_t>(model_.nv);
-  EXPECT_EQ(core.offerAnswer(41, 100, n, command_.data()), Answer::Foreign);  // a previous bridge's state 100
-  EXPECT_EQ(core.offerAnswer(42, 101, n, command_.data()), Answer::Foreign);  // a state ahead of this cycle
+  EXPECT_EQ(core.offerAnswer(41, 100, n, command_.data()),
+            Answer::Foreign);  // a previous bridge's state 100
+  EXPECT_EQ(core.offerAnswer(42, 101, n, command_.data()),
+            Answer::Foreign);  // a state ahead of this cycle
   EXPECT_EQ(core.commandsForeign(), 2u);
   EXPECT_EQ(core.commandsStale(), 0u);
   // Not applied: the core stays in safe torque as without any command.
@@ -198,7 +205,8 @@ TEST_F(BridgeCoreTest, InvalidIsDecidedBeforeSessionAndAge) {
   core.beginCycle(5);
   Eigen::VectorXd bad = command_;
   bad[2] = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(core.offerAnswer(41, 9, static_cast<std::uint32_t>(model_.nv), bad.data()), Answer::Invalid);  // foreign and ahead, but invalid first
+  EXPECT_EQ(core.offerAnswer(41, 9, static_cast<std::uint32_t>(model_.nv), bad.data()),
+            Answer::Invalid);  // foreign and ahead, but invalid first
   EXPECT_EQ(core.offerAnswer(42, 5, 2, command_.data()), Answer::Invalid);
   EXPECT_EQ(core.commandsInvalid(), 2u);
   EXPECT_EQ(core.commandsForeign(), 0u);
@@ -259,7 +267,8 @@ TEST(AnswerWait, RealTimeWaitsTheBudgetWithoutResendOrOverrun) {
 // Issue 11 §2: a misspelled key, a key given twice, a zero period: errors with file, line, field.
 TEST(BridgeConfig, SilentAcceptanceCasesAreErrorsWithTheirLine) {
   const std::string path = ::testing::TempDir() + "/bridge_strict.yaml";
-  auto expectError = [&](const char* text, int line, const std::string& field, const std::string& reason) {
+  auto expectError = [&](const char* text, int line, const std::string& field,
+                         const std::string& reason) {
     FILE* f = std::fopen(path.c_str(), "w");
     std::fputs(text, f);
     std::fclose(f);
@@ -273,13 +282,18 @@ TEST(BridgeConfig, SilentAcceptanceCasesAreErrorsWithTheirLine) {
       EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
     }
   };
-  expectError("bridge:\n  period: 0.001\n  ramp_tme: 0.3\n", 3, "bridge.ramp_tme", "did you mean 'ramp_time'?");
-  expectError("bridge:\n  period: 0.001\nbrdge:\n  ramp_time: 0.3\n", 3, "brdge", "did you mean 'bridge'?");
+  expectError("bridge:\n  period: 0.001\n  ramp_tme: 0.3\n", 3, "bridge.ramp_tme",
+              "did you mean 'ramp_time'?");
+  expectError("bridge:\n  period: 0.001\nbrdge:\n  ramp_time: 0.3\n", 3, "brdge",
+              "did you mean 'bridge'?");
   // yaml-cpp would keep the first (1 ms): the bridge would run at another rate than written.
-  expectError("bridge:\n  period: 0.001\n  period: 0.002\n", 3, "bridge.period", "duplicate key (first given at line 2");
+  expectError("bridge:\n  period: 0.001\n  period: 0.002\n", 3, "bridge.period",
+              "duplicate key (first given at line 2");
   expectError("bridge:\n  period: 0\n", 2, "bridge.period", "must be > 0, got 0");
-  expectError("bridge:\n  watchdog_cycles: 0\n", 2, "bridge.watchdog_cycles", "must be an integer in 1..1000, got 0");
-  expectError("bridge:\n  period: 0.001\n  command_budget: 0.002\n", 3, "bridge.command_budget", "must be shorter than bridge.period");
+  expectError("bridge:\n  watchdog_cycles: 0\n", 2, "bridge.watchdog_cycles",
+              "must be an integer in 1..1000, got 0");
+  expectError("bridge:\n  period: 0.001\n  command_budget: 0.002\n", 3, "bridge.command_budget",
+              "must be shorter than bridge.period");
   // A file without the bridge section is not silently the defaults.
   expectError("# nothing\n", 1, "bridge", "missing (required)");
 }

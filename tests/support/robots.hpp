@@ -16,12 +16,16 @@ namespace tauguard::test {
 struct RobotFile {
   std::string name;
   std::string path;
-  bool mujoco_loads;      ///< MuJoCo 2.2.2 can load it (geometry stripped where noted)
-  bool strip_geometry;    ///< strip <collision>/<visual> before handing it to MuJoCo
+  bool mujoco_loads;    ///< MuJoCo 2.2.2 can load it (geometry stripped where noted)
+  bool strip_geometry;  ///< strip <collision>/<visual> before handing it to MuJoCo
 };
 
-inline std::string sharedRobot(const std::string& rel) { return std::string(TAUGUARD_SHARED_DIR) + "/robots/" + rel; }
-inline std::string configRobot(const std::string& rel) { return std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/" + rel; }
+inline std::string sharedRobot(const std::string& rel) {
+  return std::string(TAUGUARD_SHARED_DIR) + "/robots/" + rel;
+}
+inline std::string configRobot(const std::string& rel) {
+  return std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/" + rel;
+}
 
 /// Whether \p path is a third-party robot file of ../shared (TAUGUARD_SHARED_DIR) that is missing:
 /// a clone of the project alone has no ../shared. Files of the project itself never count.
@@ -32,18 +36,23 @@ inline bool missingSharedFile(const std::string& path) {
 
 /// Skips the current test, with one line saying why, when \p path (a third-party robot of
 /// ../shared) is not there; ctest counts it as skipped.
-#define TAUGUARD_SKIP_WITHOUT_SHARED(path)                                                                       \
-  do {                                                                                                          \
-    const std::string tauguard_shared_path_ = (path);                                                           \
-    if (::tauguard::test::missingSharedFile(tauguard_shared_path_))                                             \
-      GTEST_SKIP() << tauguard_shared_path_ << " not found: a third-party robot of ../shared/robots "           \
-                   << "(TAUGUARD_SHARED_DIR), which a clone of the project alone does not have";                \
+#define TAUGUARD_SKIP_WITHOUT_SHARED(path)                                                       \
+  do {                                                                                           \
+    const std::string tauguard_shared_path_ = (path);                                            \
+    if (::tauguard::test::missingSharedFile(tauguard_shared_path_))                              \
+      GTEST_SKIP() << tauguard_shared_path_                                                      \
+                   << " not found: a third-party robot of ../shared/robots "                     \
+                   << "(TAUGUARD_SHARED_DIR), which a clone of the project alone does not have"; \
   } while (0)
 
 /// The Panda of ../shared/robots (tests/collision_server/data/panda.collision.yaml names it).
-inline std::string sharedPanda() { return sharedRobot("panda/panda_collision.urdf"); }
+inline std::string sharedPanda() {
+  return sharedRobot("panda/panda_collision.urdf");
+}
 
-inline void PrintTo(const RobotFile& r, std::ostream* os) { *os << r.name; }
+inline void PrintTo(const RobotFile& r, std::ostream* os) {
+  *os << r.name;
+}
 
 /// Every third-party robot in ../shared/robots and the default robots.
 /// TALOS: MuJoCo 2.2.2 refuses it (an upstream inertia violates A + B >= C), so it is only

@@ -29,7 +29,10 @@ std::string readFile(const std::string& path) {
   return s.str();
 }
 
-std::string tempPath(const std::string& name) { return (fs::temp_directory_path() / ("tauguard_cli_" + std::to_string(::getpid()) + "_" + name)).string(); }
+std::string tempPath(const std::string& name) {
+  return (fs::temp_directory_path() / ("tauguard_cli_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
 
 /// Runs `tauguard ARGS` (through the shell; \p stdin_line on its standard input), standard
 /// error kept apart.
@@ -52,7 +55,8 @@ const std::string kData = std::string(TAUGUARD_SOURCE_DIR) + "/tests/apps/cli/da
 
 std::string zeros(int n, const std::string& replace_last = "") {
   std::string s;
-  for (int k = 0; k < n; ++k) s += std::string(k ? "," : "") + (k == n - 1 && !replace_last.empty() ? replace_last : "0");
+  for (int k = 0; k < n; ++k)
+    s += std::string(k ? "," : "") + (k == n - 1 && !replace_last.empty() ? replace_last : "0");
   return s;
 }
 
@@ -101,7 +105,8 @@ TEST(BenchOutputs, BadFilterRegexIsAUsageError) {
   EXPECT_EQ(r.code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("not a regular expression"), std::string::npos) << r.err;
   // A good filter runs its rows, with a time even for one repetition (no aggregates then).
-  const CommandResult ok = tauguard("bench --filter 'CollisionQuery/justin_hands/near' --repetitions 1 --min-time 0.01 --json");
+  const CommandResult ok = tauguard(
+      "bench --filter 'CollisionQuery/justin_hands/near' --repetitions 1 --min-time 0.01 --json");
   ASSERT_EQ(ok.code, 0) << ok.err;
   const YAML::Node j = YAML::Load(ok.out);
   ASSERT_EQ(j.size(), 1u) << ok.out;
@@ -111,8 +116,10 @@ TEST(BenchOutputs, BadFilterRegexIsAUsageError) {
 /// The summary.json of a demo run, checked for what it must report.
 YAML::Node checkSummaryKeys(const std::string& json) {
   const YAML::Node j = YAML::Load(json);
-  for (const char* key : {"mode", "ok", "cycles", "watched", "closest_pair", "min_watched_distance_m", "min_pair_distance_m", "touched_cycles",
-                          "watchdog_trips", "bridge_safe_cycles", "cycles_without_command", "process_failure", "files"})
+  for (const char* key :
+       {"mode", "ok", "cycles", "watched", "closest_pair", "min_watched_distance_m",
+        "min_pair_distance_m", "touched_cycles", "watchdog_trips", "bridge_safe_cycles",
+        "cycles_without_command", "process_failure", "files"})
     EXPECT_TRUE(j[key].IsDefined()) << key << " missing in\n" << json;
   return j;
 }
@@ -128,7 +135,8 @@ TEST(DemoOutputs, JsonPrintsOnlyJsonOnStandardOutput) {
   EXPECT_EQ(r.out.find("t=  1.0 s"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("t=  1.0 s"), std::string::npos) << r.err;
   const YAML::Node j = checkSummaryKeys(r.out);
-  EXPECT_EQ(j["watched"].as<std::string>(), "left_hand-right_hand");  // the pair exp2.controller.yaml projects
+  EXPECT_EQ(j["watched"].as<std::string>(),
+            "left_hand-right_hand");  // the pair exp2.controller.yaml projects
   EXPECT_EQ(j["touched_cycles"].as<long>(), 0);
   EXPECT_EQ(j["watchdog_trips"].as<long>(), 0);
   EXPECT_EQ(j["cycles"].as<long>(), 1500);  // 1.5 s at the bridge's 1 ms period
@@ -145,7 +153,8 @@ TEST(DemoOutputs, HandsThatTouchMakeTheDemoFail) {
   // A scene whose controller barely repels (F_max 1 mN within 2 mm) and drives the right hand
   // into the left one.
   const std::string out = tempPath("demo_touch");
-  const CommandResult r = tauguard("demo --inproc --scene " + kData + "touch.yaml --json --out " + out);
+  const CommandResult r =
+      tauguard("demo --inproc --scene " + kData + "touch.yaml --json --out " + out);
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   const YAML::Node j = checkSummaryKeys(r.out);
   EXPECT_GT(j["touched_cycles"].as<long>(), 0);
@@ -169,7 +178,9 @@ TEST(DemoOutputs, ServicesRunReportsWatchdogAndSafeCyclesAndKeepsLogs) {
   EXPECT_GE(j["bridge_safe_cycles"].as<long>(), j["watchdog_trips"].as<long>());
   EXPECT_EQ(j["process_failure"].as<std::string>(), "");
   EXPECT_TRUE(j["e2e_latency_us"].IsDefined());
-  for (const char* log : {"sim_bridge.log", "collision_server.log", "controller.log", "monitor.log"}) EXPECT_TRUE(fs::exists(out + "/" + log)) << log;
+  for (const char* log :
+       {"sim_bridge.log", "collision_server.log", "controller.log", "monitor.log"})
+    EXPECT_TRUE(fs::exists(out + "/" + log)) << log;
   // A cycle without a command has empty torque fields in run.csv, never zeros.
   std::ifstream csv(out + "/run.csv");
   std::string header, line;
@@ -177,7 +188,8 @@ TEST(DemoOutputs, ServicesRunReportsWatchdogAndSafeCyclesAndKeepsLogs) {
   long rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
-    EXPECT_EQ(line.find(",0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0"), std::string::npos) << "zero torques written: " << line;
+    EXPECT_EQ(line.find(",0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0"), std::string::npos)
+        << "zero torques written: " << line;
   }
   EXPECT_GE(rows, 1900);
   fs::remove_all(out);
@@ -189,7 +201,9 @@ TEST(SoakOutputs, PrintsProgressEvery10SecondsAndKeepsItsLogs) {
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("  t=  10 s of 12: bridge cycles"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("logs kept in " + logs), std::string::npos) << r.out;
-  for (const char* log : {"sim_bridge.log", "collision_server.log", "controller.log", "monitor.log"}) EXPECT_TRUE(fs::exists(logs + "/" + log)) << log;
+  for (const char* log :
+       {"sim_bridge.log", "collision_server.log", "controller.log", "monitor.log"})
+    EXPECT_TRUE(fs::exists(logs + "/" + log)) << log;
   fs::remove_all(logs);
 }
 

@@ -36,8 +36,10 @@ Figures toolFigures(const std::string& robot) {
   for (std::string& a : args) argv.push_back(a.data());
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
-  const int rc = tauguard::collision::inspectDistancesMain(static_cast<int>(argv.size()), argv.data());
-  const std::string out = testing::internal::GetCapturedStdout(), err = testing::internal::GetCapturedStderr();
+  const int rc =
+      tauguard::collision::inspectDistancesMain(static_cast<int>(argv.size()), argv.data());
+  const std::string out = testing::internal::GetCapturedStdout(),
+                    err = testing::internal::GetCapturedStderr();
   EXPECT_EQ(rc, 0) << err;
   const YAML::Node j = YAML::Load(out);
   return {{"volumes", static_cast<long>(j["volumes"].size())},
@@ -85,14 +87,17 @@ std::vector<Mismatch> checkText(const std::string& text, const std::map<std::str
     // Mentions in code spans (`justin19`, `justin_hands.collision.yaml`) name the subject; if
     // the paragraph has such, plain ones ("justin19's body") are left out.
     std::vector<std::pair<std::ptrdiff_t, std::string>> robots, in_code;
-    for (auto it = std::sregex_iterator(p.text.begin(), p.text.end(), robot_re); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(p.text.begin(), p.text.end(), robot_re);
+         it != std::sregex_iterator(); ++it) {
       robots.emplace_back(it->position(), (*it)[1]);
       const std::string before = p.text.substr(0, static_cast<std::size_t>(it->position()));
-      if (std::count(before.begin(), before.end(), '`') % 2 == 1) in_code.emplace_back(it->position(), (*it)[1]);
+      if (std::count(before.begin(), before.end(), '`') % 2 == 1)
+        in_code.emplace_back(it->position(), (*it)[1]);
     }
     if (!in_code.empty()) robots = in_code;
     if (robots.empty()) continue;
-    for (auto it = std::sregex_iterator(p.text.begin(), p.text.end(), figure_re); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(p.text.begin(), p.text.end(), figure_re);
+         it != std::sregex_iterator(); ++it) {
       std::string robot = robots.front().second;  // the first after, if none before
       for (const auto& [pos, name] : robots)
         if (pos < it->position()) robot = name;
@@ -101,7 +106,8 @@ std::vector<Mismatch> checkText(const std::string& text, const std::map<std::str
       const long documented = std::stol((*it)[1]);
       const long expected = tool.at(robot).at(what);
       ++checked[robot];
-      const int line = p.line + static_cast<int>(std::count(p.text.begin(), p.text.begin() + it->position(), '\n'));
+      const int line = p.line + static_cast<int>(std::count(p.text.begin(),
+                                                            p.text.begin() + it->position(), '\n'));
       if (documented != expected) bad.push_back({line, robot, what, documented, expected});
     }
   }
@@ -116,13 +122,24 @@ std::string readText(const fs::path& p) {
 }  // namespace
 
 TEST(DocumentedFigures, CheckerFindsAWrongFigure) {
-  const std::map<std::string, Figures> tool = {
-      {"justin19", {{"volumes", 27}, {"checked pairs", 283}, {"candidate pairs", 340}, {"adjacent", 31}, {"disabled", 26}}},
-      {"justin_hands", {{"volumes", 61}, {"checked pairs", 1630}, {"candidate pairs", 1817}, {"adjacent", 83}, {"disabled", 104}}}};
+  const std::map<std::string, Figures> tool = {{"justin19",
+                                                {{"volumes", 27},
+                                                 {"checked pairs", 283},
+                                                 {"candidate pairs", 340},
+                                                 {"adjacent", 31},
+                                                 {"disabled", 26}}},
+                                               {"justin_hands",
+                                                {{"volumes", 61},
+                                                 {"checked pairs", 1630},
+                                                 {"candidate pairs", 1817},
+                                                 {"adjacent", 83},
+                                                 {"disabled", 104}}}};
   std::map<std::string, int> checked;
   const std::vector<Mismatch> bad = checkText(
-      "Intro.\n\nCounting gives 311 checked pairs in `justin19`. `justin_hands` has 59 volumes\nand 1630 checked pairs.\n\n"
-      "| justin19 random (293 checked pairs) | x |\n| justin_hands (61 volumes, 104 disabled) | y |\n\n"
+      "Intro.\n\nCounting gives 311 checked pairs in `justin19`. `justin_hands` has 59 "
+      "volumes\nand 1630 checked pairs.\n\n"
+      "| justin19 random (293 checked pairs) | x |\n| justin_hands (61 volumes, 104 disabled) | y "
+      "|\n\n"
       "`justin_hands.collision.yaml`: justin19's body, 61 volumes and 1630 checked pairs.\n",
       tool, checked);
   ASSERT_EQ(bad.size(), 3u);
@@ -142,9 +159,11 @@ TEST(DocumentedFigures, DocsAgreeWithInspectDistances) {
   const std::map<std::string, Figures> tool = {{"justin19", toolFigures("justin19")},
                                                {"justin_hands", toolFigures("justin_hands")}};
   for (const auto& [robot, f] : tool)
-    std::printf("%s (inspect distances): %ld volumes, %ld checked pairs (%ld candidates, %ld adjacent, %ld disabled)\n",
-                robot.c_str(), f.at("volumes"), f.at("checked pairs"), f.at("candidate pairs"), f.at("adjacent"),
-                f.at("disabled"));
+    std::printf(
+        "%s (inspect distances): %ld volumes, %ld checked pairs (%ld candidates, %ld adjacent, %ld "
+        "disabled)\n",
+        robot.c_str(), f.at("volumes"), f.at("checked pairs"), f.at("candidate pairs"),
+        f.at("adjacent"), f.at("disabled"));
   std::vector<fs::path> docs = {kSource / "README.md", kSource / "config/robots/README.md"};
   for (const auto& e : fs::directory_iterator(kSource / "docs"))
     if (e.path().extension() == ".md") docs.push_back(e.path());
@@ -152,8 +171,8 @@ TEST(DocumentedFigures, DocsAgreeWithInspectDistances) {
   for (const fs::path& d : docs) {
     ASSERT_TRUE(fs::exists(d)) << d;
     for (const Mismatch& m : checkText(readText(d), tool, checked))
-      ADD_FAILURE() << fs::relative(d, kSource).string() << ":" << m.line << ": " << m.robot << ": " << m.documented << " "
-                    << m.what << ", the tool says " << m.tool;
+      ADD_FAILURE() << fs::relative(d, kSource).string() << ":" << m.line << ": " << m.robot << ": "
+                    << m.documented << " " << m.what << ", the tool says " << m.tool;
   }
   // Not vacuous: the README and the two robot descriptions state both robots' figures.
   EXPECT_GE(checked["justin19"], 6);

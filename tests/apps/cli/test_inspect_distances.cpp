@@ -10,7 +10,8 @@
 
 namespace {
 
-const std::string kPanda = std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
+const std::string kPanda =
+    std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
 
 struct CliRun {
   int rc;
@@ -23,7 +24,8 @@ CliRun run(std::vector<std::string> args) {
   for (std::string& a : args) argv.push_back(a.data());
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
-  const int rc = tauguard::collision::inspectDistancesMain(static_cast<int>(argv.size()), argv.data());
+  const int rc =
+      tauguard::collision::inspectDistancesMain(static_cast<int>(argv.size()), argv.data());
   return {rc, testing::internal::GetCapturedStdout(), testing::internal::GetCapturedStderr()};
 }
 
@@ -33,8 +35,9 @@ TEST(InspectDistances, JsonHasTheDocumentedKeys) {
   TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
   const CliRun r = run({"--robot", kPanda, "--q", "0,-0.5,0,-2.8,0,2.2,0.8,0.01,0.01", "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
-  for (const char* key : {"\"volumes\"", "\"checked_pairs\"", "\"pairs\"", "\"overflow\"", "\"link_a\"", "\"link_b\"",
-                          "\"distance\"", "\"point_a\"", "\"point_b\"", "\"normal\""})
+  for (const char* key :
+       {"\"volumes\"", "\"checked_pairs\"", "\"pairs\"", "\"overflow\"", "\"link_a\"", "\"link_b\"",
+        "\"distance\"", "\"point_a\"", "\"point_b\"", "\"normal\""})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out;
   EXPECT_EQ(r.out.front(), '{');
 }

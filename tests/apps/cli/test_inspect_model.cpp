@@ -34,7 +34,8 @@ TEST(InspectModel, JsonMatchesTheLibrary) {
   const std::string urdf = test::sharedRobot("yumi/yumi.urdf");
   const model::Model m = model::loadUrdfFile(urdf);
   std::mt19937 rng(1);
-  const Eigen::VectorXd q = test::randomConfiguration(m, rng), dq = test::randomVector(m.nv, 1.0, rng);
+  const Eigen::VectorXd q = test::randomConfiguration(m, rng),
+                        dq = test::randomVector(m.nv, 1.0, rng);
   std::string qs, dqs;
   char buf[64];
   for (int k = 0; k < m.nv; ++k) {
@@ -43,7 +44,8 @@ TEST(InspectModel, JsonMatchesTheLibrary) {
     std::snprintf(buf, sizeof buf, "%s%.17g", k ? "," : "", dq[k]);
     dqs += buf;
   }
-  const CommandResult r = tauguard("inspect model " + urdf + " --q " + qs + " --dq " + dqs + " --frame gripper_r_base --json");
+  const CommandResult r = tauguard("inspect model " + urdf + " --q " + qs + " --dq " + dqs +
+                                   " --frame gripper_r_base --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const YAML::Node j = YAML::Load(r.out);
   ASSERT_EQ(j["joints"].size(), static_cast<std::size_t>(m.nv));
@@ -54,7 +56,8 @@ TEST(InspectModel, JsonMatchesTheLibrary) {
   for (int r0 = 0; r0 < m.nv; ++r0) {
     EXPECT_DOUBLE_EQ(c["gravity"][r0].as<double>(), data.g[r0]);
     EXPECT_DOUBLE_EQ(c["coriolis"][r0].as<double>(), data.c[r0]);
-    for (int c0 = 0; c0 < m.nv; ++c0) EXPECT_DOUBLE_EQ(c["mass_matrix"][r0][c0].as<double>(), data.M(r0, c0));
+    for (int c0 = 0; c0 < m.nv; ++c0)
+      EXPECT_DOUBLE_EQ(c["mass_matrix"][r0][c0].as<double>(), data.M(r0, c0));
   }
   EXPECT_EQ(c["frame"]["jacobian"].size(), 6u);
   EXPECT_NEAR(j["total_mass"].as<double>(), m.totalMass(), 1e-12);
@@ -63,7 +66,9 @@ TEST(InspectModel, JsonMatchesTheLibrary) {
 TEST(InspectModel, ConfigurationsFromStandardInput) {
   TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("panda/panda_collision.urdf"));
   const std::string urdf = test::sharedRobot("panda/panda_collision.urdf");
-  const CommandResult r = tauguard("inspect model " + urdf + " --q - --json", "0 0 0 -1 0 1 0 0 0\\n0,0.1,0,-1,0,1,0,0,0, 1,1,1,1,1,1,1,0,0\\n");
+  const CommandResult r =
+      tauguard("inspect model " + urdf + " --q - --json",
+               "0 0 0 -1 0 1 0 0 0\\n0,0.1,0,-1,0,1,0,0,0, 1,1,1,1,1,1,1,0,0\\n");
   ASSERT_EQ(r.code, 0) << r.out;
   const YAML::Node j = YAML::Load(r.out);
   ASSERT_EQ(j["configurations"].size(), 2u);
@@ -73,7 +78,8 @@ TEST(InspectModel, ConfigurationsFromStandardInput) {
 
 TEST(InspectModel, HumanOutputListsJointsAndMass) {
   TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("panda/panda_collision.urdf"));
-  const CommandResult r = tauguard("inspect model " + test::sharedRobot("panda/panda_collision.urdf"));
+  const CommandResult r =
+      tauguard("inspect model " + test::sharedRobot("panda/panda_collision.urdf"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, ::testing::HasSubstr("DOF 9"));
   EXPECT_THAT(r.out, ::testing::HasSubstr("panda_joint7"));
@@ -91,7 +97,8 @@ TEST(InspectModel, ErrorsNameTheProblemAndExitNonZero) {
   r = tauguard("inspect model " + test::sharedRobot("panda/panda_collision.urdf") + " --q 1,x,3");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, ::testing::HasSubstr("'x' is not a number"));
-  r = tauguard("inspect model " + test::sharedRobot("panda/panda_collision.urdf") + " --frame nope");
+  r = tauguard("inspect model " + test::sharedRobot("panda/panda_collision.urdf") +
+               " --frame nope");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, ::testing::HasSubstr("no link 'nope'"));
   r = tauguard("inspect model --help");
@@ -100,7 +107,8 @@ TEST(InspectModel, ErrorsNameTheProblemAndExitNonZero) {
 }
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* cmd : {"--help", "inspect --help", "bench --help", "demo --help", "inspect model --help"}) {
+  for (const char* cmd :
+       {"--help", "inspect --help", "bench --help", "demo --help", "inspect model --help"}) {
     const CommandResult r = tauguard(cmd);
     EXPECT_EQ(r.code, 0) << cmd << "\n" << r.out;
     EXPECT_THAT(r.out, ::testing::HasSubstr("usage: tauguard")) << cmd;

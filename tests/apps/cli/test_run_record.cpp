@@ -37,7 +37,9 @@ std::vector<std::string> csvLines(const std::string& path) {
 }
 
 TEST(RunRecord, PenetrationsAreKeptInTheSummary) {
-  const std::vector<RunRow> rows = {row(0, 0.10, 0.08, 0, true), row(0.001, -0.02, -0.0327, 0, true), row(0.002, 0.01, 0.0066, 0, true)};
+  const std::vector<RunRow> rows = {row(0, 0.10, 0.08, 0, true),
+                                    row(0.001, -0.02, -0.0327, 0, true),
+                                    row(0.002, 0.01, 0.0066, 0, true)};
   const RunSummary s = summariseRun(rows, {"a-b", "left_hand-right_hand", "a-b"});
   EXPECT_DOUBLE_EQ(s.min_distance, -0.0327);
   EXPECT_DOUBLE_EQ(s.min_link_distance, -0.02);
@@ -56,8 +58,10 @@ TEST(RunRecord, NoPairInRangeIsNotADistance) {
 
 TEST(RunRecord, WatchdogTripsAndSafeCyclesAreCounted) {
   // Safe at the start (before the first command: not a trip), running, two trips.
-  const std::vector<RunRow> rows = {row(0, 0.2, 0.1, 1, false), row(1, 0.2, 0.1, 0, true), row(2, 0.2, 0.1, 1, false), row(3, 0.2, 0.1, 1, false),
-                                    row(4, 0.2, 0.1, 2, true),  row(5, 0.2, 0.1, 1, false), row(6, 0.2, 0.1, 0, true)};
+  const std::vector<RunRow> rows = {row(0, 0.2, 0.1, 1, false), row(1, 0.2, 0.1, 0, true),
+                                    row(2, 0.2, 0.1, 1, false), row(3, 0.2, 0.1, 1, false),
+                                    row(4, 0.2, 0.1, 2, true),  row(5, 0.2, 0.1, 1, false),
+                                    row(6, 0.2, 0.1, 0, true)};
   const RunSummary s = summariseRun(rows, {});
   EXPECT_EQ(s.watchdog_trips, 2);
   EXPECT_EQ(s.safe_cycles, 4);
@@ -65,14 +69,18 @@ TEST(RunRecord, WatchdogTripsAndSafeCyclesAreCounted) {
 }
 
 TEST(RunRecord, CsvLeavesUnknownsEmptyInsteadOfZeroOrMinusOne) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("tauguard_run_record_" + std::to_string(::getpid()) + ".csv")).string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("tauguard_run_record_" + std::to_string(::getpid()) + ".csv"))
+                               .string();
   writeRunCsv(path, {row(0, 0.2, -0.01, 0, true), row(0.001, 0.2, kNaN, 1, false)}, {"j1", "j2"});
   const auto lines = csvLines(path);
   std::filesystem::remove(path);
   ASSERT_EQ(lines.size(), 3u);
-  EXPECT_EQ(lines[0], "t,link_distance,min_distance,n_pairs,a_1,a_2,a_3,r_sec,tau_sec,tau_sec_proj,contacts,bridge_mode,tau_j1,tau_j2");
-  EXPECT_EQ(lines[1], "0.0000,0.2,-0.01,1,0,0,0,1,0,0,0,0,1.5,1.5");   // a penetration, as it is
-  EXPECT_EQ(lines[2], "0.0010,0.2,,0,0,0,0,1,0,0,0,1,,");                // no pair, no command: empty fields
+  EXPECT_EQ(lines[0],
+            "t,link_distance,min_distance,n_pairs,a_1,a_2,a_3,r_sec,tau_sec,tau_sec_proj,contacts,"
+            "bridge_mode,tau_j1,tau_j2");
+  EXPECT_EQ(lines[1], "0.0000,0.2,-0.01,1,0,0,0,1,0,0,0,0,1.5,1.5");  // a penetration, as it is
+  EXPECT_EQ(lines[2], "0.0010,0.2,,0,0,0,0,1,0,0,0,1,,");  // no pair, no command: empty fields
 }
 
 }  // namespace

@@ -53,7 +53,8 @@ bool thirdPartyRobotMissing(const fs::path& path) {
   tauguard::ConfigMap top = tauguard::ConfigFile::load(path.string()).root().map();
   if (!top.has("robot")) return false;
   const std::string robot = top.require("robot").text();
-  return robot.find("shared/robots/") != std::string::npos && !fs::exists(path.parent_path() / robot);
+  return robot.find("shared/robots/") != std::string::npos &&
+         !fs::exists(path.parent_path() / robot);
 }
 
 /// Loads \p path with the loader of \p kind. Scenes are for justin19 (19 joints), the robot of
@@ -88,11 +89,14 @@ TEST(ConfigFiles, EveryYamlFileLoadsWithItsLoader) {
       continue;
     }
     if (kind.empty()) {
-      ADD_FAILURE() << rel << ": not a bridge config, collision model, scene or controller file (add its loader here)";
+      ADD_FAILURE() << rel
+                    << ": not a bridge config, collision model, scene or controller file (add its "
+                       "loader here)";
       continue;
     }
     if (kind == "collision model" && thirdPartyRobotMissing(path)) {
-      std::printf("%s: skipped, its robot is a third-party one of ../shared/robots, not present\n", rel.c_str());
+      std::printf("%s: skipped, its robot is a third-party one of ../shared/robots, not present\n",
+                  rel.c_str());
       continue;
     }
     const auto reject = kRejected.find(rel);

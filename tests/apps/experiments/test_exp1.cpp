@@ -24,7 +24,8 @@ Exp1Data* ExperimentExp1::data_ = nullptr;
 
 TEST_F(ExperimentExp1, SameInitialKineticEnergyInEveryRun) {
   ASSERT_EQ(data_->runs.size(), 4u);
-  for (const auto& r : data_->runs) EXPECT_NEAR(r.kinetic_energy0, data_->params.kinetic_energy, 1e-9);
+  for (const auto& r : data_->runs)
+    EXPECT_NEAR(r.kinetic_energy0, data_->params.kinetic_energy, 1e-9);
   EXPECT_EQ(data_->locked_joints.size(), 12u);  // 19 joints, the left arm's 7 free
 }
 
@@ -36,13 +37,15 @@ TEST_F(ExperimentExp1, NoContact) {
     EXPECT_EQ(r.mujoco_contacts, 0);
     EXPECT_LT(r.min_hand_distance, 0.15);  // the hand-hand field was penetrated
     EXPECT_TRUE(r.entered && r.left) << "the field pushes the hand out again";
-    EXPECT_EQ(r.overflow_cycles, 0) << "every pair in range is used (n_p = 35 suffices, as in the paper)";
+    EXPECT_EQ(r.overflow_cycles, 0)
+        << "every pair in range is used (n_p = 35 suffices, as in the paper)";
   }
 }
 
 TEST_F(ExperimentExp1, PenetrationShrinksWithDamping) {
   for (std::size_t i = 1; i < data_->runs.size(); ++i)
-    EXPECT_GT(data_->runs[i].min_hand_distance, data_->runs[i - 1].min_hand_distance) << "zeta " << data_->runs[i].zeta;
+    EXPECT_GT(data_->runs[i].min_hand_distance, data_->runs[i - 1].min_hand_distance)
+        << "zeta " << data_->runs[i].zeta;
 }
 
 // zeta = 0: every field is conservative and nothing else acts on the braked arm (gravity
@@ -54,7 +57,8 @@ TEST_F(ExperimentExp1, NoEnergyTakenOutWithoutDamping) {
   EXPECT_NEAR(u.dissipated_energy, 0.0, 1e-12);  // the pair does no damping work
   for (std::size_t i = 1; i < data_->runs.size(); ++i) {
     EXPECT_GT(data_->runs[i].dissipated_energy, 0.0);
-    EXPECT_GT(data_->runs[i].energy_loss, 0.5 * u.kinetic_energy0) << "damping takes most of the throw";
+    EXPECT_GT(data_->runs[i].energy_loss, 0.5 * u.kinetic_energy0)
+        << "damping takes most of the throw";
   }
 }
 
@@ -70,7 +74,8 @@ TEST_F(ExperimentExp1, ReboundAtZeroDampingWithinTenPercentOfImpact) {
 
 TEST_F(ExperimentExp1, ReboundDecreasesWithDamping) {
   for (std::size_t i = 1; i < data_->runs.size(); ++i)
-    EXPECT_LT(data_->runs[i].rebound_speed, data_->runs[i - 1].rebound_speed) << "zeta " << data_->runs[i].zeta;
+    EXPECT_LT(data_->runs[i].rebound_speed, data_->runs[i - 1].rebound_speed)
+        << "zeta " << data_->runs[i].zeta;
   EXPECT_LT(data_->runs.back().rebound_speed, 0.5 * data_->runs.front().rebound_speed);
 }
 
@@ -93,11 +98,15 @@ TEST(Brakes, FreeArmMovesWithTheBrakedRobotsDynamics) {
   bridge::MujocoRobot sim(setup.urdf_path, 0.001);
   sim.configure(m);
   std::vector<int> locked, free;
-  for (int k = 0; k < m.nv; ++k) (m.joints[static_cast<std::size_t>(k)].name.rfind("left_arm_joint_", 0) == 0 ? free : locked).push_back(k);
-  Eigen::VectorXd q0 = Eigen::VectorXd::LinSpaced(m.nv, -0.3, 0.3), dq0 = Eigen::VectorXd::Zero(m.nv);
+  for (int k = 0; k < m.nv; ++k)
+    (m.joints[static_cast<std::size_t>(k)].name.rfind("left_arm_joint_", 0) == 0 ? free : locked)
+        .push_back(k);
+  Eigen::VectorXd q0 = Eigen::VectorXd::LinSpaced(m.nv, -0.3, 0.3),
+                  dq0 = Eigen::VectorXd::Zero(m.nv);
   for (const int k : free) dq0[k] = 0.3 + 0.1 * k;
   sim.lockJoints(locked, q0);
-  sim.setState(q0, Eigen::VectorXd::Constant(m.nv, 0.5));  // the brakes override the locked joints' values
+  sim.setState(
+      q0, Eigen::VectorXd::Constant(m.nv, 0.5));  // the brakes override the locked joints' values
   Eigen::VectorXd q(m.nv), qd(m.nv), tm(m.nv);
   sim.read(q, qd, tm);
   for (const int k : locked) {
@@ -107,10 +116,13 @@ TEST(Brakes, FreeArmMovesWithTheBrakedRobotsDynamics) {
   sim.setState(q0, dq0);
   model::Data md(m);
   const auto nf = static_cast<Eigen::Index>(free.size());
-  for (int step = 0; step < 100; ++step) {  // 0.1 s: far from the joint limits (MuJoCo's limit constraints would act)
+  for (int step = 0; step < 100;
+       ++step) {  // 0.1 s: far from the joint limits (MuJoCo's limit constraints would act)
     sim.read(q, qd, tm);
     model::computeAll(m, md, q, qd);  // M, g, c of this state (locked joints at rest)
-    Eigen::VectorXd tau = md.g + 2.0 * Eigen::VectorXd::LinSpaced(m.nv, -1.0, 1.0);  // locked joints get torques too: the brakes take them
+    Eigen::VectorXd tau =
+        md.g + 2.0 * Eigen::VectorXd::LinSpaced(
+                         m.nv, -1.0, 1.0);  // locked joints get torques too: the brakes take them
     sim.write(tau);
     Eigen::VectorXd q1(m.nv), qd1(m.nv);
     sim.read(q1, qd1, tm);

@@ -22,7 +22,9 @@ namespace {
 constexpr int kDomain = 228;
 
 int runBridge(const std::string& args) {
-  const std::string cmd = std::string(TAUGUARD_BINARY_DIR) + "/tauguard_sim_bridge --robot " TAUGUARD_SOURCE_DIR "/config/robots/justin19.urdf --domain " +
+  const std::string cmd = std::string(TAUGUARD_BINARY_DIR) +
+                          "/tauguard_sim_bridge --robot " TAUGUARD_SOURCE_DIR
+                          "/config/robots/justin19.urdf --domain " +
                           std::to_string(kDomain) + " --steps 1 " + args + " >/dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -34,7 +36,8 @@ TEST(ExperimentExp1Services, BridgeRefusesBadBrakesAndThrows) {
   EXPECT_EQ(runBridge("--lock-joints 'torso_*,'"), 2);
   EXPECT_EQ(runBridge("--dq0 1,2,3"), 2);
   // A locked joint cannot move: a velocity for it is a usage error.
-  EXPECT_EQ(runBridge("--lock-joints torso_joint_1 --dq0 1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0"), 2);
+  EXPECT_EQ(runBridge("--lock-joints torso_joint_1 --dq0 1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0"),
+            2);
 }
 
 TEST(ExperimentExp1Services, IssuePropertiesHoldAndMatchInProcess) {
@@ -52,8 +55,10 @@ TEST(ExperimentExp1Services, IssuePropertiesHoldAndMatchInProcess) {
     EXPECT_LE(r.run.states_missing, r.run.steps / 20);
     EXPECT_GE(r.run.commands_compared, r.run.steps * 9 / 10);
     EXPECT_EQ(r.run.commands_not_fresh, 0);
-    EXPECT_LE(r.run.max_command_difference, 1e-9) << "the processes' commands differ from the law on their states";
-    EXPECT_NEAR(r.kinetic_energy0, p.kinetic_energy, 1e-5) << "the bridge starts with the throw (--dq0)";  // 1e-9 unless state 0 was lost
+    EXPECT_LE(r.run.max_command_difference, 1e-9)
+        << "the processes' commands differ from the law on their states";
+    EXPECT_NEAR(r.kinetic_energy0, p.kinetic_energy, 1e-5)
+        << "the bridge starts with the throw (--dq0)";  // 1e-9 unless state 0 was lost
     // No contact of the volumes.
     EXPECT_GT(r.min_hand_distance, 0.0);
     EXPECT_GT(r.min_any_distance, 0.0);
@@ -67,10 +72,12 @@ TEST(ExperimentExp1Services, IssuePropertiesHoldAndMatchInProcess) {
   EXPECT_NEAR(u.rebound_speed, u.impact_speed, 0.1 * u.impact_speed);
   for (std::size_t i = 1; i < s.runs.size(); ++i) {
     SCOPED_TRACE(s.runs[i].zeta);
-    EXPECT_GT(s.runs[i].min_hand_distance, s.runs[i - 1].min_hand_distance);  // penetration shrinks as zeta grows
-    EXPECT_LT(s.runs[i].rebound_speed, s.runs[i - 1].rebound_speed);          // the rebound slows down
+    EXPECT_GT(s.runs[i].min_hand_distance,
+              s.runs[i - 1].min_hand_distance);  // penetration shrinks as zeta grows
+    EXPECT_LT(s.runs[i].rebound_speed, s.runs[i - 1].rebound_speed);  // the rebound slows down
   }
-  // Lockstep is deterministic: the in-process numbers (up to a state the best-effort recorder lost).
+  // Lockstep is deterministic: the in-process numbers (up to a state the best-effort recorder
+  // lost).
   const Exp1Data i = computeExp1();
   for (std::size_t k = 0; k < s.runs.size(); ++k) {
     SCOPED_TRACE(s.runs[k].zeta);
@@ -78,9 +85,13 @@ TEST(ExperimentExp1Services, IssuePropertiesHoldAndMatchInProcess) {
     EXPECT_NEAR(s.runs[k].impact_speed, i.runs[k].impact_speed, 1e-4);
     EXPECT_NEAR(s.runs[k].rebound_speed, i.runs[k].rebound_speed, 1e-4);
     EXPECT_NEAR(s.runs[k].absorbed_energy, i.runs[k].absorbed_energy, 1e-3);
-    std::printf("exp1 services zeta %.1f: %.1f s wall, %ld states missing, max command difference %.2e Nm; min hand distance %.6f (inproc %.6f), "
-                "impact %.4f rebound %.4f m/s (inproc %.4f %.4f)\n",
-                s.runs[k].zeta, s.runs[k].run.wall_s, s.runs[k].run.states_missing, s.runs[k].run.max_command_difference, s.runs[k].min_hand_distance,
-                i.runs[k].min_hand_distance, s.runs[k].impact_speed, s.runs[k].rebound_speed, i.runs[k].impact_speed, i.runs[k].rebound_speed);
+    std::printf(
+        "exp1 services zeta %.1f: %.1f s wall, %ld states missing, max command difference %.2e Nm; "
+        "min hand distance %.6f (inproc %.6f), "
+        "impact %.4f rebound %.4f m/s (inproc %.4f %.4f)\n",
+        s.runs[k].zeta, s.runs[k].run.wall_s, s.runs[k].run.states_missing,
+        s.runs[k].run.max_command_difference, s.runs[k].min_hand_distance,
+        i.runs[k].min_hand_distance, s.runs[k].impact_speed, s.runs[k].rebound_speed,
+        i.runs[k].impact_speed, i.runs[k].rebound_speed);
   }
 }

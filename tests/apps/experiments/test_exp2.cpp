@@ -54,7 +54,9 @@ TEST_F(ExperimentExp2, ActivationSlopeHoldsEveryCycleAndFailsOnAStep) {
   // A pair entering range with a > 0 (an activation jump from nothing).
   Exp2Data enter = d;
   std::size_t e = 1;
-  while (e < enter.z_law.size() && !(std::isfinite(enter.z_law[e]) && !std::isfinite(enter.z_law[e - 1]))) ++e;
+  while (e < enter.z_law.size() &&
+         !(std::isfinite(enter.z_law[e]) && !std::isfinite(enter.z_law[e - 1])))
+    ++e;
   ASSERT_LT(e, enter.z_law.size()) << "the hand pair never enters the report";
   enter.a_hh[e] = 0.05;
   EXPECT_FALSE(exp2ActivationSlopeCheck(enter).passed);
@@ -82,7 +84,8 @@ TEST_F(ExperimentExp2, RsecFollowsTheHandPairAloneAndFailsOtherwise) {
   const Check ok = exp2RsecCheck(d);
   EXPECT_TRUE(ok.passed) << ok.detail;
   EXPECT_GT(d.free_cycles, 500);
-  EXPECT_LT(d.min_r_sec, 0.95) << "the projection must reduce the impedance while the pair is active";
+  EXPECT_LT(d.min_r_sec, 0.95)
+      << "the projection must reduce the impedance while the pair is active";
   // A cycle where something else filtered the impedance by 1 %: detected.
   Exp2Data bad = d;
   std::size_t k = 0;
@@ -93,13 +96,16 @@ TEST_F(ExperimentExp2, RsecFollowsTheHandPairAloneAndFailsOtherwise) {
   // A cycle with nothing active but r_sec != 1 (a projector that is not the identity at a = 0).
   Exp2Data free_bad = d;
   std::size_t f = 0;
-  while (f < free_bad.r_sec.size() && !(free_bad.a_hh[f] == 0.0 && free_bad.r_sec_expected[f] == 1.0)) ++f;
+  while (f < free_bad.r_sec.size() &&
+         !(free_bad.a_hh[f] == 0.0 && free_bad.r_sec_expected[f] == 1.0))
+    ++f;
   ASSERT_LT(f, free_bad.r_sec.size());
   free_bad.r_sec[f] = 1.0 - 1e-6;
   EXPECT_FALSE(exp2RsecCheck(free_bad).passed);
   // No dip at all (the projection never acted): fails too.
   Exp2Data no_dip = d;
-  for (std::size_t i = 0; i < no_dip.r_sec.size(); ++i) no_dip.r_sec[i] = no_dip.r_sec_expected[i] = 1.0;
+  for (std::size_t i = 0; i < no_dip.r_sec.size(); ++i)
+    no_dip.r_sec[i] = no_dip.r_sec_expected[i] = 1.0;
   EXPECT_FALSE(exp2RsecCheck(no_dip).passed);
 }
 
@@ -110,12 +116,14 @@ TEST_F(ExperimentExp2, PaperTorqueRateHoldsAtTheSlowerSpeedAndFailsAtTheFaster) 
   EXPECT_EQ(s.run.cycles_seen, 8000);
   EXPECT_GT(s.min_hand_distance, 0.0);
   EXPECT_GT(s.max_activation, 0.05);
-  for (const Check& c : {exp2ActivationSlopeCheck(s), exp2ShapingTermCheck(s), exp2RsecCheck(s)}) EXPECT_TRUE(c.passed) << c.name << ": " << c.detail;
+  for (const Check& c : {exp2ActivationSlopeCheck(s), exp2ShapingTermCheck(s), exp2RsecCheck(s)})
+    EXPECT_TRUE(c.passed) << c.name << ": " << c.detail;
   const Check ok = exp2PaperTorqueRateCheck(s);
   EXPECT_TRUE(ok.passed) << ok.detail;
   const Check fails = exp2PaperTorqueRateCheck(*data_);
   EXPECT_FALSE(fails.passed) << fails.detail;  // 77 Nm/s at 0.60 m/s
-  EXPECT_GT(data_->peak_torque_rate_sec, 60.0) << "the impedance's own rate is what exceeds the paper's number";
+  EXPECT_GT(data_->peak_torque_rate_sec, 60.0)
+      << "the impedance's own rate is what exceeds the paper's number";
   EXPECT_LT(s.peak_torque_rate_sec, 60.0);
 }
 
@@ -130,7 +138,8 @@ TEST_F(ExperimentExp2, PaperTorqueRateClaimHasAVerdictFromTheNumbers) {
   };
   const Claim c = rateClaim(d, *slow_);
   ASSERT_FALSE(c.claim.empty());
-  EXPECT_EQ(c.status, d.peak_torque_rate < 60.0 ? ClaimStatus::Reproduced : ClaimStatus::Approximated);
+  EXPECT_EQ(c.status,
+            d.peak_torque_rate < 60.0 ? ClaimStatus::Reproduced : ClaimStatus::Approximated);
   if (c.status != ClaimStatus::Reproduced) {
     EXPECT_NE(c.why.find("own rate"), std::string::npos) << c.why;
     EXPECT_NE(c.why.find("Butterworth"), std::string::npos) << c.why;
@@ -143,17 +152,21 @@ TEST_F(ExperimentExp2, PaperTorqueRateClaimHasAVerdictFromTheNumbers) {
   slow_high.peak_torque_rate = 61.0;
   EXPECT_EQ(rateClaim(high, slow_high).status, ClaimStatus::NotReproduced);
   EXPECT_FALSE(rateClaim(high, slow_high).why.empty());
-  std::printf("exp2: peak LP20 %.1f Nm/s (joint %d, t %.3f s), joints 1-3 %.1f, tau_sec own %.1f, while free %.1f, bw2 %.1f, lp10 %.1f; "
-              "slow: %.1f (own %.1f)\n",
-              d.peak_torque_rate, d.peak_torque_rate_joint, d.peak_torque_rate_t, d.peak_torque_rate_j123, d.peak_torque_rate_sec,
-              d.peak_torque_rate_free, d.peak_torque_rate_bw2, d.peak_torque_rate_lp10, slow_->peak_torque_rate, slow_->peak_torque_rate_sec);
+  std::printf(
+      "exp2: peak LP20 %.1f Nm/s (joint %d, t %.3f s), joints 1-3 %.1f, tau_sec own %.1f, while "
+      "free %.1f, bw2 %.1f, lp10 %.1f; "
+      "slow: %.1f (own %.1f)\n",
+      d.peak_torque_rate, d.peak_torque_rate_joint, d.peak_torque_rate_t, d.peak_torque_rate_j123,
+      d.peak_torque_rate_sec, d.peak_torque_rate_free, d.peak_torque_rate_bw2,
+      d.peak_torque_rate_lp10, slow_->peak_torque_rate, slow_->peak_torque_rate_sec);
   for (int j = 0; j < 7; ++j)
-    std::printf("  joint %d: proj %.1f Nm/s, sec %.1f Nm/s\n", j + 1, d.peak_rate_proj_joint[static_cast<std::size_t>(j)],
+    std::printf("  joint %d: proj %.1f Nm/s, sec %.1f Nm/s\n", j + 1,
+                d.peak_rate_proj_joint[static_cast<std::size_t>(j)],
                 d.peak_rate_sec_joint[static_cast<std::size_t>(j)]);
 }
 
 TEST_F(ExperimentExp2, TrackingRecoversAtTheEnd) {
-  EXPECT_GT(data_->max_tracking_error, 0.02);   // the avoidance disturbs the impedance (Fig. 13)
+  EXPECT_GT(data_->max_tracking_error, 0.02);    // the avoidance disturbs the impedance (Fig. 13)
   EXPECT_LT(data_->final_tracking_error, 0.01);  // back at the start, free again
 }
 
@@ -163,8 +176,10 @@ TEST(ExperimentExp2Output, ListsChecksAndClaimsWithVerdicts) {
   const ExperimentResult r = runExp2(OutputOptions{}, RunMode{});
   EXPECT_TRUE(r.passed());
   bool slow_check = false, rate_claim = false;
-  for (const auto& c : r.checks) slow_check = slow_check || c.name.find("60 Nm/s") != std::string::npos;
-  for (const auto& c : r.claims) rate_claim = rate_claim || c.claim.find("60 Nm/s") != std::string::npos;
+  for (const auto& c : r.checks)
+    slow_check = slow_check || c.name.find("60 Nm/s") != std::string::npos;
+  for (const auto& c : r.claims)
+    rate_claim = rate_claim || c.claim.find("60 Nm/s") != std::string::npos;
   EXPECT_TRUE(slow_check);
   EXPECT_TRUE(rate_claim);
   printHuman(std::cout, r);

@@ -17,7 +17,8 @@ TEST(ExperimentServices, Exp2MatchesInProcess) {
   EXPECT_LE(s.run.states_missing, 300);
   EXPECT_GE(s.run.commands_compared, 5400);
   EXPECT_EQ(s.run.commands_not_fresh, 0);
-  EXPECT_LE(s.run.max_command_difference, 1e-9) << "the processes' commands differ from the law on their states";
+  EXPECT_LE(s.run.max_command_difference, 1e-9)
+      << "the processes' commands differ from the law on their states";
   EXPECT_GT(s.min_hand_distance, 0.0);
   EXPECT_GT(s.min_any_distance, 0.0);
   EXPECT_TRUE(exp2ActivationSlopeCheck(s).passed) << exp2ActivationSlopeCheck(s).detail;
@@ -30,6 +31,9 @@ TEST(ExperimentServices, Exp2MatchesInProcess) {
   EXPECT_NEAR(s.max_tracking_error, i.max_tracking_error, 1e-9);
   EXPECT_NEAR(s.max_activation, i.max_activation, 1e-9);
   EXPECT_NEAR(s.peak_torque_rate, i.peak_torque_rate, 1e-6 * i.peak_torque_rate);
-  std::printf("exp2 services: %.1f s wall, %ld states missing, max command difference %.2e Nm; min hand distance %.6f (inproc %.6f)\n",
-              s.run.wall_s, s.run.states_missing, s.run.max_command_difference, s.min_hand_distance, i.min_hand_distance);
+  std::printf(
+      "exp2 services: %.1f s wall, %ld states missing, max command difference %.2e Nm; min hand "
+      "distance %.6f (inproc %.6f)\n",
+      s.run.wall_s, s.run.states_missing, s.run.max_command_difference, s.min_hand_distance,
+      i.min_hand_distance);
 }

@@ -65,7 +65,8 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
 
   const std::vector<std::string> cs_args = {"--robot", "justin19"};
   const std::vector<std::string> ctrl_args = {"--robot", kUrdf, "--scene", kScene};
-  const std::vector<std::string> bridge_args = {"--robot", kUrdf, "--q0", homePosture(), "--wait-subscribers", "4", "--steps", "100000000"};
+  const std::vector<std::string> bridge_args = {
+      "--robot", kUrdf, "--q0", homePosture(), "--wait-subscribers", "4", "--steps", "100000000"};
   std::map<std::string, std::size_t> index;
   std::map<std::string, int> starts;
   auto start = [&](const std::string& name, const std::vector<std::string>& args) {
@@ -81,10 +82,13 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
   // Under control: the first session's commands use fresh contact pairs.
   auto freshCommands = [](const node::RecordedSession& s, std::uint64_t after) {
     long n = 0;
-    for (auto it = s.commands.upper_bound(after); it != s.commands.end(); ++it) n += it->second.contacts() == 0;
+    for (auto it = s.commands.upper_bound(after); it != s.commands.end(); ++it)
+      n += it->second.contacts() == 0;
     return n;
   };
-  ASSERT_TRUE(rec.waitFor([&](const auto& s) { return !s.empty() && freshCommands(s.back(), 0) > 1000; }, kRecover)) << "the system never ran";
+  ASSERT_TRUE(rec.waitFor(
+      [&](const auto& s) { return !s.empty() && freshCommands(s.back(), 0) > 1000; }, kRecover))
+      << "the system never ran";
 
   auto othersRunning = [&](const std::string& victim) {
     for (const auto& [name, i] : index) {
@@ -93,9 +97,12 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
       }
     }
   };
-  std::map<std::string, std::pair<double, double>> outage_s;  // monitor_1's clock is not ours: kept as our own times
+  std::map<std::string, std::pair<double, double>>
+      outage_s;  // monitor_1's clock is not ours: kept as our own times
   const auto t0 = std::chrono::steady_clock::now();
-  auto now_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto now_s = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
 
   for (const std::string victim : {"controller", "collision_server", "sim_bridge"}) {
     const std::uint64_t seq_before = rec.newestState();
@@ -104,18 +111,22 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
     EXPECT_EQ(sys.stop(index[victim], SIGKILL), 128 + SIGKILL);
     std::this_thread::sleep_for(kOutage);  // the outage itself, not a wait for an event
     othersRunning(victim);
-    start(victim, victim == "controller" ? ctrl_args : victim == "collision_server" ? cs_args : bridge_args);
+    start(victim, victim == "controller"         ? ctrl_args
+                  : victim == "collision_server" ? cs_args
+                                                 : bridge_args);
     outage_s[victim] = {down, now_s()};
     // Recovered: 500 fresh-contact commands after the restart (in a new session for the bridge).
     const bool recovered = rec.waitFor(
         [&](const auto& s) {
           if (s.empty()) return false;
-          if (victim == "sim_bridge") return s.size() > sessions_before && freshCommands(s.back(), 0) > 500;
+          if (victim == "sim_bridge")
+            return s.size() > sessions_before && freshCommands(s.back(), 0) > 500;
           return freshCommands(s.back(), seq_before + 1) > 500;
         },
         kRecover);
     EXPECT_TRUE(recovered) << "no control with fresh contact pairs after restarting " << victim;
-    std::printf("%s killed at %.1f s, restarted at %.1f s, control recovered at %.1f s\n", victim.c_str(), down, outage_s[victim].second, now_s());
+    std::printf("%s killed at %.1f s, restarted at %.1f s, control recovered at %.1f s\n",
+                victim.c_str(), down, outage_s[victim].second, now_s());
   }
 
   // The first monitor has shown the bridge's restart before it is killed in turn.
@@ -137,14 +148,16 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
     std::this_thread::sleep_for(1s);
     for (const auto& line : monitorLines(monitor2)) {
       bool all = true;
-      for (const char* p : {"sim_bridge", "collision_server", "controller"}) all = all && processEntry(line, p).IsMap() && !silent(line, p);
+      for (const char* p : {"sim_bridge", "collision_server", "controller"})
+        all = all && processEntry(line, p).IsMap() && !silent(line, p);
       sees_all = sees_all || (all && line["rates"]["torque_command"].as<double>() > 100);
     }
   }
   EXPECT_TRUE(sees_all) << "the restarted monitor does not see the running system";
 
   // Clean shutdown of everything still running.
-  for (const char* name : {"sim_bridge", "controller", "collision_server", "monitor"}) EXPECT_EQ(sys.stop(index[name], SIGINT), 0) << name;
+  for (const char* name : {"sim_bridge", "controller", "collision_server", "monitor"})
+    EXPECT_EQ(sys.stop(index[name], SIGINT), 0) << name;
 
   // No NaN (nor any non-system sample) on the torque and state streams.
   EXPECT_EQ(rec.rejectedCommands(), 0u);
@@ -162,7 +175,8 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
     for (const auto& [seq, st] : s.states) {
       if (prev && seq == prev->header().seq() + 1 && seq >= 2)
         for (int k = 0; k < 19; ++k)
-          worst = std::max(worst, std::abs(st.tau_measured()[static_cast<std::size_t>(k)] - prev->tau_measured()[static_cast<std::size_t>(k)]));
+          worst = std::max(worst, std::abs(st.tau_measured()[static_cast<std::size_t>(k)] -
+                                           prev->tau_measured()[static_cast<std::size_t>(k)]));
       prev = &st;
     }
   }
@@ -171,20 +185,27 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
 
   // Every outage shows in the (first) monitor, which ran through all three.
   const auto lines = monitorLines(sys.path("monitor_1.log"));
-  bool ctrl_silent_safe = false, cs_silent_unlocked = false, bridge_silent = false, bridge_restart = false;
+  bool ctrl_silent_safe = false, cs_silent_unlocked = false, bridge_silent = false,
+       bridge_restart = false;
   for (const auto& line : lines) {
-    ctrl_silent_safe = ctrl_silent_safe || (silent(line, "controller") && line["bridge_mode"].as<std::string>() == "SAFE");
-    cs_silent_unlocked = cs_silent_unlocked || (silent(line, "collision_server") && line["controller"].IsMap() &&
-                                                line["controller"]["contacts"].as<std::string>() == "none");
+    ctrl_silent_safe = ctrl_silent_safe || (silent(line, "controller") &&
+                                            line["bridge_mode"].as<std::string>() == "SAFE");
+    cs_silent_unlocked =
+        cs_silent_unlocked || (silent(line, "collision_server") && line["controller"].IsMap() &&
+                               line["controller"]["contacts"].as<std::string>() == "none");
     bridge_silent = bridge_silent || silent(line, "sim_bridge");
     bridge_restart = bridge_restart || line["restarts"]["joint_state"].as<long>() >= 1;
   }
-  EXPECT_TRUE(ctrl_silent_safe) << "the monitor never showed the controller silent with the bridge in safe torque";
-  EXPECT_TRUE(cs_silent_unlocked) << "the monitor never showed the collision server silent with the controller's contacts 'none'";
+  EXPECT_TRUE(ctrl_silent_safe)
+      << "the monitor never showed the controller silent with the bridge in safe torque";
+  EXPECT_TRUE(cs_silent_unlocked) << "the monitor never showed the collision server silent with "
+                                     "the controller's contacts 'none'";
   EXPECT_TRUE(bridge_silent) << "the monitor never showed the bridge silent";
   EXPECT_TRUE(bridge_restart) << "the monitor never counted the bridge's restart";
-  std::printf("%zu monitor lines; largest applied-torque step %.4f Nm (limit %.4f); %zu recorded sessions\n", lines.size(), worst, max_step,
-              sessions.size());
+  std::printf(
+      "%zu monitor lines; largest applied-torque step %.4f Nm (limit %.4f); %zu recorded "
+      "sessions\n",
+      lines.size(), worst, max_step, sessions.size());
 }
 
 }  // namespace

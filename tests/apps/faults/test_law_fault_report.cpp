@@ -50,9 +50,12 @@ TEST(LawFaultReport, AnUnreachableTargetDropsLevelBAndEveryReaderSeesItStartAndE
   const auto monitor_json = sys.start("monitor", {"--json"}, "monitor_json");
   const auto monitor_text = sys.start("monitor", {}, "monitor_text");
   sys.start("collision_server", {"--robot", "justin19"});
-  sys.start("controller", {"--robot", kJustin});  // no scene: the Cartesian target comes from task_target
+  sys.start("controller",
+            {"--robot", kJustin});  // no scene: the Cartesian target comes from task_target
   sys.start("sim_bridge", {"--robot", kJustin, "--q0", homePosture(), "--steps", "100000"});
-  ASSERT_TRUE(rec.waitForCommands([](const auto& c) { return c.size() > 500; }, std::chrono::seconds(60))) << "no control";
+  ASSERT_TRUE(
+      rec.waitForCommands([](const auto& c) { return c.size() > 500; }, std::chrono::seconds(60)))
+      << "no control";
   const auto before = rec.commands();
   EXPECT_EQ(countFaulted(before, 0), before.size()) << "law faults before any bad input";
 
@@ -72,33 +75,42 @@ TEST(LawFaultReport, AnUnreachableTargetDropsLevelBAndEveryReaderSeesItStartAndE
 
   dds::Writer<msg::TaskTarget, msg::TaskTargetPubSubType> writer(rec.participant(), "task_target");
   ASSERT_TRUE(writer.waitForMatched(1, std::chrono::seconds(20)));
-  writer.write(target(1, Eigen::Vector3d(1e308, 0.0, 0.0), o));  // finite, but K e overflows: tau_imp not finite
-  ASSERT_TRUE(rec.waitForCommands([](const auto& c) { return countFaulted(c, 2) > 1500; }, std::chrono::seconds(60)))
+  writer.write(target(1, Eigen::Vector3d(1e308, 0.0, 0.0),
+                      o));  // finite, but K e overflows: tau_imp not finite
+  ASSERT_TRUE(rec.waitForCommands([](const auto& c) { return countFaulted(c, 2) > 1500; },
+                                  std::chrono::seconds(60)))
       << "no command carried law_faults = 2 (level b dropped)";
   writer.write(target(2, X.p, o));
   ASSERT_TRUE(rec.waitForCommands(
-                  [](const auto& c) {
-                    bool faulted = false;
-                    std::size_t after = 0;
-                    for (const auto& [seq, cmd] : c) {
-                      faulted = faulted || cmd.law_faults() != 0;
-                      after += faulted && cmd.law_faults() == 0;
-                    }
-                    return after > 1500;
-                  },
-                  std::chrono::seconds(60)))
+      [](const auto& c) {
+        bool faulted = false;
+        std::size_t after = 0;
+        for (const auto& [seq, cmd] : c) {
+          faulted = faulted || cmd.law_faults() != 0;
+          after += faulted && cmd.law_faults() == 0;
+        }
+        return after > 1500;
+      },
+      std::chrono::seconds(60)))
       << "the fault did not end with a sound target";
   const auto commands = rec.commands();
-  EXPECT_EQ(countFaulted(commands, 1) + countFaulted(commands, 3), 0u) << "M(q) is sound: no safe torque";
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the monitors print their next second
+  EXPECT_EQ(countFaulted(commands, 1) + countFaulted(commands, 3), 0u)
+      << "M(q) is sound: no safe torque";
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(1500));  // the monitors print their next second
   sys.stop(monitor_json, SIGINT);
   sys.stop(monitor_text, SIGINT);
 
   const std::string controller = readLog(sys, "controller");
-  EXPECT_NE(controller.find("law fault: impedance damping undefined: level b dropped"), std::string::npos) << controller;
-  EXPECT_NE(controller.find("law fault ended: impedance damping undefined"), std::string::npos) << controller;
+  EXPECT_NE(controller.find("law fault: impedance damping undefined: level b dropped"),
+            std::string::npos)
+      << controller;
+  EXPECT_NE(controller.find("law fault ended: impedance damping undefined"), std::string::npos)
+      << controller;
   const std::string bridge = readLog(sys, "sim_bridge");
-  EXPECT_NE(bridge.find("the controller reports a law fault: impedance failed: level b dropped"), std::string::npos) << bridge;
+  EXPECT_NE(bridge.find("the controller reports a law fault: impedance failed: level b dropped"),
+            std::string::npos)
+      << bridge;
   EXPECT_NE(bridge.find("the controller's law faults ended"), std::string::npos) << bridge;
 
   // JSON: a second with faulted commands, the controller's counts, and seconds without.
@@ -108,12 +120,19 @@ TEST(LawFaultReport, AnUnreachableTargetDropsLevelBAndEveryReaderSeesItStartAndE
     if (line.find("\"seen\":\"impedance failed: level b dropped\"") != std::string::npos &&
         line.find("\"commands_with_faults\":0") == std::string::npos)
       faulted_second = true;
-    if (line.find("\"impedance_fault_cycles\":0") == std::string::npos && line.find("\"impedance_fault_cycles\":") != std::string::npos) counted = true;
-    if (faulted_second && line.find("\"law_faults\":{\"now\":\"none\",\"seen\":\"none\"") != std::string::npos) clear_after = true;
+    if (line.find("\"impedance_fault_cycles\":0") == std::string::npos &&
+        line.find("\"impedance_fault_cycles\":") != std::string::npos)
+      counted = true;
+    if (faulted_second &&
+        line.find("\"law_faults\":{\"now\":\"none\",\"seen\":\"none\"") != std::string::npos)
+      clear_after = true;
   }
-  EXPECT_TRUE(faulted_second && counted && clear_after) << faulted_second << counted << clear_after << "\n" << readLog(sys, "monitor_json");
+  EXPECT_TRUE(faulted_second && counted && clear_after)
+      << faulted_second << counted << clear_after << "\n"
+      << readLog(sys, "monitor_json");
   const std::string text = readLog(sys, "monitor_text");
-  EXPECT_NE(text.find("FAULT: law: impedance failed: level b dropped in "), std::string::npos) << text;
+  EXPECT_NE(text.find("FAULT: law: impedance failed: level b dropped in "), std::string::npos)
+      << text;
 }
 
 }  // namespace

@@ -49,7 +49,8 @@ inline CommandResult shell(const std::string& cmd) {
 /// The absolute path of a system tool (the harness starts executables without a PATH search).
 inline std::string toolPath(const std::string& name) {
   for (const char* dir : {"/usr/sbin", "/sbin", "/usr/bin", "/bin"})
-    if (::access((std::string(dir) + "/" + name).c_str(), X_OK) == 0) return std::string(dir) + "/" + name;
+    if (::access((std::string(dir) + "/" + name).c_str(), X_OK) == 0)
+      return std::string(dir) + "/" + name;
   return "";
 }
 
@@ -59,7 +60,8 @@ class NetnsLab {
   static constexpr const char* kLink = "tg0";  ///< each host's interface
 
   /// One namespace per entry of \p hosts, addresses 10.<subnet>.0.<1..>/24, all on one bridge.
-  NetnsLab(const std::string& tag, const std::vector<std::string>& hosts, int subnet) : ip_(toolPath("ip")), nft_(toolPath("nft")) {
+  NetnsLab(const std::string& tag, const std::vector<std::string>& hosts, int subnet)
+      : ip_(toolPath("ip")), nft_(toolPath("nft")) {
     removeLeftovers();
     base_ = std::string(kPrefix) + std::to_string(::getpid()) + "-" + tag + "-";
     try {
@@ -76,14 +78,18 @@ class NetnsLab {
   const std::string& ns(const std::string& host) const { return hosts_.at(host); }
   const std::string& address(const std::string& host) const { return addresses_.at(host); }
   /// The command prefix that starts a program in \p host's namespace.
-  std::vector<std::string> exec(const std::string& host) const { return {ip_, "netns", "exec", ns(host)}; }
+  std::vector<std::string> exec(const std::string& host) const {
+    return {ip_, "netns", "exec", ns(host)};
+  }
 
   /// Drops \p percent % of the datagrams \p host receives (nftables numgen: independent per
   /// datagram). nft runs under SCHED_FIFO (best effort), so that the rule is in place when asked.
   void setLoss(const std::string& host, int percent) {
     nft(host, "flush chain inet tauguard_lab input", 10);
     if (percent > 0)
-      nft(host, "add rule inet tauguard_lab input iifname " + std::string(kLink) + " numgen random mod 100 < " + std::to_string(percent) + " counter drop",
+      nft(host,
+          "add rule inet tauguard_lab input iifname " + std::string(kLink) +
+              " numgen random mod 100 < " + std::to_string(percent) + " counter drop",
           10);
   }
   /// Datagrams \p host's loss rule dropped so far (its nftables counter).
@@ -103,7 +109,8 @@ class NetnsLab {
     for (std::string line; std::getline(in, line);) {
       if (line.rfind("Udp: ", 0) != 0) continue;
       std::istringstream words(line.substr(5));
-      std::vector<std::string> w{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
+      std::vector<std::string> w{std::istream_iterator<std::string>(words),
+                                 std::istream_iterator<std::string>()};
       if (names.empty()) {
         names = w;
         continue;
@@ -117,16 +124,22 @@ class NetnsLab {
   /// the namespace's outage chain: one nft command each).
   /// nft runs under SCHED_FIFO, as for setLoss.
   void setOutage(const std::string& host, bool on) {
-    if (on) nft(host, "add rule inet tauguard_lab outage iifname " + std::string(kLink) + " counter drop", 10);
-    else nft(host, "flush chain inet tauguard_lab outage", 10);
+    if (on)
+      nft(host, "add rule inet tauguard_lab outage iifname " + std::string(kLink) + " counter drop",
+          10);
+    else
+      nft(host, "flush chain inet tauguard_lab outage", 10);
   }
   /// `nft 'ARGS'` in \p host's namespace (one nft command, no single quotes in it); throws on
   /// failure. Started from a thread in the namespace (not through `ip netns exec`, which also
   /// sets up a mount namespace): on a loaded machine that takes tens of ms less.
   void nft(const std::string& host, const std::string& args, int fifo_priority = 0) {
     CommandResult r;
-    inNamespace(host, [&] { r = shell(nft_ + " '" + args + "'"); }, fifo_priority);
-    if (r.rc != 0) throw std::runtime_error("nft " + args + " in " + ns(host) + ": exit " + std::to_string(r.rc) + ": " + r.output);
+    inNamespace(
+        host, [&] { r = shell(nft_ + " '" + args + "'"); }, fifo_priority);
+    if (r.rc != 0)
+      throw std::runtime_error("nft " + args + " in " + ns(host) + ": exit " +
+                               std::to_string(r.rc) + ": " + r.output);
   }
 
   /// Runs \p fn on a thread that has entered \p host's namespace. Threads \p fn starts (and the
@@ -168,7 +181,8 @@ class NetnsLab {
       if (name.rfind(kPrefix, 0) != 0) continue;
       const std::string rest = name.substr(std::string(kPrefix).size());
       const long pid = std::strtol(rest.c_str(), nullptr, 10);
-      if (pid > 0 && pid != ::getpid() && !std::filesystem::exists("/proc/" + std::to_string(pid))) stale.push_back(name);
+      if (pid > 0 && pid != ::getpid() && !std::filesystem::exists("/proc/" + std::to_string(pid)))
+        stale.push_back(name);
     }
     teardown(stale);
   }
@@ -192,7 +206,8 @@ class NetnsLab {
       hosts_[h] = ns;
       addresses_[h] = "10." + std::to_string(subnet) + ".0." + std::to_string(k);
       // Created directly inside the two namespaces: the pair never exists in the root namespace.
-      run("ip link add " + std::string(kLink) + " netns " + ns + " type veth peer name " + port + " netns " + br);
+      run("ip link add " + std::string(kLink) + " netns " + ns + " type veth peer name " + port +
+          " netns " + br);
       run("ip -n " + br + " link set " + port + " master br0 up");
       run("ip -n " + ns + " addr add " + addresses_[h] + "/24 dev " + kLink);
       run("ip -n " + ns + " link set " + kLink + " up");
@@ -202,8 +217,12 @@ class NetnsLab {
       // The namespace's own table; its input chain is where loss and outages are applied
       // (after IP reassembly: one decision per UDP datagram, however many fragments it had).
       nft(h, "add table inet tauguard_lab");
-      nft(h, "add chain inet tauguard_lab input { type filter hook input priority 0; policy accept; }");
-      nft(h, "add chain inet tauguard_lab outage { type filter hook input priority -10; policy accept; }");
+      nft(h,
+          "add chain inet tauguard_lab input { type filter hook input priority 0; policy accept; "
+          "}");
+      nft(h,
+          "add chain inet tauguard_lab outage { type filter hook input priority -10; policy "
+          "accept; }");
     }
   }
   static void teardown(const std::vector<std::string>& names) {
@@ -213,7 +232,8 @@ class NetnsLab {
       for (const auto& n : names) {
         std::istringstream pids(shell(ip + " netns pids " + n).output);
         for (long pid; pids >> pid;) {
-          if (pid > 0 && pid != ::getpid()) ::kill(static_cast<pid_t>(pid), round == 0 ? SIGTERM : SIGKILL);
+          if (pid > 0 && pid != ::getpid())
+            ::kill(static_cast<pid_t>(pid), round == 0 ? SIGTERM : SIGKILL);
           any = true;
         }
       }
@@ -225,7 +245,8 @@ class NetnsLab {
   void run(const std::string& cmd) {
     const std::string full = cmd.rfind("ip ", 0) == 0 ? ip_ + cmd.substr(2) : cmd;
     const CommandResult r = shell(full);
-    if (r.rc != 0) throw std::runtime_error(full + ": exit " + std::to_string(r.rc) + ": " + r.output);
+    if (r.rc != 0)
+      throw std::runtime_error(full + ": exit " + std::to_string(r.rc) + ": " + r.output);
   }
 
   std::string ip_, nft_, base_;

@@ -37,18 +37,22 @@ namespace tauguard::test {
 namespace {
 
 constexpr const char* kProfile = "tauguard_network";
-constexpr const char* kRecorderProfile = "tauguard_network_recorder";  // the same, deep socket buffers
+constexpr const char* kRecorderProfile =
+    "tauguard_network_recorder";  // the same, deep socket buffers
 constexpr int kObserverPriority = 10;
 constexpr int kSteps = 300;
-const std::string kReachScene = std::string(TAUGUARD_SOURCE_DIR) + "/tests/apps/system/data/reach.yaml";
-const std::vector<std::string> kHosts = {"sim_bridge", "collision_server", "controller", "monitor", "recorder"};
-const std::vector<std::string> kSystemHosts = {"sim_bridge", "collision_server", "controller", "monitor"};
-
+const std::string kReachScene =
+    std::string(TAUGUARD_SOURCE_DIR) + "/tests/apps/system/data/reach.yaml";
+const std::vector<std::string> kHosts = {"sim_bridge", "collision_server", "controller", "monitor",
+                                         "recorder"};
+const std::vector<std::string> kSystemHosts = {"sim_bridge", "collision_server", "controller",
+                                               "monitor"};
 
 /// The namespaces, the processes (each started in its own), and the recorder in its own; in
 /// this order, so the recorder goes first and the namespaces last.
 struct Hosts {
-  Hosts(const std::string& tag, int domain, node::RecordedStreams streams) : net(tag, kHosts, domain), sys(domain) {
+  Hosts(const std::string& tag, int domain, node::RecordedStreams streams)
+      : net(tag, kHosts, domain), sys(domain) {
     for (const auto& h : kSystemHosts) sys.prefix(h, net.exec(h));
     // The observers run under SCHED_FIFO below the control processes (which the real-time test
     // runs at priority 20): time-shared on a loaded 2-core machine they fall behind 3 streams
@@ -81,7 +85,9 @@ struct Hosts {
   /// Datagrams lost to full socket buffers (a process that did not read in time), per host.
   std::string receiveBufferErrors() {
     std::string out;
-    for (const auto& host : kHosts) out += (out.empty() ? "" : ", ") + host + " " + std::to_string(net.udpReceiveBufferErrors(host));
+    for (const auto& host : kHosts)
+      out +=
+          (out.empty() ? "" : ", ") + host + " " + std::to_string(net.udpReceiveBufferErrors(host));
     return out;
   }
   NetnsLab net;
@@ -100,15 +106,16 @@ node::RecordedStreams lockstepStreams() {
 // ---------------------------------------------------------------------------------------------
 // Lockstep: the checks of tests/apps/system/test_pipeline.cpp (LockstepTorquesEqualTheLibraries).
 
-
 /// Discovery in both directions before the first state, as far as it can be seen, so that the
 /// recorder records the run from its start: its readers matched the pairs' and the commands'
 /// writers, and the collision server matched its readers (its latency reports, published once
 /// a second from its start, arrive: SEDP announces the recorder's readers reliably and in
 /// order, the latency_report reader last). The controller reports only once states flow.
 void waitForDiscovery(Hosts& h) {
-  ASSERT_TRUE(h.rec->waitForWriters(std::chrono::seconds(60))) << "the recorder did not discover the collision server and controller";
-  ASSERT_TRUE(h.rec->waitForReport("collision_server", [](const msg::LatencyReport&) { return true; }, std::chrono::seconds(60)))
+  ASSERT_TRUE(h.rec->waitForWriters(std::chrono::seconds(60)))
+      << "the recorder did not discover the collision server and controller";
+  ASSERT_TRUE(h.rec->waitForReport(
+      "collision_server", [](const msg::LatencyReport&) { return true; }, std::chrono::seconds(60)))
       << "the collision server did not discover the recorder";
 }
 
@@ -116,21 +123,27 @@ void waitForDiscovery(Hosts& h) {
 /// discovery datagram is repaired at the next heartbeat only, and one side of a pair of
 /// endpoints can then match seconds after the other, which the test could not wait for.
 void lossOnceRunning(Hosts& h, int percent) {
-  ASSERT_TRUE(h.rec->waitForCommands([](const auto& c) { return !c.empty(); }, std::chrono::seconds(60))) << "the controller never answered";
+  ASSERT_TRUE(
+      h.rec->waitForCommands([](const auto& c) { return !c.empty(); }, std::chrono::seconds(60)))
+      << "the controller never answered";
   h.setLoss(percent);
 }
 
 void runLockstep(Hosts& h, int loss_percent) {
   h.start("collision_server", {"--robot", "justin19"});
-  h.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kReachScene, "--lockstep", "--status-every", "50"});
+  h.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kReachScene,
+                         "--lockstep", "--status-every", "50"});
   ASSERT_NO_FATAL_FAILURE(waitForDiscovery(h));
-  const auto bridge = h.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--steps",
-                                             std::to_string(kSteps), "--wait-subscribers", "3"});
+  const auto bridge = h.start(
+      "sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
+                     "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"});
   if (loss_percent > 0) {
     ASSERT_NO_FATAL_FAILURE(lossOnceRunning(h, loss_percent));
-    std::printf("%d %% loss from state %lu on\n", loss_percent, static_cast<unsigned long>(h.rec->newestState()));
+    std::printf("%d %% loss from state %lu on\n", loss_percent,
+                static_cast<unsigned long>(h.rec->newestState()));
   }
-  ASSERT_TRUE(h.sys.waitExit(bridge, std::chrono::seconds(240))) << "the lockstep run did not finish";
+  ASSERT_TRUE(h.sys.waitExit(bridge, std::chrono::seconds(240)))
+      << "the lockstep run did not finish";
   EXPECT_EQ(h.sys.child(bridge).exit_code, 0);
   expectEveryStateAnswered(*h.rec, kSteps);
   // The recorder may start late: a side can match its peer a little after the other did.
@@ -144,19 +157,25 @@ void runLockstep(Hosts& h, int loss_percent) {
 /// LinkDistance) and the smallest distance the collision query reports between any volumes.
 class Distances {
  public:
-  Distances(const collision::RobotSetup& setup, const std::string& a, const std::string& b) : setup_(setup), data_(setup.model, setup.collision) {
+  Distances(const collision::RobotSetup& setup, const std::string& a, const std::string& b)
+      : setup_(setup), data_(setup.model, setup.collision) {
     const int la = setup.model.linkIndex(a), lb = setup.model.linkIndex(b);
     auto linkOf = [&](int v) { return setup.collision.volumes[static_cast<std::size_t>(v)].link; };
     for (const auto& p : setup.collision.pairs)
-      if ((linkOf(p.a) == la && linkOf(p.b) == lb) || (linkOf(p.a) == lb && linkOf(p.b) == la)) pairs_.push_back(p);
+      if ((linkOf(p.a) == la && linkOf(p.b) == lb) || (linkOf(p.a) == lb && linkOf(p.b) == la))
+        pairs_.push_back(p);
   }
   bool valid() const { return !pairs_.empty(); }
-  /// {between the two links, between any two volumes (infinity if none is within the reporting distance)}.
+  /// {between the two links, between any two volumes (infinity if none is within the reporting
+  /// distance)}.
   std::pair<double, double> operator()(const Eigen::VectorXd& q) {
-    const collision::DistanceReport& r = collision::computeDistances(setup_.model, setup_.collision, data_, q);
+    const collision::DistanceReport& r =
+        collision::computeDistances(setup_.model, setup_.collision, data_, q);
     double links = std::numeric_limits<double>::infinity(), any = links;
-    for (int i = 0; i < r.num_pairs; ++i) any = std::min(any, r.pairs[static_cast<std::size_t>(i)].distance);
-    for (const auto& p : pairs_) links = std::min(links, collision::pairDistance(setup_.collision, data_, p).distance);
+    for (int i = 0; i < r.num_pairs; ++i)
+      any = std::min(any, r.pairs[static_cast<std::size_t>(i)].distance);
+    for (const auto& p : pairs_)
+      links = std::min(links, collision::pairDistance(setup_.collision, data_, p).distance);
     return {links, any};
   }
 
@@ -186,7 +205,8 @@ MonitorSeen readMonitor(const std::string& log) {
       continue;
     }
     ++m.lines;
-    for (const char* topic : {"joint_state", "torque_command", "contact_pairs"}) m.max_gaps = std::max(m.max_gaps, j["gaps"][topic].as<long>());
+    for (const char* topic : {"joint_state", "torque_command", "contact_pairs"})
+      m.max_gaps = std::max(m.max_gaps, j["gaps"][topic].as<long>());
     for (const auto& p : j["processes"]) {
       const long lost = p["samples_lost"].as<long>();
       if (lost > m.max_lost) {
@@ -229,9 +249,12 @@ std::vector<std::pair<std::uint64_t, std::string>> bridgeModeChanges(const std::
     char* end = nullptr;
     const std::uint64_t seq = std::strtoull(line.c_str() + at + 8, &end, 10);
     const std::string rest = end;
-    if (rest.find("safe torque") != std::string::npos) out.emplace_back(seq, "safe");
-    else if (rest == ": ramping") out.emplace_back(seq, "ramping");
-    else if (rest == ": running") out.emplace_back(seq, "running");
+    if (rest.find("safe torque") != std::string::npos)
+      out.emplace_back(seq, "safe");
+    else if (rest == ": ramping")
+      out.emplace_back(seq, "ramping");
+    else if (rest == ": running")
+      out.emplace_back(seq, "running");
   }
   return out;
 }
@@ -240,7 +263,8 @@ class NetworkNamespaces : public ::testing::Test {
  protected:
   void SetUp() override {
     if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
-    ASSERT_FALSE(toolPath("ip").empty() || toolPath("nft").empty()) << "ip (iproute2) and nft (nftables) are needed";
+    ASSERT_FALSE(toolPath("ip").empty() || toolPath("nft").empty())
+        << "ip (iproute2) and nft (nftables) are needed";
   }
 };
 
@@ -255,8 +279,10 @@ TEST_F(NetworkNamespaces, LockstepWithPacketLossStillEqualsTheLibraries) {
   long dropped = 0;
   for (const auto& host : kSystemHosts) dropped += h.net.dropped(host);
   EXPECT_GT(dropped, 0) << "the loss rules dropped nothing";
-  std::printf("5 %% loss: nftables dropped %ld datagrams into the processes' namespaces; lost to full socket buffers: %s\n", dropped,
-              h.receiveBufferErrors().c_str());
+  std::printf(
+      "5 %% loss: nftables dropped %ld datagrams into the processes' namespaces; lost to full "
+      "socket buffers: %s\n",
+      dropped, h.receiveBufferErrors().c_str());
 }
 
 // Experiment #2 in real time with 5 % loss into every process's namespace (from the first
@@ -272,23 +298,28 @@ TEST_F(NetworkNamespaces, RealTimeExp2WithPacketLossThenAnOutage) {
   const std::string bridge_cfg = source("tests/apps/netns/data/bridge_lossy_network.yaml");
   const bridge::BridgeConfig cfg = bridge::loadBridgeConfig(bridge_cfg);
   const std::string urdf = source("config/robots/justin19.urdf");
-  Hosts h("rt", 231, node::RecordedStreams{});  // states, commands, reports: no pairs (8.7 kB a sample) to keep up with
+  Hosts h("rt", 231, node::RecordedStreams{});  // states, commands, reports: no pairs (8.7 kB a
+                                                // sample) to keep up with
   // The control processes under SCHED_FIFO (--rt-priority), as on a robot. Time-shared on this
   // loaded 2-core machine, a process is descheduled for tens of ms at times and its commands
   // then reach the bridge too late: an outage of the command stream, but not the network's.
   const std::vector<std::string> rt = {"--rt-priority", "20"};
   h.start("collision_server", {"--robot", "justin19", rt[0], rt[1]});
-  h.start("controller", {"--robot", urdf, "--scene", source("config/scenes/exp2.yaml"), "--status-every", "1", rt[0], rt[1]});
+  h.start("controller", {"--robot", urdf, "--scene", source("config/scenes/exp2.yaml"),
+                         "--status-every", "1", rt[0], rt[1]});
   const auto monitor = h.start("monitor", {"--json"});
   ASSERT_NO_FATAL_FAILURE(waitForDiscovery(h));
   const controller::Scene scene = controller::loadScene(source("config/scenes/exp2.yaml"), 19);
   std::string q0;
-  for (std::size_t k = 0; k < scene.q0.size(); ++k) q0 += (k ? "," : "") + std::to_string(scene.q0[k]);
+  for (std::size_t k = 0; k < scene.q0.size(); ++k)
+    q0 += (k ? "," : "") + std::to_string(scene.q0[k]);
   // Four joint_state readers: collision server, controller, monitor, the recorder.
-  const auto bridge = h.start("sim_bridge", {"--robot", urdf, "--config", bridge_cfg, "--q0", q0, "--wait-subscribers", "4", rt[0], rt[1]});
+  const auto bridge = h.start("sim_bridge", {"--robot", urdf, "--config", bridge_cfg, "--q0", q0,
+                                             "--wait-subscribers", "4", rt[0], rt[1]});
   ASSERT_NO_FATAL_FAILURE(lossOnceRunning(h, 5));
   const std::uint64_t scene_start = h.rec->commands().begin()->first;
-  ASSERT_TRUE(h.rec->waitForState(scene_start + kOutageAtSceneCycle, std::chrono::seconds(60))) << "the real-time run stalled";
+  ASSERT_TRUE(h.rec->waitForState(scene_start + kOutageAtSceneCycle, std::chrono::seconds(60)))
+      << "the real-time run stalled";
   // The rule is in place from some time between t_on and t_down to some time between t_up
   // and t_off (each nft command is a process of its own): down at least t_up - t_down.
   const std::int64_t t_on = node::monotonicNs();
@@ -298,11 +329,14 @@ TEST_F(NetworkNamespaces, RealTimeExp2WithPacketLossThenAnOutage) {
   const std::int64_t t_up = node::monotonicNs();
   h.net.setOutage("sim_bridge", false);
   const std::int64_t t_off = node::monotonicNs();
-  ASSERT_TRUE(h.rec->waitForState(h.rec->newestState() + kRunAfterOutage, std::chrono::seconds(60))) << "the real-time run stalled";
+  ASSERT_TRUE(h.rec->waitForState(h.rec->newestState() + kRunAfterOutage, std::chrono::seconds(60)))
+      << "the real-time run stalled";
   EXPECT_EQ(h.sys.stop(bridge, SIGINT), 0);
   // The bridge's last report (for the figures below; an earlier one will do).
   const std::uint64_t last_seq = h.rec->newestState();
-  h.rec->waitForReport("sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() > last_seq; }, std::chrono::seconds(5));
+  h.rec->waitForReport(
+      "sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() > last_seq; },
+      std::chrono::seconds(5));
   std::this_thread::sleep_for(std::chrono::milliseconds(1200));  // the monitor's next line
   h.sys.stop(monitor, SIGINT);
 
@@ -315,9 +349,11 @@ TEST_F(NetworkNamespaces, RealTimeExp2WithPacketLossThenAnOutage) {
   const std::uint64_t span = states.rbegin()->first - states.begin()->first + 1;
   std::string gaps;
   for (auto it = states.begin(), next = std::next(it); next != states.end(); ++it, ++next)
-    if (next->first > it->first + 50 && gaps.size() < 400) gaps += " " + std::to_string(it->first) + ".." + std::to_string(next->first);
+    if (next->first > it->first + 50 && gaps.size() < 400)
+      gaps += " " + std::to_string(it->first) + ".." + std::to_string(next->first);
   const double coverage = static_cast<double>(states.size()) / static_cast<double>(span);
-  ASSERT_GE(coverage, 0.5) << "the recorder missed most states: " << states.begin()->first << ".." << states.rbegin()->first << ", gaps" << gaps
+  ASSERT_GE(coverage, 0.5) << "the recorder missed most states: " << states.begin()->first << ".."
+                           << states.rbegin()->first << ", gaps" << gaps
                            << "; lost to full socket buffers: " << h.receiveBufferErrors();
   // Where the bridge first ran the controller's commands (it starts in safe torque, then ramps).
   std::uint64_t first_running = 0;
@@ -350,14 +386,18 @@ TEST_F(NetworkNamespaces, RealTimeExp2WithPacketLossThenAnOutage) {
     if (mode == "safe") safe_at.push_back(seq);
   std::string changes_text;
   for (const auto& [seq, mode] : changes) changes_text += " " + std::to_string(seq) + ":" + mode;
-  ASSERT_EQ(safe_at.size(), 1u) << "the bridge went to safe torque " << safe_at.size() << " times; once expected, for the outage, which began at "
-                                << "state ~" << stateAt(states, t_on) << " (mode changes:" << changes_text
-                                << "; the others: isolated drops, or a process descheduled for longer than the watchdog)";
+  ASSERT_EQ(safe_at.size(), 1u)
+      << "the bridge went to safe torque " << safe_at.size()
+      << " times; once expected, for the outage, which began at "
+      << "state ~" << stateAt(states, t_on) << " (mode changes:" << changes_text
+      << "; the others: isolated drops, or a process descheduled for longer than the watchdog)";
   const std::uint64_t tripped = safe_at.front();
   // When the bridge took that state: from the nearest recorded state's stamp (1 ms a cycle).
   auto near = states.lower_bound(tripped);
   if (near == states.end()) --near;
-  const std::int64_t tripped_t = near->second.header().stamp_ns() - (static_cast<std::int64_t>(near->first) - static_cast<std::int64_t>(tripped)) * 1'000'000;
+  const std::int64_t tripped_t =
+      near->second.header().stamp_ns() -
+      (static_cast<std::int64_t>(near->first) - static_cast<std::int64_t>(tripped)) * 1'000'000;
   EXPECT_GE(tripped_t, t_on - 5'000'000) << "safe torque before the outage";
   EXPECT_LE(tripped_t, t_off) << "safe torque only after the link was back";
   bool ramped = false, recovered = false;
@@ -391,7 +431,8 @@ TEST_F(NetworkNamespaces, RealTimeExp2WithPacketLossThenAnOutage) {
   const msg::JointState* prev = nullptr;
   for (const auto& [seq, s] : states) {
     if (prev && seq == prev->header().seq() + 1 && seq >= 2)
-      for (std::size_t k = 0; k < 19; ++k) worst_step = std::max(worst_step, std::abs(s.tau_measured()[k] - prev->tau_measured()[k]));
+      for (std::size_t k = 0; k < 19; ++k)
+        worst_step = std::max(worst_step, std::abs(s.tau_measured()[k] - prev->tau_measured()[k]));
     prev = &s;
   }
   EXPECT_LE(worst_step, cfg.torque_rate_limit * cfg.period + 1e-9);
@@ -419,22 +460,36 @@ TEST_F(NetworkNamespaces, RealTimeExp2WithPacketLossThenAnOutage) {
       mx = last.stages()[i].max_us();
       answered = static_cast<long>(last.stages()[i].count());
     }
-  std::printf("real time, 5 %% loss: %ld datagrams dropped into the processes' namespaces; %.1f %% of %ld cycles got no command; "
-              "monitor: samples_lost up to %ld (%s), stream gaps up to %ld\n",
-              dropped, 100.0 * static_cast<double>(cycles - answered) / static_cast<double>(std::max(cycles, 1L)), cycles, mon.max_lost, mon.lost_by.c_str(), mon.max_gaps);
-  std::printf("end-to-end latency across namespaces (whole run): p50 %.0f us, p99 %.0f us, max %.0f us; monitor per second: median p50 %.0f us, "
-              "worst p99 %.0f us\n",
-              p50, p99, mx, median(mon.e2e_p50), mon.e2e_p99.empty() ? 0.0 : *std::max_element(mon.e2e_p99.begin(), mon.e2e_p99.end()));
-  std::printf("hands: closest %.4f m, closest volume pair %.4f m; largest torque step %.3f Nm; longest run of unanswered states before the "
-              "outage %ld (watchdog %d cycles)\n",
-              min_hands, min_pair, worst_step, longest_unanswered, cfg.watchdog_cycles);
+  std::printf(
+      "real time, 5 %% loss: %ld datagrams dropped into the processes' namespaces; %.1f %% of %ld "
+      "cycles got no command; "
+      "monitor: samples_lost up to %ld (%s), stream gaps up to %ld\n",
+      dropped,
+      100.0 * static_cast<double>(cycles - answered) / static_cast<double>(std::max(cycles, 1L)),
+      cycles, mon.max_lost, mon.lost_by.c_str(), mon.max_gaps);
+  std::printf(
+      "end-to-end latency across namespaces (whole run): p50 %.0f us, p99 %.0f us, max %.0f us; "
+      "monitor per second: median p50 %.0f us, "
+      "worst p99 %.0f us\n",
+      p50, p99, mx, median(mon.e2e_p50),
+      mon.e2e_p99.empty() ? 0.0 : *std::max_element(mon.e2e_p99.begin(), mon.e2e_p99.end()));
+  std::printf(
+      "hands: closest %.4f m, closest volume pair %.4f m; largest torque step %.3f Nm; longest run "
+      "of unanswered states before the "
+      "outage %ld (watchdog %d cycles)\n",
+      min_hands, min_pair, worst_step, longest_unanswered, cfg.watchdog_cycles);
   std::printf("datagrams lost to full socket buffers: %s\n", h.receiveBufferErrors().c_str());
-  std::printf("outage of the bridge's link: at least %.0f ms, at most %.0f ms: safe torque from state %lu (%.0f ms after the rule was "
-              "requested; %ld recorded states in safe torque), none before; ramping then running again\n",
-              static_cast<double>(t_up - t_down) * 1e-6, static_cast<double>(t_off - t_on) * 1e-6, static_cast<unsigned long>(tripped),
-              static_cast<double>(tripped_t - t_on) * 1e-6, safe_during);
-  std::printf("recorder: %.1f %% of states %lu..%lu recorded%s\n", 100.0 * coverage, static_cast<unsigned long>(states.begin()->first),
-              static_cast<unsigned long>(states.rbegin()->first), gaps.empty() ? "" : (", gaps" + gaps).c_str());
+  std::printf(
+      "outage of the bridge's link: at least %.0f ms, at most %.0f ms: safe torque from state %lu "
+      "(%.0f ms after the rule was "
+      "requested; %ld recorded states in safe torque), none before; ramping then running again\n",
+      static_cast<double>(t_up - t_down) * 1e-6, static_cast<double>(t_off - t_on) * 1e-6,
+      static_cast<unsigned long>(tripped), static_cast<double>(tripped_t - t_on) * 1e-6,
+      safe_during);
+  std::printf("recorder: %.1f %% of states %lu..%lu recorded%s\n", 100.0 * coverage,
+              static_cast<unsigned long>(states.begin()->first),
+              static_cast<unsigned long>(states.rbegin()->first),
+              gaps.empty() ? "" : (", gaps" + gaps).c_str());
 }
 
 }  // namespace

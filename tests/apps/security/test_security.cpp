@@ -29,7 +29,8 @@ using CommandReader = dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubTy
 
 constexpr int kSteps = 300;
 const std::string kScene = source("tests/apps/system/data/reach.yaml");
-constexpr auto kDiscovery = std::chrono::seconds(120);  // security handshakes on a loaded 2-core machine
+constexpr auto kDiscovery =
+    std::chrono::seconds(120);  // security handshakes on a loaded 2-core machine
 
 class Security : public ::testing::Test {
  protected:
@@ -37,7 +38,8 @@ class Security : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = fs::temp_directory_path() / ("tauguard-security-" + std::to_string(::getpid()));
     const std::string log = dir_.string() + ".log";
-    const std::string cmd = source("scripts/make_security.sh") + " --with-test-identities " + dir_.string() + " >" + log + " 2>&1";
+    const std::string cmd = source("scripts/make_security.sh") + " --with-test-identities " +
+                            dir_.string() + " >" + log + " 2>&1";
     const int rc = std::system(cmd.c_str());
     generated_ = rc == 0;
     if (!generated_) {
@@ -51,7 +53,9 @@ class Security : public ::testing::Test {
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
-  void SetUp() override { ASSERT_TRUE(generated_) << "no credentials: scripts/make_security.sh failed"; }
+  void SetUp() override {
+    ASSERT_TRUE(generated_) << "no credentials: scripts/make_security.sh failed";
+  }
 
   static std::string dir() { return dir_.string(); }
   /// DDS options of a secured participant of this test process with \p identity.
@@ -68,7 +72,8 @@ class Security : public ::testing::Test {
   }
   /// A secured sim_bridge in real time, no controller: the robot in safe torque.
   static std::size_t startBridgeAlone(System& sys) {
-    return sys.start("sim_bridge", withSecurity({"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture()}));
+    return sys.start("sim_bridge", withSecurity({"--robot", source("config/robots/justin19.urdf"),
+                                                 "--q0", homePosture()}));
   }
 
   static fs::path dir_;
@@ -90,7 +95,8 @@ msg::TorqueCommand forgedCommand(const msg::JointState& state) {
 /// How many recorded states do not report safe torque.
 int statesNotSafe(Recorder& rec) {
   int n = 0;
-  for (const auto& [seq, s] : rec.states()) n += s.bridge_mode() != static_cast<int>(bridge::BridgeMode::Safe);
+  for (const auto& [seq, s] : rec.states())
+    n += s.bridge_mode() != static_cast<int>(bridge::BridgeMode::Safe);
   return n;
 }
 
@@ -104,7 +110,8 @@ TEST_F(Security, WithoutCredentialsNothingIsReadNorApplied) {
   Recorder rec(secured(sys.domain(), "monitor"));  // the secured yardstick: it does discover
   // Gives the attacker the states it cannot read itself (its best chance): the recorder's identity.
   JointStateReader spy(rec.participant(), "joint_state");
-  ASSERT_TRUE(spy.waitForMatched(1, kDiscovery) && rec.waitForState(500, kDiscovery)) << "the secured recorder received no states";
+  ASSERT_TRUE(spy.waitForMatched(1, kDiscovery) && rec.waitForState(500, kDiscovery))
+      << "the secured recorder received no states";
   const std::uint64_t flood_from = rec.newestState();
   // Forged commands for 3 s of the bridge's own clock (3000 states), each answering the
   // newest state, and every joint_state the participant without credentials might have
@@ -122,12 +129,17 @@ TEST_F(Security, WithoutCredentialsNothingIsReadNorApplied) {
   }
   ASSERT_GE(rec.newestState(), flood_from + 3000);
   // A report of the bridge that covers the whole flood.
-  ASSERT_TRUE(rec.waitForReport("sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() > flood_from + 3100; }, kDiscovery));
+  ASSERT_TRUE(rec.waitForReport(
+      "sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() > flood_from + 3100; },
+      kDiscovery));
   const msg::LatencyReport report = rec.reports().at("sim_bridge");
-  EXPECT_EQ(plain_states.matched(), 0) << "a participant without credentials matched the bridge's joint_state";
+  EXPECT_EQ(plain_states.matched(), 0)
+      << "a participant without credentials matched the bridge's joint_state";
   EXPECT_EQ(read, 0) << "a participant without credentials read joint_state";
-  EXPECT_EQ(plain_commands.matched(), 0) << "the bridge matched a torque_command writer without credentials";
-  EXPECT_EQ(report.samples_received(), 0u) << "the bridge received commands from a participant without credentials";
+  EXPECT_EQ(plain_commands.matched(), 0)
+      << "the bridge matched a torque_command writer without credentials";
+  EXPECT_EQ(report.samples_received(), 0u)
+      << "the bridge received commands from a participant without credentials";
   EXPECT_EQ(report.samples_invalid(), 0u);
   EXPECT_EQ(statesNotSafe(rec), 0) << "the forged commands took the robot out of safe torque";
   EXPECT_GT(written, 1000);
@@ -138,7 +150,8 @@ TEST_F(Security, WithoutCredentialsNothingIsReadNorApplied) {
   dds::Participant controller(secured(sys.domain(), "controller"), "test_controller");
   JointStateReader controller_states(controller, "joint_state");
   CommandWriter commands(controller, "torque_command");
-  ASSERT_TRUE(commands.waitForMatched(1, kDiscovery)) << "the controller identity never matched the bridge";
+  ASSERT_TRUE(commands.waitForMatched(1, kDiscovery))
+      << "the controller identity never matched the bridge";
   bool left_safe = false;
   const auto until = std::chrono::steady_clock::now() + kDiscovery;
   while (!left_safe && std::chrono::steady_clock::now() < until) {
@@ -148,11 +161,14 @@ TEST_F(Security, WithoutCredentialsNothingIsReadNorApplied) {
       left_safe = left_safe || js.bridge_mode() != static_cast<int>(bridge::BridgeMode::Safe);
     }
   }
-  EXPECT_TRUE(left_safe) << "the controller's identity could not command the bridge either: the checks above prove nothing";
-  std::printf("without credentials: %ld forged commands over 3000 states: %d + %d matched, %ld states read, %lu commands received by the "
-              "bridge; with the controller's identity the bridge %s safe torque\n",
-              written, plain_states.matched(), plain_commands.matched(), read, static_cast<unsigned long>(report.samples_received()),
-              left_safe ? "left" : "did not leave");
+  EXPECT_TRUE(left_safe) << "the controller's identity could not command the bridge either: the "
+                            "checks above prove nothing";
+  std::printf(
+      "without credentials: %ld forged commands over 3000 states: %d + %d matched, %ld states "
+      "read, %lu commands received by the "
+      "bridge; with the controller's identity the bridge %s safe torque\n",
+      written, plain_states.matched(), plain_commands.matched(), read,
+      static_cast<unsigned long>(report.samples_received()), left_safe ? "left" : "did not leave");
 }
 
 TEST_F(Security, ValidIdentityWithoutPublishPermissionIsRefused) {
@@ -162,13 +178,15 @@ TEST_F(Security, ValidIdentityWithoutPublishPermissionIsRefused) {
   // The intruder is authenticated and may read joint_state ...
   dds::Participant intruder(secured(sys.domain(), "intruder"), "intruder");
   JointStateReader states(intruder, "joint_state");
-  ASSERT_TRUE(states.waitForMatched(1, kDiscovery)) << "the intruder's permitted reader never matched: not a valid identity?";
+  ASSERT_TRUE(states.waitForMatched(1, kDiscovery))
+      << "the intruder's permitted reader never matched: not a valid identity?";
   // ... but Fast DDS's access control refuses its torque_command writer (and a joint_state
   // writer: it cannot impersonate the bridge either) when it is created, locally.
   std::string refusal;
   try {
     CommandWriter commands(intruder, "torque_command");
-    ADD_FAILURE() << "the intruder created a torque_command writer (matched " << commands.matched() << ")";
+    ADD_FAILURE() << "the intruder created a torque_command writer (matched " << commands.matched()
+                  << ")";
   } catch (const dds::DdsError& e) {
     refusal = e.what();
   }
@@ -178,7 +196,8 @@ TEST_F(Security, ValidIdentityWithoutPublishPermissionIsRefused) {
   // subject, not the intruder's certificate, and the participant is refused at creation.
   const fs::path stolen = dir_.string() + "-stolen";
   fs::create_directories(stolen / "intruder");
-  for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"}) fs::copy_file(dir_ / f, stolen / f);
+  for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"})
+    fs::copy_file(dir_ / f, stolen / f);
   fs::copy_file(dir_ / "intruder" / "cert.pem", stolen / "intruder" / "cert.pem");
   fs::copy_file(dir_ / "intruder" / "key.pem", stolen / "intruder" / "key.pem");
   fs::copy_file(dir_ / "controller" / "permissions.p7s", stolen / "intruder" / "permissions.p7s");
@@ -199,11 +218,15 @@ TEST_F(Security, ValidIdentityWithoutPublishPermissionIsRefused) {
   // Nothing was applied: in a report covering all this the bridge received no command, and
   // the robot stayed in safe torque.
   const std::uint64_t upto = rec.newestState();
-  ASSERT_TRUE(rec.waitForReport("sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() > upto + 100; }, kDiscovery));
+  ASSERT_TRUE(rec.waitForReport(
+      "sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() > upto + 100; },
+      kDiscovery));
   EXPECT_EQ(rec.reports().at("sim_bridge").samples_received(), 0u);
   EXPECT_EQ(statesNotSafe(rec), 0);
-  std::printf("intruder: joint_state reader matched and received %lu states; torque_command writer refused: %s\n",
-              static_cast<unsigned long>(states.received()), refusal.c_str());
+  std::printf(
+      "intruder: joint_state reader matched and received %lu states; torque_command writer "
+      "refused: %s\n",
+      static_cast<unsigned long>(states.received()), refusal.c_str());
 }
 
 // --- The lockstep pipeline with security on: torques equal the in-process libraries' -----
@@ -211,18 +234,26 @@ TEST_F(Security, ValidIdentityWithoutPublishPermissionIsRefused) {
 
 TEST_F(Security, LockstepPipelineWithSecurityEqualsTheLibraries) {
   System sys(203);
-  Recorder rec(secured(sys.domain(), "monitor"));  // the recorder reads everything, as the monitor may
+  Recorder rec(
+      secured(sys.domain(), "monitor"));  // the recorder reads everything, as the monitor may
   sys.start("collision_server", withSecurity({"--robot", "justin19"}));
-  sys.start("controller", withSecurity({"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep", "--status-every", "50"}));
+  sys.start("controller", withSecurity({"--robot", source("config/robots/justin19.urdf"), "--scene",
+                                        kScene, "--lockstep", "--status-every", "50"}));
   // The handshakes done before the run starts, so the recorder misses none of its samples.
-  ASSERT_TRUE(rec.waitForPairsAndCommandWriters(kDiscovery)) << "the recorder never matched the collision server's and controller's writers";
-  const auto bridge = sys.start("sim_bridge", withSecurity({"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep",
-                                                            "--steps", std::to_string(kSteps), "--wait-subscribers", "3"}));
-  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300))) << "the secured lockstep run did not finish";
+  ASSERT_TRUE(rec.waitForPairsAndCommandWriters(kDiscovery))
+      << "the recorder never matched the collision server's and controller's writers";
+  const auto bridge = sys.start(
+      "sim_bridge",
+      withSecurity({"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
+                    "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"}));
+  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300)))
+      << "the secured lockstep run did not finish";
   EXPECT_EQ(sys.child(bridge).exit_code, 0);
   expectEveryStateAnswered(rec.recorder(), kSteps, std::chrono::seconds(30));
   EXPECT_TRUE(rec.waitForState(kSteps - 1, std::chrono::seconds(30)));
-  EXPECT_TRUE(rec.waitForCommands([](const auto& c) { return !c.empty() && c.rbegin()->first >= kSteps - 1; }, std::chrono::seconds(30)));
+  EXPECT_TRUE(rec.waitForCommands(
+      [](const auto& c) { return !c.empty() && c.rbegin()->first >= kSteps - 1; },
+      std::chrono::seconds(30)));
   expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "secured pipeline");
 }
 
@@ -230,9 +261,11 @@ TEST_F(Security, MissingCredentialsAreNamed) {
   // No traffic: the checks happen before the participant exists (domain 204 nonetheless).
   const fs::path partial = dir_.string() + "-partial";
   fs::create_directories(partial / "controller");
-  for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"}) fs::copy_file(dir_ / f, partial / f);
+  for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"})
+    fs::copy_file(dir_ / f, partial / f);
   fs::copy_file(dir_ / "controller" / "cert.pem", partial / "controller" / "cert.pem");
-  fs::copy_file(dir_ / "controller" / "permissions.p7s", partial / "controller" / "permissions.p7s");
+  fs::copy_file(dir_ / "controller" / "permissions.p7s",
+                partial / "controller" / "permissions.p7s");
   auto error = [&](const std::string& folder, const std::string& identity) {
     dds::DdsOptions o = Recorder::options(204);
     o.security_dir = folder;
@@ -244,7 +277,8 @@ TEST_F(Security, MissingCredentialsAreNamed) {
     return std::string("no error");
   };
   const std::string no_key = error(partial.string(), "controller");
-  EXPECT_NE(no_key.find((partial / "controller" / "key.pem").string()), std::string::npos) << no_key;
+  EXPECT_NE(no_key.find((partial / "controller" / "key.pem").string()), std::string::npos)
+      << no_key;
   EXPECT_NE(no_key.find("missing"), std::string::npos) << no_key;
   const std::string no_identity = error(partial.string(), "monitor");
   EXPECT_NE(no_identity.find("no identity 'monitor'"), std::string::npos) << no_identity;
@@ -256,7 +290,8 @@ TEST_F(Security, MissingCredentialsAreNamed) {
   fs::remove_all(partial, ec);
   // A process given a folder without its identity stops at start-up naming the file.
   System sys(204);
-  const auto c = sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--security", dir(), "--security-identity", "nobody"});
+  const auto c = sys.start("controller", {"--robot", source("config/robots/justin19.urdf"),
+                                          "--security", dir(), "--security-identity", "nobody"});
   ASSERT_TRUE(sys.waitExit(c, std::chrono::seconds(60)));
   EXPECT_NE(sys.child(c).exit_code, 0);
   std::ifstream log(sys.path("controller.log"));

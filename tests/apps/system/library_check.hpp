@@ -19,7 +19,9 @@
 
 namespace tauguard::test {
 
-inline Eigen::VectorXd vec(const std::array<double, 64>& a, int n) { return Eigen::Map<const Eigen::VectorXd>(a.data(), n); }
+inline Eigen::VectorXd vec(const std::array<double, 64>& a, int n) {
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), n);
+}
 
 /// Contact pairs and torques of the recorded states equal the libraries' to 1e-12. Best-effort
 /// samples can be lost on the way to the test's recorder (not in the pipeline: the bridge's own
@@ -27,7 +29,8 @@ inline Eigen::VectorXd vec(const std::array<double, 64>& a, int n) { return Eige
 /// with its pairs and command is compared: at least 90 % of those from the first compared one
 /// on, and \p min_fraction of all (below 0.9 where discovery may let the recorder start late).
 /// \p label names the set-up in the printed line.
-inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps, const std::string& scene_path, const std::string& label,
+inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
+                                           const std::string& scene_path, const std::string& label,
                                            double min_fraction = 0.9) {
   const auto states = rec.states();
   const auto pairs = rec.pairs();
@@ -48,15 +51,19 @@ inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
       q = vec(s->second.q(), m.nv);
       qd = vec(s->second.dq(), m.nv);
     } else if (k == 0) {
-      q = Eigen::Map<const Eigen::VectorXd>(scene.q0.data(), m.nv);  // the bridge starts at rest at q0
+      q = Eigen::Map<const Eigen::VectorXd>(scene.q0.data(),
+                                            m.nv);  // the bridge starts at rest at q0
     } else {
       continue;
     }
     const collision::DistanceReport& r = collision::computeDistances(m, setup.collision, cd, q);
-    controller::ContactReport report{std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs)), r.reporting_distance,
-                                     r.cutoff_distance, r.overflow};
-    const Eigen::VectorXd& tau = reference.compute(static_cast<std::uint64_t>(k), q, qd, controller::Contacts::Fresh, report);
-    for (int i = 0; i < reference.law().n_pairs; ++i) active += reference.law().pairs[static_cast<std::size_t>(i)].a_des > 0;
+    controller::ContactReport report{
+        std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs)),
+        r.reporting_distance, r.cutoff_distance, r.overflow};
+    const Eigen::VectorXd& tau = reference.compute(static_cast<std::uint64_t>(k), q, qd,
+                                                   controller::Contacts::Fresh, report);
+    for (int i = 0; i < reference.law().n_pairs; ++i)
+      active += reference.law().pairs[static_cast<std::size_t>(i)].a_des > 0;
     const auto c = commands.find(static_cast<std::uint64_t>(k));
     const auto p = pairs.find(static_cast<std::uint64_t>(k));
     if (c == commands.end() || p == pairs.end()) {
@@ -67,7 +74,8 @@ inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
       }
       continue;
     }
-    ASSERT_EQ(c->second.contacts(), 0) << "lockstep command " << k << " did not use the pairs of its state";
+    ASSERT_EQ(c->second.contacts(), 0)
+        << "lockstep command " << k << " did not use the pairs of its state";
     ASSERT_EQ(static_cast<int>(p->second.n()), r.num_pairs) << "state " << k;
     for (int i = 0; i < r.num_pairs; ++i) {
       const auto& mp = p->second.pairs()[static_cast<std::size_t>(i)];
@@ -75,26 +83,36 @@ inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
       ASSERT_EQ(mp.link_a(), lp.link_a);
       ASSERT_EQ(mp.link_b(), lp.link_b);
       worst_d = std::max(worst_d, std::abs(mp.distance() - lp.distance));
-      for (int a = 0; a < 3; ++a) worst_d = std::max({worst_d, std::abs(mp.point_a()[a] - lp.point_a[a]), std::abs(mp.normal()[a] - lp.normal[a])});
+      for (int a = 0; a < 3; ++a)
+        worst_d = std::max({worst_d, std::abs(mp.point_a()[a] - lp.point_a[a]),
+                            std::abs(mp.normal()[a] - lp.normal[a])});
     }
     worst_tau = std::max(worst_tau, (tau - vec(c->second.tau(), m.nv)).cwiseAbs().maxCoeff());
     if (first_compared < 0) first_compared = k;
     ++compared;
   }
-  EXPECT_GE(compared, (steps - std::max(first_compared, 0)) * 9 / 10) << "too few states recorded with their pairs and command;"
-                                                                      << " recorded without them:" << missing;
-  EXPECT_GE(compared, static_cast<int>(steps * min_fraction)) << "the recorder started recording late (first state compared: " << first_compared << ")";
+  EXPECT_GE(compared, (steps - std::max(first_compared, 0)) * 9 / 10)
+      << "too few states recorded with their pairs and command;"
+      << " recorded without them:" << missing;
+  EXPECT_GE(compared, static_cast<int>(steps * min_fraction))
+      << "the recorder started recording late (first state compared: " << first_compared << ")";
   EXPECT_LE(worst_d, 1e-12);
   EXPECT_LE(worst_tau, 1e-12);
   EXPECT_GT(active, 0) << "the scene never activated a pair: the test would not exercise the law";
-  std::printf("%s vs libraries: %d of %d states compared (from state %d), worst pair difference %.2e, worst torque difference %.2e Nm\n",
-              label.c_str(), compared, steps, first_compared, worst_d, worst_tau);
+  std::printf(
+      "%s vs libraries: %d of %d states compared (from state %d), worst pair difference %.2e, "
+      "worst torque difference %.2e Nm\n",
+      label.c_str(), compared, steps, first_compared, worst_d, worst_tau);
 }
 
 /// The bridge's last latency report: in lockstep, overruns counts the states it had to give up
 /// on; every state answered, all cycles run.
-inline void expectEveryStateAnswered(node::SystemRecorder& rec, int steps, std::chrono::seconds wait = std::chrono::seconds(20)) {
-  ASSERT_TRUE(rec.waitForReport("sim_bridge", [&](const msg::LatencyReport& r) { return r.cycles() >= static_cast<std::uint64_t>(steps); }, wait))
+inline void expectEveryStateAnswered(node::SystemRecorder& rec, int steps,
+                                     std::chrono::seconds wait = std::chrono::seconds(20)) {
+  ASSERT_TRUE(rec.waitForReport(
+      "sim_bridge",
+      [&](const msg::LatencyReport& r) { return r.cycles() >= static_cast<std::uint64_t>(steps); },
+      wait))
       << "no final latency report from the bridge";
   const msg::LatencyReport r = rec.reports().at("sim_bridge");
   EXPECT_EQ(r.overruns(), 0u) << "the bridge gave up waiting for " << r.overruns() << " commands";

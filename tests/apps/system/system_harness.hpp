@@ -24,7 +24,9 @@
 
 namespace tauguard::test {
 
-inline std::string source(const std::string& rel) { return std::string(TAUGUARD_SOURCE_DIR) + "/" + rel; }
+inline std::string source(const std::string& rel) {
+  return std::string(TAUGUARD_SOURCE_DIR) + "/" + rel;
+}
 inline std::string homePosture() {
   return "0,0,0,-0.60,1.40,-0.65,1.55,0.85,-0.95,0.25,0.60,1.40,0.65,1.55,-0.85,-0.95,-0.25,0,0";
 }
@@ -53,9 +55,12 @@ class System {
   int domain() const { return launcher_.domain(); }
   /// Processes named \p name are started under \p words (its first word an absolute path),
   /// e.g. {"/usr/sbin/ip", "netns", "exec", NS} to run them in network namespace NS.
-  void prefix(const std::string& name, std::vector<std::string> words) { launcher_.prefix(name, std::move(words)); }
+  void prefix(const std::string& name, std::vector<std::string> words) {
+    launcher_.prefix(name, std::move(words));
+  }
   /// Starts tauguard_<name> with \p args (the domain is appended); returns its index.
-  std::size_t start(const std::string& name, std::vector<std::string> args, const std::string& log_name = "") {
+  std::size_t start(const std::string& name, std::vector<std::string> args,
+                    const std::string& log_name = "") {
     launch::ProcessSpec s = launch::service(name, std::move(args));
     s.log_name = log_name;
     return launcher_.start(s);
@@ -68,7 +73,9 @@ class System {
   }
   node::ChildProcess& child(std::size_t i) { return launcher_.child(i); }
   int stop(std::size_t i, int sig) { return launcher_.stop(i, sig); }
-  bool waitExit(std::size_t i, std::chrono::seconds timeout) { return launcher_.waitExit(i, timeout); }
+  bool waitExit(std::size_t i, std::chrono::seconds timeout) {
+    return launcher_.waitExit(i, timeout);
+  }
   std::string path(const std::string& file) const { return launcher_.path(file); }
   launch::Launcher& launcher() { return launcher_; }
 
@@ -77,7 +84,9 @@ class System {
     launch::SystemOptions o;
     o.domain = domain;
     o.bin_dir = TAUGUARD_BINARY_DIR;
-    o.log_dir = (std::filesystem::temp_directory_path() / ("tauguard-test-" + std::to_string(::getpid()) + "-" + std::to_string(domain))).string();
+    o.log_dir = (std::filesystem::temp_directory_path() /
+                 ("tauguard-test-" + std::to_string(::getpid()) + "-" + std::to_string(domain)))
+                    .string();
     o.stop_timeout = std::chrono::seconds(10);
     return o;
   }
@@ -91,7 +100,8 @@ class Recorder {
   explicit Recorder(int domain) : Recorder(options(domain)) {}
   /// With other DDS options (e.g. DDS Security credentials, tests/apps/security/).
   explicit Recorder(const dds::DdsOptions& o)
-      : participant_(std::make_unique<dds::Participant>(o, "test_recorder")), recorder_(*participant_, 19, streams()) {}
+      : participant_(std::make_unique<dds::Participant>(o, "test_recorder")),
+        recorder_(*participant_, 19, streams()) {}
   dds::Participant& participant() { return *participant_; }
   node::SystemRecorder& recorder() { return recorder_; }
   /// The recorder's default DDS options on \p domain.
@@ -103,7 +113,9 @@ class Recorder {
   }
   /// Waits until the contact_pairs and torque_command readers matched a writer each (a
   /// discovery wait before the run starts).
-  bool waitForPairsAndCommandWriters(std::chrono::seconds timeout) { return recorder_.waitForWriters(timeout); }
+  bool waitForPairsAndCommandWriters(std::chrono::seconds timeout) {
+    return recorder_.waitForWriters(timeout);
+  }
 
   // Snapshots of the newest bridge session (tests with one bridge: the run).
   std::map<std::uint64_t, msg::JointState> states() { return recorder_.states(); }
@@ -112,11 +124,17 @@ class Recorder {
   /// The latest report of each process.
   std::map<std::string, msg::LatencyReport> reports() { return recorder_.reports(); }
   std::uint64_t newestState() { return recorder_.newestState(); }
-  bool waitForState(std::uint64_t seq, std::chrono::seconds timeout) { return recorder_.waitForState(seq, timeout); }
+  bool waitForState(std::uint64_t seq, std::chrono::seconds timeout) {
+    return recorder_.waitForState(seq, timeout);
+  }
   template <typename Pred>
-  bool waitForCommands(Pred pred, std::chrono::seconds timeout) { return recorder_.waitForCommands(pred, timeout); }
+  bool waitForCommands(Pred pred, std::chrono::seconds timeout) {
+    return recorder_.waitForCommands(pred, timeout);
+  }
   template <typename Pred>
-  bool waitForReport(const std::string& process, Pred pred, std::chrono::seconds timeout) { return recorder_.waitForReport(process, pred, timeout); }
+  bool waitForReport(const std::string& process, Pred pred, std::chrono::seconds timeout) {
+    return recorder_.waitForReport(process, pred, timeout);
+  }
 
  private:
   static node::RecordedStreams streams() {

@@ -31,13 +31,16 @@ ProcessSpec shell(const std::string& name, const std::string& script) {
 /// A shell service that ends with code 0 on SIGINT, as the tauguard processes do; it writes
 /// "<name> stopped" to \p order when it does.
 ProcessSpec stoppable(const std::string& name, const std::string& order) {
-  return shell(name, "trap 'echo " + name + " stopped >> " + order + "; exit 0' INT; echo " + name + " up; while :; do sleep 0.05; done");
+  return shell(name, "trap 'echo " + name + " stopped >> " + order + "; exit 0' INT; echo " + name +
+                         " up; while :; do sleep 0.05; done");
 }
 
 class LauncherTest : public ::testing::Test {
  protected:
-  LauncherTest() : participant_(options(), "test_launcher"), recorder_(participant_, 19, streams()) {
-    logs_ = (fs::temp_directory_path() / ("tauguard-test-launcher-" + std::to_string(::getpid()))).string();
+  LauncherTest()
+      : participant_(options(), "test_launcher"), recorder_(participant_, 19, streams()) {
+    logs_ = (fs::temp_directory_path() / ("tauguard-test-launcher-" + std::to_string(::getpid())))
+                .string();
     fs::remove_all(logs_);
   }
   ~LauncherTest() override { fs::remove_all(logs_); }
@@ -75,7 +78,9 @@ TEST_F(LauncherTest, AProcessThatDiesIsNamedWithItsCodeAndTheEndOfItsLog) {
   Launcher l(system());
   RunPlan plan;
   const std::string order = logs_ + "/order.txt";
-  plan.services = {stoppable("first", order), shell("collision_server", "echo loading; echo 'cannot open robot.urdf' >&2; sleep 0.3; exit 3")};
+  plan.services = {stoppable("first", order),
+                   shell("collision_server",
+                         "echo loading; echo 'cannot open robot.urdf' >&2; sleep 0.3; exit 3")};
   plan.driver = stoppable("bridge", order);
   plan.max_wall_s = 30;
   const RunOutcome out = runSystem(l, recorder_, plan);
@@ -90,7 +95,8 @@ TEST_F(LauncherTest, AProcessThatDiesIsNamedWithItsCodeAndTheEndOfItsLog) {
   EXPECT_NE(text.find(logs_ + "/collision_server.log"), std::string::npos) << text;
   // The others were stopped, in reverse order, and every log is kept.
   EXPECT_EQ(readFile(order), "bridge stopped\nfirst stopped\n");
-  for (const char* log : {"first.log", "collision_server.log", "bridge.log"}) EXPECT_TRUE(fs::exists(logs_ + "/" + log)) << log;
+  for (const char* log : {"first.log", "collision_server.log", "bridge.log"})
+    EXPECT_TRUE(fs::exists(logs_ + "/" + log)) << log;
 }
 
 TEST_F(LauncherTest, TheDriversEndEndsTheRunAndTheServicesStopInReverseOrder) {
@@ -145,7 +151,8 @@ TEST_F(LauncherTest, UndiscoveredServicesAreADiscoveryFailureNotASleep) {
   const RunOutcome out = runSystem(l, recorder_, plan);
   EXPECT_FALSE(out.ok());
   EXPECT_EQ(out.end, RunOutcome::End::DiscoveryFailed) << out.describe();
-  EXPECT_FALSE(fs::exists(logs_ + "/bridge.log")) << "the driver must not start before the services are discovered";
+  EXPECT_FALSE(fs::exists(logs_ + "/bridge.log"))
+      << "the driver must not start before the services are discovered";
 }
 
 TEST_F(LauncherTest, AMissingProgramIsAnErrorNamingIt) {
@@ -156,7 +163,9 @@ TEST_F(LauncherTest, AMissingProgramIsAnErrorNamingIt) {
     l.start(service("controller", {}));
     FAIL() << "started a missing program";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/bin/tauguard_controller not found"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/bin/tauguard_controller not found"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -167,7 +176,8 @@ TEST_F(LauncherTest, APrefixGoesInFrontOfTheCommandLine) {
   const std::size_t i = l.start(shell("wrapped", "echo prefix $TAUGUARD_TEST_PREFIX"));
   ASSERT_TRUE(l.waitExit(i, std::chrono::seconds(10)));
   EXPECT_EQ(l.child(i).exit_code, 0);
-  EXPECT_NE(readFile(l.logPath(i)).find("prefix seen"), std::string::npos) << readFile(l.logPath(i));
+  EXPECT_NE(readFile(l.logPath(i)).find("prefix seen"), std::string::npos)
+      << readFile(l.logPath(i));
 }
 
 }  // namespace

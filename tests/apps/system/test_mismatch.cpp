@@ -40,18 +40,23 @@ TEST(Mismatch, AControllerReachingFartherThanTheReportsRefusesInLockstep) {
   Recorder rec(sys.domain());
   const auto monitor = sys.start("monitor", {"--json", "--duration", "5"});
   sys.start("collision_server", {"--robot", "justin19"});
-  const auto controller = sys.start("controller", {"--robot", kJustin, "--scene", kScene, "--config", source("tests/apps/system/data/far_reach.controller.yaml"),
-                                                   "--lockstep"});
-  sys.start("sim_bridge", {"--robot", kJustin, "--q0", homePosture(), "--lockstep", "--steps", "100000"});
-  ASSERT_TRUE(sys.waitExit(controller, std::chrono::seconds(60))) << "the controller ran on with a reach beyond the reports";
+  const auto controller = sys.start(
+      "controller", {"--robot", kJustin, "--scene", kScene, "--config",
+                     source("tests/apps/system/data/far_reach.controller.yaml"), "--lockstep"});
+  sys.start("sim_bridge",
+            {"--robot", kJustin, "--q0", homePosture(), "--lockstep", "--steps", "100000"});
+  ASSERT_TRUE(sys.waitExit(controller, std::chrono::seconds(60)))
+      << "the controller ran on with a reach beyond the reports";
   EXPECT_EQ(sys.child(controller).exit_code, 1);
   const std::string log = readLog(sys, "controller");
   EXPECT_NE(log.find("refusing to run"), std::string::npos) << log;
   EXPECT_NE(log.find("0.2000 m"), std::string::npos) << "the controller's reach is named: " << log;
-  EXPECT_NE(log.find("0.1500 m"), std::string::npos) << "the server's reporting distance is named: " << log;
+  EXPECT_NE(log.find("0.1500 m"), std::string::npos)
+      << "the server's reporting distance is named: " << log;
   EXPECT_TRUE(rec.commands().empty()) << "a command was sent before the refusal";
   ASSERT_TRUE(sys.waitExit(monitor, std::chrono::seconds(60)));
-  EXPECT_TRUE(monitorShows(readLog(sys, "monitor"), {"0.2000 m", "0.1500 m"})) << readLog(sys, "monitor");
+  EXPECT_TRUE(monitorShows(readLog(sys, "monitor"), {"0.2000 m", "0.1500 m"}))
+      << readLog(sys, "monitor");
 }
 
 TEST(Mismatch, ACollisionServerOfTheDefaultRobotBesideABridgeOfAnotherRefuses) {
@@ -59,21 +64,26 @@ TEST(Mismatch, ACollisionServerOfTheDefaultRobotBesideABridgeOfAnotherRefuses) {
   const auto monitor = sys.start("monitor", {"--json", "--duration", "5"});
   sys.start("sim_bridge", {"--robot", kHands, "--steps", "100000"});
   const auto server = sys.start("collision_server", {});  // no --robot: justin19
-  ASSERT_TRUE(sys.waitExit(server, std::chrono::seconds(60))) << "the collision server ran on beside a bridge of another robot";
+  ASSERT_TRUE(sys.waitExit(server, std::chrono::seconds(60)))
+      << "the collision server ran on beside a bridge of another robot";
   EXPECT_EQ(sys.child(server).exit_code, 1);
   const std::string log = readLog(sys, "collision_server");
   EXPECT_NE(log.find("refusing to run"), std::string::npos) << log;
-  EXPECT_NE(log.find("'justin_hands' ("), std::string::npos) << "the bridge's robot is named: " << log;
-  EXPECT_NE(log.find("'justin19' (19 joints"), std::string::npos) << "the collision model's robot is named: " << log;
+  EXPECT_NE(log.find("'justin_hands' ("), std::string::npos)
+      << "the bridge's robot is named: " << log;
+  EXPECT_NE(log.find("'justin19' (19 joints"), std::string::npos)
+      << "the collision model's robot is named: " << log;
   ASSERT_TRUE(sys.waitExit(monitor, std::chrono::seconds(60)));
-  EXPECT_TRUE(monitorShows(readLog(sys, "monitor"), {"justin_hands", "justin19"})) << readLog(sys, "monitor");
+  EXPECT_TRUE(monitorShows(readLog(sys, "monitor"), {"justin_hands", "justin19"}))
+      << readLog(sys, "monitor");
 }
 
 TEST(Mismatch, AControllerOfAnotherRobotThanTheBridgesRefusesInRealTime) {
   System sys(229);
   const auto controller = sys.start("controller", {"--robot", kHands});
   sys.start("sim_bridge", {"--robot", kJustin, "--q0", homePosture(), "--steps", "100000"});
-  ASSERT_TRUE(sys.waitExit(controller, std::chrono::seconds(60))) << "the controller ran on beside a bridge of another robot";
+  ASSERT_TRUE(sys.waitExit(controller, std::chrono::seconds(60)))
+      << "the controller ran on beside a bridge of another robot";
   EXPECT_EQ(sys.child(controller).exit_code, 1);
   const std::string log = readLog(sys, "controller");
   EXPECT_NE(log.find("refusing to run"), std::string::npos) << log;

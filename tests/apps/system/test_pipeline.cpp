@@ -24,12 +24,15 @@ TEST(Pipeline, LockstepTorquesEqualTheLibraries) {
   System sys(211);
   Recorder rec(sys.domain());
   sys.start("collision_server", {"--robot", "justin19"});
-  sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep", "--status-every", "50"});
+  sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene,
+                           "--lockstep", "--status-every", "50"});
   // Discovery before the run (the bridge waits only for joint_state readers): a recorder that
   // matched the pairs writer late would miss the pairs of a 300-state run.
-  ASSERT_TRUE(rec.waitForPairsAndCommandWriters(std::chrono::seconds(60))) << "the recorder did not discover the collision server and controller";
-  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--steps",
-                                               std::to_string(kSteps), "--wait-subscribers", "3"});
+  ASSERT_TRUE(rec.waitForPairsAndCommandWriters(std::chrono::seconds(60)))
+      << "the recorder did not discover the collision server and controller";
+  const auto bridge = sys.start(
+      "sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
+                     "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"});
   ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240))) << "the lockstep run did not finish";
   EXPECT_EQ(sys.child(bridge).exit_code, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -41,8 +44,10 @@ TEST(Pipeline, ForeignInvalidSamplesAreDroppedCountedAndChangeNothing) {
   System sys(212);
   Recorder rec(sys.domain());
   // A foreign participant floods the control topics with NaN and wrong-size samples.
-  dds::Writer<msg::JointState, msg::JointStatePubSubType> bad_states(rec.participant(), "joint_state");
-  dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> bad_commands(rec.participant(), "torque_command");
+  dds::Writer<msg::JointState, msg::JointStatePubSubType> bad_states(rec.participant(),
+                                                                     "joint_state");
+  dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> bad_commands(rec.participant(),
+                                                                             "torque_command");
   std::atomic<bool> flooding{true};
   std::atomic<long> sent{0};
   std::thread flood([&] {
@@ -64,12 +69,17 @@ TEST(Pipeline, ForeignInvalidSamplesAreDroppedCountedAndChangeNothing) {
     }
   });
   sys.start("collision_server", {"--robot", "justin19"});
-  sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep", "--status-every", "50"});
-  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--steps",
-                                               std::to_string(kSteps + 1500), "--wait-subscribers", "3"});
+  sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene,
+                           "--lockstep", "--status-every", "50"});
+  const auto bridge =
+      sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0",
+                               homePosture(), "--lockstep", "--steps",
+                               std::to_string(kSteps + 1500), "--wait-subscribers", "3"});
   // Latency reports are published once a second: wait until every process has counted drops.
   for (const char* p : {"sim_bridge", "controller", "collision_server"}) {
-    EXPECT_TRUE(rec.waitForReport(p, [](const msg::LatencyReport& r) { return r.samples_invalid() > 0; }, std::chrono::seconds(120)))
+    EXPECT_TRUE(rec.waitForReport(
+        p, [](const msg::LatencyReport& r) { return r.samples_invalid() > 0; },
+        std::chrono::seconds(120)))
         << p << " never reported dropped invalid samples";
   }
   flooding = false;
@@ -77,7 +87,9 @@ TEST(Pipeline, ForeignInvalidSamplesAreDroppedCountedAndChangeNothing) {
   ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240)));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   for (const auto& [seq, s] : rec.states())
-    for (int k = 0; k < 19; ++k) ASSERT_TRUE(std::isfinite(s.tau_measured()[static_cast<std::size_t>(k)])) << "a non-finite torque was applied";
+    for (int k = 0; k < 19; ++k)
+      ASSERT_TRUE(std::isfinite(s.tau_measured()[static_cast<std::size_t>(k)]))
+          << "a non-finite torque was applied";
   // The controller's answers are exactly the libraries' for the real states.
   expectEveryStateAnswered(rec.recorder(), kSteps + 1500);
   expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "pipeline");
@@ -90,15 +102,23 @@ TEST(Pipeline, KilledControllerMeansSafeTorqueThenControlResumesWithinTheRateLim
   const std::string bridge_cfg = source("tests/apps/system/data/bridge_fast_watchdog.yaml");
   const bridge::BridgeConfig cfg = bridge::loadBridgeConfig(bridge_cfg);
   sys.start("collision_server", {"--robot", "justin19"});
-  auto ctrl = sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"}, "controller_1");
-  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--config",
-                                               bridge_cfg, "--wait-subscribers", "3"});
+  auto ctrl =
+      sys.start("controller",
+                {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"},
+                "controller_1");
+  const auto bridge = sys.start(
+      "sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
+                     "--lockstep", "--config", bridge_cfg, "--wait-subscribers", "3"});
   ASSERT_TRUE(rec.waitForState(250, std::chrono::seconds(120)));
   sys.stop(ctrl, SIGKILL);
   ASSERT_TRUE(rec.waitForState(350, std::chrono::seconds(120)));
-  sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"}, "controller_2");
+  sys.start("controller",
+            {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"},
+            "controller_2");
   // Run until the new controller has answered 300 states (however long its start takes here).
-  EXPECT_TRUE(rec.waitForCommands([](const auto& c) { return c.size() > 300 && c.rbegin()->first > 400 + 300; }, std::chrono::seconds(180)))
+  EXPECT_TRUE(rec.waitForCommands(
+      [](const auto& c) { return c.size() > 300 && c.rbegin()->first > 400 + 300; },
+      std::chrono::seconds(180)))
       << "the new controller did not take over";
   EXPECT_EQ(sys.stop(bridge, SIGINT), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -115,8 +135,10 @@ TEST(Pipeline, KilledControllerMeansSafeTorqueThenControlResumesWithinTheRateLim
       break;
     }
   ASSERT_GT(first_safe, last) << "the bridge never went to safe torque";
-  // State k reports the mode after cycle k-1: safe at the watchdog_cycles-th cycle without a command.
-  EXPECT_LE(first_safe - last, static_cast<std::uint64_t>(cfg.watchdog_cycles) + 1) << "safe torque later than " << cfg.watchdog_cycles << " periods";
+  // State k reports the mode after cycle k-1: safe at the watchdog_cycles-th cycle without a
+  // command.
+  EXPECT_LE(first_safe - last, static_cast<std::uint64_t>(cfg.watchdog_cycles) + 1)
+      << "safe torque later than " << cfg.watchdog_cycles << " periods";
   // The new controller takes over: running again by the end, commands answered.
   EXPECT_EQ(states.rbegin()->second.bridge_mode(), static_cast<int>(bridge::BridgeMode::Running));
   int answered_after = 0;
@@ -130,12 +152,16 @@ TEST(Pipeline, KilledControllerMeansSafeTorqueThenControlResumesWithinTheRateLim
   const msg::JointState* prev = nullptr;
   for (const auto& [seq, s] : states) {
     if (prev && seq == prev->header().seq() + 1 && seq >= 2)
-      for (int k = 0; k < 19; ++k) worst = std::max(worst, std::abs(s.tau_measured()[static_cast<std::size_t>(k)] - prev->tau_measured()[static_cast<std::size_t>(k)]));
+      for (int k = 0; k < 19; ++k)
+        worst = std::max(worst, std::abs(s.tau_measured()[static_cast<std::size_t>(k)] -
+                                         prev->tau_measured()[static_cast<std::size_t>(k)]));
     prev = &s;
   }
   EXPECT_LE(worst, max_step);
-  std::printf("controller killed after state %lu; safe torque reported at state %lu; largest torque step %.4f Nm (limit %.4f)\n",
-              static_cast<unsigned long>(last), static_cast<unsigned long>(first_safe), worst, max_step);
+  std::printf(
+      "controller killed after state %lu; safe torque reported at state %lu; largest torque step "
+      "%.4f Nm (limit %.4f)\n",
+      static_cast<unsigned long>(last), static_cast<unsigned long>(first_safe), worst, max_step);
 }
 
 TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
@@ -143,9 +169,11 @@ TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
   Recorder rec(sys.domain());
   constexpr int kMaxAge = 5;
   auto cs = sys.start("collision_server", {"--robot", "justin19"}, "collision_server_1");
-  sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--max-contact-age", std::to_string(kMaxAge),
-                           "--contact-budget-us", "400"});
-  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--wait-subscribers", "3"});
+  sys.start("controller",
+            {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene,
+             "--max-contact-age", std::to_string(kMaxAge), "--contact-budget-us", "400"});
+  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"),
+                                               "--q0", homePosture(), "--wait-subscribers", "3"});
   ASSERT_TRUE(rec.waitForState(1500, std::chrono::seconds(60)));
   sys.stop(cs, SIGINT);
   ASSERT_TRUE(rec.waitForState(2600, std::chrono::seconds(60)));
@@ -154,7 +182,8 @@ TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
   EXPECT_TRUE(rec.waitForCommands(
       [](const auto& c) {
         int fresh = 0;
-        for (auto it = c.rbegin(); it != c.rend() && it->first > 2600; ++it) fresh += it->second.contacts() == 0;
+        for (auto it = c.rbegin(); it != c.rend() && it->first > 2600; ++it)
+          fresh += it->second.contacts() == 0;
         return fresh > 300;
       },
       std::chrono::seconds(180)))
@@ -169,8 +198,10 @@ TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
   std::uint64_t first_aged = 0, first_none = 0, resumed = 0, run_start = 0;
   for (const auto& [seq, c] : commands) {
     if (seq < 1500) continue;
-    if (c.contacts() == 0) run_start = 0;
-    else if (!run_start) run_start = seq;
+    if (c.contacts() == 0)
+      run_start = 0;
+    else if (!run_start)
+      run_start = seq;
     if (!first_none && c.contacts() == 2) {
       first_none = seq;
       first_aged = run_start;
@@ -180,20 +211,25 @@ TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
   ASSERT_GT(first_aged, 0u) << "the stop of the collision server went unnoticed";
   ASSERT_GT(first_none, 0u) << "lower-priority tasks were never locked";
   ASSERT_GT(resumed, first_none) << "contact pairs never came back";
-  EXPECT_LE(first_none - first_aged, static_cast<std::uint64_t>(kMaxAge) + 1) << "locked later than the maximum contact age";
+  EXPECT_LE(first_none - first_aged, static_cast<std::uint64_t>(kMaxAge) + 1)
+      << "locked later than the maximum contact age";
   int locked = 0, fresh_after = 0;
   for (const auto& [seq, c] : commands) {
     if (seq >= first_none && seq < resumed) {
-      EXPECT_EQ(c.contacts(), 2) << "state " << seq << ": lower tasks unlocked without usable contact pairs";
+      EXPECT_EQ(c.contacts(), 2) << "state " << seq
+                                 << ": lower tasks unlocked without usable contact pairs";
       ++locked;
     }
     fresh_after += seq > resumed && c.contacts() == 0;
   }
   EXPECT_GT(locked, 100);
-  EXPECT_GT(fresh_after, 100) << "the controller did not return to fresh contact pairs after recovery";
-  std::printf("contact pairs aged from state %lu, locked from %lu (max age %d), back from %lu: %d locked, %d fresh after\n",
-              static_cast<unsigned long>(first_aged), static_cast<unsigned long>(first_none), kMaxAge, static_cast<unsigned long>(resumed), locked,
-              fresh_after);
+  EXPECT_GT(fresh_after, 100)
+      << "the controller did not return to fresh contact pairs after recovery";
+  std::printf(
+      "contact pairs aged from state %lu, locked from %lu (max age %d), back from %lu: %d locked, "
+      "%d fresh after\n",
+      static_cast<unsigned long>(first_aged), static_cast<unsigned long>(first_none), kMaxAge,
+      static_cast<unsigned long>(resumed), locked, fresh_after);
 }
 
 TEST(Pipeline, UdpRobotBridgeFollowsTheSameTrajectoryAsSimBridge) {
@@ -202,9 +238,11 @@ TEST(Pipeline, UdpRobotBridgeFollowsTheSameTrajectoryAsSimBridge) {
     System sys(215);
     Recorder rec(sys.domain());
     sys.start("collision_server", {"--robot", "justin19"});
-    sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"});
-    const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(), "--lockstep", "--steps",
-                                                 std::to_string(kSteps), "--wait-subscribers", "3"});
+    sys.start("controller",
+              {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"});
+    const auto bridge = sys.start(
+        "sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
+                       "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"});
     ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240)));
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     sim_states = rec.states();
@@ -215,11 +253,15 @@ TEST(Pipeline, UdpRobotBridgeFollowsTheSameTrajectoryAsSimBridge) {
     // A free UDP port on loopback for the bridge.
     const int port = 20000 + static_cast<int>(::getpid() % 20000);
     sys.start("collision_server", {"--robot", "justin19"});
-    sys.start("controller", {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"});
-    const auto bridge = sys.start("robot_bridge", {"--robot", source("config/robots/justin19.urdf"), "--udp-port", std::to_string(port), "--lockstep",
-                                                   "--steps", std::to_string(kSteps), "--wait-subscribers", "3", "--udp-timeout", "5"});
-    sys.startPlain("udp_sim_peer", {"--robot", source("config/robots/justin19.urdf"), "--bridge-address", "127.0.0.1:" + std::to_string(port),
-                                    "--q0", homePosture(), "--lockstep"});
+    sys.start("controller",
+              {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"});
+    const auto bridge = sys.start(
+        "robot_bridge", {"--robot", source("config/robots/justin19.urdf"), "--udp-port",
+                         std::to_string(port), "--lockstep", "--steps", std::to_string(kSteps),
+                         "--wait-subscribers", "3", "--udp-timeout", "5"});
+    sys.startPlain("udp_sim_peer",
+                   {"--robot", source("config/robots/justin19.urdf"), "--bridge-address",
+                    "127.0.0.1:" + std::to_string(port), "--q0", homePosture(), "--lockstep"});
     ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240)));
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     udp_states = rec.states();
@@ -233,17 +275,21 @@ TEST(Pipeline, UdpRobotBridgeFollowsTheSameTrajectoryAsSimBridge) {
     if (!sim_states.count(k) || !udp_states.count(k)) continue;
     ++compared;
     for (int j = 0; j < 19; ++j)
-      worst = std::max(worst, std::abs(sim_states[k].q()[static_cast<std::size_t>(j)] - udp_states[k].q()[static_cast<std::size_t>(j)]));
+      worst = std::max(worst, std::abs(sim_states[k].q()[static_cast<std::size_t>(j)] -
+                                       udp_states[k].q()[static_cast<std::size_t>(j)]));
   }
   ASSERT_GE(compared, kSteps * 95 / 100) << "the recorder saw too few states of the two runs";
   ASSERT_TRUE(sim_states.count(kSteps - 1) && udp_states.count(kSteps - 1));
   EXPECT_LE(worst, 1e-9) << "the UDP robot drifted from the simulator bridge";
   double moved = 0;
   for (int j = 0; j < 19; ++j)
-    moved = std::max(moved, std::abs(sim_states[kSteps - 1].q()[static_cast<std::size_t>(j)] - sim_states[0].q()[static_cast<std::size_t>(j)]));
+    moved = std::max(moved, std::abs(sim_states[kSteps - 1].q()[static_cast<std::size_t>(j)] -
+                                     sim_states[0].q()[static_cast<std::size_t>(j)]));
   EXPECT_GT(moved, 1e-3) << "the robot did not move: the comparison would be empty";
-  std::printf("UDP robot vs sim_bridge over %d of %d states: largest joint difference %.2e rad (robot moved %.3f rad)\n", compared, kSteps, worst,
-              moved);
+  std::printf(
+      "UDP robot vs sim_bridge over %d of %d states: largest joint difference %.2e rad (robot "
+      "moved %.3f rad)\n",
+      compared, kSteps, worst, moved);
 }
 
 }  // namespace

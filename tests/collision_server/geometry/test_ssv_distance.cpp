@@ -23,8 +23,12 @@ constexpr int kPairsPerCombination = 10000;
 
 struct Rng {
   std::mt19937_64 gen{12345};
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen); }
-  Vec3 point(double half) { return {uniform(-half, half), uniform(-half, half), uniform(-half, half)}; }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(gen);
+  }
+  Vec3 point(double half) {
+    return {uniform(-half, half), uniform(-half, half), uniform(-half, half)};
+  }
 };
 
 tc::SsvCore randomCore(Rng& rng, int n, const Vec3& centre) {
@@ -52,7 +56,8 @@ fcl::Transform3d capsuleFrame(const tc::SsvCore& c, double& L) {
   return T;
 }
 
-Reference fclReference(const tc::SsvCore& a, double ra, const tc::SsvCore& b, double rb, bool signed_distance = false) {
+Reference fclReference(const tc::SsvCore& a, double ra, const tc::SsvCore& b, double rb,
+                       bool signed_distance = false) {
   Reference ref{};
   if (a.n < 3 && b.n < 3) {
     std::shared_ptr<fcl::CollisionGeometryd> ga, gb;
@@ -95,7 +100,9 @@ Reference fclReference(const tc::SsvCore& a, double ra, const tc::SsvCore& b, do
   return ref;
 }
 
-const char* coreName(int n) { return n == 1 ? "sphere" : (n == 2 ? "capsule" : "swept_triangle"); }
+const char* coreName(int n) {
+  return n == 1 ? "sphere" : (n == 2 ? "capsule" : "swept_triangle");
+}
 
 }  // namespace
 
@@ -119,18 +126,22 @@ TEST(SsvDistance, MatchesFclOnRandomPairsOfEveryCombination) {
         const tc::SsvResult r = tc::ssvDistance(a, ra, b, rb);
         worst_d = std::max(worst_d, std::abs(r.distance - ref.distance));
         worst_p = std::max({worst_p, (r.x_a - ref.x_a).norm(), (r.x_b - ref.x_b).norm()});
-        ASSERT_NEAR(r.distance, ref.distance, 1e-9) << coreName(na) << "-" << coreName(nb) << " pair " << checked;
-        ASSERT_LT((r.x_a - ref.x_a).norm(), 1e-6) << coreName(na) << "-" << coreName(nb) << " pair " << checked;
-        ASSERT_LT((r.x_b - ref.x_b).norm(), 1e-6) << coreName(na) << "-" << coreName(nb) << " pair " << checked;
+        ASSERT_NEAR(r.distance, ref.distance, 1e-9)
+            << coreName(na) << "-" << coreName(nb) << " pair " << checked;
+        ASSERT_LT((r.x_a - ref.x_a).norm(), 1e-6)
+            << coreName(na) << "-" << coreName(nb) << " pair " << checked;
+        ASSERT_LT((r.x_b - ref.x_b).norm(), 1e-6)
+            << coreName(na) << "-" << coreName(nb) << " pair " << checked;
         // Conventions: unit normal, x_b - x_a = d e.
         ASSERT_NEAR(r.normal.norm(), 1.0, 1e-12);
         ASSERT_LT((r.x_b - r.x_a - r.distance * r.normal).norm(), 1e-12);
         ++checked;
       }
       EXPECT_EQ(checked, kPairsPerCombination) << coreName(na) << "-" << coreName(nb);
-      RecordProperty(std::string(coreName(na)) + "_" + coreName(nb) + "_worst_distance_error", std::to_string(worst_d));
-      std::printf("%s-%s: %d pairs, max |d - d_fcl| = %.2e m, max point error = %.2e m\n", coreName(na),
-                  coreName(nb), checked, worst_d, worst_p);
+      RecordProperty(std::string(coreName(na)) + "_" + coreName(nb) + "_worst_distance_error",
+                     std::to_string(worst_d));
+      std::printf("%s-%s: %d pairs, max |d - d_fcl| = %.2e m, max point error = %.2e m\n",
+                  coreName(na), coreName(nb), checked, worst_d, worst_p);
     }
   }
 }
@@ -139,7 +150,8 @@ TEST(SsvDistance, MatchesFclOnRandomPairsOfEveryCombination) {
 // shapes built by makeFclVolume), to check frames and the swept-triangle radius handling.
 TEST(SsvDistance, VolumeLayerMatchesFclVolumeLayer) {
   Rng rng;
-  const tc::VolumeType types[3] = {tc::VolumeType::Sphere, tc::VolumeType::Capsule, tc::VolumeType::SweptTriangle};
+  const tc::VolumeType types[3] = {tc::VolumeType::Sphere, tc::VolumeType::Capsule,
+                                   tc::VolumeType::SweptTriangle};
   for (int ia = 0; ia < 3; ++ia) {
     for (int ib = 0; ib < 2; ++ib) {  // FCL lacks closed forms for triangle-triangle with radius
       for (int k = 0; k < 200; ++k) {
@@ -161,13 +173,16 @@ TEST(SsvDistance, VolumeLayerMatchesFclVolumeLayer) {
         tc::placeVolume(vb, Xb, pb);
         const tc::SsvResult r = tc::volumeDistance(va, pa, vb, pb);
         if (r.distance < 1e-3) continue;
-        const tc::SsvResult f = tc::fclVolumeDistance(pa, tc::makeFclVolume(va), pb, tc::makeFclVolume(vb));
+        const tc::SsvResult f =
+            tc::fclVolumeDistance(pa, tc::makeFclVolume(va), pb, tc::makeFclVolume(vb));
         // Capsule/sphere vs triangle go through FCL's GJK: its tolerance, not ours, limits this.
         const bool gjk = (ia == 2);  // triangle vs sphere/capsule: FCL runs GJK (tolerance-limited)
         const double tol = gjk ? 1e-6 : 1e-9;
-        ASSERT_NEAR(r.distance, f.distance, tol) << tc::volumeTypeName(va.type) << "-" << tc::volumeTypeName(vb.type);
+        ASSERT_NEAR(r.distance, f.distance, tol)
+            << tc::volumeTypeName(va.type) << "-" << tc::volumeTypeName(vb.type);
         ASSERT_LT((r.x_a - f.x_a).norm(), gjk ? 1e-3 : 1e-6);
-        ASSERT_LT((r.x_b - f.x_b).norm(), gjk ? 1e-3 : 1e-6) << ia << ib << " d=" << r.distance << " " << f.distance;
+        ASSERT_LT((r.x_b - f.x_b).norm(), gjk ? 1e-3 : 1e-6)
+            << ia << ib << " d=" << r.distance << " " << f.distance;
       }
     }
   }
@@ -248,7 +263,8 @@ TEST(SsvDistance, DegenerateVolumes) {
   tri.v[0] = Vec3(0, 0, 0.3);
   tri.v[1] = Vec3(1.2, 0, 0.3);
   tri.v[2] = Vec3(0, 1.2, 0.5);
-  EXPECT_NEAR(tc::ssvDistance(t, 0.01, tri, 0.02).distance, tc::ssvDistance(seg, 0.01, tri, 0.02).distance, 1e-12);
+  EXPECT_NEAR(tc::ssvDistance(t, 0.01, tri, 0.02).distance,
+              tc::ssvDistance(seg, 0.01, tri, 0.02).distance, 1e-12);
   // Segment crossing a triangle: core distance 0, normal = triangle normal oriented a -> b.
   tc::SsvCore cross;
   cross.n = 2;
@@ -357,7 +373,8 @@ TEST(SsvDistance, HalfspaceClosedFormAndFcl) {
   tc::placeVolume(s, Xs, ps);
   tc::placeVolume(h, Xh, ph);
   const tc::SsvResult mine = tc::volumeDistance(s, ps, h, ph);
-  const tc::SsvResult fcl = tc::fclVolumeDistance(ps, tc::makeFclVolume(s), ph, tc::makeFclVolume(h));
+  const tc::SsvResult fcl =
+      tc::fclVolumeDistance(ps, tc::makeFclVolume(s), ph, tc::makeFclVolume(h));
   EXPECT_NEAR(mine.distance, fcl.distance, 1e-6);  // FCL: GJK against a 100 m box
   const tc::SsvResult back = tc::volumeDistance(h, ph, s, ps);
   EXPECT_NEAR(back.distance, mine.distance, 1e-15);

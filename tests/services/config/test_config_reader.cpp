@@ -33,18 +33,20 @@ void expectError(F&& read, int line, const std::string& field, const std::string
   }
 }
 
-ConfigMap top(const std::string& text) { return ConfigFile::parse(text, "t.yaml").root().map(); }
+ConfigMap top(const std::string& text) {
+  return ConfigFile::parse(text, "t.yaml").root().map();
+}
 
 TEST(ConfigReader, ReadsTypedValues) {
-  ConfigMap m = top(
-      "a: 1.5\n"
-      "n: 7\n"
-      "flag: true\n"
-      "name: hello\n"
-      "kind: cubic\n"
-      "xyz: [1, 2, 3]\n"
-      "sub:\n"
-      "  k: 2\n");
+  ConfigMap m =
+      top("a: 1.5\n"
+          "n: 7\n"
+          "flag: true\n"
+          "name: hello\n"
+          "kind: cubic\n"
+          "xyz: [1, 2, 3]\n"
+          "sub:\n"
+          "  k: 2\n");
   EXPECT_DOUBLE_EQ(m.requireNumber("a", tauguard::positive), 1.5);
   EXPECT_EQ(m.requireInteger("n", 0, 10), 7);
   EXPECT_TRUE(m.requireBoolean("flag"));
@@ -94,31 +96,42 @@ TEST(ConfigReader, UnknownKeyIsAnErrorWithItsLineAndTheClosestKnownKey) {
   ConfigMap o = h.section("o");
   o.optionalNumber("xyz");
   o.optionalNumber("rpy");
-  expectError([&] { o.finish(); }, 1, "o.xzy", "unknown key (did you mean 'xyz'?); known keys: rpy, xyz");
+  expectError([&] { o.finish(); }, 1, "o.xzy",
+              "unknown key (did you mean 'xyz'?); known keys: rpy, xyz");
 }
 
 TEST(ConfigReader, DuplicateKeysAreErrorsAtEveryLevel) {
   // yaml-cpp 0.7 keeps both pairs; node["d0"] would silently return the first.
   expectError([] { ConfigFile::parse("d0: 0.1\nz2: 0.2\nd0: 0.3\n", "t.yaml"); }, 3, "d0",
               "duplicate key (first given at line 1");
-  expectError([] { ConfigFile::parse("collision:\n  d0: 0.1\n  d0: 0.3\n", "t.yaml"); }, 3, "collision.d0",
-              "duplicate key (first given at line 2");
-  expectError([] { ConfigFile::parse("v:\n  - {a: 1, b: 2, a: 3}\n", "t.yaml"); }, 2, "v[0].a", "duplicate key");
+  expectError([] { ConfigFile::parse("collision:\n  d0: 0.1\n  d0: 0.3\n", "t.yaml"); }, 3,
+              "collision.d0", "duplicate key (first given at line 2");
+  expectError([] { ConfigFile::parse("v:\n  - {a: 1, b: 2, a: 3}\n", "t.yaml"); }, 2, "v[0].a",
+              "duplicate key");
   // The same key in different mappings is fine.
   EXPECT_NO_THROW(ConfigFile::parse("a: {x: 1}\nb: {x: 2}\n", "t.yaml"));
 }
 
 TEST(ConfigReader, RangeAndTypeErrorsSayTheBound) {
-  ConfigMap m = top("d0: 0\nneg: -1\nbig: 5000\nnan: .nan\nword: ten\ni: 2.5\nj: 99\nb: maybe\nc: hard\nl: [1, x, 3]\n");
+  ConfigMap m =
+      top("d0: 0\nneg: -1\nbig: 5000\nnan: .nan\nword: ten\ni: 2.5\nj: 99\nb: maybe\nc: hard\nl: "
+          "[1, x, 3]\n");
   expectError([&] { m.requireNumber("d0", tauguard::positive); }, 1, "d0", "must be > 0, got 0");
-  expectError([&] { m.requireNumber("neg", tauguard::nonNegative); }, 2, "neg", "must be >= 0, got -1");
-  expectError([&] { m.requireNumber("big", tauguard::magnitudeAtMost(1000)); }, 3, "big", "must be at most 1000 in magnitude");
+  expectError([&] { m.requireNumber("neg", tauguard::nonNegative); }, 2, "neg",
+              "must be >= 0, got -1");
+  expectError([&] { m.requireNumber("big", tauguard::magnitudeAtMost(1000)); }, 3, "big",
+              "must be at most 1000 in magnitude");
   expectError([&] { m.requireNumber("nan"); }, 4, "nan", "must be finite");
   expectError([&] { m.requireNumber("word"); }, 5, "word", "must be a number, got 'ten'");
-  expectError([&] { m.requireInteger("i", 1, 10); }, 6, "i", "must be an integer in 1..10, got '2.5'");
+  expectError([&] { m.requireInteger("i", 1, 10); }, 6, "i",
+              "must be an integer in 1..10, got '2.5'");
   expectError([&] { m.requireInteger("j", 1, 10); }, 7, "j", "must be an integer in 1..10, got 99");
   expectError([&] { m.requireBoolean("b"); }, 8, "b", "must be true or false");
-  expectError([&] { m.choice("c", "", {"shaped", "classical"}); }, 9, "c", "must be one of shaped, classical, got 'hard'");
+  expectError(
+      [&] {
+        m.choice("c", "", {"shaped", "classical"});
+      },
+      9, "c", "must be one of shaped, classical, got 'hard'");
   expectError([&] { m.require("l").vector3(); }, 10, "l[1]", "must be a number, got 'x'");
 }
 
@@ -128,7 +141,8 @@ TEST(ConfigReader, ShapesAndMissingKeys) {
   ConfigMap s = m.section("s");
   expectError([&] { s.requireNumber("b"); }, 1, "s.b", "missing (required)");
   expectError([&] { m.require("missing"); }, 1, "missing", "missing (required)");
-  expectError([&] { m.require("l").vector3(); }, 2, "l", "must be a list of 3 numbers, has 2 entries");
+  expectError([&] { m.require("l").vector3(); }, 2, "l",
+              "must be a list of 3 numbers, has 2 entries");
   expectError([&] { m.require("l").map(); }, 2, "l", "must be a mapping");
   expectError([&] { m.require("s").list(); }, 1, "s", "must be a list");
   expectError([&] { m.requireNumber("n"); }, 3, "n", "must be a number, got (nothing)");
@@ -149,24 +163,31 @@ TEST(ConfigReader, ListItemsHaveTheirOwnLineAndIndex) {
   EXPECT_EQ(w[1].line(), 3);
   EXPECT_EQ(w[1].field(), "w[1]");
   ConfigMap second = w[1].map();
-  expectError([&] { second.requireNumber("d", tauguard::positive); }, 3, "w[1].d", "must be > 0, got 0");
+  expectError([&] { second.requireNumber("d", tauguard::positive); }, 3, "w[1].d",
+              "must be > 0, got 0");
 }
 
 TEST(ConfigReader, DocumentLevelErrors) {
   expectError([] { ConfigFile::parse("a: [1, 2\n", "t.yaml"); }, 2, "(syntax)", "malformed YAML");
-  expectError([] { ConfigFile::parse("[a]: 1\n", "t.yaml"); }, 1, "(key)", "keys must be plain names");
-  expectError([] { ConfigFile::parse("a: 1\n---\nb: 2\n", "t.yaml"); }, 2, "(top level)", "more than one YAML document");
+  expectError([] { ConfigFile::parse("[a]: 1\n", "t.yaml"); }, 1, "(key)",
+              "keys must be plain names");
+  expectError([] { ConfigFile::parse("a: 1\n---\nb: 2\n", "t.yaml"); }, 2, "(top level)",
+              "more than one YAML document");
   expectError([] { top("- 1\n- 2\n"); }, 1, "(top level)", "must be a mapping");
   // Found by fuzz_bridge_config: YAML::LoadAll yields empty documents forever for this input.
-  expectError([] { ConfigFile::parse(",NULLtO ", "t.yaml"); }, 1, "(top level)", "more than one YAML document");
+  expectError([] { ConfigFile::parse(",NULLtO ", "t.yaml"); }, 1, "(top level)",
+              "more than one YAML document");
   std::string deep;
   for (int i = 0; i < 70; ++i) deep += "[";
   for (int i = 0; i < 70; ++i) deep += "]";
-  expectError([&] { ConfigFile::parse("a: " + deep + "\n", "t.yaml"); }, 1, "a" + [] {
-    std::string f;
-    for (int i = 0; i < 64; ++i) f += "[0]";
-    return f;
-  }(), "nested deeper than 64");
+  expectError([&] { ConfigFile::parse("a: " + deep + "\n", "t.yaml"); }, 1,
+              "a" +
+                  [] {
+                    std::string f;
+                    for (int i = 0; i < 64; ++i) f += "[0]";
+                    return f;
+                  }(),
+              "nested deeper than 64");
   // Aliases that expand to a huge tree are refused, not walked for minutes.
   std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
   for (int i = 1; i < 8; ++i) {
@@ -201,7 +222,8 @@ TEST(ConfigReader, FileErrors) {
     EXPECT_EQ(e.file(), "/nonexistent/x.yaml");
     EXPECT_EQ(e.line(), 0);
     EXPECT_NE(e.reason().find("cannot open"), std::string::npos);
-    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/x.yaml: (file): cannot open", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/x.yaml: (file): cannot open", 0), 0u)
+        << e.what();
   }
   EXPECT_THROW(ConfigFile::load(::testing::TempDir()), ConfigError);  // a directory
   const std::string path = ::testing::TempDir() + "/config_reader_dup.yaml";

@@ -37,9 +37,11 @@ TEST_P(DynamicsIdentities, RneaEqualsMassMatrixTimesAccelerationPlusBias) {
     const Eigen::VectorXd expected = data.M * qdd + data.c + data.g;
     ASSERT_LE((tau - expected).norm(), 1e-10 * std::max(1.0, expected.norm())) << GetParam().name;
     // Gravity alone: RNEA at rest equals the composite-mass gravity of crba and computeGravity.
-    const Eigen::VectorXd g_rnea = model::rnea(m, data2, Eigen::VectorXd::Zero(m.nv), Eigen::VectorXd::Zero(m.nv), true);
+    const Eigen::VectorXd g_rnea =
+        model::rnea(m, data2, Eigen::VectorXd::Zero(m.nv), Eigen::VectorXd::Zero(m.nv), true);
     ASSERT_LE((g_rnea - data.g).norm(), 1e-10 * std::max(1.0, g_rnea.norm()));
-    ASSERT_LE((model::computeGravity(m, data2) - data.g).norm(), 1e-10 * std::max(1.0, g_rnea.norm()));
+    ASSERT_LE((model::computeGravity(m, data2) - data.g).norm(),
+              1e-10 * std::max(1.0, g_rnea.norm()));
     // M symmetric positive definite.
     ASSERT_LE((data.M - data.M.transpose()).norm(), 1e-14 * data.M.norm());
     Eigen::LLT<Eigen::MatrixXd> llt(data.M);
@@ -66,7 +68,8 @@ TEST_P(DynamicsIdentities, PowerBalanceHolds) {
     auto energy = [&](model::Data& d, const Eigen::VectorXd& qq, const Eigen::VectorXd& vv) {
       model::computeAll(m, d, qq, vv);
       double U = 0;
-      for (int k = 0; k < m.nv; ++k) U -= d.m_body[k] * m.gravity.dot(d.h_world[k] / std::max(d.m_body[k], 1e-300));
+      for (int k = 0; k < m.nv; ++k)
+        U -= d.m_body[k] * m.gravity.dot(d.h_world[k] / std::max(d.m_body[k], 1e-300));
       return 0.5 * vv.dot(d.M * vv) + U;
     };
     const double Ep = energy(dp, q + h * qd, qd + h * qdd);
@@ -96,8 +99,10 @@ TEST_P(DynamicsIdentities, ModelUpdateAllocatesNothing) {
   model::coriolis(m, data, q, qd);
   model::computeGravity(m, data, q);
   model::linkJacobian(m, data, static_cast<int>(m.links.size()) - 1, J);
-  model::pointJacobian(m, data, static_cast<int>(m.links.size()) - 1, model::Vector3(0.1, 0.2, 0.3), Jp);
-  model::addDirectionalJacobian(m, data, m.nv - 1, model::Vector3(0.1, 0.2, 0.3), model::Vector3::UnitX(), 1.0, row);
+  model::pointJacobian(m, data, static_cast<int>(m.links.size()) - 1, model::Vector3(0.1, 0.2, 0.3),
+                       Jp);
+  model::addDirectionalJacobian(m, data, m.nv - 1, model::Vector3(0.1, 0.2, 0.3),
+                                model::Vector3::UnitX(), 1.0, row);
   const long allocations = test::AllocationCounter::stop();
   EXPECT_EQ(allocations, 0) << GetParam().name;
 }
@@ -117,7 +122,8 @@ class DataPreconditions : public ::testing::Test {
     return "no error";
   }
   const model::Model m = model::loadUrdfFile(test::configRobot("justin19.urdf"));
-  const Eigen::VectorXd q = Eigen::VectorXd::Constant(m.nv, 0.3), qd = Eigen::VectorXd::Constant(m.nv, 0.1);
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(m.nv, 0.3),
+                        qd = Eigen::VectorXd::Constant(m.nv, 0.1);
 };
 
 /// justin19 with one mass changed: another Model of the same size.
@@ -138,10 +144,12 @@ TEST_F(DataPreconditions, DataOfAnotherModelIsRefused) {
   ASSERT_GT(other.totalMass(), m.totalMass());
   model::Data d_other(other);
   using ::testing::HasSubstr;
-  EXPECT_THAT(what([&] { model::forwardKinematics(m, d_other, q); }), AllOf(HasSubstr("forwardKinematics"), HasSubstr("another Model")));
+  EXPECT_THAT(what([&] { model::forwardKinematics(m, d_other, q); }),
+              AllOf(HasSubstr("forwardKinematics"), HasSubstr("another Model")));
   EXPECT_THAT(what([&] { model::computeAll(m, d_other, q, qd); }), HasSubstr("another Model"));
   model::forwardKinematics(other, d_other, q);  // its own Model is fine
-  EXPECT_THAT(what([&] { model::crba(m, d_other); }), AllOf(HasSubstr("crba"), HasSubstr("another Model")));
+  EXPECT_THAT(what([&] { model::crba(m, d_other); }),
+              AllOf(HasSubstr("crba"), HasSubstr("another Model")));
   EXPECT_THAT(what([&] { model::computeGravity(m, d_other); }), HasSubstr("another Model"));
   EXPECT_THAT(what([&] { model::rnea(m, d_other, qd, qd); }), HasSubstr("another Model"));
   EXPECT_THAT(what([&] { model::coriolis(m, d_other, qd); }), HasSubstr("another Model"));
@@ -152,7 +160,8 @@ TEST_F(DataPreconditions, DataOfAnotherModelIsRefused) {
   // A Model built by hand has an identity of its own, too.
   model::Model by_hand;
   EXPECT_NE(by_hand.id, model::Model().id);
-  EXPECT_THAT(what([&] { model::forwardKinematics(by_hand, d_other, Eigen::VectorXd()); }), HasSubstr("another Model"));
+  EXPECT_THAT(what([&] { model::forwardKinematics(by_hand, d_other, Eigen::VectorXd()); }),
+              HasSubstr("another Model"));
 }
 
 TEST_F(DataPreconditions, TheSameFileLoadedTwiceIsTheSameModel) {
@@ -167,20 +176,28 @@ TEST_F(DataPreconditions, TheSameFileLoadedTwiceIsTheSameModel) {
 TEST_F(DataPreconditions, DataWithoutKinematicsIsRefused) {
   model::Data d(m);
   using ::testing::HasSubstr;
-  const auto no_kinematics = AllOf(HasSubstr("forwardKinematics"), HasSubstr("holds no kinematics"));
+  const auto no_kinematics =
+      AllOf(HasSubstr("forwardKinematics"), HasSubstr("holds no kinematics"));
   EXPECT_THAT(what([&] { model::crba(m, d); }), AllOf(HasSubstr("crba:"), no_kinematics));
-  EXPECT_THAT(what([&] { model::computeGravity(m, d); }), AllOf(HasSubstr("computeGravity:"), no_kinematics));
+  EXPECT_THAT(what([&] { model::computeGravity(m, d); }),
+              AllOf(HasSubstr("computeGravity:"), no_kinematics));
   EXPECT_THAT(what([&] { model::rnea(m, d, qd, qd); }), AllOf(HasSubstr("rnea:"), no_kinematics));
-  EXPECT_THAT(what([&] { model::coriolis(m, d, qd); }), AllOf(HasSubstr("coriolis:"), no_kinematics));
+  EXPECT_THAT(what([&] { model::coriolis(m, d, qd); }),
+              AllOf(HasSubstr("coriolis:"), no_kinematics));
   EXPECT_THAT(what([&] { model::linkPlacement(m, d, 0); }), no_kinematics);
   EXPECT_THAT(what([&] { model::pointPosition(m, d, 0, model::Vector3::Zero()); }), no_kinematics);
   model::Matrix6X J(6, m.nv);
   model::Matrix3X Jp(3, m.nv);
   Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(m.nv);
   EXPECT_THAT(what([&] { model::linkJacobian(m, d, 0, J); }), no_kinematics);
-  EXPECT_THAT(what([&] { model::pointJacobian(m, d, 0, model::Vector3::Zero(), Jp); }), no_kinematics);
-  EXPECT_THAT(what([&] { model::pointJacobianWorld(m, d, m.nv - 1, model::Vector3::Zero(), Jp); }), no_kinematics);
-  EXPECT_THAT(what([&] { model::addDirectionalJacobian(m, d, m.nv - 1, model::Vector3::Zero(), model::Vector3::UnitX(), 1.0, row); }),
+  EXPECT_THAT(what([&] { model::pointJacobian(m, d, 0, model::Vector3::Zero(), Jp); }),
+              no_kinematics);
+  EXPECT_THAT(what([&] { model::pointJacobianWorld(m, d, m.nv - 1, model::Vector3::Zero(), Jp); }),
+              no_kinematics);
+  EXPECT_THAT(what([&] {
+                model::addDirectionalJacobian(m, d, m.nv - 1, model::Vector3::Zero(),
+                                              model::Vector3::UnitX(), 1.0, row);
+              }),
               no_kinematics);
   EXPECT_TRUE(d.q.hasNaN());  // no q recorded yet
 }
@@ -212,18 +229,27 @@ TEST_F(DataPreconditions, WrongSizesNameTheSizes) {
   EXPECT_THAT(what([&] { model::forwardKinematics(m, d, short_q); }),
               AllOf(HasSubstr("forwardKinematics: q has size " + nv1 + ", the model needs " + nv)));
   EXPECT_FALSE(d.kinematics_valid);
-  EXPECT_THAT(what([&] { model::computeAll(m, d, q, short_q); }), HasSubstr("computeAll: qd has size " + nv1));
+  EXPECT_THAT(what([&] { model::computeAll(m, d, q, short_q); }),
+              HasSubstr("computeAll: qd has size " + nv1));
   EXPECT_THAT(what([&] { model::crba(m, d, short_q); }), HasSubstr("q has size " + nv1));
   model::forwardKinematics(m, d, q);
-  EXPECT_THAT(what([&] { model::rnea(m, d, qd, short_q); }), HasSubstr("rnea: qdd has size " + nv1 + ", the model needs " + nv));
+  EXPECT_THAT(what([&] { model::rnea(m, d, qd, short_q); }),
+              HasSubstr("rnea: qdd has size " + nv1 + ", the model needs " + nv));
   EXPECT_THAT(what([&] { model::rnea(m, d, short_q, qd); }), HasSubstr("rnea: qd has size " + nv1));
-  EXPECT_THAT(what([&] { model::coriolis(m, d, short_q); }), HasSubstr("coriolis: qd has size " + nv1));
+  EXPECT_THAT(what([&] { model::coriolis(m, d, short_q); }),
+              HasSubstr("coriolis: qd has size " + nv1));
   model::Matrix6X J(6, m.nv + 1);
   model::Matrix3X Jp(3, m.nv - 1);
   Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(m.nv + 2);
-  EXPECT_THAT(what([&] { model::linkJacobian(m, d, 0, J); }), HasSubstr("J has size 6 x " + std::to_string(m.nv + 1) + ", the model needs 6 x " + nv));
-  EXPECT_THAT(what([&] { model::pointJacobian(m, d, 0, model::Vector3::Zero(), Jp); }), HasSubstr("J has size 3 x " + nv1));
-  EXPECT_THAT(what([&] { model::addDirectionalJacobian(m, d, 0, model::Vector3::Zero(), model::Vector3::UnitX(), 1.0, row); }),
+  EXPECT_THAT(
+      what([&] { model::linkJacobian(m, d, 0, J); }),
+      HasSubstr("J has size 6 x " + std::to_string(m.nv + 1) + ", the model needs 6 x " + nv));
+  EXPECT_THAT(what([&] { model::pointJacobian(m, d, 0, model::Vector3::Zero(), Jp); }),
+              HasSubstr("J has size 3 x " + nv1));
+  EXPECT_THAT(what([&] {
+                model::addDirectionalJacobian(m, d, 0, model::Vector3::Zero(),
+                                              model::Vector3::UnitX(), 1.0, row);
+              }),
               HasSubstr("J_row has size"));
   // Indices out of range.
   model::Matrix6X J_ok(6, m.nv);
@@ -231,7 +257,8 @@ TEST_F(DataPreconditions, WrongSizesNameTheSizes) {
   const std::string nlinks = std::to_string(m.links.size());
   EXPECT_THAT(what([&] { model::linkPlacement(m, d, static_cast<int>(m.links.size())); }),
               HasSubstr("link " + nlinks + " is out of range [0, " + nlinks + ")"));
-  EXPECT_THAT(what([&] { model::linkJacobian(m, d, -1, J_ok); }), HasSubstr("link -1 is out of range"));
+  EXPECT_THAT(what([&] { model::linkJacobian(m, d, -1, J_ok); }),
+              HasSubstr("link -1 is out of range"));
   EXPECT_THAT(what([&] { model::pointJacobianWorld(m, d, m.nv, model::Vector3::Zero(), Jp_ok); }),
               HasSubstr("body " + nv + " is out of range [-1, " + nv + ")"));
 }

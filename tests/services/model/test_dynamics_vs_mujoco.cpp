@@ -78,13 +78,19 @@ TEST_P(DynamicsVsMujoco, MassMatrixGravityCoriolisAgree) {
     worst_M = std::max(worst_M, relErr(data.M, M_mj));
     worst_g = std::max(worst_g, relErr(data.g, g_mj));
     worst_c = std::max(worst_c, relErr(data.c, c_mj));
-    ASSERT_LE(relErr(data.M, M_mj), kRelTol) << robot.name << " trial " << trial << "\nours\n" << data.M << "\nmujoco\n" << M_mj;
-    ASSERT_LE(relErr(data.g, g_mj), kRelTol) << robot.name << " trial " << trial << "\nours " << data.g.transpose() << "\nmujoco " << g_mj.transpose();
-    ASSERT_LE(relErr(data.c, c_mj), kRelTol) << robot.name << " trial " << trial << "\nours " << data.c.transpose() << "\nmujoco " << c_mj.transpose();
+    ASSERT_LE(relErr(data.M, M_mj), kRelTol) << robot.name << " trial " << trial << "\nours\n"
+                                             << data.M << "\nmujoco\n"
+                                             << M_mj;
+    ASSERT_LE(relErr(data.g, g_mj), kRelTol)
+        << robot.name << " trial " << trial << "\nours " << data.g.transpose() << "\nmujoco "
+        << g_mj.transpose();
+    ASSERT_LE(relErr(data.c, c_mj), kRelTol)
+        << robot.name << " trial " << trial << "\nours " << data.c.transpose() << "\nmujoco "
+        << c_mj.transpose();
   }
   RecordProperty("worst_rel_err_M", std::to_string(worst_M));
-  std::printf("%s (%d DOF): worst relative error over %d configurations: M %.2e  g %.2e  c %.2e\n", robot.name.c_str(), m.nv,
-              kConfigurations, worst_M, worst_g, worst_c);
+  std::printf("%s (%d DOF): worst relative error over %d configurations: M %.2e  g %.2e  c %.2e\n",
+              robot.name.c_str(), m.nv, kConfigurations, worst_M, worst_g, worst_c);
 }
 
 std::vector<test::RobotFile> mujocoRobots() {
@@ -100,7 +106,9 @@ INSTANTIATE_TEST_SUITE_P(Robots, DynamicsVsMujoco, ::testing::ValuesIn(mujocoRob
 TEST(MujocoUrdf, TalosIsRefusedByMujocoForItsInertia) {
   TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedRobot("talos/talos_reduced_box.urdf"));
   // Documents why TALOS is not in the MuJoCo comparison: if a later MuJoCo accepts it, add it.
-  EXPECT_THROW(sim::loadMujocoFromUrdf(test::sharedRobot("talos/talos_reduced_box.urdf"), {true, 0.001}), sim::MujocoLoadError);
+  EXPECT_THROW(
+      sim::loadMujocoFromUrdf(test::sharedRobot("talos/talos_reduced_box.urdf"), {true, 0.001}),
+      sim::MujocoLoadError);
 }
 
 }  // namespace

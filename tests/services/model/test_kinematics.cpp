@@ -44,7 +44,9 @@ TEST_P(KinematicsFD, LinkJacobiansMatchFiniteDifferences) {
         J_fd.col(k).tail<3>() = rotationLog(Xp.R * Xm.R.transpose()) / (2 * eps);
       }
       ASSERT_LE((J - J_fd).cwiseAbs().maxCoeff(), 1e-7 * std::max(1.0, J.cwiseAbs().maxCoeff()))
-          << GetParam().name << " link " << m.links[link].name << "\nanalytic\n" << J << "\nfd\n" << J_fd;
+          << GetParam().name << " link " << m.links[link].name << "\nanalytic\n"
+          << J << "\nfd\n"
+          << J_fd;
       (void)X0;
     }
   }
@@ -59,7 +61,8 @@ TEST_P(KinematicsFD, PointJacobianInLinkFrameMatchesFiniteDifferences) {
   Matrix3X J(3, m.nv), J_fd(3, m.nv);
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::VectorXd q = test::randomConfiguration(m, rng);
-    const int link = std::uniform_int_distribution<int>(0, static_cast<int>(m.links.size()) - 1)(rng);
+    const int link =
+        std::uniform_int_distribution<int>(0, static_cast<int>(m.links.size()) - 1)(rng);
     const Vector3 p_link = test::randomVector(3, 0.3, rng);
     model::forwardKinematics(m, data, q);
     model::pointJacobian(m, data, link, p_link, J);
@@ -72,7 +75,8 @@ TEST_P(KinematicsFD, PointJacobianInLinkFrameMatchesFiniteDifferences) {
       model::forwardKinematics(m, data_fd, qm);
       J_fd.col(k) = (xp - model::pointPosition(m, data_fd, link, p_link)) / (2 * eps);
     }
-    ASSERT_LE((J - J_fd).cwiseAbs().maxCoeff(), 1e-7) << GetParam().name << " link " << m.links[link].name;
+    ASSERT_LE((J - J_fd).cwiseAbs().maxCoeff(), 1e-7)
+        << GetParam().name << " link " << m.links[link].name;
   }
 }
 
@@ -97,7 +101,8 @@ TEST_P(KinematicsFD, DistanceGradientIsRelativeJacobianAfterBranchOff) {
     const Eigen::VectorXd q = test::randomConfiguration(m, rng);
     const Vector3 pa = test::randomVector(3, 0.1, rng), pb = test::randomVector(3, 0.1, rng);
     model::forwardKinematics(m, data, q);
-    const Vector3 xa = model::pointPosition(m, data, la, pa), xb = model::pointPosition(m, data, lb, pb);
+    const Vector3 xa = model::pointPosition(m, data, la, pa),
+                  xb = model::pointPosition(m, data, lb, pb);
     const double d = (xb - xa).norm();
     if (d < 1e-3) continue;
     const Vector3 e = (xb - xa) / d;
@@ -113,15 +118,20 @@ TEST_P(KinematicsFD, DistanceGradientIsRelativeJacobianAfterBranchOff) {
       qp[k] += eps;
       qm[k] -= eps;
       model::forwardKinematics(m, data_fd, qp);
-      const double dp = (model::pointPosition(m, data_fd, lb, pb) - model::pointPosition(m, data_fd, la, pa)).norm();
+      const double dp =
+          (model::pointPosition(m, data_fd, lb, pb) - model::pointPosition(m, data_fd, la, pa))
+              .norm();
       model::forwardKinematics(m, data_fd, qm);
-      const double dm = (model::pointPosition(m, data_fd, lb, pb) - model::pointPosition(m, data_fd, la, pa)).norm();
+      const double dm =
+          (model::pointPosition(m, data_fd, lb, pb) - model::pointPosition(m, data_fd, la, pa))
+              .norm();
       grad_fd[k] = (dp - dm) / (2 * eps);
     }
     ASSERT_LE((rel - grad_fd).cwiseAbs().maxCoeff(), 1e-7) << GetParam().name;
     ASSERT_LE((row - grad_fd).cwiseAbs().maxCoeff(), 1e-7) << GetParam().name;
     for (int k = branch; k >= 0; k = m.parent[k]) {
-      EXPECT_NEAR(rel[k], 0.0, 1e-12) << "shared joint " << m.joints[k].name << " changes the distance";
+      EXPECT_NEAR(rel[k], 0.0, 1e-12)
+          << "shared joint " << m.joints[k].name << " changes the distance";
       EXPECT_EQ(row[k], 0.0);
       ++shared_columns;
     }

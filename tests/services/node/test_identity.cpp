@@ -11,7 +11,9 @@ namespace {
 const std::string kJustin = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.urdf";
 const std::string kHands = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin_hands.urdf";
 
-RobotIdentity justin() { return robotIdentity(model::loadUrdfFile(kJustin)); }
+RobotIdentity justin() {
+  return robotIdentity(model::loadUrdfFile(kJustin));
+}
 
 CollisionIdentity server(const RobotIdentity& robot, double reporting) {
   CollisionIdentity c;
@@ -40,7 +42,10 @@ TEST(Identity, TheSameRobotFileGivesTheSameIdentityAndItSurvivesTheMessageFields
 TEST(Identity, AnotherRobotIsAMismatchNamingBoth) {
   const RobotIdentity a = justin(), h = robotIdentity(model::loadUrdfFile(kHands));
   const std::string m = robotMismatch("the bridge's robot", h, "the collision model's robot", a);
-  EXPECT_NE(m.find("the bridge's robot is 'justin_hands' (" + std::to_string(h.joints.size()) + " joints"), std::string::npos) << m;
+  EXPECT_NE(m.find("the bridge's robot is 'justin_hands' (" + std::to_string(h.joints.size()) +
+                   " joints"),
+            std::string::npos)
+      << m;
   EXPECT_NE(m.find("the collision model's robot is 'justin19' (19 joints"), std::string::npos) << m;
   EXPECT_NE(m.find("first difference at joint"), std::string::npos) << m;
 }
@@ -51,16 +56,22 @@ TEST(Identity, EveryNameCountsJointOrderLinkOrderAndTheRobotName) {
   std::swap(swapped.joints[3], swapped.joints[4]);
   swapped.id = robotId(swapped.name, swapped.joints, swapped.links);
   EXPECT_NE(swapped.id, a.id);
-  EXPECT_NE(robotMismatch("a", a, "b", swapped).find("first difference at joint 3: '" + a.joints[3] + "' vs '" + a.joints[4] + "'"), std::string::npos)
+  EXPECT_NE(
+      robotMismatch("a", a, "b", swapped)
+          .find("first difference at joint 3: '" + a.joints[3] + "' vs '" + a.joints[4] + "'"),
+      std::string::npos)
       << robotMismatch("a", a, "b", swapped);
   RobotIdentity links = a;
   links.links.back() += "_renamed";
   links.id = robotId(links.name, links.joints, links.links);
-  EXPECT_NE(robotMismatch("a", a, "b", links).find("first difference at link " + std::to_string(a.links.size() - 1)), std::string::npos);
+  EXPECT_NE(robotMismatch("a", a, "b", links)
+                .find("first difference at link " + std::to_string(a.links.size() - 1)),
+            std::string::npos);
   RobotIdentity fewer = a;
   fewer.joints.pop_back();
   fewer.id = robotId(fewer.name, fewer.joints, fewer.links);
-  EXPECT_NE(robotMismatch("a", a, "b", fewer).find("joint 18: '" + a.joints[18] + "' vs none"), std::string::npos);
+  EXPECT_NE(robotMismatch("a", a, "b", fewer).find("joint 18: '" + a.joints[18] + "' vs none"),
+            std::string::npos);
   RobotIdentity renamed = a;
   renamed.name = "justin20";
   renamed.id = robotId(renamed.name, renamed.joints, renamed.links);
@@ -78,7 +89,9 @@ TEST(Identity, AReachBeyondTheReportingDistanceIsAMismatchNamingBothValues) {
   const ControllerNeeds far{a, 0.20, 64};
   const std::string m = reachMismatch(far, server(a, 0.15));
   EXPECT_NE(m.find("acts up to 0.2000 m (max(d0, z2))"), std::string::npos) << m;
-  EXPECT_NE(m.find("(justin19.collision.yaml) reports pairs only up to 0.1500 m"), std::string::npos) << m;
+  EXPECT_NE(m.find("(justin19.collision.yaml) reports pairs only up to 0.1500 m"),
+            std::string::npos)
+      << m;
   EXPECT_EQ(reachMismatch({a, 0.15, 64}, server(a, 0.15)), "");  // exactly covered
   EXPECT_EQ(reachMismatch({a, 0.13, 64}, server(a, 0.15)), "");  // the margin beyond the reach
   EXPECT_NE(reachMismatch({a, 0.15 + 1e-9, 64}, server(a, 0.15)), "");
@@ -99,10 +112,10 @@ TEST(Identity, SystemMismatchesComparesWhatIsKnown) {
   const ControllerNeeds ok{a, 0.13, 64}, far{a, 0.2, 64}, hands{h, 0.13, 64};
   EXPECT_TRUE(systemMismatches(nullptr, nullptr, nullptr).empty());
   EXPECT_TRUE(systemMismatches(&a, &s, &ok).empty());
-  EXPECT_EQ(systemMismatches(&h, &s, nullptr).size(), 1u);  // bridge vs collision server
-  EXPECT_EQ(systemMismatches(&h, nullptr, &ok).size(), 1u);  // bridge vs controller
+  EXPECT_EQ(systemMismatches(&h, &s, nullptr).size(), 1u);      // bridge vs collision server
+  EXPECT_EQ(systemMismatches(&h, nullptr, &ok).size(), 1u);     // bridge vs controller
   EXPECT_EQ(systemMismatches(nullptr, &s, &hands).size(), 1u);  // controller vs collision server
-  EXPECT_EQ(systemMismatches(&a, &s, &far).size(), 1u);  // reach
+  EXPECT_EQ(systemMismatches(&a, &s, &far).size(), 1u);         // reach
   const auto all = systemMismatches(&a, &s, &hands);
   EXPECT_EQ(all.size(), 2u);  // the controller differs from both
 }

@@ -48,7 +48,7 @@ TEST(ThrottledTransitions, AFlickerAtTheControlRateGivesOneLinePerInterval) {
 TEST(ThrottledTransitions, AChangeAndItsReturnWithinTheIntervalAreStillLogged) {
   ThrottledTransitions t(kSecond);
   ASSERT_TRUE(t.update(2, 0));
-  ASSERT_TRUE(t.update(0, kSecond));  // cleared: logged (the interval has passed)
+  ASSERT_TRUE(t.update(0, kSecond));        // cleared: logged (the interval has passed)
   EXPECT_FALSE(t.update(2, kSecond + 10));  // a fault of 1 cycle, within the interval
   EXPECT_FALSE(t.update(0, kSecond + 11));
   ASSERT_TRUE(t.update(0, 2 * kSecond));  // due: the same state as logged, but 2 changes happened
