@@ -115,11 +115,12 @@ std::string plotScript(const std::string& dir, const RunSummary& s, const RunPar
       "set datafile separator ','\nset terminal pngcairo size 1000,600\nset grid\nset key outside "
       "right\nset xlabel 't [s]'\n";
   // Every distance is drawn as it is, penetrations (< 0) included; empty fields are gaps.
-  g += "set output '" + dir + "/distance.png'\nset title '" + p.watched +
+  // Two title lines (a double-quoted gnuplot string reads \n), so the title fits the width.
+  g += "set output '" + dir + "/distance.png'\nset title \"" + p.watched +
        " distance (closest: " + s.closest_pair + ", min " + num(s.min_link_distance) +
-       " m) and smallest pair distance (d0 = " + num(p.d0) + " m, z1 = " + num(p.z1) +
+       " m)\\nand the smallest pair distance (d0 = " + num(p.d0) + " m, z1 = " + num(p.z1) +
        " m, z2 = " + num(p.z2) +
-       " m)' noenhanced\n"
+       " m)\" noenhanced\n"
        "set ylabel '[m]'\nplot '" +
        dir + "/run.csv' using 1:2 with lines lw 2 title '" + p.watched +
        "' noenhanced, '' using 1:3 with lines title 'min pair',"
