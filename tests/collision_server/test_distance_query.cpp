@@ -3,6 +3,9 @@
 // continuity along a path.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <filesystem>
+
 #include "tests/support/robots.hpp"
 
 #include <cstdlib>
@@ -22,9 +25,15 @@ const std::string kPanda =
 const std::string kJustin =
     std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.collision.yaml";
 
-/// Robots to run every query test on: the Panda test model and the default robot (whose files
-/// must exist: a missing one makes loadRobot throw and the test fail).
+/// Robots to run every query test on: the Panda test model (its URDF is a third-party one of
+/// ../shared/robots: left out, with a line saying so, in a clone without it) and the default
+/// robot (whose files must exist: a missing one makes loadRobot throw and the test fail).
 std::vector<std::string> robots() {
+  if (!std::filesystem::exists(::tauguard::test::sharedPanda())) {
+    std::printf("Panda left out: %s not present (a clone without ../shared)\n",
+                ::tauguard::test::sharedPanda().c_str());
+    return {kJustin};
+  }
   return {kPanda, kJustin};
 }
 

@@ -77,7 +77,7 @@ void load(const std::string& kind, const fs::path& path) {
 
 TEST(ConfigFiles, EveryYamlFileLoadsWithItsLoader) {
   std::map<std::string, int> loaded;
-  int rejected = 0;
+  int rejected = 0, rejected_skipped = 0;  // meant to be rejected; skipped (robot not present)
   for (const fs::path& path : yamlFiles()) {
     const std::string rel = fs::relative(path, kSource).string();
     SCOPED_TRACE(rel);
@@ -95,6 +95,7 @@ TEST(ConfigFiles, EveryYamlFileLoadsWithItsLoader) {
       continue;
     }
     if (kind == "collision model" && thirdPartyRobotMissing(path)) {
+      rejected_skipped += kRejected.count(rel) ? 1 : 0;
       std::printf("%s: skipped, its robot is a third-party one of ../shared/robots, not present\n",
                   rel.c_str());
       continue;
@@ -125,5 +126,5 @@ TEST(ConfigFiles, EveryYamlFileLoadsWithItsLoader) {
   EXPECT_GE(loaded["collision model"], 3);
   EXPECT_GE(loaded["scene"], 5);
   EXPECT_GE(loaded["controller"], 5);
-  EXPECT_EQ(rejected, static_cast<int>(kRejected.size()));
+  EXPECT_EQ(rejected + rejected_skipped, static_cast<int>(kRejected.size()));
 }
