@@ -1,6 +1,7 @@
 // Collision model loading (YAML, URDF <collision>, SRDF), pair list, errors, default robot counts.
 #include <gtest/gtest.h>
 
+#include "tests/support/config_error.hpp"
 #include "tests/support/robots.hpp"
 
 #include <algorithm>
@@ -352,15 +353,8 @@ void expectYamlError(const tauguard::model::Model& model, const std::string& nam
                      const std::string& yaml, int line, const std::string& field,
                      const std::string& reason) {
   const std::string path = writeTemp(name, yaml);
-  try {
-    tc::loadCollisionYaml(model, path);
-    ADD_FAILURE() << "no error for " << field;
-  } catch (const tauguard::ConfigError& e) {
-    EXPECT_EQ(e.file(), path) << e.what();
-    EXPECT_EQ(e.line(), line) << e.what();
-    EXPECT_EQ(e.field(), field) << e.what();
-    EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
-  }
+  tauguard::test::expectConfigError([&] { tc::loadCollisionYaml(model, path); }, path, line, field,
+                                    reason);
 }
 
 const char* kSphere = "volumes:\n  - {name: h, link: head, type: sphere, radius: 0.1}\n";

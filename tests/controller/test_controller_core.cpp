@@ -1,6 +1,7 @@
 // The controller core: contact freshness and the safe behaviour, truncation shift, scenes.
 #include <gtest/gtest.h>
 
+#include "tests/support/config_error.hpp"
 #include "controller/controller_core.hpp"
 #include "controller/parameters.hpp"
 #include "law_fixture.hpp"
@@ -64,15 +65,7 @@ TEST(Scene, SilentAcceptanceCasesAreErrorsWithTheirLine) {
     FILE* f = std::fopen(path.c_str(), "w");
     std::fputs(text, f);
     std::fclose(f);
-    try {
-      loadScene(path, 19);
-      ADD_FAILURE() << "no error for\n" << text;
-    } catch (const ConfigError& e) {
-      EXPECT_EQ(e.file(), path) << e.what();
-      EXPECT_EQ(e.line(), line) << e.what();
-      EXPECT_EQ(e.field(), field) << e.what();
-      EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
-    }
+    tauguard::test::expectConfigError([&] { loadScene(path, 19); }, path, line, field, reason);
   };
   expectError("waypoints:\n  - offset: [0, 0, 0]\n    duraton: 1\n", 2, "waypoints[0].duration",
               "missing (required); 'duraton' at line 3 looks like a misspelling of it");

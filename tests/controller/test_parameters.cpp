@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "tests/support/config_error.hpp"
 #include "controller/parameters.hpp"
 
 using namespace tauguard::controller;
@@ -142,15 +143,8 @@ cartesian:
 /// Loads and expects a ConfigError at \p line naming \p field, with \p reason in it.
 void expectErrorAt(const std::string& yaml, int line, const std::string& field,
                    const std::string& reason) {
-  try {
-    loadConfigString(yaml, "test.yaml");
-    ADD_FAILURE() << "no error for " << field << " in\n" << yaml;
-  } catch (const tauguard::ConfigError& e) {
-    EXPECT_EQ(e.file(), "test.yaml") << e.what();
-    EXPECT_EQ(e.line(), line) << e.what();
-    EXPECT_EQ(e.field(), field) << e.what();
-    EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
-  }
+  tauguard::test::expectConfigError([&] { loadConfigString(yaml, "test.yaml"); }, "test.yaml", line,
+                                    field, reason);
 }
 }  // namespace
 

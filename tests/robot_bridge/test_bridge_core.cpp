@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "tests/support/config_error.hpp"
 #include "robot_bridge/bridge_core.hpp"
 #include "services/config/config_reader.hpp"
 #include "services/model/dynamics.hpp"
@@ -272,15 +273,7 @@ TEST(BridgeConfig, SilentAcceptanceCasesAreErrorsWithTheirLine) {
     FILE* f = std::fopen(path.c_str(), "w");
     std::fputs(text, f);
     std::fclose(f);
-    try {
-      loadBridgeConfig(path);
-      ADD_FAILURE() << "no error for\n" << text;
-    } catch (const ConfigError& e) {
-      EXPECT_EQ(e.file(), path) << e.what();
-      EXPECT_EQ(e.line(), line) << e.what();
-      EXPECT_EQ(e.field(), field) << e.what();
-      EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
-    }
+    tauguard::test::expectConfigError([&] { loadBridgeConfig(path); }, path, line, field, reason);
   };
   expectError("bridge:\n  period: 0.001\n  ramp_tme: 0.3\n", 3, "bridge.ramp_tme",
               "did you mean 'ramp_time'?");

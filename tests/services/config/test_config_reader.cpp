@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/config_error.hpp"
 #include "services/config/config_reader.hpp"
 
 namespace {
@@ -20,15 +21,9 @@ using tauguard::ConfigValue;
 /// Runs \p read and expects a ConfigError at \p line naming \p field, with \p reason in it.
 template <typename F>
 void expectError(F&& read, int line, const std::string& field, const std::string& reason) {
-  try {
-    read();
-    ADD_FAILURE() << "no error; expected " << field << ": " << reason;
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.file(), "t.yaml") << e.what();
-    EXPECT_EQ(e.line(), line) << e.what();
-    EXPECT_EQ(e.field(), field) << e.what();
-    EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
-    const std::string what = e.what();
+  const std::string what =
+      tauguard::test::expectConfigError(std::forward<F>(read), "t.yaml", line, field, reason);
+  if (!what.empty()) {
     EXPECT_EQ(what.rfind("t.yaml:" + std::to_string(line) + ": " + field + ": ", 0), 0u) << what;
   }
 }
