@@ -73,6 +73,11 @@ class SystemRecorder {
     return reports_reader_ && reports_reader_->waitForMatched(n, timeout);
   }
 
+  /// Waits until the joint_state reader (when recorded) matched \p n writers: the bridges.
+  bool waitForStateWriters(int n, std::chrono::milliseconds timeout) {
+    return states_ && states_->waitForMatched(n, timeout);
+  }
+
   std::uint64_t rejectedStates() const { return rejected_states_.load(); }
   std::uint64_t rejectedCommands() const { return rejected_commands_.load(); }
   /// Highest seq of the newest session's states (0 before any).

@@ -1,3 +1,4 @@
 add_subdirectory(model)
 add_subdirectory(node)
+add_subdirectory(dds)
 add_subdirectory(config)

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include "collision_server/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
@@ -16,6 +17,7 @@
 #include "controller/parameters.hpp"
 #include "robot_bridge/bridge_core.hpp"
 #include "tests/apps/system/library_check.hpp"
+#include "services/dds/stall_recovery.hpp"
 #include "tests/apps/system/system_harness.hpp"
 
 namespace tauguard::test {
@@ -92,6 +94,26 @@ msg::TorqueCommand forgedCommand(const msg::JointState& state) {
   return tc;
 }
 
+/// A participant of this process with the controller's identity, reading states and writing
+/// commands (recreated by dds::Recreatable when its handshake with the bridge stalls).
+struct ControllerParts {
+  explicit ControllerParts(const dds::DdsOptions& o)
+      : participant(o, "test_controller"),
+        states(participant, "joint_state"),
+        commands(participant, "torque_command") {}
+  dds::Participant participant;
+  JointStateReader states;
+  CommandWriter commands;
+};
+
+/// The intruder: a valid identity that may read joint_state only.
+struct IntruderParts {
+  explicit IntruderParts(const dds::DdsOptions& o)
+      : participant(o, "intruder"), states(participant, "joint_state") {}
+  dds::Participant participant;
+  JointStateReader states;
+};
+
 /// How many recorded states do not report safe torque.
 int statesNotSafe(Recorder& rec) {
   int n = 0;
@@ -108,6 +130,8 @@ TEST_F(Security, WithoutCredentialsNothingIsReadNorApplied) {
   CommandWriter plain_commands(plain, "torque_command");
   startBridgeAlone(sys);
   Recorder rec(secured(sys.domain(), "monitor"));  // the secured yardstick: it does discover
+  ASSERT_TRUE(rec.waitForBridge(kDiscovery))
+      << "the secured recorder never matched the secured bridge";
   // Gives the attacker the states it cannot read itself (its best chance): the recorder's identity.
   JointStateReader spy(rec.participant(), "joint_state");
   ASSERT_TRUE(spy.waitForMatched(1, kDiscovery) && rec.waitForState(500, kDiscovery))
@@ -147,11 +171,18 @@ TEST_F(Security, WithoutCredentialsNothingIsReadNorApplied) {
   // Control: the same commands from a participant with the controller's identity, answering
   // the states it reads itself, take the robot out of safe torque: the checks above would
   // have seen an injection.
-  dds::Participant controller(secured(sys.domain(), "controller"), "test_controller");
-  JointStateReader controller_states(controller, "joint_state");
-  CommandWriter commands(controller, "torque_command");
-  ASSERT_TRUE(commands.waitForMatched(1, kDiscovery))
+  dds::Recreatable<ControllerParts> controller("test controller", [&](int) {
+    return std::make_unique<ControllerParts>(secured(sys.domain(), "controller"));
+  });
+  ASSERT_TRUE(controller.waitMatched(
+      "the bridge's torque_command reader",
+      [](ControllerParts& c, std::chrono::milliseconds wait) {
+        return c.commands.waitForMatched(1, wait);
+      },
+      kDiscovery))
       << "the controller identity never matched the bridge";
+  JointStateReader& controller_states = controller.get().states;
+  CommandWriter& commands = controller.get().commands;
   bool left_safe = false;
   const auto until = std::chrono::steady_clock::now() + kDiscovery;
   while (!left_safe && std::chrono::steady_clock::now() < until) {
@@ -175,11 +206,22 @@ TEST_F(Security, ValidIdentityWithoutPublishPermissionIsRefused) {
   System sys(202);
   startBridgeAlone(sys);
   Recorder rec(secured(sys.domain(), "monitor"));
+  // The yardstick first: the secured recorder reads the bridge's states and reports.
+  ASSERT_TRUE(rec.waitForBridge(kDiscovery))
+      << "the secured recorder never matched the secured bridge";
   // The intruder is authenticated and may read joint_state ...
-  dds::Participant intruder(secured(sys.domain(), "intruder"), "intruder");
-  JointStateReader states(intruder, "joint_state");
-  ASSERT_TRUE(states.waitForMatched(1, kDiscovery))
+  dds::Recreatable<IntruderParts> intruder_parts("intruder", [&](int) {
+    return std::make_unique<IntruderParts>(secured(sys.domain(), "intruder"));
+  });
+  ASSERT_TRUE(intruder_parts.waitMatched(
+      "the bridge's joint_state writer",
+      [](IntruderParts& p, std::chrono::milliseconds wait) {
+        return p.states.waitForMatched(1, wait);
+      },
+      kDiscovery))
       << "the intruder's permitted reader never matched: not a valid identity?";
+  dds::Participant& intruder = intruder_parts.get().participant;
+  JointStateReader& states = intruder_parts.get().states;
   // ... but Fast DDS's access control refuses its torque_command writer (and a joint_state
   // writer: it cannot impersonate the bridge either) when it is created, locally.
   std::string refusal;
@@ -229,6 +271,63 @@ TEST_F(Security, ValidIdentityWithoutPublishPermissionIsRefused) {
       static_cast<unsigned long>(states.received()), refusal.c_str());
 }
 
+// --- The handshake stall (docs/security.md, Limits): detected and recovered ---------------
+// The stall itself is a Fast DDS 2.9 race under CPU starvation (1 in 25 start-ups there) and
+// cannot be provoked on purpose; what the recovery sees of it is a peer that should match and
+// has not within the bound. The test's first participant gets exactly that: credentials of
+// another set of CAs (a second scripts/make_security.sh run), so its handshake with the
+// secured bridge never completes. The recovery recreates the participant (with the suite's
+// credentials from the second attempt on), reports it, and the new one matches and reads.
+TEST_F(Security, StalledHandshakeIsRecoveredByRecreatingTheParticipant) {
+  const fs::path foreign = dir_.string() + "-foreign";
+  ASSERT_EQ(
+      std::system((source("scripts/make_security.sh") + " " + foreign.string() + " >/dev/null 2>&1")
+                      .c_str()),
+      0);
+  System sys(205);
+  startBridgeAlone(sys);
+  std::vector<std::string> reports;
+  std::vector<int> attempts;
+  dds::Recreatable<IntruderParts> reader(
+      "stalled reader",
+      [&](int attempt) {
+        attempts.push_back(attempt);
+        dds::DdsOptions o = secured(sys.domain(), "monitor");
+        if (attempt == 1) o.security_dir = foreign.string();  // its handshake never completes
+        return std::make_unique<IntruderParts>(o);
+      },
+      dds::StallPolicy{std::chrono::seconds(20), 4},
+      [&](const std::string& line) {
+        std::printf("%s\n", line.c_str());
+        reports.push_back(line);
+      });
+  const bool matched = reader.waitMatched(
+      "the bridge's joint_state writer",
+      [](IntruderParts& p, std::chrono::milliseconds wait) {
+        return p.states.waitForMatched(1, wait);
+      },
+      std::chrono::seconds(20) + kDiscovery);
+  std::error_code ec;
+  fs::remove_all(foreign, ec);
+  ASSERT_TRUE(matched) << "the recreated participant never matched the bridge either";
+  EXPECT_GE(reader.recreations(), 1) << "the stalled first participant was not detected";
+  ASSERT_GE(attempts.size(), 2u);
+  ASSERT_FALSE(reports.empty());
+  EXPECT_NE(reports.front().find("not matched within 20.0 s"), std::string::npos)
+      << reports.front();
+  EXPECT_NE(reports.front().find("participant recreated, attempt 2 of 4"), std::string::npos)
+      << reports.front();
+  // The recovered participant is a working one: it reads the bridge's states.
+  msg::JointState js;
+  const auto until = std::chrono::steady_clock::now() + kDiscovery;
+  while (reader.get().states.received() < 100 && std::chrono::steady_clock::now() < until) {
+    reader.get().states.waitForData(std::chrono::milliseconds(100));
+    while (reader.get().states.take(js)) {
+    }
+  }
+  EXPECT_GE(reader.get().states.received(), 100u);
+}
+
 // --- The lockstep pipeline with security on: torques equal the in-process libraries' -----
 // (the checks of tests/apps/system/library_check.hpp).
 
@@ -246,6 +345,9 @@ TEST_F(Security, LockstepPipelineWithSecurityEqualsTheLibraries) {
       "sim_bridge",
       withSecurity({"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
                     "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"}));
+  // The bridge waits for its three subscribers, the recorder among them: a stalled recorder
+  // handshake is recovered here, before the bridge's first state.
+  ASSERT_TRUE(rec.waitForBridge(kDiscovery)) << "the recorder never matched the secured bridge";
   ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300)))
       << "the secured lockstep run did not finish";
   EXPECT_EQ(sys.child(bridge).exit_code, 0);

@@ -18,6 +18,7 @@
 
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/dds/endpoints.hpp"
+#include "services/dds/stall_recovery.hpp"
 #include "services/node/process.hpp"
 #include "apps/launch/launcher.hpp"
 #include "apps/launch/system_recorder.hpp"
@@ -95,15 +96,26 @@ class System {
 
 /// The test's recorder: a participant of its own and the library's session-aware recorder
 /// (apps/launch/system_recorder.hpp) on it, recording states, pairs, commands and reports.
+/// Its discovery waits detect a handshake stall (a peer not matched within the policy's bound,
+/// docs/security.md, Limits) and recover by recreating the participant and the recorder
+/// (services/dds/stall_recovery.hpp): call them before anything relies on the recorder, and
+/// take participant() and recorder() anew after them.
 class Recorder {
  public:
   explicit Recorder(int domain) : Recorder(options(domain)) {}
   /// With other DDS options (e.g. DDS Security credentials, tests/apps/security/).
-  explicit Recorder(const dds::DdsOptions& o)
-      : participant_(std::make_unique<dds::Participant>(o, "test_recorder")),
-        recorder_(*participant_, 19, streams()) {}
-  dds::Participant& participant() { return *participant_; }
-  node::SystemRecorder& recorder() { return recorder_; }
+  explicit Recorder(const dds::DdsOptions& o, dds::StallPolicy policy = {})
+      : parts_(
+            "test recorder",
+            [o](int attempt) {
+              return std::make_unique<Parts>(
+                  o, attempt == 1 ? "test_recorder" : "test_recorder_" + std::to_string(attempt));
+            },
+            policy) {}
+  dds::Participant& participant() { return parts_.get().participant; }
+  node::SystemRecorder& recorder() { return parts_.get().recorder; }
+  /// Participants recreated after a stalled discovery.
+  int recreations() const { return parts_.recreations(); }
   /// The recorder's default DDS options on \p domain.
   static dds::DdsOptions options(int domain) {
     dds::DdsOptions o;
@@ -112,28 +124,49 @@ class Recorder {
     return o;
   }
   /// Waits until the contact_pairs and torque_command readers matched a writer each (a
-  /// discovery wait before the run starts).
+  /// discovery wait before the run starts), recreating a stalled participant.
   bool waitForPairsAndCommandWriters(std::chrono::seconds timeout) {
-    return recorder_.waitForWriters(timeout);
+    return parts_.waitMatched(
+        "the collision server's contact_pairs and the controller's torque_command writers",
+        [](Parts& p, std::chrono::milliseconds wait) { return p.recorder.waitForWriters(wait); },
+        timeout);
+  }
+  /// Waits until the bridge's joint_state and latency_report writers matched (or a state of
+  /// it arrived: a bridge that already finished is no stall), recreating a stalled participant.
+  bool waitForBridge(std::chrono::seconds timeout) {
+    return parts_.waitMatched(
+        "the bridge's joint_state and latency_report writers",
+        [](Parts& p, std::chrono::milliseconds wait) {
+          const auto until = std::chrono::steady_clock::now() + wait;
+          for (;;) {
+            if (p.recorder.inspect([](const auto& sessions) { return !sessions.empty(); }))
+              return true;
+            const auto step = std::chrono::milliseconds(100);
+            if (p.recorder.waitForStateWriters(1, step) && p.recorder.waitForReportWriters(1, step))
+              return true;
+            if (std::chrono::steady_clock::now() >= until) return false;
+          }
+        },
+        timeout);
   }
 
   // Snapshots of the newest bridge session (tests with one bridge: the run).
-  std::map<std::uint64_t, msg::JointState> states() { return recorder_.states(); }
-  std::map<std::uint64_t, msg::ContactPairs> pairs() { return recorder_.pairs(); }
-  std::map<std::uint64_t, msg::TorqueCommand> commands() { return recorder_.commands(); }
+  std::map<std::uint64_t, msg::JointState> states() { return recorder().states(); }
+  std::map<std::uint64_t, msg::ContactPairs> pairs() { return recorder().pairs(); }
+  std::map<std::uint64_t, msg::TorqueCommand> commands() { return recorder().commands(); }
   /// The latest report of each process.
-  std::map<std::string, msg::LatencyReport> reports() { return recorder_.reports(); }
-  std::uint64_t newestState() { return recorder_.newestState(); }
+  std::map<std::string, msg::LatencyReport> reports() { return recorder().reports(); }
+  std::uint64_t newestState() { return recorder().newestState(); }
   bool waitForState(std::uint64_t seq, std::chrono::seconds timeout) {
-    return recorder_.waitForState(seq, timeout);
+    return recorder().waitForState(seq, timeout);
   }
   template <typename Pred>
   bool waitForCommands(Pred pred, std::chrono::seconds timeout) {
-    return recorder_.waitForCommands(pred, timeout);
+    return recorder().waitForCommands(pred, timeout);
   }
   template <typename Pred>
   bool waitForReport(const std::string& process, Pred pred, std::chrono::seconds timeout) {
-    return recorder_.waitForReport(process, pred, timeout);
+    return recorder().waitForReport(process, pred, timeout);
   }
 
  private:
@@ -142,8 +175,14 @@ class Recorder {
     s.contact_pairs = true;
     return s;
   }
-  std::unique_ptr<dds::Participant> participant_;
-  node::SystemRecorder recorder_;
+  /// The participant and the recorder on it (destroyed in reverse order).
+  struct Parts {
+    Parts(const dds::DdsOptions& o, const std::string& name)
+        : participant(o, name), recorder(participant, 19, streams()) {}
+    dds::Participant participant;
+    node::SystemRecorder recorder;
+  };
+  dds::Recreatable<Parts> parts_;
 };
 
 }  // namespace tauguard::test
