@@ -4,8 +4,8 @@
 #include <iostream>
 #include <thread>
 
-#include "collision_server/collision_identity.hpp"
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_identity.hpp"
+#include "services/collision/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"

@@ -31,7 +31,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "services/contact/contact_pair.hpp"
 #include "services/model/kinematics.hpp"
 

@@ -55,7 +55,7 @@ tauguard_fuzz_library(fz_config
   LIBS Eigen3::Eigen yaml-cpp)
 
 tauguard_fuzz_library(fz_collision
-  SOURCES collision_server/collision_model.cpp collision_server/geometry/volume.cpp collision_server/geometry/ssv_distance.cpp
+  SOURCES services/collision/collision_model.cpp services/collision/geometry/volume.cpp services/collision/geometry/ssv_distance.cpp
   LIBS fz_model fz_config fcl tinyxml2::tinyxml2)
 
 tauguard_fuzz_library(fz_params

@@ -1,5 +1,5 @@
 /// \file
-/// libFuzzer target: the YAML collision-model loader (collision_server/collision_model.hpp,
+/// libFuzzer target: the YAML collision-model loader (services/collision/collision_model.hpp,
 /// collision::loadCollisionYaml). Its API takes a path, so each input is written to a private
 /// directory in /dev/shm (fuzz_common.hpp) beside a small SRDF (`robot.srdf`) and a
 /// tetrahedron STL (`tetra.stl`) that the inputs may reference (`srdf:`, `mesh:`).
@@ -16,7 +16,7 @@
 #include <memory>
 #include <string>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "fuzz/fuzz_common.hpp"
 #include "services/model/kinematics.hpp"
 #include "services/model/urdf_loader.hpp"

@@ -2,6 +2,7 @@
 add_subdirectory(common)
 add_subdirectory(config)
 add_subdirectory(model)
+add_subdirectory(collision)
 add_subdirectory(mujoco)
 add_subdirectory(latency)
 add_subdirectory(dds)

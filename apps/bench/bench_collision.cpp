@@ -75,7 +75,7 @@ double leftRightDistance(const tc::RobotSetup& r, const tc::DistanceReport& rep)
 
 std::string robotFile(const std::string& name) {
   if (name == "panda")
-    return std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
+    return std::string(TAUGUARD_SOURCE_DIR) + "/tests/services/collision/data/panda.collision.yaml";
   return std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/" + name + ".collision.yaml";
 }
 

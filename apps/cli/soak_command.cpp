@@ -12,7 +12,7 @@
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "apps/launch/launcher.hpp"
 #include "apps/launch/system_recorder.hpp"
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "controller/scene.hpp"
 #include "robot_bridge/bridge_core.hpp"
 #include "services/common/cli_args.hpp"

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
 
 namespace tauguard::cli {

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
 #include "controller/controller_core.hpp"
 #include "robot_bridge/bridge_core.hpp"

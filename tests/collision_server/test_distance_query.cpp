@@ -21,7 +21,7 @@ namespace tgm = tauguard::model;
 namespace {
 
 const std::string kPanda =
-    std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
+    std::string(TAUGUARD_SOURCE_DIR) + "/tests/services/collision/data/panda.collision.yaml";
 const std::string kJustin =
     std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.collision.yaml";
 

@@ -45,7 +45,7 @@ inline bool missingSharedFile(const std::string& path) {
                    << "(TAUGUARD_SHARED_DIR), which a clone of the project alone does not have"; \
   } while (0)
 
-/// The Panda of ../shared/robots (tests/collision_server/data/panda.collision.yaml names it).
+/// The Panda of ../shared/robots (tests/services/collision/data/panda.collision.yaml names it).
 inline std::string sharedPanda() {
   return sharedRobot("panda/panda_collision.urdf");
 }

@@ -11,7 +11,7 @@
 namespace {
 
 const std::string kPanda =
-    std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/panda.collision.yaml";
+    std::string(TAUGUARD_SOURCE_DIR) + "/tests/services/collision/data/panda.collision.yaml";
 
 struct CliRun {
   int rc;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "controller/parameters.hpp"
 #include "controller/scene.hpp"
 #include "robot_bridge/bridge_core.hpp"
@@ -22,7 +22,7 @@ const fs::path kSource = TAUGUARD_SOURCE_DIR;
 
 /// Files that are meant to fail, with the field their error must name.
 const std::map<std::string, std::string> kRejected = {
-    {"tests/collision_server/data/bad_link.collision.yaml", "volumes[1].link"},
+    {"tests/services/collision/data/bad_link.collision.yaml", "volumes[1].link"},
 };
 
 std::vector<fs::path> yamlFiles() {

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "apps/experiments/humanoid.hpp"
 #include "robot_bridge/mujoco_robot.hpp"
 #include "services/model/dynamics.hpp"

@@ -22,7 +22,7 @@
 #include <limits>
 #include <memory>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
 #include "controller/controller_core.hpp"
 #include "controller/parameters.hpp"

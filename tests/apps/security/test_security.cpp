@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
 #include "controller/controller_core.hpp"
 #include "controller/parameters.hpp"

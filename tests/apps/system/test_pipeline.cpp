@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
 #include "controller/controller_core.hpp"
 #include "controller/parameters.hpp"

@@ -1,4 +1,4 @@
-#include "collision_server/geometry/volume.hpp"
+#include "services/collision/geometry/volume.hpp"
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "collision_server/geometry/ssv_distance.hpp"
+#include "services/collision/geometry/ssv_distance.hpp"
 #include "services/model/model.hpp"
 
 namespace fcl {

@@ -3,7 +3,7 @@
 /// The collision server's side of the start-up exchange (services/node/identity.hpp): the
 /// identity of a collision model, so processes can tell two models apart.
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "services/node/identity.hpp"
 
 namespace tauguard::collision {

@@ -1,4 +1,4 @@
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 
 #include "services/config/config_reader.hpp"
 #include "services/model/urdf_loader.hpp"

@@ -11,8 +11,8 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "collision_server/geometry/ssv_distance.hpp"
-#include "collision_server/geometry/volume.hpp"
+#include "services/collision/geometry/ssv_distance.hpp"
+#include "services/collision/geometry/volume.hpp"
 
 namespace tc = tauguard::collision;
 using tc::Vec3;

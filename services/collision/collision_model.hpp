@@ -21,7 +21,7 @@
 #include <utility>
 #include <vector>
 
-#include "collision_server/geometry/volume.hpp"
+#include "services/collision/geometry/volume.hpp"
 #include "services/config/config_reader.hpp"
 #include "services/model/model.hpp"
 

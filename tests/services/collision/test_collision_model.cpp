@@ -9,7 +9,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
 #include <random>
 #include "services/model/urdf_loader.hpp"
@@ -18,7 +18,7 @@ namespace tc = tauguard::collision;
 namespace fs = std::filesystem;
 
 namespace {
-const std::string kData = std::string(TAUGUARD_SOURCE_DIR) + "/tests/collision_server/data/";
+const std::string kData = std::string(TAUGUARD_SOURCE_DIR) + "/tests/services/collision/data/";
 const std::string kPandaUrdf =
     std::string(TAUGUARD_SHARED_DIR) + "/robots/panda/panda_collision.urdf";
 const std::string kRobots = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/";

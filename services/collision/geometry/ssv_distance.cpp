@@ -1,4 +1,4 @@
-#include "collision_server/geometry/ssv_distance.hpp"
+#include "services/collision/geometry/ssv_distance.hpp"
 
 #include <algorithm>
 #include <cmath>

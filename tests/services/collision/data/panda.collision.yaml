@@ -1,6 +1,6 @@
 # Test collision model for the Franka Panda (third-party URDF): capsules approximating the
 # URDF's cylinder+sphere pairs, a swept triangle on the hand, and a floor half-space.
-robot: ../../../../shared/robots/panda/panda_collision.urdf
+robot: ../../../../../shared/robots/panda/panda_collision.urdf
 reporting: {d0: 0.10, z2: 0.13, margin: 0.02, max_pairs: 35}
 volumes:
   - {name: base, link: panda_link0, type: capsule, a: [-0.09, 0, 0.06], b: [0.0, 0, 0.06], radius: 0.06}

@@ -1,8 +1,8 @@
-// The collision model's identity (collision_server/collision_identity.hpp): equal models are
+// The collision model's identity (services/collision/collision_identity.hpp): equal models are
 // equal, any change to what is computed or reported is another model.
 #include <gtest/gtest.h>
 
-#include "collision_server/collision_identity.hpp"
+#include "services/collision/collision_identity.hpp"
 
 namespace tauguard::collision {
 namespace {
