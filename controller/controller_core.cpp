@@ -93,7 +93,7 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
     recordFaults(locked_data_.faults);
     if (!locked_data_.safeTorque())
       tau_.noalias() -= lock_damping_ * qd;  // the safe torque is complete: no D_lock on top
-    return tau_;
+    return saturateToEffort();
   }
   // Truncation without a jump. The server's: its report holds the n_p most critical pairs and
   // cutoff_distance is the distance of the closest one it left out. The controller's own, when
@@ -131,6 +131,18 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
   tau_ = step(model_, config_, data_, q, qd,
               std::span<const ContactPair>(shifted_.data(), shifted_.size()), targets);
   recordFaults(data_.faults);
+  return saturateToEffort();
+}
+
+const Eigen::VectorXd& ControllerCore::saturateToEffort() {
+  bool saturated = false;
+  for (int k = 0; k < model_.nv; ++k) {
+    const double limit = model_.joints[static_cast<std::size_t>(k)].effort_limit;
+    if (!(limit > 0)) continue;  // no limit in the URDF
+    if (tau_[k] > limit) tau_[k] = limit, saturated = true;
+    if (tau_[k] < -limit) tau_[k] = -limit, saturated = true;
+  }
+  saturated_cycles_ += saturated;
   return tau_;
 }
 
@@ -168,6 +180,21 @@ bool ContactIntake::valid(std::uint32_t n, std::span<const ContactPair> pairs, d
   return true;
 }
 
+bool ContactIntake::plausible(const ContactPair& c) const {
+  if (volumes_.empty()) return true;
+  const int volumes = static_cast<int>(volumes_.size());
+  if (c.volume_a < 0 || c.volume_b < 0 || c.volume_a >= volumes || c.volume_b >= volumes)
+    return false;
+  const VolumeReach& a = volumes_[static_cast<std::size_t>(c.volume_a)];
+  const VolumeReach& b = volumes_[static_cast<std::size_t>(c.volume_b)];
+  if (a.link != c.link_a || b.link != c.link_b) return false;
+  constexpr double kTolerance = 1e-6;  // [m] rounding of the server's geometry
+  if (c.distance < -(a.depth + b.depth) - kTolerance) return false;
+  if (!c.point_a_link.allFinite() || !c.point_b_link.allFinite()) return false;
+  return (c.point_a_link - a.center_link).norm() <= a.radius + kTolerance &&
+         (c.point_b_link - b.center_link).norm() <= b.radius + kTolerance;
+}
+
 PairsOffer ContactIntake::offer(StateId from, std::uint32_t n, std::span<const ContactPair> pairs,
                                 double reporting_distance, double cutoff_distance,
                                 std::uint32_t overflow) {
@@ -175,8 +202,24 @@ PairsOffer ContactIntake::offer(StateId from, std::uint32_t n, std::span<const C
     ++invalid_;
     return PairsOffer::Invalid;
   }
+  if (have_state_ && from.session == state_.session && from.seq > state_.seq &&
+      from.seq - state_.seq > kMaxLead) {
+    ++invalid_;
+    ++future_seq_;
+    return PairsOffer::Invalid;
+  }
+  for (std::size_t p = 0; p < n; ++p)
+    if (!plausible(pairs[p])) {
+      ++invalid_;
+      ++implausible_;
+      return PairsOffer::Invalid;
+    }
   const bool same_session = have_ && from.session == held_id_.session;
-  const bool take = !have_ || (same_session && from.seq >= held_id_.seq) ||
+  // A report held before the first state of its session may be far ahead of it: not a report
+  // that supersedes others (no lock-out by a future seq either way).
+  const bool held_ahead = have_ && have_state_ && held_id_.session == state_.session &&
+                          held_id_.seq > state_.seq && held_id_.seq - state_.seq > kMaxLead;
+  const bool take = !have_ || held_ahead || (same_session && from.seq >= held_id_.seq) ||
                     (!same_session && have_state_ && from.session == state_.session);
   if (!take) return PairsOffer::Superseded;
   held_.resize(n);  // within the reserved capacity: no allocation

@@ -34,6 +34,7 @@
 
 #include "controller/scene.hpp"
 #include "controller/torque_law.hpp"
+#include "services/contact/volume_reach.hpp"
 
 namespace tauguard::controller {
 
@@ -55,7 +56,8 @@ struct StateId {
 /// What became of an offered contact_pairs report.
 enum class PairsOffer : std::uint8_t {
   Taken,       ///< held: used for this or later states
-  Invalid,     ///< dropped and counted: count over capacity, NaN/Inf, a link the model lacks
+  Invalid,     ///< dropped and counted: count over capacity, NaN/Inf, a link or volume the model
+               ///< lacks, an impossible distance or point, a seq ahead of the newest state
   Superseded,  ///< valid but not held: older than the held one, or of a session that is not current
 };
 
@@ -63,7 +65,14 @@ enum class PairsOffer : std::uint8_t {
 ///
 /// - A report is valid when its count fits the buffer, its reporting and cutoff distances are
 ///   finite, and every pair names links of the model and has finite distance, points and
-///   normal. Invalid reports are dropped and counted.
+///   normal. Plausibility (issue 13 §3): a report of the current session more than kMaxLead
+///   states ahead of the newest state is invalid (held, it would supersede every true report
+///   until the states catch up: a seq of 2^62 locked the lower tasks for good). With the
+///   collision model's volumes given (setVolumes): every pair's volume ids exist and belong to
+///   its links, its distance is not below -(depth_a + depth_b) (VolumeReach: -(r_a + r_b) for
+///   swept spheres; a -10 m report made the law command 61 857 Nm), and its points in the link
+///   frames are within the volumes' reach. Invalid reports are dropped and counted (by rule:
+///   invalid(), futureSeq(), implausible()).
 /// - Sessions: the session of the newest joint state is current (a new session = the bridge
 ///   restarted). The first valid report is held whatever its session; then a report replaces
 ///   the held one if it is of the held one's session and not older, or if the held one is of
@@ -84,6 +93,16 @@ class ContactIntake {
   ContactIntake(const model::Model& model, int max_age, std::int64_t budget_ns);
 
   static constexpr std::size_t kMaxReportPairs = 64;  ///< msg::MAX_PAIRS
+
+  /// States a report may be ahead of the newest state taken: the collision server answers a state
+  /// the controller may not have taken yet (a few cycles late in real time, one in lockstep).
+  static constexpr std::uint64_t kMaxLead = 3;
+
+  /// The collision model's volumes (index = volume id), for the geometric checks; set-up only
+  /// (copies). Without them, volume ids and geometry are not checked.
+  void setVolumes(std::span<const VolumeReach> volumes) {
+    volumes_.assign(volumes.begin(), volumes.end());
+  }
 
   /// A joint state was taken: its session becomes current. Returns true if it replaces another
   /// session (the bridge restarted: the old session's pairs are no longer used).
@@ -112,12 +131,17 @@ class ContactIntake {
   Contacts select(ContactReport& report) const;
 
   std::uint64_t invalid() const { return invalid_; }
+  /// Of the invalid reports: those too far ahead of the newest state.
+  std::uint64_t futureSeq() const { return future_seq_; }
+  /// Of the invalid reports: those with a volume id, distance or point the volumes rule out.
+  std::uint64_t implausible() const { return implausible_; }
   int maxAge() const { return max_age_; }
   std::int64_t budgetNs() const { return budget_ns_; }
 
  private:
   bool valid(std::uint32_t n, std::span<const ContactPair> pairs, double reporting,
              double cutoff) const;
+  bool plausible(const ContactPair& c) const;
   const model::Model& model_;
   int max_age_;
   std::int64_t budget_ns_;
@@ -126,7 +150,8 @@ class ContactIntake {
   double reporting_ = 0.0, cutoff_ = 0.0;
   std::uint32_t overflow_ = 0;
   bool have_ = false, have_state_ = false;
-  std::uint64_t invalid_ = 0;
+  std::uint64_t invalid_ = 0, future_seq_ = 0, implausible_ = 0;
+  std::vector<VolumeReach> volumes_;
 };
 
 /// The law's faults as the controller reports them: this cycle's LawFault bits, the bits that
@@ -158,7 +183,9 @@ class ControllerCore {
 
   /// One cycle. \p seq: the state's sequence number (scene time = (seq - first seq) * period).
   /// \p contacts: Fresh/Aged with \p report, or None; a report that does not cover the law's
-  /// reach (reportCoversLaw) counts as None. No allocation.
+  /// reach (reportCoversLaw) counts as None. The torque is saturated to the URDF's effort limits
+  /// (counted in saturatedCycles): the bridge refuses a command beyond them as not the
+  /// controller's. No allocation.
   const Eigen::VectorXd& compute(std::uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& qd, Contacts contacts,
                                  const ContactReport& report);
@@ -175,6 +202,8 @@ class ControllerCore {
   const Config& config() const { return config_; }
   const CartesianTarget& target() const { return target_; }
   double sceneTime() const { return scene_time_; }
+  /// Cycles whose torque was saturated to an effort limit.
+  std::uint64_t saturatedCycles() const { return saturated_cycles_; }
   /// Smallest reported distance this cycle (+inf if none).
   double minDistance() const { return min_distance_; }
   /// Pair \p i of those given to the law this cycle (LawData::pairs[k].input_index), its
@@ -199,7 +228,9 @@ class ControllerCore {
   double scene_time_ = 0.0, min_distance_ = 0.0, shift_ = 0.0;
   Contacts contacts_ = Contacts::None;
   LawFaultReport faults_;
+  std::uint64_t saturated_cycles_ = 0;
   void recordFaults(std::uint8_t bits);
+  const Eigen::VectorXd& saturateToEffort();
 };
 
 }  // namespace tauguard::controller

@@ -75,10 +75,16 @@ void run(const std::uint8_t* data, std::size_t size) {
               for (int k = 0; k < nv; ++k)
                 if (!std::isfinite(tau[static_cast<std::size_t>(k)]))
                   return bridge::CommandCheck::NotFinite;
+              for (int k = 0; k < nv; ++k)
+                if (std::abs(tau[static_cast<std::size_t>(k)]) >
+                    m.joints[static_cast<std::size_t>(k)].effort_limit *
+                        (1.0 + bridge::kEffortTolerance))
+                  return bridge::CommandCheck::AboveEffort;
               return bridge::CommandCheck::Ok;
             }();
         require(core.check(n, p) == expected,
-                "BridgeCore::check disagrees with its contract (size == nv, all finite)");
+                "BridgeCore::check disagrees with its contract (size == nv, all finite, within "
+                "effort)");
         const std::uint64_t invalid = core.commandsInvalid(), stale = core.commandsStale();
         const bool accepted = core.offerCommand(answered, n, p);
         if (expected != bridge::CommandCheck::Ok) {

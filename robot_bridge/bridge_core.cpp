@@ -74,13 +74,16 @@ CommandCheck BridgeCore::check(std::uint32_t n, const double* tau) const {
   if (static_cast<int>(n) != model_.nv) return CommandCheck::WrongSize;
   for (int k = 0; k < model_.nv; ++k)
     if (!std::isfinite(tau[k])) return CommandCheck::NotFinite;
+  for (int k = 0; k < model_.nv; ++k)
+    if (std::abs(tau[k]) > effort_[k] * (1.0 + kEffortTolerance)) return CommandCheck::AboveEffort;
   return CommandCheck::Ok;
 }
 
 Answer BridgeCore::offerAnswer(std::uint64_t session, std::uint64_t answered_seq, std::uint32_t n,
                                const double* tau) {
-  if (check(n, tau) != CommandCheck::Ok) {
+  if (const CommandCheck c = check(n, tau); c != CommandCheck::Ok) {
     ++invalid_;
+    above_effort_ += c == CommandCheck::AboveEffort;
     return Answer::Invalid;
   }
   if (session != session_ || answered_seq > current_seq_) {
@@ -92,8 +95,9 @@ Answer BridgeCore::offerAnswer(std::uint64_t session, std::uint64_t answered_seq
 }
 
 bool BridgeCore::offerCommand(std::uint64_t answered_seq, std::uint32_t n, const double* tau) {
-  if (check(n, tau) != CommandCheck::Ok) {
+  if (const CommandCheck c = check(n, tau); c != CommandCheck::Ok) {
     ++invalid_;
+    above_effort_ += c == CommandCheck::AboveEffort;
     return false;
   }
   if (answered_seq + static_cast<std::uint64_t>(config_.max_command_age_cycles) < current_seq_ ||

@@ -38,15 +38,23 @@ BridgeConfig loadBridgeConfig(const std::string& path);
 enum class BridgeMode : std::uint8_t { Running = 0, Safe = 1, Ramping = 2 };
 const char* modeName(BridgeMode m);
 
-/// Why a command was dropped.
-enum class CommandCheck { Ok, WrongSize, NotFinite };
+/// Why a command was dropped. AboveEffort: some |tau_k| exceeds joint k's URDF effort limit (by
+/// more than kEffortTolerance, relative): no controller of this robot commands that, so the
+/// command is not the controller's (an intruder's 1e6 Nm, a corrupted sample) and is dropped, not
+/// saturated.
+enum class CommandCheck { Ok, WrongSize, NotFinite, AboveEffort };
+
+/// Relative tolerance of the effort check (a controller that saturates to the limit itself
+/// passes, rounding included).
+constexpr double kEffortTolerance = 1e-9;
 
 /// What became of a received torque_command (BridgeCore::offerAnswer).
 enum class Answer : std::uint8_t {
   Current,  ///< valid, answers the state of this cycle: applied, the wait is over
   Older,    ///< valid, answers an older state within max_command_age_cycles: applied until a newer
             ///< one comes
-  Invalid,  ///< NaN/Inf or the wrong number of joints: dropped, never applied
+  Invalid,  ///< NaN/Inf, the wrong number of joints or above the effort limits: dropped, never
+            ///< applied
   Foreign,  ///< answers a state this bridge did not send (another session, or a seq ahead of this
             ///< cycle)
   Stale,    ///< answers a state of this session older than max_command_age_cycles
@@ -92,7 +100,7 @@ class BridgeCore {
   /// needs one) or the config is inconsistent.
   BridgeCore(const model::Model& model, const BridgeConfig& config);
 
-  /// Checks a received command (size, finiteness) without applying it.
+  /// Checks a received command (size, finiteness, effort limits) without applying it.
   CommandCheck check(std::uint32_t n, const double* tau) const;
 
   /// Starts the cycle of state \p seq (the state the bridge is about to publish); commands
@@ -122,6 +130,8 @@ class BridgeCore {
   const Eigen::VectorXd& safeTorque() const { return tau_safe_; }
   const Eigen::VectorXd& applied() const { return tau_out_; }
   std::uint64_t commandsInvalid() const { return invalid_; }
+  /// Of the invalid commands, those above the effort limits.
+  std::uint64_t commandsAboveEffort() const { return above_effort_; }
   std::uint64_t commandsStale() const { return stale_; }
   std::uint64_t commandsForeign() const { return foreign_; }
   std::uint64_t watchdogTrips() const { return trips_; }
@@ -140,8 +150,8 @@ class BridgeCore {
   int missed_ = 0;
   double ramp_s_ = 0.0;
   std::uint64_t session_ = 0;
-  std::uint64_t invalid_ = 0, stale_ = 0, foreign_ = 0, trips_ = 0, saturated_ = 0,
-                rate_limited_ = 0;
+  std::uint64_t invalid_ = 0, above_effort_ = 0, stale_ = 0, foreign_ = 0, trips_ = 0,
+                saturated_ = 0, rate_limited_ = 0;
   std::uint64_t current_seq_ = 0;
 };
 

@@ -515,6 +515,95 @@ TEST_F(ContactIntakeTest, InvalidReportsAreDroppedCountedAndKeepTheHeldOne) {
   EXPECT_EQ(r.pairs[0].distance, 0.06);
 }
 
+TEST_F(ContactIntakeTest, AReportFarAheadOfTheNewestStateIsInvalidAndLocksNothingOut) {
+  ContactIntake in(robot_.model, 5, 0);
+  in.beginState({1, 10});
+  const std::uint64_t far = std::uint64_t{1} << 62;
+  // Five reports of the session with seq 2^62 (what locked the lower tasks until the bridge
+  // restarted), and one just beyond the lead.
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(offer(in, 1, far), PairsOffer::Invalid);
+  EXPECT_EQ(offer(in, 1, 10 + ContactIntake::kMaxLead + 1), PairsOffer::Invalid);
+  EXPECT_EQ(in.futureSeq(), 6u);
+  EXPECT_EQ(in.invalid(), 6u);
+  // The true report of the state is held and used, and one within the lead is taken.
+  EXPECT_EQ(offer(in, 1, 10), PairsOffer::Taken);
+  EXPECT_EQ(contactsFor(in, 1, 10), Contacts::Fresh);
+  EXPECT_EQ(offer(in, 1, 10 + ContactIntake::kMaxLead), PairsOffer::Taken);
+  EXPECT_EQ(contactsFor(in, 1, 10 + ContactIntake::kMaxLead), Contacts::Fresh);
+  // Another session's seq is not compared with this session's states (a restarted bridge).
+  EXPECT_EQ(offer(in, 2, far), PairsOffer::Superseded);
+  EXPECT_EQ(in.futureSeq(), 6u);
+}
+
+TEST_F(ContactIntakeTest, AFutureReportHeldBeforeTheFirstStateDoesNotLockOut) {
+  ContactIntake in(robot_.model, 5, 0);
+  EXPECT_EQ(offer(in, 1, std::uint64_t{1} << 62), PairsOffer::Taken);  // no state to compare yet
+  EXPECT_EQ(contactsFor(in, 1, 5), Contacts::None);
+  EXPECT_EQ(offer(in, 1, 5), PairsOffer::Taken);  // the true report replaces it
+  ContactReport r;
+  EXPECT_EQ(in.select(r), Contacts::Fresh);
+}
+
+TEST_F(ContactIntakeTest, PairsTheVolumesRuleOutAreInvalid) {
+  // The fixture's pair: two spheres at the hands' link origins, r_a + r_b = radius.
+  const double gap = (pairs_[0].point_b - pairs_[0].point_a).norm();
+  const double r_each = 0.5 * (gap - pairs_[0].distance);
+  std::vector<VolumeReach> volumes(3);
+  volumes[0] = {pairs_[0].link_a, Eigen::Vector3d::Zero(), r_each, r_each};
+  volumes[1] = {pairs_[0].link_b, Eigen::Vector3d::Zero(), r_each, r_each};
+  volumes[2] = {pairs_[0].link_b, Eigen::Vector3d(0.0, 0.0, 0.1), 0.05, 0.01};  // a capsule-like
+  ContactIntake in(robot_.model, 5, 0);
+  in.setVolumes(volumes);
+  in.beginState({1, 1});
+  std::vector<ContactPair> good = pairs_;
+  good[0].volume_a = 0;
+  good[0].volume_b = 1;
+  ASSERT_EQ(in.offer({1, 1}, 1, std::span<const ContactPair>(good), 0.15, 0.15, 0),
+            PairsOffer::Taken);
+  // The deepest overlap the volumes allow is accepted.
+  good[0].distance = -2.0 * r_each;
+  EXPECT_EQ(in.offer({1, 1}, 1, std::span<const ContactPair>(good), 0.15, 0.15, 0),
+            PairsOffer::Taken);
+  auto expectImplausible = [&](auto mutate, const char* what) {
+    std::vector<ContactPair> p = good;
+    p[0].distance = 0.07;
+    mutate(p[0]);
+    EXPECT_EQ(in.offer({1, 2}, 1, std::span<const ContactPair>(p), 0.15, 0.15, 0),
+              PairsOffer::Invalid)
+        << what;
+  };
+  expectImplausible([](ContactPair& c) { c.distance = -10.0; }, "distance -10 m");
+  expectImplausible([&](ContactPair& c) { c.distance = -2.0 * r_each - 1e-4; },
+                    "distance just below -(r_a + r_b)");
+  expectImplausible([](ContactPair& c) { c.volume_a = -1; }, "negative volume id");
+  expectImplausible([](ContactPair& c) { c.volume_b = 3; }, "volume id beyond the model");
+  expectImplausible([](ContactPair& c) { c.volume_a = 1; }, "volume of another link");
+  expectImplausible([&](ContactPair& c) { c.point_a_link = Eigen::Vector3d(r_each + 1e-3, 0, 0); },
+                    "point_a outside its volume's reach");
+  expectImplausible([](ContactPair& c) { c.point_b_link.z() = -2.0; },
+                    "point_b outside its volume's reach");
+  expectImplausible(
+      [&](ContactPair& c) {
+        c.volume_b = 2;
+        c.point_b_link = Eigen::Vector3d(0.0, 0.0, 0.1);
+        c.distance = -(r_each + 0.01) - 1e-4;
+      },
+      "below -(depth_a + depth_b) of a thin volume");
+  EXPECT_EQ(in.implausible(), 8u);
+  EXPECT_EQ(in.invalid(), 8u);
+  in.beginState({1, 2});
+  ContactReport rep;
+  ASSERT_EQ(in.select(rep), Contacts::Aged);  // still the held report of state 1
+  EXPECT_EQ(rep.pairs[0].distance, -2.0 * r_each);
+  // Within the thin volume's reach and depth: accepted.
+  std::vector<ContactPair> thin = good;
+  thin[0].volume_b = 2;
+  thin[0].point_b_link = Eigen::Vector3d(0.0, 0.04, 0.1);
+  thin[0].distance = -(r_each + 0.01);
+  EXPECT_EQ(in.offer({1, 2}, 1, std::span<const ContactPair>(thin), 0.15, 0.15, 0),
+            PairsOffer::Taken);
+}
+
 TEST_F(ContactIntakeTest, BodiesComeFromTheModelAndAnEmptyReportIsData) {
   ContactIntake in(robot_.model, 5, 0);
   in.beginState({1, 1});

@@ -108,18 +108,55 @@ TEST_F(BridgeCoreTest, StaleCommandsAreIgnored) {
   EXPECT_EQ(core.commandsStale(), 2u);
 }
 
-TEST_F(BridgeCoreTest, SaturatesToEffortLimits) {
+TEST_F(BridgeCoreTest, CommandsAtTheEffortLimitsAreAppliedAboveThemInvalid) {
   config_.torque_rate_limit = 1e9;
   config_.ramp_time = 0.001;
   BridgeCore core(model_, config_);
-  const Eigen::VectorXd huge = Eigen::VectorXd::Constant(model_.nv, 1e4);
+  Eigen::VectorXd at_limit(model_.nv);
+  for (int k = 0; k < model_.nv; ++k)
+    at_limit[k] = (k % 2 ? -1.0 : 1.0) * model_.joints[k].effort_limit;
   for (std::uint64_t s = 0; s < 10; ++s) {
     core.beginCycle(s);
-    core.offerCommand(s, static_cast<std::uint32_t>(model_.nv), huge.data());
+    ASSERT_TRUE(core.offerCommand(s, static_cast<std::uint32_t>(model_.nv), at_limit.data()));
     core.update(q_, qd_);
   }
+  ASSERT_EQ(core.mode(), BridgeMode::Running);
+  for (int k = 0; k < model_.nv; ++k) EXPECT_DOUBLE_EQ(core.applied()[k], at_limit[k]);
+  EXPECT_EQ(core.commandsInvalid(), 0u);
+  // Above a limit, on one joint, by 1e-6 relative or by far (an intruder's 1e6 Nm): invalid,
+  // counted, never applied; the watchdog takes the robot to safe torque.
+  std::uint64_t s = 10;
+  for (int k = 0; k < model_.nv; ++k) {
+    for (const double factor : {1.0 + 1e-6, 1e6 / model_.joints[k].effort_limit}) {
+      Eigen::VectorXd above = at_limit;
+      above[k] = -at_limit[k] * factor;
+      core.beginCycle(s);
+      EXPECT_EQ(core.check(static_cast<std::uint32_t>(model_.nv), above.data()),
+                CommandCheck::AboveEffort)
+          << "joint " << k << " x" << factor;
+      EXPECT_EQ(core.offerAnswer(0, s, static_cast<std::uint32_t>(model_.nv), above.data()),
+                Answer::Invalid);
+      core.update(q_, qd_);
+      ++s;
+    }
+  }
+  const std::uint64_t offered = 2u * static_cast<std::uint64_t>(model_.nv);
+  EXPECT_EQ(core.commandsInvalid(), offered);
+  EXPECT_EQ(core.commandsAboveEffort(), offered);
+  EXPECT_EQ(core.mode(), BridgeMode::Safe);
+  EXPECT_LE(core.applied().cwiseAbs().maxCoeff(), 1e5);
   for (int k = 0; k < model_.nv; ++k)
-    EXPECT_DOUBLE_EQ(core.applied()[k], model_.joints[k].effort_limit);
+    EXPECT_LE(std::abs(core.applied()[k]), model_.joints[k].effort_limit);
+}
+
+TEST_F(BridgeCoreTest, SafeTorqueIsStillSaturatedToEffortLimits) {
+  // Gravity beyond a limit (a heavier payload than the URDF's): the safe torque saturates.
+  model_.joints[1].effort_limit = 1.0;
+  BridgeCore core(model_, config_);
+  q_[1] = 1.0;  // the shoulder carries the arm
+  for (std::uint64_t s = 0; s < 50; ++s) core.beginCycle(s), core.update(q_, qd_);
+  ASSERT_GT(std::abs(safeTorque()[1]), 1.0);
+  EXPECT_DOUBLE_EQ(std::abs(core.applied()[1]), 1.0);
   EXPECT_GT(core.saturatedCycles(), 0u);
 }
 
