@@ -107,8 +107,10 @@ int main(int argc, char** argv) {
     std::uint64_t last_seq = 0;
     bool have_last = false;
     msg::JointState scratch;
+    // Finite, the right size, and plausible (joint limits, velocity limits): services/node.
+    model::StatePlausibility plausibility(model);
     auto validState = [&](const msg::JointState& st) {
-      return node::validJointState(st, model.nv);
+      return node::plausibleJointState(st, model.nv, plausibility);
     };
     while (!node::stopRequested()) {
       while (robot_reader.take(bridge_description)) {
@@ -174,8 +176,11 @@ int main(int argc, char** argv) {
       counters.deadline_missed_offered = pairs_writer.deadlineMissed();
       reporter.maybePublish(node::monotonicNs(), stages, counters);
     }
-    spdlog::info("stopped after {} queries; invalid states {}", counters.cycles,
-                 counters.samples_invalid);
+    spdlog::info(
+        "stopped after {} queries; invalid states {} (of them {} outside the joint limits, {} "
+        "faster than the velocity limits)",
+        counters.cycles, counters.samples_invalid, plausibility.outsideLimits(),
+        plausibility.tooFast());
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "collision_server: " << e.what() << "\n";

@@ -201,7 +201,10 @@ int main(int argc, char** argv) {
                  budget_us, max_age);
 
     msg::JointState state, scratch_state;
-    auto validState = [&](const msg::JointState& st) { return node::validJointState(st, n); };
+    model::StatePlausibility plausibility(model);  // joint and velocity limits (services/model)
+    auto validState = [&](const msg::JointState& st) {
+      return node::plausibleJointState(st, n, plausibility);
+    };
     msg::ContactPairs incoming;
     msg::TaskTarget target_msg;
     msg::TorqueCommand command;
@@ -396,10 +399,13 @@ int main(int argc, char** argv) {
       reporter.maybePublish(node::monotonicNs(), stages, counters);
     }
     spdlog::info(
-        "stopped after {} commands; invalid states {}, invalid pair reports {}; law faults: {} "
+        "stopped after {} commands; invalid states {} ({} outside the joint limits, {} faster "
+        "than the velocity limits), invalid pair reports {} ({} ahead of the states, {} ruled "
+        "out by the volumes); torque saturated to the effort limits in {} cycles; law faults: {} "
         "cycles (M(q) not SPD, safe torque {}, impedance failed {})",
-        cycles, counters.samples_invalid, intake.invalid(), core.faults().fault_cycles,
-        core.faults().inertia_cycles, core.faults().impedance_cycles);
+        cycles, counters.samples_invalid, plausibility.outsideLimits(), plausibility.tooFast(),
+        intake.invalid(), intake.futureSeq(), intake.implausible(), core.saturatedCycles(),
+        core.faults().fault_cycles, core.faults().inertia_cycles, core.faults().impedance_cycles);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "controller: " << e.what() << "\n";

@@ -3,7 +3,8 @@ add_library(tauguard_model
   urdf_loader.cpp
   urdf_numbers.cpp
   kinematics.cpp
-  dynamics.cpp)
+  dynamics.cpp
+  state_plausibility.cpp)
 add_library(tauguard::model ALIAS tauguard_model)
 target_include_directories(tauguard_model PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_model PRIVATE ${TAUGUARD_WARNINGS})

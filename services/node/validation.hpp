@@ -7,6 +7,8 @@
 #include <cstddef>
 
 #include "idl/tauguard_msgsPubSubTypes.h"
+#include "services/node/node_runtime.hpp"
+#include "services/model/state_plausibility.hpp"
 
 namespace tauguard::node {
 
@@ -16,6 +18,15 @@ inline bool validJointState(const msg::JointState& s, int n) {
   for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k)
     if (!std::isfinite(s.q()[k]) || !std::isfinite(s.dq()[k])) return false;
   return true;
+}
+
+/// A valid joint_state (above) that \p plausibility accepts (issue 13 §3: within the joint limits
+/// up to a margin, no jump faster than the velocity limits), received now.
+inline bool plausibleJointState(const msg::JointState& s, int n,
+                                model::StatePlausibility& plausibility) {
+  return validJointState(s, n) &&
+         plausibility.check(s.header().bridge_id(), s.q().data(), s.header().stamp_ns(),
+                            monotonicNs()) == model::StateCheck::Ok;
 }
 
 }  // namespace tauguard::node
