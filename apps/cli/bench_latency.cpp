@@ -14,6 +14,7 @@
 
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "apps/launch/launcher.hpp"
+#include "apps/launch/security_setup.hpp"
 #include "apps/launch/system_recorder.hpp"
 #include "services/collision/collision_model.hpp"
 #include "controller/scene.hpp"
@@ -29,7 +30,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: tauguard bench latency [--duration S] [--pingpong-count N] [--domain N] [--security "
-    "DIR | --compare-security DIR] [--json]\n";
+    "DIR | --compare-security DIR | --insecure] [--json]\n";
 constexpr const char* kHelp =
     "End-to-end latency of the services at 1 kHz in real time, against a raw Fast DDS ping-pong in "
     "the same run.\n"
@@ -44,9 +45,12 @@ constexpr const char* kHelp =
     "0.1 % of cycles\n"
     "over 1 ms. Prints the figures (--json: one object) and exits 0 whether or not the goals are "
     "met.\n"
-    "  --security DIR           both runs with DDS Security (credentials of "
-    "scripts/make_security.sh DIR: every\n"
-    "                           process its own identity, the benchmark's reader the monitor's)\n"
+    "DDS Security is on by default (every process its own identity, the benchmark's reader the "
+    "monitor's),\n"
+    "with the credentials of TAUGUARD_SECURITY_DIR or the private folder generated on first use\n"
+    "(apps/launch/security_setup.hpp, docs/security.md).\n"
+    "  --security DIR           the credentials of scripts/make_security.sh DIR\n"
+    "  --insecure               without DDS Security (a warning)\n"
     "  --compare-security DIR   everything twice, without then with security, and the cost "
     "(docs/security.md);\n"
     "                           --json: {plain, secured, security_cost_us}\n";
@@ -236,6 +240,7 @@ int benchLatencyMain(int argc, char** argv) {
   int domain = 150 + static_cast<int>(::getpid() % 50);
   bool json = false, compare = false;
   std::string security;
+  bool insecure = false;
   try {
     ArgReader args(argc, argv);
     while (args.next()) {
@@ -254,11 +259,14 @@ int benchLatencyMain(int argc, char** argv) {
           throw UsageError("give one of --security and --compare-security, once");
         compare = a == "--compare-security";
         security = args.value();
-      } else if (a == "--json")
+      } else if (a == "--insecure")
+        insecure = true;
+      else if (a == "--json")
         json = true;
       else
         args.unknown();
     }
+    if (compare && insecure) throw UsageError("--compare-security and --insecure contradict");
     if (!(duration > 0) || pp_count < 100)
       throw UsageError("--duration must be > 0 and --pingpong-count >= 100");
   } catch (const UsageError& e) {
@@ -267,6 +275,12 @@ int benchLatencyMain(int argc, char** argv) {
   }
   try {
     node::installStopHandlers();
+    if (!compare) {  // on by default: --insecure (warned) or the default credentials
+      launch::SecurityChoice choice;
+      choice.insecure = insecure;
+      choice.dir = security;
+      security = launch::resolveSecurity(choice, "tauguard bench latency", std::cerr);
+    }
     if (!security.empty()) {
       security = std::filesystem::absolute(security).string();
       for (const char* id : {"sim_bridge", "collision_server", "controller", "monitor",

@@ -24,6 +24,7 @@
 #include "services/common/paths.hpp"
 #include "services/dds/endpoints.hpp"
 #include "services/node/node_runtime.hpp"
+#include "apps/launch/security_setup.hpp"
 #include "apps/pipeline/inproc_pipeline.hpp"
 
 namespace tauguard::cli {
@@ -33,7 +34,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
     "usage: tauguard demo [--inproc] [--out DIR] [--duration S] [--scene YAML] [--robot NAME] "
-    "[--domain N] [--json]\n";
+    "[--domain N] [--security DIR | --insecure] [--json]\n";
 constexpr const char* kHelp =
     "The main job: the paper's Experiment #2 scene (the right hand moves along a 0.8 m trajectory "
     "past the\n"
@@ -60,13 +61,16 @@ constexpr const char* kHelp =
     "  --scene YAML   scene (default config/scenes/exp2.yaml)\n"
     "  --robot NAME   robot in config/robots (default justin19)\n"
     "  --domain N     DDS domain id (default: 100 + pid % 100)\n"
-    "  --json         print the summary as JSON on stdout at the end\n";
+    "  --json         print the summary as JSON on stdout at the end\n"
+    "DDS Security is on (every process and the recorder with their identities; "
+    "docs/security.md):\n";
 
 struct Options {
   bool inproc = false, json = false;
   std::string out, scene, robot = "justin19";
   double duration = -1;
   int domain = -1;
+  launch::SecurityChoice security;
 };
 
 /// What the run's law and watch are: the reference lines and titles of the plots.
@@ -280,9 +284,12 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   std::FILE* status = o.json ? stderr : stdout;
 
   // The recorder (this process) subscribes before the bridge starts, so nothing is missed.
+  const std::string security = launch::resolveSecurity(o.security, "tauguard demo", std::cerr);
   dds::DdsOptions dds_options;
   dds_options.domain_id = domain;
   dds_options.profiles_file = configDir() + "/dds_profiles.xml";
+  dds_options.security_dir = security;
+  dds_options.security_identity = "monitor";  // the recorder reads only
   dds::Participant participant(dds_options, "demo");
   node::RecordedStreams streams;
   streams.controller_status = true;
@@ -291,6 +298,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   launch::SystemOptions so;
   so.domain = domain;
   so.log_dir = dir;
+  so.security_dir = security;
   so.stop_timeout = std::chrono::seconds(5);
   launch::Launcher launcher(so);
   launch::RunPlan plan;
@@ -392,8 +400,10 @@ int demoMain(int argc, char** argv) {
     while (args.next()) {
       const std::string& a = args.arg();
       if (args.isHelp()) {
-        std::cout << kUsage << "\n" << kHelp;
+        std::cout << kUsage << "\n" << kHelp << launch::securityOptionsHelp();
         return 0;
+      } else if (launch::parseSecurityOption(
+                     a, [&] { return args.value(); }, o.security)) {
       } else if (a == "--inproc")
         o.inproc = true;
       else if (a == "--json")

@@ -11,6 +11,7 @@
 
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "apps/launch/launcher.hpp"
+#include "apps/launch/security_setup.hpp"
 #include "apps/launch/system_recorder.hpp"
 #include "services/collision/collision_model.hpp"
 #include "controller/scene.hpp"
@@ -27,7 +28,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: tauguard soak [--duration S] [--warmup S] [--domain N] [--csv FILE] [--logs DIR] "
-    "[--json] [real-time options]\n";
+    "[--security DIR | --insecure] [--json] [real-time options]\n";
 constexpr const char* kHelp =
     "A long real-time run of the whole system: sim_bridge (real time, 1 kHz), collision_server, "
     "controller\n"
@@ -85,6 +86,7 @@ int soakMain(int argc, char** argv) {
   double duration = 600, warmup = 60;
   int domain = 88;
   bool json = false;
+  launch::SecurityChoice security_choice;
   std::string csv_path, logs;
   node::RealtimeOptions realtime;
   try {
@@ -95,7 +97,8 @@ int soakMain(int argc, char** argv) {
       if (args.isHelp()) {
         std::cout << kUsage << "\n"
                   << kHelp << "\n"
-                  << node::realtimeOptionsHelp() << "  (passed on to the four processes)\n";
+                  << launch::securityOptionsHelp() << node::realtimeOptionsHelp()
+                  << "  (passed on to the four processes)\n";
         return 0;
       } else if (a == "--duration")
         duration = args.number(1);
@@ -109,7 +112,8 @@ int soakMain(int argc, char** argv) {
         logs = args.value();
       else if (a == "--json")
         json = true;
-      else
+      else if (!launch::parseSecurityOption(
+                   a, [&] { return args.value(); }, security_choice))
         args.unknown();
     }
     if (warmup >= duration) throw UsageError("--warmup must be shorter than --duration");
@@ -129,9 +133,13 @@ int soakMain(int argc, char** argv) {
     const double period = bridge::loadBridgeConfig(configDir() + "/bridge.yaml").period;
     std::FILE* progress = json ? stderr : stdout;
 
+    const std::string security =
+        launch::resolveSecurity(security_choice, "tauguard soak", std::cerr);
     dds::DdsOptions o;
     o.domain_id = domain;
     o.profiles_file = configDir() + "/dds_profiles.xml";
+    o.security_dir = security;
+    o.security_identity = "monitor";  // the recorder reads only
     dds::Participant participant(o, "soak");
     node::RecordedStreams streams;  // the reports only: a long run records no control stream
     streams.joint_state = streams.torque_command = false;
@@ -140,6 +148,7 @@ int soakMain(int argc, char** argv) {
     launch::SystemOptions so;
     so.domain = domain;
     so.log_dir = dir;
+    so.security_dir = security;
     so.realtime_args = node::realtimeArguments(realtime);
     launch::Launcher launcher(so);
     launch::RunPlan plan;

@@ -13,6 +13,7 @@
 #include "apps/experiments/fig8.hpp"
 #include "apps/experiments/humanoid.hpp"
 #include "apps/experiments/planar3.hpp"
+#include "apps/launch/security_setup.hpp"
 
 namespace tauguard::experiments {
 
@@ -20,7 +21,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: tauguard experiment <fig8|planar3|exp1|exp2|exp3|all> [--inproc] [--domain N] [--out "
-    "DIR] [--json] [--no-plots]\n";
+    "DIR] [--security DIR | --insecure] [--json] [--no-plots]\n";
 constexpr const char* kHelp =
     "The paper's experiments and figures (Dietrich et al., T-RO 2012), each printing its metrics "
     "next to the\n"
@@ -88,11 +89,20 @@ int experimentMain(int argc, char** argv) {
   std::string name, out;
   bool json = false, inproc = false, plots = true;
   RunMode mode;
+  launch::SecurityChoice security;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::cout << kUsage << kHelp;
+      std::cout << kUsage << kHelp << launch::securityOptionsHelp();
       return 0;
+    } else if (a == "--insecure") {
+      security.insecure = true;
+    } else if (a == "--security") {
+      if (i + 1 >= argc) {
+        std::cerr << "tauguard experiment: --security needs a folder\n" << kUsage;
+        return 2;
+      }
+      security.dir = argv[++i];
     } else if (a == "--json") {
       json = true;
     } else if (a == "--inproc") {
@@ -147,6 +157,16 @@ int experimentMain(int argc, char** argv) {
     return 2;
   }
   if (out.empty()) out = defaultOut(name);
+  bool any_services = false;
+  for (const auto& e : todo) any_services = any_services || (e.humanoid && !inproc && e.services);
+  if (any_services) {  // the processes run with DDS Security unless --insecure
+    try {
+      mode.security_dir = launch::resolveSecurity(security, "tauguard experiment", std::cerr);
+    } catch (const std::exception& ex) {
+      std::cerr << "tauguard experiment: " << ex.what() << "\n";
+      return 1;
+    }
+  }
   std::ostream& human = json ? std::cerr : std::cout;
   std::vector<ExperimentResult> results;
   std::vector<std::string> skipped, notes;

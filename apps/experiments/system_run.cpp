@@ -123,6 +123,7 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode,
                               .string()
                         : mode.log_dir;
   so.stop_timeout = std::chrono::seconds(5);
+  so.security_dir = mode.security_dir;
   launch::RunPlan plan;
   plan.services = {
       launch::service("collision_server", {"--robot", spec.robot}),
@@ -161,6 +162,8 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode,
     dds::DdsOptions o;
     o.domain_id = info.domain;
     o.profiles_file = configDir() + "/dds_profiles.xml";
+    o.security_dir = mode.security_dir;
+    o.security_identity = "monitor";  // the recorder reads only
     dds::Participant participant(o, "experiment_recorder");
     node::SystemRecorder rec(participant, static_cast<std::uint32_t>(m.nv));
     launch::Launcher launcher(so);

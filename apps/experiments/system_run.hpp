@@ -38,6 +38,9 @@ struct RunMode {
   std::string bin_dir;     ///< folder of the tauguard_* executables; "": next to this executable
   std::string log_dir;     ///< process logs; "": a temporary folder (removed unless the run failed)
   double timeout_s = 120;  ///< give up on the processes after this long
+  /// DDS Security credentials (services; "" = off): the processes and the recorder (monitor
+  /// identity). `tauguard experiment` resolves them (apps/launch/security_setup.hpp).
+  std::string security_dir;
 };
 
 struct RunSpec {

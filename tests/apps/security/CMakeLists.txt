@@ -6,3 +6,5 @@ foreach(proc sim_bridge collision_server controller)
   add_dependencies(test_security tauguard_${proc})
 endforeach()
 set_tests_properties(test_security PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+# The credentials folder of the commands (security on by default): no DDS traffic.
+tauguard_add_test(test_security_setup SOURCES test_security_setup.cpp LIBS tauguard::launch)
