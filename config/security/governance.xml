@@ -23,7 +23,9 @@
       <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
         <!-- The control path and what commands the robot: authenticated, access controlled,
-             submessage (metadata) and payload encrypted with AES-GCM.
+             every DATA submessage (its writer id, sequence number and payload) signed with
+             AES-GMAC (metadata SIGN); not encrypted (payload NONE): the cheapest protection
+             that still authenticates every sample (docs/security.md, "The cost").
              bench_ping / bench_pong: the latency benchmark's raw ping-pong, protected like
              the control streams it stands for. -->
         <topic_rule>
@@ -32,8 +34,8 @@
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
+          <metadata_protection_kind>SIGN</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
         <topic_rule>
           <topic_expression>torque_command</topic_expression>
@@ -41,8 +43,8 @@
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
+          <metadata_protection_kind>SIGN</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
         <topic_rule>
           <topic_expression>contact_pairs</topic_expression>
@@ -50,8 +52,8 @@
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
+          <metadata_protection_kind>SIGN</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
         <topic_rule>
           <topic_expression>task_target</topic_expression>
@@ -59,8 +61,8 @@
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
+          <metadata_protection_kind>SIGN</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
         <topic_rule>
           <topic_expression>bench_*</topic_expression>
@@ -68,8 +70,8 @@
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
+          <metadata_protection_kind>SIGN</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
         <!-- Everything else (robot_description, controller_status, latency_report): access
              controlled and signed (GMAC), so no one without the right can publish them or
