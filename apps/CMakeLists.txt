@@ -25,7 +25,8 @@ add_library(tauguard_experiments
   experiments/planar3.cpp
   experiments/humanoid.cpp
   experiments/exp23.cpp
-  experiments/system_run.cpp)
+  experiments/system_run.cpp
+  experiments/lockstep_forms.cpp)
 add_library(tauguard::experiments ALIAS tauguard_experiments)
 target_include_directories(tauguard_experiments PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_experiments PRIVATE ${TAUGUARD_WARNINGS})
@@ -45,7 +46,7 @@ foreach(bench model collision law)
 endforeach()
 target_link_libraries(tauguard_model_bench PUBLIC tauguard::model tauguard::mujoco)
 target_link_libraries(tauguard_collision_bench PUBLIC tauguard::collision)
-target_link_libraries(tauguard_law_bench PUBLIC tauguard::law)
+target_link_libraries(tauguard_law_bench PUBLIC tauguard::law tauguard::controller_core tauguard::collision_model)
 
 # The raw Fast DDS baseline of the latency benchmark.
 add_executable(tauguard_pingpong bench/pingpong_main.cpp)

@@ -122,14 +122,7 @@ const DistanceReport& computeDistancesFromKinematics(const model::Model& model,
   // Step 1: world geometry of every volume, and the bounding spheres (volumes, bodies).
   const std::size_t nv = cm.volumes.size();
   for (std::size_t i = 0; i < nv; ++i) {
-    const int body = cm.volume_body[i];
-    if (body < 0) {
-      placeVolumeFrame(cm.volumes[i], cm.X_body_volume[i], data.placed[i]);  // base = world
-    } else {
-      placeVolumeFrame(cm.volumes[i],
-                       data.kin.oMi[static_cast<std::size_t>(body)] * cm.X_body_volume[i],
-                       data.placed[i]);
-    }
+    placeModelVolume(cm, data.kin, static_cast<int>(i), data.placed[i]);
     data.bs_world[i].head<3>() = data.placed[i].bs_center;
     data.bs_world[i][3] = cm.volumes[i].bs_radius;
     if (isSsv(cm.volumes[i].type)) {  // world AABB of the SSV: core vertices +- radius
@@ -231,24 +224,9 @@ const DistanceReport& computeDistancesFromKinematics(const model::Model& model,
     const CollisionData::Candidate& c = data.candidates[static_cast<std::size_t>(
         data.order[static_cast<std::size_t>(i)].candidate)];
     const VolumePair& p = cm.pairs[static_cast<std::size_t>(c.pair)];
-    const Volume& va = cm.volumes[static_cast<std::size_t>(p.a)];
-    const Volume& vb = cm.volumes[static_cast<std::size_t>(p.b)];
-    ContactPair& out = rep.pairs[static_cast<std::size_t>(i)];
-    out.volume_a = p.a;
-    out.volume_b = p.b;
-    out.link_a = va.link;
-    out.link_b = vb.link;
-    out.body_a = cm.volume_body[static_cast<std::size_t>(p.a)];
-    out.body_b = cm.volume_body[static_cast<std::size_t>(p.b)];
-    out.point_a = c.result.x_a;
-    out.point_b = c.result.x_b;
-    out.normal = c.result.normal;
-    out.distance = c.result.distance;
-    // Link frames: p_link = X_link_volume * (oMv^-1 * p).
-    const PlacedVolume& pa = data.placed[static_cast<std::size_t>(p.a)];
-    const PlacedVolume& pb = data.placed[static_cast<std::size_t>(p.b)];
-    out.point_a_link = va.X_link_volume.act(pa.oMv.R.transpose() * (out.point_a - pa.oMv.p));
-    out.point_b_link = vb.X_link_volume.act(pb.oMv.R.transpose() * (out.point_b - pb.oMv.p));
+    fillContactPair(cm, p.a, p.b, data.placed[static_cast<std::size_t>(p.a)],
+                    data.placed[static_cast<std::size_t>(p.b)], c.result,
+                    rep.pairs[static_cast<std::size_t>(i)]);
   }
   (void)model;
   return rep;

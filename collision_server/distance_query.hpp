@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "services/collision/collision_model.hpp"
+#include "services/collision/pair_geometry.hpp"
 #include "services/contact/contact_pair.hpp"
 #include "services/model/kinematics.hpp"
 

@@ -21,7 +21,8 @@ add_library(tauguard_controller_core controller_core.cpp scene.cpp)
 add_library(tauguard::controller_core ALIAS tauguard_controller_core)
 target_include_directories(tauguard_controller_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_controller_core PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_controller_core PUBLIC tauguard::law tauguard::common)
+target_link_libraries(tauguard_controller_core
+  PUBLIC tauguard::law tauguard::collision_model tauguard::common)
 
 # The process: the core behind DDS.
 add_executable(tauguard_controller controller_node.cpp)

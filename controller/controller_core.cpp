@@ -1,10 +1,12 @@
 #include "controller_core.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "services/config/config_reader.hpp"
 #include "services/model/kinematics.hpp"
 
 namespace tauguard::controller {
@@ -39,7 +41,8 @@ void ControllerCore::recordFaults(std::uint8_t bits) {
 }
 
 ControllerCore::ControllerCore(const model::Model& model, const Config& config, const Scene* scene,
-                               double period, double lock_damping)
+                               double period, double lock_damping,
+                               const collision::CollisionModel* collision)
     : model_(model),
       config_(config),
       locked_config_(lockedConfig(config)),
@@ -48,8 +51,11 @@ ControllerCore::ControllerCore(const model::Model& model, const Config& config, 
       scene_(scene),
       period_(period),
       lock_damping_(lock_damping),
+      kin_(model),
       q_posture_(Eigen::VectorXd::Zero(model.nv)),
       tau_(Eigen::VectorXd::Zero(model.nv)) {
+  if (collision) evaluator_.emplace(*collision);
+  evaluated_.reserve(ContactIntake::kMaxReportPairs);
   shifted_.reserve(static_cast<std::size_t>(config.max_pairs));
   closest_.reserve(static_cast<std::size_t>(config.max_pairs) + 1);
   if (scene && !scene->q0.empty())
@@ -82,6 +88,22 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
 
   // Pairs reported only up to less than the law's reach would enter with a force: not usable.
   if (contacts != Contacts::None && !reportCoversLaw(report)) contacts = Contacts::None;
+  // Every reported pair at this state's q (controller_core.hpp, "Re-evaluation at q_k").
+  evaluated_.clear();
+  if (contacts != Contacts::None) {
+    bool ok = report.pairs.size() <= evaluated_.capacity();
+    if (ok) evaluated_.assign(report.pairs.begin(), report.pairs.end());  // no allocation
+    if (ok && evaluator_) {
+      model::forwardKinematics(model_, kin_, q);
+      for (std::size_t i = 0; i < evaluated_.size() && ok; ++i)
+        ok = evaluator_->evaluate(kin_, evaluated_[i]);
+    }
+    if (!ok) {
+      ++rejected_reports_;
+      evaluated_.clear();
+      contacts = Contacts::None;
+    }
+  }
   contacts_ = contacts;
   min_distance_ = std::numeric_limits<double>::infinity();
   Targets targets;
@@ -99,15 +121,18 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
   // cutoff_distance is the distance of the closest one it left out. The controller's own, when
   // the report has more pairs than max_pairs: the closest max_pairs are kept and the cutoff is
   // the distance of the closest one left out (the (max_pairs+1)-th smallest). Every kept pair
-  // is evaluated at d + (reporting - cutoff), so a pair crosses either limit at a shifted
-  // distance >= reporting >= max(d0, z2): with zero force and activation.
+  // is evaluated at d + (reach - cutoff), reach = max(d0, z2) of the law, so a pair crosses
+  // either limit at a shifted distance >= reach: with zero force and activation. (Relative to
+  // the law's reach, not the reporting distance: the report's margin beyond the reach, sized
+  // for the closest approach within the maximum age, would otherwise weaken every force.)
+  const std::span<const ContactPair> pairs(evaluated_.data(), evaluated_.size());
   const std::size_t cap = static_cast<std::size_t>(config_.max_pairs);
   double cutoff = report.overflow > 0 ? report.cutoff_distance : report.reporting_distance;
   double keep_below = std::numeric_limits<double>::infinity();
-  for (const ContactPair& p : report.pairs) min_distance_ = std::min(min_distance_, p.distance);
-  if (report.pairs.size() > cap) {
+  for (const ContactPair& p : pairs) min_distance_ = std::min(min_distance_, p.distance);
+  if (pairs.size() > cap) {
     closest_.clear();  // the cap + 1 smallest distances, ascending (insertion, no allocation)
-    for (const ContactPair& p : report.pairs) {
+    for (const ContactPair& p : pairs) {
       if (closest_.size() == cap + 1) {
         if (!(p.distance < closest_.back())) continue;
         closest_.back() = p.distance;
@@ -120,10 +145,10 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
     keep_below = closest_[cap];
     cutoff = std::min(cutoff, keep_below);
   }
-  shift_ = std::max(0.0, report.reporting_distance - cutoff);
+  shift_ = std::max(0.0, reachDistance(config_) - cutoff);
   shifted_.clear();
-  for (const ContactPair& p : report.pairs) {
-    if (report.pairs.size() > cap && !(p.distance < keep_below))
+  for (const ContactPair& p : pairs) {
+    if (pairs.size() > cap && !(p.distance < keep_below))
       continue;             // left out (at most cap are kept)
     shifted_.push_back(p);  // within the reserved capacity: no allocation
     shifted_.back().distance += shift_;
@@ -146,15 +171,46 @@ const Eigen::VectorXd& ControllerCore::saturateToEffort() {
   return tau_;
 }
 
-ContactIntake::ContactIntake(const model::Model& model, int max_age, std::int64_t budget_ns)
-    : model_(model), max_age_(max_age), budget_ns_(budget_ns) {
+std::string defaultCollisionModel(const std::string& urdf_path) {
+  const std::filesystem::path urdf(urdf_path);
+  std::filesystem::path yaml = urdf;
+  yaml.replace_filename(urdf.stem().string() + ".collision.yaml");
+  std::error_code ec;
+  return std::filesystem::is_regular_file(yaml, ec) ? yaml.string() : urdf_path;
+}
+
+void checkReportReach(const ReportReach& r, const std::string& collision_file) {
+  if (r.covers()) return;
+  const double approach = r.approach_speed * r.max_age * r.period;
+  const int age_ok = r.approach_speed > 0.0 && r.period > 0.0 && r.reporting >= r.law_reach
+                         ? static_cast<int>(std::floor((r.reporting - r.law_reach + 1e-12) /
+                                                       (r.approach_speed * r.period)))
+                         : 0;
+  throw ConfigError(
+      collision_file, 0, "reporting.margin",
+      "the report reaches " + std::to_string(r.reporting) + " m but must cover max(d0, z2) = " +
+          std::to_string(r.law_reach) + " m plus the closest approach within the maximum age (" +
+          std::to_string(r.max_age) + " states x " + std::to_string(r.period) + " s x " +
+          std::to_string(r.approach_speed) + " m/s = " + std::to_string(approach) +
+          " m): raise the margin by at least " + std::to_string(r.needed() - r.reporting) +
+          " m, or lower --max-contact-age to " + std::to_string(age_ok) +
+          " (or give a smaller --max-approach-speed the robot is known to respect)");
+}
+
+ContactIntake::ContactIntake(const model::Model& model, int max_age, std::int64_t budget_ns,
+                             int lag)
+    : model_(model), max_age_(max_age), lag_(lag), budget_ns_(budget_ns) {
   if (max_age < 0)
     throw std::invalid_argument("controller: the maximum contact age must be >= 0 states, got " +
                                 std::to_string(max_age));
   if (budget_ns < 0)
     throw std::invalid_argument("controller: the contact budget must be >= 0, got " +
                                 std::to_string(budget_ns) + " ns");
-  held_.reserve(kMaxReportPairs);
+  if (lag < 0 || lag > max_age)
+    throw std::invalid_argument("controller: the report lag must be in [0, max age " +
+                                std::to_string(max_age) + "], got " + std::to_string(lag));
+  held_.pairs.reserve(kMaxReportPairs);
+  previous_.pairs.reserve(kMaxReportPairs);
 }
 
 bool ContactIntake::beginState(StateId state) {
@@ -214,24 +270,30 @@ PairsOffer ContactIntake::offer(StateId from, std::uint32_t n, std::span<const C
       ++implausible_;
       return PairsOffer::Invalid;
     }
-  const bool same_session = have_ && from.session == held_id_.session;
+  const bool same_session = have_ && from.session == held_.id.session;
   // A report held before the first state of its session may be far ahead of it: not a report
   // that supersedes others (no lock-out by a future seq either way).
-  const bool held_ahead = have_ && have_state_ && held_id_.session == state_.session &&
-                          held_id_.seq > state_.seq && held_id_.seq - state_.seq > kMaxLead;
-  const bool take = !have_ || held_ahead || (same_session && from.seq >= held_id_.seq) ||
+  const bool held_ahead = have_ && have_state_ && held_.id.session == state_.session &&
+                          held_.id.seq > state_.seq && held_.id.seq - state_.seq > kMaxLead;
+  const bool take = !have_ || held_ahead || (same_session && from.seq >= held_.id.seq) ||
                     (!same_session && have_state_ && from.session == state_.session);
   if (!take) return PairsOffer::Superseded;
-  held_.resize(n);  // within the reserved capacity: no allocation
-  for (std::size_t p = 0; p < n; ++p) {
-    held_[p] = pairs[p];
-    held_[p].body_a = model_.links[static_cast<std::size_t>(held_[p].link_a)].body;
-    held_[p].body_b = model_.links[static_cast<std::size_t>(held_[p].link_b)].body;
+  if (same_session && from.seq > held_.id.seq) {
+    std::swap(held_, previous_);  // the held report becomes the previous one (no allocation)
+    have_previous_ = true;
+  } else if (!same_session) {
+    have_previous_ = false;  // the first report, or another session's replaced
   }
-  held_id_ = from;
-  reporting_ = reporting_distance;
-  cutoff_ = cutoff_distance;
-  overflow_ = overflow;
+  held_.pairs.resize(n);  // within the reserved capacity: no allocation
+  for (std::size_t p = 0; p < n; ++p) {
+    held_.pairs[p] = pairs[p];
+    held_.pairs[p].body_a = model_.links[static_cast<std::size_t>(held_.pairs[p].link_a)].body;
+    held_.pairs[p].body_b = model_.links[static_cast<std::size_t>(held_.pairs[p].link_b)].body;
+  }
+  held_.id = from;
+  held_.reporting = reporting_distance;
+  held_.cutoff = cutoff_distance;
+  held_.overflow = overflow;
   have_ = true;
   return PairsOffer::Taken;
 }
@@ -241,15 +303,24 @@ std::int64_t ContactIntake::waitLeft(std::int64_t start_ns, std::int64_t now_ns)
   return std::max<std::int64_t>(0, start_ns + budget_ns_ - now_ns);
 }
 
+bool ContactIntake::usable(const Held& h) const {
+  const std::uint64_t k = state_.seq, lag = static_cast<std::uint64_t>(lag_);
+  return h.id.session == state_.session && k >= lag && h.id.seq <= k - lag &&
+         h.id.seq + static_cast<std::uint64_t>(max_age_) >= k;
+}
+
 Contacts ContactIntake::select(ContactReport& report) const {
-  if (!have_ || !have_state_ || held_id_.session != state_.session || held_id_.seq > state_.seq ||
-      held_id_.seq + static_cast<std::uint64_t>(max_age_) < state_.seq)
-    return Contacts::None;
-  report.pairs = std::span<const ContactPair>(held_.data(), held_.size());
-  report.reporting_distance = reporting_;
-  report.cutoff_distance = cutoff_;
-  report.overflow = static_cast<int>(overflow_);
-  return held_id_.seq == state_.seq ? Contacts::Fresh : Contacts::Aged;
+  if (!have_ || !have_state_) return Contacts::None;
+  const Held* h = usable(held_)                         ? &held_
+                  : have_previous_ && usable(previous_) ? &previous_
+                                                        : nullptr;
+  if (h == nullptr) return Contacts::None;
+  report.pairs = std::span<const ContactPair>(h->pairs.data(), h->pairs.size());
+  report.reporting_distance = h->reporting;
+  report.cutoff_distance = h->cutoff;
+  report.overflow = static_cast<int>(h->overflow);
+  selected_seq_ = h->id.seq;
+  return h->id.seq == state_.seq ? Contacts::Fresh : Contacts::Aged;
 }
 
 }  // namespace tauguard::controller

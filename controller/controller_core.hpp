@@ -4,16 +4,31 @@
 /// contact pairs it has, the Cartesian target from the scene (or one given from outside),
 /// and the safe behaviour of DESIGN.md §5 when contact pairs are missing.
 ///
-/// Contact-pair freshness: Fresh = the pairs of this very state; Aged = the newest pairs, not
-/// older than the maximum age; None = nothing usable -> no lower-priority task: the law runs
-/// without level b ("fully locked"), plus joint damping D_lock qd, until fresh data returns.
+/// Contact-pair freshness: Fresh = the report of this very state; Aged = the newest report of
+/// an earlier state, not older than the maximum age; None = nothing usable -> no lower-priority
+/// task: the law runs without level b ("fully locked"), plus joint damping D_lock qd, until
+/// usable data returns.
+///
+/// Re-evaluation at q_k (issue 12 §1, docs/collision.md "Report reach"): a report names the
+/// volume pairs that matter; the controller holds the same collision model and recomputes
+/// every reported pair exactly at the current state with the closed forms
+/// (services/collision/pair_geometry.hpp): distance, witness points, normal, hence the pair
+/// rows J_i, J_j (6), (16) at q_k. Points, normal and distance of an older state are never
+/// combined with the current kinematics. For the report of state k itself this gives the
+/// server's values bit for bit. A report whose volumes are not checked pairs of the model (or
+/// sit on other links than it says) is not used (None) and counted (rejectedReports()). What
+/// an older report can miss is a pair that came closer than the reporting distance since;
+/// the reach sizing (ReportReach) rules out that it reaches a force: the report's reach
+/// max(d0, z2) + margin must cover max(d0, z2) plus the closest approach possible within the
+/// maximum age.
 ///
 /// Truncation (collision_server's n_p limit, docs/collision.md): when the report overflowed,
-/// every pair's distance is evaluated shifted by (reporting_distance - cutoff_distance) >= 0,
-/// so a pair that enters or leaves the report through truncation does so where its force
-/// and activation are zero. The controller's own limit (Config::max_pairs below the report's
-/// count) is handled the same way: the cutoff is then the smaller of the server's and the
-/// distance of the closest pair the controller leaves out, so no pair is dropped with force.
+/// every pair's distance is evaluated shifted by max(0, reach - cutoff_distance), reach =
+/// max(d0, z2) of the law, so a pair that enters or leaves the report through truncation does
+/// so where its force and activation are zero (a cutoff beyond the reach shifts nothing). The
+/// controller's own limit (Config::max_pairs below the report's count) is handled the same way: the
+/// cutoff is then the smaller of the server's and the distance of the closest pair the controller
+/// leaves out, so no pair is dropped with force.
 ///
 /// Law faults (torque_law.hpp, "Failures act"): the core reads LawData::faults every cycle
 /// and keeps them with their start and end and per-fault cycle counts (LawFaultReport); the
@@ -30,15 +45,22 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "controller/scene.hpp"
 #include "controller/torque_law.hpp"
 #include "services/contact/volume_reach.hpp"
+#include "services/collision/pair_geometry.hpp"
 
 namespace tauguard::controller {
 
 enum class Contacts : std::uint8_t { Fresh = 0, Aged = 1, None = 2 };
+
+/// The controller's default maximum contact age [states] (`--max-contact-age`); the default
+/// collision models' report reach covers it at 1 ms (test
+/// Reevaluation.TheDefaultSetUpPassesTheReachCheck).
+inline constexpr int kDefaultMaxContactAge = 2;
 
 struct ContactReport {
   std::span<const ContactPair> pairs;
@@ -78,19 +100,29 @@ enum class PairsOffer : std::uint8_t {
 ///   the held one if it is of the held one's session and not older, or if the held one is of
 ///   another session and the report is of the current one. Reports of a third session are
 ///   never held.
-/// - For state k of the current session, with the held report of seq s: Fresh if s == k, Aged
-///   if k - max_age <= s < k, None otherwise (nothing held, another session, s > k, too old).
+/// - Two reports are held: the newest and, of the same session, the one of the state before it
+///   (a newer report moves the held one there), so the report of state k - 1 is still at hand
+///   when that of state k has come.
+/// - For state k of the current session, the report used is the newest held one of a state
+///   s <= k - lag (lag 0: real time and same-state lockstep; 1: pipelined lockstep): Fresh if
+///   s == k, Aged if k - max_age <= s < k, None otherwise (nothing held, another session, too
+///   old).
 /// - Waiting: for state k the controller waits until it holds a report of the current session
-///   with s >= k, at most \p budget_ns from the start of the wait (lockstep: 2 s).
+///   with s >= k, at most \p budget_ns from the start of the wait (lockstep: 2 s; real time: 0,
+///   the controller answers at once). The pipelined lockstep form waits for state k's report
+///   too but uses state k - 1's: before it answers state k it holds report k, which it needs
+///   for state k + 1 and which cannot be overwritten by report k + 1 (state k + 1 needs the
+///   answer to state k first), so the form is deterministic.
 class ContactIntake {
  public:
   /// The lockstep budget: reproducible runs wait this long for the pairs of each state.
   static constexpr std::int64_t kLockstepBudgetNs = 2'000'000'000;
 
   /// \p max_age: states a report may lag behind (>= 0); \p budget_ns: the wait for the pairs
-  /// of a state (>= 0). Buffers for msg-sized reports (kMaxReportPairs pairs) are reserved.
-  /// \throws std::invalid_argument for a negative max_age or budget.
-  ContactIntake(const model::Model& model, int max_age, std::int64_t budget_ns);
+  /// of a state (>= 0); \p lag: the report of state k - lag (or older) serves state k (0 <= lag
+  /// <= max_age). Buffers for msg-sized reports (kMaxReportPairs pairs) are reserved.
+  /// \throws std::invalid_argument for a negative max_age or budget, a lag outside [0, max_age].
+  ContactIntake(const model::Model& model, int max_age, std::int64_t budget_ns, int lag = 0);
 
   static constexpr std::size_t kMaxReportPairs = 64;  ///< msg::MAX_PAIRS
 
@@ -116,11 +148,11 @@ class ContactIntake {
   /// Whether the held report is of the current session and of the current state or newer (the
   /// wait for the current state is over).
   bool haveCurrent() const {
-    return have_ && held_id_.session == state_.session && held_id_.seq >= state_.seq;
+    return have_ && held_.id.session == state_.session && held_.id.seq >= state_.seq;
   }
   /// Whether the held report is exactly of the current state.
   bool haveExact() const {
-    return have_ && held_id_.session == state_.session && held_id_.seq == state_.seq;
+    return have_ && held_.id.session == state_.session && held_.id.seq == state_.seq;
   }
   /// Nanoseconds still to wait at \p now_ns for the pairs of the current state, the wait having
   /// started at \p start_ns: 0 once they are held or the budget is spent.
@@ -136,23 +168,57 @@ class ContactIntake {
   /// Of the invalid reports: those with a volume id, distance or point the volumes rule out.
   std::uint64_t implausible() const { return implausible_; }
   int maxAge() const { return max_age_; }
+  int lag() const { return lag_; }
   std::int64_t budgetNs() const { return budget_ns_; }
+  /// Seq of the report select() used (meaningful unless it returned None).
+  std::uint64_t selectedSeq() const { return selected_seq_; }
 
  private:
+  struct Held {
+    std::vector<ContactPair> pairs;  ///< capacity kMaxReportPairs
+    StateId id;
+    double reporting = 0.0, cutoff = 0.0;
+    std::uint32_t overflow = 0;
+  };
   bool valid(std::uint32_t n, std::span<const ContactPair> pairs, double reporting,
              double cutoff) const;
   bool plausible(const ContactPair& c) const;
+  bool usable(const Held& h) const;
   const model::Model& model_;
-  int max_age_;
+  int max_age_, lag_;
   std::int64_t budget_ns_;
-  std::vector<ContactPair> held_;  ///< capacity kMaxReportPairs
-  StateId held_id_, state_;
-  double reporting_ = 0.0, cutoff_ = 0.0;
-  std::uint32_t overflow_ = 0;
-  bool have_ = false, have_state_ = false;
+  Held held_, previous_;  ///< the newest report; the one before it (same session)
+  StateId state_;
+  bool have_ = false, have_previous_ = false, have_state_ = false;
   std::uint64_t invalid_ = 0, future_seq_ = 0, implausible_ = 0;
   std::vector<VolumeReach> volumes_;
+  mutable std::uint64_t selected_seq_ = 0;
 };
+
+/// The report reach check (docs/collision.md "Report reach"): a pair left out of a report of
+/// state s is farther than the reporting distance at s; used at state k <= s + max_age, it can
+/// have come closer by at most v_max (k - s) T. So the reporting distance must be at least
+/// max(d0, z2) + v_max max_age T for no pair to reach a force (or an activation) unseen.
+struct ReportReach {
+  double law_reach = 0.0;       ///< max(d0, z2) of the law [m]
+  double reporting = 0.0;       ///< the collision model's reporting distance [m]
+  double approach_speed = 0.0;  ///< v_max [m/s]: joint velocity limits or a configured bound
+  int max_age = 0;              ///< states
+  double period = 0.0;          ///< T [s]
+  /// max(d0, z2) + v_max max_age T.
+  double needed() const { return law_reach + approach_speed * max_age * period; }
+  bool covers() const { return reporting >= needed() - 1e-12; }
+};
+
+/// The collision model for a controller given only its URDF: `<stem>.collision.yaml` beside the
+/// URDF if present (config/robots/justin19.urdf -> justin19.collision.yaml, the collision
+/// server's default model), else the URDF itself (its <collision> elements). The collision
+/// identity check against the server catches any difference.
+std::string defaultCollisionModel(const std::string& urdf_path);
+
+/// \brief Throws unless \p r covers(): ConfigError naming \p collision_file, field
+/// `reporting.margin`, the numbers and the margin (or maximum age) that would do.
+void checkReportReach(const ReportReach& r, const std::string& collision_file);
 
 /// The law's faults as the controller reports them: this cycle's LawFault bits, the bits that
 /// started and ended this cycle, and the cycles each fault was present since construction.
@@ -171,9 +237,12 @@ const char* lawFaultName(std::uint8_t bits);
 class ControllerCore {
  public:
   /// \p scene may be null: then targets come from setTarget(). \p lock_damping is D_lock.
+  /// \p collision: the collision model the reports are of; every reported pair is re-evaluated
+  /// at the state's q with it. Null only for a library user with its own pair list (the
+  /// pairs are then used as given); the controller process and the pipeline always give it.
   /// \throws std::invalid_argument (bad sizes, TCP link unknown).
   ControllerCore(const model::Model& model, const Config& config, const Scene* scene, double period,
-                 double lock_damping);
+                 double lock_damping, const collision::CollisionModel* collision);
 
   /// Sets the Cartesian target (used when there is no scene).
   void setTarget(const CartesianTarget& target) {
@@ -183,9 +252,10 @@ class ControllerCore {
 
   /// One cycle. \p seq: the state's sequence number (scene time = (seq - first seq) * period).
   /// \p contacts: Fresh/Aged with \p report, or None; a report that does not cover the law's
-  /// reach (reportCoversLaw) counts as None. The torque is saturated to the URDF's effort limits
-  /// (counted in saturatedCycles): the bridge refuses a command beyond them as not the
-  /// controller's. No allocation.
+  /// reach (reportCoversLaw) or names pairs the collision model does not check counts as None.
+  /// With a collision model every reported pair is re-evaluated at \p q. The torque is saturated
+  /// to the URDF's effort limits (counted in saturatedCycles): the bridge refuses a command beyond
+  /// them as not the controller's. No allocation.
   const Eigen::VectorXd& compute(std::uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& qd, Contacts contacts,
                                  const ContactReport& report);
@@ -209,8 +279,14 @@ class ControllerCore {
   /// Pair \p i of those given to the law this cycle (LawData::pairs[k].input_index), its
   /// distance shifted.
   const ContactPair& usedPair(std::size_t i) const { return shifted_[i]; }
-  /// The distance shift of this cycle's pairs (reporting - cutoff when truncated, else 0).
+  /// The distance shift of this cycle's pairs (max(0, reach - cutoff) when truncated, else 0).
   double truncationShift() const { return shift_; }
+  /// The reported pairs of this cycle, re-evaluated at its q (distances not shifted).
+  std::span<const ContactPair> evaluatedPairs() const {
+    return {evaluated_.data(), evaluated_.size()};
+  }
+  /// Reports not used because they named pairs the collision model does not check.
+  std::uint64_t rejectedReports() const { return rejected_reports_; }
 
  private:
   const model::Model& model_;
@@ -219,6 +295,10 @@ class ControllerCore {
   const Scene* scene_;
   std::optional<TcpTrajectory> trajectory_;
   double period_, lock_damping_;
+  std::optional<collision::PairEvaluator> evaluator_;
+  model::Data kin_;                     ///< forward kinematics at q for the re-evaluation
+  std::vector<ContactPair> evaluated_;  ///< capacity ContactIntake::kMaxReportPairs
+  std::uint64_t rejected_reports_ = 0;
   std::vector<ContactPair> shifted_;  ///< capacity max_pairs
   std::vector<double> closest_;  ///< capacity max_pairs + 1: the closest distances (own truncation)
   Eigen::VectorXd q_posture_, tau_;

@@ -1,14 +1,17 @@
-// controller: the torque law (45) behind DDS (DESIGN.md §1). On joint_state k it uses the
-// contact pairs of state k if they arrive within the budget, else the newest ones not older
-// than the maximum age, else the safe behaviour (no lower-priority task); each torque_command
-// says which, and which faults of the law acted (law_faults: the safe torque, level b dropped;
-// logged when they start and end, counted in controller_status). Targets come from a scene
-// (config/scenes/*.yaml) or the task_target topic.
+// controller: the torque law (45) behind DDS (DESIGN.md §1). On joint_state k it answers at
+// once with the newest contact-pair report not older than the maximum age, every pair
+// re-evaluated at q_k with the collision model it loads (the server's, identity checked), else
+// the safe behaviour (no lower-priority task); each torque_command says which, and which faults of
+// the law acted (law_faults: the safe torque, level b dropped; logged when they start and end,
+// counted in controller_status). Targets come from a scene (config/scenes/*.yaml) or the
+// task_target topic.
 #include <iostream>
 #include <thread>
 
 #include "controller/controller_core.hpp"
 #include "controller/parameters.hpp"
+#include "services/collision/collision_identity.hpp"
+#include "services/collision/volume_reach.hpp"
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
 #include "services/common/paths.hpp"
@@ -29,15 +32,23 @@ static_assert(tc::kInertiaNotPositiveDefinite == node::kLawFaultSafeTorque &&
               "torque_command.law_faults carries the law's LawFault bits");
 
 constexpr const char* kUsage =
-    "usage: tauguard_controller --robot URDF [--config YAML] [--scene YAML] [--lockstep] [--period "
-    "S]\n"
-    "                           [--contact-budget-us U] [--max-contact-age N] [--lock-damping D]\n"
+    "usage: tauguard_controller --robot URDF [--collision C] [--config YAML] [--scene YAML]\n"
+    "                           [--lockstep [--pipelined]] [--period S] [--contact-budget-us U]\n"
+    "                           [--max-contact-age N] [--max-approach-speed V] [--lock-damping D]\n"
     "                           [--status-every N] [--log-level L] [DDS options]\n";
 constexpr const char* kHelp =
     "The whole-body torque law (45): gravity compensation, joint-limit level, self-collision "
     "avoidance\n"
     "with transition-shaped null-space projection, Cartesian impedance (and posture) below it.\n"
     "  --robot URDF             the robot (the same file as the bridge's)\n"
+    "  --collision C            the collision model, the collision server's (a *.collision.yaml, a "
+    "URDF,\n"
+    "                           a folder or a name in config/robots; default: <URDF "
+    "stem>.collision.yaml\n"
+    "                           beside the URDF if present, else the URDF's <collision>); every "
+    "reported\n"
+    "                           pair is re-evaluated at the current state with it "
+    "(docs/collision.md)\n"
     "  --config YAML            law parameters (default: the scene's `controller:`, else "
     "config/controller.yaml)\n"
     "  --scene YAML             TCP trajectory and posture (config/scenes/*.yaml); without it the\n"
@@ -45,11 +56,24 @@ constexpr const char* kHelp =
     "hold)\n"
     "  --lockstep               wait for the contact pairs of each state (up to 2 s): reproducible "
     "runs\n"
+    "  --pipelined              with --lockstep: answer state k with state k-1's report "
+    "re-evaluated at q_k\n"
+    "                           (the real-time path, deterministic; the first state has none)\n"
     "  --period S               control period for scene time (default 0.001)\n"
     "  --contact-budget-us U    real time: wait this long for the pairs of the current state "
-    "(default 400)\n"
-    "  --max-contact-age N      otherwise use pairs at most N states old (default 5); older: no "
-    "lower tasks\n"
+    "(default 0:\n"
+    "                           answer at once with the newest report)\n"
+    "  --max-contact-age N      real time: use reports at most N states old (default 2); older: "
+    "no lower\n"
+    "                           tasks (lockstep: 0, pipelined 1).\n"
+    "                           The collision model's reporting distance must cover max(d0, z2) "
+    "plus the\n"
+    "                           closest approach within N periods, else the controller refuses "
+    "to start\n"
+    "  --max-approach-speed V   bound on |d'| of any pair [m/s] for that check (default: from "
+    "the URDF's\n"
+    "                           joint velocity limits; a smaller bound is the user's promise: "
+    "warned)\n"
     "  --lock-damping D         joint damping while lower tasks are locked [Nms/rad] (default 2); "
     "not added\n"
     "                           to the law's safe torque g - D_safe q' (D_safe: safe_joint_damping "
@@ -59,10 +83,10 @@ constexpr const char* kHelp =
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string robot, config_path, scene_path, log_level;
-  bool lockstep = false;
-  double period = 0.001, budget_us = 400, lock_damping = 2.0;
-  int max_age = 5, status_every = 10;
+  std::string robot, collision_path, config_path, scene_path, log_level;
+  bool lockstep = false, pipelined = false;
+  double period = 0.001, budget_us = 0, lock_damping = 2.0, approach_bound = -1;
+  int max_age = tc::kDefaultMaxContactAge, status_every = 10;
   node::ProcessOptions options;
   try {
     options = node::processOptions(argc, argv);
@@ -78,8 +102,14 @@ int main(int argc, char** argv) {
         config_path = args.value();
       else if (a == "--scene")
         scene_path = args.value();
+      else if (a == "--collision")
+        collision_path = args.value();
       else if (a == "--lockstep")
         lockstep = true;
+      else if (a == "--pipelined")
+        pipelined = true;
+      else if (a == "--max-approach-speed")
+        approach_bound = args.number(0);
       else if (a == "--period")
         period = args.number(1e-6);
       else if (a == "--contact-budget-us")
@@ -97,6 +127,7 @@ int main(int argc, char** argv) {
         args.unknown();
     }
     if (robot.empty()) throw UsageError("--robot is required");
+    if (pipelined && !lockstep) throw UsageError("--pipelined needs --lockstep");
   } catch (const std::exception& e) {
     std::cerr << "controller: " << e.what() << "\n" << kUsage;
     return 2;
@@ -112,7 +143,40 @@ int main(int argc, char** argv) {
                                                                : configDir() + "/controller.yaml";
     const tc::Config config = tc::loadConfigFile(config_path);
     spdlog::info("parameters {}", config_path);
-    tc::ControllerCore core(model, config, scene ? &*scene : nullptr, period, lock_damping);
+    // The collision model the reports are of (the server's): pairs are re-evaluated with it.
+    if (collision_path.empty()) collision_path = tc::defaultCollisionModel(robot);
+    const collision::RobotSetup collision_setup = collision::loadRobot(collision_path);
+    if (node::robotIdentity(collision_setup.model).id != node::robotIdentity(model).id)
+      throw std::runtime_error("the collision model " + collision_path + " is of robot '" +
+                               collision_setup.model.name + "' (" + collision_setup.urdf_path +
+                               "), not of " + robot);
+    const std::uint64_t collision_id = collision::collisionModelId(collision_setup.collision);
+    // Lockstep uses exactly the report its form names (same-state: state k's, pipelined: state
+    // k-1's), never an older one: the maximum age is the form's lag. Real time: --max-contact-age.
+    const int lag = pipelined ? 1 : 0;
+    if (lockstep) max_age = lag;
+    // The report reach (docs/collision.md "Report reach"): checked before anything runs.
+    tc::ReportReach reach;
+    reach.law_reach = tc::reachDistance(config);
+    reach.reporting = collision_setup.collision.options.reportingDistance();
+    reach.max_age = max_age;
+    reach.period = period;
+    const double urdf_speed = collision::maxApproachSpeed(model, collision_setup.collision,
+                                                          collision::urdfVelocityLimits(model));
+    reach.approach_speed = approach_bound >= 0 ? approach_bound : urdf_speed;
+    if (approach_bound >= 0 && approach_bound < urdf_speed)
+      spdlog::warn(
+          "--max-approach-speed {:.3f} m/s is below the bound of the URDF's velocity limits "
+          "({:.3f} m/s): a pair approaching faster could reach a force before it is reported",
+          approach_bound, urdf_speed);
+    tc::checkReportReach(reach, collision_setup.collision.source);
+    spdlog::info(
+        "collision model {} (id {:016x}): report reach {:.3f} m covers max(d0, z2) {:.3f} m + "
+        "{} states x {:.4f} s x {:.3f} m/s = {:.3f} m",
+        collision_setup.collision.source, collision_id, reach.reporting, reach.law_reach, max_age,
+        period, reach.approach_speed, reach.needed());
+    tc::ControllerCore core(model, config, scene ? &*scene : nullptr, period, lock_damping,
+                            &collision_setup.collision);
     const int n = model.nv;
     node::applyRealtime(options.realtime);
 
@@ -168,6 +232,11 @@ int main(int argc, char** argv) {
         c.max_pairs = static_cast<int>(server_msg.pair_capacity());
         for (const std::string& m : node::systemMismatches(nullptr, &c, &needs))
           if (refusal.empty()) refusal = m;
+        if (refusal.empty() && c.model_id != collision_id)
+          refusal = fmt::format(
+              "the collision server's model {} (id {:016x}) is not the controller's {} (id "
+              "{:016x}): reported pairs could not be re-evaluated",
+              c.source, c.model_id, collision_path, collision_id);
         if (refusal.empty()) {
           spdlog::info(
               "collision server {}: model {:016x}, reporting distance {:.3f} m >= reach {:.3f} m, "
@@ -197,8 +266,10 @@ int main(int argc, char** argv) {
     const int st_pairs_age = stages.addStage("pairs_age");
     node::ReportCounters counters;
     spdlog::info("{} DOF, {}, scene {}, contact budget {} us, max age {}", n,
-                 lockstep ? "lockstep" : "real time", scene ? scene->name : "none (task_target)",
-                 budget_us, max_age);
+                 lockstep ? (pipelined ? "lockstep, pipelined (report k-1 at state k)"
+                                       : "lockstep, same-state")
+                          : "real time",
+                 scene ? scene->name : "none (task_target)", lockstep ? 2e6 : budget_us, max_age);
 
     msg::JointState state, scratch_state;
     model::StatePlausibility plausibility(model);  // joint and velocity limits (services/model)
@@ -212,7 +283,10 @@ int main(int argc, char** argv) {
     // Which report is used for which state (sessions, freshness, the wait): the core's rules.
     tc::ContactIntake intake(model, max_age,
                              lockstep ? tc::ContactIntake::kLockstepBudgetNs
-                                      : static_cast<std::int64_t>(budget_us * 1e3));
+                                      : static_cast<std::int64_t>(budget_us * 1e3),
+                             lag);
+    // Reported pairs are held to the volumes of the same model (ids, depth, reach).
+    intake.setVolumes(collision::volumeReach(collision_setup.collision));
     std::vector<ContactPair> received(
         msg::MAX_PAIRS);  // the report being offered, before the intake takes it
     Eigen::VectorXd q(n), qd(n);
@@ -401,10 +475,12 @@ int main(int argc, char** argv) {
     spdlog::info(
         "stopped after {} commands; invalid states {} ({} outside the joint limits, {} faster "
         "than the velocity limits), invalid pair reports {} ({} ahead of the states, {} ruled "
-        "out by the volumes); torque saturated to the effort limits in {} cycles; law faults: {} "
-        "cycles (M(q) not SPD, safe torque {}, impedance failed {})",
+        "out by the volumes), reports naming pairs the model does not check {}; torque "
+        "saturated to the effort limits in {} cycles; law faults: {} cycles (M(q) not SPD, safe "
+        "torque {}, impedance failed {})",
         cycles, counters.samples_invalid, plausibility.outsideLimits(), plausibility.tooFast(),
-        intake.invalid(), intake.futureSeq(), intake.implausible(), core.saturatedCycles(),
+        intake.invalid(), intake.futureSeq(), intake.implausible(), core.rejectedReports(),
+        core.saturatedCycles(),
         core.faults().fault_cycles, core.faults().inertia_cycles, core.faults().impedance_cycles);
     return 0;
   } catch (const std::exception& e) {

@@ -111,6 +111,29 @@ double lerp(double a, double b, double s) {
 
 }  // namespace
 
+RunSpec exp1Spec(const Exp1Params& prm, double zeta) {
+  const collision::RobotSetup setup = collision::loadRobot("justin19");
+  const model::Model& m = setup.model;
+  RunSpec spec;
+  spec.scene = expConfig("exp1_scene.yaml");
+  spec.controller = exp1ConfigWithZeta(zeta);
+  spec.duration = prm.duration;
+  spec.bridge_config = expConfig("exp1_bridge.yaml");
+  const controller::Scene scene = controller::loadScene(spec.scene, m.nv);
+  const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(scene.q0.data(), m.nv);
+  std::vector<int> fj;
+  for (int k = 0; k < m.nv; ++k) {
+    const std::string& name = m.joints[static_cast<std::size_t>(k)].name;
+    if (name.rfind("left_arm_joint_", 0) == 0)
+      fj.push_back(k);
+    else
+      spec.locked_joints.push_back(name);
+  }
+  const Eigen::VectorXd dq0 = exp1Throw(setup, q0, fj, prm);
+  spec.dq0.assign(dq0.data(), dq0.data() + dq0.size());
+  return spec;
+}
+
 Exp1Data computeExp1(const Exp1Params& prm) {
   Exp1Data data;
   data.params = prm;
@@ -119,29 +142,20 @@ Exp1Data computeExp1(const Exp1Params& prm) {
   const std::string scene_path = expConfig("exp1_scene.yaml");
   const controller::Scene scene = controller::loadScene(scene_path, m.nv);
   const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(scene.q0.data(), m.nv);
-  std::vector<int> fj;
   double arm_mass = 0;
-  for (int k = 0; k < m.nv; ++k) {
-    const std::string& name = m.joints[static_cast<std::size_t>(k)].name;
-    if (name.rfind("left_arm_joint_", 0) == 0) {
-      fj.push_back(k);
+  for (int k = 0; k < m.nv; ++k)
+    if (m.joints[static_cast<std::size_t>(k)].name.rfind("left_arm_joint_", 0) == 0)
       arm_mass += m.inertia[static_cast<std::size_t>(k)].mass;
-    } else {
-      data.locked_joints.push_back(name);
-    }
+  {
+    const RunSpec base = exp1Spec(prm, prm.zetas.empty() ? 0.0 : prm.zetas.front());
+    data.locked_joints = base.locked_joints;
+    data.dq0 = base.dq0;
   }
-  const Eigen::VectorXd dq0 = exp1Throw(setup, q0, fj, prm);
-  data.dq0.assign(dq0.data(), dq0.data() + dq0.size());
   const int lh = m.linkIndex("left_hand"), rh = m.linkIndex("right_hand"),
             tcp = m.linkIndex("left_tcp");
   const double d0 = 0.15;
   for (const double zeta : prm.zetas) {
-    const std::string cfg = exp1ConfigWithZeta(zeta);
-    RunSpec spec;
-    spec.scene = scene_path;
-    spec.controller = cfg;
-    spec.duration = prm.duration;
-    spec.bridge_config = expConfig("exp1_bridge.yaml");
+    RunSpec spec = exp1Spec(prm, zeta);
     spec.locked_joints = data.locked_joints;
     spec.dq0 = data.dq0;
     Exp1Run r;
@@ -249,12 +263,12 @@ Exp1Data computeExp1(const Exp1Params& prm) {
         first = false;
       });
     } catch (...) {
-      std::filesystem::remove(cfg);
+      std::filesystem::remove(spec.controller);
       throw;
     }
-    std::filesystem::remove(cfg);
     std::error_code ec;
-    std::filesystem::remove(std::filesystem::path(cfg).parent_path(),
+    std::filesystem::remove(spec.controller, ec);
+    std::filesystem::remove(std::filesystem::path(spec.controller).parent_path(),
                             ec);  // the folder, once empty
     r.penetration = d0 - r.min_hand_distance;
     r.energy_loss = E0 - E_out;

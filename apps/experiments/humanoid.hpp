@@ -86,6 +86,8 @@ struct Exp1Data {
 };
 
 Exp1Data computeExp1(const Exp1Params& p = {});
+/// The set-up of one Exp. #1 run (one zeta): scene, Table I config, bridge, brakes, the throw.
+RunSpec exp1Spec(const Exp1Params& p, double zeta);
 ExperimentResult runExp1(const OutputOptions& out, const RunMode& mode = {});
 
 // ---------------------------------------------------------------- Experiment #2

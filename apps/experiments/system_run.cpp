@@ -186,7 +186,7 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode,
   // processes'.
   collision::CollisionData cd(m, setup.collision);
   const controller::Config law = controller::loadConfigFile(spec.controller);
-  controller::ControllerCore core(m, law, &scene, period, 2.0);
+  controller::ControllerCore core(m, law, &scene, period, 2.0, &setup.collision);
   Eigen::VectorXd q(m.nv), qd(m.nv);
   for (long k = 0; k < info.steps; ++k) {
     const auto s = states.find(static_cast<std::uint64_t>(k));

@@ -7,6 +7,10 @@
 
 namespace tauguard::pipeline {
 
+namespace {
+constexpr std::uint64_t kSession = 1;  ///< one bridge session in process
+}  // namespace
+
 InprocPipeline::InprocPipeline(const InprocConfig& c)
     : setup_(collision::loadRobot(c.robot)),
       bridge_config_(bridge::loadBridgeConfig(c.bridge_config.empty() ? configDir() + "/bridge.yaml"
@@ -26,7 +30,11 @@ InprocPipeline::InprocPipeline(const InprocConfig& c)
         " m: raise the collision model's d0/z2/margin");
   collision_data_ = std::make_unique<collision::CollisionData>(m, setup_.collision);
   controller_ = std::make_unique<controller::ControllerCore>(
-      m, law_config_, scene_ ? &*scene_ : nullptr, bridge_config_.period, c.lock_damping);
+      m, law_config_, scene_ ? &*scene_ : nullptr, bridge_config_.period, c.lock_damping,
+      &setup_.collision);
+  // Lockstep: every report arrives; the pipelined form uses the one of the state before.
+  intake_ = std::make_unique<controller::ContactIntake>(
+      m, c.pipelined ? 1 : 0, controller::ContactIntake::kLockstepBudgetNs, c.pipelined ? 1 : 0);
   bridge_ = std::make_unique<bridge::BridgeCore>(m, bridge_config_);
   sim_ = std::make_unique<bridge::MujocoRobot>(setup_.urdf_path, bridge_config_.period);
   sim_->configure(m);
@@ -40,15 +48,16 @@ const Eigen::VectorXd& InprocPipeline::step() {
   const model::Model& m = setup_.model;
   sim_->read(q_, qd_, tau_meas_);
   bridge_->beginCycle(seq_);
+  intake_->beginState({kSession, seq_});
   const collision::DistanceReport& r =
       collision::computeDistances(m, setup_.collision, *collision_data_, q_);
+  intake_->offer(
+      {kSession, seq_}, static_cast<std::uint32_t>(r.num_pairs),
+      std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs)),
+      r.reporting_distance, r.cutoff_distance, static_cast<std::uint32_t>(r.overflow));
   controller::ContactReport report;
-  report.pairs =
-      std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs));
-  report.reporting_distance = r.reporting_distance;
-  report.cutoff_distance = r.cutoff_distance;
-  report.overflow = r.overflow;
-  tau_cmd_ = controller_->compute(seq_, q_, qd_, controller::Contacts::Fresh, report);
+  const controller::Contacts contacts = intake_->select(report);
+  tau_cmd_ = controller_->compute(seq_, q_, qd_, contacts, report);
   bridge_->offerCommand(seq_, static_cast<std::uint32_t>(m.nv), tau_cmd_.data());
   const Eigen::VectorXd& tau = bridge_->update(q_, qd_);
   sim_->write(tau);

@@ -4,6 +4,11 @@
 /// do: simulator (MuJoCo) -> collision query -> controller (law (45)) -> bridge core (safety,
 /// limits) -> simulator. Used by `tauguard demo --inproc`, the experiments' --inproc mode and
 /// as the reference the multi-process tests compare against.
+///
+/// Both lockstep forms (docs/collision.md "Lockstep forms"): same-state (state k's own report,
+/// as `controller --lockstep`) and pipelined (state k - 1's report re-evaluated at q_k, as
+/// `controller --lockstep --pipelined`: the real-time path, deterministic). The report goes
+/// through the controller's ContactIntake as in the process, so the same rules pick it.
 
 #include <memory>
 #include <string>
@@ -22,6 +27,9 @@ struct InprocConfig {
   std::string bridge_config;       ///< bridge YAML
   std::string scene;               ///< scene YAML ("" -> hold the initial pose)
   double lock_damping = 2.0;
+  /// Which report serves state k: its own (same-state) or state k - 1's (pipelined; the first
+  /// state then has none: lower tasks locked for one cycle, as the process).
+  bool pipelined = false;
 };
 
 class InprocPipeline {
@@ -36,7 +44,10 @@ class InprocPipeline {
   double period() const { return bridge_config_.period; }
   const model::Model& model() const { return setup_.model; }
   const collision::CollisionModel& collisionModel() const { return setup_.collision; }
+  /// The distance query's report of this cycle's state (in the pipelined form the controller
+  /// used the previous one, re-evaluated).
   const collision::DistanceReport& report() const { return collision_data_->report; }
+  const controller::ContactIntake& intake() const { return *intake_; }
   const controller::ControllerCore& controller() const { return *controller_; }
   const bridge::BridgeCore& bridge() const { return *bridge_; }
   const Eigen::VectorXd& q() const { return q_; }
@@ -51,6 +62,7 @@ class InprocPipeline {
   controller::Config law_config_;
   bridge::BridgeConfig bridge_config_;
   std::unique_ptr<collision::CollisionData> collision_data_;
+  std::unique_ptr<controller::ContactIntake> intake_;
   std::unique_ptr<controller::ControllerCore> controller_;
   std::unique_ptr<bridge::BridgeCore> bridge_;
   std::unique_ptr<bridge::MujocoRobot> sim_;

@@ -15,7 +15,7 @@
 # slab z 0.3..0.5 (core z = 0.4, r = 0.1), the lower slab z 0..0.3 (core z = 0.15, r = 0.15),
 # which also encloses the four wheels (centre 0.05 below the core corner, 0.05 + 0.1 <= 0.15).
 robot: justin19.urdf
-reporting: {d0: 0.10, z2: 0.13, margin: 0.02, max_pairs: 35}
+reporting: {d0: 0.10, z2: 0.13, margin: 0.06, max_pairs: 64}   # margin: the closest approach within the controller's maximum contact age (2 states at 1 ms at the URDF velocity limits); 64 pairs (the message capacity): the controller keeps its max_pairs closest at q_k (docs/collision.md "Report reach")
 volumes:
   # --- mobile base (URDF root, fixed to the world) --------------------------------------------
   - {name: base_top_1, link: "@root", type: swept_triangle, vertices: [[0.25, 0.25, 0.40], [-0.25, 0.25, 0.40], [-0.25, -0.25, 0.40]], radius: 0.10}

@@ -10,7 +10,7 @@ target_include_directories(tauguard_collision_geometry PUBLIC ${CMAKE_SOURCE_DIR
 target_compile_options(tauguard_collision_geometry PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard_collision_geometry PUBLIC Eigen3::Eigen fcl)
 
-add_library(tauguard_collision_model collision_model.cpp)
+add_library(tauguard_collision_model collision_model.cpp pair_geometry.cpp)
 add_library(tauguard::collision_model ALIAS tauguard_collision_model)
 target_include_directories(tauguard_collision_model PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_collision_model PRIVATE ${TAUGUARD_WARNINGS})

@@ -14,3 +14,6 @@ endforeach()
 # Uses the project's shared allocation counter (tests/support, interposes malloc).
 tauguard_add_test(test_no_allocation SOURCES test_no_allocation.cpp LIBS tauguard::law tauguard::test_alloc)
 tauguard_add_test(test_controller_core SOURCES test_controller_core.cpp LIBS tauguard::controller_core tauguard::test_alloc)
+# Re-evaluation of reported pairs at q_k, reach sizing, the pipelined intake (issue 12 §1).
+tauguard_add_test(test_reevaluation SOURCES test_reevaluation.cpp
+  LIBS tauguard::controller_core tauguard::collision tauguard::test_alloc)

@@ -138,7 +138,7 @@ class ControllerCoreTest : public ::testing::Test {
 };
 
 TEST_F(ControllerCoreTest, NoContactsLocksLowerTasksAndDamps) {
-  ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0);
+  ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0, nullptr);
   const Eigen::VectorXd with = core.compute(0, q_, qd_, Contacts::Fresh, report(0.15));
   EXPECT_EQ(core.contacts(), Contacts::Fresh);
   EXPECT_EQ(core.law().n_pairs, 1);
@@ -156,7 +156,7 @@ TEST_F(ControllerCoreTest, NoContactsLocksLowerTasksAndDamps) {
 }
 
 TEST_F(ControllerCoreTest, AReportShorterThanTheLawsReachIsNotUsed) {
-  ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0);
+  ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0, nullptr);
   ASSERT_GT(reachDistance(config_), 0.12);
   core.compute(0, q_, qd_, Contacts::Fresh,
                report(0.12));  // pairs between 0.12 m and z2 would be missing
@@ -165,12 +165,20 @@ TEST_F(ControllerCoreTest, AReportShorterThanTheLawsReachIsNotUsed) {
   EXPECT_EQ(core.contacts(), Contacts::Fresh);
 }
 
-TEST_F(ControllerCoreTest, TruncationShiftsDistancesByReportingMinusCutoff) {
-  ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0);
-  ContactReport r{std::span<const ContactPair>(pairs_), 0.15, 0.09,
+TEST_F(ControllerCoreTest, TruncationShiftsDistancesByReachMinusCutoff) {
+  ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0, nullptr);
+  ContactReport r{std::span<const ContactPair>(pairs_), 0.19, 0.09,
                   3};  // overflowed: the 4th pair was at 0.09 m
   core.compute(0, q_, qd_, Contacts::Fresh, r);
-  EXPECT_NEAR(core.law().pairs[0].distance, pairs_[0].distance + 0.06, 1e-15);
+  // Shifted so that the pair left out would sit at the law's reach max(d0, z2), not at the
+  // reporting distance (its margin beyond the reach would weaken every force).
+  const double shift = reachDistance(config_) - 0.09;
+  EXPECT_NEAR(core.truncationShift(), shift, 1e-15);
+  EXPECT_NEAR(core.law().pairs[0].distance, pairs_[0].distance + shift, 1e-15);
+  // A cutoff beyond the reach shifts nothing: the pairs left out have no force anyway.
+  core.compute(1, q_, qd_, Contacts::Fresh,
+               {std::span<const ContactPair>(pairs_), 0.19, reachDistance(config_) + 0.01, 3});
+  EXPECT_EQ(core.truncationShift(), 0.0);
   EXPECT_NEAR(core.minDistance(), pairs_[0].distance, 1e-15);  // reported as measured
 }
 
@@ -195,7 +203,7 @@ std::vector<ContactPair> threePairs(const test::TestRobot& robot, const Eigen::V
 TEST_F(ControllerCoreTest, OwnTruncationShiftsByTheClosestPairLeftOut) {
   Config two = config_;
   two.max_pairs = 2;
-  ControllerCore core(robot_.model, two, &scene_, 0.001, 2.0);
+  ControllerCore core(robot_.model, two, &scene_, 0.001, 2.0, nullptr);
   const double R = reachDistance(config_);  // reported up to exactly the law's reach
   const std::vector<ContactPair> pairs = threePairs(robot_, q_, R - 0.05, R - 0.08, R - 0.04);
   core.compute(0, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(pairs), R, R, 0});
@@ -211,7 +219,7 @@ TEST_F(ControllerCoreTest, OwnTruncationShiftsByTheClosestPairLeftOut) {
   core.compute(1, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(pairs), R, R - 0.045, 4});
   EXPECT_NEAR(core.truncationShift(), 0.045, 1e-15);
   // Equals the server having truncated to the same two pairs with the same cutoff.
-  ControllerCore wide(robot_.model, config_, &scene_, 0.001, 2.0);
+  ControllerCore wide(robot_.model, config_, &scene_, 0.001, 2.0, nullptr);
   const std::vector<ContactPair> kept = {pairs[0], pairs[1]};
   const Eigen::VectorXd a =
       core.compute(2, q_, qd_, Contacts::Fresh, {std::span<const ContactPair>(pairs), R, R, 0});
@@ -226,7 +234,7 @@ TEST_F(ControllerCoreTest, APairCrossingTheControllersLimitEntersWithoutAJump) {
   // whatever their distances (a pair with force dropped). Now the torque is continuous.
   Config two = config_;
   two.max_pairs = 2;
-  ControllerCore core(robot_.model, two, &scene_, 0.001, 2.0);
+  ControllerCore core(robot_.model, two, &scene_, 0.001, 2.0, nullptr);
   const double R = reachDistance(config_);
   auto tauAt = [&](double d_c) {
     const std::vector<ContactPair> p = threePairs(robot_, q_, 0.04, 0.07, d_c);
@@ -259,13 +267,14 @@ TEST_F(ControllerCoreTest,
        MaxPairsBelowOneIsRefused) {  // by LawData, before the truncation buffers are sized
   Config zero = config_;
   zero.max_pairs = 0;
-  EXPECT_THROW(ControllerCore(robot_.model, zero, &scene_, 0.001, 2.0), std::invalid_argument);
+  EXPECT_THROW(ControllerCore(robot_.model, zero, &scene_, 0.001, 2.0, nullptr),
+               std::invalid_argument);
 }
 
 TEST_F(ControllerCoreTest, ComputeAllocatesNothingWithOwnTruncation) {
   Config two = config_;
   two.max_pairs = 2;
-  ControllerCore core(robot_.model, two, &scene_, 0.001, 2.0);
+  ControllerCore core(robot_.model, two, &scene_, 0.001, 2.0, nullptr);
   const std::vector<ContactPair> p = threePairs(robot_, q_, 0.04, 0.07, 0.06);
   const ContactReport r{std::span<const ContactPair>(p), 0.15, 0.15, 0};
   core.compute(0, q_, qd_, Contacts::Fresh, r);
@@ -296,7 +305,7 @@ TEST_F(ControllerCoreTest, ASingularMassMatrixIsReportedAndAnsweredWithTheSafeTo
   const model::Model massless = withMasslessLeaf(robot_.model);
   Config c = config_;
   c.safe_joint_damping = 3.0;
-  ControllerCore core(massless, c, &scene_, 0.001, 2.0);
+  ControllerCore core(massless, c, &scene_, 0.001, 2.0, nullptr);
   model::Data md(massless);
   model::computeAll(massless, md, q_, qd_);
   const Eigen::VectorXd safe = md.g - 3.0 * qd_;
@@ -321,7 +330,7 @@ TEST_F(ControllerCoreTest, ASingularMassMatrixIsReportedAndAnsweredWithTheSafeTo
 }
 
 TEST_F(ControllerCoreTest, ANonFiniteMassMatrixStartsAndEndsAFaultThatIsCounted) {
-  ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0);
+  ControllerCore core(robot_.model, config_, &scene_, 0.001, 2.0, nullptr);
   core.compute(0, q_, qd_, Contacts::Fresh, report(0.15));
   ASSERT_EQ(core.faults().faults, kLawFaultNone);
   ASSERT_EQ(core.faults().fault_cycles, 0U);
@@ -344,8 +353,8 @@ TEST_F(ControllerCoreTest, ANonFiniteMassMatrixStartsAndEndsAFaultThatIsCounted)
 }
 
 TEST_F(ControllerCoreTest, ANaNTargetDropsLevelBAndIsReportedUntilASoundTarget) {
-  ControllerCore core(robot_.model, config_, nullptr, 0.001,
-                      2.0);  // no scene: targets from setTarget (task_target)
+  ControllerCore core(robot_.model, config_, nullptr, 0.001, 2.0,
+                      nullptr);  // no scene: targets from setTarget (task_target)
   ASSERT_TRUE(config_.cartesian.enabled);
   core.compute(0, q_, qd_, Contacts::Fresh, report(0.15));
   const CartesianTarget held = core.target();
@@ -378,8 +387,8 @@ TEST_F(ControllerCoreTest, ANaNTargetDropsLevelBAndIsReportedUntilASoundTarget) 
 
 TEST_F(ControllerCoreTest, ReportingFaultsAllocatesNothing) {
   const model::Model massless = withMasslessLeaf(robot_.model);
-  ControllerCore singular(massless, config_, &scene_, 0.001, 2.0);
-  ControllerCore core(robot_.model, config_, nullptr, 0.001, 2.0);
+  ControllerCore singular(massless, config_, &scene_, 0.001, 2.0, nullptr);
+  ControllerCore core(robot_.model, config_, nullptr, 0.001, 2.0, nullptr);
   const ContactReport r = report(0.15);
   singular.compute(0, q_, qd_, Contacts::Fresh, r);
   core.compute(0, q_, qd_, Contacts::Fresh, r);

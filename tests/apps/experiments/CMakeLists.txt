@@ -4,6 +4,8 @@ tauguard_add_test(test_experiment_exp1 SOURCES test_exp1.cpp LIBS tauguard::expe
 tauguard_add_test(test_experiment_exp2 SOURCES test_exp2.cpp LIBS tauguard::experiments)
 tauguard_add_test(test_experiment_exp3 SOURCES test_exp3.cpp LIBS tauguard::experiments)
 tauguard_add_test(test_experiment_command SOURCES test_experiment_command.cpp LIBS tauguard::experiments)
+# The two lockstep forms on Exp. #1 and #2, in process (issue 12 §2).
+tauguard_add_test(test_lockstep_forms_difference SOURCES test_lockstep_forms.cpp LIBS tauguard::experiments)
 # Multi-process: the real executables on DDS domain 221.
 tauguard_add_test(test_experiment_services SOURCES test_exp_services.cpp LIBS tauguard::experiments)
 foreach(proc sim_bridge collision_server controller)

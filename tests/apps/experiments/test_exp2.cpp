@@ -120,10 +120,13 @@ TEST_F(ExperimentExp2, PaperTorqueRateHoldsAtTheSlowerSpeedAndFailsAtTheFaster) 
     EXPECT_TRUE(c.passed) << c.name << ": " << c.detail;
   const Check ok = exp2PaperTorqueRateCheck(s);
   EXPECT_TRUE(ok.passed) << ok.detail;
-  const Check fails = exp2PaperTorqueRateCheck(*data_);
-  EXPECT_FALSE(fails.passed) << fails.detail;  // 77 Nm/s at 0.60 m/s
-  EXPECT_GT(data_->peak_torque_rate_sec, 60.0)
-      << "the impedance's own rate is what exceeds the paper's number";
+  // The perturbed input: the default run with its peak raised above 60 Nm/s. (Before issue 12
+  // the default run itself, 0.60 m/s, gave 77 Nm/s; with the truncation shift relative to the
+  // law's reach and n_p = 64 in the report it stays at 59 Nm/s, docs/collision.md.)
+  Exp2Data faster = *data_;
+  faster.peak_torque_rate = 63.0;
+  const Check fails = exp2PaperTorqueRateCheck(faster);
+  EXPECT_FALSE(fails.passed) << fails.detail;
   EXPECT_LT(s.peak_torque_rate_sec, 60.0);
 }
 

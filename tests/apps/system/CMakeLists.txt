@@ -6,6 +6,14 @@ foreach(proc sim_bridge robot_bridge collision_server controller udp_sim_peer)
 endforeach()
 set_tests_properties(test_pipeline PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
+# Both lockstep forms as processes against the libraries (issue 12 §2): domains 170, 171.
+tauguard_add_test(test_lockstep_forms SOURCES test_lockstep_forms.cpp
+  LIBS tauguard::collision tauguard::controller_core tauguard::launch)
+foreach(proc sim_bridge collision_server controller)
+  add_dependencies(test_lockstep_forms tauguard_${proc})
+endforeach()
+set_tests_properties(test_lockstep_forms PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
 # Processes that disagree refuse to run (issue 11 §4): domains 226, 227, 229.
 tauguard_add_test(test_mismatch SOURCES test_mismatch.cpp LIBS tauguard::launch)
 foreach(proc sim_bridge collision_server controller monitor)

@@ -28,10 +28,12 @@ inline Eigen::VectorXd vec(const std::array<double, 64>& a, int n) {
 /// count of unanswered states is checked by expectEveryStateAnswered), so every state recorded
 /// with its pairs and command is compared: at least 90 % of those from the first compared one
 /// on, and \p min_fraction of all (below 0.9 where discovery may let the recorder start late).
-/// \p label names the set-up in the printed line.
+/// \p label names the set-up in the printed line. \p pipelined: the controller ran
+/// `--lockstep --pipelined` (state k answered with state k-1's report re-evaluated at q_k; the
+/// first state with none); the reference then goes through the same intake rule.
 inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
                                            const std::string& scene_path, const std::string& label,
-                                           double min_fraction = 0.9) {
+                                           double min_fraction = 0.9, bool pipelined = false) {
   const auto states = rec.states();
   const auto pairs = rec.pairs();
   const auto commands = rec.commands();
@@ -40,10 +42,14 @@ inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
   collision::CollisionData cd(m, setup.collision);
   const controller::Scene scene = controller::loadScene(scene_path, m.nv);
   const controller::Config law = controller::loadConfigFile(scene.controller_config);
-  controller::ControllerCore reference(m, law, &scene, 0.001, 2.0);
+  controller::ControllerCore reference(m, law, &scene, 0.001, 2.0, &setup.collision);
+  // The controller process's rule for which report serves which state (lockstep: each arrives).
+  controller::ContactIntake intake(m, 5, controller::ContactIntake::kLockstepBudgetNs,
+                                   pipelined ? 1 : 0);
   double worst_tau = 0, worst_d = 0;
   int active = 0, compared = 0, first_compared = -1;
-  std::string missing;  // states recorded without their command (c) or pairs (p)
+  std::string missing;          // states recorded without their command (c) or pairs (p)
+  bool previous_known = false;  // pipelined: the state before was recorded (its report is known)
   for (int k = 0; k < steps; ++k) {
     const auto s = states.find(static_cast<std::uint64_t>(k));
     Eigen::VectorXd q(m.nv), qd = Eigen::VectorXd::Zero(m.nv);
@@ -54,18 +60,26 @@ inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
       q = Eigen::Map<const Eigen::VectorXd>(scene.q0.data(),
                                             m.nv);  // the bridge starts at rest at q0
     } else {
+      previous_known = false;
       continue;
     }
+    const bool report_known = !pipelined || k == 0 || previous_known;
+    previous_known = true;
     const collision::DistanceReport& r = collision::computeDistances(m, setup.collision, cd, q);
-    controller::ContactReport report{
+    intake.beginState({1, static_cast<std::uint64_t>(k)});
+    intake.offer(
+        {1, static_cast<std::uint64_t>(k)}, static_cast<std::uint32_t>(r.num_pairs),
         std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs)),
-        r.reporting_distance, r.cutoff_distance, r.overflow};
-    const Eigen::VectorXd& tau = reference.compute(static_cast<std::uint64_t>(k), q, qd,
-                                                   controller::Contacts::Fresh, report);
+        r.reporting_distance, r.cutoff_distance, static_cast<std::uint32_t>(r.overflow));
+    controller::ContactReport report;
+    const controller::Contacts used = intake.select(report);
+    const Eigen::VectorXd& tau =
+        reference.compute(static_cast<std::uint64_t>(k), q, qd, used, report);
     for (int i = 0; i < reference.law().n_pairs; ++i)
       active += reference.law().pairs[static_cast<std::size_t>(i)].a_des > 0;
     const auto c = commands.find(static_cast<std::uint64_t>(k));
     const auto p = pairs.find(static_cast<std::uint64_t>(k));
+    if (!report_known) continue;  // the report it used is of a state the recorder lost
     if (c == commands.end() || p == pairs.end()) {
       if (missing.size() < 600) {
         missing.append(" ").append(std::to_string(k));
@@ -74,8 +88,9 @@ inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
       }
       continue;
     }
-    ASSERT_EQ(c->second.contacts(), 0)
-        << "lockstep command " << k << " did not use the pairs of its state";
+    ASSERT_EQ(c->second.contacts(), static_cast<int>(used))
+        << "lockstep command " << k << " did not use the report the form prescribes ("
+        << (pipelined ? "state k-1's" : "its state's") << ")";
     ASSERT_EQ(static_cast<int>(p->second.n()), r.num_pairs) << "state " << k;
     for (int i = 0; i < r.num_pairs; ++i) {
       const auto& mp = p->second.pairs()[static_cast<std::size_t>(i)];
