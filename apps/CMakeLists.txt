@@ -48,10 +48,16 @@ target_link_libraries(tauguard_model_bench PUBLIC tauguard::model tauguard::mujo
 target_link_libraries(tauguard_collision_bench PUBLIC tauguard::collision)
 target_link_libraries(tauguard_law_bench PUBLIC tauguard::law tauguard::controller_core tauguard::collision_model)
 
-# The raw Fast DDS baseline of the latency benchmark.
+# The latency benchmark's pure parts (ping cycles, blocks, ratios) and its transport baselines
+# (Fast DDS and bare UDP ping-pong).
+add_library(tauguard_round_trip bench/round_trip.cpp)
+add_library(tauguard::round_trip ALIAS tauguard_round_trip)
+target_include_directories(tauguard_round_trip PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(tauguard_round_trip PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_round_trip PUBLIC tauguard::latency)
 add_executable(tauguard_pingpong bench/pingpong_main.cpp)
 target_compile_options(tauguard_pingpong PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_pingpong PRIVATE tauguard::node)
+target_link_libraries(tauguard_pingpong PRIVATE tauguard::round_trip tauguard::node)
 
 # The tauguard command-line front end: its commands as a library (tests call them), and main.
 add_library(tauguard_cli
@@ -66,7 +72,7 @@ target_include_directories(tauguard_cli PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_cli PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard_cli PUBLIC
   tauguard::experiments tauguard::launch tauguard::pipeline tauguard::collision tauguard::model
-  tauguard::node tauguard::common benchmark::benchmark yaml-cpp)
+  tauguard::round_trip tauguard::node tauguard::common benchmark::benchmark yaml-cpp)
 add_executable(tauguard cli/main.cpp)
 target_compile_options(tauguard PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard PRIVATE tauguard::cli

@@ -3,7 +3,7 @@ add_library(tauguard_bridge bridge_core.cpp mujoco_robot.cpp udp_protocol.cpp ud
 add_library(tauguard::bridge ALIAS tauguard_bridge)
 target_include_directories(tauguard_bridge PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_bridge PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_bridge PUBLIC tauguard::model tauguard::mujoco tauguard::common tauguard::config)
+target_link_libraries(tauguard_bridge PUBLIC tauguard::model tauguard::mujoco tauguard::common tauguard::config tauguard::latency)
 
 # The DDS side shared by both bridges, and the two processes.
 add_library(tauguard_bridge_node bridge_node.cpp)

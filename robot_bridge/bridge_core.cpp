@@ -123,6 +123,7 @@ const Eigen::VectorXd& BridgeCore::update(const Eigen::Ref<const Eigen::VectorXd
     missed_ = 0;
   else
     ++missed_;
+  miss_runs_.cycle(fresh_);
   fresh_ = false;
 
   switch (mode_) {
@@ -149,6 +150,7 @@ const Eigen::VectorXd& BridgeCore::update(const Eigen::Ref<const Eigen::VectorXd
       break;
   }
 
+  safe_cycles_ += mode_ == BridgeMode::Safe && have_command_;
   if (mode_ == BridgeMode::Running) {
     tau_target_ = tau_cmd_;
   } else if (mode_ == BridgeMode::Safe) {

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <string>
 
+#include "services/latency/watchdog_runs.hpp"
 #include "services/model/model.hpp"
 
 namespace tauguard::bridge {
@@ -135,6 +136,11 @@ class BridgeCore {
   std::uint64_t commandsStale() const { return stale_; }
   std::uint64_t commandsForeign() const { return foreign_; }
   std::uint64_t watchdogTrips() const { return trips_; }
+  /// Runs of consecutive cycles without a fresh command since the first one (what the watchdog
+  /// counts): the trips any other watchdog_cycles would have given (docs/latency.md).
+  const latency::MissRuns& missRuns() const { return miss_runs_; }
+  /// Cycles in safe torque after the first command (the start, before it, is not counted).
+  std::uint64_t safeCycles() const { return safe_cycles_; }
   std::uint64_t saturatedCycles() const { return saturated_; }
   std::uint64_t rateLimitedCycles() const { return rate_limited_; }
   const BridgeConfig& config() const { return config_; }
@@ -153,6 +159,8 @@ class BridgeCore {
   std::uint64_t invalid_ = 0, above_effort_ = 0, stale_ = 0, foreign_ = 0, trips_ = 0,
                 saturated_ = 0, rate_limited_ = 0;
   std::uint64_t current_seq_ = 0;
+  latency::MissRuns miss_runs_;
+  std::uint64_t safe_cycles_ = 0;
 };
 
 }  // namespace tauguard::bridge

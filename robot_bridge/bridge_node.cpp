@@ -276,6 +276,15 @@ int runBridge(
         "law faults {}",
         counters.cycles, core.watchdogTrips(), counters.samples_invalid, core.commandsStale(),
         law_fault_commands);
+    // Read by soak and bench latency (docs/latency.md): the trips of every watchdog_cycles, and
+    // the whole run's end-to-end latency (a short run may end before a reader of its
+    // latency_report matched).
+    const latency::LatencyHistogram& all = stages.histogram(st_e2e_all);
+    spdlog::info("e2e_all count {} p50_us {} p99_us {} max_us {} over_1ms {} cycles {} overruns {}",
+                 all.count(), all.quantileUs(0.5), all.quantileUs(0.99), all.maxUs(),
+                 all.countAbove(1000.0), counters.cycles, counters.overruns);
+    spdlog::info("watchdog trips {} safe-torque cycles {} miss runs: {}", core.watchdogTrips(),
+                 core.safeCycles(), core.missRuns().format());
     return 0;
   } catch (const UsageError& e) {
     std::cerr << o.process << ": " << e.what() << "\n";

@@ -1,23 +1,27 @@
 #include "bench_latency.hpp"
 
 #include <signal.h>
+#include <sys/socket.h>
+#include <netinet/in.h>
+#include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <cmath>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
-#include "idl/tauguard_msgsPubSubTypes.h"
+#include "apps/bench/round_trip.hpp"
 #include "apps/launch/launcher.hpp"
 #include "apps/launch/security_setup.hpp"
 #include "apps/launch/system_recorder.hpp"
 #include "services/collision/collision_model.hpp"
 #include "controller/scene.hpp"
+#include "idl/tauguard_msgsPubSubTypes.h"
 #include "robot_bridge/bridge_core.hpp"
 #include "services/common/cli_args.hpp"
 #include "services/common/json_writer.hpp"
@@ -29,46 +33,129 @@ namespace tauguard::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: tauguard bench latency [--duration S] [--pingpong-count N] [--domain N] [--security "
-    "DIR | --compare-security DIR | --insecure] [--json]\n";
+    "usage: tauguard bench latency [--duration S] [--block S] [--domain N] [--security DIR | "
+    "--compare-security DIR | --insecure] [--json]\n";
 constexpr const char* kHelp =
-    "End-to-end latency of the services at 1 kHz in real time, against a raw Fast DDS ping-pong in "
-    "the same run.\n"
-    "1. Baseline: tauguard_pingpong, two processes, the control streams' QoS profiles and message "
-    "types, N round\n"
-    "   trips at 1 kHz (default 10000).\n"
-    "2. The pipeline: sim_bridge (real time), collision_server and controller (the Exp. #2 scene) "
-    "for S seconds\n"
-    "   (default 60); the bridge measures state stamped -> command received on its own clock over "
-    "the whole run.\n"
-    "Goals (issue 5): p50 <= 1.3 x (1.5 x raw round trip p50) (three one-way hops), p99 <= 1 ms, < "
-    "0.1 % of cycles\n"
-    "over 1 ms. Prints the figures (--json: one object) and exits 0 whether or not the goals are "
-    "met.\n"
+    "End-to-end latency of the services at 1 kHz in real time against the transports alone, in "
+    "the same run\n"
+    "(docs/latency.md). The run is round(S / 2B) blocks (default S 60, B 5: 6 blocks); each block "
+    "runs, B seconds\n"
+    "each, one after the other:\n"
+    "  1. the bare UDP ping-pong (tauguard_pingpong --transport udp): the physical reference,\n"
+    "  2. the Fast DDS ping-pong (tauguard_pingpong): the control streams' QoS profiles and "
+    "message types,\n"
+    "     the pong answering in Fast DDS's receive thread (the fastest variant measured),\n"
+    "  3. the pipeline: sim_bridge (real time), collision_server and controller (the Exp. #2 "
+    "scene); the bridge\n"
+    "     measures state stamped -> command received on its own clock.\n"
+    "Both ping-pongs wait, like the bridge, up to its command budget for each answer and count "
+    "the watchdog\n"
+    "trips a bridge with watchdog_cycles (config/bridge.yaml) would have had on that transport "
+    "alone.\n"
+    "Per block: the ratios Fast DDS / UDP p50, e2e / Fast DDS p50 and p99; the goals use their "
+    "medians over the\n"
+    "blocks, so that a drift of the shared machine hits both sides:\n"
+    "  Fast DDS p50 <= 3 x UDP p50;  e2e p50 <= 1.15 x Fast DDS p50;  e2e p99 <= 1.3 x Fast DDS "
+    "p99;\n"
+    "  states never answered <= 2 x the ping-pong's lost fraction;\n"
+    "  the pipeline's watchdog trips per minute <= 1.5 x the Fast DDS ping-pong's.\n"
+    "Prints the figures (--json: one object) and exits 0 whether or not the goals are met.\n"
     "DDS Security is on by default (every process its own identity, the benchmark's reader the "
     "monitor's),\n"
     "with the credentials of TAUGUARD_SECURITY_DIR or the private folder generated on first use\n"
     "(apps/launch/security_setup.hpp, docs/security.md).\n"
-    "  --security DIR           the credentials of scripts/make_security.sh DIR\n"
+    "  --duration S             total of the Fast DDS ping-pong and pipeline time (default 60)\n"
+    "  --block S                one block's length of each part (default 5)\n"
+    "  --domain N               DDS domain (default 150 + pid % 50)\n"
+    "  --security DIR           every run with DDS Security (credentials of "
+    "scripts/make_security.sh DIR: every\n"
+    "                           process its own identity, the benchmark's reader the monitor's)\n"
     "  --insecure               without DDS Security (a warning)\n"
     "  --compare-security DIR   everything twice, without then with security, and the cost "
     "(docs/security.md);\n"
     "                           --json: {plain, secured, security_cost_us}\n";
 
-struct Stats {
+/// One ping-pong block's figures, as tauguard_pingpong prints them.
+struct Ping {
   double p50 = 0, p99 = 0, max = 0;
-  long count = 0, over_1ms = 0;
+  long cycles = 0, count = 0, lost = 0, late_or_lost = 0;
+  latency::MissRuns watchdog, late;
 };
 
-/// One benchmark run (ping-pong, then the pipeline) and its figures.
+/// One pipeline block's figures.
+struct Pipeline {
+  double p50 = 0, p99 = 0, max = 0;
+  long answered = 0, over_1ms = 0, cycles = 0, overruns = 0;
+  long trips = 0, safe_cycles = 0;  ///< the bridge's own counts (its log)
+  latency::MissRuns runs;           ///< the bridge's runs of missed cycles (its log)
+};
+
+struct Block {
+  Ping udp, dds;
+  Pipeline pipe;
+  bench::BlockFigures figures() const {
+    bench::BlockFigures f;
+    f.udp_p50 = udp.p50, f.udp_p99 = udp.p99;
+    f.dds_p50 = dds.p50, f.dds_p99 = dds.p99;
+    f.e2e_p50 = pipe.p50, f.e2e_p99 = pipe.p99;
+    return f;
+  }
+};
+
+/// The whole run and its summary.
 struct Run {
   bool secured = false;
-  Stats raw, e2e;
-  long raw_lost = 0, cycles = 0, deadline = 0, overruns = 0;
-  double bound_p50 = 0, over_fraction = 1;
+  double period = 0.001;
+  int watchdog_cycles = 3;
+  std::vector<Block> blocks;
+  Ping udp_total, dds_total;  ///< runs and counts summed over blocks (quantiles: medians)
+  Pipeline pipe_total;
+  double ratio_dds_udp = 0, ratio_e2e_p50 = 0, ratio_e2e_p99 = 0;
+  double unanswered_fraction = 0, lost_fraction = 0;
+  double dds_trips_per_min = 0, late_runs_per_min = 0, pipe_trips_per_min = 0;
 };
 
-Run runOnce(double duration, long pp_count, int domain, const std::string& security, bool quiet) {
+std::string readAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Ping readPing(const std::string& log) {
+  const std::string text = readAll(log);
+  const std::size_t brace = text.rfind('{');  // logs are appended to, block after block
+  if (brace == std::string::npos)
+    throw std::runtime_error("ping-pong printed no result: see " + log);
+  const YAML::Node j = YAML::Load(text.substr(brace));
+  Ping p;
+  p.p50 = j["p50_us"].as<double>();
+  p.p99 = j["p99_us"].as<double>();
+  p.max = j["max_us"].as<double>();
+  p.cycles = j["cycles"].as<long>();
+  p.count = j["count"].as<long>();
+  p.lost = j["lost"].as<long>();
+  p.late_or_lost = j["late_or_lost"].as<long>();
+  p.watchdog = latency::MissRuns::parse(j["watchdog_runs"].as<std::string>());
+  p.late = latency::MissRuns::parse(j["late_runs"].as<std::string>());
+  return p;
+}
+
+/// A UDP port free on loopback now (the kernel's choice), for the UDP ping-pong.
+int freeUdpPort() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0)
+    throw std::runtime_error("no free UDP port on loopback");
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+Run runOnce(double duration, double block_s, int domain, const std::string& security, bool quiet) {
   Run run;
   run.secured = !security.empty();
   const char* tag = run.secured ? " (DDS Security on)" : "";
@@ -76,7 +163,16 @@ Run runOnce(double duration, long pp_count, int domain, const std::string& secur
   const collision::RobotSetup setup = collision::loadRobot("justin19");
   const std::string scene_path = configDir() + "/scenes/exp2.yaml";
   const controller::Scene scene = controller::loadScene(scene_path, setup.model.nv);
-  const double period = bridge::loadBridgeConfig(configDir() + "/bridge.yaml").period;
+  const bridge::BridgeConfig bridge_config = bridge::loadBridgeConfig(configDir() + "/bridge.yaml");
+  run.period = bridge_config.period;
+  run.watchdog_cycles = bridge_config.watchdog_cycles;
+  const int n_blocks = bench::blockCount(duration, block_s);
+  const long per_block = std::lround(block_s / run.period);
+  const std::vector<std::string> ping_cycle = {
+      "--count",   std::to_string(per_block),
+      "--period",  launch::joinNumbers({run.period}),
+      "--budget",  launch::joinNumbers({bridge_config.command_budget}),
+      "--max-age", std::to_string(bridge_config.max_command_age_cycles)};
 
   // This process's reader of latency_report (with security: the monitor's identity, which
   // reads latency_report and publishes nothing), subscribed before anything starts.
@@ -98,145 +194,283 @@ Run runOnce(double duration, long pp_count, int domain, const std::string& secur
           .string();
   so.stop_timeout = std::chrono::seconds(5);
 
-  // 1. Raw ping-pong: pong serves, ping's round trips end the run.
-  std::fprintf(progress, "raw Fast DDS ping-pong%s, %ld round trips at 1 kHz ...\n", tag, pp_count);
-  std::fflush(progress);
-  std::string ping_log;
-  {
+  auto pingPong = [&](bool udp) {
     launch::Launcher launcher(so);
     launch::RunPlan plan;
-    plan.services = {launch::silent(launch::service("pong", {"--role", "pong"}))};
+    std::vector<std::string> common;
+    if (udp) common = {"--transport", "udp", "--port", std::to_string(freeUdpPort())};
+    std::vector<std::string> pong = common, ping = common;
+    pong.insert(pong.end(), {"--role", "pong"});
+    ping.insert(ping.end(), {"--role", "ping"});
+    ping.insert(ping.end(), ping_cycle.begin(), ping_cycle.end());
+    const std::string side = udp ? "udp_" : "dds_";
+    plan.services = {launch::silent(launch::service(side + "pong", pong))};
     plan.services[0].program = "pingpong";
-    plan.driver = launch::silent(
-        launch::service("ping", {"--role", "ping", "--count", std::to_string(pp_count)}));
+    plan.services[0].dds = !udp;
+    plan.driver = launch::silent(launch::service(side + "ping", ping));
     plan.driver.program = "pingpong";
-    plan.max_wall_s = static_cast<double>(pp_count) / 1000.0 + 120;
+    plan.driver.dds = !udp;
+    plan.max_wall_s = block_s + 240;  // discovery (120 s at most) and the block
     const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan);
-    if (!outcome.ok()) throw std::runtime_error("ping-pong failed: " + outcome.describe());
-    ping_log = launcher.path("ping.log");
-  }
-  std::ifstream pin(ping_log);
-  std::stringstream ps;
-  ps << pin.rdbuf();
-  const std::size_t brace = ps.str().find('{');
-  if (brace == std::string::npos)
-    throw std::runtime_error("ping-pong printed no result: see " + ping_log);
-  const YAML::Node pj = YAML::Load(ps.str().substr(brace));
-  run.raw = {pj["p50_us"].as<double>(), pj["p99_us"].as<double>(), pj["max_us"].as<double>(),
-             pj["count"].as<long>(), 0};
-  run.raw_lost = pj["lost"].as<long>();
+    if (!outcome.ok())
+      throw std::runtime_error(std::string(udp ? "the UDP" : "the Fast DDS") +
+                               " ping-pong failed: " + outcome.describe());
+    return readPing(launcher.path(side + "ping.log"));
+  };
 
-  // 2. The pipeline.
-  std::fprintf(progress, "services pipeline%s, %.0f s at 1 kHz in real time ...\n", tag, duration);
-  std::fflush(progress);
-  {
+  auto pipeline = [&]() {
     launch::Launcher launcher(so);
     launch::RunPlan plan;
     plan.services = {
         launch::service("collision_server", {"--robot", "justin19"}),
         launch::service("controller", {"--robot", setup.urdf_path, "--scene", scene_path,
-                                       "--period", launch::joinNumbers({period})})};
+                                       "--period", launch::joinNumbers({run.period})})};
     // The bridge waits for the joint_state readers of the collision server and the controller.
-    plan.driver =
-        launch::service("sim_bridge", {"--robot", setup.urdf_path, "--q0",
-                                       launch::joinNumbers(scene.q0), "--wait-subscribers", "2",
-                                       "--steps", std::to_string(std::lround(duration / period))});
+    plan.driver = launch::service(
+        "sim_bridge", {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0),
+                       "--wait-subscribers", "2", "--steps", std::to_string(per_block)});
     // Discovery (with security, a participant handshake) must complete within 120 s.
     plan.discovery_timeout = std::chrono::seconds(120);
-    plan.max_wall_s = duration + 120;
+    plan.max_wall_s = block_s + 120;
     const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan);
     if (!outcome.ok())
       throw std::runtime_error(std::string("the pipeline run failed") + tag + ": " +
                                outcome.describe());
+    // From the bridge's exit lines: a short block may end before this process's reader of
+    // latency_report matched the new bridge's writer.
+    Pipeline p;
+    const std::string log = launcher.path("sim_bridge.log");
+    try {
+      const std::string text = readAll(log);
+      const bench::BridgeE2e e = bench::parseBridgeE2e(text);
+      p.p50 = e.p50_us, p.p99 = e.p99_us, p.max = e.max_us;
+      p.answered = static_cast<long>(e.count), p.over_1ms = static_cast<long>(e.over_1ms);
+      p.cycles = static_cast<long>(e.cycles), p.overruns = static_cast<long>(e.overruns);
+      if (p.cycles != per_block)
+        throw std::invalid_argument("the bridge ran " + std::to_string(p.cycles) +
+                                    " cycles, not its " + std::to_string(per_block) + " steps");
+      const bench::BridgeWatchdog wd = bench::parseBridgeWatchdog(text);
+      p.trips = static_cast<long>(wd.trips), p.safe_cycles = static_cast<long>(wd.safe_cycles);
+      p.runs = wd.runs;
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string(e.what()) + " (" + log + ")");
+    }
+    return p;
+  };
+
+  std::fprintf(progress,
+               "%d blocks%s, each %.0f s of: bare UDP ping-pong, Fast DDS ping-pong, pipeline "
+               "(1 kHz, real time)\n",
+               n_blocks, tag, block_s);
+  std::fflush(progress);
+  for (int b = 0; b < n_blocks && !node::stopRequested(); ++b) {
+    Block blk;
+    blk.udp = pingPong(true);
+    blk.dds = pingPong(false);
+    blk.pipe = pipeline();
+    const bench::BlockFigures f = blk.figures();
+    std::fprintf(progress,
+                 "  block %d: UDP p50 %5.0f us, Fast DDS p50 %5.0f p99 %5.0f, e2e p50 %5.0f p99 "
+                 "%5.0f: DDS/UDP %.2f, e2e/DDS p50 %.2f p99 %.2f; trips DDS %lu pipeline %ld\n",
+                 b + 1, f.udp_p50, f.dds_p50, f.dds_p99, f.e2e_p50, f.e2e_p99, f.dds_over_udp_p50(),
+                 f.e2e_over_dds_p50(), f.e2e_over_dds_p99(),
+                 static_cast<unsigned long>(blk.dds.watchdog.trips(run.watchdog_cycles)),
+                 blk.pipe.trips);
+    std::fflush(progress);
+    run.blocks.push_back(std::move(blk));
   }
-  const std::map<std::string, msg::LatencyReport> last = rec.reports();
-  if (!last.count("sim_bridge"))
-    throw std::runtime_error("no latency report from sim_bridge (logs in " + so.log_dir + ")");
-  const msg::LatencyReport& br = last.at("sim_bridge");
-  for (std::size_t s = 0; s < br.n_stages(); ++s)
-    if (std::string(br.stages()[s].name().data()) == "e2e_all")
-      run.e2e = {br.stages()[s].p50_us(), br.stages()[s].p99_us(), br.stages()[s].max_us(),
-                 static_cast<long>(br.stages()[s].count()),
-                 static_cast<long>(br.stages()[s].over_1ms())};
-  for (const auto& [name, r] : last)
-    run.deadline += static_cast<long>(r.deadline_missed_requested() + r.deadline_missed_offered());
-  run.cycles = static_cast<long>(br.cycles());
-  run.overruns = static_cast<long>(br.overruns());
-  run.bound_p50 = 1.3 * 1.5 * run.raw.p50;
-  run.over_fraction = run.cycles
-                          ? static_cast<double>(run.e2e.over_1ms + (run.cycles - run.e2e.count)) /
-                                static_cast<double>(run.cycles)
-                          : 1.0;
+  if (run.blocks.empty()) throw std::runtime_error("stopped before the first block ended");
+
+  // Summary: ratios and quantiles as medians over the blocks, counts and runs summed.
+  std::vector<bench::BlockFigures> figs;
+  std::vector<double> v[9];
+  for (const Block& b : run.blocks) {
+    figs.push_back(b.figures());
+    v[0].push_back(b.udp.p50), v[1].push_back(b.udp.p99), v[2].push_back(b.dds.p50);
+    v[3].push_back(b.dds.p99), v[4].push_back(b.pipe.p50), v[5].push_back(b.pipe.p99);
+    v[6].push_back(b.udp.max), v[7].push_back(b.dds.max), v[8].push_back(b.pipe.max);
+    for (Ping* t : {&run.udp_total, &run.dds_total}) {
+      const Ping& s = t == &run.udp_total ? b.udp : b.dds;
+      t->cycles += s.cycles, t->count += s.count, t->lost += s.lost;
+      t->late_or_lost += s.late_or_lost;
+      t->watchdog.merge(s.watchdog), t->late.merge(s.late);
+    }
+    Pipeline& p = run.pipe_total;
+    p.answered += b.pipe.answered, p.over_1ms += b.pipe.over_1ms, p.cycles += b.pipe.cycles;
+    p.overruns += b.pipe.overruns, p.trips += b.pipe.trips;
+    p.safe_cycles += b.pipe.safe_cycles;
+    p.runs.merge(b.pipe.runs);
+  }
+  run.udp_total.p50 = bench::median(v[0]), run.udp_total.p99 = bench::median(v[1]);
+  run.dds_total.p50 = bench::median(v[2]), run.dds_total.p99 = bench::median(v[3]);
+  run.pipe_total.p50 = bench::median(v[4]), run.pipe_total.p99 = bench::median(v[5]);
+  run.udp_total.max = *std::max_element(v[6].begin(), v[6].end());
+  run.dds_total.max = *std::max_element(v[7].begin(), v[7].end());
+  run.pipe_total.max = *std::max_element(v[8].begin(), v[8].end());
+  run.ratio_dds_udp = bench::medianRatio(figs, &bench::BlockFigures::dds_over_udp_p50);
+  run.ratio_e2e_p50 = bench::medianRatio(figs, &bench::BlockFigures::e2e_over_dds_p50);
+  run.ratio_e2e_p99 = bench::medianRatio(figs, &bench::BlockFigures::e2e_over_dds_p99);
+  const Pipeline& p = run.pipe_total;
+  run.unanswered_fraction =
+      p.cycles ? static_cast<double>(p.cycles - p.answered) / static_cast<double>(p.cycles) : 1.0;
+  run.lost_fraction = run.dds_total.cycles ? static_cast<double>(run.dds_total.lost) /
+                                                 static_cast<double>(run.dds_total.cycles)
+                                           : 1.0;
+  const int w = run.watchdog_cycles;
+  run.dds_trips_per_min =
+      bench::perMinute(run.dds_total.watchdog.trips(w),
+                       static_cast<std::uint64_t>(run.dds_total.cycles), run.period);
+  run.late_runs_per_min = bench::perMinute(
+      run.dds_total.late.trips(w), static_cast<std::uint64_t>(run.dds_total.cycles), run.period);
+  run.pipe_trips_per_min = bench::perMinute(static_cast<std::uint64_t>(p.trips),
+                                            static_cast<std::uint64_t>(p.cycles), run.period);
   std::error_code ec;
   std::filesystem::remove_all(so.log_dir, ec);
   return run;
 }
 
+// The goals of issue 12: (name, value, bound, met).
+struct Goal {
+  const char* name;
+  double value, bound;
+  bool met() const { return value <= bound; }
+};
+
+std::vector<Goal> goals(const Run& r) {
+  return {{"dds_over_udp_p50", r.ratio_dds_udp, 3.0},
+          {"e2e_over_dds_p50", r.ratio_e2e_p50, 1.15},
+          {"e2e_over_dds_p99", r.ratio_e2e_p99, 1.3},
+          {"unanswered_fraction", r.unanswered_fraction, 2.0 * r.lost_fraction},
+          {"pipeline_trips_per_min", r.pipe_trips_per_min, 1.5 * r.dds_trips_per_min}};
+}
+
+void writePing(JsonWriter& w, const Ping& p, int wd, double period) {
+  w.beginObject().key("p50").value(p.p50).key("p99").value(p.p99).key("max").value(p.max);
+  w.key("cycles").value(p.cycles).key("count").value(p.count).key("lost").value(p.lost);
+  w.key("late_or_lost").value(p.late_or_lost);
+  w.key("watchdog_trips").value(static_cast<long>(p.watchdog.trips(wd)));
+  w.key("watchdog_trips_per_min")
+      .value(bench::perMinute(p.watchdog.trips(wd), static_cast<std::uint64_t>(p.cycles), period));
+  w.key("late_runs").value(static_cast<long>(p.late.trips(wd)));
+  w.endObject();
+}
+
+void writePipeline(JsonWriter& w, const Pipeline& p, double period) {
+  w.beginObject().key("p50").value(p.p50).key("p99").value(p.p99).key("max").value(p.max);
+  w.key("count").value(p.answered).key("over_1ms").value(p.over_1ms);
+  w.key("cycles").value(p.cycles).key("cycles_without_command").value(p.cycles - p.answered);
+  w.key("bridge_overruns").value(p.overruns);
+  w.key("watchdog_trips").value(p.trips).key("safe_torque_cycles").value(p.safe_cycles);
+  w.key("watchdog_trips_per_min")
+      .value(bench::perMinute(static_cast<std::uint64_t>(p.trips),
+                              static_cast<std::uint64_t>(p.cycles), period));
+  w.endObject();
+}
+
 void writeJson(JsonWriter& w, const Run& r) {
-  w.beginObject().key("security").value(r.secured);
-  w.key("raw_round_trip_us")
+  w.beginObject().key("security").value(r.secured).key("watchdog_cycles").value(r.watchdog_cycles);
+  w.key("blocks").beginArray();
+  for (const Block& b : r.blocks) {
+    const bench::BlockFigures f = b.figures();
+    w.beginObject().key("udp_round_trip_us");
+    writePing(w, b.udp, r.watchdog_cycles, r.period);
+    w.key("raw_round_trip_us");
+    writePing(w, b.dds, r.watchdog_cycles, r.period);
+    w.key("e2e_us");
+    writePipeline(w, b.pipe, r.period);
+    w.key("dds_over_udp_p50").value(f.dds_over_udp_p50());
+    w.key("e2e_over_dds_p50").value(f.e2e_over_dds_p50());
+    w.key("e2e_over_dds_p99").value(f.e2e_over_dds_p99());
+    w.endObject();
+  }
+  w.endArray();
+  // The whole run: quantiles are medians over the blocks, counts sums.
+  w.key("udp_round_trip_us");
+  writePing(w, r.udp_total, r.watchdog_cycles, r.period);
+  w.key("raw_round_trip_us");
+  writePing(w, r.dds_total, r.watchdog_cycles, r.period);
+  w.key("e2e_us");
+  writePipeline(w, r.pipe_total, r.period);
+  w.key("median_ratios")
       .beginObject()
-      .key("p50")
-      .value(r.raw.p50)
-      .key("p99")
-      .value(r.raw.p99)
-      .key("max")
-      .value(r.raw.max);
-  w.key("count").value(r.raw.count).key("lost").value(r.raw_lost).endObject();
-  w.key("e2e_us")
-      .beginObject()
-      .key("p50")
-      .value(r.e2e.p50)
-      .key("p99")
-      .value(r.e2e.p99)
-      .key("max")
-      .value(r.e2e.max)
-      .key("count")
-      .value(r.e2e.count);
-  w.key("over_1ms").value(r.e2e.over_1ms).endObject();
-  w.key("cycles")
-      .value(r.cycles)
-      .key("cycles_without_command")
-      .value(r.cycles - r.e2e.count)
-      .key("fraction_over_1ms")
-      .value(r.over_fraction);
-  w.key("deadline_missed").value(r.deadline).key("bridge_overruns").value(r.overruns);
-  w.key("goals")
-      .beginObject()
-      .key("p50_bound_us")
-      .value(r.bound_p50)
-      .key("p50_met")
-      .value(r.e2e.p50 <= r.bound_p50);
-  w.key("p99_met")
-      .value(r.e2e.p99 <= 1000.0)
-      .key("over_1ms_met")
-      .value(r.over_fraction < 0.001)
-      .endObject()
+      .key("dds_over_udp_p50")
+      .value(r.ratio_dds_udp)
+      .key("e2e_over_dds_p50")
+      .value(r.ratio_e2e_p50)
+      .key("e2e_over_dds_p99")
+      .value(r.ratio_e2e_p99)
       .endObject();
+  w.key("unanswered_fraction").value(r.unanswered_fraction);
+  w.key("pingpong_lost_fraction").value(r.lost_fraction);
+  // Trips per minute for other watchdog_cycles, from the same runs of missed cycles.
+  w.key("watchdog_table").beginArray();
+  for (int c = 1; c <= 10; ++c) {
+    w.beginObject().key("watchdog_cycles").value(c);
+    w.key("pingpong_trips_per_min")
+        .value(bench::perMinute(r.dds_total.watchdog.trips(c),
+                                static_cast<std::uint64_t>(r.dds_total.cycles), r.period));
+    w.key("pipeline_trips_per_min")
+        .value(bench::perMinute(r.pipe_total.runs.trips(c),
+                                static_cast<std::uint64_t>(r.pipe_total.cycles), r.period));
+    w.endObject();
+  }
+  w.endArray();
+  w.key("goals").beginObject();
+  for (const Goal& g : goals(r))
+    w.key(g.name)
+        .beginObject()
+        .key("value")
+        .value(g.value)
+        .key("bound")
+        .value(g.bound)
+        .key("met")
+        .value(g.met())
+        .endObject();
+  w.endObject().endObject();
 }
 
 void printText(const Run& r) {
   if (r.secured) std::printf("-- with DDS Security --\n");
-  std::printf("raw round trip      p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%ld, %ld lost)\n",
-              r.raw.p50, r.raw.p99, r.raw.max, r.raw.count, r.raw_lost);
+  std::printf("%zu blocks; p50 and p99: medians over the blocks\n", r.blocks.size());
+  const auto ping = [&](const char* name, const Ping& p) {
+    std::printf(
+        "%-19s p50 %7.1f us  p99 %7.1f us  max %7.1f us  (%ld cycles, %ld lost, %ld late or "
+        "lost; watchdog trips %lu = %.2f/min)\n",
+        name, p.p50, p.p99, p.max, p.cycles, p.lost, p.late_or_lost,
+        static_cast<unsigned long>(p.watchdog.trips(r.watchdog_cycles)),
+        bench::perMinute(p.watchdog.trips(r.watchdog_cycles), static_cast<std::uint64_t>(p.cycles),
+                         r.period));
+  };
+  ping("bare UDP round trip", r.udp_total);
+  ping("Fast DDS round trip", r.dds_total);
+  const Pipeline& p = r.pipe_total;
   std::printf(
-      "end-to-end          p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%ld commands in %ld "
-      "cycles)\n",
-      r.e2e.p50, r.e2e.p99, r.e2e.max, r.e2e.count, r.cycles);
-  std::printf(
-      "goals: p50 <= %.1f us (1.3 x 1.5 x raw p50): %s; p99 <= 1000 us: %s; cycles over 1 ms or "
-      "unanswered %.3f %% (< 0.1 %%): %s\n",
-      r.bound_p50, r.e2e.p50 <= r.bound_p50 ? "met" : "NOT met",
-      r.e2e.p99 <= 1000 ? "met" : "NOT met", r.over_fraction * 100,
-      r.over_fraction < 0.001 ? "met" : "NOT met");
-  std::printf("deadline misses (all processes) %ld, bridge overruns %ld\n", r.deadline, r.overruns);
+      "end-to-end          p50 %7.1f us  p99 %7.1f us  max %7.1f us  (%ld commands in %ld "
+      "cycles; watchdog trips %ld = %.2f/min, safe-torque cycles %ld)\n",
+      p.p50, p.p99, p.max, p.answered, p.cycles, p.trips, r.pipe_trips_per_min, p.safe_cycles);
+  std::printf("bridge overruns %ld\n", p.overruns);
+  std::printf("the ping-pong's runs of %d consecutive late or lost round trips: %lu (%.2f/min)\n",
+              r.watchdog_cycles,
+              static_cast<unsigned long>(r.dds_total.late.trips(r.watchdog_cycles)),
+              r.late_runs_per_min);
+  std::printf("per block  DDS/UDP p50  e2e/DDS p50  e2e/DDS p99\n");
+  for (std::size_t b = 0; b < r.blocks.size(); ++b) {
+    const bench::BlockFigures f = r.blocks[b].figures();
+    std::printf("  %2zu      %8.2f     %8.2f     %8.2f\n", b + 1, f.dds_over_udp_p50(),
+                f.e2e_over_dds_p50(), f.e2e_over_dds_p99());
+  }
+  std::printf("  median  %8.2f     %8.2f     %8.2f\n", r.ratio_dds_udp, r.ratio_e2e_p50,
+              r.ratio_e2e_p99);
+  std::printf("goals:\n");
+  for (const Goal& g : goals(r))
+    std::printf("  %-24s %10.4f <= %10.4f  %s\n", g.name, g.value, g.bound,
+                g.met() ? "met" : "NOT met");
 }
 
 }  // namespace
 
 int benchLatencyMain(int argc, char** argv) {
-  double duration = 60;
-  long pp_count = 10000;
+  double duration = 60, block = 5;
   int domain = 150 + static_cast<int>(::getpid() % 50);
   bool json = false, compare = false;
   std::string security;
@@ -250,10 +484,10 @@ int benchLatencyMain(int argc, char** argv) {
         return 0;
       } else if (a == "--duration")
         duration = args.number();
-      else if (a == "--pingpong-count")
-        pp_count = args.whole();
+      else if (a == "--block")
+        block = args.number();
       else if (a == "--domain")
-        domain = static_cast<int>(args.number());
+        domain = static_cast<int>(args.whole());
       else if (a == "--security" || a == "--compare-security") {
         if (!security.empty())
           throw UsageError("give one of --security and --compare-security, once");
@@ -267,8 +501,8 @@ int benchLatencyMain(int argc, char** argv) {
         args.unknown();
     }
     if (compare && insecure) throw UsageError("--compare-security and --insecure contradict");
-    if (!(duration > 0) || pp_count < 100)
-      throw UsageError("--duration must be > 0 and --pingpong-count >= 100");
+    if (!(duration > 0) || !(block >= 0.2) || !std::isfinite(duration) || !std::isfinite(block))
+      throw UsageError("--duration must be > 0 and --block >= 0.2");
   } catch (const UsageError& e) {
     std::cerr << "tauguard bench latency: " << e.what() << "\n" << kUsage;
     return 2;
@@ -288,8 +522,8 @@ int benchLatencyMain(int argc, char** argv) {
         dds::securityFiles(security, id);  // fail now, naming the missing file, not in a child
     }
     std::vector<Run> runs;
-    if (compare || security.empty()) runs.push_back(runOnce(duration, pp_count, domain, "", json));
-    if (!security.empty()) runs.push_back(runOnce(duration, pp_count, domain, security, json));
+    if (compare || security.empty()) runs.push_back(runOnce(duration, block, domain, "", json));
+    if (!security.empty()) runs.push_back(runOnce(duration, block, domain, security, json));
     if (json) {
       JsonWriter w(std::cout);
       if (!compare) {
@@ -301,13 +535,13 @@ int benchLatencyMain(int argc, char** argv) {
         writeJson(w, runs[1]);
         w.key("security_cost_us").beginObject();
         w.key("raw_round_trip_p50")
-            .value(runs[1].raw.p50 - runs[0].raw.p50)
+            .value(runs[1].dds_total.p50 - runs[0].dds_total.p50)
             .key("raw_round_trip_p99")
-            .value(runs[1].raw.p99 - runs[0].raw.p99);
+            .value(runs[1].dds_total.p99 - runs[0].dds_total.p99);
         w.key("e2e_p50")
-            .value(runs[1].e2e.p50 - runs[0].e2e.p50)
+            .value(runs[1].pipe_total.p50 - runs[0].pipe_total.p50)
             .key("e2e_p99")
-            .value(runs[1].e2e.p99 - runs[0].e2e.p99);
+            .value(runs[1].pipe_total.p99 - runs[0].pipe_total.p99);
         w.endObject().endObject();
       }
       std::cout << std::endl;
@@ -317,8 +551,10 @@ int benchLatencyMain(int argc, char** argv) {
         std::printf(
             "security cost: raw round trip p50 %+.1f us, p99 %+.1f us; end-to-end p50 %+.1f us, "
             "p99 %+.1f us\n",
-            runs[1].raw.p50 - runs[0].raw.p50, runs[1].raw.p99 - runs[0].raw.p99,
-            runs[1].e2e.p50 - runs[0].e2e.p50, runs[1].e2e.p99 - runs[0].e2e.p99);
+            runs[1].dds_total.p50 - runs[0].dds_total.p50,
+            runs[1].dds_total.p99 - runs[0].dds_total.p99,
+            runs[1].pipe_total.p50 - runs[0].pipe_total.p50,
+            runs[1].pipe_total.p99 - runs[0].pipe_total.p99);
     }
     return 0;
   } catch (const std::exception& e) {

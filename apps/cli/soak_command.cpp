@@ -8,6 +8,7 @@
 #include <iostream>
 #include <cmath>
 #include <map>
+#include <sstream>
 
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "apps/launch/launcher.hpp"
@@ -17,6 +18,7 @@
 #include "controller/scene.hpp"
 #include "robot_bridge/bridge_core.hpp"
 #include "services/common/cli_args.hpp"
+#include "apps/bench/round_trip.hpp"
 #include "services/common/json_writer.hpp"
 #include "services/common/paths.hpp"
 #include "services/dds/endpoints.hpp"
@@ -234,6 +236,25 @@ int soakMain(int argc, char** argv) {
     }
     std::map<std::string, msg::LatencyReport> last = rec.reports();
     if (!warm) throw std::runtime_error("the run ended before the warm-up did");
+    // The bridge's watchdog over the whole run (its exit line): trips, safe-torque cycles and
+    // the runs of missed cycles, i.e. the trips every other watchdog_cycles would have had.
+    bench::BridgeWatchdog watchdog;
+    {
+      std::ifstream in(launcher.path("sim_bridge.log"));
+      std::stringstream text;
+      text << in.rdbuf();
+      try {
+        watchdog = bench::parseBridgeWatchdog(text.str());
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(std::string(e.what()) + " (" + launcher.path("sim_bridge.log") +
+                                 ")");
+      }
+    }
+    const int watchdog_cycles =
+        bridge::loadBridgeConfig(configDir() + "/bridge.yaml").watchdog_cycles;
+    const auto perMin = [&](std::uint64_t trips) {
+      return bench::perMinute(trips, watchdog.runs.cycles(), period);
+    };
 
     const std::uint64_t bridge_cycles =
         last.count("sim_bridge") ? last["sim_bridge"].cycles() - fig["sim_bridge"].cycles_warm : 0;
@@ -282,7 +303,21 @@ int soakMain(int argc, char** argv) {
           .value(rss_met)
           .key("deadline_misses_under_0_1_percent")
           .value(misses_met);
-      w.endObject().endObject();
+      w.endObject();
+      w.key("watchdog_cycles").value(watchdog_cycles);
+      w.key("watchdog_trips").value(static_cast<long>(watchdog.trips));
+      w.key("watchdog_trips_per_min").value(perMin(watchdog.trips));
+      w.key("safe_torque_cycles").value(static_cast<long>(watchdog.safe_cycles));
+      w.key("cycles_without_command").value(static_cast<long>(watchdog.runs.missed()));
+      w.key("watchdog_table").beginArray();
+      for (int c = 1; c <= 10; ++c)
+        w.beginObject()
+            .key("watchdog_cycles")
+            .value(c)
+            .key("trips_per_min")
+            .value(perMin(watchdog.runs.trips(c)))
+            .endObject();
+      w.endArray().endObject();
       std::cout << std::endl;
     } else {
       std::printf("%-18s %12s %12s %12s %12s %16s\n", "process", "RSS warm kB", "RSS end kB",
@@ -302,6 +337,15 @@ int soakMain(int argc, char** argv) {
           "goals: RSS growth < 1 MB after warm-up: %s; deadline misses < 0.1 %% of cycles in every "
           "process: %s\n",
           rss_met ? "met" : "NOT met", misses_met ? "met" : "NOT met");
+      std::printf(
+          "watchdog (%d cycles): %lu trips (%.2f per minute), %lu safe-torque cycles, %lu cycles "
+          "without a fresh command\n",
+          watchdog_cycles, static_cast<unsigned long>(watchdog.trips), perMin(watchdog.trips),
+          static_cast<unsigned long>(watchdog.safe_cycles),
+          static_cast<unsigned long>(watchdog.runs.missed()));
+      std::printf("trips per minute had watchdog_cycles been:");
+      for (int c = 1; c <= 10; ++c) std::printf(" %d: %.2f", c, perMin(watchdog.runs.trips(c)));
+      std::printf("\n");
     }
     std::fprintf(progress, "logs kept in %s\n", dir.c_str());
     return 0;

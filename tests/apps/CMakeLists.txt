@@ -1,5 +1,6 @@
 # The composed system: the CLI, the experiments, and the real processes over real Fast DDS
 # (each multi-process test on its own DDS domain id).
+add_subdirectory(bench)
 add_subdirectory(cli)
 add_subdirectory(config)
 add_subdirectory(experiments)
