@@ -13,7 +13,8 @@
      processes, so every endpoint below sets data_sharing OFF. Measured on the 2-core test
      machine, the UDP loopback round trip is within the noise of data sharing, and faster
      than the SHM transport without data sharing.
-     Endpoint profiles are named after the topic. Deadlines are 3 control periods (3 ms):
+     Endpoint profiles are named after the topic. Deadlines are 3 control periods (3 ms),
+     checked by tauguard from the gaps between samples (see deadline.<topic> below):
      one period is missed by scheduling jitter alone on a loaded machine, and the bridge's
      watchdog, not the deadline, decides on safe torque.
      Socket buffers: 2 MB (the kernel caps them at net.core.rmem_max / wmem_max). The default
@@ -75,13 +76,13 @@
       </rtps>
     </participant>
 
-    <!-- High-rate control streams: best effort, keep last 1, deadline 3 ms. -->
+    <!-- High-rate control streams: best effort, keep last 1; deadline 3 ms, checked by tauguard
+         (the profiles deadline.<topic> below), not by Fast DDS. -->
     <data_writer profile_name="joint_state">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
-        <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
     </data_writer>
     <data_reader profile_name="joint_state">
@@ -89,7 +90,6 @@
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
-        <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
     </data_reader>
     <data_writer profile_name="torque_command">
@@ -97,7 +97,6 @@
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
-        <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
     </data_writer>
     <data_reader profile_name="torque_command">
@@ -105,7 +104,6 @@
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
-        <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
     </data_reader>
     <data_writer profile_name="contact_pairs">
@@ -113,7 +111,6 @@
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
-        <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
     </data_writer>
     <data_reader profile_name="contact_pairs">
@@ -121,8 +118,32 @@
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
-        <deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline>
       </qos>
+    </data_reader>
+
+    <!-- The control streams' deadline, 3 ms: read by tauguard's endpoints
+         (services/dds/endpoints.hpp), which count a gap of g > 3 ms between samples as
+         floor(g / 3 ms) missed deadlines (services/latency/gap_deadline.hpp). Not given to Fast
+         DDS: its deadline timer is restarted on every sample written and received and wakes the
+         event thread each time; measured on the 2-core machine, the Fast DDS ping-pong's round
+         trip p50 went from ~230 us with the deadline QoS to ~130 us without (docs/latency.md). -->
+    <data_writer profile_name="deadline.joint_state">
+      <qos><deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline></qos>
+    </data_writer>
+    <data_writer profile_name="deadline.torque_command">
+      <qos><deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline></qos>
+    </data_writer>
+    <data_writer profile_name="deadline.contact_pairs">
+      <qos><deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline></qos>
+    </data_writer>
+    <data_reader profile_name="deadline.joint_state">
+      <qos><deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline></qos>
+    </data_reader>
+    <data_reader profile_name="deadline.torque_command">
+      <qos><deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline></qos>
+    </data_reader>
+    <data_reader profile_name="deadline.contact_pairs">
+      <qos><deadline><period><sec>0</sec><nanosec>3000000</nanosec></period></deadline></qos>
     </data_reader>
 
     <!-- Targets and configuration: reliable. -->

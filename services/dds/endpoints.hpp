@@ -1,9 +1,11 @@
 #pragma once
 /// \file
 /// Typed writer and reader over a Participant, with QoS from the profile named after the
-/// topic, matched-endpoint counts for discovery waits, and deadline misses counted from
-/// Fast DDS's listener callbacks. Listener callbacks only count and notify; the work happens
-/// on threads the process owns.
+/// topic, matched-endpoint counts for discovery waits, and deadline misses: from Fast DDS's
+/// listener callbacks, and for the control streams from the gaps between samples (their
+/// deadline is the profile "deadline.<profile>", checked here, not by Fast DDS:
+/// services/latency/gap_deadline.hpp says why). Listener callbacks only count and notify; the work
+/// happens on threads the process owns.
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -17,6 +19,7 @@
 #include <mutex>
 
 #include "participant.hpp"
+#include "services/latency/gap_deadline.hpp"
 
 namespace tauguard::dds {
 
@@ -31,6 +34,10 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
     writer_ = p.publisher()->create_datawriter_with_profile(t, prof, this);
     if (!writer_)
       throw DdsError("create writer for " + topic_name + " with profile '" + prof + "' failed");
+    eprosima::fastdds::dds::DataWriterQos q;
+    if (p.publisher()->get_datawriter_qos_from_profile("deadline." + prof, q) ==
+        ReturnCode_t::RETCODE_OK)
+      gap_.setPeriod(q.deadline().period.to_ns());
   }
   ~Writer() override {
     if (writer_) {
@@ -41,7 +48,12 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
+  bool write(const T& sample) {
+    gap_.observe(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                     std::chrono::steady_clock::now().time_since_epoch())
+                     .count());
+    return writer_->write(const_cast<T*>(&sample));
+  }
   int matched() const { return matched_.load(); }
   /// Reliable writers: waits until every matched reader acknowledged what was written.
   bool waitForAcknowledgments(std::chrono::milliseconds timeout) {
@@ -53,7 +65,7 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
     std::unique_lock<std::mutex> lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] { return matched_.load() >= n; });
   }
-  std::uint64_t deadlineMissed() const { return deadline_missed_.load(); }
+  std::uint64_t deadlineMissed() const { return deadline_missed_.load() + gap_.missed(); }
 
  private:
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
@@ -72,6 +84,7 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
 
   Participant& participant_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  latency::GapDeadline gap_;
   std::atomic<int> matched_{0};
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::mutex mutex_;
@@ -89,6 +102,10 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     reader_ = p.subscriber()->create_datareader_with_profile(t, prof, this);
     if (!reader_)
       throw DdsError("create reader for " + topic_name + " with profile '" + prof + "' failed");
+    eprosima::fastdds::dds::DataReaderQos q;
+    if (p.subscriber()->get_datareader_qos_from_profile("deadline." + prof, q) ==
+        ReturnCode_t::RETCODE_OK)
+      gap_.setPeriod(q.deadline().period.to_ns());
   }
   ~Reader() override {
     if (reader_) {
@@ -106,6 +123,9 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     while (reader_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) {
         ++received_;
+        gap_.observe(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::steady_clock::now().time_since_epoch())
+                         .count());
         return true;
       }
     }
@@ -154,7 +174,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     return cv_.wait_for(lock, timeout, [&] { return matched_.load() >= n; });
   }
   int historyDepth() const { return reader_->get_qos().history().depth; }
-  std::uint64_t deadlineMissed() const { return deadline_missed_.load(); }
+  std::uint64_t deadlineMissed() const { return deadline_missed_.load() + gap_.missed(); }
   std::uint64_t received() const { return received_.load(); }
   std::uint64_t lost() const { return lost_.load(); }
 
@@ -181,6 +201,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
 
   Participant& participant_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  latency::GapDeadline gap_;
   std::atomic<int> matched_{0};
   std::atomic<std::uint64_t> deadline_missed_{0}, received_{0}, lost_{0};
   std::mutex mutex_;
