@@ -1,7 +1,7 @@
 # Bridge parameters (sim_bridge and robot_bridge), validated at start-up.
 bridge:
   period: 0.001              # control period [s]
-  watchdog_cycles: 3         # cycles without a fresh valid command -> safe torque
+  watchdog_cycles: 5         # cycles without a fresh valid command -> safe torque (sized from the soak: docs/latency.md)
   max_command_age_cycles: 3  # a command answering an older state is stale and ignored
   ramp_time: 0.2             # safe torque -> commanded torque, C1 ramp [s]
   torque_rate_limit: 2000.0  # per joint [Nm/s]: at most 2 Nm change per 1 ms cycle

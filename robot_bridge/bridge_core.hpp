@@ -23,7 +23,8 @@ namespace tauguard::bridge {
 
 struct BridgeConfig {
   double period = 0.001;    ///< control period [s]
-  int watchdog_cycles = 3;  ///< consecutive cycles without a fresh valid command -> safe torque
+  int watchdog_cycles = 5;  ///< consecutive cycles without a fresh valid command -> safe torque
+                            ///< (sized from the soak: docs/latency.md)
   int max_command_age_cycles = 3;     ///< a command answering a state older than this is stale
   double ramp_time = 0.2;             ///< safe -> running blend [s]
   double torque_rate_limit = 2000.0;  ///< per joint [Nm/s | N/s]
