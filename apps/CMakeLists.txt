@@ -66,13 +66,15 @@ add_library(tauguard_cli
   cli/bench_command.cpp
   cli/bench_latency.cpp
   cli/demo_command.cpp
-  cli/soak_command.cpp)
+  cli/soak_command.cpp
+  cli/fit_command.cpp
+  cli/validate_command.cpp)
 add_library(tauguard::cli ALIAS tauguard_cli)
 target_include_directories(tauguard_cli PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_cli PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard_cli PUBLIC
   tauguard::experiments tauguard::launch tauguard::pipeline tauguard::collision tauguard::model
-  tauguard::round_trip tauguard::node tauguard::common benchmark::benchmark yaml-cpp)
+  tauguard::round_trip tauguard::node tauguard::common tauguard::fit benchmark::benchmark yaml-cpp)
 add_executable(tauguard cli/main.cpp)
 target_compile_options(tauguard PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard PRIVATE tauguard::cli

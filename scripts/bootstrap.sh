@@ -10,7 +10,8 @@ PACKAGES=(
   libeigen3-dev
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml2-dev
   libfcl-dev
-  libmujoco-dev libqhull-dev  # mujoco's CMake config names /usr/include/libqhull_r
+  libassimp-dev  # tauguard fit: STL, COLLADA, OBJ meshes
+  libmujoco-dev libqhull-dev  # tauguard fit (convex hulls); mujoco's CMake config names /usr/include/libqhull_r
   libgl-dev libglx-dev  # mujoco's CMake config finds OpenGL (absent on a minimal Debian 12)
   libfastrtps-dev libfastcdr-dev fastddsgen
   libspdlog-dev libfmt-dev

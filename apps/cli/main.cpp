@@ -14,7 +14,9 @@
 #include "demo_command.hpp"
 #include "inspect_model.hpp"
 #include "soak_command.hpp"
+#include "apps/cli/fit_command.hpp"
 #include "apps/cli/inspect_distances.hpp"
+#include "apps/cli/validate_command.hpp"
 #include "apps/experiments/experiment_command.hpp"
 
 namespace {
@@ -32,6 +34,9 @@ constexpr const char* kUsage =
     "  bench latency        end-to-end latency of the services vs a raw Fast DDS ping-pong (60 s)\n"
     "  soak                 the whole system in real time for 10 minutes: memory growth, deadline "
     "misses\n"
+    "  fit URDF -o DIR      collision volumes fitted to a robot's meshes, its pair matrix (SRDF)\n"
+    "  validate FILE...     offline check and cross-check of URDF, collision YAML, SRDF, "
+    "controller, bridge, scene\n"
     "  run <process>        run one service process (sim_bridge, robot_bridge, collision_server, "
     "controller)\n"
     "  monitor              the live latency/activation monitor\n"
@@ -87,6 +92,8 @@ int main(int argc, char** argv) {
       return tauguard::cli::benchLatencyMain(argc - 2, argv + 2);
     return tauguard::cli::benchMain(argc - 1, argv + 1);
   }
+  if (cmd == "fit") return tauguard::cli::fitMain(argc - 1, argv + 1);
+  if (cmd == "validate") return tauguard::cli::validateMain(argc - 1, argv + 1);
   if (cmd == "demo") return tauguard::cli::demoMain(argc - 1, argv + 1);
   if (cmd == "experiment") return tauguard::experiments::experimentMain(argc - 1, argv + 1);
   if (cmd == "run") {
