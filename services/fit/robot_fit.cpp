@@ -105,8 +105,9 @@ std::vector<Vec3> sphereCage() {
 /// Points of one <geometry>, in the geometry's own frame.
 std::vector<Vec3> geometryPoints(const tinyxml2::XMLElement* g, const std::string& file,
                                  const std::string& urdf_dir, const RobotFitOptions& o,
-                                 std::string& what) {
+                                 std::string& what, std::vector<Eigen::Vector3i>& tris) {
   std::vector<Vec3> pts;
+  tris.clear();
   if (const tinyxml2::XMLElement* m = g->FirstChildElement("mesh")) {
     const char* uri = m->Attribute("filename");
     if (uri == nullptr) throw ConfigError(file, m->GetLineNum(), "mesh.filename", "missing");
@@ -121,6 +122,7 @@ std::vector<Vec3> geometryPoints(const tinyxml2::XMLElement* g, const std::strin
     }
     what = path;
     for (const Vec3& p : mesh.vertices) pts.push_back(p.cwiseProduct(scale));
+    tris = mesh.triangles;
   } else if (const tinyxml2::XMLElement* b = g->FirstChildElement("box")) {
     const Vec3 size = vec3Attr(b, "size", Vec3::Zero(), file);
     if (!(size.minCoeff() > 0)) throw ConfigError(file, b->GetLineNum(), "box.size", "must be > 0");
@@ -145,6 +147,11 @@ std::vector<Vec3> geometryPoints(const tinyxml2::XMLElement* g, const std::strin
     const tinyxml2::XMLElement* first = g->FirstChildElement();
     throw ConfigError(file, g->GetLineNum(), first ? first->Name() : "geometry",
                       "no mesh, box, cylinder or sphere to enclose");
+  }
+  if (tris.empty()) {  // a primitive: its (convex) surface is the points' hull
+    ConvexHull h = convexHull(pts);
+    pts = h.vertices;
+    tris = h.triangles;
   }
   return pts;
 }
@@ -207,15 +214,19 @@ RobotFit fitRobot(const std::string& urdf_path, const RobotFitOptions& o) {
       if (g == nullptr) throw ConfigError(urdf_path, e->GetLineNum(), fl.source, "no <geometry>");
       const Pose X = originOf(e, urdf_path);
       std::string what;
-      for (const Vec3& p : geometryPoints(g, urdf_path, urdf_dir, o, what))
+      std::vector<Eigen::Vector3i> tris;
+      const int base = static_cast<int>(fl.points.size());
+      for (const Vec3& p : geometryPoints(g, urdf_path, urdf_dir, o, what, tris))
         fl.points.push_back(X.act(p));
+      for (const Eigen::Vector3i& t : tris)
+        fl.triangles.push_back(t + Eigen::Vector3i::Constant(base));
       fl.meshes.push_back(what);
     }
     if (fl.points.empty()) {
       out.no_geometry.push_back(name);
       continue;
     }
-    fl.fit = fitVolumes(fl.points, o.fit);
+    fl.fit = fitVolumes(fl.points, fl.triangles, o.fit);
     out.links.push_back(std::move(fl));
   }
   for (const std::string& s : o.skip_links)

@@ -29,6 +29,7 @@ struct FittedLink {
   std::vector<std::string>
       meshes;                ///< resolved mesh files ("box", "cylinder", "sphere" for primitives)
   std::vector<Vec3> points;  ///< what was enclosed, link frame
+  std::vector<Eigen::Vector3i> triangles;  ///< the surface over the points (splits cut it)
   LinkFit fit;
 };
 

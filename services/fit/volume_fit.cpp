@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -271,53 +272,77 @@ FittedVolume searchOrientation(const std::vector<Mat3>& starts, Make make) {
 
 FittedVolume fitOne(const std::vector<Vec3>& pts, const FitOptions& o) {
   const Mat3 P = principalAxes(pts);
+  // Candidates, compared by volume weighted for their cost at query time: a sphere (no
+  // orientation, unique closest points) is taken within 2 % of the best, a lozenge (two swept
+  // triangles, each pair checked twice) only when 10 % smaller.
+  constexpr double kSphereWeight = 1.0 / 1.02, kLozengeWeight = 1.0 / 0.9;
   FittedVolume best;
   double best_cost = kInf;
-  if (o.allow_sphere) {
-    best = sphereAround(pts);
-    best_cost = best.volume();
-  }
+  auto consider = [&](const FittedVolume& v, double weight) {
+    if (v.volume() * weight < best_cost) best = v, best_cost = v.volume() * weight;
+  };
+  FittedVolume capsule;
+  bool have_capsule = false;
   if (o.allow_capsule) {
     std::vector<Mat3> starts{P, frameWithAxis(P.col(1), 0), frameWithAxis(P.col(2), 0)};
     for (const Vec3& d : hemisphere(48)) starts.push_back(frameWithAxis(d, 0));
-    const FittedVolume c =
-        searchOrientation(starts, [&](const Mat3& R) { return capsuleAlong(R, pts); });
-    if (c.volume() < best_cost) best = c, best_cost = c.volume();
+    capsule = searchOrientation(starts, [&](const Mat3& R) { return capsuleAlong(R, pts); });
+    have_capsule = true;
+    consider(capsule, 1.0);
   }
   if (o.allow_lozenge) {
-    // Two swept triangles per lozenge: taken only when clearly smaller than a capsule/sphere.
-    constexpr double kLozengePreference = 0.9;
     std::vector<Mat3> starts{P};
     for (const Vec3& d : hemisphere(24)) {
       const Mat3 F = frameWithAxis(d, 2);
       for (int k = 0; k < 3; ++k) starts.push_back(F * rotation(Vec3(0, 0, kPi / 6 * k)));
     }
-    const FittedVolume l =
-        searchOrientation(starts, [&](const Mat3& R) { return lozengeIn(R, pts); });
-    if (l.volume() < kLozengePreference * best_cost || best_cost == kInf)
-      best = l, best_cost = l.volume();
+    consider(searchOrientation(starts, [&](const Mat3& R) { return lozengeIn(R, pts); }),
+             kLozengeWeight);
+  }
+  if (o.allow_sphere) {
+    FittedVolume sphere = sphereAround(pts);
+    if (have_capsule) {  // a capsule with a short core: the sphere about its centre may be smaller
+      FittedVolume around = sphere;
+      around.center = capsule.center;
+      encloseAll(around, pts);
+      if (around.volume() < sphere.volume()) sphere = around;
+    }
+    consider(sphere, kSphereWeight);
   }
   return best;
 }
 
-/// Points of a convex hull on one side of the plane n.x = s, with the hull edges' crossings of
-/// the plane: their convex hull is the part of the hull on that side.
-std::vector<Vec3> clipHull(const ConvexHull& h, const Vec3& n, double s, double side) {
-  std::vector<Vec3> out;
-  for (const Vec3& p : h.vertices)
-    if (side * (p.dot(n) - s) >= 0) out.push_back(p);
-  for (const Eigen::Vector3i& t : h.triangles) {
+using Triangle = std::array<Vec3, 3>;
+
+/// The triangles of a surface clipped to the side \p side of the plane n.x = s (Sutherland-
+/// Hodgman, fan-triangulated): the part of the surface on that side, its edge on the plane
+/// included, so that volumes enclosing the parts of a closed surface enclose the whole solid.
+std::vector<Triangle> clipSurface(const std::vector<Triangle>& tris, const Vec3& n, double s,
+                                  double side) {
+  std::vector<Triangle> out;
+  std::vector<Vec3> poly;
+  for (const Triangle& t : tris) {
+    poly.clear();
     for (int k = 0; k < 3; ++k) {
-      const Vec3& a = h.vertices[t[k]];
-      const Vec3& b = h.vertices[t[(k + 1) % 3]];
-      const double da = a.dot(n) - s, db = b.dot(n) - s;
-      if ((da < 0) != (db < 0)) out.push_back(a + (b - a) * (da / (da - db)));
+      const Vec3& a = t[k];
+      const Vec3& b = t[(k + 1) % 3];
+      const double da = side * (a.dot(n) - s), db = side * (b.dot(n) - s);
+      if (da >= 0) poly.push_back(a);
+      if ((da >= 0) != (db >= 0)) poly.push_back(a + (b - a) * (da / (da - db)));
     }
+    for (std::size_t k = 2; k < poly.size(); ++k) out.push_back({poly[0], poly[k - 1], poly[k]});
   }
   return out;
 }
 
+std::vector<Vec3> surfacePoints(const std::vector<Triangle>& tris) {
+  std::vector<Vec3> pts;
+  for (const Triangle& t : tris) pts.insert(pts.end(), t.begin(), t.end());
+  return pts;
+}
+
 struct Part {
+  std::vector<Triangle> surface;
   ConvexHull hull;
   FittedVolume volume;
 };
@@ -362,6 +387,11 @@ double worstMargin(const std::vector<FittedVolume>& volumes, const std::vector<V
 }
 
 LinkFit fitVolumes(const std::vector<Vec3>& points, const FitOptions& o) {
+  return fitVolumes(points, {}, o);
+}
+
+LinkFit fitVolumes(const std::vector<Vec3>& points, const std::vector<Eigen::Vector3i>& triangles,
+                   const FitOptions& o) {
   if (points.empty()) throw std::invalid_argument("fitVolumes: no point to enclose");
   if (!(o.inflation >= 0)) throw std::invalid_argument("fitVolumes: inflation must be >= 0");
   if (o.max_volumes < 1) throw std::invalid_argument("fitVolumes: max_volumes must be >= 1");
@@ -372,6 +402,15 @@ LinkFit fitVolumes(const std::vector<Vec3>& points, const FitOptions& o) {
   std::vector<Part> parts(1);
   parts[0].hull = convexHull(points);
   fit.hull_volume = parts[0].hull.volume;
+  // The surface that splits cut: the mesh's triangles, or the hull's (points without a mesh).
+  const bool own = !triangles.empty();
+  const std::vector<Vec3>& tv = own ? points : parts[0].hull.vertices;
+  for (const Eigen::Vector3i& t : own ? triangles : parts[0].hull.triangles) {
+    for (int k = 0; k < 3; ++k)
+      if (t[k] < 0 || t[k] >= static_cast<int>(tv.size()))
+        throw std::invalid_argument("fitVolumes: triangle index out of range");
+    parts[0].surface.push_back({tv[t[0]], tv[t[1]], tv[t[2]]});
+  }
   parts[0].volume = fitOne(parts[0].hull.vertices, o);
   // Greedy splits: cut the part whose best cut (across its longest principal axis) saves most.
   while (static_cast<int>(parts.size()) < o.max_volumes) {
@@ -383,19 +422,25 @@ LinkFit fitVolumes(const std::vector<Vec3>& points, const FitOptions& o) {
     for (std::size_t i = 0; i < parts.size(); ++i) {
       const ConvexHull& h = parts[i].hull;
       if (h.triangles.empty()) continue;  // flat: nothing to cut
-      const Vec3 n = principalAxes(h.vertices).col(0);
-      double lo = kInf, hi = -kInf;
-      for (const Vec3& p : h.vertices) lo = std::min(lo, p.dot(n)), hi = std::max(hi, p.dot(n));
-      for (double f : {0.3, 0.4, 0.5, 0.6, 0.7}) {
-        const double s = lo + f * (hi - lo);
-        Part a, b;
-        a.hull = convexHull(clipHull(h, n, s, -1.0));
-        b.hull = convexHull(clipHull(h, n, s, +1.0));
-        a.volume = fitOne(a.hull.vertices, o);
-        b.volume = fitOne(b.hull.vertices, o);
-        const double gain = parts[i].volume.volume() - a.volume.volume() - b.volume.volume();
-        if (gain > best_gain)
-          best_gain = gain, best_part = static_cast<int>(i), best_a = a, best_b = b;
+      const Mat3 axes = principalAxes(h.vertices);
+      for (int axis = 0; axis < 3; ++axis) {  // cuts across each principal axis
+        const Vec3 n = axes.col(axis);
+        double lo = kInf, hi = -kInf;
+        for (const Vec3& p : h.vertices) lo = std::min(lo, p.dot(n)), hi = std::max(hi, p.dot(n));
+        for (double f : {0.3, 0.4, 0.5, 0.6, 0.7}) {
+          const double s = lo + f * (hi - lo);
+          Part a, b;
+          a.surface = clipSurface(parts[i].surface, n, s, -1.0);
+          b.surface = clipSurface(parts[i].surface, n, s, +1.0);
+          if (a.surface.empty() || b.surface.empty()) continue;
+          a.hull = convexHull(surfacePoints(a.surface));
+          b.hull = convexHull(surfacePoints(b.surface));
+          a.volume = fitOne(a.hull.vertices, o);
+          b.volume = fitOne(b.hull.vertices, o);
+          const double gain = parts[i].volume.volume() - a.volume.volume() - b.volume.volume();
+          if (gain > best_gain)
+            best_gain = gain, best_part = static_cast<int>(i), best_a = a, best_b = b;
+        }
       }
     }
     if (best_part < 0 || best_gain < o.split_gain * total) break;

@@ -61,6 +61,12 @@ struct LinkFit {
 /// \throws std::invalid_argument for an empty point set or a negative inflation.
 LinkFit fitVolumes(const std::vector<Vec3>& points, const FitOptions& options);
 
+/// Same, with the mesh's triangles (indices into \p points): splits into several volumes cut the
+/// mesh itself (so a concave link, an L or a U, can be split where it bends); without triangles
+/// they cut the points' convex hull.
+LinkFit fitVolumes(const std::vector<Vec3>& points, const std::vector<Eigen::Vector3i>& triangles,
+                   const FitOptions& options);
+
 /// The worst enclosure margin of \p points in \p volumes (>= 0: every point inside one).
 double worstMargin(const std::vector<FittedVolume>& volumes, const std::vector<Vec3>& points);
 
