@@ -37,6 +37,8 @@ constexpr const char* kUsage =
     "  --package-path DIR     folder holding ROS packages for package:// URIs (repeatable; then\n"
     "                         ROS_PACKAGE_PATH)\n"
     "  --max-volumes N        most volumes per link (default 2; a lozenge counts as one)\n"
+    "  --split-gain G         a link gets one more volume when that removes this fraction of its\n"
+    "                         volume (default 0.15)\n"
     "  --inflate M            margin added to every radius [m] (default 0)\n"
     "  --skip L1,L2           links given no volume\n"
     "  --shapes LIST          shapes allowed: sphere,capsule,lozenge (default all)\n"
@@ -167,7 +169,9 @@ int fitMain(int argc, char** argv) {
         fo.fit.max_volumes = static_cast<int>(args.whole());
         if (fo.fit.max_volumes < 1 || fo.fit.max_volumes > 8)
           throw UsageError("--max-volumes must be 1..8");
-      } else if (args.is("--inflate"))
+      } else if (args.is("--split-gain"))
+        fo.fit.split_gain = args.number(0.0);
+      else if (args.is("--inflate"))
         fo.fit.inflation = args.number(0.0);
       else if (args.is("--skip"))
         fo.skip_links = splitComma(args.value());

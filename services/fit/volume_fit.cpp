@@ -242,17 +242,17 @@ std::vector<Vec3> hemisphere(int n) {
 /// Best volume of a shape family over core orientations: candidate frames, then a pattern
 /// search of small rotations around the best ones.
 template <class Make>
-FittedVolume searchOrientation(const std::vector<Mat3>& starts, Make make) {
+FittedVolume searchOrientation(const std::vector<Mat3>& starts, Make make, bool quick) {
   std::vector<std::pair<double, Mat3>> scored;
   for (const Mat3& R : starts) scored.emplace_back(make(R).volume(), R);
   std::sort(scored.begin(), scored.end(),
             [](const auto& x, const auto& y) { return x.first < y.first; });
   FittedVolume best = make(scored.front().second);
   double best_v = best.volume();
-  for (std::size_t s = 0; s < std::min<std::size_t>(3, scored.size()); ++s) {
+  for (std::size_t s = 0; s < std::min<std::size_t>(quick ? 1 : 3, scored.size()); ++s) {
     Mat3 R = scored[s].second;
     double v = scored[s].first;
-    for (double step = 0.1; step > 2e-3; step *= 0.5) {
+    for (double step = 0.1; step > (quick ? 2e-2 : 2e-3); step *= 0.5) {
       bool improved = true;
       while (improved) {
         improved = false;
@@ -270,7 +270,9 @@ FittedVolume searchOrientation(const std::vector<Mat3>& starts, Make make) {
   return best;
 }
 
-FittedVolume fitOne(const std::vector<Vec3>& pts, const FitOptions& o) {
+/// \p quick: a coarser orientation search, to rank the cuts of a split (the chosen cut is then
+/// fitted in full).
+FittedVolume fitOne(const std::vector<Vec3>& pts, const FitOptions& o, bool quick = false) {
   const Mat3 P = principalAxes(pts);
   // Candidates, compared by volume weighted for their cost at query time: a sphere (no
   // orientation, unique closest points) is taken within 2 % of the best, a lozenge (two swept
@@ -285,18 +287,20 @@ FittedVolume fitOne(const std::vector<Vec3>& pts, const FitOptions& o) {
   bool have_capsule = false;
   if (o.allow_capsule) {
     std::vector<Mat3> starts{P, frameWithAxis(P.col(1), 0), frameWithAxis(P.col(2), 0)};
-    for (const Vec3& d : hemisphere(48)) starts.push_back(frameWithAxis(d, 0));
-    capsule = searchOrientation(starts, [&](const Mat3& R) { return capsuleAlong(R, pts); });
+    for (const Vec3& d : hemisphere(quick ? 12 : 48)) starts.push_back(frameWithAxis(d, 0));
+    capsule = searchOrientation(
+        starts, [&](const Mat3& R) { return capsuleAlong(R, pts); }, quick);
     have_capsule = true;
     consider(capsule, 1.0);
   }
   if (o.allow_lozenge) {
     std::vector<Mat3> starts{P};
-    for (const Vec3& d : hemisphere(24)) {
+    for (const Vec3& d : hemisphere(quick ? 8 : 24)) {
       const Mat3 F = frameWithAxis(d, 2);
       for (int k = 0; k < 3; ++k) starts.push_back(F * rotation(Vec3(0, 0, kPi / 6 * k)));
     }
-    consider(searchOrientation(starts, [&](const Mat3& R) { return lozengeIn(R, pts); }),
+    consider(searchOrientation(
+                 starts, [&](const Mat3& R) { return lozengeIn(R, pts); }, quick),
              kLozengeWeight);
   }
   if (o.allow_sphere) {
@@ -435,8 +439,8 @@ LinkFit fitVolumes(const std::vector<Vec3>& points, const std::vector<Eigen::Vec
           if (a.surface.empty() || b.surface.empty()) continue;
           a.hull = convexHull(surfacePoints(a.surface));
           b.hull = convexHull(surfacePoints(b.surface));
-          a.volume = fitOne(a.hull.vertices, o);
-          b.volume = fitOne(b.hull.vertices, o);
+          a.volume = fitOne(a.hull.vertices, o, true);
+          b.volume = fitOne(b.hull.vertices, o, true);
           const double gain = parts[i].volume.volume() - a.volume.volume() - b.volume.volume();
           if (gain > best_gain)
             best_gain = gain, best_part = static_cast<int>(i), best_a = a, best_b = b;
@@ -444,6 +448,13 @@ LinkFit fitVolumes(const std::vector<Vec3>& points, const std::vector<Eigen::Vec
       }
     }
     if (best_part < 0 || best_gain < o.split_gain * total) break;
+    // The chosen cut, fitted in full (kept only if it still saves enough).
+    best_a.volume = fitOne(best_a.hull.vertices, o);
+    best_b.volume = fitOne(best_b.hull.vertices, o);
+    if (parts[static_cast<std::size_t>(best_part)].volume.volume() - best_a.volume.volume() -
+            best_b.volume.volume() <
+        o.split_gain * total)
+      break;
     parts[static_cast<std::size_t>(best_part)] = best_a;
     parts.push_back(best_b);
   }

@@ -7,3 +7,4 @@ tauguard_add_test(test_run_record SOURCES test_run_record.cpp LIBS tauguard::lau
 # the demo and soak, the processes it starts).
 tauguard_add_test(test_cli_outputs SOURCES test_cli_outputs.cpp LIBS yaml-cpp)
 add_dependencies(test_cli_outputs tauguard)
+tauguard_add_test(test_fit_validate SHARED_ROBOTS SOURCES test_fit_validate.cpp LIBS tauguard::cli)
