@@ -76,6 +76,13 @@ double leftRightDistance(const tc::RobotSetup& r, const tc::DistanceReport& rep)
 std::string robotFile(const std::string& name) {
   if (name == "panda")
     return std::string(TAUGUARD_SOURCE_DIR) + "/tests/services/collision/data/panda.collision.yaml";
+  // `tauguard fit` models (config/robots/fitted) and, for naive FCL, the URDFs' own collision
+  // meshes as convex hulls (docs/own-robot.md).
+  if (name == "panda_fit" || name == "yumi_fit")
+    return std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/fitted/" +
+           name.substr(0, name.size() - 4) + ".collision.yaml";
+  if (name == "panda_hulls") return std::string(TAUGUARD_SHARED_DIR) + "/robots/panda/panda.urdf";
+  if (name == "yumi_hulls") return std::string(TAUGUARD_SHARED_DIR) + "/robots/yumi/yumi.urdf";
   return std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/" + name + ".collision.yaml";
 }
 
@@ -295,6 +302,28 @@ const bool kPandaRegistered = [] {
   benchmark::RegisterBenchmark("CollisionQuery/panda/near", BM_CollisionQuery_Panda_Near);
   benchmark::RegisterBenchmark("NaiveFcl/panda/near", BM_NaiveFcl_Panda_Near);
   return true;
+}();
+// Fitted Panda and YuMi vs naive FCL on their meshes' convex hulls (third-party robots of
+// ../shared: left out with a line without them).
+const bool kFittedRegistered = [] {
+  const std::string shared = std::string(TAUGUARD_SHARED_DIR) + "/robots/";
+  bool any = false;
+  for (const char* robot : {"panda", "yumi"}) {
+    const std::string urdf = shared + robot + "/" + robot + ".urdf";
+    if (!std::filesystem::exists(urdf)) {
+      tauguard::bench::leftOut().push_back(
+          std::string("CollisionQuery/") + robot + "_fit/* and NaiveFcl/" + robot +
+          "_hulls/* left out: " + urdf + " not found (third-party robot of ../shared)");
+      continue;
+    }
+    const std::string fit = std::string(robot) + "_fit", hulls = std::string(robot) + "_hulls";
+    benchmark::RegisterBenchmark(("CollisionQuery/" + fit + "/random").c_str(),
+                                 [fit](benchmark::State& st) { runQuery(st, fit, false); });
+    benchmark::RegisterBenchmark(("NaiveFcl/" + hulls + "/random").c_str(),
+                                 [hulls](benchmark::State& st) { runNaiveFcl(st, hulls, false); });
+    any = true;
+  }
+  return any;
 }();
 BENCHMARK(BM_CollisionQuery_Hands_Random)->Name("CollisionQuery/justin_hands/random");
 BENCHMARK(BM_CollisionQuery_Hands_Near)->Name("CollisionQuery/justin_hands/near");

@@ -227,7 +227,11 @@ int fitMain(int argc, char** argv) {
     const fs::path srdf = fs::path(out_dir) / (stem + ".srdf");
     const fs::path report = fs::path(out_dir) / (stem + ".fit.txt");
     const std::string urdf_rel =
-        fs::relative(fs::absolute(urdf), fs::absolute(out_dir)).lexically_normal().string();
+        // Lexically, without resolving symbolic links: ../shared stays ../shared in every clone.
+        fs::absolute(urdf)
+            .lexically_normal()
+            .lexically_relative(fs::absolute(out_dir).lexically_normal())
+            .string();
     fit::ReportingOptions ro;
     if (!never_given) po.margin = ro.margin + std::max(ro.d0, ro.z2);
     // 1. the volumes, loaded back as the collision server loads them, vertices checked inside.

@@ -97,10 +97,12 @@ void collectNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& pa
 
 TriangleMesh loadMesh(const std::string& path) {
   Assimp::Importer importer;
-  // ROS (RViz, MoveIt) ignores COLLADA's up_axis: the mesh is in the link frame as written.
+  // Normals dropped so that JoinIdenticalVertices joins by position (STL repeats a vertex per
+  // face). ROS (RViz, MoveIt) ignores COLLADA's up_axis: the mesh is in the link frame as written.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_DropNormals |
+                                  aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr)
     throw std::runtime_error("mesh " + path + ": " + importer.GetErrorString());
   TriangleMesh out;

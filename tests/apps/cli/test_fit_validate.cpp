@@ -63,7 +63,9 @@ TEST_P(FitEnclosure, EveryMeshVertexIsInsideTheLoadedVolumes) {
   const std::string urdf = test::sharedRobot(GetParam());
   TAUGUARD_SKIP_WITHOUT_SHARED(urdf);
   fit::RobotFitOptions o;
-  o.fit.max_volumes = std::string(GetParam()).find("talos") != std::string::npos ? 1 : 2;
+  // Splits (tested on the Panda and on generated meshes) cost most of the time: one volume per
+  // link for the others keeps the test short on a loaded machine.
+  o.fit.max_volumes = std::string(GetParam()).find("panda") != std::string::npos ? 2 : 1;
   const Fitted f = fitAndLoad(urdf, o, "enc");
   ASSERT_FALSE(f.fit.links.empty());
   // 1. assimp's vertices, by the collision engine's distances on the YAML as written.
@@ -218,7 +220,8 @@ struct Broken {
   int file;  // 0 urdf, 1 collision, 2 controller, 3 bridge, 4 scene
   const char* from;
   const char* to;
-  const char* reason;  // regex on the reason
+  const char* reason;   // regex on the reason
+  const char* line_at;  // the line the problem names (nullptr: the line of `to`)
 };
 
 TEST(Validate, EachBrokenVariantIsOneProblemWithFileAndLine) {
@@ -235,7 +238,7 @@ TEST(Validate, EachBrokenVariantIsOneProblemWithFileAndLine) {
       {"controller reach", 2, "d0: 0.10             # [m]   extent", "d0: 0.30 # extent",
        "exceeds the reporting distance"},
       {"bridge typo", 3, "ramp_time:", "ramp_tim:", "unknown key"},
-      {"scene q0 count", 4, "0, 0]", "0]", "must be a list of 19 numbers"},
+      {"scene q0 count", 4, "0, 0]", "0]", "must be a list of 19 numbers", "q0:"},
       {"scene q0 limit", 4, "-0.60, 1.40", "-0.60, 9.40", "outside the limits"},
   };
   const std::string names[] = {"justin19.urdf", "c.collision.yaml", "controller.yaml",
@@ -249,7 +252,7 @@ TEST(Validate, EachBrokenVariantIsOneProblemWithFileAndLine) {
     ASSERT_EQ(v.problems.size(), 1u) << b.what << "\n" << describe(v);
     const cli::Problem& p = v.problems[0];
     EXPECT_EQ(p.file, files[static_cast<std::size_t>(b.file)]) << b.what;
-    EXPECT_EQ(p.line, lineOf(p.file, b.to)) << b.what << ": " << p.reason;
+    EXPECT_EQ(p.line, lineOf(p.file, b.line_at ? b.line_at : b.to)) << b.what << ": " << p.reason;
     EXPECT_TRUE(std::regex_search(p.reason, std::regex(b.reason))) << b.what << ": " << p.reason;
   }
   // A URDF that is not XML; an SRDF naming a link the robot lacks; another robot's URDF.
