@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "services/fit/pair_matrix.hpp"
 #include "services/fit/robot_fit.hpp"
 

@@ -9,7 +9,7 @@
 #include <optional>
 #include <sstream>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "controller/parameters.hpp"
 #include "controller/scene.hpp"
 #include "robot_bridge/bridge_core.hpp"
