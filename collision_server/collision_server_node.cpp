@@ -1,7 +1,9 @@
 // collision_server: forward kinematics of the collision model and the n_p most critical
 // contact-point pairs for every joint_state, published as contact_pairs (DESIGN.md §1).
 // The distance query is the pure library (distance_query.hpp); this file only wires it to DDS.
+// Each state is answered in the thread that receives it (one wake-up on the hop).
 #include <iostream>
+#include <mutex>
 #include <thread>
 
 #include "services/collision/collision_identity.hpp"
@@ -90,8 +92,6 @@ int main(int argc, char** argv) {
       description_writer.write(d);
     }
     msg::RobotDescription bridge_description;
-    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant,
-                                                                                   "joint_state");
     tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer(
         participant, "contact_pairs");
     node::LatencyReporter reporter(participant, "collision_server");
@@ -101,17 +101,69 @@ int main(int argc, char** argv) {
     const int st_state_age = stages.addStage("state_age");
     node::ReportCounters counters;
 
-    msg::JointState state;
     msg::ContactPairs out;
     Eigen::VectorXd q(model.nv);
     std::uint64_t last_seq = 0;
     bool have_last = false;
-    msg::JointState scratch;
+    // One state: validated (NaN/Inf/wrong size/implausible: dropped and counted, never forwarded), its
+    // distances computed and published. Runs in Fast DDS's receive thread (one wake-up on the
+    // hop): the reader hands over each sample of the bridge's writer as it arrives, and only
+    // those (the others are dropped there and counted, services/dds/writer_pin.hpp).
     // Finite, the right size, and plausible (joint limits, velocity limits): services/node.
     model::StatePlausibility plausibility(model);
-    auto validState = [&](const msg::JointState& st) {
-      return node::plausibleJointState(st, model.nv, plausibility);
+    auto answer = [&](const msg::JointState& state) {
+      ++counters.samples_received;
+      if (!node::plausibleJointState(state, model.nv, plausibility)) {
+        ++counters.samples_invalid;
+        return;
+      }
+      stages.record(st_state_age, node::monotonicNs() - state.header().stamp_ns());
+      for (int k = 0; k < model.nv; ++k) q[k] = state.q()[static_cast<std::size_t>(k)];
+      if (have_last && state.header().seq() > last_seq + 1)
+        counters.samples_lost += state.header().seq() - last_seq - 1;
+      last_seq = state.header().seq();
+      have_last = true;
+
+      const std::int64_t t0 = node::monotonicNs();
+      const collision::DistanceReport& report = collision::computeDistances(model, cm, data, q);
+      out.header(state.header());
+      out.n(static_cast<std::uint32_t>(report.num_pairs));
+      for (int p = 0; p < report.num_pairs; ++p) {
+        const ContactPair& c = report.pairs[static_cast<std::size_t>(p)];
+        msg::ContactPair& m = out.pairs()[static_cast<std::size_t>(p)];
+        m.link_a(static_cast<std::int16_t>(c.link_a));
+        m.link_b(static_cast<std::int16_t>(c.link_b));
+        m.volume_a(static_cast<std::int16_t>(c.volume_a));
+        m.volume_b(static_cast<std::int16_t>(c.volume_b));
+        for (int i = 0; i < 3; ++i) {
+          m.point_a()[static_cast<std::size_t>(i)] = c.point_a[i];
+          m.point_b()[static_cast<std::size_t>(i)] = c.point_b[i];
+          m.point_a_link()[static_cast<std::size_t>(i)] = c.point_a_link[i];
+          m.point_b_link()[static_cast<std::size_t>(i)] = c.point_b_link[i];
+          m.normal()[static_cast<std::size_t>(i)] = c.normal[i];
+        }
+        m.distance(c.distance);
+      }
+      out.overflow(static_cast<std::uint32_t>(report.overflow));
+      out.checked_pairs(static_cast<std::uint32_t>(cm.pairs.size()));
+      out.reporting_distance(report.reporting_distance);
+      out.cutoff_distance(report.cutoff_distance);
+      const std::int64_t dt = node::monotonicNs() - t0;
+      out.compute_ns(dt);
+      out.robot_id(identity.robot.id);
+      pairs_writer.write(out);
+      stages.record(st_query, dt);
+      ++counters.cycles;
     };
+    std::mutex report_mutex;  // the stages and counters: the receive thread and the 1 Hz report
+    // Declared last: destroyed first, so no callback runs once the writer and stages are gone.
+    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(
+        participant, "joint_state", "", tauguard::dds::controlStreamPin(options.dds, "joint_state"),
+        tauguard::dds::Delivery::Callback, [&](const msg::JointState& state) {
+          std::lock_guard<std::mutex> lock(report_mutex);
+          answer(state);
+        });
+    reporter.watch([&] { return state_reader.pinStatus(); });
     while (!node::stopRequested()) {
       while (robot_reader.take(bridge_description)) {
         const std::string mismatch = node::robotMismatch(
@@ -128,50 +180,8 @@ int main(int argc, char** argv) {
         spdlog::info("the bridge's robot '{}' matches the collision model's",
                      bridge_description.name());
       }
-      state_reader.waitForData(std::chrono::milliseconds(100));
-      // Every waiting state is validated; the newest valid one is answered (NaN/Inf/wrong
-      // size: dropped and counted, never forwarded).
-      const std::uint64_t received_before = state_reader.received();
-      if (state_reader.takeLatestValid(state, scratch, validState, counters.samples_invalid)) {
-        counters.samples_received += state_reader.received() - received_before;
-        stages.record(st_state_age, node::monotonicNs() - state.header().stamp_ns());
-        for (int k = 0; k < model.nv; ++k) q[k] = state.q()[static_cast<std::size_t>(k)];
-        if (have_last && state.header().seq() > last_seq + 1)
-          counters.samples_lost += state.header().seq() - last_seq - 1;
-        last_seq = state.header().seq();
-        have_last = true;
-
-        const std::int64_t t0 = node::monotonicNs();
-        const collision::DistanceReport& report = collision::computeDistances(model, cm, data, q);
-        out.header(state.header());
-        out.n(static_cast<std::uint32_t>(report.num_pairs));
-        for (int p = 0; p < report.num_pairs; ++p) {
-          const ContactPair& c = report.pairs[static_cast<std::size_t>(p)];
-          msg::ContactPair& m = out.pairs()[static_cast<std::size_t>(p)];
-          m.link_a(static_cast<std::int16_t>(c.link_a));
-          m.link_b(static_cast<std::int16_t>(c.link_b));
-          m.volume_a(static_cast<std::int16_t>(c.volume_a));
-          m.volume_b(static_cast<std::int16_t>(c.volume_b));
-          for (int i = 0; i < 3; ++i) {
-            m.point_a()[static_cast<std::size_t>(i)] = c.point_a[i];
-            m.point_b()[static_cast<std::size_t>(i)] = c.point_b[i];
-            m.point_a_link()[static_cast<std::size_t>(i)] = c.point_a_link[i];
-            m.point_b_link()[static_cast<std::size_t>(i)] = c.point_b_link[i];
-            m.normal()[static_cast<std::size_t>(i)] = c.normal[i];
-          }
-          m.distance(c.distance);
-        }
-        out.overflow(static_cast<std::uint32_t>(report.overflow));
-        out.checked_pairs(static_cast<std::uint32_t>(cm.pairs.size()));
-        out.reporting_distance(report.reporting_distance);
-        out.cutoff_distance(report.cutoff_distance);
-        const std::int64_t dt = node::monotonicNs() - t0;
-        out.compute_ns(dt);
-        out.robot_id(identity.robot.id);
-        pairs_writer.write(out);
-        stages.record(st_query, dt);
-        ++counters.cycles;
-      }
+      robot_reader.waitForData(std::chrono::milliseconds(100));
+      std::lock_guard<std::mutex> lock(report_mutex);
       counters.deadline_missed_requested = state_reader.deadlineMissed();
       counters.deadline_missed_offered = pairs_writer.deadlineMissed();
       reporter.maybePublish(node::monotonicNs(), stages, counters);

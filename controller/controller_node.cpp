@@ -181,10 +181,14 @@ int main(int argc, char** argv) {
     node::applyRealtime(options.realtime);
 
     tauguard::dds::Participant participant(options.dds, "controller");
-    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(participant,
-                                                                                   "joint_state");
+    // States from the bridge's writer only, pairs from the collision server's
+    // (services/dds/writer_pin.hpp): the others are dropped in the receive thread and counted.
+    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(
+        participant, "joint_state", "",
+        tauguard::dds::controlStreamPin(options.dds, "joint_state"));
     tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_reader(
-        participant, "contact_pairs");
+        participant, "contact_pairs", "",
+        tauguard::dds::controlStreamPin(options.dds, "contact_pairs"));
     tauguard::dds::Reader<msg::TaskTarget, msg::TaskTargetPubSubType> target_reader(participant,
                                                                                     "task_target");
     tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_writer(
@@ -192,6 +196,8 @@ int main(int argc, char** argv) {
     tauguard::dds::Writer<msg::ControllerStatus, msg::ControllerStatusPubSubType> status_writer(
         participant, "controller_status");
     node::LatencyReporter reporter(participant, "controller");
+    reporter.watch([&] { return state_reader.pinStatus(); });
+    reporter.watch([&] { return pairs_reader.pinStatus(); });
 
     // Start-up exchange (services/node/identity.hpp): what this controller needs; the bridge's
     // robot and the collision server's report. A mismatch is an error: the process refuses to run.

@@ -114,9 +114,12 @@ int runBridge(
                                                                          "joint_state");
     dds::Writer<msg::RobotDescription, msg::RobotDescriptionPubSubType> description_writer(
         participant, "robot_description");
-    dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_reader(participant,
-                                                                                 "torque_command");
+    // Commands from the controller's writer only (services/dds/writer_pin.hpp): the others are
+    // dropped in the receive thread, counted, and raise the alarm.
+    dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_reader(
+        participant, "torque_command", "", dds::controlStreamPin(o.common.dds, "torque_command"));
     node::LatencyReporter reporter(participant, o.process);
+    reporter.watch([&] { return command_reader.pinStatus(); });
 
     msg::RobotDescription description;
     description.name(model.name);

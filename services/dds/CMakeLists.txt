@@ -1,5 +1,6 @@
-# Fast DDS plumbing shared by every process: participant from XML profiles, typed endpoints.
-add_library(tauguard_dds participant.cpp)
+# Fast DDS plumbing shared by every process: participant from XML profiles, typed endpoints,
+# the writer pin of the control streams (pure, services/dds/writer_pin.hpp).
+add_library(tauguard_dds participant.cpp writer_pin.cpp)
 add_library(tauguard::dds ALIAS tauguard_dds)
 target_include_directories(tauguard_dds PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_dds PRIVATE ${TAUGUARD_WARNINGS})

@@ -4,19 +4,30 @@
 /// topic, matched-endpoint counts for discovery waits, and deadline misses: from Fast DDS's
 /// listener callbacks, and for the control streams from the gaps between samples (their
 /// deadline is the profile "deadline.<profile>", checked here, not by Fast DDS:
-/// services/latency/gap_deadline.hpp says why). Listener callbacks only count and notify; the work
-/// happens on threads the process owns.
+/// services/latency/gap_deadline.hpp says why). Readers of the control streams are pinned to
+/// their legitimate writer (writer_pin.hpp): the receive thread takes each sample, drops and
+/// counts those of other writers before anything the control path reads, and hands the
+/// legitimate ones over with one wake-up (a mailbox and a condition variable, or a callback in
+/// the receive thread itself; docs/dds.md).
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
+#include <memory>
 #include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
 
 #include "participant.hpp"
 #include "services/latency/gap_deadline.hpp"
@@ -91,24 +102,83 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
   std::condition_variable cv_;
 };
 
+/// What a pinned reader reports about its stream's writers (latency_report, the alarm).
+/// Fixed-size: taken once a second from the control loop, nothing allocates.
+struct PinStatus {
+  std::array<char, 24> topic{};
+  PinState state = PinState::NoWriter;
+  std::uint64_t accepted = 0;  ///< samples of the legitimate writer
+  std::uint64_t dropped = 0;   ///< samples of every other writer: dropped in the receive thread
+  int dropping_writers = 0;    ///< writers with dropped samples
+  std::array<char, 32> intruder_participant{};  ///< of the newest dropped sample
+  std::array<char, 36> intruder_guid{};
+  std::int64_t intruder_ns = 0;               ///< when it was dropped (monotonic)
+  std::array<char, 32> pinned_participant{};  ///< the writer accepted now, if any
+  std::array<char, 36> pinned_guid{};
+};
+
+template <std::size_t N>
+void copyText(std::array<char, N>& out, const std::string& text) {
+  const std::size_t n = std::min(text.size(), N - 1);
+  std::copy(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(n), out.begin());
+  out[n] = '\0';
+}
+template <std::size_t N>
+void copyText(std::array<char, N>& out, const Guid& g) {
+  guidText(g, out.data());
+}
+
+/// How a reader hands samples to the process.
+enum class Delivery {
+  /// The listener wakes a condition variable, the owner's thread takes from the DDS history
+  /// (descriptions, monitor, recorder: every writer accepted).
+  Direct,
+  /// Samples are taken in Fast DDS's receive thread, filtered by writer there (a flood of
+  /// another writer cannot displace the legitimate sample), kept in a mailbox as deep as the
+  /// profile's history, and the owner's thread is woken once.
+  Mailbox,
+  /// As Mailbox, but each accepted sample is handed to a callback in the receive thread: no
+  /// second thread on the hop (one wake-up). The callback must not block.
+  Callback,
+  /// The owner's thread waits on a Fast DDS WaitSet (the reader's data-available condition) and
+  /// takes and filters there (the ping-pong benchmark's variant; no filtering before the history).
+  WaitSet,
+};
+
+/// Monotonic clock [ns]: the writer pin's silence window.
+inline std::int64_t steadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 template <typename T, typename PubSubType>
 class Reader : private eprosima::fastdds::dds::DataReaderListener {
  public:
-  /// QoS from the profile named \p profile, by default the topic's name.
+  using Callback = std::function<void(const T&)>;
+
+  /// Every writer accepted (Delivery::Direct). QoS from the profile named \p profile, by
+  /// default the topic's name.
   Reader(Participant& p, const std::string& topic_name, const std::string& profile = "")
-      : participant_(p) {
-    const std::string prof = profile.empty() ? topic_name : profile;
-    auto* t = p.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
-    reader_ = p.subscriber()->create_datareader_with_profile(t, prof, this);
-    if (!reader_)
-      throw DdsError("create reader for " + topic_name + " with profile '" + prof + "' failed");
-    eprosima::fastdds::dds::DataReaderQos q;
-    if (p.subscriber()->get_datareader_qos_from_profile("deadline." + prof, q) ==
-        ReturnCode_t::RETCODE_OK)
-      gap_.setPeriod(q.deadline().period.to_ns());
-  }
+      : Reader(p, topic_name, profile, std::nullopt, Delivery::Direct, nullptr) {}
+
+  /// A control stream: only its legitimate writer (\p pin: writer_pin.hpp) is accepted, filtered
+  /// in the receive thread; \p delivery Mailbox, Callback (with \p callback) or WaitSet.
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile, WriterPin pin,
+         Delivery delivery = Delivery::Mailbox, Callback callback = nullptr)
+      : Reader(p, topic_name, profile, std::optional<WriterPin>(std::move(pin)), delivery,
+               std::move(callback)) {}
+
   ~Reader() override {
+    if (observer_ >= 0) participant_.removeNameObserver(observer_);
+    closing_ = true;
+    if (reader_) reader_->set_listener(nullptr);
+    while (in_listener_.load() > 0) std::this_thread::yield();  // a callback still running
     if (reader_) {
+      if (waitset_) {
+        waitset_->detach_condition(reader_->get_statuscondition());
+        waitset_.reset();
+      }
       reader_->set_listener(nullptr);
       participant_.subscriber()->delete_datareader(reader_);
     }
@@ -116,18 +186,26 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  /// Takes the next valid sample, if any (non-blocking). Invalid-data notifications
-  /// (disposals, unregistrations) are skipped.
+  /// Takes the next valid sample, if any (non-blocking): of the legitimate writer only on a
+  /// pinned reader. Invalid-data notifications (disposals, unregistrations) are skipped.
   bool take(T& out) {
+    if (delivery_ == Delivery::Mailbox) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (box_count_ == 0) return false;
+      out = box_[box_head_];
+      box_head_ = (box_head_ + 1) % box_.size();
+      --box_count_;
+      ++received_;
+      return true;
+    }
+    if (delivery_ == Delivery::Callback) return false;  // handed to the callback
     eprosima::fastdds::dds::SampleInfo info;
     while (reader_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) {
-        ++received_;
-        gap_.observe(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                         std::chrono::steady_clock::now().time_since_epoch())
-                         .count());
-        return true;
-      }
+      if (!info.valid_data) continue;
+      if (pin_ && !admit(info)) continue;
+      ++received_;
+      gap_.observe(steadyNs());
+      return true;
     }
     return false;
   }
@@ -155,6 +233,14 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   }
   /// Blocks until data may be available or the time-out passes.
   bool waitForData(std::chrono::nanoseconds timeout) {
+    if (waitset_) {
+      eprosima::fastdds::dds::ConditionSeq active;
+      return waitset_->wait(active,
+                            eprosima::fastrtps::Duration_t(
+                                static_cast<std::int32_t>(timeout.count() / 1'000'000'000),
+                                static_cast<std::uint32_t>(timeout.count() % 1'000'000'000))) ==
+             ReturnCode_t::RETCODE_OK;
+    }
     std::unique_lock<std::mutex> lock(mutex_);
     const bool ok = cv_.wait_for(lock, timeout, [&] { return data_flag_; });
     data_flag_ = false;
@@ -177,15 +263,138 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   std::uint64_t deadlineMissed() const { return deadline_missed_.load() + gap_.missed(); }
   std::uint64_t received() const { return received_.load(); }
   std::uint64_t lost() const { return lost_.load(); }
+  bool pinned() const { return pin_.has_value(); }
+  /// The writer pin's view now (a pinned reader; the caller's thread, not the hot path).
+  PinStatus pinStatus() const {
+    PinStatus s;
+    if (!pin_) return s;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::int64_t now = steadyNs();
+    copyText(s.topic, pin_->topic());
+    s.state = pin_->state(now);
+    s.accepted = pin_->acceptedTotal();
+    s.dropped = pin_->droppedTotal();
+    s.dropping_writers = pin_->droppingWriters();
+    if (const WriterPin::WriterInfo* w = pin_->newestIntruder()) {
+      copyText(s.intruder_participant, w->participant);
+      copyText(s.intruder_guid, w->guid);
+      s.intruder_ns = pin_->newestIntruderNs();
+    }
+    if (const auto g = pin_->pinned(now)) {
+      copyText(s.pinned_guid, *g);
+      for (const auto& w : pin_->writers())
+        if (w.guid == *g) copyText(s.pinned_participant, w.participant);
+    }
+    return s;
+  }
+  /// Per-writer counts (a pinned reader): copies, for tests and the alarm.
+  std::vector<WriterPin::WriterInfo> writers() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return pin_ ? pin_->writers() : std::vector<WriterPin::WriterInfo>{};
+  }
 
  private:
-  void on_data_available(eprosima::fastdds::dds::DataReader*) override { wake(); }
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile,
+         std::optional<WriterPin> pin, Delivery delivery, Callback callback)
+      : participant_(p), pin_(std::move(pin)), delivery_(delivery), callback_(std::move(callback)) {
+    if (delivery_ == Delivery::Callback && !callback_)
+      throw DdsError("reader for " + topic_name + ": Delivery::Callback without a callback");
+    if (pin_)  // names that discovery learns after the match (normally before it)
+      observer_ =
+          p.addNameObserver([this](const Participant::Prefix& prefix, const std::string& name) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            pin_->participantNamed(prefix, name);
+          });
+    const std::string prof = profile.empty() ? topic_name : profile;
+    auto* t = p.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    eprosima::fastdds::dds::StatusMask mask = eprosima::fastdds::dds::StatusMask::all();
+    if (delivery_ == Delivery::WaitSet) {  // data_available goes to the WaitSet, not the listener
+      mask = eprosima::fastdds::dds::StatusMask::subscription_matched();
+      mask << eprosima::fastdds::dds::StatusMask::requested_deadline_missed()
+           << eprosima::fastdds::dds::StatusMask::sample_lost();
+    }
+    reader_ = p.subscriber()->create_datareader_with_profile(t, prof, this, mask);
+    if (!reader_)
+      throw DdsError("create reader for " + topic_name + " with profile '" + prof + "' failed");
+    eprosima::fastdds::dds::DataReaderQos deadline_qos;
+    if (p.subscriber()->get_datareader_qos_from_profile("deadline." + prof, deadline_qos) ==
+        ReturnCode_t::RETCODE_OK)
+      gap_.setPeriod(deadline_qos.deadline().period.to_ns());
+    if (delivery_ == Delivery::Mailbox)
+      box_.resize(static_cast<std::size_t>(std::max(1, historyDepth())));
+    if (delivery_ == Delivery::WaitSet) {
+      waitset_ = std::make_unique<eprosima::fastdds::dds::WaitSet>();
+      auto& cond = reader_->get_statuscondition();
+      cond.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
+      waitset_->attach_condition(cond);
+    }
+  }
+
+  static Guid guidOf(const eprosima::fastrtps::rtps::InstanceHandle_t& h) {
+    Guid g;
+    for (std::size_t i = 0; i < g.size(); ++i) g[i] = h.value[i];
+    return g;
+  }
+  /// The pin's verdict on a sample (caller: the mutex is not held).
+  bool admit(const eprosima::fastdds::dds::SampleInfo& info) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return pin_->accept(guidOf(info.publication_handle), steadyNs()) == Verdict::Accepted;
+  }
+
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+    ++in_listener_;
+    if (!closing_) receive();
+    --in_listener_;
+  }
+  void receive() {
+    if (delivery_ == Delivery::Direct) {
+      wake();
+      return;
+    }
+    // Mailbox and Callback: the receive thread takes everything, filters by writer, keeps the
+    // legitimate samples.
+    eprosima::fastdds::dds::SampleInfo info;
+    bool any = false;
+    while (reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (delivery_ == Delivery::Callback) {
+        if (!admit(info)) continue;
+        ++received_;
+        gap_.observe(steadyNs());
+        callback_(scratch_);
+        continue;
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (pin_->accept(guidOf(info.publication_handle), steadyNs()) != Verdict::Accepted) continue;
+      gap_.observe(steadyNs());
+      // Keep last box_.size(): the oldest is overwritten when the owner has not taken it.
+      const std::size_t tail = (box_head_ + box_count_) % box_.size();
+      box_[tail] = scratch_;
+      if (box_count_ < box_.size())
+        ++box_count_;
+      else
+        box_head_ = (box_head_ + 1) % box_.size();
+      data_flag_ = any = true;
+    }
+    if (any) cv_.notify_all();
+  }
   void on_subscription_matched(
       eprosima::fastdds::dds::DataReader*,
       const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    const Guid writer = guidOf(s.last_publication_handle);
+    Participant::Prefix prefix;
+    std::copy(writer.begin(), writer.begin() + 12, prefix.begin());
+    // Before the reader's mutex (the name observer takes the participant's lock, then ours).
+    const std::string name = pin_ ? participant_.participantName(prefix) : std::string();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       matched_ = s.current_count;
+      if (pin_) {
+        if (s.current_count_change > 0)
+          pin_->matched(writer, name);
+        else if (s.current_count_change < 0)
+          pin_->unmatched(writer);
+      }
     }
     cv_.notify_all();
   }
@@ -202,9 +411,19 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   Participant& participant_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   latency::GapDeadline gap_;
+  std::optional<WriterPin> pin_;
+  Delivery delivery_;
+  Callback callback_;
+  int observer_ = -1;
+  std::atomic<bool> closing_{false};
+  std::atomic<int> in_listener_{0};
+  T scratch_{};         ///< the receive thread's sample (Mailbox, Callback)
+  std::vector<T> box_;  ///< Mailbox: ring of the legitimate samples
+  std::size_t box_head_ = 0, box_count_ = 0;
+  std::unique_ptr<eprosima::fastdds::dds::WaitSet> waitset_;
   std::atomic<int> matched_{0};
   std::atomic<std::uint64_t> deadline_missed_{0}, received_{0}, lost_{0};
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable cv_;
   bool data_flag_ = false;
 };

@@ -1,6 +1,7 @@
 #include "participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastrtps/config.h>
 
@@ -47,7 +48,22 @@ DdsOptions ddsOptions(int& argc, char** argv) {
       o.security_dir = value();
     else if (a == "--security-identity")
       o.security_identity = value();
-    else
+    else if (a == "--trust-writer") {
+      const std::string v = value();
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw std::invalid_argument("--trust-writer: expected TOPIC=GUID, got '" + v + "'");
+      const std::string topic = v.substr(0, eq);
+      if (topic != "torque_command" && topic != "joint_state" && topic != "contact_pairs")
+        throw std::invalid_argument("--trust-writer: '" + topic +
+                                    "' is not a control stream (torque_command, joint_state, "
+                                    "contact_pairs)");
+      try {
+        o.trusted_writers.emplace_back(topic, parseGuid(v.substr(eq + 1)));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--trust-writer: ") + e.what());
+      }
+    } else
       return false;
     return true;
   });
@@ -67,7 +83,13 @@ const char* ddsOptionsHelp() {
          "                               encryption with the credentials scripts/make_security.sh "
          "DIR wrote\n"
          "  --security-identity NAME     identity in DIR (TAUGUARD_SECURITY_IDENTITY, default: the "
-         "process name)\n";
+         "process name)\n"
+         "  --trust-writer TOPIC=GUID    accept TOPIC (torque_command, joint_state, contact_pairs) "
+         "only from this\n"
+         "                               writer (the GUID the alarm prints), whatever its "
+         "participant name: the\n"
+         "                               operator's choice when two candidates appear at once "
+         "(repeatable)\n";
 }
 
 namespace {
@@ -90,6 +112,68 @@ void setProperty(DomainParticipantQos& qos, const std::string& name, const std::
 }
 
 }  // namespace
+
+std::optional<Guid> trustedWriter(const DdsOptions& options, const std::string& topic) {
+  std::optional<Guid> g;
+  for (const auto& [t, guid] : options.trusted_writers)
+    if (t == topic) {
+      if (g && *g != guid)
+        throw std::invalid_argument("--trust-writer: two writers named for " + topic + " (" +
+                                    guidText(*g) + ", " + guidText(guid) + ")");
+      g = guid;
+    }
+  return g;
+}
+
+/// Discovery callbacks (Fast DDS's discovery thread): the names of the participants, by GUID
+/// prefix, for the readers' writer pins.
+class Participant::Discovery : public DomainParticipantListener {
+ public:
+  explicit Discovery(Participant& p) : p_(p) {}
+  void on_participant_discovery(
+      DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    if (info.status != S::DISCOVERED_PARTICIPANT && info.status != S::CHANGED_QOS_PARTICIPANT)
+      return;  // a participant that left keeps its name: its writers' counts stay named
+    Prefix prefix;
+    std::copy(std::begin(info.info.m_guid.guidPrefix.value),
+              std::end(info.info.m_guid.guidPrefix.value), prefix.begin());
+    p_.discovered(prefix, info.info.m_participantName.to_string());
+  }
+
+ private:
+  Participant& p_;
+};
+
+void Participant::discovered(const Prefix& prefix, const std::string& name) {
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  names_[prefix] = name;
+  for (auto& [id, f] : observers_) f(prefix, name);
+}
+
+std::string Participant::participantName(const Prefix& prefix) const {
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  const auto it = names_.find(prefix);
+  return it == names_.end() ? std::string() : it->second;
+}
+
+int Participant::addNameObserver(std::function<void(const Prefix&, const std::string&)> f) {
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  observers_[next_observer_] = std::move(f);
+  return next_observer_++;
+}
+
+void Participant::removeNameObserver(int id) {
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  observers_.erase(id);
+}
+
+Participant::Prefix Participant::prefix() const {
+  Prefix p;
+  const auto& g = participant_->guid().guidPrefix.value;
+  std::copy(std::begin(g), std::end(g), p.begin());
+  return p;
+}
 
 SecurityFiles securityFiles(const std::string& dir, const std::string& identity) {
   namespace fs = std::filesystem;
@@ -158,7 +242,10 @@ Participant::Participant(const DdsOptions& options, const std::string& process_n
                    ") but this Fast DDS was built without security (-DSECURITY=ON)");
 #endif
   }
-  participant_ = factory->create_participant(static_cast<DomainId_t>(options.domain_id), qos);
+  qos.name(process_name);
+  discovery_ = std::make_unique<Discovery>(*this);
+  participant_ = factory->create_participant(static_cast<DomainId_t>(options.domain_id), qos,
+                                             discovery_.get(), StatusMask::none());
   if (!participant_) {
     std::string what = "create participant: profile '" + options.participant_profile + "' in " +
                        options.profiles_file + " on domain " + std::to_string(options.domain_id) +
@@ -178,6 +265,7 @@ Participant::Participant(const DdsOptions& options, const std::string& process_n
 
 Participant::~Participant() {
   if (participant_) {
+    participant_->set_listener(nullptr);
     participant_->delete_contained_entities();
     DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }

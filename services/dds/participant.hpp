@@ -10,10 +10,18 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <array>
+#include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "writer_pin.hpp"
 
 namespace tauguard::dds {
 
@@ -36,6 +44,10 @@ struct DdsOptions {
   std::string security_dir;
   /// The identity in security_dir (security_dir/<identity>/...); empty: the process name.
   std::string security_identity;
+  /// The operator's choice of the legitimate writer of a control stream (--trust-writer
+  /// TOPIC=GUID): topic -> writer GUID. Without one, the writer is pinned by participant name
+  /// (services/dds/writer_pin.hpp).
+  std::vector<std::pair<std::string, Guid>> trusted_writers;
 };
 
 /// The files of one identity in a credentials folder (scripts/make_security.sh's layout).
@@ -47,6 +59,15 @@ struct SecurityFiles {
 /// The credential files of \p identity in \p dir (absolute paths).
 /// \throws DdsError naming the first missing file.
 SecurityFiles securityFiles(const std::string& dir, const std::string& identity);
+
+/// The writer GUID the operator trusts for \p topic, if any.
+std::optional<Guid> trustedWriter(const DdsOptions& options, const std::string& topic);
+
+/// The writer pin of control stream \p topic: its legitimate writer's participant names, or the
+/// writer the operator trusts (--trust-writer).
+inline WriterPin controlStreamPin(const DdsOptions& options, const std::string& topic) {
+  return WriterPin(topic, legitimateWriterNames(topic), trustedWriter(options, topic));
+}
 
 /// Fills DdsOptions from the environment, then consumes the DDS options from argv (they are
 /// removed, so the caller parses the rest). \throws std::invalid_argument on a bad value.
@@ -60,6 +81,9 @@ const char* ddsOptionsHelp();
 /// every contained entity, then the participant. With options.security_dir set, the
 /// participant QoS of the profile gets Fast DDS's builtin security plugins (PKI-DH
 /// authentication, Access-Permissions, AES-GCM-GMAC) with the identity's files.
+/// The participant's DDS name is \p process_name (the names the launcher gives the processes):
+/// readers of the control streams pin their legitimate writer by it (writer_pin.hpp), and
+/// discovery tells them the participant name of every writer they match.
 class Participant {
  public:
   Participant(const DdsOptions& options, const std::string& process_name);
@@ -79,7 +103,26 @@ class Participant {
   /// The DDS Security identity, empty when security is off.
   const std::string& securityIdentity() const { return identity_; }
 
+  using Prefix = std::array<std::uint8_t, 12>;
+  /// The name of the participant with GUID prefix \p prefix, from discovery; empty if unknown.
+  std::string participantName(const Prefix& prefix) const;
+  /// Called (discovery thread) for every participant discovered, with its prefix and name;
+  /// returns an id for removeNameObserver. Observers must be removed before they die.
+  int addNameObserver(std::function<void(const Prefix&, const std::string&)> observer);
+  void removeNameObserver(int id);
+  /// This participant's GUID prefix.
+  Prefix prefix() const;
+
  private:
+  class Discovery;
+  friend class Discovery;
+  void discovered(const Prefix& prefix, const std::string& name);
+  mutable std::mutex names_mutex_;
+  std::map<Prefix, std::string> names_;
+  std::map<int, std::function<void(const Prefix&, const std::string&)>> observers_;
+  int next_observer_ = 0;
+  std::unique_ptr<Discovery> discovery_;
+
   DdsOptions options_;
   std::string name_;
   std::string identity_;

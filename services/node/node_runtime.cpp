@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 
 namespace tauguard::node {
 
@@ -70,6 +71,40 @@ void LatencyReporter::publishNow(std::int64_t now_ns, latency::StageLatencies& s
   writer_.waitForAcknowledgments(std::chrono::milliseconds(500));
 }
 
+void LatencyReporter::watch(std::function<dds::PinStatus()> status) {
+  Watched w;
+  w.status = std::move(status);
+  watched_.push_back(std::move(w));
+}
+
+void LatencyReporter::alarm(Watched& w, const dds::PinStatus& now, double interval_s) {
+  const char* topic = now.topic.data();
+  if (now.dropped > w.last.dropped)
+    spdlog::warn(
+        "ALERT {}: {} sample(s) of writers other than the legitimate one dropped in the last "
+        "{:.0f} "
+        "s ({} in all, {} writer(s)); newest from participant '{}', writer {}",
+        topic, now.dropped - w.last.dropped, interval_s, now.dropped, now.dropping_writers,
+        now.intruder_participant.data(), now.intruder_guid.data());
+  const bool changed = !w.reported || now.state != w.last.state ||
+                       std::strcmp(now.pinned_guid.data(), w.last.pinned_guid.data()) != 0;
+  if (changed) {
+    if (now.state == dds::PinState::Ambiguous)
+      spdlog::error(
+          "ALERT {}: two writers claim to be the legitimate one (participant '{}', writer {} among "
+          "them): none is trusted until one leaves or the operator names it with --trust-writer "
+          "{}=GUID",
+          topic, now.intruder_participant.data(), now.intruder_guid.data(), topic);
+    else if (now.state == dds::PinState::Pinned && now.pinned_guid[0] != '\0')
+      spdlog::info("{}: accepting writer {} of participant '{}'", topic, now.pinned_guid.data(),
+                   now.pinned_participant.data());
+    else if (now.state == dds::PinState::NoWriter && w.reported &&
+             w.last.state != dds::PinState::NoWriter)
+      spdlog::warn("{}: the legitimate writer is gone", topic);
+  }
+  w.reported = true;
+}
+
 bool LatencyReporter::maybePublish(std::int64_t now_ns, latency::StageLatencies& stages,
                                    const ReportCounters& c) {
   if (now_ns < next_ns_) return false;
@@ -96,6 +131,31 @@ bool LatencyReporter::maybePublish(std::int64_t now_ns, latency::StageLatencies&
   report_.cycles(c.cycles);
   report_.overruns(c.overruns);
   report_.mode(c.mode);
+  // The pinned streams: totals, the newest intruder of any, the worst pin state.
+  std::uint64_t intruder_samples = 0;
+  std::uint32_t intruder_writers = 0;
+  std::uint8_t pin = 0;
+  const dds::PinStatus* newest = nullptr;
+  for (Watched& w : watched_) {
+    const dds::PinStatus now = w.status();
+    alarm(w, now, static_cast<double>(interval_ns_) * 1e-9);
+    intruder_samples += now.dropped;
+    intruder_writers += static_cast<std::uint32_t>(now.dropping_writers);
+    pin = std::max(pin, static_cast<std::uint8_t>(now.state));
+    w.last = now;
+    if (now.dropped > 0 && (!newest || now.intruder_ns > newest->intruder_ns)) newest = &w.last;
+  }
+  report_.intruder_samples(intruder_samples);
+  report_.intruder_writers(intruder_writers);
+  report_.writer_pin(pin);
+  if (newest) {
+    std::memcpy(report_.intruder_topic().data(), newest->topic.data(),
+                report_.intruder_topic().size());
+    std::memcpy(report_.intruder_participant().data(), newest->intruder_participant.data(),
+                report_.intruder_participant().size());
+    std::memcpy(report_.intruder_guid().data(), newest->intruder_guid.data(),
+                report_.intruder_guid().size());
+  }
   writer_.write(report_);
   stages.reset();
   return true;

@@ -8,8 +8,10 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/dds/endpoints.hpp"
@@ -68,8 +70,20 @@ class LatencyReporter {
   /// Publishes now (e.g. the last report at shutdown) and waits briefly until it is sent.
   void publishNow(std::int64_t now_ns, latency::StageLatencies& stages,
                   const ReportCounters& counters);
+  /// A pinned control stream (dds::Reader::pinStatus): each report carries the intruder fields
+  /// of every watched stream, and the alarm is logged with it (at most a line per stream a
+  /// second): new drops with the newest intruder's participant name and writer GUID, a change of
+  /// the accepted writer, two candidates at once (none trusted), the legitimate writer gone.
+  void watch(std::function<dds::PinStatus()> status);
 
  private:
+  struct Watched {
+    std::function<dds::PinStatus()> status;
+    dds::PinStatus last;
+    bool reported = false;
+  };
+  void alarm(Watched& w, const dds::PinStatus& now, double interval_s);
+  std::vector<Watched> watched_;
   dds::Writer<msg::LatencyReport, msg::LatencyReportPubSubType> writer_;
   std::string process_;
   std::int64_t interval_ns_, start_ns_, next_ns_;
