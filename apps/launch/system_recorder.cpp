@@ -12,15 +12,22 @@ SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t join
   if (!streams.joint_state && !streams.contact_pairs && !streams.torque_command &&
       !streams.controller_status && !streams.latency_report)
     throw std::invalid_argument("SystemRecorder: no stream to record");
+  // What the legitimate writers published (services/dds/writer_pin.hpp): an intruder's samples
+  // are counted (pinStatus), not recorded as the system's. Taken and filtered by this
+  // recorder's thread from a deep history.
+  const dds::DdsOptions& o = participant.options();
   if (streams.joint_state)
     states_ = std::make_unique<dds::Reader<JointState, JointStatePubSubType>>(
-        participant, "joint_state", "recorder.joint_state");
+        participant, "joint_state", "recorder.joint_state", dds::controlStreamPin(o, "joint_state"),
+        dds::Delivery::Direct);
   if (streams.contact_pairs)
     pairs_ = std::make_unique<dds::Reader<ContactPairs, ContactPairsPubSubType>>(
-        participant, "contact_pairs", "recorder.contact_pairs");
+        participant, "contact_pairs", "recorder.contact_pairs",
+        dds::controlStreamPin(o, "contact_pairs"), dds::Delivery::Direct);
   if (streams.torque_command)
     commands_ = std::make_unique<dds::Reader<TorqueCommand, TorqueCommandPubSubType>>(
-        participant, "torque_command", "recorder.torque_command");
+        participant, "torque_command", "recorder.torque_command",
+        dds::controlStreamPin(o, "torque_command"), dds::Delivery::Direct);
   if (streams.controller_status)
     statuses_ = std::make_unique<dds::Reader<ControllerStatus, ControllerStatusPubSubType>>(
         participant, "controller_status", "recorder.controller_status");

@@ -78,6 +78,14 @@ class SystemRecorder {
     return states_ && states_->waitForMatched(n, timeout);
   }
 
+  /// The writer pins of the recorded control streams (an intruder's samples are counted there,
+  /// not recorded): "joint_state", "contact_pairs", "torque_command"; empty if not recorded.
+  dds::PinStatus pinStatus(const std::string& topic) const {
+    if (topic == "joint_state" && states_) return states_->pinStatus();
+    if (topic == "contact_pairs" && pairs_) return pairs_->pinStatus();
+    if (topic == "torque_command" && commands_) return commands_->pinStatus();
+    return {};
+  }
   std::uint64_t rejectedStates() const { return rejected_states_.load(); }
   std::uint64_t rejectedCommands() const { return rejected_commands_.load(); }
   /// Highest seq of the newest session's states (0 before any).

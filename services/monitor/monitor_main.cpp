@@ -55,6 +55,24 @@ struct TopicRate {
   }
 };
 
+/// The ALERT row of a process whose pinned control streams saw other writers
+/// (services/dds/writer_pin.hpp): empty when there is nothing to say.
+std::string intruderAlert(const std::string& process, const msg::LatencyReport& r) {
+  std::string a;
+  if (r.writer_pin() == 2)
+    a = process + ": two writers claim a control stream, none is trusted (--trust-writer " +
+        std::string(r.intruder_topic().data()) + "=GUID chooses)";
+  if (r.intruder_samples() > 0) {
+    if (!a.empty()) a += "; ";
+    a += process + " dropped " + std::to_string(r.intruder_samples()) + " sample(s) of " +
+         std::to_string(r.intruder_writers()) +
+         " writer(s) other than the legitimate one; newest " + r.intruder_topic().data() +
+         " from participant '" + r.intruder_participant().data() + "', writer " +
+         r.intruder_guid().data();
+  }
+  return a;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,6 +110,11 @@ int main(int argc, char** argv) {
                      "in which a command\n"
                      "carried one, with the controller's cycle counts since its start "
                      "(\"law_faults\" in JSON).\n"
+                     "Samples of writers other than a control stream's legitimate one (dropped "
+                     "by the process, docs/dds.md)\n"
+                     "show as an ALERT line per process with the newest intruder's participant "
+                     "name and writer GUID\n"
+                     "(\"alerts\" in JSON, and intruder_* fields per process).\n"
                      "  --json        one JSON object per second (keys: t, rates, gaps, restarts, "
                      "bridge_mode, processes\n"
                      "                [process, report_age_s, silent, counters, stages], "
@@ -282,6 +305,12 @@ int main(int argc, char** argv) {
           w.key("samples_invalid").value(static_cast<long>(rep.samples_invalid()));
           w.key("samples_lost").value(static_cast<long>(rep.samples_lost()));
           w.key("samples_foreign").value(static_cast<long>(rep.samples_foreign()));
+          w.key("intruder_samples").value(static_cast<long>(rep.intruder_samples()));
+          w.key("intruder_writers").value(static_cast<long>(rep.intruder_writers()));
+          w.key("intruder_topic").value(std::string(rep.intruder_topic().data()));
+          w.key("intruder_participant").value(std::string(rep.intruder_participant().data()));
+          w.key("intruder_guid").value(std::string(rep.intruder_guid().data()));
+          w.key("writer_pin").value(static_cast<int>(rep.writer_pin()));
           w.key("cycles")
               .value(static_cast<long>(rep.cycles()))
               .key("overruns")
@@ -307,6 +336,10 @@ int main(int argc, char** argv) {
         w.endArray();
         w.key("mismatches").beginArray();
         for (const auto& m : mismatches) w.value(m);
+        w.endArray();
+        w.key("alerts").beginArray();
+        for (const auto& [name, rep] : last_report)
+          if (const std::string a = intruderAlert(name, rep); !a.empty()) w.value(a);
         w.endArray();
         w.key("law_faults")
             .beginObject()
@@ -370,6 +403,9 @@ int main(int argc, char** argv) {
           }
         }
         for (const auto& m : mismatches) std::printf("  MISMATCH: %s\n", m.c_str());
+        for (const auto& [name, rep] : last_report)
+          if (const std::string a = intruderAlert(name, rep); !a.empty())
+            std::printf("  ALERT: %s\n", a.c_str());
         if (fault_commands > 0)
           std::printf("  FAULT: law: %s in %lu of %lu commands this second (now: %s)%s\n",
                       node::lawFaultsName(faults_seen), static_cast<unsigned long>(fault_commands),

@@ -1,0 +1,197 @@
+// tauguard_intruder: a participant of its own, no special rights, that attacks the control
+// streams the way issue 13 describes (the intake tests' adversary, tests/apps/intake/). It reads
+// the public joint_state and, as asked:
+//   --answer hold|zero   answers every state with a plausible torque_command echoing its
+//                        seq/stamp/bridge_id (the measured torque, or zero), as fast as it can;
+//   --flood HZ           floods torque_command at HZ, alternately NaN and plausible (the newest
+//                        state's header echoed);
+//   --spoof-state        publishes a joint_state for each genuine one: the real header with a
+//                        negated stamp and q shifted by 0.3 rad (an answer to it carries the
+//                        negative stamp);
+//   --foreign-bridge HZ  publishes joint_states of another bridge_id at HZ.
+// It prints one JSON line at the end: what it sent.
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include "idl/tauguard_msgsPubSubTypes.h"
+#include "services/common/cli_args.hpp"
+#include "services/common/json_writer.hpp"
+#include "services/dds/endpoints.hpp"
+#include "services/node/node_runtime.hpp"
+
+using namespace tauguard;
+
+int main(int argc, char** argv) {
+  constexpr const char* kUsage =
+      "usage: tauguard_intruder [--name NAME] [--answer hold|zero] [--flood HZ] [--spoof-state]\n"
+      "                         [--foreign-bridge HZ] [--duration S] [DDS options]\n";
+  std::string name = "intruder", answer;
+  double flood_hz = 0, foreign_hz = 0, duration = -1;
+  bool spoof = false;
+  node::ProcessOptions options;
+  try {
+    options = node::processOptions(argc, argv);
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.arg();
+      if (args.isHelp()) {
+        std::cout << kUsage
+                  << "An intruder on the control streams (tests only): reads joint_state and "
+                     "attacks torque_command\n"
+                     "and joint_state as a participant without special rights.\n"
+                     "  --name NAME          its DDS participant name (default intruder; "
+                     "'controller' impersonates\n"
+                     "                       the controller's name)\n"
+                     "  --answer hold|zero   answer each state with the measured torque or zero, "
+                     "header echoed\n"
+                     "  --flood HZ           torque_command at HZ, NaN and plausible alternately\n"
+                     "  --spoof-state        a joint_state per genuine one: real header, negated "
+                     "stamp, q + 0.3 rad\n"
+                     "  --foreign-bridge HZ  joint_states of another bridge_id at HZ\n"
+                     "  --duration S         stop after S seconds (default: SIGINT/SIGTERM)\n\n"
+                  << node::processOptionsHelp();
+        return 0;
+      } else if (a == "--name")
+        name = args.value();
+      else if (a == "--answer") {
+        answer = args.value();
+        if (answer != "hold" && answer != "zero") throw UsageError("--answer: hold or zero");
+      } else if (a == "--flood")
+        flood_hz = args.number(1);
+      else if (a == "--spoof-state")
+        spoof = true;
+      else if (a == "--foreign-bridge")
+        foreign_hz = args.number(1);
+      else if (a == "--duration")
+        duration = args.number(0.001);
+      else
+        args.unknown();
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "intruder: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  try {
+    node::setupLogging("intruder", "");
+    node::installStopHandlers();
+    tauguard::dds::Participant participant(options.dds, name);
+    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> states(participant,
+                                                                             "joint_state");
+    tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(
+        participant, "torque_command");
+    tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> fake_states(participant,
+                                                                                  "joint_state");
+    std::mutex newest_mutex;
+    msg::JointState newest;
+    bool have_newest = false;
+    std::atomic<long> answered{0}, flooded{0}, spoofed{0}, foreign{0};
+    const auto start = std::chrono::steady_clock::now();
+    auto running = [&] {
+      return !node::stopRequested() &&
+             (duration < 0 ||
+              std::chrono::steady_clock::now() - start < std::chrono::duration<double>(duration));
+    };
+
+    // A paced sender at hz: a busy loop on the clock (sleeps are too coarse for 20 kHz).
+    auto paced = [&](double hz, auto&& send) {
+      const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / hz));
+      auto next = std::chrono::steady_clock::now();
+      while (running()) {
+        next += period;
+        send();
+        while (std::chrono::steady_clock::now() < next && running()) std::this_thread::yield();
+      }
+    };
+    std::thread flood_thread, foreign_thread;
+    if (flood_hz > 0)
+      flood_thread = std::thread([&] {
+        msg::TorqueCommand c;
+        long k = 0;
+        paced(flood_hz, [&] {
+          {
+            std::lock_guard<std::mutex> lock(newest_mutex);
+            if (!have_newest) return;
+            c.header(newest.header());
+            c.n(newest.n());
+            for (std::size_t j = 0; j < newest.n(); ++j)
+              c.tau()[j] = k % 2 ? std::numeric_limits<double>::quiet_NaN()
+                                 : newest.tau_measured()[j];  // plausible: hold the measured
+          }
+          commands.write(c);
+          ++k;
+          ++flooded;
+        });
+      });
+    if (foreign_hz > 0)
+      foreign_thread = std::thread([&] {
+        msg::JointState s;
+        std::uint64_t seq = 0;
+        paced(foreign_hz, [&] {
+          {
+            std::lock_guard<std::mutex> lock(newest_mutex);
+            if (!have_newest) return;
+            s = newest;
+          }
+          s.header().bridge_id(s.header().bridge_id() ^ 0x5a5a5a5a5a5a5a5aull);
+          s.header().seq(seq++);
+          fake_states.write(s);
+          ++foreign;
+        });
+      });
+
+    msg::JointState js, fake;
+    msg::TorqueCommand c;
+    while (running()) {
+      states.waitForData(std::chrono::milliseconds(50));
+      while (states.take(js)) {
+        if (js.header().stamp_ns() < 0) continue;  // our own spoofed states
+        if (foreign_hz > 0 && have_newest && js.header().bridge_id() != newest.header().bridge_id())
+          continue;  // our own foreign-session states
+        {
+          std::lock_guard<std::mutex> lock(newest_mutex);
+          newest = js;
+          have_newest = true;
+        }
+        if (!answer.empty()) {
+          c.header(js.header());
+          c.n(js.n());
+          for (std::size_t j = 0; j < js.n(); ++j)
+            c.tau()[j] = answer == "hold" ? js.tau_measured()[j] : 0.0;
+          commands.write(c);
+          ++answered;
+        }
+        if (spoof) {
+          fake = js;
+          fake.header().stamp_ns(-js.header().stamp_ns());
+          for (std::size_t j = 0; j < js.n(); ++j) fake.q()[j] += 0.3;
+          fake_states.write(fake);
+          ++spoofed;
+        }
+      }
+    }
+    node::requestStop();
+    if (flood_thread.joinable()) flood_thread.join();
+    if (foreign_thread.joinable()) foreign_thread.join();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    JsonWriter w(std::cout);
+    w.beginObject()
+        .key("participant")
+        .value(name)
+        .key("seconds")
+        .value(s)
+        .key("answered")
+        .value(answered.load())
+        .key("flooded")
+        .value(flooded.load());
+    w.key("spoofed").value(spoofed.load()).key("foreign").value(foreign.load()).endObject();
+    std::cout << std::endl;
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "intruder: " << e.what() << "\n";
+    return 1;
+  }
+}
