@@ -372,6 +372,23 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   summary = summariseRun(rows, closest);
   summary.process_failure = outcome.ok() ? "" : outcome.describe();
   summary.mode = "services";
+  // Intruders: what each process dropped (its last report), what the recorder did not record.
+  {
+    std::int64_t newest_uptime = -1;
+    for (const auto& [name, r] : rec.reports()) {
+      summary.intruders.samples += static_cast<long>(r.intruder_samples());
+      summary.intruders.writers =
+          std::max(summary.intruders.writers, static_cast<long>(r.intruder_writers()));
+      if (r.intruder_samples() > 0 && r.uptime_ns() > newest_uptime) {
+        newest_uptime = r.uptime_ns();
+        summary.intruders.topic = r.intruder_topic().data();
+        summary.intruders.participant = r.intruder_participant().data();
+        summary.intruders.guid = r.intruder_guid().data();
+      }
+    }
+    for (const char* topic : {"joint_state", "torque_command"})
+      summary.intruders.recorder_samples += static_cast<long>(rec.pinStatus(topic).dropped);
+  }
   summary.duration = duration;
   summary.period = period;
   for (const auto& l : latency) {
@@ -488,6 +505,17 @@ int demoMain(int argc, char** argv) {
           .value(summary.watchdog_trips);
       w.key("bridge_safe_cycles").value(summary.safe_cycles);
       w.key("process_failure").value(summary.process_failure);
+      // Writers other than the legitimate one of a control stream (docs/dds.md): dropped.
+      w.key("intruders")
+          .beginObject()
+          .key("samples_dropped")
+          .value(summary.intruders.samples)
+          .key("writers")
+          .value(summary.intruders.writers);
+      w.key("recorder_samples_dropped").value(summary.intruders.recorder_samples);
+      w.key("newest_topic").value(summary.intruders.topic);
+      w.key("newest_participant").value(summary.intruders.participant);
+      w.key("newest_guid").value(summary.intruders.guid).endObject();
       if (summary.mode == "services") {
         w.key("e2e_latency_us")
             .beginObject()
@@ -513,7 +541,7 @@ int demoMain(int argc, char** argv) {
       std::printf(
           "demo %s: %ld cycles, min %s distance %.4f m (%s%s), min pair distance %s m, max "
           "activation %.2f, max torque step %.3f Nm, "
-          "watchdog trips %ld, safe-torque cycles %ld, cycles without command %ld%s; results in "
+          "watchdog trips %ld, safe-torque cycles %ld, cycles without command %ld%s%s; results in "
           "%s\n",
           rc == 0 ? "done" : "FAILED", summary.cycles, summary.watched.c_str(),
           summary.min_link_distance, summary.collisions ? "TOUCHED" : "never touched",
@@ -521,7 +549,13 @@ int demoMain(int argc, char** argv) {
           std::isnan(summary.min_distance) ? "none in range" : num(summary.min_distance).c_str(),
           summary.max_activation, summary.max_tau_step, summary.watchdog_trips, summary.safe_cycles,
           summary.cycles_without_command,
-          summary.process_failure.empty() ? "" : ", a process FAILED", dir.c_str());
+          summary.process_failure.empty() ? "" : ", a process FAILED",
+          summary.intruders.samples + summary.intruders.recorder_samples > 0
+              ? (", ALERT: " + std::to_string(summary.intruders.samples) +
+                 " intruder sample(s) dropped, newest from '" + summary.intruders.participant + "'")
+                    .c_str()
+              : "",
+          dir.c_str());
     }
     return rc;
   } catch (const std::exception& e) {

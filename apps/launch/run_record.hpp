@@ -79,6 +79,13 @@ struct RunSummary {
   long contacts_none = 0, contacts_aged = 0, safe_cycles = 0, watchdog_trips = 0, collisions = 0,
        cycles_without_command = 0;
   std::string process_failure;  ///< "" or what failed (which process, its code, its log)
+  /// Samples of writers other than a control stream's legitimate one (services/dds/
+  /// writer_pin.hpp), dropped: by the processes (their last latency_report) and by the recorder
+  /// (not recorded as the system's); the newest such writer of any.
+  struct Intruders {
+    long samples = 0, recorder_samples = 0, writers = 0;
+    std::string topic, participant, guid;
+  } intruders;
   LatencySecond e2e_overall;
   std::vector<std::string> files;
 };

@@ -172,7 +172,9 @@ PinState WriterPin::state(std::int64_t now_ns) const {
   if (trusted_) return alive > 0 ? PinState::Pinned : PinState::NoWriter;
   if (sending >= 2) return PinState::Ambiguous;
   if (sending == 1) return PinState::Pinned;
-  return alive == 0 ? PinState::NoWriter : alive == 1 ? PinState::Pinned : PinState::Ambiguous;
+  // None sending: the first candidate to send is accepted (a restarted process's new writer
+  // beside its killed predecessor's, still matched until its lease expires).
+  return alive == 0 ? PinState::NoWriter : PinState::Pinned;
 }
 
 std::optional<Guid> WriterPin::pinned(std::int64_t now_ns) const {

@@ -48,7 +48,7 @@ enum class Verdict : std::uint8_t {
 
 /// What the stream's pin is, for the alarm and latency_report.
 enum class PinState : std::uint8_t {
-  Pinned = 0,     ///< one legitimate writer (or none has sent yet and at most one is matched)
+  Pinned = 0,     ///< one candidate sending (or none sending recently and one or more matched)
   NoWriter = 1,   ///< no candidate matched
   Ambiguous = 2,  ///< two or more candidates sending: none trusted until the operator chooses
 };

@@ -129,6 +129,31 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
                 victim.c_str(), down, outage_s[victim].second, now_s());
   }
 
+  // Each restarted process's new writer was accepted as the legitimate one (its predecessor,
+  // killed, went silent; services/dds/writer_pin.hpp): no sample of any writer was dropped as an
+  // intruder's, no stream was ever ambiguous, and the survivors logged the new writer.
+  for (const auto& r : rec.reportHistory()) {
+    EXPECT_EQ(r.intruder_samples(), 0u)
+        << r.process().data() << " dropped a restarted process's samples as an intruder's ("
+        << r.intruder_topic().data() << " from '" << r.intruder_participant().data() << "')";
+    EXPECT_NE(r.writer_pin(), 2) << r.process().data() << ": a stream was ambiguous";
+  }
+  auto acceptedWriters = [&](const std::string& log, const std::string& stream) {
+    std::ifstream in(sys.path(log));
+    std::set<std::string> guids;
+    const std::string key = stream + ": accepting writer ";
+    for (std::string line; std::getline(in, line);)
+      if (const auto p = line.find(key); p != std::string::npos)
+        guids.insert(line.substr(p + key.size(), 33));
+    return guids.size();
+  };
+  EXPECT_EQ(acceptedWriters("sim_bridge_1.log", "torque_command"), 2u)
+      << "the bridge did not accept the restarted controller's writer";
+  EXPECT_EQ(acceptedWriters("controller_2.log", "contact_pairs"), 2u)
+      << "the controller did not accept the restarted collision server's writer";
+  EXPECT_EQ(acceptedWriters("controller_2.log", "joint_state"), 2u)
+      << "the controller did not accept the restarted bridge's writer";
+
   // The first monitor has shown the bridge's restart before it is killed in turn.
   auto monitorCountedRestart = [&] {
     for (const auto& line : monitorLines(sys.path("monitor_1.log")))

@@ -76,11 +76,13 @@ TEST(Pipeline, ForeignInvalidSamplesAreDroppedCountedAndChangeNothing) {
                                homePosture(), "--lockstep", "--steps",
                                std::to_string(kSteps + 1500), "--wait-subscribers", "3"});
   // Latency reports are published once a second: wait until every process has counted drops.
+  // The flood's writer is not the stream's legitimate one: its samples are dropped as an
+  // intruder's in the receive thread (services/dds/writer_pin.hpp), before any validity check.
   for (const char* p : {"sim_bridge", "controller", "collision_server"}) {
     EXPECT_TRUE(rec.waitForReport(
-        p, [](const msg::LatencyReport& r) { return r.samples_invalid() > 0; },
+        p, [](const msg::LatencyReport& r) { return r.intruder_samples() > 0; },
         std::chrono::seconds(120)))
-        << p << " never reported dropped invalid samples";
+        << p << " never reported dropped intruder samples";
   }
   flooding = false;
   flood.join();

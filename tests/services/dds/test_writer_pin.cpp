@@ -128,6 +128,8 @@ TEST(WriterPin, ARestartedProcessIsAcceptedOnceTheOldWriterIsSilent) {
   const std::int64_t killed = t;
   t += 4000 * kMs;  // the outage, longer than the silence window
   pin.matched(new_writer, "controller");
+  EXPECT_EQ(pin.state(t), PinState::Pinned) << "no false alarm before the new writer sends";
+  EXPECT_EQ(pin.pinned(t), old_writer);
   EXPECT_EQ(pin.accept(new_writer, t), Verdict::Accepted);
   EXPECT_EQ(pin.pinned(t), new_writer);
   // The boundary of the window: a new writer within the silence after the old one's last
