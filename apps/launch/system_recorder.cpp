@@ -13,21 +13,22 @@ SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t join
       !streams.controller_status && !streams.latency_report)
     throw std::invalid_argument("SystemRecorder: no stream to record");
   // What the legitimate writers published (services/dds/writer_pin.hpp): an intruder's samples
-  // are counted (pinStatus), not recorded as the system's. Taken and filtered by this
-  // recorder's thread from a deep history.
+  // are counted (pinStatus), not recorded as the system's. Filtered in the receive thread into a
+  // mailbox as deep as the profile's history, so a flood cannot push the system's samples out
+  // while this recorder's thread is descheduled.
   const dds::DdsOptions& o = participant.options();
   if (streams.joint_state)
     states_ = std::make_unique<dds::Reader<JointState, JointStatePubSubType>>(
         participant, "joint_state", "recorder.joint_state", dds::controlStreamPin(o, "joint_state"),
-        dds::Delivery::Direct);
+        dds::Delivery::Mailbox);
   if (streams.contact_pairs)
     pairs_ = std::make_unique<dds::Reader<ContactPairs, ContactPairsPubSubType>>(
         participant, "contact_pairs", "recorder.contact_pairs",
-        dds::controlStreamPin(o, "contact_pairs"), dds::Delivery::Direct);
+        dds::controlStreamPin(o, "contact_pairs"), dds::Delivery::Mailbox);
   if (streams.torque_command)
     commands_ = std::make_unique<dds::Reader<TorqueCommand, TorqueCommandPubSubType>>(
         participant, "torque_command", "recorder.torque_command",
-        dds::controlStreamPin(o, "torque_command"), dds::Delivery::Direct);
+        dds::controlStreamPin(o, "torque_command"), dds::Delivery::Mailbox);
   if (streams.controller_status)
     statuses_ = std::make_unique<dds::Reader<ControllerStatus, ControllerStatusPubSubType>>(
         participant, "controller_status", "recorder.controller_status");

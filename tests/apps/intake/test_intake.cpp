@@ -118,7 +118,7 @@ class StateOffers {
   explicit StateOffers(tauguard::dds::Participant& p)
       : reader_(p, "joint_state", "recorder.joint_state",
                 tauguard::dds::controlStreamPin(p.options(), "joint_state"),
-                tauguard::dds::Delivery::Direct),
+                tauguard::dds::Delivery::Mailbox),
         thread_([this] {
           msg::JointState s;
           while (!stop_) {

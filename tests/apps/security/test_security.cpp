@@ -97,8 +97,10 @@ msg::TorqueCommand forgedCommand(const msg::JointState& state) {
 /// A participant of this process with the controller's identity, reading states and writing
 /// commands (recreated by dds::Recreatable when its handshake with the bridge stalls).
 struct ControllerParts {
+  // Named as the launcher names the controller: the bridge accepts torque_command only from a
+  // participant of that name (docs/dds.md).
   explicit ControllerParts(const dds::DdsOptions& o)
-      : participant(o, "test_controller"),
+      : participant(o, "controller"),
         states(participant, "joint_state"),
         commands(participant, "torque_command") {}
   dds::Participant participant;
