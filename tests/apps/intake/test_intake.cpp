@@ -161,13 +161,14 @@ TEST(Intake, IntruderAnswersFloodsAndSpoofsAreDroppedAndAlarmed) {
   constexpr int kSteps = 1500;
   System sys(160);
   Recorder rec(sys.domain());
-  SpoofAnswers spoof_answers(rec.participant());
-  StateOffers offers(rec.participant());
   sys.start("collision_server", {"--robot", "justin19"});
   sys.start("controller",
             {"--robot", kUrdf, "--scene", kScene, "--lockstep", "--status-every", "50"});
   ASSERT_TRUE(rec.waitForPairsAndCommandWriters(kDiscovery))
       << "the recorder did not discover the collision server and controller";
+  // On the recorder's participant as it is after the discovery wait (which may recreate it).
+  SpoofAnswers spoof_answers(rec.participant());
+  StateOffers offers(rec.participant());
   const auto intruder = startIntruder(
       sys, {"--answer", "hold", "--flood", "20000", "--spoof-state", "--foreign-bridge", "1000"});
   // joint_state readers: cs, controller, the recorder, StateOffers and the intruder.
