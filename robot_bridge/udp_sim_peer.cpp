@@ -2,7 +2,12 @@
 // from the robot's side (docs/udp_protocol.md). It stands in for real hardware behind
 // robot_bridge in tests and demos. Like a robot with its brakes engaged, it does not move
 // until the first torque packet arrives.
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
+
 #include <chrono>
+#include <stdexcept>
 #include <cstdlib>
 #include <iostream>
 #include <thread>
@@ -16,16 +21,38 @@
 using namespace tauguard;
 using namespace tauguard::bridge;
 
+namespace {
+/// \p host as a dotted IPv4 address: itself if it is one, else its first IPv4 address (DNS,
+/// /etc/hosts: a container's service name).
+std::string ipv4Address(const std::string& host) {
+  in_addr a{};
+  if (inet_pton(AF_INET, host.c_str(), &a) == 1) return host;
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* found = nullptr;
+  if (const int e = getaddrinfo(host.c_str(), nullptr, &hints, &found); e != 0 || !found)
+    throw std::runtime_error("--bridge-address: cannot resolve '" + host + "': " + gai_strerror(e));
+  char text[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(found->ai_addr)->sin_addr, text, sizeof text);
+  freeaddrinfo(found);
+  return text;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   constexpr const char* kUsage =
       "usage: tauguard_udp_sim_peer --robot URDF --bridge-address HOST:PORT [--port P] "
-      "[--lockstep] [--steps N]\n"
-      "                             [--q0 a,b,...] [--period S]\n"
+      "[--bind ADDR]\n"
+      "                             [--lockstep] [--steps N] [--q0 a,b,...] [--period S]\n"
       "A MuJoCo robot speaking the UDP joint-torque protocol: sends a state packet per period to "
       "the\n"
       "bridge and applies the torque that answers it. --lockstep: each step waits for the torque\n"
-      "answering the last state (re-sent every 50 ms).\n";
-  std::string robot, bridge_host = "127.0.0.1";
+      "answering the last state (re-sent every 50 ms).\n"
+      "HOST: an IPv4 address or a host name (resolved once, at start). --bind: the local IPv4\n"
+      "address to send from (default 127.0.0.1; 0.0.0.0 when the bridge is on another host or\n"
+      "container).\n";
+  std::string robot, bridge_host = "127.0.0.1", bind_host = "127.0.0.1";
   int bridge_port = -1, port = 0;
   bool lockstep = false;
   long steps = -1;
@@ -40,6 +67,8 @@ int main(int argc, char** argv) {
         return 0;
       } else if (a == "--robot")
         robot = args.value();
+      else if (a == "--bind")
+        bind_host = args.value();
       else if (a == "--port")
         port = std::atoi(args.value().c_str());
       else if (a == "--lockstep")
@@ -76,8 +105,8 @@ int main(int argc, char** argv) {
         throw UsageError("--q0: expected " + std::to_string(n) + " values");
       sim.setState(Eigen::Map<const Eigen::VectorXd>(q0.data(), n), Eigen::VectorXd::Zero(n));
     }
-    udp::Socket socket("127.0.0.1", port);
-    socket.setPeer(bridge_host.c_str(), bridge_port);
+    udp::Socket socket(bind_host.c_str(), port);
+    socket.setPeer(ipv4Address(bridge_host).c_str(), bridge_port);
     std::uint8_t buf[udp::stateSize(udp::kMaxJoints) + 64];
     udp::State state;
     udp::Torque torque;

@@ -3,6 +3,9 @@
 # Packages already present are left alone; nothing is downloaded from anywhere but apt.
 #   scripts/bootstrap.sh          what the build, the tests and the demo need
 #   scripts/bootstrap.sh --fuzz   also clang and its sanitizer runtime (scripts/fuzz.sh)
+#   scripts/bootstrap.sh --containers
+#                                 also the container engine of scripts/test-containers.sh
+#   (both flags may be given; scripts/test.sh gives both)
 set -euo pipefail
 
 PACKAGES=(
@@ -20,14 +23,23 @@ PACKAGES=(
   gnuplot-nox
   openssl  # scripts/make_security.sh (DDS Security credentials; the security tests run it)
   iproute2 nftables  # the network-namespace tests (ip netns, veth, bridge; nft loss rules)
+  ccache  # scripts/build.sh compiles through it; the image build stage reuses the host's cache
 )
 
-if [ "${1:-}" = "--fuzz" ]; then
-  PACKAGES+=(clang libclang-rt-14-dev)
-elif [ -n "${1:-}" ]; then
-  echo "usage: scripts/bootstrap.sh [--fuzz]" >&2
-  exit 2
-fi
+for arg in "$@"; do
+  case "$arg" in
+    --fuzz) PACKAGES+=(clang libclang-rt-14-dev) ;;
+    # podman with runc (crun fails in some sandboxes: docs/containers.md), its networking
+    # (netavark, aardvark-dns, iptables), catatonit for `init: true`, podman-compose, and
+    # mmdebstrap to make the debian:bookworm base image from Debian's archive.
+    --containers)
+      PACKAGES+=(podman runc conmon netavark aardvark-dns iptables catatonit podman-compose
+                 mmdebstrap) ;;
+    *)
+      echo "usage: scripts/bootstrap.sh [--fuzz] [--containers]" >&2
+      exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${PACKAGES[@]}"; do

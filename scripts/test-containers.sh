@@ -1,0 +1,256 @@
+#!/usr/bin/env bash
+# The services in separate containers, for real (docs/containers.md): builds the images with
+# podman (docker/Dockerfile: the build stage once, shared by all five), runs docker/compose.yml
+# with podman-compose, DDS Security on, and checks from the monitor container's JSON output that
+#   1. every process reports, the bridge runs the controller's commands at ~1 kHz;
+#   2. the hands never touch over 10 s (every controller_status of the monitor's CSV) and the
+#      end-to-end latency across containers is reported;
+#   3. killing the controller's container puts the bridge in safe torque, starting it again
+#      brings control back;
+#   4. `down` stops every container cleanly (exit code 0 each) and leaves none;
+# then the robot-bridge variant (docker/compose.robot.yml: robot_bridge and the UDP MuJoCo
+# robot, each in a container of its own) runs the controller's commands too.
+# Everything it creates (containers, network, images, credentials) is removed on exit, also on
+# failure, and a failure prints the log of every container.
+#
+#   scripts/test-containers.sh [--keep-images]
+# Environment: TAUGUARD_BUILD_DIR (the host build whose compiler cache the build stage reuses,
+# default ./build), CCACHE_DIR (that cache, default ccache's own), TAUGUARD_CONTAINERS_TIMEOUT
+# (seconds per wait, default 300).
+# scripts/test.sh runs it after ctest; scripts/bootstrap.sh --containers installs what it needs.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${TAUGUARD_BUILD_DIR:-$root/build}"
+keep_images=0
+for a in "$@"; do
+  case "$a" in
+    --keep-images) keep_images=1 ;;
+    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "usage: scripts/test-containers.sh [--keep-images]" >&2; exit 2 ;;
+  esac
+done
+timeout_s="${TAUGUARD_CONTAINERS_TIMEOUT:-300}"
+log() { echo "test-containers: $*"; }
+fail() { echo "test-containers: FAILED: $*" >&2; exit 1; }
+
+for tool in podman podman-compose runc mmdebstrap python3; do
+  command -v "$tool" >/dev/null ||
+    fail "$tool not found (scripts/bootstrap.sh --containers installs it)"
+done
+[ "$(id -u)" -eq 0 ] || fail "podman runs rootful here (bridge networks, no user namespaces): run as root"
+
+tag="test$$"
+project="tgtest$$"
+network="tgtest$$_dds"
+work="$(mktemp -d /tmp/tauguard-containers.XXXXXX)"
+# runc, not crun: crun fails in this sandbox ("cgroups in hybrid mode not supported");
+# a private containers.conf (CONTAINERS_CONF), the machine's configuration is left alone.
+cat >"$work/containers.conf" <<'EOF'
+[engine]
+runtime = "runc"
+[containers]
+# init: true in compose.yml
+init_path = "/usr/bin/catatonit"
+EOF
+export CONTAINERS_CONF="$work/containers.conf"
+export TAUGUARD_TAG="$tag" TAUGUARD_NETWORK="$network" TAUGUARD_DOMAIN_ID=130
+export TAUGUARD_SECURITY="$work/security" TAUGUARD_TEST_OUT="$work/out"
+compose=(podman-compose -p "$project" -f "$root/docker/compose.yml" -f "$root/docker/compose.test.yml")
+compose_robot=(podman-compose -p "$project" -f "$root/docker/compose.yml" -f "$root/docker/compose.robot.yml")
+services=(collision_server controller monitor sim_bridge)
+images_built=()
+
+containers_of_project() {
+  podman ps -a --filter "label=io.podman.compose.project=$project" --format '{{.Names}}' 2>/dev/null || true
+}
+dump_logs() {
+  for c in $(containers_of_project); do
+    echo "----- log of container $c (state: $(podman inspect -f '{{.State.Status}} exit {{.State.ExitCode}}' "$c" 2>/dev/null)) -----"
+    podman logs "$c" 2>&1 | tail -n 60 || true
+  done
+}
+cleanup() {
+  local rc=$?
+  set +e
+  if [ $rc -ne 0 ]; then dump_logs >&2; fi
+  for c in $(containers_of_project); do podman rm -f -t 5 "$c" >/dev/null 2>&1; done
+  podman network rm -f "$network" >/dev/null 2>&1
+  if [ $keep_images -eq 0 ]; then
+    for i in "${images_built[@]}"; do podman rmi -f "$i" >/dev/null 2>&1; done
+  fi
+  rm -rf "$work"
+  [ $rc -eq 0 ] && log "PASSED" || echo "test-containers: FAILED (exit $rc)" >&2
+  exit $rc
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+# ---- podman works here? ------------------------------------------------------------------------
+# The base image: debian:bookworm minbase from the archive this machine's apt uses (no registry).
+mirror="$(sed -n 's/^URIs: *\(http[^ ]*\/debian\)$/\1/p' /etc/apt/sources.list.d/*.sources 2>/dev/null | head -1)"
+[ -n "$mirror" ] || mirror="$(sed -n 's/^deb \(http[^ ]*\/debian\) bookworm .*/\1/p' /etc/apt/sources.list 2>/dev/null | head -1)"
+[ -n "$mirror" ] || mirror="http://deb.debian.org/debian"
+if podman image exists debian:bookworm; then
+  log "base image debian:bookworm present ($(podman image inspect -f '{{.Created}}' debian:bookworm))"
+else
+  log "making the base image: mmdebstrap --variant=minbase bookworm from $mirror"
+  t0=$(date +%s)
+  nice -n 19 mmdebstrap --quiet --variant=minbase bookworm "$work/bookworm.tar" \
+    "deb $mirror bookworm main" "deb $mirror bookworm-updates main" \
+    "deb ${mirror%/debian}/debian-security bookworm-security main"
+  podman import --change 'CMD ["/bin/bash"]' "$work/bookworm.tar" debian:bookworm >/dev/null
+  rm -f "$work/bookworm.tar"
+  log "base image made in $(($(date +%s) - t0)) s"
+fi
+if ! out="$(podman run --rm --network none debian:bookworm true 2>&1)"; then
+  fail "podman cannot run a container here (runtime runc): $out"
+fi
+
+# ---- images ------------------------------------------------------------------------------------
+# The build stage reuses the compiler cache of the host build (same source and build paths):
+# scripts/build.sh filled it just before, in scripts/test.sh.
+ccache_dir=""
+if command -v ccache >/dev/null; then ccache_dir="$(CCACHE_DIR="${CCACHE_DIR:-}" ccache -k cache_dir)"; fi
+build_args=(--runtime runc --layers --build-arg "TAUGUARD_SRC=$root" --build-arg "TAUGUARD_BUILD=$build"
+            --build-arg "CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}" -f "$root/docker/Dockerfile")
+if [ -n "$ccache_dir" ] && [ -d "$ccache_dir" ]; then
+  log "build stage: compiler cache $ccache_dir mounted at /ccache"
+  build_args+=(-v "$ccache_dir:/ccache")
+else
+  log "build stage: no host compiler cache (ccache missing or empty): a cold compile"
+fi
+declare -A build_s
+t0=$(date +%s)
+nice -n 19 podman build "${build_args[@]}" --target build -t "tauguard/build:$tag" "$root" \
+  >"$work/build-build.log" 2>&1 || { tail -n 80 "$work/build-build.log" >&2; fail "the build stage did not build"; }
+images_built+=("tauguard/build:$tag")
+build_s[build]=$(($(date +%s) - t0))
+grep -E '^(build stage|build:|runtime packages)' "$work/build-build.log" | sed 's/^/test-containers: /' || true
+for target in sim_bridge collision_server controller monitor robot_bridge; do
+  t0=$(date +%s)
+  nice -n 19 podman build "${build_args[@]}" --target "$target" -t "tauguard/$target:$tag" "$root" \
+    >"$work/build-$target.log" 2>&1 || { tail -n 80 "$work/build-$target.log" >&2; fail "image $target did not build"; }
+  images_built+=("tauguard/$target:$tag")
+  build_s[$target]=$(($(date +%s) - t0))
+done
+size_of() { podman image inspect -f '{{.Size}}' "$1"; }
+build_size=$(size_of "tauguard/build:$tag")
+log "image sizes (MB; build stage $((build_size / 1000000)) MB, built in ${build_s[build]} s):"
+for target in sim_bridge collision_server controller monitor robot_bridge; do
+  s=$(size_of "tauguard/$target:$tag")
+  printf 'test-containers:   %-17s %5d MB  %3d %% of the build stage  (built in %d s)\n' \
+    "$target" $((s / 1000000)) $((100 * s / build_size)) "${build_s[$target]}"
+  [ $((100 * s)) -le $((40 * build_size)) ] || fail "image $target is over 40 % of the build stage"
+done
+# Lean: no compiler, no -dev package, no Java, a non-root user, in every runtime image.
+for target in sim_bridge collision_server controller monitor robot_bridge; do
+  bad="$(podman run --rm --network none --entrypoint /bin/sh "tauguard/$target:$tag" -c \
+    "dpkg-query -W -f '\${Package}\n' | grep -E -e '-dev\$' -e '^(gcc|g\+\+|cpp|clang|openjdk|default-j|cmake|make)(-|\$)'; id -u" 2>&1)"
+  [ "$bad" = "10001" ] || fail "image $target: build-only packages or not user 10001: $bad"
+done
+log "runtime images: no compiler, no -dev package, no Java, user 10001"
+
+# ---- credentials: made outside the images, mounted read-only per service -----------------------
+"$root/scripts/make_security.sh" "$TAUGUARD_SECURITY" >"$work/make_security.log" 2>&1 ||
+  { cat "$work/make_security.log" >&2; fail "scripts/make_security.sh failed"; }
+# The images' user (uid 10001) reads them; the CA keys (private/) stay root's and unmounted.
+for f in identity_ca.pem permissions_ca.pem governance.p7s sim_bridge robot_bridge collision_server controller monitor; do
+  chown -R 10001:10001 "$TAUGUARD_SECURITY/$f"
+done
+chmod 0755 "$TAUGUARD_SECURITY"
+mkdir -p "$TAUGUARD_TEST_OUT" && chown 10001:10001 "$TAUGUARD_TEST_OUT"
+
+# ---- the monitor's JSON lines -------------------------------------------------------------------
+cnt() { echo "${project}_$1_1"; }
+# Waits until the monitor's newest JSON line satisfies a Python expression over `j` (the line)
+# and `p` (process name -> its entry); prints that line's summary. $1 what, $2 expression.
+wait_monitor() {
+  local what="$1" expr="$2" deadline=$(($(date +%s) + timeout_s))
+  log "waiting for: $what"
+  while :; do
+    if podman logs "$(cnt monitor)" 2>/dev/null | python3 -c '
+import json, sys
+expr = sys.argv[1]
+last = None
+for line in sys.stdin:
+    line = line.strip()
+    if not line.startswith("{"): continue
+    try: last = json.loads(line)
+    except ValueError: continue
+if last is None: sys.exit(1)
+j = last
+p = {e["process"]: e for e in j.get("processes", [])}
+if not eval(expr): sys.exit(1)
+e2e = [s for s in p.get("sim_bridge", {}).get("stages", []) if s["name"] == "e2e"]
+print("t=%.0f s, state %.0f Hz, command %.0f Hz, bridge %s, processes %s%s" % (j["t"],
+      j["rates"]["joint_state"], j["rates"]["torque_command"], j["bridge_mode"],
+      ",".join(sorted(p)), ", e2e p50 %.0f us p99 %.0f us" % (e2e[0]["p50_us"], e2e[0]["p99_us"]) if e2e else ""))
+' "$expr"; then return 0; fi
+    for s in "${running[@]}"; do
+      state="$(podman inspect -f '{{.State.Status}}' "$(cnt "$s")" 2>/dev/null || echo gone)"
+      [ "$state" = running ] || fail "container $(cnt "$s") is $state while waiting for: $what"
+    done
+    [ "$(date +%s)" -lt "$deadline" ] || fail "no monitor line within ${timeout_s} s shows: $what"
+    sleep 1
+  done
+}
+running=("${services[@]}")
+every_process='all(n in p and not p[n]["silent"] for n in ("sim_bridge", "collision_server", "controller"))'
+control_runs='j["bridge_mode"] == "running" and j["rates"]["torque_command"] > 800 and j["rates"]["joint_state"] > 800'
+
+# ---- the system: sim_bridge, collision_server, controller, monitor -------------------------------
+log "podman-compose up (project $project, network $network, DDS domain $TAUGUARD_DOMAIN_ID, security on)"
+"${compose[@]}" up -d --no-build >"$work/up.log" 2>&1 || { cat "$work/up.log" >&2; fail "podman-compose up failed"; }
+podman network inspect "$network" >/dev/null || fail "the bridge network $network was not made"
+for s in "${services[@]}"; do
+  [ "$(podman inspect -f '{{.HostConfig.ReadonlyRootfs}} {{.Config.User}}' "$(cnt "$s")")" = "true tauguard" ] ||
+    fail "container $(cnt "$s") is not read-only and user tauguard"
+done
+wait_monitor "every process reports, control at ~1 kHz, end-to-end latency reported" \
+  "$every_process and $control_runs and any(s['name'] == 'e2e' and s['count'] > 0 for s in p['sim_bridge']['stages'])"
+# 10 s of the scene (Experiment #2 brings the hands close): every controller_status over them.
+rows_before=$(wc -l <"$TAUGUARD_TEST_OUT/monitor_status.csv")
+t_end=$(($(date +%s) + 10))
+while [ "$(date +%s)" -lt "$t_end" ]; do sleep 1; done
+python3 - "$TAUGUARD_TEST_OUT/monitor_status.csv" "$rows_before" <<'EOF' || fail "the hands touched, or too few controller_status rows"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))[int(sys.argv[2]):]
+d = [float(r["min_distance"]) for r in rows if int(r["n_pairs"]) > 0]
+print("test-containers: 10 s: %d controller_status rows, %d with pairs, smallest distance %.4f m"
+      % (len(rows), len(d), min(d) if d else float("nan")))
+sys.exit(0 if len(rows) >= 5000 and d and min(d) > 0.0 else 1)
+EOF
+wait_monitor "still every process, control at ~1 kHz after 10 s" "$every_process and $control_runs"
+
+# ---- the controller's container killed, then started again -----------------------------------
+log "killing the controller's container"
+podman kill "$(cnt controller)" >/dev/null
+running=(collision_server monitor sim_bridge)
+wait_monitor "the bridge in safe torque without the controller" 'j["bridge_mode"] == "SAFE"'
+podman logs "$(cnt sim_bridge)" 2>&1 | grep -q 'safe torque' || fail "the bridge's log does not report safe torque"
+log "starting the controller's container again"
+podman start "$(cnt controller)" >/dev/null
+running=("${services[@]}")
+wait_monitor "control recovers" "$every_process and $control_runs"
+
+# ---- down: every container stops cleanly, none left ------------------------------------------
+for s in "${services[@]}"; do podman wait "$(cnt "$s")" >"$work/exit.$s" 2>&1 & done
+"${compose[@]}" down -t 30 >"$work/down.log" 2>&1 || { cat "$work/down.log" >&2; fail "podman-compose down failed"; }
+wait
+for s in "${services[@]}"; do
+  code="$(tr -d '[:space:]' <"$work/exit.$s")"
+  [ "$code" = 0 ] || fail "container $(cnt "$s") exited with '$code' on down (0 expected)"
+done
+[ -z "$(containers_of_project)" ] || fail "containers left after down: $(containers_of_project)"
+log "down: every container exited 0, none left"
+
+# ---- the robot-bridge variant --------------------------------------------------------------------
+services=(collision_server controller monitor robot_bridge udp_robot)
+running=("${services[@]}")
+compose=("${compose_robot[@]}" -f "$root/docker/compose.test.yml")
+log "podman-compose up with docker/compose.robot.yml (robot_bridge, the UDP MuJoCo robot)"
+"${compose[@]}" up -d --no-build "${services[@]}" >"$work/up-robot.log" 2>&1 || { cat "$work/up-robot.log" >&2; fail "podman-compose up (robot) failed"; }
+wait_monitor "robot_bridge reports and runs the controller's commands at ~1 kHz" \
+  'all(n in p and not p[n]["silent"] for n in ("robot_bridge", "collision_server", "controller")) and '"$control_runs"
+"${compose[@]}" down -t 30 >"$work/down-robot.log" 2>&1 || { cat "$work/down-robot.log" >&2; fail "podman-compose down (robot) failed"; }
+[ -z "$(containers_of_project)" ] || fail "containers left after down: $(containers_of_project)"
