@@ -33,6 +33,7 @@ services:
     security_opt: ["no-new-privileges:true"]
     cap_drop: [ALL]
     stop_grace_period: 30s
+    ulimits: {nofile: 4096, nproc: 4096}
     build: {context: .., dockerfile: docker/Dockerfile, target: robot_bridge}
     image: tauguard/robot_bridge:${TAUGUARD_TAG:-latest}
     # 0.0.0.0: state packets come from outside the container. Torques go back to the sender of
@@ -76,6 +77,7 @@ services:
     security_opt: ["no-new-privileges:true"]
     cap_drop: [ALL]
     stop_grace_period: 30s
+    ulimits: {nofile: 4096, nproc: 4096}
     image: tauguard/robot_bridge:${TAUGUARD_TAG:-latest}   # it also holds tauguard_udp_sim_peer
     entrypoint: ["/opt/tauguard/bin/tauguard_udp_sim_peer"]
     command:

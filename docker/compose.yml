@@ -37,6 +37,8 @@ x-tauguard: &tauguard
   security_opt: ["no-new-privileges:true"]
   cap_drop: [ALL]
   stop_grace_period: 30s
+  # Within the host's hard limits (some sandboxes refuse podman's default of nofile 1048576).
+  ulimits: {nofile: 4096, nproc: 4096}
 
 services:
   collision_server:

@@ -43,14 +43,18 @@ tag="test$$"
 project="tgtest$$"
 network="tgtest$$_dds"
 work="$(mktemp -d /tmp/tauguard-containers.XXXXXX)"
-# runc, not crun: crun fails in this sandbox ("cgroups in hybrid mode not supported");
-# a private containers.conf (CONTAINERS_CONF), the machine's configuration is left alone.
-cat >"$work/containers.conf" <<'EOF'
+# runc, not crun: crun fails in this sandbox ("cgroups in hybrid mode not supported"). Limits
+# within the host's: podman asks for nofile 1048576 and nproc at the host's hard limit, which
+# runc cannot set here ("error setting rlimit type 7/6: operation not permitted"; conmon's own
+# hard nproc limit is 32768). A private containers.conf (CONTAINERS_CONF): the machine's
+# configuration is left alone.
+lim() { local h; h="$(ulimit -H "$1")"; [ "$h" = unlimited ] || [ "$h" -ge 4096 ] && echo 4096 || echo "$h"; }
+cat >"$work/containers.conf" <<EOF
 [engine]
 runtime = "runc"
 [containers]
-# init: true in compose.yml
 init_path = "/usr/bin/catatonit"
+default_ulimits = ["nofile=$(lim -n):$(lim -n)", "nproc=$(lim -u):$(lim -u)"]
 EOF
 export CONTAINERS_CONF="$work/containers.conf"
 export TAUGUARD_TAG="$tag" TAUGUARD_NETWORK="$network" TAUGUARD_DOMAIN_ID=130
@@ -111,7 +115,7 @@ fi
 # scripts/build.sh filled it just before, in scripts/test.sh.
 ccache_dir=""
 if command -v ccache >/dev/null; then ccache_dir="$(CCACHE_DIR="${CCACHE_DIR:-}" ccache -k cache_dir)"; fi
-build_args=(--runtime runc --layers --build-arg "TAUGUARD_SRC=$root" --build-arg "TAUGUARD_BUILD=$build"
+build_args=(--runtime runc --layers --ulimit "nofile=$(lim -n):$(lim -n)" --ulimit "nproc=$(lim -u):$(lim -u)" --build-arg "TAUGUARD_SRC=$root" --build-arg "TAUGUARD_BUILD=$build"
             --build-arg "CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}" -f "$root/docker/Dockerfile")
 if [ -n "$ccache_dir" ] && [ -d "$ccache_dir" ]; then
   log "build stage: compiler cache $ccache_dir mounted at /ccache"
@@ -162,38 +166,61 @@ mkdir -p "$TAUGUARD_TEST_OUT" && chown 10001:10001 "$TAUGUARD_TEST_OUT"
 
 # ---- the monitor's JSON lines -------------------------------------------------------------------
 cnt() { echo "${project}_$1_1"; }
-# Waits until the monitor's newest JSON line satisfies a Python expression over `j` (the line)
-# and `p` (process name -> its entry); prints that line's summary. $1 what, $2 expression.
+cat >"$work/monitor.py" <<'EOF'
+# monitor.py MODE EXPR|T0: reads the monitor's --json lines on stdin.
+#   match EXPR: exit 0 if the newest line satisfies EXPR over j (the line) and p (process name ->
+#               its entry), printing a summary of it; else exit 1.
+#   e2e T0:     the median over the lines with t >= T0 of the e2e stage's p50 and p99 (us),
+#               from whichever bridge reports it: "p50 p99 lines".
+#   t:          the newest line's t.
+import json, sys
+lines = []
+for line in sys.stdin:
+    line = line.strip()
+    if line.startswith("{"):
+        try: lines.append(json.loads(line))
+        except ValueError: pass
+def procs(j): return {e["process"]: e for e in j.get("processes", [])}
+def e2e(p):
+    for name in ("sim_bridge", "robot_bridge"):
+        for s in p.get(name, {}).get("stages", []):
+            if s["name"] == "e2e" and s["count"] > 0: return s
+    return None
+if not lines: sys.exit(1)
+if sys.argv[1] == "match":
+    j = lines[-1]; p = procs(j)
+    if not eval(sys.argv[2]): sys.exit(1)
+    s = e2e(p)
+    print("t=%.0f s, state %.0f Hz, command %.0f Hz, bridge %s, processes %s%s" % (j["t"],
+          j["rates"]["joint_state"], j["rates"]["torque_command"], j["bridge_mode"],
+          ",".join(sorted(p)), ", e2e p50 %.0f us p99 %.0f us" % (s["p50_us"], s["p99_us"]) if s else ""))
+elif sys.argv[1] == "t":
+    print(lines[-1]["t"])
+else:
+    t0 = float(sys.argv[2])
+    got = [s for s in (e2e(procs(j)) for j in lines if j["t"] >= t0) if s]
+    if not got: sys.exit(1)
+    med = lambda v: sorted(v)[len(v) // 2]
+    print("%.0f %.0f %d" % (med([s["p50_us"] for s in got]), med([s["p99_us"] for s in got]), len(got)))
+EOF
+monitor_log() { podman logs "$(cnt monitor)" 2>/dev/null; }
+alive() { [ "$(podman inspect -f '{{.State.Status}}' "$(cnt "$1")" 2>/dev/null || echo gone)" = running ]; }
+# Waits until the monitor's newest JSON line satisfies a Python expression over j and p
+# (monitor.py), failing at once when one of the expected processes ($running) is gone.
 wait_monitor() {
   local what="$1" expr="$2" deadline=$(($(date +%s) + timeout_s))
   log "waiting for: $what"
   while :; do
-    if podman logs "$(cnt monitor)" 2>/dev/null | python3 -c '
-import json, sys
-expr = sys.argv[1]
-last = None
-for line in sys.stdin:
-    line = line.strip()
-    if not line.startswith("{"): continue
-    try: last = json.loads(line)
-    except ValueError: continue
-if last is None: sys.exit(1)
-j = last
-p = {e["process"]: e for e in j.get("processes", [])}
-if not eval(expr): sys.exit(1)
-e2e = [s for s in p.get("sim_bridge", {}).get("stages", []) if s["name"] == "e2e"]
-print("t=%.0f s, state %.0f Hz, command %.0f Hz, bridge %s, processes %s%s" % (j["t"],
-      j["rates"]["joint_state"], j["rates"]["torque_command"], j["bridge_mode"],
-      ",".join(sorted(p)), ", e2e p50 %.0f us p99 %.0f us" % (e2e[0]["p50_us"], e2e[0]["p99_us"]) if e2e else ""))
-' "$expr"; then return 0; fi
-    for s in "${running[@]}"; do
-      state="$(podman inspect -f '{{.State.Status}}' "$(cnt "$s")" 2>/dev/null || echo gone)"
-      [ "$state" = running ] || fail "container $(cnt "$s") is $state while waiting for: $what"
-    done
+    if monitor_log | python3 "$work/monitor.py" match "$expr" >"$work/match" 2>&1; then
+      sed 's/^/test-containers:   /' "$work/match"
+      return 0
+    fi
+    for s in "${running[@]}"; do alive "$s" || fail "$s is not running while waiting for: $what"; done
     [ "$(date +%s)" -lt "$deadline" ] || fail "no monitor line within ${timeout_s} s shows: $what"
     sleep 1
   done
 }
+monitor_t() { monitor_log | python3 "$work/monitor.py" t; }
 running=("${services[@]}")
 every_process='all(n in p and not p[n]["silent"] for n in ("sim_bridge", "collision_server", "controller"))'
 control_runs='j["bridge_mode"] == "running" and j["rates"]["torque_command"] > 800 and j["rates"]["joint_state"] > 800'
@@ -210,8 +237,12 @@ wait_monitor "every process reports, control at ~1 kHz, end-to-end latency repor
   "$every_process and $control_runs and any(s['name'] == 'e2e' and s['count'] > 0 for s in p['sim_bridge']['stages'])"
 # 10 s of the scene (Experiment #2 brings the hands close): every controller_status over them.
 rows_before=$(wc -l <"$TAUGUARD_TEST_OUT/monitor_status.csv")
+t_window=$(monitor_t)
 t_end=$(($(date +%s) + 10))
 while [ "$(date +%s)" -lt "$t_end" ]; do sleep 1; done
+read -r c_p50 c_p99 c_n < <(monitor_log | python3 "$work/monitor.py" e2e "$t_window") ||
+  fail "no end-to-end latency in the monitor's lines over the 10 s"
+log "end-to-end latency across containers over 10 s: p50 $c_p50 us, p99 $c_p99 us (median of $c_n monitor lines)"
 python3 - "$TAUGUARD_TEST_OUT/monitor_status.csv" "$rows_before" <<'EOF' || fail "the hands touched, or too few controller_status rows"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))[int(sys.argv[2]):]
