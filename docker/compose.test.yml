@@ -3,10 +3,10 @@
 # a host folder; no tty. Everything else (images, network, security mounts) is compose.yml's.
 services:
   monitor:
-    command: ["--json", "--csv", "/out/monitor_status.csv"]
+    command: "--json --csv /out/monitor_status.csv"   # strings: see compose.yml
     tty: false
     volumes:
       - ${TAUGUARD_TEST_OUT:?TAUGUARD_TEST_OUT must name the monitor's output folder}:/out
   controller:
     # controller_status every state: the test checks the distance at each of them.
-    command: ["--robot", "/etc/tauguard/robots/justin19.urdf", "--scene", "/etc/tauguard/scenes/exp2.yaml", "--status-every", "1"]
+    command: "--robot /etc/tauguard/robots/justin19.urdf --scene /etc/tauguard/scenes/exp2.yaml --status-every 1"

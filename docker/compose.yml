@@ -59,7 +59,9 @@ services:
     build: {context: .., dockerfile: docker/Dockerfile, target: controller}
     image: tauguard/controller:${TAUGUARD_TAG:-latest}
     # The paper's Experiment #2 scene; without --scene the Cartesian target comes from task_target.
-    command: ["--robot", "/etc/tauguard/robots/justin19.urdf", "--scene", "/etc/tauguard/scenes/exp2.yaml"]
+    # A string, not a list, where compose.test.yml overrides it: podman-compose 1.0.3 appends
+    # an override's list to the base's (docker compose replaces it); strings are replaced.
+    command: "--robot /etc/tauguard/robots/justin19.urdf --scene /etc/tauguard/scenes/exp2.yaml"
     volumes:
       - ../config/dds_profiles.xml:/etc/tauguard/dds_profiles.xml:ro
       - ../config/robots:/etc/tauguard/robots:ro
@@ -74,7 +76,7 @@ services:
     <<: *tauguard
     build: {context: .., dockerfile: docker/Dockerfile, target: monitor}
     image: tauguard/monitor:${TAUGUARD_TAG:-latest}
-    command: ["--csv", "/var/lib/tauguard/monitor_status.csv"]
+    command: "--csv /var/lib/tauguard/monitor_status.csv"   # a string: see controller
     tty: true             # the live table redraws in place in `up` / `attach`
     volumes:
       - ../config/dds_profiles.xml:/etc/tauguard/dds_profiles.xml:ro

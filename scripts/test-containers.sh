@@ -63,6 +63,8 @@ compose=(podman-compose -p "$project" -f "$root/docker/compose.yml" -f "$root/do
 compose_robot=(podman-compose -p "$project" -f "$root/docker/compose.yml" -f "$root/docker/compose.robot.yml")
 services=(collision_server controller monitor sim_bridge)
 images_built=()
+netns_made=()
+netns_pids=()
 
 containers_of_project() {
   podman ps -a --filter "label=io.podman.compose.project=$project" --format '{{.Names}}' 2>/dev/null || true
@@ -76,9 +78,17 @@ dump_logs() {
 cleanup() {
   local rc=$?
   set +e
-  if [ $rc -ne 0 ]; then dump_logs >&2; fi
+  if [ $rc -ne 0 ]; then
+    dump_logs >&2
+    for f in "$work"/netns-*.log; do
+      [ -f "$f" ] && { echo "----- $(basename "$f") -----"; tail -n 60 "$f"; } >&2
+    done
+  fi
+  for p in "${netns_pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
+  for n in "${netns_made[@]}"; do ip netns del "$n" 2>/dev/null; done
   for c in $(containers_of_project); do podman rm -f -t 5 "$c" >/dev/null 2>&1; done
   podman network rm -f "$network" >/dev/null 2>&1
+  podman volume rm -f "${project}_monitor-data" >/dev/null 2>&1
   if [ $keep_images -eq 0 ]; then
     for i in "${images_built[@]}"; do podman rmi -f "$i" >/dev/null 2>&1; done
   fi
@@ -285,3 +295,56 @@ wait_monitor "robot_bridge reports and runs the controller's commands at ~1 kHz"
   'all(n in p and not p[n]["silent"] for n in ("robot_bridge", "collision_server", "controller")) and '"$control_runs"
 "${compose[@]}" down -t 30 >"$work/down-robot.log" 2>&1 || { cat "$work/down-robot.log" >&2; fail "podman-compose down (robot) failed"; }
 [ -z "$(containers_of_project)" ] || fail "containers left after down: $(containers_of_project)"
+
+# ---- the reference: the same pipeline, the host build's executables, across network namespaces --
+# Each process in its own namespace behind a veth link to one Linux bridge (as tests/apps/netns),
+# UDP only, the same profile, the same credentials, DDS domain 131; the same 10 s window of the
+# monitor's lines. A figure for docs/containers.md, not an assertion (no timing assertions).
+services=(collision_server controller monitor sim_bridge)
+running=()
+ns_prefix="tgc$$"
+monitor_log() { cat "$work/netns-monitor.log" 2>/dev/null; }
+log "reference: the same four processes (host build) each in its own network namespace"
+ip netns add "$ns_prefix-br"; netns_made+=("$ns_prefix-br")
+ip -n "$ns_prefix-br" link set lo up
+ip -n "$ns_prefix-br" link add br0 type bridge mcast_snooping 0
+ip -n "$ns_prefix-br" link set br0 up
+k=0
+for s in "${services[@]}"; do
+  k=$((k + 1)); ns="$ns_prefix-$s"
+  ip netns add "$ns"; netns_made+=("$ns")
+  ip link add tg0 netns "$ns" type veth peer name "p$k" netns "$ns_prefix-br"
+  ip -n "$ns_prefix-br" link set "p$k" master br0 up
+  ip -n "$ns" addr add "10.131.0.$k/24" dev tg0
+  ip -n "$ns" link set tg0 up
+  ip -n "$ns" link set lo up
+done
+cfg="$root/config"
+run_in() { # service, args...: started in its namespace, as the containers' user would be
+  local s="$1"; shift
+  TAUGUARD_DOMAIN_ID=131 TAUGUARD_PARTICIPANT_PROFILE=tauguard_network \
+  TAUGUARD_DDS_PROFILES="$cfg/dds_profiles.xml" TAUGUARD_SECURITY_DIR="$TAUGUARD_SECURITY" \
+    ip netns exec "$ns_prefix-$s" "$build/tauguard_$s" "$@" >"$work/netns-$s.log" 2>&1 &
+  netns_pids+=($!)
+}
+run_in collision_server --robot "$cfg/robots/justin19.collision.yaml"
+run_in controller --robot "$cfg/robots/justin19.urdf" --scene "$cfg/scenes/exp2.yaml" --status-every 1
+run_in monitor --json
+run_in sim_bridge --robot "$cfg/robots/justin19.urdf" --collision-model "$cfg/robots/justin19.collision.yaml" \
+  --config "$cfg/bridge.yaml" --q0 "0,0,0,-0.60,1.40,-0.65,1.55,0.85,-0.95,0.25,0.60,1.40,0.65,1.55,-0.85,-0.95,-0.25,0,0" \
+  --wait-subscribers 3
+alive() { kill -0 "${netns_pids[$(idx "$1")]}" 2>/dev/null; }
+idx() { local i; for i in "${!services[@]}"; do [ "${services[$i]}" = "$1" ] && echo "$i"; done; }
+running=("${services[@]}")
+wait_monitor "(namespaces) every process reports, control at ~1 kHz, end-to-end latency reported" \
+  "$every_process and $control_runs and any(s['name'] == 'e2e' and s['count'] > 0 for s in p['sim_bridge']['stages'])"
+t_window=$(monitor_t)
+t_end=$(($(date +%s) + 10))
+while [ "$(date +%s)" -lt "$t_end" ]; do sleep 1; done
+read -r n_p50 n_p99 n_n < <(monitor_log | python3 "$work/monitor.py" e2e "$t_window") ||
+  fail "(namespaces) no end-to-end latency in the monitor's lines over the 10 s"
+log "end-to-end latency across network namespaces over 10 s: p50 $n_p50 us, p99 $n_p99 us (median of $n_n monitor lines)"
+log "containers / namespaces: p50 $(python3 -c "print('%.2f' % ($c_p50 / $n_p50))"), p99 $(python3 -c "print('%.2f' % ($c_p99 / $n_p99))") (goal: within 1.2)"
+for i in "${!netns_pids[@]}"; do kill -INT "${netns_pids[$i]}" 2>/dev/null || true; done
+for i in "${!netns_pids[@]}"; do wait "${netns_pids[$i]}" || true; done
+netns_pids=()
