@@ -26,6 +26,20 @@ ARG TAUGUARD_SRC=/opt/tauguard/src
 ARG TAUGUARD_BUILD=/opt/tauguard/src/build
 COPY scripts/bootstrap.sh ${TAUGUARD_SRC}/scripts/bootstrap.sh
 RUN ${TAUGUARD_SRC}/scripts/bootstrap.sh && rm -rf /var/lib/apt/lists/*
+# The compiler cache hits only where every header is byte for byte the host's: with the host
+# build's package versions (scripts/test-containers.sh passes those of the compiler and of every
+# package with headers), the ones that differ here are installed at the host's version; where the
+# archive no longer has it, the log says so and the objects including those headers miss.
+ARG TAUGUARD_HOST_PACKAGES=
+RUN want=""; for pv in ${TAUGUARD_HOST_PACKAGES}; do p="${pv%%=*}"; v="${pv#*=}"; \
+      have="$(dpkg-query -W -f '${Version}' "$p" 2>/dev/null)" || continue; \
+      [ "$have" = "$v" ] || want="$want $p=$v"; done; \
+    if [ -z "${TAUGUARD_HOST_PACKAGES}" ]; then echo "build stage: no host package versions given"; \
+    elif [ -z "$want" ]; then echo "build stage: compiler and headers at the host build's versions"; \
+    else echo "build stage: installing the host build's versions:$want"; \
+      { apt-get update -q && apt-get install -y -q --no-install-recommends --allow-downgrades $want; } \
+        || echo "build stage: the archive lacks some of the host's versions: objects including their headers will miss the compiler cache"; \
+      rm -rf /var/lib/apt/lists/*; fi
 COPY . ${TAUGUARD_SRC}
 # A compiler cache mounted at /ccache (podman build -v HOST_CCACHE:/ccache; scripts/build.sh says
 # in the log whether one is used, and its hit rate). Without it, a cold compile (docs/containers.md).

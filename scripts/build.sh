@@ -14,9 +14,14 @@ if [ -n "${CCACHE_DISABLE:-}" ]; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER= -DCMAKE_C_COMPILER_LAUNCHER=)
 elif command -v ccache >/dev/null 2>&1; then
   export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
+  # ccache hashes the locale variables (they change the compiler's messages): one locale here,
+  # so that the host's compiles and the image build stage's (no locale set) hash the same.
+  export LANG=C.UTF-8
+  unset LC_ALL LC_CTYPE LC_MESSAGES
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
   echo "build: compiling through ccache (cache $(ccache -k cache_dir), base $CCACHE_BASEDIR)"
-  ccache -z >/dev/null
+  ccache_counts() { ccache --print-stats | awk '$1 ~ /^(direct_cache_hit|preprocessed_cache_hit)$/ {h += $2} $1 == "cache_miss" {m = $2} END {print h + 0, m + 0}'; }
+  read -r hits0 misses0 < <(ccache_counts)
 else
   echo "build: ccache not installed: compiling without a cache"
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER= -DCMAKE_C_COMPILER_LAUNCHER=)
@@ -26,5 +31,6 @@ targets=()
 for t in "$@"; do targets+=(--target "$t"); done
 cmake --build "$build" -j"$(nproc)" "${targets[@]}"
 if [ "${launcher[0]}" = "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache" ]; then
-  ccache -s | grep -E -i '^ *(hits|misses|cache hit|cache miss)' | sed 's/^/build: ccache /' || true
+  read -r hits1 misses1 < <(ccache_counts)
+  echo "build: ccache: $((hits1 - hits0)) hits, $((misses1 - misses0)) misses in this build"
 fi

@@ -133,6 +133,12 @@ if [ -n "$ccache_dir" ] && [ -d "$ccache_dir" ]; then
 else
   log "build stage: no host compiler cache (ccache missing or empty): a cold compile"
 fi
+# The versions of the host's compiler and of every package with headers (dpkg -S /usr/include):
+# the build stage installs them where its own differ, so the cache's objects match.
+host_packages="$( { dpkg -S /usr/include | sed 's/: \/usr\/include$//' | tr ',' '\n'; \
+  printf '%s\n' gcc-12 g++-12 cpp-12 libgcc-12-dev libstdc++-12-dev libc6 libc-bin libc-dev-bin; } |
+  tr -d ' ' | sort -u | xargs dpkg-query -W -f '${Package}=${Version} ' 2>/dev/null || true)"
+build_args+=(--build-arg "TAUGUARD_HOST_PACKAGES=$host_packages")
 declare -A build_s
 t0=$(date +%s)
 nice -n 19 podman build "${build_args[@]}" --target build -t "tauguard/build:$tag" "$root" \
