@@ -55,13 +55,7 @@ RUN if [ -d /ccache ] && [ -n "$(ls -A /ccache 2>/dev/null)" ]; then export CCAC
  && for t in ${TAUGUARD_TARGETS}; do install -m 0755 -s ${TAUGUARD_BUILD}/$t /opt/tauguard/bin/; done
 # What the runtime stage installs: the Debian packages that own the shared libraries the
 # executables load (ldd), computed here so the list cannot drift from the code.
-RUN ldd /opt/tauguard/bin/* | awk '$2 == "=>" && $3 ~ /^\// {print $3}' | sort -u \
-      | xargs -r realpath | xargs -r dpkg -S 2>/dev/null | cut -d: -f1 | sort -u \
-      > /opt/tauguard/runtime-packages \
- && if ldd /opt/tauguard/bin/* | grep -q 'not found'; then ldd /opt/tauguard/bin/* >&2; exit 1; fi \
- && grep -v -E -e '-dev$' -e '^(gcc|g\+\+|cpp|clang|openjdk|default-jre)' /opt/tauguard/runtime-packages \
-      > /opt/tauguard/runtime-packages.kept \
- && mv /opt/tauguard/runtime-packages.kept /opt/tauguard/runtime-packages \
+RUN ${TAUGUARD_SRC}/docker/runtime-packages.sh /opt/tauguard/bin/* > /opt/tauguard/runtime-packages \
  && echo "runtime packages:" $(cat /opt/tauguard/runtime-packages)
 
 # ---- runtime: the shared libraries only (no compiler, no -dev package, no Java), non-root -------

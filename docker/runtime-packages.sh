@@ -12,24 +12,26 @@ if grep -q 'not found' <<<"$libs"; then
   grep 'not found' <<<"$libs" >&2
   exit 1
 fi
-owner() { # path -> package (dpkg records some libraries under /lib, others under /usr/lib)
-  local p="$1" real
-  real="$(realpath "$p")"
-  for c in "$p" "$real" "${p#/usr}" "/usr${p#/usr}" "${real#/usr}" "/usr${real#/usr}"; do
-    if out="$(dpkg -S "$c" 2>/dev/null)"; then echo "${out%%:*}"; return 0; fi
-  done
-  echo "runtime-packages: no Debian package owns $p" >&2
-  return 1
-}
+mapfile -t paths < <(awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' <<<"$libs" | sort -u)
+# dpkg records some libraries under /lib, others under /usr/lib (merged /usr), some by the name
+# of the symlink, some by its target: every spelling, in one dpkg -S.
+candidates() { local p="$1" r; r="$(realpath "$p")"; printf '%s\n' "$p" "$r" "${p#/usr}" "/usr${p#/usr}" "${r#/usr}" "/usr${r#/usr}"; }
+declare -A owner
+while IFS= read -r line; do
+  owner["${line#*: }"]="${line%%: *}"
+done < <(for p in "${paths[@]}"; do candidates "$p"; done | sort -u | xargs dpkg -S 2>/dev/null || true)
 pkgs=()
-while read -r lib; do
-  pkgs+=("$(owner "$lib")")
-done < <(awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' <<<"$libs" | sort -u)
-printf '%s\n' "${pkgs[@]}" | sed 's/:amd64$//;s/, .*//' | sort -u > /tmp/runtime-packages.$$
-if bad="$(grep -E -e '-dev$' -e '^(gcc|g\+\+|cpp|clang|llvm|openjdk|default-j)' /tmp/runtime-packages.$$)"; then
+for p in "${paths[@]}"; do
+  found=""
+  while IFS= read -r c; do
+    if [ -n "${owner[$c]:-}" ]; then found="${owner[$c]}"; break; fi
+  done < <(candidates "$p")
+  [ -n "$found" ] || { echo "runtime-packages: no Debian package owns $p" >&2; exit 1; }
+  pkgs+=("${found%%:*}")
+done
+list="$(printf '%s\n' "${pkgs[@]}" | sed 's/, .*//' | sort -u)"
+if bad="$(grep -E -e '-dev$' -e '^(gcc|g\+\+|cpp|clang|llvm|openjdk|default-j)' <<<"$list")"; then
   echo "runtime-packages: a build-only package owns a library the executables load: $bad" >&2
-  rm -f /tmp/runtime-packages.$$
   exit 1
 fi
-cat /tmp/runtime-packages.$$
-rm -f /tmp/runtime-packages.$$
+echo "$list"

@@ -63,6 +63,10 @@ compose=(podman-compose -p "$project" -f "$root/docker/compose.yml" -f "$root/do
 compose_robot=(podman-compose -p "$project" -f "$root/docker/compose.yml" -f "$root/docker/compose.robot.yml")
 services=(collision_server controller monitor sim_bridge)
 images_built=()
+bg_pid=""
+# Runs a long step in the background and waits for it, so that a signal reaches the trap at once
+# (bash runs traps only between foreground commands); the trap stops the step.
+step() { "$@" & bg_pid=$!; wait "$bg_pid"; local rc=$?; bg_pid=""; return $rc; }
 netns_made=()
 netns_pids=()
 
@@ -78,6 +82,7 @@ dump_logs() {
 cleanup() {
   local rc=$?
   set +e
+  [ -n "$bg_pid" ] && kill -TERM "$bg_pid" 2>/dev/null && wait "$bg_pid" 2>/dev/null
   if [ $rc -ne 0 ]; then
     dump_logs >&2
     for f in "$work"/netns-*.log; do
@@ -109,7 +114,7 @@ if podman image exists debian:bookworm; then
 else
   log "making the base image: mmdebstrap --variant=minbase bookworm from $mirror"
   t0=$(date +%s)
-  nice -n 19 mmdebstrap --quiet --variant=minbase bookworm "$work/bookworm.tar" \
+  step nice -n 19 mmdebstrap --quiet --variant=minbase bookworm "$work/bookworm.tar" \
     "deb $mirror bookworm main" "deb $mirror bookworm-updates main" \
     "deb ${mirror%/debian}/debian-security bookworm-security main"
   podman import --change 'CMD ["/bin/bash"]' "$work/bookworm.tar" debian:bookworm >/dev/null
@@ -141,14 +146,14 @@ host_packages="$( { dpkg -S /usr/include | sed 's/: \/usr\/include$//' | tr ',' 
 build_args+=(--build-arg "TAUGUARD_HOST_PACKAGES=$host_packages")
 declare -A build_s
 t0=$(date +%s)
-nice -n 19 podman build "${build_args[@]}" --target build -t "tauguard/build:$tag" "$root" \
+step nice -n 19 podman build "${build_args[@]}" --target build -t "tauguard/build:$tag" "$root" \
   >"$work/build-build.log" 2>&1 || { tail -n 80 "$work/build-build.log" >&2; fail "the build stage did not build"; }
 images_built+=("tauguard/build:$tag")
 build_s[build]=$(($(date +%s) - t0))
 grep -E '^(build stage|build:|runtime packages)' "$work/build-build.log" | sed 's/^/test-containers: /' || true
 for target in sim_bridge collision_server controller monitor robot_bridge; do
   t0=$(date +%s)
-  nice -n 19 podman build "${build_args[@]}" --target "$target" -t "tauguard/$target:$tag" "$root" \
+  step nice -n 19 podman build "${build_args[@]}" --target "$target" -t "tauguard/$target:$tag" "$root" \
     >"$work/build-$target.log" 2>&1 || { tail -n 80 "$work/build-$target.log" >&2; fail "image $target did not build"; }
   images_built+=("tauguard/$target:$tag")
   build_s[$target]=$(($(date +%s) - t0))
