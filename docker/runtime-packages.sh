@@ -12,7 +12,7 @@ if grep -q 'not found' <<<"$libs"; then
   grep 'not found' <<<"$libs" >&2
   exit 1
 fi
-mapfile -t paths < <(awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' <<<"$libs" | sort -u)
+mapfile -t paths < <(awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// && $2 ~ /^\(0x/ {print $1}' <<<"$libs" | sort -u)
 # dpkg records some libraries under /lib, others under /usr/lib (merged /usr), some by the name
 # of the symlink, some by its target: every spelling, in one dpkg -S.
 candidates() { local p="$1" r; r="$(realpath "$p")"; printf '%s\n' "$p" "$r" "${p#/usr}" "/usr${p#/usr}" "${r#/usr}" "/usr${r#/usr}"; }

@@ -13,7 +13,8 @@
 # Everything it creates (containers, network, images, credentials) is removed on exit, also on
 # failure, and a failure prints the log of every container.
 #
-#   scripts/test-containers.sh [--keep-images]
+#   scripts/test-containers.sh [--keep-images] [--images TAG]
+# --images TAG: test images already built as tauguard/<process>:TAG (no build, nothing removed).
 # Environment: TAUGUARD_BUILD_DIR (the host build whose compiler cache the build stage reuses,
 # default ./build), CCACHE_DIR (that cache, default ccache's own), TAUGUARD_CONTAINERS_TIMEOUT
 # (seconds per wait, default 300).
@@ -22,12 +23,15 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TAUGUARD_BUILD_DIR:-$root/build}"
 keep_images=0
-for a in "$@"; do
-  case "$a" in
+given_tag=""
+while [ $# -gt 0 ]; do
+  case "$1" in
     --keep-images) keep_images=1 ;;
-    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) echo "usage: scripts/test-containers.sh [--keep-images]" >&2; exit 2 ;;
+    --images) [ $# -ge 2 ] || { echo "--images needs a TAG" >&2; exit 2; }; given_tag="$2"; shift ;;
+    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "usage: scripts/test-containers.sh [--keep-images] [--images TAG]" >&2; exit 2 ;;
   esac
+  shift
 done
 timeout_s="${TAUGUARD_CONTAINERS_TIMEOUT:-300}"
 log() { echo "test-containers: $*"; }
@@ -39,7 +43,7 @@ for tool in podman podman-compose runc mmdebstrap python3; do
 done
 [ "$(id -u)" -eq 0 ] || fail "podman runs rootful here (bridge networks, no user namespaces): run as root"
 
-tag="test$$"
+tag="${given_tag:-test$$}"
 project="tgtest$$"
 network="tgtest$$_dds"
 work="$(mktemp -d /tmp/tauguard-containers.XXXXXX)"
@@ -126,6 +130,7 @@ if ! out="$(podman run --rm --network none debian:bookworm true 2>&1)"; then
 fi
 
 # ---- images ------------------------------------------------------------------------------------
+if [ -z "$given_tag" ]; then
 # The build stage reuses the compiler cache of the host build (same source and build paths):
 # scripts/build.sh filled it just before, in scripts/test.sh.
 ccache_dir=""
@@ -167,6 +172,9 @@ for target in sim_bridge collision_server controller monitor robot_bridge; do
     "$target" $((s / 1000000)) $((100 * s / build_size)) "${build_s[$target]}"
   [ $((100 * s)) -le $((40 * build_size)) ] || fail "image $target is over 40 % of the build stage"
 done
+else
+  log "testing the images tauguard/<process>:$given_tag as they are (--images: not built here)"
+fi
 # Lean: no compiler, no -dev package, no Java, a non-root user, in every runtime image.
 for target in sim_bridge collision_server controller monitor robot_bridge; do
   bad="$(podman run --rm --network none --entrypoint /bin/sh "tauguard/$target:$tag" -c \
