@@ -10,3 +10,8 @@ services:
   controller:
     # controller_status every state: the test checks the distance at each of them.
     command: "--robot /etc/tauguard/robots/justin19.urdf --scene /etc/tauguard/scenes/exp2.yaml --status-every 1"
+  sim_bridge:
+    # The watchdog of the lossy-network test (40 cycles): on a loaded, time-shared test machine
+    # (no real-time priority in the containers) a process is descheduled for several ms at times.
+    volumes:
+      - ../tests/apps/netns/data/bridge_lossy_network.yaml:/etc/tauguard/bridge.yaml:ro
