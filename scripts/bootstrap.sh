@@ -5,7 +5,7 @@
 #   scripts/bootstrap.sh --fuzz   also clang and its sanitizer runtime (scripts/fuzz.sh)
 #   scripts/bootstrap.sh --containers
 #                                 also the container engine of scripts/test-containers.sh
-#   (both flags may be given; scripts/test.sh gives both)
+#   (both flags may be given; scripts/test.sh gives --fuzz)
 set -euo pipefail
 
 PACKAGES=(
