@@ -52,6 +52,11 @@ add_executable(tauguard_pingpong bench/pingpong_main.cpp)
 target_compile_options(tauguard_pingpong PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard_pingpong PRIVATE tauguard::node)
 
+# MCAP record/replay (tauguard record, replay, target) and the topic tap of the viewer.
+add_subdirectory(record)
+# The live viewer: Foxglove WebSocket protocol and the built-in page (web/).
+add_subdirectory(viz)
+
 # The tauguard command-line front end: its commands as a library (tests call them), and main.
 add_library(tauguard_cli
   cli/inspect_model.cpp
@@ -65,11 +70,11 @@ target_include_directories(tauguard_cli PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_cli PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard_cli PUBLIC
   tauguard::experiments tauguard::launch tauguard::pipeline tauguard::collision tauguard::model
-  tauguard::node tauguard::common benchmark::benchmark yaml-cpp)
+  tauguard::node tauguard::common tauguard::record benchmark::benchmark yaml-cpp)
 add_executable(tauguard cli/main.cpp)
 target_compile_options(tauguard PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard PRIVATE tauguard::cli
   tauguard::model_bench tauguard::collision_bench tauguard::law_bench)
 # The processes tauguard starts (demo, run): built with it.
 add_dependencies(tauguard tauguard_sim_bridge tauguard_robot_bridge tauguard_collision_server
-  tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong)
+  tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong tauguard_viz)

@@ -20,6 +20,9 @@ PACKAGES=(
   gnuplot-nox
   openssl  # scripts/make_security.sh (DDS Security credentials; the security tests run it)
   iproute2 nftables  # the network-namespace tests (ip netns, veth, bridge; nft loss rules)
+  libzstd-dev liblz4-dev  # MCAP recordings (apps/record)
+  libwebsocketpp-dev libasio-dev nlohmann-json3-dev  # tauguard_viz (apps/viz)
+  chromium  # the built-in page's test in headless Chromium (playwright-core)
 )
 
 if [ "${1:-}" = "--fuzz" ]; then
@@ -29,6 +32,12 @@ elif [ -n "${1:-}" ]; then
   exit 2
 fi
 
+# node and npm (web/: the page's libraries and the JavaScript tests): Debian's nodejs and npm
+# unless a node with its npm is already installed (another build of nodejs would conflict).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
+fi
+
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
@@ -36,8 +45,21 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
+# web/node_modules from the committed lock file (npm ci) when it is absent or older than the lock
+# file: nothing is fetched at build, test or run time.
+install_web() {
+  local web
+  web="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/web"
+  if [ ! -f "$web/node_modules/.package-lock.json" ] ||
+     [ "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]; then
+    echo "bootstrap: npm ci in web/ (web/package-lock.json)"
+    (cd "$web" && npm ci --no-audit --no-fund)
+  fi
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "bootstrap: all ${#PACKAGES[@]} packages present"
+  install_web
   exit 0
 fi
 
@@ -52,3 +74,4 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+install_web

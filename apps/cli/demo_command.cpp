@@ -17,6 +17,7 @@
 #include "apps/launch/launcher.hpp"
 #include "apps/launch/run_record.hpp"
 #include "apps/launch/system_recorder.hpp"
+#include "apps/record/mcap_recorder.hpp"
 #include "controller/parameters.hpp"
 #include "robot_bridge/bridge_core.hpp"
 #include "services/common/cli_args.hpp"
@@ -43,6 +44,7 @@ constexpr const char* kHelp =
     "private\n"
     "DDS domain (UDP on loopback), prints one status line per second, stops them cleanly and\n"
     "writes into the output folder: summary.json, run.csv (per cycle), latency.csv (per second),\n"
+    "run.mcap (every topic, MCAP: docs/recording.md; not with --inproc), "
     "distance.png, activations.png, torques.png, latency.png, and each process's log.\n"
     "The watched distance is that of the link pair the scene's controller projects "
     "(collision.project,\n"
@@ -294,6 +296,8 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   node::RecordedStreams streams;
   streams.controller_status = true;
   node::SystemRecorder rec(participant, static_cast<std::uint32_t>(m.nv), streams);
+  // Every topic into run.mcap (docs/recording.md), subscribed before the bridge starts too.
+  record::McapRecorder mcap(participant, dir + "/run.mcap", record::Compression::kZstd);
 
   launch::SystemOptions so;
   so.domain = domain;
@@ -308,11 +312,11 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
       launch::service("controller", {"--robot", setup.urdf_path, "--scene", scene_path,
                                      "--status-every", "1", "--period", period_s}),
       launch::silent(launch::service("monitor", {"--json", "--csv", dir + "/monitor_status.csv"}))};
-  // The bridge waits for its 4 joint_state readers (collision server, controller, monitor, this
-  // recorder).
+  // The bridge waits for its 5 joint_state readers (collision server, controller, monitor, this
+  // process's recorder and its MCAP recorder).
   plan.driver = launch::service("sim_bridge",
                                 {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0),
-                                 "--wait-subscribers", "4", "--steps", std::to_string(steps)});
+                                 "--wait-subscribers", "5", "--steps", std::to_string(steps)});
   plan.max_wall_s = duration + 60;
   plan.last_state = static_cast<std::uint64_t>(steps - 1);
   std::fprintf(status, "demo: domain %d, output %s\n", domain, dir.c_str());
@@ -352,6 +356,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
     rc = 1;
   }
 
+  mcap.close();
   const node::RecordedSession session = rec.newest();
   std::vector<std::string> closest;
   if (!session.states.empty())
@@ -445,6 +450,9 @@ int demoMain(int argc, char** argv) {
     if (!latency.empty()) {
       writeLatencyCsv(dir + "/latency.csv", latency);
       summary.files.push_back("latency.csv");
+    }
+    if (!o.inproc) {
+      summary.files.push_back("run.mcap");
     }
     int right_col = 13;
     for (std::size_t k = 0; k < joints.size(); ++k)

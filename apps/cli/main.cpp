@@ -16,6 +16,7 @@
 #include "soak_command.hpp"
 #include "apps/cli/inspect_distances.hpp"
 #include "apps/experiments/experiment_command.hpp"
+#include "apps/record/record_commands.hpp"
 
 namespace {
 
@@ -35,13 +36,18 @@ constexpr const char* kUsage =
     "  run <process>        run one service process (sim_bridge, robot_bridge, collision_server, "
     "controller)\n"
     "  monitor              the live latency/activation monitor\n"
+    "  record               record every topic into an MCAP file (docs/recording.md)\n"
+    "  replay FILE.mcap     republish a recording on a DDS domain\n"
+    "  viz                  the live view: Foxglove WebSocket server and the built-in page "
+    "(docs/viz.md)\n"
     "  experiment <name>    the paper's experiments\n";
 
 /// `tauguard run <process> ...` and `tauguard monitor ...`: replace this process by the
 /// process's own executable, installed beside tauguard.
 int execProcess(const std::string& process, int argc, char** argv) {
   static const char* kProcesses[] = {"sim_bridge", "robot_bridge", "collision_server",
-                                     "controller", "monitor",      "udp_sim_peer"};
+                                     "controller", "monitor",      "udp_sim_peer",
+                                     "viz"};
   bool known = false;
   for (const char* p : kProcesses) known = known || process == p;
   if (!known) {
@@ -101,6 +107,9 @@ int main(int argc, char** argv) {
     return execProcess(argv[2], argc - 3, argv + 3);
   }
   if (cmd == "monitor") return execProcess("monitor", argc - 2, argv + 2);
+  if (cmd == "viz") return execProcess("viz", argc - 2, argv + 2);
+  if (cmd == "record") return tauguard::record::recordMain(argc - 1, argv + 1);
+  if (cmd == "replay") return tauguard::record::replayMain(argc - 1, argv + 1);
   std::cerr << "tauguard: unknown command '" << cmd << "'\n" << kUsage;
   return 2;
 }

@@ -1,0 +1,41 @@
+#pragma once
+/// \file
+/// Records tauguard topics into an MCAP file: a TopicTap whose samples go into an McapWriter.
+/// Each topic is a channel named after it, message encoding "cdr", its schema the IDL type
+/// (schema encoding "omgidl", the whole idl/tauguard_msgs.idl as data, the type's fully
+/// qualified name as the schema name). Log time: receipt (CLOCK_REALTIME); publish time: the
+/// writer's source timestamp. Used by `tauguard record` and `tauguard demo` (run.mcap).
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "apps/record/mcap_writer.hpp"
+#include "apps/record/topic_tap.hpp"
+
+namespace tauguard::record {
+
+class McapRecorder {
+ public:
+  /// Opens \p path and subscribes to \p topics on \p participant (outliving the recorder).
+  McapRecorder(dds::Participant& participant, const std::string& path, Compression compression,
+               const std::vector<TopicInfo>& topics = allTopics());
+  /// Closes the file if close() was not called.
+  ~McapRecorder();
+  /// Stops recording and writes the summary; \throws std::runtime_error on a write error.
+  void close();
+  /// Writers matched on \p topic (0 if not recorded).
+  int matched(const std::string& topic) const;
+  std::uint64_t messages();
+  std::uint64_t bytes();
+
+ private:
+  std::mutex mutex_;
+  std::unique_ptr<McapWriter> writer_;
+  std::vector<std::uint16_t> channels_;
+  std::unique_ptr<TopicTap> tap_;
+  std::string error_;  ///< the first write error (disk full), reported by close()
+};
+
+}  // namespace tauguard::record

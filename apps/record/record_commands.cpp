@@ -1,0 +1,205 @@
+#include "record_commands.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "apps/record/mcap_reader.hpp"
+#include "apps/record/mcap_recorder.hpp"
+#include "services/common/cli_args.hpp"
+#include "services/node/node_runtime.hpp"
+
+namespace tauguard::record {
+namespace {
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::string topicNames() {
+  std::string s;
+  for (const auto& t : allTopics()) s += (s.empty() ? "" : ", ") + t.topic;
+  return s;
+}
+
+constexpr const char* kRecordUsage =
+    "usage: tauguard record --out FILE.mcap [--topics a,b,...] [--compression zstd|lz4|none] "
+    "[--duration S] [DDS options]\n";
+
+constexpr const char* kReplayUsage =
+    "usage: tauguard replay FILE.mcap [--fast] [--topics a,b,...] [--wait-subscribers N] "
+    "[DDS options]\n";
+
+}  // namespace
+
+int recordMain(int argc, char** argv) {
+  std::string out, compression = "zstd";
+  std::vector<TopicInfo> topics = allTopics();
+  double duration = -1;
+  node::ProcessOptions options;
+  try {
+    options = node::processOptions(argc, argv);
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      if (args.isHelp()) {
+        std::cout << kRecordUsage
+                  << "Records every tauguard topic (or those of --topics) of a running system into "
+                     "an MCAP file\n"
+                     "until SIGINT/SIGTERM or --duration: chunked (1 MiB), compressed (zstd by "
+                     "default), with the\n"
+                     "message index and summary so tools seek by time (Foxglove, the mcap CLI, "
+                     "@mcap/core). Schemas\n"
+                     "are the IDL (omgidl, idl/tauguard_msgs.idl), messages CDR as on the wire; "
+                     "log time = receipt\n"
+                     "(CLOCK_REALTIME), publish time = the writer's source timestamp. The "
+                     "control processes do not\n"
+                     "know it exists (best-effort readers with 2 s of history).\n"
+                  << "topics: " << topicNames() << "\n"
+                  << node::processOptionsHelp();
+        return 0;
+      } else if (args.is("--out")) {
+        out = args.value();
+      } else if (args.is("--topics")) {
+        topics = selectTopics(splitList(args.value()));
+      } else if (args.is("--compression")) {
+        compression = args.value();
+        compressionFromName(compression);
+      } else if (args.is("--duration")) {
+        duration = args.number(0);
+      } else {
+        args.unknown();
+      }
+    }
+    if (out.empty()) throw UsageError("--out FILE.mcap is required");
+    if (topics.empty()) throw UsageError("--topics names no topic");
+  } catch (const std::exception& e) {
+    std::cerr << "tauguard record: " << e.what() << "\n" << kRecordUsage;
+    return 2;
+  }
+  try {
+    node::installStopHandlers();
+    dds::Participant participant(options.dds, "record");
+    McapRecorder rec(participant, out, compressionFromName(compression), topics);
+    std::fprintf(stderr, "record: domain %d, %zu topics -> %s (%s)\n", options.dds.domain_id,
+                 topics.size(), out.c_str(), compression.c_str());
+    const auto start = std::chrono::steady_clock::now();
+    while (!node::stopRequested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (duration >= 0 &&
+          std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(duration))
+        break;
+    }
+    const auto messages = rec.messages();
+    rec.close();
+    std::fprintf(stderr, "record: %llu messages written to %s\n",
+                 static_cast<unsigned long long>(messages), out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tauguard record: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int replayMain(int argc, char** argv) {
+  std::string file;
+  bool fast = false;
+  std::set<std::string> only;
+  long wait_subscribers = 0;
+  node::ProcessOptions options;
+  try {
+    options = node::processOptions(argc, argv);
+    ArgReader args(argc, argv);
+    while (args.next()) {
+      if (args.isHelp()) {
+        std::cout << kReplayUsage
+                  << "Republishes a recording made by tauguard record (or tauguard demo's "
+                     "run.mcap) on a DDS domain,\n"
+                     "with the topics' own QoS, so the monitor and tauguard_viz can be pointed at "
+                     "it. Messages go out\n"
+                     "in file order at their recorded pace (log times), or back to back with "
+                     "--fast.\n"
+                     "  --fast                 as fast as possible\n"
+                     "  --topics a,b           only these topics\n"
+                     "  --wait-subscribers N   first wait (up to 120 s) until N joint_state "
+                     "readers match\n"
+                  << node::processOptionsHelp();
+        return 0;
+      } else if (args.is("--fast")) {
+        fast = true;
+      } else if (args.is("--topics")) {
+        for (const auto& t : selectTopics(splitList(args.value()))) only.insert(t.topic);
+      } else if (args.is("--wait-subscribers")) {
+        wait_subscribers = args.whole();
+      } else if (!args.arg().empty() && args.arg()[0] != '-' && file.empty()) {
+        file = args.arg();
+      } else {
+        args.unknown();
+      }
+    }
+    if (file.empty()) throw UsageError("the recording FILE.mcap is required");
+  } catch (const std::exception& e) {
+    std::cerr << "tauguard replay: " << e.what() << "\n" << kReplayUsage;
+    return 2;
+  }
+  try {
+    node::installStopHandlers();
+    dds::Participant participant(options.dds, "replay");
+    std::map<std::string, std::unique_ptr<TopicWriter>> writers;
+    for (const auto& t : allTopics())
+      if (only.empty() || only.count(t.topic))
+        writers[t.topic] = std::make_unique<TopicWriter>(participant, t);
+    if (wait_subscribers > 0) {
+      auto it = writers.find("joint_state");
+      if (it == writers.end()) throw UsageError("--wait-subscribers needs joint_state replayed");
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+      while (it->second->matched() < wait_subscribers) {
+        if (node::stopRequested()) return 0;
+        if (std::chrono::steady_clock::now() > deadline) {
+          std::cerr << "tauguard replay: " << it->second->matched() << " of " << wait_subscribers
+                    << " joint_state readers matched in 120 s\n";
+          return 1;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
+    std::uint64_t first_log = 0, count = 0;
+    bool started = false;
+    auto wall_start = std::chrono::steady_clock::now();
+    readMcap(file, [&](const McapMessage& m) {
+      if (node::stopRequested()) return false;
+      if (m.channel->message_encoding != "cdr") return true;
+      const auto it = writers.find(m.channel->topic);
+      if (it == writers.end()) return true;
+      if (!started) {
+        first_log = m.log_time;
+        wall_start = std::chrono::steady_clock::now();
+        started = true;
+      }
+      if (!fast && m.log_time > first_log)
+        std::this_thread::sleep_until(wall_start +
+                                      std::chrono::nanoseconds(m.log_time - first_log));
+      it->second->write(m.data, m.size);
+      ++count;
+      return true;
+    });
+    std::fprintf(stderr, "replay: %llu messages from %s\n", static_cast<unsigned long long>(count),
+                 file.c_str());
+    return 0;
+  } catch (const UsageError& e) {
+    std::cerr << "tauguard replay: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "tauguard replay: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace tauguard::record

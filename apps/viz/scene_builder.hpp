@@ -1,0 +1,43 @@
+#pragma once
+/// \file
+/// The derived channels of tauguard_viz, in Foxglove's schemas (JSON encoding):
+///  - foxglove.FrameTransforms: the world pose of every link at q (forward kinematics);
+///  - foxglove.SceneUpdate: the collision volumes placed at q (spheres; capsules as a cylinder
+///    and two spheres; boxes; cylinders; swept triangles as their triangle, edge cylinders and
+///    vertex spheres; convex hulls as triangle lists; half-spaces as a 4 m floor plate), and the
+///    contact-point pairs as a line list coloured by the pair's activation (green 0 -> red 1).
+/// Pure functions of their inputs (tests/apps/viz check them against the JSON schemas).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "collision_server/collision_model.hpp"
+#include "services/model/model.hpp"
+
+namespace tauguard::viz {
+
+/// A contact-point pair to draw: world points and the controller's activation of it (-1: not
+/// known, e.g. no controller_status yet or the pair is not among the used ones).
+struct PairLine {
+  double a[3], b[3];
+  double distance;
+  double activation;
+};
+
+class SceneBuilder {
+ public:
+  SceneBuilder(const model::Model& model, const collision::CollisionModel& collision);
+  /// foxglove.FrameTransforms of every link (parent "world") at \p q, stamped \p time_ns.
+  std::string frameTransforms(const Eigen::VectorXd& q, std::uint64_t time_ns);
+  /// foxglove.SceneUpdate: entity "volumes" at \p q and entity "pairs".
+  std::string sceneUpdate(const Eigen::VectorXd& q, const std::vector<PairLine>& pairs,
+                          std::uint64_t time_ns);
+
+ private:
+  const model::Model& model_;
+  const collision::CollisionModel& collision_;
+  model::Data data_;
+};
+
+}  // namespace tauguard::viz

@@ -1,0 +1,10 @@
+# The viewer and the recordings, tested with the reference JavaScript libraries (web/package.json,
+# installed by scripts/bootstrap.sh with npm ci). DDS domains 140-149.
+find_program(NODE node REQUIRED)
+set(_viz_env "NODE_PATH=${CMAKE_SOURCE_DIR}/web/node_modules")
+set(_viz_work ${CMAKE_BINARY_DIR}/tests/viz)
+file(MAKE_DIRECTORY ${_viz_work})
+add_test(NAME test_viz_demo_mcap
+  COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_mcap.js $<TARGET_FILE:tauguard>
+          ${_viz_work} 140)
+set_tests_properties(test_viz_demo_mcap PROPERTIES ENVIRONMENT "${_viz_env}" TIMEOUT 900)
