@@ -331,6 +331,11 @@ int main(int argc, char** argv) {
                      tap.samples(), st.sent, st.dropped_rate, st.dropped_backpressure);
       }
     }
+    const auto st = server.stats();
+    spdlog::info(
+        "viz: stopped: {} samples, {} clients served, {} frames sent, dropped {} (rate bound) {} "
+        "(slow clients), {} samples not decodable",
+        tap.samples(), st.clients, st.sent, st.dropped_rate, st.dropped_backpressure, undecodable);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "tauguard_viz: " << e.what() << "\n";
