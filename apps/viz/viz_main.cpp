@@ -48,6 +48,7 @@ constexpr const char* kStatusSchema = R"json({
     "r_sec": {"type": "number"},
     "tau": {"type": "array", "items": {"type": "number"}},
     "joints": {"type": "array", "items": {"type": "string"}},
+    "q": {"type": "array", "items": {"type": "number"}, "description": "joint positions, joints' order"},
     "latency_us": {"type": "object", "description": "process -> stage -> p99 [us]"},
     "alarms": {"type": "object", "properties": {
       "safe_torque": {"type": "boolean"}, "law_faults": {"type": "integer"},
@@ -238,6 +239,9 @@ int main(int argc, char** argv) {
             tau.push_back(command.tau()[k]);
         s["tau"] = tau;
         s["joints"] = m.jointNames();
+        json qs = json::array();
+        for (int k = 0; k < m.nv; ++k) qs.push_back(q[k]);
+        s["q"] = qs;
         json lat = json::object();
         std::uint64_t foreign = 0, invalid = 0;
         json silent = json::array();

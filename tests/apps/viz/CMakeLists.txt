@@ -12,3 +12,7 @@ add_test(NAME test_viz_live
   COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test_viz_live.js ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR} ${_viz_work})
 set_tests_properties(test_viz_live PROPERTIES ENVIRONMENT "${_viz_env}" TIMEOUT 900)
+add_test(NAME test_viz_page
+  COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test_viz_page.js ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR} ${_viz_work})
+set_tests_properties(test_viz_page PROPERTIES ENVIRONMENT "${_viz_env}" TIMEOUT 900)
