@@ -17,6 +17,7 @@
 #include "apps/cli/inspect_distances.hpp"
 #include "apps/experiments/experiment_command.hpp"
 #include "apps/record/record_commands.hpp"
+#include "apps/record/target_command.hpp"
 
 namespace {
 
@@ -38,6 +39,7 @@ constexpr const char* kUsage =
     "  monitor              the live latency/activation monitor\n"
     "  record               record every topic into an MCAP file (docs/recording.md)\n"
     "  replay FILE.mcap     republish a recording on a DDS domain\n"
+    "  target               move the controller's Cartesian task: publish task_target\n"
     "  viz                  the live view: Foxglove WebSocket server and the built-in page "
     "(docs/viz.md)\n"
     "  experiment <name>    the paper's experiments\n";
@@ -108,6 +110,7 @@ int main(int argc, char** argv) {
   }
   if (cmd == "monitor") return execProcess("monitor", argc - 2, argv + 2);
   if (cmd == "viz") return execProcess("viz", argc - 2, argv + 2);
+  if (cmd == "target") return tauguard::record::targetMain(argc - 1, argv + 1);
   if (cmd == "record") return tauguard::record::recordMain(argc - 1, argv + 1);
   if (cmd == "replay") return tauguard::record::replayMain(argc - 1, argv + 1);
   std::cerr << "tauguard: unknown command '" << cmd << "'\n" << kUsage;

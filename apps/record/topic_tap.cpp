@@ -222,9 +222,11 @@ void TopicTap::run() {
       cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return pending_ || stop_.load(); });
       pending_ = false;
     }
-    // Round robin over the topics until none has a sample waiting.
+    // Round robin over the topics until none has a sample waiting (also once more on stop:
+    // what arrived before the stop is handed on).
     bool any = true;
-    while (any && !stop_) {
+    int passes_after_stop = 0;
+    while (any && (!stop_ || ++passes_after_stop < 4096)) {
       any = false;
       for (std::size_t i = 0; i < readers_.size(); ++i) {
         std::uint64_t source_ns = 0;

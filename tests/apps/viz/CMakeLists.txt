@@ -16,3 +16,6 @@ add_test(NAME test_viz_page
   COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test_viz_page.js ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR} ${_viz_work})
 set_tests_properties(test_viz_page PROPERTIES ENVIRONMENT "${_viz_env}" TIMEOUT 900)
+add_test(NAME test_target
+  COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test_target.js ${CMAKE_BINARY_DIR} ${_viz_work})
+set_tests_properties(test_target PROPERTIES ENVIRONMENT "${_viz_env}" TIMEOUT 600)
