@@ -23,7 +23,7 @@ add_library(tauguard_viz_lib scene_builder.cpp ${_schemas_cpp})
 add_library(tauguard::viz ALIAS tauguard_viz_lib)
 target_include_directories(tauguard_viz_lib PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_viz_lib PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_viz_lib PUBLIC tauguard::foxglove_server tauguard::collision tauguard::model
+target_link_libraries(tauguard_viz_lib PUBLIC tauguard::foxglove_server tauguard::collision_model tauguard::model
   nlohmann_json::nlohmann_json spdlog::spdlog)
 add_executable(tauguard_viz viz_main.cpp)
 target_compile_options(tauguard_viz PRIVATE ${TAUGUARD_WARNINGS})

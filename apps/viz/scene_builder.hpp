@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "services/model/model.hpp"
 
 namespace tauguard::viz {

@@ -19,7 +19,7 @@
 #include "apps/viz/foxglove_schemas.hpp"
 #include "apps/viz/foxglove_server.hpp"
 #include "apps/viz/scene_builder.hpp"
-#include "collision_server/collision_model.hpp"
+#include "services/collision/collision_model.hpp"
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
 #include "services/node/identity.hpp"
