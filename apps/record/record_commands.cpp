@@ -86,6 +86,8 @@ int recordMain(int argc, char** argv) {
   }
   try {
     node::installStopHandlers();
+    // With DDS Security the recorder reads as the monitor (reads everything, publishes nothing).
+    if (options.dds.security_identity.empty()) options.dds.security_identity = "monitor";
     dds::Participant participant(options.dds, "record");
     McapRecorder rec(participant, out, compressionFromName(compression), topics);
     std::fprintf(stderr, "record: domain %d, %zu topics -> %s (%s)\n", options.dds.domain_id,

@@ -101,6 +101,8 @@ int targetMain(int argc, char** argv) {
       return 2;
     }
     node::installStopHandlers();
+    // With DDS Security a target is the operator's (the identity allowed to publish it).
+    if (options.dds.security_identity.empty()) options.dds.security_identity = "operator";
     dds::Participant participant(options.dds, "target");
     dds::Writer<msg::TaskTarget, msg::TaskTargetPubSubType> writer(participant, "task_target");
     msg::TaskTarget t;

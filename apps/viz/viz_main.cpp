@@ -267,6 +267,8 @@ int main(int argc, char** argv) {
       }
     };
 
+    // With DDS Security the viewer reads as the monitor (reads everything, publishes nothing).
+    if (options.dds.security_identity.empty()) options.dds.security_identity = "monitor";
     tauguard::dds::Participant participant(options.dds, "viz");
     std::size_t i_state = 0, i_pairs = 0, i_status = 0, i_command = 0, i_report = 0, i_robot = 0;
     for (std::size_t i = 0; i < topics.size(); ++i) {
