@@ -18,6 +18,8 @@
 #include "apps/cli/inspect_distances.hpp"
 #include "apps/cli/validate_command.hpp"
 #include "apps/experiments/experiment_command.hpp"
+#include "apps/record/record_commands.hpp"
+#include "apps/record/target_command.hpp"
 
 namespace {
 
@@ -40,13 +42,19 @@ constexpr const char* kUsage =
     "  run <process>        run one service process (sim_bridge, robot_bridge, collision_server, "
     "controller)\n"
     "  monitor              the live latency/activation monitor\n"
+    "  record               record every topic into an MCAP file (docs/recording.md)\n"
+    "  replay FILE.mcap     republish a recording on a DDS domain\n"
+    "  target               move the controller's Cartesian task: publish task_target\n"
+    "  viz                  the live view: Foxglove WebSocket server and the built-in page "
+    "(docs/viz.md)\n"
     "  experiment <name>    the paper's experiments\n";
 
 /// `tauguard run <process> ...` and `tauguard monitor ...`: replace this process by the
 /// process's own executable, installed beside tauguard.
 int execProcess(const std::string& process, int argc, char** argv) {
   static const char* kProcesses[] = {"sim_bridge", "robot_bridge", "collision_server",
-                                     "controller", "monitor",      "udp_sim_peer"};
+                                     "controller", "monitor",      "udp_sim_peer",
+                                     "viz"};
   bool known = false;
   for (const char* p : kProcesses) known = known || process == p;
   if (!known) {
@@ -108,6 +116,10 @@ int main(int argc, char** argv) {
     return execProcess(argv[2], argc - 3, argv + 3);
   }
   if (cmd == "monitor") return execProcess("monitor", argc - 2, argv + 2);
+  if (cmd == "viz") return execProcess("viz", argc - 2, argv + 2);
+  if (cmd == "target") return tauguard::record::targetMain(argc - 1, argv + 1);
+  if (cmd == "record") return tauguard::record::recordMain(argc - 1, argv + 1);
+  if (cmd == "replay") return tauguard::record::replayMain(argc - 1, argv + 1);
   std::cerr << "tauguard: unknown command '" << cmd << "'\n" << kUsage;
   return 2;
 }
