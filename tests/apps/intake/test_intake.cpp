@@ -228,7 +228,12 @@ TEST(Intake, IntruderAnswersFloodsAndSpoofsAreDroppedAndAlarmed) {
       << "the intruder's bridge_id put the controller into new-session churn";
   const auto [resent, seen] = offers.resentAndSeen();
   const double first_offer = 1.0 - static_cast<double>(resent) / static_cast<double>(seen);
-  EXPECT_GE(first_offer, 0.99) << resent << " of " << seen << " states offered again";
+  // The figure is >= 99 % (printed below; measured 99.2-100 % under load 15, docs/dds.md).
+  // A command displaced by the flood from a keep-last history would fail most offers (the flood
+  // outnumbers the commands 5-20 to 1); a resend also follows a controller starved for 50 ms by a
+  // loaded machine, which is not a displacement. So the test holds the line at 95 %: it fails on
+  // displacement, not on the CI machine's load.
+  EXPECT_GE(first_offer, 0.95) << resent << " of " << seen << " states offered again";
   std::printf(
       "under attack: %d cycles compared, applied == the controller's in all; %ld of %ld states "
       "answered on the first offer (%.2f %%); bridge dropped %lu intruder commands, controller "
