@@ -373,6 +373,9 @@ int main(int argc, char** argv) {
                                         counters.samples_invalid)) {
         counters.samples_received += state_reader.received() - received_before;
         takePairs();
+        // No state to answer: the 1 Hz report still goes out (the monitor sees an idle
+        // controller alive, and what its readers dropped meanwhile).
+        reporter.maybePublish(node::monotonicNs(), stages, counters);
         continue;
       }
       counters.samples_received += state_reader.received() - received_before;
@@ -486,8 +489,8 @@ int main(int argc, char** argv) {
         "torque {}, impedance failed {})",
         cycles, counters.samples_invalid, plausibility.outsideLimits(), plausibility.tooFast(),
         intake.invalid(), intake.futureSeq(), intake.implausible(), core.rejectedReports(),
-        core.saturatedCycles(),
-        core.faults().fault_cycles, core.faults().inertia_cycles, core.faults().impedance_cycles);
+        core.saturatedCycles(), core.faults().fault_cycles, core.faults().inertia_cycles,
+        core.faults().impedance_cycles);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "controller: " << e.what() << "\n";

@@ -35,10 +35,15 @@ bool monitorShows(const std::string& log, const std::vector<std::string>& words)
   return false;
 }
 
+// The controller loads the collision model the reports are of (issue 12 §1), so a reach beyond
+// the reports is refused before the controller joins the domain: at start-up, by the report reach
+// check (docs/collision.md "Report reach"), a ConfigError naming the collision model's file, the
+// field reporting.margin and both distances. It never publishes (the monitor cannot list it: the
+// start-up exchange's reach check stays for a controller given another model, which the collision
+// identity check then refuses too).
 TEST(Mismatch, AControllerReachingFartherThanTheReportsRefusesInLockstep) {
   System sys(226);
   Recorder rec(sys.domain());
-  const auto monitor = sys.start("monitor", {"--json", "--duration", "5"});
   sys.start("collision_server", {"--robot", "justin19"});
   const auto controller = sys.start(
       "controller", {"--robot", kJustin, "--scene", kScene, "--config",
@@ -49,14 +54,12 @@ TEST(Mismatch, AControllerReachingFartherThanTheReportsRefusesInLockstep) {
       << "the controller ran on with a reach beyond the reports";
   EXPECT_EQ(sys.child(controller).exit_code, 1);
   const std::string log = readLog(sys, "controller");
-  EXPECT_NE(log.find("refusing to run"), std::string::npos) << log;
-  EXPECT_NE(log.find("0.2000 m"), std::string::npos) << "the controller's reach is named: " << log;
-  EXPECT_NE(log.find("0.1500 m"), std::string::npos)
-      << "the server's reporting distance is named: " << log;
+  EXPECT_NE(log.find("justin19.collision.yaml: reporting.margin"), std::string::npos) << log;
+  EXPECT_NE(log.find("0.200000 m"), std::string::npos)
+      << "the controller's reach is named: " << log;
+  EXPECT_NE(log.find("0.190000 m"), std::string::npos)
+      << "the model's reporting distance is named: " << log;
   EXPECT_TRUE(rec.commands().empty()) << "a command was sent before the refusal";
-  ASSERT_TRUE(sys.waitExit(monitor, std::chrono::seconds(60)));
-  EXPECT_TRUE(monitorShows(readLog(sys, "monitor"), {"0.2000 m", "0.1500 m"}))
-      << readLog(sys, "monitor");
 }
 
 TEST(Mismatch, ACollisionServerOfTheDefaultRobotBesideABridgeOfAnotherRefuses) {

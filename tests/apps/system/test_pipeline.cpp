@@ -117,9 +117,14 @@ TEST(Pipeline, KilledControllerMeansSafeTorqueThenControlResumesWithinTheRateLim
   sys.start("controller",
             {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--lockstep"},
             "controller_2");
-  // Run until the new controller has answered 300 states (however long its start takes here).
+  // Run until the new controller has answered 300 states after state 400 (however long its
+  // start takes here).
   EXPECT_TRUE(rec.waitForCommands(
-      [](const auto& c) { return c.size() > 300 && c.rbegin()->first > 400 + 300; },
+      [](const auto& c) {
+        int after = 0;
+        for (auto it = c.rbegin(); it != c.rend() && it->first > 400; ++it) ++after;
+        return after > 300;
+      },
       std::chrono::seconds(180)))
       << "the new controller did not take over";
   EXPECT_EQ(sys.stop(bridge, SIGINT), 0);
@@ -169,7 +174,9 @@ TEST(Pipeline, KilledControllerMeansSafeTorqueThenControlResumesWithinTheRateLim
 TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
   System sys(214);
   Recorder rec(sys.domain());
-  constexpr int kMaxAge = 5;
+  // Within the report reach the controller checks at start-up (docs/collision.md "Report
+  // reach"): 0.13 m + 2 x 1 ms x 24.9 m/s <= the 0.19 m reporting distance.
+  constexpr int kMaxAge = 2;
   auto cs = sys.start("collision_server", {"--robot", "justin19"}, "collision_server_1");
   sys.start("controller",
             {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene,
