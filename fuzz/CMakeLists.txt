@@ -64,6 +64,7 @@ tauguard_fuzz_library(fz_params
 
 tauguard_fuzz_library(fz_bridge
   SOURCES robot_bridge/bridge_core.cpp robot_bridge/udp_protocol.cpp
+          services/latency/watchdog_runs.cpp
   LIBS fz_model fz_config)
 
 # The targets: name -> library.

@@ -68,7 +68,9 @@ void LatencyReporter::publishNow(std::int64_t now_ns, latency::StageLatencies& s
                                  const ReportCounters& c) {
   next_ns_ = now_ns;
   maybePublish(now_ns, stages, c);
-  writer_.waitForAcknowledgments(std::chrono::milliseconds(500));
+  // The last report of a stopping process: given time to reach a reader whose receive thread is
+  // busy (a flood from an intruder, a loaded machine); bounded, only at exit.
+  writer_.waitForAcknowledgments(std::chrono::seconds(5));
 }
 
 void LatencyReporter::watch(std::function<dds::PinStatus()> status) {
