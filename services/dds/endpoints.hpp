@@ -171,9 +171,13 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
 
   ~Reader() override {
     if (observer_ >= 0) participant_.removeNameObserver(observer_);
-    closing_ = true;
+    {
+      // A callback in progress holds listener_mutex_ (the destructor waits for it); one that
+      // starts after this sees closing_ and returns at once.
+      std::lock_guard<std::mutex> lock(listener_mutex_);
+      closing_ = true;
+    }
     if (reader_) reader_->set_listener(nullptr);
-    while (in_listener_.load() > 0) std::this_thread::yield();  // a callback still running
     if (reader_) {
       if (waitset_) {
         waitset_->detach_condition(reader_->get_statuscondition());
@@ -342,9 +346,8 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   }
 
   void on_data_available(eprosima::fastdds::dds::DataReader*) override {
-    ++in_listener_;
+    std::lock_guard<std::mutex> lock(listener_mutex_);
     if (!closing_) receive();
-    --in_listener_;
   }
   void receive() {
     if (delivery_ == Delivery::Direct) {
@@ -416,9 +419,9 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   Callback callback_;
   int observer_ = -1;
   std::atomic<bool> closing_{false};
-  std::atomic<int> in_listener_{0};
-  T scratch_{};         ///< the receive thread's sample (Mailbox, Callback)
-  std::vector<T> box_;  ///< Mailbox: ring of the legitimate samples
+  std::mutex listener_mutex_;  ///< held by a callback while it runs (see the destructor)
+  T scratch_{};                ///< the receive thread's sample (Mailbox, Callback)
+  std::vector<T> box_;         ///< Mailbox: ring of the legitimate samples
   std::size_t box_head_ = 0, box_count_ = 0;
   std::unique_ptr<eprosima::fastdds::dds::WaitSet> waitset_;
   std::atomic<int> matched_{0};

@@ -33,7 +33,8 @@ inline Eigen::VectorXd vec(const std::array<double, 64>& a, int n) {
 /// first state with none); the reference then goes through the same intake rule.
 inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
                                            const std::string& scene_path, const std::string& label,
-                                           double min_fraction = 0.9, bool pipelined = false) {
+                                           double min_fraction = 0.9, bool pipelined = false,
+                                           double recorded_fraction = 0.9) {
   const auto states = rec.states();
   const auto pairs = rec.pairs();
   const auto commands = rec.commands();
@@ -106,7 +107,7 @@ inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
     if (first_compared < 0) first_compared = k;
     ++compared;
   }
-  EXPECT_GE(compared, (steps - std::max(first_compared, 0)) * 9 / 10)
+  EXPECT_GE(compared, static_cast<int>((steps - std::max(first_compared, 0)) * recorded_fraction))
       << "too few states recorded with their pairs and command;"
       << " recorded without them:" << missing;
   EXPECT_GE(compared, static_cast<int>(steps * min_fraction))
