@@ -174,7 +174,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     {
       // A callback in progress holds listener_mutex_ (the destructor waits for it); one that
       // starts after this sees closing_ and returns at once.
-      std::lock_guard<std::mutex> lock(listener_mutex_);
+      std::lock_guard<std::recursive_mutex> lock(listener_mutex_);
       closing_ = true;
     }
     if (reader_) reader_->set_listener(nullptr);
@@ -317,6 +317,10 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
       mask << eprosima::fastdds::dds::StatusMask::requested_deadline_missed()
            << eprosima::fastdds::dds::StatusMask::sample_lost();
     }
+    // Callbacks wait until the reader is complete (its mailbox sized): a sample may arrive as
+    // soon as the DataReader exists. Recursive: Fast DDS may deliver historical samples from
+    // within create_datareader, on this thread (receive() then leaves them in the history).
+    std::lock_guard<std::recursive_mutex> constructing(listener_mutex_);
     reader_ = p.subscriber()->create_datareader_with_profile(t, prof, this, mask);
     if (!reader_)
       throw DdsError("create reader for " + topic_name + " with profile '" + prof + "' failed");
@@ -346,7 +350,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   }
 
   void on_data_available(eprosima::fastdds::dds::DataReader*) override {
-    std::lock_guard<std::mutex> lock(listener_mutex_);
+    std::lock_guard<std::recursive_mutex> lock(listener_mutex_);
     if (!closing_) receive();
   }
   void receive() {
@@ -354,6 +358,9 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
       wake();
       return;
     }
+    // Within the constructor (a historical sample delivered on its thread): not yet ready, the
+    // sample stays in the history for the next notification.
+    if (!reader_ || (delivery_ == Delivery::Mailbox && box_.empty())) return;
     // Mailbox and Callback: the receive thread takes everything, filters by writer, keeps the
     // legitimate samples.
     eprosima::fastdds::dds::SampleInfo info;
@@ -419,9 +426,11 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   Callback callback_;
   int observer_ = -1;
   std::atomic<bool> closing_{false};
-  std::mutex listener_mutex_;  ///< held by a callback while it runs (see the destructor)
-  T scratch_{};                ///< the receive thread's sample (Mailbox, Callback)
-  std::vector<T> box_;         ///< Mailbox: ring of the legitimate samples
+  /// Held by a callback while it runs, by the constructor until the reader is complete, and by
+  /// the destructor while it marks the reader closing.
+  std::recursive_mutex listener_mutex_;
+  T scratch_{};         ///< the receive thread's sample (Mailbox, Callback)
+  std::vector<T> box_;  ///< Mailbox: ring of the legitimate samples
   std::size_t box_head_ = 0, box_count_ = 0;
   std::unique_ptr<eprosima::fastdds::dds::WaitSet> waitset_;
   std::atomic<int> matched_{0};
