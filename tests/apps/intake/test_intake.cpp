@@ -218,9 +218,10 @@ TEST(Intake, IntruderAnswersFloodsAndSpoofsAreDroppedAndAlarmed) {
   const auto commands = rec.commands();
   const int compared = expectAppliedIsTheControllers(states, commands, m, cfg, kSteps);
   EXPECT_GE(compared, kSteps / 2) << "too few cycles compared";
-  // The test's recorder is flooded too (it reads torque_command and joint_state): it may miss a
-  // tenth of the states it would record in peace; every state it did record is compared.
-  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "under attack", 0.75, false, 0.75);
+  // The test's recorder is flooded too (it reads torque_command and joint_state, and its receive
+  // thread takes the flood): it kept 71-90 % of the states it records in peace in the runs seen;
+  // every state it did record is compared, at least half of the run.
+  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "under attack", 0.5, false, 0.5);
 
   // The spoofed states were not answered; the foreign session caused no churn.
   EXPECT_GT(spoof_answers.seen(), kSteps);
