@@ -171,12 +171,10 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
 
   ~Reader() override {
     if (observer_ >= 0) participant_.removeNameObserver(observer_);
-    {
-      // A callback in progress holds listener_mutex_ (the destructor waits for it); one that
-      // starts after this sees closing_ and returns at once.
-      std::lock_guard<std::recursive_mutex> lock(listener_mutex_);
-      closing_ = true;
-    }
+    // A drain in progress finishes (it may take samples: this thread holds no lock it needs);
+    // a notification after this sees closing_ and returns at once.
+    closing_ = true;
+    while (notifications_.load() != 0) std::this_thread::yield();
     if (reader_) reader_->set_listener(nullptr);
     if (reader_) {
       if (waitset_) {
@@ -317,10 +315,11 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
       mask << eprosima::fastdds::dds::StatusMask::requested_deadline_missed()
            << eprosima::fastdds::dds::StatusMask::sample_lost();
     }
-    // Callbacks wait until the reader is complete (its mailbox sized): a sample may arrive as
-    // soon as the DataReader exists. Recursive: Fast DDS may deliver historical samples from
-    // within create_datareader, on this thread (receive() then leaves them in the history).
-    std::lock_guard<std::recursive_mutex> constructing(listener_mutex_);
+    // A sample may arrive as soon as the DataReader exists, before the reader is complete (its
+    // mailbox sized): notifications until ready_ leave it in the history, and the drain at the
+    // end takes it. No lock is held across create_datareader: Fast DDS calls the listener with
+    // its reader's mutex held, and enabling the reader takes that mutex (a monitor joining a
+    // running system deadlocked that way).
     reader_ = p.subscriber()->create_datareader_with_profile(t, prof, this, mask);
     if (!reader_)
       throw DdsError("create reader for " + topic_name + " with profile '" + prof + "' failed");
@@ -336,6 +335,11 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
       cond.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
       waitset_->attach_condition(cond);
     }
+    ready_ = true;
+    // What arrived meanwhile (a transient-local description may never be followed by another
+    // sample). Not for Callback: the owner's callback must not run before its constructor ends;
+    // a stream's next sample brings the waiting ones with it.
+    if (delivery_ == Delivery::Mailbox) notifyData();
   }
 
   static Guid guidOf(const eprosima::fastrtps::rtps::InstanceHandle_t& h) {
@@ -349,18 +353,24 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     return pin_->accept(guidOf(info.publication_handle), steadyNs()) == Verdict::Accepted;
   }
 
-  void on_data_available(eprosima::fastdds::dds::DataReader*) override {
-    std::lock_guard<std::recursive_mutex> lock(listener_mutex_);
-    if (!closing_) receive();
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override { notifyData(); }
+  /// One drainer at a time, never blocking: the thread that raises notifications_ from zero
+  /// drains; a notification meanwhile (the constructor's drain, a second receive thread) only
+  /// counts, and the drainer goes round once more. A notifier that blocked on a lock here would
+  /// hold Fast DDS's reader mutex while it waits.
+  void notifyData() {
+    if (notifications_.fetch_add(1) != 0) return;
+    int seen = 1;
+    do {
+      if (ready_ && !closing_) receive();
+      seen = notifications_.fetch_sub(seen) - seen;
+    } while (seen > 0);
   }
   void receive() {
     if (delivery_ == Delivery::Direct) {
       wake();
       return;
     }
-    // Within the constructor (a historical sample delivered on its thread): not yet ready, the
-    // sample stays in the history for the next notification.
-    if (!reader_ || (delivery_ == Delivery::Mailbox && box_.empty())) return;
     // Mailbox and Callback: the receive thread takes everything, filters by writer, keeps the
     // legitimate samples.
     eprosima::fastdds::dds::SampleInfo info;
@@ -425,10 +435,9 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   Delivery delivery_;
   Callback callback_;
   int observer_ = -1;
-  std::atomic<bool> closing_{false};
-  /// Held by a callback while it runs, by the constructor until the reader is complete, and by
-  /// the destructor while it marks the reader closing.
-  std::recursive_mutex listener_mutex_;
+  std::atomic<bool> ready_{false}, closing_{false};
+  /// Notifications not yet drained (notifyData): non-zero while a drain runs.
+  std::atomic<int> notifications_{0};
   T scratch_{};         ///< the receive thread's sample (Mailbox, Callback)
   std::vector<T> box_;  ///< Mailbox: ring of the legitimate samples
   std::size_t box_head_ = 0, box_count_ = 0;

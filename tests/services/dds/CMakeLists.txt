@@ -1,3 +1,6 @@
 tauguard_add_test(test_stall_recovery SOURCES test_stall_recovery.cpp LIBS tauguard::dds)
 # The writer pin of the control streams: pure rules (services/dds/writer_pin.hpp).
 tauguard_add_test(test_writer_pin SOURCES test_writer_pin.cpp LIBS tauguard::dds)
+# dds::Reader made and destroyed while samples arrive from another process (domain 118).
+tauguard_add_test(test_reader_lifecycle SOURCES test_reader_lifecycle.cpp
+  LIBS tauguard::dds tauguard::msgs)
