@@ -147,11 +147,21 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
         guids.insert(line.substr(p + key.size(), 33));
     return guids.size();
   };
-  EXPECT_EQ(acceptedWriters("sim_bridge_1.log", "torque_command"), 2u)
+  // The survivors log the writer they accept with their 1 Hz report: control may have
+  // recovered before that line is written, so each is waited for (60 s at most).
+  auto acceptedEventually = [&](const std::string& log, const std::string& stream) {
+    std::size_t n = acceptedWriters(log, stream);
+    for (int i = 0; i < 120 && n < 2; ++i) {
+      std::this_thread::sleep_for(500ms);
+      n = acceptedWriters(log, stream);
+    }
+    return n;
+  };
+  EXPECT_EQ(acceptedEventually("sim_bridge_1.log", "torque_command"), 2u)
       << "the bridge did not accept the restarted controller's writer";
-  EXPECT_EQ(acceptedWriters("controller_2.log", "contact_pairs"), 2u)
+  EXPECT_EQ(acceptedEventually("controller_2.log", "contact_pairs"), 2u)
       << "the controller did not accept the restarted collision server's writer";
-  EXPECT_EQ(acceptedWriters("controller_2.log", "joint_state"), 2u)
+  EXPECT_EQ(acceptedEventually("controller_2.log", "joint_state"), 2u)
       << "the controller did not accept the restarted bridge's writer";
 
   // The first monitor has shown the bridge's restart before it is killed in turn.
