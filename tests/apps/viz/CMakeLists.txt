@@ -6,7 +6,7 @@ set(_viz_work ${CMAKE_BINARY_DIR}/tests/viz)
 file(MAKE_DIRECTORY ${_viz_work})
 add_test(NAME test_viz_demo_mcap
   COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_mcap.js $<TARGET_FILE:tauguard>
-          ${_viz_work} 140)
+          ${_viz_work} 140 144)
 set_tests_properties(test_viz_demo_mcap PROPERTIES ENVIRONMENT "${_viz_env}" TIMEOUT 900)
 add_test(NAME test_viz_live
   COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test_viz_live.js ${CMAKE_BINARY_DIR}

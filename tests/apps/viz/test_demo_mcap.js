@@ -3,7 +3,7 @@
 // the index used to seek (a time window read through the chunk index is exactly the window of
 // the full read), every message decoded with the omgidl libraries, and the torques of every
 // torque_command equal to run.csv's. Then `tauguard record --compression lz4` of a replay of it.
-// Usage: node test_demo_mcap.js TAUGUARD_BINARY WORK_DIR DOMAIN
+// Usage: node test_demo_mcap.js TAUGUARD_BINARY WORK_DIR DOMAIN REPLAY_DOMAIN
 'use strict';
 const test = require('node:test');
 const assert = require('node:assert/strict');
@@ -12,8 +12,11 @@ const path = require('node:path');
 const { spawnSync, spawn } = require('node:child_process');
 const { openMcap, decoders, decoderFor } = require('./mcap_support.js');
 
-const [tauguard, work, domainArg] = process.argv.slice(2);
+const [tauguard, work, domainArg, replayDomainArg] = process.argv.slice(2);
 const domain = Number(domainArg);
+// The replay runs on a domain of its own: 141-143 belong to the other viz tests, which ctest
+// may run at the same time (a bridge of test_viz_live's once appeared in this recording).
+const replayDomain = Number(replayDomainArg);
 const out = path.join(work, 'demo');
 const kTopics = ['joint_state', 'torque_command', 'contact_pairs', 'task_target',
   'controller_status', 'latency_report', 'robot_description', 'collision_description',
@@ -130,12 +133,12 @@ test('replay of run.mcap recorded again with lz4 gives the same messages', async
   fs.rmSync(again, { force: true });
   // The recorder first: replay waits for its joint_state reader.
   const rec = spawn(tauguard, ['record', '--out', again, '--compression', 'lz4',
-    '--topics', 'joint_state,torque_command', '--domain', String(domain + 1)],
+    '--topics', 'joint_state,torque_command', '--domain', String(replayDomain)],
   { stdio: ['ignore', 'ignore', 'pipe'] });
   let recErr = '';
   rec.stderr.on('data', (d) => { recErr += d; });
   const rep = spawnSync(tauguard, ['replay', path.join(out, 'run.mcap'), '--topics',
-    'joint_state,torque_command', '--wait-subscribers', '1', '--domain', String(domain + 1)],
+    'joint_state,torque_command', '--wait-subscribers', '1', '--domain', String(replayDomain)],
   { encoding: 'utf8', timeout: 300000 });
   assert.equal(rep.status, 0, rep.stderr);
   // Best effort samples still in flight are given a moment by the recorder's own stop.
