@@ -11,6 +11,19 @@
 
 namespace tauguard::controller {
 namespace {
+/// The law's parameters with the scene's task link (scene.hpp: `task.link`) as level b's link.
+Config withSceneTask(Config c, const Scene* scene, const model::Model& model) {
+  if (!scene || scene->task_link.empty()) return c;
+  checkSceneLinks(*scene, model);
+  if (!c.cartesian.enabled)
+    throw ConfigError(scene->source, scene->task_line, "task.link",
+                      "the controller parameters have cartesian.enabled: false, so no task moves "
+                      "the link '" +
+                          scene->task_link + "'");
+  c.cartesian.link = scene->task_link;
+  return c;
+}
+
 Config lockedConfig(Config c) {
   c.cartesian.enabled = false;
   c.posture.enabled = false;
@@ -44,8 +57,8 @@ ControllerCore::ControllerCore(const model::Model& model, const Config& config, 
                                double period, double lock_damping,
                                const collision::CollisionModel* collision)
     : model_(model),
-      config_(config),
-      locked_config_(lockedConfig(config)),
+      config_(withSceneTask(config, scene, model)),
+      locked_config_(lockedConfig(config_)),
       data_(model, config_),
       locked_data_(model, locked_config_),
       scene_(scene),

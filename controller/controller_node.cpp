@@ -32,7 +32,7 @@ static_assert(tc::kInertiaNotPositiveDefinite == node::kLawFaultSafeTorque &&
               "torque_command.law_faults carries the law's LawFault bits");
 
 constexpr const char* kUsage =
-    "usage: tauguard_controller --robot URDF [--collision C] [--config YAML] [--scene YAML]\n"
+    "usage: tauguard_controller [--robot URDF] [--collision C] [--config YAML] [--scene YAML]\n"
     "                           [--lockstep [--pipelined]] [--period S] [--contact-budget-us U]\n"
     "                           [--max-contact-age N] [--max-approach-speed V] [--lock-damping D]\n"
     "                           [--status-every N] [--log-level L] [DDS options]\n";
@@ -40,7 +40,11 @@ constexpr const char* kHelp =
     "The whole-body torque law (45): gravity compensation, joint-limit level, self-collision "
     "avoidance\n"
     "with transition-shaped null-space projection, Cartesian impedance (and posture) below it.\n"
-    "  --robot URDF             the robot (the same file as the bridge's)\n"
+    "  --robot URDF             the robot (the same file as the bridge's); required unless the "
+    "scene\n"
+    "                           names its robot (`robot:`, whose collision model is then the "
+    "default\n"
+    "                           of --collision)\n"
     "  --collision C            the collision model, the collision server's (a *.collision.yaml, a "
     "URDF,\n"
     "                           a folder or a name in config/robots; default: <URDF "
@@ -126,7 +130,8 @@ int main(int argc, char** argv) {
       else
         args.unknown();
     }
-    if (robot.empty()) throw UsageError("--robot is required");
+    if (robot.empty() && scene_path.empty())
+      throw UsageError("--robot is required (or a --scene that names its robot)");
     if (pipelined && !lockstep) throw UsageError("--pipelined needs --lockstep");
   } catch (const std::exception& e) {
     std::cerr << "controller: " << e.what() << "\n" << kUsage;
@@ -135,6 +140,16 @@ int main(int argc, char** argv) {
   try {
     node::setupLogging("controller", log_level);
     node::installStopHandlers();
+    // The scene's robot, unless one is given (then the scene must be of it, as every scene is
+    // read against the robot's model).
+    if (robot.empty()) {
+      const tc::SceneRobot sr = tc::loadSceneRobot(scene_path);
+      if (!sr.named())
+        throw UsageError("the scene " + scene_path +
+                         " names no robot (field `robot`): give --robot");
+      robot = sr.urdf;
+      if (collision_path.empty()) collision_path = sr.collision;
+    }
     const model::Model model = model::loadUrdfFile(robot);
     std::optional<tc::Scene> scene;
     if (!scene_path.empty()) scene = tc::loadScene(scene_path, model.nv);

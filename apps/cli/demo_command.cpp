@@ -24,6 +24,7 @@
 #include "services/common/json_writer.hpp"
 #include "services/common/paths.hpp"
 #include "services/dds/endpoints.hpp"
+#include "services/model/kinematics.hpp"
 #include "services/node/node_runtime.hpp"
 #include "apps/launch/security_setup.hpp"
 #include "apps/pipeline/inproc_pipeline.hpp"
@@ -34,18 +35,26 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
-    "usage: tauguard demo [--inproc] [--out DIR] [--duration S] [--scene YAML] [--robot NAME] "
+    "usage: tauguard demo [--inproc] [--out DIR] [--duration S] [--scene YAML] [--robot R] "
     "[--domain N] [--security DIR | --insecure] [--json]\n";
 constexpr const char* kHelp =
-    "The main job: the paper's Experiment #2 scene (the right hand moves along a 0.8 m trajectory "
-    "past the\n"
-    "left hand and back) on the 19-DOF robot in MuJoCo, for about 10 s in real time.\n"
+    "The main job: a scene on its robot in MuJoCo, in real time. The default scene is the paper's "
+    "Experiment #2\n"
+    "(config/scenes/exp2.yaml: justin19's right hand moves along a 0.8 m trajectory past the left "
+    "hand and back,\n"
+    "about 10 s); config/scenes/ has ready scenes for other robots (panda.yaml, yumi.yaml: "
+    "docs/own-robot.md).\n"
+    "The scene names its robot (URDF, collision model, bridge parameters), its controller "
+    "parameters, q0 and\n"
+    "its task link's trajectory.\n"
     "It starts sim_bridge, collision_server, controller and monitor as separate OS processes on a "
     "private\n"
     "DDS domain (UDP on loopback), prints one status line per second, stops them cleanly and\n"
     "writes into the output folder: summary.json, run.csv (per cycle), latency.csv (per second),\n"
     "run.mcap (every topic, MCAP: docs/recording.md; not with --inproc), "
-    "distance.png, activations.png, torques.png, latency.png, and each process's log.\n"
+    "distance.png, activations.png, torques.png (the 7 joints nearest the task link), latency.png, "
+    "and each\n"
+    "process's log.\n"
     "The watched distance is that of the link pair the scene's controller projects "
     "(collision.project,\n"
     "Exp. #2: the hands), or of all checked pairs if it projects every pair; the control period is "
@@ -61,7 +70,11 @@ constexpr const char* kHelp =
     "  --out DIR      output folder (default out/demo-<date>-<time>)\n"
     "  --duration S   seconds of scene time (default: the scene's, 10)\n"
     "  --scene YAML   scene (default config/scenes/exp2.yaml)\n"
-    "  --robot NAME   robot in config/robots (default justin19)\n"
+    "  --robot R      the robot, for a scene that names none (`robot:`): a name in config/robots, "
+    "a\n"
+    "                 *.collision.yaml, a URDF or a folder (as collision_server --robot); with a "
+    "scene that\n"
+    "                 names its robot, an error\n"
     "  --domain N     DDS domain id (default: 100 + pid % 100)\n"
     "  --json         print the summary as JSON on stdout at the end\n"
     "DDS Security is on (every process and the recorder with their identities; "
@@ -69,37 +82,114 @@ constexpr const char* kHelp =
 
 struct Options {
   bool inproc = false, json = false;
-  std::string out, scene, robot = "justin19";
+  std::string out, scene, robot;
   double duration = -1;
   int domain = -1;
   launch::SecurityChoice security;
 };
 
+/// The robot a run is on: the scene's (`robot:`), else the one --robot names.
+struct RobotChoice {
+  std::string collision;  ///< collision::loadRobot form: the collision server's --robot
+  std::string bridge;     ///< bridge YAML
+};
+
+RobotChoice chooseRobot(const Options& o, const std::string& scene_path) {
+  const controller::SceneRobot sr = controller::loadSceneRobot(scene_path);
+  RobotChoice c;
+  c.bridge = sr.bridge.empty() ? configDir() + "/bridge.yaml" : sr.bridge;
+  if (sr.named()) {
+    if (!o.robot.empty())
+      throw UsageError("--robot " + o.robot + ": the scene " + scene_path +
+                       " names its robot (line " + std::to_string(sr.line) + ": " + sr.urdf +
+                       "); leave --robot out");
+    c.collision = sr.collision;
+  } else {
+    if (o.robot.empty())
+      throw UsageError("the scene " + scene_path + " names no robot (field `robot`): give --robot");
+    c.collision = o.robot;
+  }
+  return c;
+}
+
+/// The joints that move \p link, root first (the plot of the commanded torques shows the 7
+/// nearest the link: the arm that carries the task).
+std::vector<int> jointsMoving(const model::Model& m, const std::string& link) {
+  std::vector<int> chain;
+  const int l = m.linkIndex(link);
+  for (int b = l >= 0 ? m.links[static_cast<std::size_t>(l)].body : -1; b >= 0;
+       b = m.parent[static_cast<std::size_t>(b)])
+    chain.insert(chain.begin(), b);
+  if (chain.size() > 7) chain.erase(chain.begin(), chain.end() - 7);
+  return chain;
+}
+
 /// What the run's law and watch are: the reference lines and titles of the plots.
 struct RunParameters {
   double d0 = 0, z1 = 0, z2 = 0;
-  std::string watched;
+  std::string watched, task_link;
+  std::vector<int> task_joints;  ///< jointsMoving(task_link)
   std::optional<std::pair<std::string, std::string>> links;
 };
 
-RunParameters runParameters(const controller::Config& law) {
+RunParameters runParameters(const controller::Config& law, const model::Model& m,
+                            const controller::Scene* scene) {
   RunParameters p;
+  p.task_link = law.cartesian.enabled ? law.cartesian.link : "";
+  p.task_joints = jointsMoving(m, p.task_link);
   p.d0 = law.potential.d0;
   p.z1 = law.shaping.z1;
   p.z2 = law.shaping.z2;
   p.links = watchedLinks(law.projected_links);
+  if (scene && scene->watch.size() == 2) p.links = std::make_pair(scene->watch[0], scene->watch[1]);
   p.watched = p.links ? p.links->first + "-" + p.links->second : "all checked pairs";
   return p;
 }
+
+/// How well the task link followed the scene's trajectory: its position error [m] against the
+/// target of each state (the trajectory anchored at the first state's pose, as the controller
+/// anchors it), the largest and the one of the last state (the task has recovered when that is
+/// small after the avoidance held the link back).
+struct TaskFigures {
+  double max_error = std::numeric_limits<double>::quiet_NaN();
+  double final_error = std::numeric_limits<double>::quiet_NaN();
+};
+
+class TaskTracker {
+ public:
+  TaskTracker(const model::Model& m, const controller::Scene* scene, const std::string& link)
+      : m_(m), scene_(scene), link_(m.linkIndex(link)), data_(m) {}
+  void add(double t, const Eigen::Ref<const Eigen::VectorXd>& q) {
+    if (!scene_ || link_ < 0) return;
+    model::forwardKinematics(m_, data_, q);
+    const model::SE3 X = model::linkPlacement(m_, data_, link_);
+    if (!trajectory_) trajectory_.emplace(*scene_, X.p, X.R);
+    const double e = (X.p - trajectory_->at(t).p).norm();
+    f_.max_error = std::isnan(f_.max_error) ? e : std::max(f_.max_error, e);
+    f_.final_error = e;
+  }
+  const TaskFigures& figures() const { return f_; }
+
+ private:
+  const model::Model& m_;
+  const controller::Scene* scene_;
+  int link_;
+  model::Data data_;
+  std::optional<controller::TcpTrajectory> trajectory_;
+  TaskFigures f_;
+};
 
 LinkDistance watchedDistance(const collision::RobotSetup& setup, const RunParameters& p) {
   return p.links ? LinkDistance(setup, p.links->first, p.links->second) : LinkDistance(setup);
 }
 
-/// The scene's controller parameters, as the controller process picks them.
+/// The scene's controller parameters, as the controller process picks them (the task link the
+/// scene's, if it names one).
 controller::Config sceneLaw(const controller::Scene& scene) {
-  return controller::loadConfigFile(
+  controller::Config c = controller::loadConfigFile(
       scene.controller_config.empty() ? configDir() + "/controller.yaml" : scene.controller_config);
+  if (!scene.task_link.empty()) c.cartesian.link = scene.task_link;
+  return c;
 }
 
 std::string defaultOut() {
@@ -116,7 +206,7 @@ std::string num(double v) {
 }
 
 std::string plotScript(const std::string& dir, const RunSummary& s, const RunParameters& p,
-                       bool have_latency, int right_arm_first_col) {
+                       bool have_latency, const std::vector<std::string>& joints) {
   std::string g =
       "set datafile separator ','\nset terminal pngcairo size 1000,600\nset grid\nset key outside "
       "right\nset xlabel 't [s]'\n";
@@ -141,13 +231,15 @@ std::string plotScript(const std::string& dir, const RunSummary& s, const RunPar
        "/run.csv' using 1:5 with lines title 'a_1', '' using 1:6 with lines title 'a_2', '' using "
        "1:7 with lines title 'a_3',"
        " '' using 1:8 with lines lw 2 title 'r_{sec}'\nset autoscale y\n";
-  g += "set output '" + dir +
-       "/torques.png'\nset title 'Commanded torques, right arm (gaps: cycles without a "
-       "command)'\nset ylabel '[Nm]'\nplot ";
-  for (int k = 0; k < 7; ++k)
-    g += std::string(k ? ", " : "") + "'" + dir +
-         "/run.csv' using 1:" + std::to_string(right_arm_first_col + k) +
-         " with lines title 'joint " + std::to_string(k + 1) + "'";
+  g += "set output '" + dir + "/torques.png'\nset title 'Commanded torques of the joints moving " +
+       p.task_link + " (gaps: cycles without a command)' noenhanced\nset ylabel '[Nm]'\nplot ";
+  // run.csv: t, 11 columns, then one torque column per joint in model order (column 13 + k).
+  for (std::size_t i = 0; i < p.task_joints.size(); ++i) {
+    const int k = p.task_joints[i];
+    g += std::string(i ? ", " : "") + "'" + dir + "/run.csv' using 1:" + std::to_string(13 + k) +
+         " with lines title '" + joints[static_cast<std::size_t>(k)] + "' noenhanced";
+  }
+  if (p.task_joints.empty()) g += "0 title 'no task link'";
   g += "\n";
   if (have_latency)
     g += "set output '" + dir +
@@ -179,15 +271,19 @@ void statusLine(std::FILE* out, double t, const RunRow& r, const LatencySecond* 
 }
 
 int runInproc(const Options& o, const std::string& scene_path, RunSummary& summary,
-              std::vector<RunRow>& rows, std::vector<std::string>& joints, RunParameters& params) {
+              std::vector<RunRow>& rows, std::vector<std::string>& joints, RunParameters& params,
+              TaskFigures& task) {
+  const RobotChoice robot = chooseRobot(o, scene_path);
   pipeline::InprocConfig c;
-  c.robot = o.robot;
+  c.robot = robot.collision;
+  c.bridge_config = robot.bridge;
   c.scene = scene_path;
   pipeline::InprocPipeline p(c);
   joints = p.model().jointNames();
-  const collision::RobotSetup setup = collision::loadRobot(o.robot);
-  params = runParameters(p.controller().config());
+  const collision::RobotSetup setup = collision::loadRobot(robot.collision);
+  params = runParameters(p.controller().config(), setup.model, p.scene());
   LinkDistance watched = watchedDistance(setup, params);
+  TaskTracker tracker(setup.model, p.scene(), params.task_link);
   const double duration = o.duration > 0 ? o.duration : p.scene()->duration;
   const double period = p.period();
   const long steps = std::lround(duration / period);
@@ -202,6 +298,7 @@ int runInproc(const Options& o, const std::string& scene_path, RunSummary& summa
     r.have_state = r.have_command = r.have_status = true;
     r.link_distance = watched(p.q());
     closest.push_back(watched.closest());
+    tracker.add(r.t, p.q());
     const auto& law = p.controller().law();
     r.min_distance = std::isfinite(p.controller().minDistance())
                          ? p.controller().minDistance()
@@ -219,6 +316,7 @@ int runInproc(const Options& o, const std::string& scene_path, RunSummary& summa
     if (k % per_second == per_second - 1) statusLine(o.json ? stderr : stdout, r.t, r, nullptr);
   }
   summary = summariseRun(rows, closest);
+  task = tracker.figures();
   summary.mode = "inproc";
   summary.duration = duration;
   summary.period = period;
@@ -273,13 +371,15 @@ RunRow rowOf(const node::RecordedSession& s, std::uint64_t seq, double period, i
 
 int runServices(const Options& o, const std::string& scene_path, const std::string& dir,
                 RunSummary& summary, std::vector<RunRow>& rows, std::vector<LatencySecond>& latency,
-                std::vector<std::string>& joints, RunParameters& params) {
-  const collision::RobotSetup setup = collision::loadRobot(o.robot);
+                std::vector<std::string>& joints, RunParameters& params, TaskFigures& task) {
+  const RobotChoice robot = chooseRobot(o, scene_path);
+  const collision::RobotSetup setup = collision::loadRobot(robot.collision);
   const model::Model& m = setup.model;
   joints = m.jointNames();
   const controller::Scene scene = controller::loadScene(scene_path, m.nv);
-  params = runParameters(sceneLaw(scene));
-  const double period = bridge::loadBridgeConfig(configDir() + "/bridge.yaml").period;
+  controller::checkSceneLinks(scene, m);
+  params = runParameters(sceneLaw(scene), m, &scene);
+  const double period = bridge::loadBridgeConfig(robot.bridge).period;
   const double duration = o.duration > 0 ? o.duration : scene.duration;
   const long steps = std::lround(duration / period) + 1;
   const int domain = o.domain >= 0 ? o.domain : 100 + static_cast<int>(::getpid() % 100);
@@ -308,15 +408,21 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   launch::RunPlan plan;
   const std::string period_s = launch::joinNumbers({period});
   plan.services = {
-      launch::service("collision_server", {"--robot", o.robot}),
-      launch::service("controller", {"--robot", setup.urdf_path, "--scene", scene_path,
-                                     "--status-every", "1", "--period", period_s}),
+      launch::service("collision_server", {"--robot", robot.collision}),
+      launch::service("controller",
+                      {"--robot", setup.urdf_path, "--collision", robot.collision, "--scene",
+                       scene_path, "--status-every", "1", "--period", period_s}),
       launch::silent(launch::service("monitor", {"--json", "--csv", dir + "/monitor_status.csv"}))};
   // The bridge waits for its 5 joint_state readers (collision server, controller, monitor, this
   // process's recorder and its MCAP recorder).
-  plan.driver = launch::service("sim_bridge",
-                                {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0),
-                                 "--wait-subscribers", "5", "--steps", std::to_string(steps)});
+  std::vector<std::string> bridge_args = {"--robot",    setup.urdf_path,      "--config",
+                                          robot.bridge, "--wait-subscribers", "5",
+                                          "--steps",    std::to_string(steps)};
+  if (!scene.q0.empty()) {
+    bridge_args.push_back("--q0");
+    bridge_args.push_back(launch::joinNumbers(scene.q0));
+  }
+  plan.driver = launch::service("sim_bridge", bridge_args);
   plan.max_wall_s = duration + 60;
   plan.last_state = static_cast<std::uint64_t>(steps - 1);
   std::fprintf(status, "demo: domain %d, output %s\n", domain, dir.c_str());
@@ -359,6 +465,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   mcap.close();
   const node::RecordedSession session = rec.newest();
   std::vector<std::string> closest;
+  TaskTracker tracker(m, &scene, params.task_link);
   if (!session.states.empty())
     for (std::uint64_t seq = session.states.begin()->first; seq <= session.states.rbegin()->first;
          ++seq) {
@@ -367,6 +474,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
         const auto& js = session.states.at(seq);
         for (int k = 0; k < m.nv; ++k) q[k] = js.q()[static_cast<std::size_t>(k)];
         r.link_distance = watched(q);
+        tracker.add(static_cast<double>(seq - session.states.begin()->first) * period, q);
       }
       closest.push_back(r.have_state ? watched.closest() : "");
       rows.push_back(r);
@@ -375,6 +483,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
     if (std::string(lr.process().data()) == "sim_bridge")
       if (const auto l = e2eSecond(lr)) latency.push_back(*l);
   summary = summariseRun(rows, closest);
+  task = tracker.figures();
   summary.process_failure = outcome.ok() ? "" : outcome.describe();
   summary.mode = "services";
   // Intruders: what each process dropped (its last report), what the recorder did not record.
@@ -459,8 +568,10 @@ int demoMain(int argc, char** argv) {
     std::vector<LatencySecond> latency;
     std::vector<std::string> joints;
     RunParameters params;
-    int rc = o.inproc ? runInproc(o, scene_path, summary, rows, joints, params)
-                      : runServices(o, scene_path, dir, summary, rows, latency, joints, params);
+    TaskFigures task;
+    int rc = o.inproc
+                 ? runInproc(o, scene_path, summary, rows, joints, params, task)
+                 : runServices(o, scene_path, dir, summary, rows, latency, joints, params, task);
     summary.watched = params.watched;
     writeRunCsv(dir + "/run.csv", rows, joints);
     summary.files = {"run.csv"};
@@ -471,11 +582,7 @@ int demoMain(int argc, char** argv) {
     if (!o.inproc) {
       summary.files.push_back("run.mcap");
     }
-    int right_col = 13;
-    for (std::size_t k = 0; k < joints.size(); ++k)
-      if (joints[k] == "right_arm_joint_1") right_col = 13 + static_cast<int>(k);
-    if (runGnuplot(dir + "/plots.gp",
-                   plotScript(dir, summary, params, !latency.empty(), right_col))) {
+    if (runGnuplot(dir + "/plots.gp", plotScript(dir, summary, params, !latency.empty(), joints))) {
       for (const char* f : {"distance.png", "activations.png", "torques.png"})
         summary.files.push_back(f);
       if (!latency.empty()) summary.files.push_back("latency.png");
@@ -539,6 +646,16 @@ int demoMain(int argc, char** argv) {
             .key("bridge_overruns")
             .value(summary.e2e_overall.overruns);
       }
+      // The task link against the scene's trajectory (TaskTracker).
+      w.key("task")
+          .beginObject()
+          .key("link")
+          .value(params.task_link)
+          .key("max_position_error_m")
+          .value(task.max_error)
+          .key("final_position_error_m")
+          .value(task.final_error)
+          .endObject();
       w.key("output").value(dir).key("files").strings(summary.files).endObject();
       out << "\n";
     };
@@ -566,6 +683,9 @@ int demoMain(int argc, char** argv) {
           dir.c_str());
     }
     return rc;
+  } catch (const UsageError& e) {  // the robot: the scene's, or --robot, not both
+    std::cerr << "tauguard demo: " << e.what() << "\n" << kUsage;
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "tauguard demo: " << e.what() << "\n";
     return 1;

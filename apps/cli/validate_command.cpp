@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "services/collision/collision_model.hpp"
@@ -34,8 +35,12 @@ constexpr const char* kUsage =
     "                      its reach max(d0, z2) is within the collision model's reporting "
     "distance\n"
     "  bridge YAML         (`bridge:`) strict format; every joint has an effort limit\n"
-    "  scene YAML          (`waypoints:`) strict format; q0 has one value per joint, inside the\n"
-    "                      limits; its controller file is checked too\n"
+    "  scene YAML          (`task:` or `waypoints:`) strict format; q0 has one value per joint, "
+    "inside the\n"
+    "                      limits; its task link exists; its controller file is checked too, and "
+    "the\n"
+    "                      files of the robot it names (`robot:` URDF, collision YAML, bridge "
+    "YAML)\n"
     "Every problem is listed as FILE:LINE: reason. Exit 0 when there is none, 1 otherwise.\n"
     "  --help   this text\n";
 
@@ -93,7 +98,7 @@ std::string yamlKind(const std::string& path) {
   const YAML::Node& n = root.node();
   if (n["volumes"]) return "collision";
   if (n["bridge"]) return "bridge";
-  if (n["waypoints"]) return "scene";
+  if (n["waypoints"] || n["task"]) return "scene";
   if (n["collision"] || n["transition"] || n["cartesian"] || n["joint_limits"]) return "controller";
   return "";
 }
@@ -259,6 +264,7 @@ void checkScene(Context& c, const std::string& path) {
   }
   try {
     const controller::Scene s = controller::loadScene(path, c.model->nv);
+    controller::checkSceneLinks(s, *c.model);
     for (std::size_t k = 0; k < s.q0.size(); ++k) {
       const model::JointInfo& j = c.model->joints[k];
       if (s.q0[k] < j.lower || s.q0[k] > j.upper) {
@@ -304,6 +310,30 @@ Validation validateFiles(const std::vector<std::string>& paths) {
     typed.emplace_back(p, kind);
     c.seen.push_back(fs::absolute(p).lexically_normal().string());
     c.v.files.push_back({p, kind});
+  }
+  // The files of the robot a scene names are checked with it, unless files of that kind are
+  // given (then the scene is checked against those).
+  std::set<std::string> given_kinds;
+  for (const auto& [p, k] : typed) given_kinds.insert(k);
+  for (std::size_t i = 0; i < typed.size(); ++i) {
+    if (typed[i].second != "scene") continue;
+    try {
+      const controller::SceneRobot r = controller::loadSceneRobot(typed[i].first);
+      const std::pair<std::string, const char*> files[] = {
+          {r.urdf, "urdf"},
+          {fs::path(r.collision).extension() == ".urdf" ? "" : r.collision, "collision"},
+          {r.bridge, "bridge"}};
+      for (const auto& [f, kind] : files) {
+        if (f.empty() || given_kinds.count(kind)) continue;
+        const std::string abs = fs::absolute(f).lexically_normal().string();
+        if (std::find(c.seen.begin(), c.seen.end(), abs) != c.seen.end()) continue;
+        c.seen.push_back(abs);
+        typed.emplace_back(f, kind);
+        c.v.files.push_back({f, kind});
+      }
+    } catch (const ConfigError&) {
+      // checkScene reports it (loadScene reads `robot:` the same way)
+    }
   }
   // The robot first (URDF, then collision YAML), then what is checked against it.
   for (const auto& [p, k] : typed)

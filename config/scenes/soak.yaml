@@ -5,11 +5,15 @@ name: soak
 duration: 600.0
 start_delay: 1.0
 repeat: true
+# justin19: the hand-made model of config/robots (justin19.collision.yaml, config/robots/README.md).
+robot: {collision: ../robots/justin19.collision.yaml}
 controller: exp2.controller.yaml
 q0: [0, 0, 0,
      -0.60, 1.40, -0.65, 1.55, 0.85, -0.95, 0.25,
      0.60, 1.40, 0.65, 1.55, -0.85, -0.95, -0.25,
      0, 0]
-waypoints:
-  - {offset: [-0.38, 0.65, 0.25], duration: 2.0}
-  - {offset: [0.0, 0.0, 0.0], duration: 2.0}
+task:
+  link: right_tcp
+  waypoints:
+    - {offset: [-0.38, 0.65, 0.25], duration: 2.0}
+    - {offset: [0.0, 0.0, 0.0], duration: 2.0}

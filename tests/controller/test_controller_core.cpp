@@ -8,6 +8,7 @@
 #include "services/config/config_reader.hpp"
 #include "services/model/dynamics.hpp"
 #include "services/model/kinematics.hpp"
+#include "services/model/urdf_loader.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace tauguard::controller {
@@ -81,6 +82,62 @@ TEST(Scene, SilentAcceptanceCasesAreErrorsWithTheirLine) {
               "must be a number, got 'x'");
   expectError("controller: nowhere.yaml\nwaypoints: [{offset: [0, 0, 0], duration: 1}]\n", 1,
               "controller", "no such file: 'nowhere.yaml' (resolved against the scene's folder");
+}
+
+// Issue 16 §4: a scene names its robot (resolved against the scene's folder) and its task link,
+// which moves level b's Cartesian impedance instead of the controller file's cartesian.link.
+TEST(Scene, ItsRobotAndTaskLinkAreResolvedAndChecked) {
+  const std::string src = TAUGUARD_SOURCE_DIR;
+  const SceneRobot r = loadSceneRobot(kScene);
+  EXPECT_EQ(r.collision, src + "/config/robots/justin19.collision.yaml");
+  EXPECT_EQ(r.urdf, src + "/config/robots/justin19.urdf");  // the collision model's robot:
+  EXPECT_TRUE(r.bridge.empty());
+  EXPECT_GT(r.line, 0);
+  const model::Model m = model::loadUrdfFile(r.urdf);
+  const Scene scene = loadScene(kScene, m.nv);
+  EXPECT_EQ(scene.task_link, "right_tcp");
+  EXPECT_EQ(scene.robot.collision, r.collision);
+
+  const std::string path = ::testing::TempDir() + "/scene_robot.yaml";
+  auto write = [&](const std::string& text) {
+    FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+  };
+  const std::string wp = "waypoints: [{offset: [0, 0, 0], duration: 1}]\n";
+  auto expectError = [&](const std::string& text, int line, const std::string& field,
+                         const std::string& reason) {
+    write(text);
+    tauguard::test::expectConfigError([&] { loadScene(path, 19); }, path, line, field, reason);
+  };
+  expectError("robot: {}\n" + wp, 1, "robot", "must name the robot's urdf, its collision model");
+  expectError("robot: {urdf: nowhere.urdf}\n" + wp, 1, "robot.urdf",
+              "no such file: 'nowhere.urdf'");
+  expectError("robot: {urdf: " + src + "/config/robots/justin19.urdf, collision: " + src +
+                  "/config/robots/justin_hands.collision.yaml}\n" + wp,
+              1, "robot.collision", "the collision model is of");
+  expectError("robot: {urdf: x.urdf, speed: 1}\n" + wp, 1, "robot.speed", "unknown key");
+  expectError("task: {link: right_tcp, waypoints: [{offset: [0, 0, 0], duration: 1}]}\n" + wp, 2,
+              "waypoints", "give the waypoints inside `task:`");
+  expectError("task: {waypoints: [{offset: [0, 0, 0], duration: 1}]}\n", 1, "task.link",
+              "missing (required)");
+  expectError("watch: [left_hand]\n" + wp, 1, "watch", "must be a link pair");
+
+  // The task link against the robot: checked by the core, which moves it instead of the file's.
+  const Config law = loadConfigFile(src + "/config/scenes/exp2.controller.yaml");
+  ASSERT_EQ(law.cartesian.link, "right_tcp");
+  write("task:\n  link: left_tcp\n  waypoints: [{offset: [0, 0, 0], duration: 1}]\n");
+  const Scene left = loadScene(path, m.nv);
+  const ControllerCore core(m, law, &left, 0.001, 2.0, nullptr);
+  EXPECT_EQ(core.config().cartesian.link, "left_tcp");
+  Config off = law;
+  off.cartesian.enabled = false;
+  tauguard::test::expectConfigError([&] { ControllerCore(m, off, &left, 0.001, 2.0, nullptr); },
+                                    path, 2, "task.link", "cartesian.enabled: false");
+  write("task:\n  link: left_tpc\n  waypoints: [{offset: [0, 0, 0], duration: 1}]\n");
+  const Scene typo = loadScene(path, m.nv);
+  tauguard::test::expectConfigError([&] { checkSceneLinks(typo, m); }, path, 2, "task.link",
+                                    "no link 'left_tpc' in the robot 'justin19'");
 }
 
 TEST(Scene, ARepeatingSceneStartsItsWaypointsAgainWithoutAJump) {

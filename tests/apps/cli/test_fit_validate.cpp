@@ -229,7 +229,12 @@ TEST(Validate, EachBrokenVariantIsOneProblemWithFileAndLine) {
   const fs::path dir = tempDir("validate");
   // The collision YAML's robot: and the scene's controller: are relative: copy their targets.
   fs::copy_file(good.urdf, dir / "justin19.urdf");
-  fs::copy_file(cfg("config/scenes/exp2.controller.yaml"), dir / "exp2.controller.yaml");
+  // The scene's robot: (../robots/justin19.collision.yaml) too: its copies go into scenes/.
+  fs::create_directories(dir / "scenes");
+  fs::copy_file(cfg("config/scenes/exp2.controller.yaml"), dir / "scenes" / "exp2.controller.yaml");
+  fs::create_directories(dir / "robots");
+  fs::copy_file(good.collision, dir / "robots" / "justin19.collision.yaml");
+  fs::copy_file(good.urdf, dir / "robots" / "justin19.urdf");
   const Broken cases[] = {
       {"collision typo", 1, "reporting:", "reportng:", "unknown key"},
       {"collision robot path", 1, "robot: justin19.urdf", "robot: nobody.urdf", "no such file"},
@@ -246,8 +251,8 @@ TEST(Validate, EachBrokenVariantIsOneProblemWithFileAndLine) {
   for (const Broken& b : cases) {
     std::vector<std::string> files = good.all();
     files[static_cast<std::size_t>(b.file)] =
-        brokenCopy(dir, files[static_cast<std::size_t>(b.file)], std::string("b_") + names[b.file],
-                   b.from, b.to);
+        brokenCopy(b.file == 4 ? dir / "scenes" : dir, files[static_cast<std::size_t>(b.file)],
+                   std::string("b_") + names[b.file], b.from, b.to);
     const cli::Validation v = cli::validateFiles(files);
     ASSERT_EQ(v.problems.size(), 1u) << b.what << "\n" << describe(v);
     const cli::Problem& p = v.problems[0];

@@ -42,7 +42,7 @@ std::string kindOf(const fs::path& path) {
   tauguard::ConfigMap top = tauguard::ConfigFile::load(path.string()).root().map();
   if (top.has("bridge")) return "bridge";
   if (top.has("volumes")) return "collision model";
-  if (top.has("waypoints")) return "scene";
+  if (top.has("waypoints") || top.has("task")) return "scene";
   if (top.has("collision") && top.has("transition")) return "controller";
   return "";
 }
@@ -52,13 +52,25 @@ std::string kindOf(const fs::path& path) {
 bool thirdPartyRobotMissing(const fs::path& path) {
   tauguard::ConfigMap top = tauguard::ConfigFile::load(path.string()).root().map();
   if (!top.has("robot")) return false;
-  const std::string robot = top.require("robot").text();
+  const tauguard::ConfigValue v = top.require("robot");
+  if (v.isMap()) {  // a scene's robot: its collision model's or URDF's robot
+    tauguard::ConfigMap m = v.map();
+    for (const char* key : {"collision", "urdf"})
+      if (m.has(key)) {
+        const fs::path file = path.parent_path() / m.require(key).text();
+        if (key == std::string("urdf") || !fs::exists(file))
+          return file.string().find("shared/robots/") != std::string::npos && !fs::exists(file);
+        return thirdPartyRobotMissing(file);
+      }
+    return false;
+  }
+  const std::string robot = v.text();
   return robot.find("shared/robots/") != std::string::npos &&
          !fs::exists(path.parent_path() / robot);
 }
 
-/// Loads \p path with the loader of \p kind. Scenes are for justin19 (19 joints), the robot of
-/// every scene in the repository.
+/// Loads \p path with the loader of \p kind. A scene is read against the robot it names
+/// (`robot:`), a scene without one against justin19 (19 joints).
 void load(const std::string& kind, const fs::path& path) {
   const std::string p = path.string();
   if (kind == "bridge") {
@@ -66,7 +78,11 @@ void load(const std::string& kind, const fs::path& path) {
   } else if (kind == "collision model") {
     tauguard::collision::loadRobot(p);
   } else if (kind == "scene") {
-    const tauguard::controller::Scene s = tauguard::controller::loadScene(p, 19);
+    const tauguard::controller::SceneRobot r = tauguard::controller::loadSceneRobot(p);
+    const tauguard::collision::RobotSetup robot =
+        tauguard::collision::loadRobot(r.named() ? r.collision : std::string("justin19"));
+    const tauguard::controller::Scene s = tauguard::controller::loadScene(p, robot.model.nv);
+    tauguard::controller::checkSceneLinks(s, robot.model);
     if (!s.controller_config.empty()) tauguard::controller::loadConfigFile(s.controller_config);
   } else {
     tauguard::controller::loadConfigFile(p);
@@ -94,7 +110,7 @@ TEST(ConfigFiles, EveryYamlFileLoadsWithItsLoader) {
                        "loader here)";
       continue;
     }
-    if (kind == "collision model" && thirdPartyRobotMissing(path)) {
+    if ((kind == "collision model" || kind == "scene") && thirdPartyRobotMissing(path)) {
       rejected_skipped += kRejected.count(rel) ? 1 : 0;
       std::printf("%s: skipped, its robot is a third-party one of ../shared/robots, not present\n",
                   rel.c_str());

@@ -3,6 +3,7 @@
 name: touch
 duration: 3.0
 start_delay: 0.2
+robot: {collision: ../../../../config/robots/justin19.collision.yaml}
 controller: touch.controller.yaml
 q0: [0, 0, 0,
      -0.60, 1.40, -0.65, 1.55, 0.85, -0.95, 0.25,
