@@ -44,7 +44,7 @@ constexpr const char* kUsage =
     "  --shapes LIST          shapes allowed: sphere,capsule,lozenge (default all)\n"
     "  --samples N            pair matrix: random configurations (default 20000)\n"
     "  --never-margin M       pair matrix: disable pairs never closer than M [m] (default: the\n"
-    "                         reporting distance max(d0, z2) + margin = 0.15)\n"
+    "                         reporting distance max(d0, z2) + margin = 0.19)\n"
     "  --always-fraction F    pair matrix: disable pairs penetrating in >= F of samples (0.95)\n"
     "  --home q1,q2,...       the default posture (default: q = 0 clamped into the limits)\n"
     "  --seed S               sampling seed (default 1)\n"

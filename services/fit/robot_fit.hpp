@@ -48,9 +48,13 @@ struct RobotFit {
 RobotFit fitRobot(const std::string& urdf_path, const RobotFitOptions& options);
 
 /// Reporting parameters written into the YAML (docs/collision.md `reporting:`).
+/// The defaults are justin19's (config/robots/justin19.collision.yaml): the margin covers the
+/// closest approach within the controller's maximum contact age (2 states at 1 ms,
+/// docs/collision.md "Report reach"), 64 pairs are the message's capacity (the controller keeps its
+/// max_pairs closest).
 struct ReportingOptions {
-  double d0 = 0.10, z2 = 0.13, margin = 0.02;
-  int max_pairs = 35;
+  double d0 = 0.10, z2 = 0.13, margin = 0.06;
+  int max_pairs = 64;
 };
 
 /// \brief The collision YAML text: `robot:` is \p urdf_relative (the URDF relative to the YAML's
