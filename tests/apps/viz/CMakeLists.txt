@@ -19,3 +19,9 @@ set_tests_properties(test_viz_page PROPERTIES ENVIRONMENT "${_viz_env}" TIMEOUT 
 add_test(NAME test_target
   COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test_target.js ${CMAKE_BINARY_DIR} ${_viz_work})
 set_tests_properties(test_target PROPERTIES ENVIRONMENT "${_viz_env}" TIMEOUT 600)
+# Issue 15: a recording replayed into the monitor gives the live run's per-second table
+# (DDS domains 145 and 146).
+add_test(NAME test_replay_monitor
+  COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test_replay_monitor.js ${CMAKE_BINARY_DIR}
+          ${_viz_work} 145)
+set_tests_properties(test_replay_monitor PROPERTIES ENVIRONMENT "${_viz_env}" TIMEOUT 900)
