@@ -1,5 +1,5 @@
 // Issue 15: a recording replayed into the monitor gives the same per-second table as the live run.
-// `tauguard demo` runs the system on domain 145 with its monitor (--json: one row a second, kept
+// `tauguard demo --insecure` runs the system on domain 145 with its monitor (--json: one row a second, kept
 // in monitor.log) and writes run.mcap; `tauguard replay run.mcap` republishes it at its recorded
 // pace on domain 146 into a second `tauguard_monitor --json`. Both tables are compared with the
 // table computed from the recording, and with each other:
@@ -175,8 +175,11 @@ let rec;
 test.before(async () => {
   fs.rmSync(work, { recursive: true, force: true });
   fs.mkdirSync(work, { recursive: true });
+  // --insecure: what is tested is the replay, and the processes do not recover from Fast DDS
+  // 2.9's stalled security handshake yet (a secured demo waited 63 s for its subscribers once and
+  // ran out of time: test_viz_demo_mcap, 2026-12-16). The replay and its monitor are plain too.
   const demo = spawnSync(tauguard, ['demo', '--duration', '6', '--domain', String(domain),
-    '--out', out, '--json'], { encoding: 'utf8', timeout: 600000 });
+    '--out', out, '--json', '--insecure'], { encoding: 'utf8', timeout: 600000 });
   assert.equal(demo.status, 0, demo.stderr);
   live = tableOf(fs.readFileSync(path.join(out, 'monitor.log'), 'utf8'));
   // The replay into a monitor of its own: the monitor first, the replay waits for its reader.
