@@ -2,8 +2,10 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -13,6 +15,8 @@
 #include "services/common/cli_args.hpp"
 #include "services/common/paths.hpp"
 #include "services/config/config_reader.hpp"
+#include "services/dds/endpoints.hpp"
+#include "services/dds/stall_recovery.hpp"
 #include "services/model/urdf_loader.hpp"
 #include "services/node/identity.hpp"
 #include "services/node/law_faults.hpp"
@@ -30,7 +34,10 @@ constexpr const char* kCommonHelp =
     "                           state is offered again every 50 ms until answered or "
     "lockstep_timeout\n"
     "  --steps N                stop after N cycles (default: until SIGINT/SIGTERM)\n"
-    "  --wait-subscribers N     before the first cycle, wait until N joint_state readers match\n"
+    "  --wait-subscribers N     before the first cycle, wait until N joint_state readers match;\n"
+    "                           the participant is recreated each time they have not within the\n"
+    "                           stall bound (a stalled DDS Security handshake, docs/security.md)\n"
+    "  --stall-bound S          that bound in seconds (default 30)\n"
     "  --collision-model FILE   collision model text to publish in robot_description\n"
     "  --log-level L            trace, debug, info, warn, error (TAUGUARD_LOG_LEVEL)\n";
 
@@ -41,6 +48,26 @@ std::string readFile(const std::string& path) {
   s << in.rdbuf();
   return s.str();
 }
+
+/// The bridge's participant and what hangs on it (recreated together after a stalled handshake).
+struct BridgeEndpoints {
+  BridgeEndpoints(const dds::DdsOptions& dds_options, const std::string& process)
+      : participant(dds_options, process),
+        state_writer(participant, "joint_state"),
+        description_writer(participant, "robot_description"),
+        // Commands from the controller's writer only (services/dds/writer_pin.hpp): the others
+        // are dropped in the receive thread, counted, and raise the alarm.
+        command_reader(participant, "torque_command", "",
+                       dds::controlStreamPin(dds_options, "torque_command")),
+        reporter(participant, process) {
+    reporter.watch([this] { return command_reader.pinStatus(); });
+  }
+  dds::Participant participant;
+  dds::Writer<msg::JointState, msg::JointStatePubSubType> state_writer;
+  dds::Writer<msg::RobotDescription, msg::RobotDescriptionPubSubType> description_writer;
+  dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_reader;
+  node::LatencyReporter reporter;
+};
 
 }  // namespace
 
@@ -71,6 +98,8 @@ int parseBridgeArgs(int argc, char** argv, const std::string& process, const std
         o.q0 = parseNumberList(args.value(), a);
       else if (a == "--wait-subscribers")
         o.wait_subscribers = static_cast<int>(args.whole());
+      else if (a == "--stall-bound")
+        o.stall_bound_s = args.number(0.1);
       else if (a == "--collision-model")
         o.collision_model = args.value();
       else if (a == "--log-level")
@@ -109,18 +138,6 @@ int runBridge(
     robot->configure(model);
     node::applyRealtime(o.common.realtime);
 
-    dds::Participant participant(o.common.dds, o.process);
-    dds::Writer<msg::JointState, msg::JointStatePubSubType> state_writer(participant,
-                                                                         "joint_state");
-    dds::Writer<msg::RobotDescription, msg::RobotDescriptionPubSubType> description_writer(
-        participant, "robot_description");
-    // Commands from the controller's writer only (services/dds/writer_pin.hpp): the others are
-    // dropped in the receive thread, counted, and raise the alarm.
-    dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_reader(
-        participant, "torque_command", "", dds::controlStreamPin(o.common.dds, "torque_command"));
-    node::LatencyReporter reporter(participant, o.process);
-    reporter.watch([&] { return command_reader.pinStatus(); });
-
     msg::RobotDescription description;
     description.name(model.name);
     description.urdf(readFile(o.robot));
@@ -130,14 +147,49 @@ int runBridge(
     description.robot_id(identity.id);
     description.joint_names(node::joinNames(identity.joints));
     description.link_names(node::joinNames(identity.links));
-    description_writer.write(description);
 
+    // The participant and its endpoints, recreated when the joint_state readers awaited by
+    // --wait-subscribers have not matched within the stall bound (a stalled DDS Security
+    // handshake, services/dds/stall_recovery.hpp); the same participant name, so the readers'
+    // writer pins accept the new writers once the old ones are gone.
+    dds::Recreatable<BridgeEndpoints> endpoints(
+        o.process + " participant",
+        [&](int) {
+          auto e = std::make_unique<BridgeEndpoints>(o.common.dds, o.process);
+          e->description_writer.write(description);
+          return e;
+        },
+        // As long as it takes (the readers' processes may start late): a new participant per
+        // bound without a match, never giving up.
+        dds::StallPolicy{std::chrono::milliseconds(std::lround(o.stall_bound_s * 1e3)),
+                         std::numeric_limits<int>::max()});
     if (o.wait_subscribers > 0) {
       spdlog::info("waiting for {} joint_state subscriber(s)", o.wait_subscribers);
-      while (!node::stopRequested() &&
-             !state_writer.waitForMatched(o.wait_subscribers, std::chrono::milliseconds(200))) {
-      }
+      const bool matched = endpoints.waitMatched(
+          std::to_string(o.wait_subscribers) + " joint_state reader(s)",
+          [&](BridgeEndpoints& e, std::chrono::milliseconds wait) {
+            const auto until = std::chrono::steady_clock::now() + wait;
+            while (!node::stopRequested()) {
+              if (e.state_writer.waitForMatched(o.wait_subscribers, std::chrono::milliseconds(200)))
+                return true;
+              if (std::chrono::steady_clock::now() >= until) return false;
+            }
+            return true;  // a stop request: the loop below ends at once
+          },
+          std::chrono::hours(24 * 365));
+      if (!matched)  // every attempt's handshake stalled: no point in a run without its readers
+        throw std::runtime_error(
+            std::to_string(o.wait_subscribers) + " joint_state reader(s) not matched after " +
+            std::to_string(endpoints.attempt()) +
+            " participants (--wait-subscribers; a stalled DDS handshake, docs/security.md)");
+      if (endpoints.recreations() > 0)
+        spdlog::warn("joint_state readers matched after {} participant recreation(s)",
+                     endpoints.recreations());
     }
+    BridgeEndpoints& e = endpoints.get();
+    auto& state_writer = e.state_writer;
+    auto& command_reader = e.command_reader;
+    node::LatencyReporter& reporter = e.reporter;
 
     latency::StageLatencies stages;
     const int st_e2e = stages.addStage("e2e");

@@ -26,6 +26,7 @@ struct BridgeNodeOptions {
   bool lockstep = false;
   long steps = -1;
   int wait_subscribers = 0;
+  double stall_bound_s = 30;    ///< --wait-subscribers: the participant is recreated after this
   node::ProcessOptions common;  ///< DDS and real-time options
   /// Backend-specific options the caller parses: name -> value (e.g. --udp-port).
   std::vector<std::pair<std::string, std::string>> extra;

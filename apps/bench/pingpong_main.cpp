@@ -30,6 +30,7 @@
 #include "services/common/cli_args.hpp"
 #include "services/common/json_writer.hpp"
 #include "services/dds/endpoints.hpp"
+#include "services/dds/stall_recovery.hpp"
 #include "services/node/node_runtime.hpp"
 
 using namespace tauguard;
@@ -250,34 +251,53 @@ int ddsPong(const Options& o, tauguard::dds::Participant& participant) {
   return 0;
 }
 
-int ddsPing(const Options& o, tauguard::dds::Participant& participant, std::size_t ping_bytes,
+/// The ping's participant and endpoints (recreated together after a stalled handshake).
+struct PingEndpoints {
+  explicit PingEndpoints(const tauguard::dds::DdsOptions& options)
+      : participant(options, "pingpong_ping"),
+        out(participant, "bench_ping", "joint_state"),
+        in(participant, "bench_pong", "torque_command") {}
+  tauguard::dds::Participant participant;
+  tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> out;
+  tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> in;
+};
+
+int ddsPing(const Options& o, const tauguard::dds::DdsOptions& options, std::size_t ping_bytes,
             std::size_t pong_bytes) {
-  tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> out(participant, "bench_ping",
-                                                                        "joint_state");
-  tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> in(
-      participant, "bench_pong", "torque_command");
-  if (!out.waitForMatched(1, std::chrono::seconds(120)) ||
-      !in.waitForMatched(1, std::chrono::seconds(120))) {
-    std::cerr << "pingpong: no pong matched within 120 s\n";
-    return 1;
-  }
   msg::JointState ping;
   msg::TorqueCommand pong;
   ping.n(19);
-  // Both directions matched on our side; the pong's writer may still be matching us: offer
-  // probes until one is answered (discovery, never a sleep).
-  const std::int64_t give_up = node::monotonicNs() + 120'000'000'000;
-  bool up = false;
-  while (!up && node::monotonicNs() < give_up && !node::stopRequested()) {
-    ping.header().seq(kProbe);
-    out.write(ping);
-    in.waitForData(std::chrono::milliseconds(20));
-    while (in.take(pong)) up = true;
-  }
+  // The pong is up when both directions matched and a probe was answered (the pong's writer may
+  // still be matching us after our side matched: probes until one is answered, never a sleep).
+  // A participant whose pong has not come up within the stall bound is recreated (a stalled
+  // DDS Security handshake, services/dds/stall_recovery.hpp).
+  tauguard::dds::Recreatable<PingEndpoints> endpoints(
+      "pingpong_ping participant", [&](int) { return std::make_unique<PingEndpoints>(options); });
+  const bool up = endpoints.waitMatched(
+      "the pong (bench_ping reader, bench_pong writer, a probe answered)",
+      [&](PingEndpoints& e, std::chrono::milliseconds wait) {
+        const std::int64_t until = node::monotonicNs() + wait.count() * 1'000'000;
+        const auto slice = std::chrono::milliseconds(200);
+        while (!(e.out.waitForMatched(1, slice) && e.in.waitForMatched(1, slice)))
+          if (node::monotonicNs() >= until || node::stopRequested()) return node::stopRequested();
+        while (node::monotonicNs() < until && !node::stopRequested()) {
+          ping.header().seq(kProbe);
+          e.out.write(ping);
+          e.in.waitForData(std::chrono::milliseconds(20));
+          bool answered = false;
+          while (e.in.take(pong)) answered = true;
+          if (answered) return true;
+        }
+        return node::stopRequested();
+      },
+      std::chrono::seconds(120));
   if (!up) {
     std::cerr << "pingpong: the pong never answered within 120 s\n";
     return 1;
   }
+  if (node::stopRequested()) return 0;
+  auto& out = endpoints.get().out;
+  auto& in = endpoints.get().in;
   const bench::PingCycles c = pingLoop(
       o,
       [&](std::uint64_t k, std::int64_t t0) {
@@ -399,9 +419,9 @@ int main(int argc, char** argv) {
     if (o.transport == "udp")
       return o.role == "pong" ? udpPong(o, ping_bytes, pong_bytes)
                               : udpPing(o, ping_bytes, pong_bytes);
-    tauguard::dds::Participant participant(options.dds, "pingpong_" + o.role);
-    return o.role == "pong" ? ddsPong(o, participant)
-                            : ddsPing(o, participant, ping_bytes, pong_bytes);
+    if (o.role == "ping") return ddsPing(o, options.dds, ping_bytes, pong_bytes);
+    tauguard::dds::Participant participant(options.dds, "pingpong_pong");
+    return ddsPong(o, participant);
   } catch (const std::exception& e) {
     std::cerr << "pingpong: " << e.what() << "\n";
     return 1;

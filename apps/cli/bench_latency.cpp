@@ -181,10 +181,13 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
   o.profiles_file = configDir() + "/dds_profiles.xml";
   o.security_dir = security;
   o.security_identity = "monitor";
-  dds::Participant participant(o, "bench");
   node::RecordedStreams streams;
   streams.joint_state = streams.torque_command = false;
-  node::SystemRecorder rec(participant, static_cast<std::uint32_t>(setup.model.nv), streams);
+  // Recreated by the launcher's discovery wait when its handshake with a service stalls.
+  dds::Recreatable<launch::RecorderParts> rec("the benchmark's recorder", [&](int) {
+    return std::make_unique<launch::RecorderParts>(
+        o, "bench", static_cast<std::uint32_t>(setup.model.nv), streams);
+  });
   launch::SystemOptions so;
   so.domain = domain;
   so.security_dir = security;

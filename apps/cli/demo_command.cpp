@@ -292,12 +292,25 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   dds_options.profiles_file = configDir() + "/dds_profiles.xml";
   dds_options.security_dir = security;
   dds_options.security_identity = "monitor";  // the recorder reads only
-  dds::Participant participant(dds_options, "demo");
   node::RecordedStreams streams;
   streams.controller_status = true;
-  node::SystemRecorder rec(participant, static_cast<std::uint32_t>(m.nv), streams);
-  // Every topic into run.mcap (docs/recording.md), subscribed before the bridge starts too.
-  record::McapRecorder mcap(participant, dir + "/run.mcap", record::Compression::kZstd);
+  // The recorder and, on the same participant, every topic into run.mcap (docs/recording.md),
+  // subscribed before the bridge starts too. Recreated together (run.mcap written anew, before
+  // the bridge starts) by the launcher's discovery wait when its handshake with a service stalls.
+  struct DemoRecorders {
+    DemoRecorders(const dds::DdsOptions& o, std::uint32_t n, const node::RecordedStreams& st,
+                  const std::string& mcap_path)
+        : participant(o, "demo"),
+          recorder(participant, n, st),
+          mcap(participant, mcap_path, record::Compression::kZstd) {}
+    dds::Participant participant;
+    node::SystemRecorder recorder;
+    record::McapRecorder mcap;
+  };
+  dds::Recreatable<DemoRecorders> recorders("the demo's recorder", [&](int) {
+    return std::make_unique<DemoRecorders>(dds_options, static_cast<std::uint32_t>(m.nv), streams,
+                                           dir + "/run.mcap");
+  });
 
   launch::SystemOptions so;
   so.domain = domain;
@@ -328,6 +341,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   // Once a second: the row of a state 50 ms old (its command and status have arrived).
   auto tick = [&] {
     std::optional<RunRow> row;
+    node::SystemRecorder& rec = recorders.get().recorder;
     rec.inspect([&](const std::vector<node::RecordedSession>& sessions) {
       if (sessions.empty() || sessions.back().states.empty()) return;
       const auto& s = sessions.back();
@@ -348,7 +362,9 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
       lat = e2eSecond(reports.at("sim_bridge"));
     statusLine(status, row->t, *row, lat ? &*lat : nullptr);
   };
-  const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan, tick);
+  const launch::RunOutcome outcome = launch::runSystem(launcher, recorders, plan, tick);
+  node::SystemRecorder& rec = recorders.get().recorder;
+  record::McapRecorder& mcap = recorders.get().mcap;
   int rc = 0;
   if (!outcome.ok()) {
     summary.process_failure = outcome.describe();

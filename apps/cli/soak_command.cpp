@@ -142,10 +142,13 @@ int soakMain(int argc, char** argv) {
     o.profiles_file = configDir() + "/dds_profiles.xml";
     o.security_dir = security;
     o.security_identity = "monitor";  // the recorder reads only
-    dds::Participant participant(o, "soak");
-    node::RecordedStreams streams;  // the reports only: a long run records no control stream
+    node::RecordedStreams streams;    // the reports only: a long run records no control stream
     streams.joint_state = streams.torque_command = false;
-    node::SystemRecorder rec(participant, static_cast<std::uint32_t>(setup.model.nv), streams);
+    // Recreated by the launcher's discovery wait when its handshake with a service stalls.
+    dds::Recreatable<launch::RecorderParts> recorder("the soak's recorder", [&](int) {
+      return std::make_unique<launch::RecorderParts>(
+          o, "soak", static_cast<std::uint32_t>(setup.model.nv), streams);
+    });
 
     launch::SystemOptions so;
     so.domain = domain;
@@ -196,7 +199,7 @@ int soakMain(int argc, char** argv) {
     auto tick = [&] {
       if (++second == 1) t0 = std::chrono::steady_clock::now() - std::chrono::seconds(1);
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::map<std::string, msg::LatencyReport> last = rec.reports();
+      std::map<std::string, msg::LatencyReport> last = recorder.get().recorder.reports();
       if (csv.is_open()) csv << t;
       for (std::size_t i = 0; i < launcher.size(); ++i) {
         const long kb = residentKb(launcher.child(i).pid);
@@ -229,12 +232,12 @@ int soakMain(int argc, char** argv) {
         std::fflush(progress);
       }
     };
-    const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan, tick);
+    const launch::RunOutcome outcome = launch::runSystem(launcher, recorder, plan, tick);
     if (!outcome.ok()) {
       std::cerr << "tauguard soak: " << outcome.describe() << "\n(logs kept in " << dir << ")\n";
       return 1;
     }
-    std::map<std::string, msg::LatencyReport> last = rec.reports();
+    std::map<std::string, msg::LatencyReport> last = recorder.get().recorder.reports();
     if (!warm) throw std::runtime_error("the run ended before the warm-up did");
     // The bridge's watchdog over the whole run (its exit line): trips, safe-torque cycles and
     // the runs of missed cycles, i.e. the trips every other watchdog_cycles would have had.

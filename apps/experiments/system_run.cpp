@@ -164,10 +164,14 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode,
     o.profiles_file = configDir() + "/dds_profiles.xml";
     o.security_dir = mode.security_dir;
     o.security_identity = "monitor";  // the recorder reads only
-    dds::Participant participant(o, "experiment_recorder");
-    node::SystemRecorder rec(participant, static_cast<std::uint32_t>(m.nv));
+    // Recreated by the launcher's discovery wait when its handshake with a service stalls.
+    dds::Recreatable<launch::RecorderParts> recorder("the experiment's recorder", [&](int) {
+      return std::make_unique<launch::RecorderParts>(o, "experiment_recorder",
+                                                     static_cast<std::uint32_t>(m.nv));
+    });
     launch::Launcher launcher(so);
-    const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan);
+    const launch::RunOutcome outcome = launch::runSystem(launcher, recorder, plan);
+    node::SystemRecorder& rec = recorder.get().recorder;
     if (!outcome.ok())
       throw std::runtime_error("the lockstep run failed: " + outcome.describe() + "\nlogs in " +
                                launcher.logDir());

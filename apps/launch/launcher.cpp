@@ -153,33 +153,27 @@ std::string RunOutcome::describe() const {
   return s;
 }
 
-namespace {
-
-/// Waits for \p until on the recorder's condition variable while watching the processes: returns
-/// false (and sets out.died) if one other than \p except ended, or when \p deadline passes.
-template <typename Until>
-bool waitWatching(Launcher& l, Until until, Clock::time_point deadline,
-                  std::optional<std::size_t> except, RunOutcome& out) {
-  while (Clock::now() < deadline) {
-    const auto slice =
-        std::min<Clock::duration>(deadline - Clock::now(), std::chrono::milliseconds(100));
-    if (until(std::chrono::duration_cast<std::chrono::milliseconds>(slice))) return true;
-    if (auto d = l.died(except)) {
-      out.end = RunOutcome::End::ProcessDied;
-      out.died = d;
-      return false;
-    }
-    if (node::stopRequested()) {
-      out.end = RunOutcome::End::StopRequested;
-      return false;
-    }
-  }
-  return false;
+RunOutcome runSystem(Launcher& l, node::SystemRecorder& rec, const RunPlan& plan,
+                     const std::function<void()>& on_tick) {
+  return runSystem(
+      l, [&]() -> node::SystemRecorder& { return rec; },
+      [&](int reporting, std::chrono::milliseconds timeout, const std::function<bool()>& abort) {
+        const auto until = Clock::now() + timeout;
+        while (Clock::now() < until) {
+          const auto slice =
+              std::min<Clock::duration>(until - Clock::now(), std::chrono::milliseconds(100));
+          if (rec.waitForReportWriters(
+                  reporting, std::chrono::duration_cast<std::chrono::milliseconds>(slice)))
+            return true;
+          if (abort()) return false;
+        }
+        return false;
+      },
+      plan, on_tick);
 }
 
-}  // namespace
-
-RunOutcome runSystem(Launcher& l, node::SystemRecorder& rec, const RunPlan& plan,
+RunOutcome runSystem(Launcher& l, const std::function<node::SystemRecorder&()>& recorder,
+                     const DiscoveryWait& discover, const RunPlan& plan,
                      const std::function<void()>& on_tick) {
   const auto t0 = Clock::now();
   RunOutcome out;
@@ -196,16 +190,25 @@ RunOutcome runSystem(Launcher& l, node::SystemRecorder& rec, const RunPlan& plan
   }
   // Discovery: the recorder matched the latency_report writer of every reporting service.
   if (reporting > 0) {
-    const bool found = waitWatching(
-        l,
-        [&](std::chrono::milliseconds slice) { return rec.waitForReportWriters(reporting, slice); },
-        t0 + plan.discovery_timeout, std::nullopt, out);
+    const bool found = discover(reporting, plan.discovery_timeout, [&] {
+      if (auto d = l.died()) {
+        out.end = RunOutcome::End::ProcessDied;
+        out.died = d;
+        return true;
+      }
+      if (node::stopRequested()) {
+        out.end = RunOutcome::End::StopRequested;
+        return true;
+      }
+      return false;
+    });
     if (!found) {
       if (!out.died && out.end != RunOutcome::End::StopRequested)
         out.end = RunOutcome::End::DiscoveryFailed;
       return finish();
     }
   }
+  node::SystemRecorder& rec = recorder();  // after the discovery wait: it may have recreated it
   const std::size_t driver = l.start(plan.driver);
   const auto driver_start = Clock::now();
   const auto wall_limit = plan.max_wall_s > 0

@@ -12,6 +12,7 @@
 /// them); runSystem() is the whole "start, wait for discovery, run, stop" sequence, waiting
 /// on the SystemRecorder's condition variable.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "apps/launch/system_recorder.hpp"
+#include "services/dds/stall_recovery.hpp"
 #include "services/node/process.hpp"
 
 namespace tauguard::launch {
@@ -160,14 +162,69 @@ struct RunOutcome {
   std::string describe() const;
 };
 
-/// Starts \p plan's services, waits until \p recorder discovered their latency_report writers
-/// (those with reports_latency), starts the driver, then blocks on the recorder's condition
-/// variable until the driver ends, the duration passes, node::stopRequested(), the wall limit,
-/// or a process dies; calls \p on_tick every plan.tick while running; waits for the last
-/// samples (plan.last_state, the driver's final latency report) and stops all in reverse order.
-/// \p recorder must record latency_report.
+/// The discovery wait of a run: true when the recorder matched \p reporting latency_report
+/// writers within \p timeout; \p abort() (called at least every 100 ms) is true when the run
+/// must end now (a process died, a stop was requested): the wait then returns false.
+using DiscoveryWait = std::function<bool(int reporting, std::chrono::milliseconds timeout,
+                                         const std::function<bool()>& abort)>;
+
+/// Starts \p plan's services, waits (\p discover) until the recorder discovered their
+/// latency_report writers (those with reports_latency), starts the driver, then blocks on the
+/// recorder's condition variable until the driver ends, the duration passes,
+/// node::stopRequested(), the wall limit, or a process dies; calls \p on_tick every plan.tick
+/// while running; waits for the last samples (plan.last_state, the driver's final latency
+/// report) and stops all in reverse order. \p recorder() gives the recorder (after the
+/// discovery wait, which may have recreated it); it must record latency_report.
+RunOutcome runSystem(Launcher& launcher, const std::function<node::SystemRecorder&()>& recorder,
+                     const DiscoveryWait& discover, const RunPlan& plan,
+                     const std::function<void()>& on_tick = {});
+
+/// runSystem with a recorder whose participant is never recreated (insecure tests of the
+/// launcher itself; a secured run uses the overload below).
 RunOutcome runSystem(Launcher& launcher, node::SystemRecorder& recorder, const RunPlan& plan,
                      const std::function<void()>& on_tick = {});
+
+/// A run's recorder on a participant of its own (the Parts of the stall-recovering runSystem).
+struct RecorderParts {
+  RecorderParts(const dds::DdsOptions& options, const std::string& name, std::uint32_t n_joints,
+                const node::RecordedStreams& streams = {})
+      : participant(options, name), recorder(participant, n_joints, streams) {}
+  dds::Participant participant;
+  node::SystemRecorder recorder;
+};
+
+/// runSystem with stall recovery: when the services' latency_report writers have not matched
+/// within the policy's bound (a stalled DDS Security handshake, docs/security.md), the
+/// recorder's participant and everything on it (\p parts: a Parts with a member
+/// `node::SystemRecorder recorder`) are recreated (services/dds/stall_recovery.hpp, reported).
+/// Take the recorder from \p parts anew after the run.
+template <typename Parts>
+RunOutcome runSystem(Launcher& launcher, dds::Recreatable<Parts>& parts, const RunPlan& plan,
+                     const std::function<void()>& on_tick = {}) {
+  return runSystem(
+      launcher, [&]() -> node::SystemRecorder& { return parts.get().recorder; },
+      [&](int reporting, std::chrono::milliseconds timeout, const std::function<bool()>& abort) {
+        bool aborted = false;
+        const bool matched = parts.waitMatched(
+            std::to_string(reporting) + " latency_report writer(s) of the services",
+            [&](Parts& p, std::chrono::milliseconds wait) {
+              const auto until = std::chrono::steady_clock::now() + wait;
+              for (;;) {
+                const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                    until - std::chrono::steady_clock::now());
+                if (p.recorder.waitForReportWriters(reporting,
+                                                    std::clamp(left, std::chrono::milliseconds(0),
+                                                               std::chrono::milliseconds(100))))
+                  return true;
+                if (abort()) return aborted = true;  // ends the wait without a recreation
+                if (std::chrono::steady_clock::now() >= until) return false;
+              }
+            },
+            timeout);
+        return matched && !aborted;
+      },
+      plan, on_tick);
+}
 
 /// Joins numbers with commas at full precision (--q0 and friends).
 std::string joinNumbers(const std::vector<double>& v);

@@ -23,3 +23,11 @@ set_tests_properties(test_mismatch PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 # The launcher with shell processes standing in for the services (apps/launch/launcher.hpp).
 tauguard_add_test(test_launcher SOURCES test_launcher.cpp LIBS tauguard::launch)
+
+# The processes' recovery from a discovery that never completes (issue 13 §4): domains 120-122.
+tauguard_add_test(test_process_stall_recovery SOURCES test_process_stall_recovery.cpp
+  LIBS tauguard::launch)
+foreach(proc sim_bridge collision_server)
+  add_dependencies(test_process_stall_recovery tauguard_${proc})
+endforeach()
+set_tests_properties(test_process_stall_recovery PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

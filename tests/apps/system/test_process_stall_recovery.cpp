@@ -1,0 +1,87 @@
+// The processes' own recovery from a discovery that never completes (issue 13 §4, Fast DDS 2.9's
+// stalled handshake, docs/security.md): the real executables on DDS domains 120 and 122 (121 is
+// left empty: a participant there never matches anything, which is what a stalled handshake
+// looks like from the waiting side).
+// - The launcher's discovery wait (apps/launch/launcher.hpp, runSystem with a
+//   dds::Recreatable recorder) recreates the recorder whose peers do not match, and the run
+//   completes with every state recorded.
+// - sim_bridge --wait-subscribers recreates its participant when its readers do not match within
+//   --stall-bound, and the new participant's states reach a reader that joins afterwards.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "system_harness.hpp"
+
+namespace tauguard::test {
+namespace {
+
+const std::string kJustin = source("config/robots/justin19.urdf");
+
+std::string readLog(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ProcessStallRecovery, TheLaunchersDiscoveryWaitRecreatesARecorderThatMatchesNothing) {
+  System sys(120);
+  // The first recorder participant is on an empty domain: its peers never match (a stall seen
+  // from the recorder). The second is on the run's domain.
+  int made = 0;
+  dds::Recreatable<launch::RecorderParts> recorder(
+      "test recorder",
+      [&](int attempt) {
+        ++made;
+        dds::DdsOptions o = Recorder::options(attempt == 1 ? 121 : sys.domain());
+        return std::make_unique<launch::RecorderParts>(o, "test_recorder", 19);
+      },
+      dds::StallPolicy{std::chrono::seconds(5), 30});
+  launch::RunPlan plan;
+  plan.services = {launch::service("collision_server", {"--robot", "justin19"})};
+  // The bridge waits for the collision server's and the recorder's joint_state readers.
+  plan.driver = launch::service("sim_bridge", {"--robot", kJustin, "--q0", homePosture(),
+                                               "--wait-subscribers", "2", "--steps", "100"});
+  plan.discovery_timeout = std::chrono::seconds(240);
+  plan.max_wall_s = 240;
+  plan.last_state = 99;
+  const launch::RunOutcome out = launch::runSystem(sys.launcher(), recorder, plan);
+  ASSERT_TRUE(out.ok()) << out.describe();
+  EXPECT_GE(recorder.recreations(), 1) << "the recorder on the empty domain was not recreated";
+  EXPECT_EQ(made, recorder.recreations() + 1);
+  const auto states = recorder.get().recorder.states();
+  // The run's states reach the recreated recorder (best effort: at least half, as elsewhere).
+  EXPECT_GE(states.size(), 50u);
+}
+
+TEST(ProcessStallRecovery, TheBridgeRecreatesItsParticipantUntilItsReadersMatch) {
+  System sys(122);
+  const auto bridge =
+      sys.start("sim_bridge", {"--robot", kJustin, "--q0", homePosture(), "--wait-subscribers", "1",
+                               "--stall-bound", "5", "--steps", "200"});
+  // Nobody reads joint_state yet: the bridge recreates its participant every 5 s. The
+  // reader joins once the log says so (a 120 s bound: a loaded machine).
+  const std::string log = sys.path("sim_bridge.log");
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (readLog(log).find("participant recreated") == std::string::npos &&
+         std::chrono::steady_clock::now() < until &&
+         !sys.launcher().waitExit(bridge, std::chrono::milliseconds(100))) {
+  }
+  ASSERT_NE(readLog(log).find("participant recreated"), std::string::npos) << readLog(log);
+  Recorder rec(sys.domain());
+  ASSERT_TRUE(rec.waitForState(199, std::chrono::seconds(240)))
+      << "the recreated bridge's states did not reach the reader that joined";
+  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(60)));
+  EXPECT_EQ(sys.child(bridge).exit_code, 0) << readLog(log);
+  const std::string text = readLog(log);
+  EXPECT_NE(text.find("joint_state readers matched after"), std::string::npos) << text;
+  // One bridge session, begun after the match (joint_state is best effort: a loaded machine
+  // loses some, as in the other multi-process tests at least half arrive).
+  EXPECT_EQ(rec.recorder().sessions().size(), 1u);
+  EXPECT_GE(rec.states().size(), 100u);
+}
+
+}  // namespace
+}  // namespace tauguard::test
