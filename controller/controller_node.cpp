@@ -5,8 +5,12 @@
 // the law acted (law_faults: the safe torque, level b dropped; logged when they start and end,
 // counted in controller_status). Targets come from a scene (config/scenes/*.yaml) or the
 // task_target topic.
+#include <array>
 #include <iostream>
+#include <mutex>
 #include <thread>
+
+#include <spdlog/fmt/ranges.h>
 
 #include "controller/controller_core.hpp"
 #include "controller/parameters.hpp"
@@ -181,14 +185,7 @@ int main(int argc, char** argv) {
     node::applyRealtime(options.realtime);
 
     tauguard::dds::Participant participant(options.dds, "controller");
-    // States from the bridge's writer only, pairs from the collision server's
-    // (services/dds/writer_pin.hpp): the others are dropped in the receive thread and counted.
-    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(
-        participant, "joint_state", "",
-        tauguard::dds::controlStreamPin(options.dds, "joint_state"));
-    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_reader(
-        participant, "contact_pairs", "",
-        tauguard::dds::controlStreamPin(options.dds, "contact_pairs"));
+    // The joint_state and contact_pairs readers are created last (below): their callbacks answer.
     tauguard::dds::Reader<msg::TaskTarget, msg::TaskTargetPubSubType> target_reader(participant,
                                                                                     "task_target");
     tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_writer(
@@ -196,8 +193,6 @@ int main(int argc, char** argv) {
     tauguard::dds::Writer<msg::ControllerStatus, msg::ControllerStatusPubSubType> status_writer(
         participant, "controller_status");
     node::LatencyReporter reporter(participant, "controller");
-    reporter.watch([&] { return state_reader.pinStatus(); });
-    reporter.watch([&] { return pairs_reader.pinStatus(); });
 
     // Start-up exchange (services/node/identity.hpp): what this controller needs; the bridge's
     // robot and the collision server's report. A mismatch is an error: the process refuses to run.
@@ -277,12 +272,10 @@ int main(int argc, char** argv) {
                           : "real time",
                  scene ? scene->name : "none (task_target)", lockstep ? 2e6 : budget_us, max_age);
 
-    msg::JointState state, scratch_state;
     model::StatePlausibility plausibility(model);  // joint and velocity limits (services/model)
     auto validState = [&](const msg::JointState& st) {
       return node::plausibleJointState(st, n, plausibility);
     };
-    msg::ContactPairs incoming;
     msg::TaskTarget target_msg;
     msg::TorqueCommand command;
     msg::ControllerStatus status;
@@ -299,113 +292,92 @@ int main(int argc, char** argv) {
     command.n(static_cast<std::uint32_t>(n));
     std::uint64_t cycles = 0;
     tc::Contacts last_contacts = tc::Contacts::Fresh;
+    // Ages (states) of the reports the answers used (the last entry: that age or more), and the
+    // answers without one: logged at exit (the real-time test reads them).
+    std::array<std::uint64_t, 8> used_ages{};
+    std::uint64_t max_used_age = 0, answered_without_report = 0;
     // Law faults (the safe torque, level b dropped): a line when one starts and when it ends,
     // at most one a second; a fault flickering at the control rate is counted, not logged per
     // cycle.
     node::ThrottledTransitions fault_log(1'000'000'000);
 
-    auto takePairs = [&]() {
-      while (pairs_reader.take(incoming)) {
-        const std::size_t np = std::min<std::size_t>(incoming.n(), msg::MAX_PAIRS);
-        for (std::size_t p = 0; p < np; ++p) {
-          const auto& m = incoming.pairs()[p];
-          ContactPair& c = received[p];
-          c.link_a = m.link_a();
-          c.link_b = m.link_b();
-          c.volume_a = m.volume_a();
-          c.volume_b = m.volume_b();
-          c.point_a = Eigen::Map<const Eigen::Vector3d>(m.point_a().data());
-          c.point_b = Eigen::Map<const Eigen::Vector3d>(m.point_b().data());
-          c.point_a_link = Eigen::Map<const Eigen::Vector3d>(m.point_a_link().data());
-          c.point_b_link = Eigen::Map<const Eigen::Vector3d>(m.point_b_link().data());
-          c.normal = Eigen::Map<const Eigen::Vector3d>(m.normal().data());
-          c.distance = m.distance();
-        }
-        // Every report says whose robot its link indices are and how far it reports.
-        if (refusal.empty() && incoming.robot_id() != needs.robot.id) {
-          if (server)
-            refusal = node::robotMismatch("the collision model's robot", server->robot,
-                                          "the controller's robot (" + robot + ")", needs.robot);
-          if (refusal.empty())
-            refusal = fmt::format(
-                "contact_pairs come from a collision server of robot id {:016x} but the "
-                "controller's robot ({}) is '{}' (id {:016x})",
-                incoming.robot_id(), robot, needs.robot.name, needs.robot.id);
-        }
-        if (refusal.empty() && std::isfinite(incoming.reporting_distance()) &&
-            incoming.reporting_distance() < needs.reach - 1e-12) {
-          node::CollisionIdentity c = server.value_or(
-              node::CollisionIdentity{});  // only on the way out: no allocation per report
-          if (!server) c.source = "?";
-          c.reporting_distance = incoming.reporting_distance();
-          refusal = node::reachMismatch(needs, c);
-        }
-        if (!refusal.empty()) continue;
-        const tc::StateId from{incoming.header().bridge_id(), incoming.header().seq()};
-        if (intake.offer(from, incoming.n(), std::span<const ContactPair>(received.data(), np),
-                         incoming.reporting_distance(), incoming.cutoff_distance(),
-                         incoming.overflow()) == tc::PairsOffer::Invalid)
-          ++counters.samples_invalid;
+    // The answer path runs in Fast DDS's receive thread, one wake-up per hop (docs/dds.md): a
+    // joint_state is answered in the callback that receives it when the wait for its contact
+    // pairs is over (real time by default: at once, with the newest report). Otherwise
+    // (lockstep, a contact budget) it is the pending state, answered by the callback that
+    // delivers its pairs, or by the main thread when the wait expires. answer_mutex guards
+    // everything the answer path touches; the main thread takes it for targets, descriptions
+    // and the 1 Hz report.
+    std::mutex answer_mutex;
+    msg::JointState pending;  // the state waiting for its pairs
+    bool have_pending = false;
+    std::int64_t pending_since = 0;
+
+    // A received contact-pair report: checked against the start-up exchange, offered to the
+    // intake.
+    auto offerPairs = [&](const msg::ContactPairs& incoming) {
+      const std::size_t np = std::min<std::size_t>(incoming.n(), msg::MAX_PAIRS);
+      for (std::size_t p = 0; p < np; ++p) {
+        const auto& m = incoming.pairs()[p];
+        ContactPair& c = received[p];
+        c.link_a = m.link_a();
+        c.link_b = m.link_b();
+        c.volume_a = m.volume_a();
+        c.volume_b = m.volume_b();
+        c.point_a = Eigen::Map<const Eigen::Vector3d>(m.point_a().data());
+        c.point_b = Eigen::Map<const Eigen::Vector3d>(m.point_b().data());
+        c.point_a_link = Eigen::Map<const Eigen::Vector3d>(m.point_a_link().data());
+        c.point_b_link = Eigen::Map<const Eigen::Vector3d>(m.point_b_link().data());
+        c.normal = Eigen::Map<const Eigen::Vector3d>(m.normal().data());
+        c.distance = m.distance();
       }
+      // Every report says whose robot its link indices are and how far it reports.
+      if (refusal.empty() && incoming.robot_id() != needs.robot.id) {
+        if (server)
+          refusal = node::robotMismatch("the collision model's robot", server->robot,
+                                        "the controller's robot (" + robot + ")", needs.robot);
+        if (refusal.empty())
+          refusal = fmt::format(
+              "contact_pairs come from a collision server of robot id {:016x} but the "
+              "controller's robot ({}) is '{}' (id {:016x})",
+              incoming.robot_id(), robot, needs.robot.name, needs.robot.id);
+      }
+      if (refusal.empty() && std::isfinite(incoming.reporting_distance()) &&
+          incoming.reporting_distance() < needs.reach - 1e-12) {
+        node::CollisionIdentity c = server.value_or(
+            node::CollisionIdentity{});  // only on the way out: no allocation per report
+        if (!server) c.source = "?";
+        c.reporting_distance = incoming.reporting_distance();
+        refusal = node::reachMismatch(needs, c);
+      }
+      if (!refusal.empty()) return;
+      const tc::StateId from{incoming.header().bridge_id(), incoming.header().seq()};
+      if (intake.offer(from, incoming.n(), std::span<const ContactPair>(received.data(), np),
+                       incoming.reporting_distance(), incoming.cutoff_distance(),
+                       incoming.overflow()) == tc::PairsOffer::Invalid)
+        ++counters.samples_invalid;
     };
 
-    while (!node::stopRequested()) {
-      checkDescriptions();
-      if (!refusal.empty()) return refuse();
-      while (target_reader.take(target_msg)) {
-        tc::CartesianTarget t;
-        t.p = Eigen::Map<const Eigen::Vector3d>(target_msg.position().data());
-        const auto& o = target_msg.orientation();
-        const Eigen::Quaterniond quat(o[0], o[1], o[2], o[3]);
-        if (t.p.allFinite() && std::abs(quat.norm() - 1.0) < 1e-3) {
-          t.R = quat.normalized().toRotationMatrix();
-          t.twist = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(target_msg.twist().data());
-          core.setTarget(t);
-        } else {
-          ++counters.samples_invalid;
-        }
-      }
-      state_reader.waitForData(std::chrono::milliseconds(100));
-      // Every waiting state is validated; the newest valid one is answered (NaN/Inf/wrong
-      // size: dropped and counted, never answered).
-      const std::uint64_t received_before = state_reader.received();
-      if (!state_reader.takeLatestValid(state, scratch_state, validState,
-                                        counters.samples_invalid)) {
-        counters.samples_received += state_reader.received() - received_before;
-        takePairs();
-        // No state to answer: the 1 Hz report still goes out (the monitor sees an idle
-        // controller alive, and what its readers dropped meanwhile).
-        reporter.maybePublish(node::monotonicNs(), stages, counters);
-        continue;
-      }
-      counters.samples_received += state_reader.received() - received_before;
+    // Answers \p state (the intake's current state) with the report the intake selects; the
+    // wait for its pairs started at \p wait_start. Caller holds answer_mutex.
+    auto answer = [&](const msg::JointState& state, std::int64_t wait_start) {
+      stages.record(st_wait, node::monotonicNs() - wait_start);
+      if (intake.haveExact())
+        stages.record(st_pairs_age, node::monotonicNs() - state.header().stamp_ns());
+      const std::uint64_t seq = state.header().seq();
       for (int k = 0; k < n; ++k) {
         q[k] = state.q()[static_cast<std::size_t>(k)];
         qd[k] = state.dq()[static_cast<std::size_t>(k)];
       }
-      const std::uint64_t seq = state.header().seq();
-      if (intake.beginState({state.header().bridge_id(), seq}))
-        spdlog::warn(
-            "state {}: a new bridge session (the bridge restarted); contact pairs of the old one "
-            "are dropped",
-            seq);
-      stages.record(st_state_age, node::monotonicNs() - state.header().stamp_ns());
-
-      // Contact pairs of this state, within the budget.
-      const std::int64_t wait_start = node::monotonicNs();
-      takePairs();
-      for (std::int64_t left; (left = intake.waitLeft(wait_start, node::monotonicNs())) > 0 &&
-                              !node::stopRequested();) {
-        pairs_reader.waitForData(std::chrono::nanoseconds(left));
-        takePairs();
-      }
-      stages.record(st_wait, node::monotonicNs() - wait_start);
-      if (intake.haveExact())
-        stages.record(st_pairs_age, node::monotonicNs() - state.header().stamp_ns());
-
-      if (!refusal.empty()) return refuse();
       tc::ContactReport report;
       tc::Contacts contacts = intake.select(report);
+      if (contacts != tc::Contacts::None) {  // the age of the report used, in states
+        const std::uint64_t age = seq - intake.selectedSeq();
+        max_used_age = std::max(max_used_age, age);
+        ++used_ages[std::min<std::size_t>(age, used_ages.size() - 1)];
+      } else {
+        ++answered_without_report;
+      }
       if (contacts != last_contacts) {
         if (contacts == tc::Contacts::None)
           spdlog::warn("state {}: no usable contact pairs: lower-priority tasks locked", seq);
@@ -474,13 +446,113 @@ int main(int argc, char** argv) {
         status_writer.write(status);
       }
       counters.cycles = cycles;
-      counters.samples_lost = state_reader.lost();
-      counters.deadline_missed_requested =
-          state_reader.deadlineMissed() + pairs_reader.deadlineMissed();
       counters.deadline_missed_offered = command_writer.deadlineMissed();
       counters.mode = static_cast<std::uint8_t>(contacts);
-      reporter.maybePublish(node::monotonicNs(), stages, counters);
+    };
+
+    // joint_state k (receive thread): validated (NaN/Inf/wrong size, joint and velocity limits:
+    // dropped and counted, never answered), then answered, or pending until its pairs arrive.
+    tauguard::dds::Reader<msg::TaskTarget, msg::TaskTargetPubSubType>* wake_main = &target_reader;
+    auto onState = [&](const msg::JointState& st) {
+      std::lock_guard<std::mutex> lock(answer_mutex);
+      ++counters.samples_received;
+      if (!refusal.empty()) return;
+      if (!validState(st)) {
+        ++counters.samples_invalid;
+        return;
+      }
+      // The bridge offers a state again while it waits (lockstep): the pending one waits on.
+      if (have_pending && pending.header().bridge_id() == st.header().bridge_id() &&
+          pending.header().seq() == st.header().seq())
+        return;
+      const std::uint64_t seq = st.header().seq();
+      if (intake.beginState({st.header().bridge_id(), seq}))
+        spdlog::warn(
+            "state {}: a new bridge session (the bridge restarted); contact pairs of the old one "
+            "are dropped",
+            seq);
+      const std::int64_t now = node::monotonicNs();
+      stages.record(st_state_age, now - st.header().stamp_ns());
+      if (intake.waitLeft(now, now) == 0) {
+        have_pending = false;  // a newer state: an older pending one is never answered
+        answer(st, now);
+        return;
+      }
+      pending = st;
+      have_pending = true;
+      pending_since = now;
+      wake_main->wake();  // the main thread answers it when the wait expires
+    };
+    // A contact-pair report (receive thread): offered; answers the pending state it completes.
+    auto onPairs = [&](const msg::ContactPairs& p) {
+      std::lock_guard<std::mutex> lock(answer_mutex);
+      offerPairs(p);
+      if (have_pending && refusal.empty() &&
+          intake.waitLeft(pending_since, node::monotonicNs()) == 0) {
+        have_pending = false;
+        answer(pending, pending_since);
+      }
+    };
+    // States from the bridge's writer only, pairs from the collision server's
+    // (services/dds/writer_pin.hpp): the others are dropped in the receive thread and counted;
+    // the legitimate ones go to the callbacks above in that thread.
+    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(
+        participant, "joint_state", "", tauguard::dds::controlStreamPin(options.dds, "joint_state"),
+        tauguard::dds::Delivery::Callback, onState);
+    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_reader(
+        participant, "contact_pairs", "",
+        tauguard::dds::controlStreamPin(options.dds, "contact_pairs"),
+        tauguard::dds::Delivery::Callback, onPairs);
+    {
+      std::lock_guard<std::mutex> lock(answer_mutex);
+      reporter.watch([&] { return state_reader.pinStatus(); });
+      reporter.watch([&] { return pairs_reader.pinStatus(); });
     }
+
+    // The main thread: descriptions, targets, the pending state's expiry, the 1 Hz report.
+    while (!node::stopRequested()) {
+      std::int64_t wait_ns = 100'000'000;
+      {
+        std::lock_guard<std::mutex> lock(answer_mutex);
+        checkDescriptions();
+        if (!refusal.empty()) break;
+        while (target_reader.take(target_msg)) {
+          tc::CartesianTarget t;
+          t.p = Eigen::Map<const Eigen::Vector3d>(target_msg.position().data());
+          const auto& o = target_msg.orientation();
+          const Eigen::Quaterniond quat(o[0], o[1], o[2], o[3]);
+          if (t.p.allFinite() && std::abs(quat.norm() - 1.0) < 1e-3) {
+            t.R = quat.normalized().toRotationMatrix();
+            t.twist = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(target_msg.twist().data());
+            core.setTarget(t);
+          } else {
+            ++counters.samples_invalid;
+          }
+        }
+        if (have_pending) {
+          const std::int64_t left = intake.waitLeft(pending_since, node::monotonicNs());
+          if (left == 0) {  // the budget is spent: answered with what the intake holds
+            have_pending = false;
+            answer(pending, pending_since);
+          } else {
+            wait_ns = std::min(wait_ns, left);
+          }
+        }
+        counters.samples_lost = state_reader.lost();
+        counters.deadline_missed_requested =
+            state_reader.deadlineMissed() + pairs_reader.deadlineMissed();
+        // Also when no state comes: the monitor sees an idle controller alive, and what its
+        // readers dropped meanwhile.
+        reporter.maybePublish(node::monotonicNs(), stages, counters);
+      }
+      // Woken by a target, a new pending state, or the time-out.
+      target_reader.waitForData(std::chrono::nanoseconds(wait_ns));
+    }
+    // A refusal is never changed once set, and the callbacks answer nothing from then on.
+    if (!refusal.empty()) return refuse();
+    spdlog::info(
+        "contact_report_ages max {} of max_age {}; answers by age 0..7+: {}; without a report {}",
+        max_used_age, max_age, fmt::join(used_ages, ","), answered_without_report);
     spdlog::info(
         "stopped after {} commands; invalid states {} ({} outside the joint limits, {} faster "
         "than the velocity limits), invalid pair reports {} ({} ahead of the states, {} ruled "
