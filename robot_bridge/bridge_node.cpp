@@ -338,6 +338,17 @@ int runBridge(
     spdlog::info("e2e_all count {} p50_us {} p99_us {} max_us {} over_1ms {} cycles {} overruns {}",
                  all.count(), all.quantileUs(0.5), all.quantileUs(0.99), all.maxUs(),
                  all.countAbove(1000.0), counters.cycles, counters.overruns);
+    // States answered within three budgets (each state is answered once in real time): the
+    // command budget (applied in its own cycle), the period (before the next state) and the
+    // command age (still applied: max_command_age_cycles periods). The real-time test reads it.
+    const double budget_us = config.command_budget * 1e6, period_us = config.period * 1e6,
+                 age_us = config.max_command_age_cycles * config.period * 1e6;
+    spdlog::info(
+        "answered_within budget_us {:.0f} {} period_us {:.0f} {} command_age_us {:.0f} {} of {} "
+        "states",
+        budget_us, all.count() - all.countAbove(budget_us), period_us,
+        all.count() - all.countAbove(period_us), age_us, all.count() - all.countAbove(age_us),
+        counters.cycles);
     spdlog::info("watchdog trips {} safe-torque cycles {} miss runs: {}", core.watchdogTrips(),
                  core.safeCycles(), core.missRuns().format());
     return 0;

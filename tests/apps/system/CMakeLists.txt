@@ -31,3 +31,11 @@ foreach(proc sim_bridge collision_server)
   add_dependencies(test_process_stall_recovery tauguard_${proc})
 endforeach()
 set_tests_properties(test_process_stall_recovery PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# Issue 12's real-time test: 10 s of the real processes in real time (domain 123).
+tauguard_add_test(test_realtime SOURCES test_realtime.cpp
+  LIBS tauguard::controller_core tauguard::launch)
+foreach(proc sim_bridge collision_server controller)
+  add_dependencies(test_realtime tauguard_${proc})
+endforeach()
+set_tests_properties(test_realtime PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
