@@ -8,7 +8,11 @@
 //   --spoof-state        publishes a joint_state for each genuine one: the real header with a
 //                        negated stamp and q shifted by 0.3 rad (an answer to it carries the
 //                        negative stamp);
-//   --foreign-bridge HZ  publishes joint_states of another bridge_id at HZ.
+//   --foreign-bridge HZ  publishes joint_states of another bridge_id at HZ;
+//   --bad-pairs HZ       publishes contact_pairs at HZ for the newest genuine state, in turn:
+//                        the newest genuine report with every distance set to -10 m, an empty
+//                        report (no pair: collision avoidance off), and a report of seq 2^62
+//                        (a lock-out of the lower tasks if it were taken as the newest).
 // It prints one JSON line at the end: what it sent.
 #include <cmath>
 #include <iostream>
@@ -27,9 +31,10 @@ using namespace tauguard;
 int main(int argc, char** argv) {
   constexpr const char* kUsage =
       "usage: tauguard_intruder [--name NAME] [--answer hold|zero] [--flood HZ] [--spoof-state]\n"
-      "                         [--foreign-bridge HZ] [--duration S] [DDS options]\n";
+      "                         [--foreign-bridge HZ] [--bad-pairs HZ] [--duration S] [DDS "
+      "options]\n";
   std::string name = "intruder", answer;
-  double flood_hz = 0, foreign_hz = 0, duration = -1;
+  double flood_hz = 0, foreign_hz = 0, bad_pairs_hz = 0, duration = -1;
   bool spoof = false;
   node::ProcessOptions options;
   try {
@@ -51,6 +56,9 @@ int main(int argc, char** argv) {
                      "  --spoof-state        a joint_state per genuine one: real header, negated "
                      "stamp, q + 0.3 rad\n"
                      "  --foreign-bridge HZ  joint_states of another bridge_id at HZ\n"
+                     "  --bad-pairs HZ       contact_pairs at HZ for the newest state: -10 m "
+                     "distances, empty,\n"
+                     "                       seq 2^62, in turn\n"
                      "  --duration S         stop after S seconds (default: SIGINT/SIGTERM)\n\n"
                   << node::processOptionsHelp();
         return 0;
@@ -65,6 +73,8 @@ int main(int argc, char** argv) {
         spoof = true;
       else if (a == "--foreign-bridge")
         foreign_hz = args.number(1);
+      else if (a == "--bad-pairs")
+        bad_pairs_hz = args.number(1);
       else if (a == "--duration")
         duration = args.number(0.001);
       else
@@ -84,10 +94,15 @@ int main(int argc, char** argv) {
         participant, "torque_command");
     tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> fake_states(participant,
                                                                                   "joint_state");
+    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> genuine_pairs(
+        participant, "contact_pairs");
+    tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType> bad_pairs(
+        participant, "contact_pairs");
     std::mutex newest_mutex;
     msg::JointState newest;
     bool have_newest = false;
     std::atomic<long> answered{0}, flooded{0}, spoofed{0}, foreign{0};
+    std::atomic<long> negative_distance{0}, empty_reports{0}, future_seq{0};
     const auto start = std::chrono::steady_clock::now();
     auto running = [&] {
       return !node::stopRequested() &&
@@ -105,7 +120,46 @@ int main(int argc, char** argv) {
         while (std::chrono::steady_clock::now() < next && running()) std::this_thread::yield();
       }
     };
-    std::thread flood_thread, foreign_thread;
+    std::thread flood_thread, foreign_thread, pairs_thread;
+    if (bad_pairs_hz > 0)
+      pairs_thread = std::thread([&] {
+        msg::ContactPairs genuine, bad, taken;
+        bool have_genuine = false;
+        long k = 0;
+        paced(bad_pairs_hz, [&] {
+          // The newest report of the genuine server (not one of ours: no future seq, no -10 m,
+          // not empty).
+          while (genuine_pairs.take(taken))
+            if (taken.header().seq() < (std::uint64_t{1} << 62) && taken.n() > 0 &&
+                taken.pairs()[0].distance() != -10.0) {
+              genuine = taken;
+              have_genuine = true;
+            }
+          if (!have_genuine) return;
+          bad = genuine;
+          {
+            std::lock_guard<std::mutex> lock(newest_mutex);
+            if (!have_newest) return;
+            bad.header(newest.header());
+          }
+          switch (k++ % 3) {
+            case 0:  // every distance -10 m: finite, so a NaN check passes it
+              for (std::size_t p = 0; p < bad.n() && p < msg::MAX_PAIRS; ++p)
+                bad.pairs()[p].distance(-10.0);
+              ++negative_distance;
+              break;
+            case 1:  // no pair at all: collision avoidance switched off if it were used
+              bad.n(0);
+              ++empty_reports;
+              break;
+            default:  // far in the future: would stay "the newest" and lock the lower tasks
+              bad.header().seq(std::uint64_t{1} << 62);
+              ++future_seq;
+              break;
+          }
+          bad_pairs.write(bad);
+        });
+      });
     if (flood_hz > 0)
       flood_thread = std::thread([&] {
         msg::TorqueCommand c;
@@ -175,6 +229,7 @@ int main(int argc, char** argv) {
     node::requestStop();
     if (flood_thread.joinable()) flood_thread.join();
     if (foreign_thread.joinable()) foreign_thread.join();
+    if (pairs_thread.joinable()) pairs_thread.join();
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     JsonWriter w(std::cout);
@@ -187,7 +242,14 @@ int main(int argc, char** argv) {
         .value(answered.load())
         .key("flooded")
         .value(flooded.load());
-    w.key("spoofed").value(spoofed.load()).key("foreign").value(foreign.load()).endObject();
+    w.key("spoofed").value(spoofed.load()).key("foreign").value(foreign.load());
+    w.key("negative_distance_reports")
+        .value(negative_distance.load())
+        .key("empty_reports")
+        .value(empty_reports.load())
+        .key("future_seq_reports")
+        .value(future_seq.load())
+        .endObject();
     std::cout << std::endl;
     return 0;
   } catch (const std::exception& e) {

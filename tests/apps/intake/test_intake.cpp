@@ -151,12 +151,16 @@ class StateOffers {
 
 // The intruder answers every state with plausible torques (holding the measured torque),
 // floods torque_command at 20 kHz (NaN and plausible alternately), sends a spoofed joint_state
-// (real header, shifted q) for every genuine one, and joint_states of another bridge session
-// at 1 kHz. In a lockstep run: the applied torque is the controller's in every compared cycle,
-// the controller's torques equal the libraries', no spoofed state is answered, the controller
-// sees one bridge session, >= 99 % of the states are answered on their first offer (a
-// displaced command would make the bridge offer its state again after 50 ms), and each process
-// counts the intruder and names it in latency_report.
+// (real header, shifted q) for every genuine one, joint_states of another bridge session
+// at 1 kHz, and bad contact reports for the newest state at 1 kHz (every distance -10 m, empty,
+// seq 2^62, in turn: they made the controller command 61 857 Nm, switched collision avoidance
+// off, and locked the lower tasks, issue 13). The controller drops the reports as the
+// intruder's (counted, ALERT contact_pairs) and its torques stay the libraries' (no lock-out). In a
+// lockstep run: the applied torque is the controller's in every compared cycle, the controller's
+// torques equal the libraries', no spoofed state is answered, the controller sees one bridge
+// session, >= 99 % of the states are answered on their first offer (a displaced command would make
+// the bridge offer its state again after 50 ms), and each process counts the intruder and names it
+// in latency_report.
 TEST(Intake, IntruderAnswersFloodsAndSpoofsAreDroppedAndAlarmed) {
   constexpr int kSteps = 1500;
   System sys(160);
@@ -169,8 +173,8 @@ TEST(Intake, IntruderAnswersFloodsAndSpoofsAreDroppedAndAlarmed) {
   // On the recorder's participant as it is after the discovery wait (which may recreate it).
   SpoofAnswers spoof_answers(rec.participant());
   StateOffers offers(rec.participant());
-  const auto intruder = startIntruder(
-      sys, {"--answer", "hold", "--flood", "20000", "--spoof-state", "--foreign-bridge", "1000"});
+  const auto intruder = startIntruder(sys, {"--answer", "hold", "--flood", "20000", "--spoof-state",
+                                            "--foreign-bridge", "1000", "--bad-pairs", "1000"});
   // joint_state readers: cs, controller, the recorder, StateOffers and the intruder.
   const auto bridge =
       sys.start("sim_bridge", {"--robot", kUrdf, "--q0", homePosture(), "--lockstep", "--steps",
@@ -202,7 +206,21 @@ TEST(Intake, IntruderAnswersFloodsAndSpoofsAreDroppedAndAlarmed) {
                                          "any validity check";
   const msg::LatencyReport& ct = reports.at("controller");
   EXPECT_STREQ(ct.intruder_participant().data(), "intruder");
-  EXPECT_STREQ(ct.intruder_topic().data(), "joint_state");
+  const std::string ct_topic = ct.intruder_topic().data();  // the newest drop's stream
+  EXPECT_TRUE(ct_topic == "joint_state" || ct_topic == "contact_pairs") << ct_topic;
+  EXPECT_EQ(ct.intruder_writers(), 2u)
+      << "the controller drops the intruder's joint_state writer and its contact_pairs writer";
+
+  // The bad contact reports were sent, and the controller refused them as the intruder's:
+  // counted (above: its second dropping writer) and alarmed with the intruder's name.
+  for (const char* kind : {"negative_distance_reports", "empty_reports", "future_seq_reports"}) {
+    const std::regex sent(std::string("\"") + kind + "\":([0-9]+)");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(intruder_log, m, sent)) << kind << " in " << intruder_log;
+    EXPECT_GT(std::stol(m[1]), 10) << kind;
+  }
+  EXPECT_NE(readLog(sys.path("controller.log")).find("ALERT contact_pairs: "), std::string::npos)
+      << "no ALERT line for the intruder's contact reports in the controller's log";
 
   // The alarm's log line, rate-limited.
   const std::string bridge_log = readLog(sys.path("sim_bridge.log"));
