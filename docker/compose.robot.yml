@@ -57,7 +57,7 @@ services:
       - ../config/dds_profiles.xml:/etc/tauguard/dds_profiles.xml:ro
       - ../config/robots:/etc/tauguard/robots:ro
       - ../config/bridge.yaml:/etc/tauguard/bridge.yaml:ro
-      - ${TAUGUARD_SECURITY:?TAUGUARD_SECURITY must name the folder of scripts/make_security.sh}/identity_ca.pem:/etc/tauguard/security/identity_ca.pem:ro
+      - ${TAUGUARD_SECURITY:?TAUGUARD_SECURITY must name the containers copy of the credentials (scripts/container_credentials.sh)}/identity_ca.pem:/etc/tauguard/security/identity_ca.pem:ro
       - ${TAUGUARD_SECURITY}/permissions_ca.pem:/etc/tauguard/security/permissions_ca.pem:ro
       - ${TAUGUARD_SECURITY}/governance.p7s:/etc/tauguard/security/governance.p7s:ro
       - ${TAUGUARD_SECURITY}/robot_bridge:/etc/tauguard/security/robot_bridge:ro

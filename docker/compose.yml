@@ -1,7 +1,8 @@
 # tauguard in separate containers on one DDS domain, DDS Security on (docs/containers.md).
 #
 #   scripts/make_security.sh ~/tauguard-security      # once: the credentials, outside any image
-#   export TAUGUARD_SECURITY=~/tauguard-security
+#   sudo scripts/container_credentials.sh ~/tauguard-security ~/tauguard-security-containers
+#   export TAUGUARD_SECURITY=~/tauguard-security-containers   # the containers' own copy
 #   docker compose -f docker/compose.yml up --build    # or: podman-compose -f docker/compose.yml up
 #   docker compose -f docker/compose.yml down
 # With robot_bridge instead of sim_bridge: docker/compose.robot.yml (docs/containers.md).
@@ -15,7 +16,7 @@
 # Security: each container sees only the public trust anchors (identity_ca.pem,
 # permissions_ca.pem, governance.p7s) and its own identity folder (cert.pem, key.pem,
 # permissions.p7s), read-only; never private/ (the CA keys). The files must be readable by the
-# images' user, uid 10001 (docs/containers.md).
+# images' user, uid 10001: scripts/container_credentials.sh makes that copy (docs/containers.md).
 #
 # The DDS profiles and the robot configuration are mounted read-only from ../config; edit them on
 # the host and restart. Paths below are relative to this file.
@@ -49,7 +50,7 @@ services:
     volumes:
       - ../config/dds_profiles.xml:/etc/tauguard/dds_profiles.xml:ro
       - ../config/robots:/etc/tauguard/robots:ro
-      - ${TAUGUARD_SECURITY:?TAUGUARD_SECURITY must name the folder of scripts/make_security.sh}/identity_ca.pem:/etc/tauguard/security/identity_ca.pem:ro
+      - ${TAUGUARD_SECURITY:?TAUGUARD_SECURITY must name the containers copy of the credentials (scripts/container_credentials.sh)}/identity_ca.pem:/etc/tauguard/security/identity_ca.pem:ro
       - ${TAUGUARD_SECURITY}/permissions_ca.pem:/etc/tauguard/security/permissions_ca.pem:ro
       - ${TAUGUARD_SECURITY}/governance.p7s:/etc/tauguard/security/governance.p7s:ro
       - ${TAUGUARD_SECURITY}/collision_server:/etc/tauguard/security/collision_server:ro
@@ -67,7 +68,7 @@ services:
       - ../config/robots:/etc/tauguard/robots:ro
       - ../config/controller.yaml:/etc/tauguard/controller.yaml:ro
       - ../config/scenes:/etc/tauguard/scenes:ro
-      - ${TAUGUARD_SECURITY:?TAUGUARD_SECURITY must name the folder of scripts/make_security.sh}/identity_ca.pem:/etc/tauguard/security/identity_ca.pem:ro
+      - ${TAUGUARD_SECURITY:?TAUGUARD_SECURITY must name the containers copy of the credentials (scripts/container_credentials.sh)}/identity_ca.pem:/etc/tauguard/security/identity_ca.pem:ro
       - ${TAUGUARD_SECURITY}/permissions_ca.pem:/etc/tauguard/security/permissions_ca.pem:ro
       - ${TAUGUARD_SECURITY}/governance.p7s:/etc/tauguard/security/governance.p7s:ro
       - ${TAUGUARD_SECURITY}/controller:/etc/tauguard/security/controller:ro
@@ -81,7 +82,7 @@ services:
     volumes:
       - ../config/dds_profiles.xml:/etc/tauguard/dds_profiles.xml:ro
       - monitor-data:/var/lib/tauguard
-      - ${TAUGUARD_SECURITY:?TAUGUARD_SECURITY must name the folder of scripts/make_security.sh}/identity_ca.pem:/etc/tauguard/security/identity_ca.pem:ro
+      - ${TAUGUARD_SECURITY:?TAUGUARD_SECURITY must name the containers copy of the credentials (scripts/container_credentials.sh)}/identity_ca.pem:/etc/tauguard/security/identity_ca.pem:ro
       - ${TAUGUARD_SECURITY}/permissions_ca.pem:/etc/tauguard/security/permissions_ca.pem:ro
       - ${TAUGUARD_SECURITY}/governance.p7s:/etc/tauguard/security/governance.p7s:ro
       - ${TAUGUARD_SECURITY}/monitor:/etc/tauguard/security/monitor:ro
@@ -108,7 +109,7 @@ services:
       - ../config/dds_profiles.xml:/etc/tauguard/dds_profiles.xml:ro
       - ../config/robots:/etc/tauguard/robots:ro
       - ../config/bridge.yaml:/etc/tauguard/bridge.yaml:ro
-      - ${TAUGUARD_SECURITY:?TAUGUARD_SECURITY must name the folder of scripts/make_security.sh}/identity_ca.pem:/etc/tauguard/security/identity_ca.pem:ro
+      - ${TAUGUARD_SECURITY:?TAUGUARD_SECURITY must name the containers copy of the credentials (scripts/container_credentials.sh)}/identity_ca.pem:/etc/tauguard/security/identity_ca.pem:ro
       - ${TAUGUARD_SECURITY}/permissions_ca.pem:/etc/tauguard/security/permissions_ca.pem:ro
       - ${TAUGUARD_SECURITY}/governance.p7s:/etc/tauguard/security/governance.p7s:ro
       - ${TAUGUARD_SECURITY}/sim_bridge:/etc/tauguard/security/sim_bridge:ro

@@ -184,13 +184,13 @@ done
 log "runtime images: no compiler, no -dev package, no Java, user 10001"
 
 # ---- credentials: made outside the images, mounted read-only per service -----------------------
-"$root/scripts/make_security.sh" "$TAUGUARD_SECURITY" >"$work/make_security.log" 2>&1 ||
+"$root/scripts/make_security.sh" "$work/security-host" >"$work/make_security.log" 2>&1 ||
   { cat "$work/make_security.log" >&2; fail "scripts/make_security.sh failed"; }
-# The images' user (uid 10001) reads them; the CA keys (private/) stay root's and unmounted.
-for f in identity_ca.pem permissions_ca.pem governance.p7s sim_bridge robot_bridge collision_server controller monitor; do
-  chown -R 10001:10001 "$TAUGUARD_SECURITY/$f"
-done
-chmod 0755 "$TAUGUARD_SECURITY"
+# The containers' own copy, read by the images' user (uid 10001) only; the CA keys (private/)
+# stay in the host's folder, never copied nor mounted.
+"$root/scripts/container_credentials.sh" "$work/security-host" "$TAUGUARD_SECURITY" \
+  >>"$work/make_security.log" 2>&1 ||
+  { cat "$work/make_security.log" >&2; fail "scripts/container_credentials.sh failed"; }
 mkdir -p "$TAUGUARD_TEST_OUT" && chown 10001:10001 "$TAUGUARD_TEST_OUT"
 
 # ---- the monitor's JSON lines -------------------------------------------------------------------
