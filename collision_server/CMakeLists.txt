@@ -1,6 +1,6 @@
 # The distance query (pure library, no DDS): culling and the n_p most critical pairs of the
 # collision model (services/collision) at a configuration (tauguard::collision).
-add_library(tauguard_collision distance_query.cpp)
+add_library(tauguard_collision distance_query.cpp environment_query.cpp)
 add_library(tauguard::collision ALIAS tauguard_collision)
 target_include_directories(tauguard_collision PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_collision PRIVATE ${TAUGUARD_WARNINGS})

@@ -163,6 +163,28 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
+    <!-- obstacles (issue 14, docs/obstacles.md): each sample is one source's complete set,
+         replacing its previous one. Reliable (a lost set would leave a stale one until its
+         lifetime ends), volatile (a late joiner waits for the next set rather than taking a
+         set whose age it cannot know), keep last 1 per writer; the reader keeps 16 so that
+         several sources (one writer each, one unkeyed instance) never overwrite each other
+         before the receive callback has taken them. -->
+    <data_writer profile_name="obstacles">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="obstacles">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
     <data_writer profile_name="robot_description">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>

@@ -4,7 +4,8 @@
 # (tauguard::collision_model). Pure libraries, no DDS.
 add_library(tauguard_collision_geometry
   geometry/ssv_distance.cpp
-  geometry/volume.cpp)
+  geometry/volume.cpp
+  obstacles.cpp)
 add_library(tauguard::collision_geometry ALIAS tauguard_collision_geometry)
 target_include_directories(tauguard_collision_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_collision_geometry PRIVATE ${TAUGUARD_WARNINGS})

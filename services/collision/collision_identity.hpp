@@ -41,6 +41,8 @@ inline std::uint64_t collisionModelId(const CollisionModel& cm) {
   h = fnv1aValue(cm.options.d0, h);
   h = fnv1aValue(cm.options.z2, h);
   h = fnv1aValue(cm.options.margin, h);
+  h = fnv1aValue(cm.options.max_environment_pairs, h);
+  for (const int l : cm.environment_excluded_links) h = fnv1aValue(l, h);
   return fnv1aValue(cm.options.max_pairs, h);
 }
 

@@ -295,7 +295,21 @@ void finalizeCollisionModel(const model::Model& model, CollisionModel& cm) {
     fail(cm.source, 0, "reporting.max_pairs", "must be in 1.." + std::to_string(kMaxReportedPairs));
   if (!(cm.options.d0 > 0.0) || !(cm.options.z2 >= 0.0) || !(cm.options.margin >= 0.0))
     fail(cm.source, 0, "reporting", "d0 must be > 0, z2 and margin >= 0");
+  if (cm.options.max_environment_pairs < 1 ||
+      cm.options.max_environment_pairs > kMaxEnvironmentPairsInReport)
+    fail(cm.source, 0, "reporting.max_environment_pairs",
+         "must be in 1.." + std::to_string(kMaxEnvironmentPairsInReport));
   const std::size_t nv = cm.volumes.size();
+  std::sort(cm.environment_excluded_links.begin(), cm.environment_excluded_links.end());
+  cm.environment_excluded_links.erase(
+      std::unique(cm.environment_excluded_links.begin(), cm.environment_excluded_links.end()),
+      cm.environment_excluded_links.end());
+  cm.environment_volumes.clear();
+  for (std::size_t i = 0; i < nv; ++i)
+    if (cm.volumes[i].type != VolumeType::Halfspace &&
+        !std::binary_search(cm.environment_excluded_links.begin(),
+                            cm.environment_excluded_links.end(), cm.volumes[i].link))
+      cm.environment_volumes.push_back(static_cast<int>(i));
   cm.volume_body.resize(nv);
   cm.X_body_volume.resize(nv);
   cm.fcl.clear();
@@ -351,7 +365,22 @@ CollisionModel loadCollisionYaml(const model::Model& model, const std::string& y
     cm.options.z2 = r.number("z2", cm.options.z2, robotSizedNonNegative);
     cm.options.margin = r.number("margin", cm.options.margin, robotSizedNonNegative);
     cm.options.max_pairs = r.integer("max_pairs", cm.options.max_pairs, 1, kMaxReportedPairs);
+    cm.options.max_environment_pairs = r.integer(
+        "max_environment_pairs", cm.options.max_environment_pairs, 1, kMaxEnvironmentPairsInReport);
     r.finish();
+  }
+  if (root.has("environment")) {
+    ConfigMap env = root.section("environment");
+    if (const std::optional<ConfigValue> ex = env.find("exclude_links")) {
+      const ConfigList links = ex->list();
+      for (std::size_t i = 0; i < links.size(); ++i) {
+        const std::string name = links[i].text();
+        const int link = model.linkIndex(name);
+        if (link < 0) links[i].fail("unknown link '" + name + "' in " + model.source);
+        cm.environment_excluded_links.push_back(link);
+      }
+    }
+    env.finish();
   }
   const ConfigList vols = root.require("volumes").list();
   std::set<std::string> names;

@@ -29,6 +29,8 @@ namespace tauguard::collision {
 
 /// Upper bound on the number of reported pairs (preallocated; = the IDL's contact-pair bound).
 constexpr int kMaxReportedPairs = 64;
+/// Upper bound on the robot-obstacle pairs per report (= the IDL's MAX_ENVIRONMENT_PAIRS).
+constexpr int kMaxEnvironmentPairsInReport = 16;
 
 /// Reporting parameters. A pair is reported when d <= reportingDistance() = max(d0, z2) + margin:
 /// beyond max(d0, z2) the law's repulsive force (Eq. (8), zero for d > d0) and its activation
@@ -39,6 +41,10 @@ struct QueryOptions {
   double z2 = 0.13;      ///< end of the activation transition [m] (paper Eq. (38), Table III)
   double margin = 0.02;  ///< extra band [m] so pairs appear in the report before they matter
   int max_pairs = 35;    ///< n_p max, <= kMaxReportedPairs (the paper's 35)
+  /// Robot-obstacle pairs per report (a capacity of their own, so obstacles never crowd the
+  /// self-collision pairs out), 1..kMaxEnvironmentPairsInReport (YAML
+  /// reporting.max_environment_pairs).
+  int max_environment_pairs = 16;
   double reportingDistance() const { return std::max(d0, z2) + margin; }
 };
 
@@ -54,7 +60,14 @@ struct CollisionModel {
   std::vector<FclVolume> fcl;      ///< FCL geometry per volume (non-SSV pairs, and reference/bench)
   std::vector<VolumePair> pairs;   ///< checked pairs
   std::vector<std::pair<int, int>>
-      disabled_links;         ///< user-disabled link pairs (model link indices)
+      disabled_links;  ///< user-disabled link pairs (model link indices)
+  /// Links whose volumes are never paired with obstacles (YAML `environment: {exclude_links}`):
+  /// obstacles cannot be in an SRDF, so the opt-out is per link (e.g. a link that carries a
+  /// tool meant to touch the environment). Model link indices, sorted, unique.
+  std::vector<int> environment_excluded_links;
+  /// Volumes paired with obstacles: every volume except half-spaces (the floor is environment
+  /// itself) and those on environment_excluded_links (finalizeCollisionModel).
+  std::vector<int> environment_volumes;
   int candidate_pairs = 0;    ///< volume pairs on different links before exclusions
   int excluded_adjacent = 0;  ///< excluded: same or adjacent bodies
   int excluded_disabled = 0;  ///< excluded: disabled link pairs (YAML / SRDF)

@@ -37,6 +37,43 @@ void fillContactPair(const CollisionModel& cm, int a, int b, const PlacedVolume&
   out.point_b_link = vb.X_link_volume.act(pb.oMv.R.transpose() * (out.point_b - pb.oMv.p));
 }
 
+void fillEnvironmentPair(const CollisionModel& cm, int a, const PlacedVolume& pa,
+                         const PlacedObstacle& o, std::uint64_t source_id, const SsvResult& r,
+                         ContactPair& out) {
+  const Volume& va = cm.volumes[static_cast<std::size_t>(a)];
+  out.volume_a = a;
+  out.volume_b = -1;
+  out.link_a = va.link;
+  out.link_b = -1;
+  out.body_a = cm.volume_body[static_cast<std::size_t>(a)];
+  out.body_b = -1;
+  out.point_a = r.x_a;
+  out.point_b = r.x_b;
+  out.normal = r.normal;
+  out.distance = r.distance;
+  out.point_a_link = va.X_link_volume.act(pa.oMv.R.transpose() * (out.point_a - pa.oMv.p));
+  out.point_b_link = o.obstacle.oMo.R.transpose() * (out.point_b - o.obstacle.oMo.p);
+  out.cls = PairClass::Environment;
+  out.velocity_b = o.obstacle.velocityAt(out.point_b);
+  out.source_id = source_id;
+  out.obstacle_id = o.obstacle.id;
+}
+
+bool evaluateEnvironmentPair(const CollisionModel& cm, const model::Data& kin,
+                             const PlacedObstacle& o, std::uint64_t source_id, ContactPair& p) {
+  const int a = p.volume_a;
+  if (a < 0 || a >= static_cast<int>(cm.volumes.size()) ||
+      !std::binary_search(cm.environment_volumes.begin(), cm.environment_volumes.end(), a) ||
+      cm.volumes[static_cast<std::size_t>(a)].link != p.link_a)
+    return false;
+  PlacedVolume pa;
+  placeModelVolume(cm, kin, a, pa);
+  const SsvResult r = obstacleDistance(cm.volumes[static_cast<std::size_t>(a)], pa,
+                                       cm.fcl[static_cast<std::size_t>(a)], o);
+  fillEnvironmentPair(cm, a, pa, o, source_id, r, p);
+  return true;
+}
+
 PairEvaluator::PairEvaluator(const CollisionModel& cm)
     : cm_(cm), nv_(static_cast<int>(cm.volumes.size())) {
   checked_.assign(static_cast<std::size_t>(nv_) * static_cast<std::size_t>(nv_), 0);

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "services/collision/collision_model.hpp"
+#include "services/collision/obstacles.hpp"
 #include "services/contact/contact_pair.hpp"
 #include "services/model/kinematics.hpp"
 
@@ -36,6 +37,20 @@ void placeModelVolume(const CollisionModel& cm, const model::Data& kin, int v, P
 /// links, bodies, world points, normal, distance and the points in the links' frames.
 void fillContactPair(const CollisionModel& cm, int a, int b, const PlacedVolume& pa,
                      const PlacedVolume& pb, const SsvResult& r, ContactPair& out);
+
+/// \brief Fills \p out for robot volume \p a (placed as \p pa) against obstacle \p o from their
+/// distance \p r (side a robot, side b obstacle): link_b = volume_b = body_b = -1 (the obstacle
+/// moves no joint), point_b_link = point b in the obstacle's frame, velocity_b = the obstacle's
+/// velocity at point b, cls = Environment, source_id / obstacle_id of \p o.
+void fillEnvironmentPair(const CollisionModel& cm, int a, const PlacedVolume& pa,
+                         const PlacedObstacle& o, std::uint64_t source_id, const SsvResult& r,
+                         ContactPair& out);
+
+/// \brief Robot volume p.volume_a against obstacle \p o at the kinematics \p kin: overwrites
+/// every geometric field of \p p (fillEnvironmentPair). Returns false, leaving \p p unchanged,
+/// when the volume is not one the model pairs with obstacles or not on p.link_a.
+bool evaluateEnvironmentPair(const CollisionModel& cm, const model::Data& kin,
+                             const PlacedObstacle& o, std::uint64_t source_id, ContactPair& p);
 
 /// Re-evaluates reported pairs of one collision model at a configuration.
 class PairEvaluator {

@@ -1,0 +1,110 @@
+#include "collision_server/environment_query.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace tauguard::collision {
+
+namespace {
+
+inline std::uint64_t orderedBits(double d) {
+  std::uint64_t u;
+  std::memcpy(&u, &d, sizeof u);
+  return (u >> 63) != 0 ? ~u : u | (std::uint64_t{1} << 63);
+}
+
+inline bool moreCritical(const EnvironmentData::SortKey& x, const EnvironmentData::SortKey& y) {
+  return x.key < y.key || (x.key == y.key && x.tie < y.tie);
+}
+
+}  // namespace
+
+EnvironmentData::EnvironmentData(const CollisionModel& cm) {
+  int nb = 0;
+  for (int body : cm.volume_body) nb = std::max(nb, body + 2);
+  body_begin.assign(static_cast<std::size_t>(nb + 1), 0);
+  for (int v : cm.environment_volumes)
+    ++body_begin[static_cast<std::size_t>(cm.volume_body[static_cast<std::size_t>(v)] + 2)];
+  for (std::size_t k = 1; k < body_begin.size(); ++k) body_begin[k] += body_begin[k - 1];
+  body_volumes.assign(cm.environment_volumes.size(), -1);
+  std::vector<int> fill(body_begin.begin(), body_begin.end());
+  for (int v : cm.environment_volumes)  // volume order kept within a body
+    body_volumes[static_cast<std::size_t>(
+        fill[static_cast<std::size_t>(cm.volume_body[static_cast<std::size_t>(v)] + 1)]++)] = v;
+  const std::size_t cap = cm.environment_volumes.size() * kMaxObstacleSources * kMaxObstacles;
+  candidates.resize(cap);
+  order.resize(cap);
+}
+
+const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
+                                                     const CollisionData& self,
+                                                     const ObstacleWorld& world,
+                                                     EnvironmentData& env) {
+  EnvironmentReport& rep = env.report;
+  const double d_rep = cm.options.reportingDistance();
+  rep.reporting_distance = d_rep;
+  rep.obstacles = world.size();
+  int nc = 0, checked = 0;
+  const std::size_t nbodies = env.body_begin.size() - 1;
+  for (int oi = 0; oi < world.size(); ++oi) {
+    const PlacedObstacle& o = world.placed(oi);
+    for (std::size_t k = 0; k < nbodies; ++k) {
+      const int begin = env.body_begin[k], end = env.body_begin[k + 1];
+      if (begin == end) continue;
+      // Step 1: the body's sphere (CollisionData's body index k: body k - 1, 0 = base).
+      const double body_lim = d_rep + self.body_radius[k] + o.bs_radius;
+      if ((self.body_center_world[k] - o.bs_center).squaredNorm() > body_lim * body_lim) continue;
+      for (int j = begin; j < end; ++j) {
+        const int v = env.body_volumes[static_cast<std::size_t>(j)];
+        const auto uv = static_cast<std::size_t>(v);
+        // Step 2: the volume's sphere, then the boxes' largest axis gap.
+        const double lim = d_rep + self.bs_world[uv][3] + o.bs_radius;
+        if ((self.bs_world[uv].head<3>() - o.bs_center).squaredNorm() > lim * lim) continue;
+        const Vec3 gap =
+            (self.box_lo[uv].head<3>() - o.box_hi).cwiseMax(o.box_lo - self.box_hi[uv].head<3>());
+        if (gap.maxCoeff() > d_rep) continue;
+        ++checked;
+        const SsvResult r = obstacleDistance(cm.volumes[uv], self.placed[uv], cm.fcl[uv], o);
+        if (r.distance <= d_rep) {
+          EnvironmentData::Candidate& c = env.candidates[static_cast<std::size_t>(nc++)];
+          c.volume = v;
+          c.obstacle = oi;
+          c.result = r;
+        }
+      }
+    }
+  }
+  rep.exact_checked = checked;
+  rep.in_range = nc;
+  const int nvol = static_cast<int>(cm.volumes.size());
+  for (int i = 0; i < nc; ++i) {
+    const EnvironmentData::Candidate& c = env.candidates[static_cast<std::size_t>(i)];
+    env.order[static_cast<std::size_t>(i)] = {orderedBits(c.result.distance + 0.0),
+                                              c.obstacle * nvol + c.volume, i};
+  }
+  const int np = std::min(nc, cm.options.max_environment_pairs);
+  auto first = env.order.begin();
+  if (nc > np) {
+    std::nth_element(first, first + np, first + nc, moreCritical);
+    rep.cutoff_distance =
+        env.candidates[static_cast<std::size_t>(env.order[static_cast<std::size_t>(np)].candidate)]
+            .result.distance;
+  } else {
+    rep.cutoff_distance = d_rep;
+  }
+  std::sort(first, first + np, moreCritical);
+  rep.num_pairs = np;
+  rep.overflow = nc - np;
+  for (int i = 0; i < np; ++i) {
+    const EnvironmentData::Candidate& c =
+        env.candidates[static_cast<std::size_t>(env.order[static_cast<std::size_t>(i)].candidate)];
+    const PlacedObstacle& o = world.placed(c.obstacle);
+    const ObstacleSet* set = world.sourceSet(o.source);
+    fillEnvironmentPair(cm, c.volume, self.placed[static_cast<std::size_t>(c.volume)], o,
+                        set ? set->source_id : 0, c.result, rep.pairs[static_cast<std::size_t>(i)]);
+    rep.obstacle[static_cast<std::size_t>(i)] = c.obstacle;
+  }
+  return rep;
+}
+
+}  // namespace tauguard::collision
