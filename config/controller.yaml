@@ -23,6 +23,15 @@ transition:
   sigma_lo: 0.001      # [m/rad] rank shaping of a projector direction: off below
   sigma_hi: 0.01       # [m/rad] ... fully shaped by a_des above
 
+environment:           # robot-obstacle pairs (issue 14, docs/obstacles.md): the same law, own parameters
+  F_max: 30.0          # [N]   Eq. (8)
+  d0: 0.10             # [m]   Eq. (7)
+  zeta: 0.7            # [-]   damping (22) with the robot side's reflected mass only, on the relative velocity
+  z1: 0.05             # [m]   activation shaping, Eq. (38)
+  z2: 0.13             # [m]
+  project: true        # environment pairs project level b (after the self pairs)
+  fade_time: 0.2       # [s]   a vanished obstacle's force and activation fade out (C^1) over this time
+
 mode: shaped           # shaped | classical (Eqs. (24)-(31), hard switch, comparison only)
 classical_epsilon: 0.001
 gravity_compensation: true

@@ -17,7 +17,7 @@ target_compile_options(tauguard_law PRIVATE ${TAUGUARD_WARNINGS})
 target_link_libraries(tauguard_law PUBLIC tauguard::model tauguard::config Eigen3::Eigen)
 
 # tauguard::controller_core: what the controller process computes per state (pure, no DDS).
-add_library(tauguard_controller_core controller_core.cpp scene.cpp)
+add_library(tauguard_controller_core controller_core.cpp scene.cpp obstacle_fade.cpp)
 add_library(tauguard::controller_core ALIAS tauguard_controller_core)
 target_include_directories(tauguard_controller_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_controller_core PRIVATE ${TAUGUARD_WARNINGS})

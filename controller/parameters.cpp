@@ -121,6 +121,34 @@ Config parse(const ConfigFile& file) {
     n.finish();
   }
 
+  // environment (issue 14): the robot-obstacle class, its own field, damping and shaping.
+  // Absent: the class takes the collision and transition values above (F_max, d0, zeta, z1,
+  // z2) and fade_time 0.2 s. Present: F_max, d0, zeta, z1, z2 are required.
+  c.environment.potential = c.potential;
+  c.environment.zeta = c.zeta;
+  c.environment.shaping = c.shaping;
+  if (root.has("environment")) {
+    ConfigMap n = root.section("environment");
+    EnvironmentParams& e = c.environment;
+    e.potential.F_max = n.requireNumber("F_max", positive);
+    const ConfigValue d0 = n.require("d0");
+    e.potential.d0 = d0.number(positive);
+    if (!std::isfinite(e.potential.F_max / (e.potential.d0 * e.potential.d0)))
+      d0.fail("F_max / d0^2 (the field's stiffness scale) overflows");
+    e.zeta = n.requireNumber("zeta", nonNegative);
+    const std::string shape = n.choice("shape", "cubic", {"cubic", "affine"});
+    e.shaping.shape = shape == "affine" ? TransitionShape::Affine : TransitionShape::Cubic;
+    e.shaping.z1 = n.requireNumber("z1", nonNegative);
+    const ConfigValue z2 = n.require("z2");
+    e.shaping.z2 = z2.number();
+    if (!(e.shaping.z2 > e.shaping.z1) || !std::isfinite(e.shaping.z2))
+      z2.fail("must be finite and > environment.z1 (" + str(e.shaping.z1) + "), got " +
+              str(e.shaping.z2));
+    e.project = n.boolean("project", e.project);
+    e.fade_time = n.number("fade_time", e.fade_time, positive);
+    n.finish();
+  }
+
   // mode
   c.mode = root.choice("mode", "shaped", {"shaped", "classical"}) == "classical"
                ? ProjectionMode::Classical

@@ -75,6 +75,13 @@ double reachDistance(const Config& c) {
                                              : std::max(c.potential.d0, c.shaping.z2);
 }
 
+double reachDistance(const Config& c, PairClass cls) {
+  if (cls == PairClass::Self) return reachDistance(c);
+  const EnvironmentParams& e = c.environment;
+  return c.mode == ProjectionMode::Classical ? e.potential.d0
+                                             : std::max(e.potential.d0, e.shaping.z2);
+}
+
 namespace {
 
 /// Position of a pair's link pair in collision.project (PriorityOrder::Project); unlisted
@@ -88,14 +95,24 @@ int projectRank(const LawData& d, const ContactPair& p) {
 
 /// Picks the pairs in range, at most capacity of them (the most critical if more), and puts
 /// them in priority order into data.order.
+/// Fixed order of environment pairs: by source, obstacle, robot volume.
+bool environmentLess(const ContactPair& a, const ContactPair& b, int x, int y) {
+  if (a.source_id != b.source_id) return a.source_id < b.source_id;
+  if (a.obstacle_id != b.obstacle_id) return a.obstacle_id < b.obstacle_id;
+  if (a.volume_a != b.volume_a) return a.volume_a < b.volume_a;
+  return x < y;
+}
+
 void selectPairs(const Config& c, LawData& d, std::span<const ContactPair> pairs) {
-  const double reach = reachDistance(c);
+  const double reach_self = reachDistance(c), reach_env = reachDistance(c, PairClass::Environment);
   const int cap = c.max_pairs;
   int n = 0;
   int dropped = 0;
   for (int i = 0; i < static_cast<int>(pairs.size()); ++i) {
-    const double di = pairs[static_cast<std::size_t>(i)].distance;
-    if (!(di <= reach)) continue;  // also skips NaN
+    const ContactPair& pi = pairs[static_cast<std::size_t>(i)];
+    const double di = pi.distance;
+    if (!(di <= (pi.cls == PairClass::Self ? reach_self : reach_env))) continue;  // skips NaN
+    if (!(pi.weight > 0.0)) continue;                                             // faded out
     if (n < cap) {
       d.order[static_cast<std::size_t>(n++)] = i;
       continue;
@@ -118,12 +135,16 @@ void selectPairs(const Config& c, LawData& d, std::span<const ContactPair> pairs
       case PriorityOrder::Distance:
         return a.distance < b.distance;
       case PriorityOrder::Identity:
+        if (a.cls != b.cls) return a.cls < b.cls;  // self pairs first (torque_law.hpp)
+        if (a.cls == PairClass::Environment) return environmentLess(a, b, x, y);
         if (a.link_a != b.link_a) return a.link_a < b.link_a;
         if (a.link_b != b.link_b) return a.link_b < b.link_b;
         if (a.volume_a != b.volume_a) return a.volume_a < b.volume_a;
         if (a.volume_b != b.volume_b) return a.volume_b < b.volume_b;
         return x < y;
       case PriorityOrder::Project: {
+        if (a.cls != b.cls) return a.cls < b.cls;
+        if (a.cls == PairClass::Environment) return environmentLess(a, b, x, y);
         const int ra = projectRank(d, a), rb = projectRank(d, b);
         if (ra != rb) return ra < rb;
         if (a.link_a != b.link_a) return a.link_a < b.link_a;
@@ -193,7 +214,11 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
     st = PairStatus{};
     st.input_index = d.order[static_cast<std::size_t>(s)];
     st.distance = p.distance;
-    st.field = evaluateRepulsive(c.potential, p.distance);  // Eqs. (7), (8)
+    const bool env = p.cls == PairClass::Environment;
+    const RepulsiveParams& potential = env ? c.environment.potential : c.potential;
+    const double zeta = env ? c.environment.zeta : c.zeta;
+    const double w = env ? p.weight : 1.0;  // fade factor of a vanished obstacle's pairs
+    st.field = evaluateRepulsive(potential, p.distance);  // Eqs. (7), (8)
     auto J_i = d.J_rows.row(2 * s);
     auto J_j = d.J_rows.row(2 * s + 1);
     // Rows (6), (16) and the joints they can be nonzero on (below the branch-off point):
@@ -208,25 +233,27 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
     const std::span<const int> idx(sup.idx, static_cast<std::size_t>(sup.size()));
     auto Vp = d.V.middleCols(2 * s, 2);
     if (c.mode == ProjectionMode::Shaped)
-      st.a_des = activation(c.shaping, p.distance);  // Eq. (34)
+      st.a_des = w * activation(env ? c.environment.shaping : c.shaping, p.distance);  // Eq. (34)
     else
       st.a_des = 1.0;
-    bool projects = d.projected.empty();
+    bool projects = env ? c.environment.project : d.projected.empty();
     for (const auto& [la, lb] : d.projected)
-      projects =
-          projects || (std::min(p.link_a, p.link_b) == la && std::max(p.link_a, p.link_b) == lb);
+      projects = projects ||
+                 (!env && std::min(p.link_a, p.link_b) == la && std::max(p.link_a, p.link_b) == lb);
     if (!projects) st.a_des = 0.0;  // repels, but its projector is the identity
 
     if (!relative) {
       for (int t = 0; t < sup.n_i; ++t) st.ddot_i += J_i[idx_i[t]] * qd[idx_i[t]];
       for (int t = 0; t < sup.n_j; ++t) st.ddot_j += J_j[idx_j[t]] * qd[idx_j[t]];
+      // The obstacle's side moves with its own velocity, not with joints (J_j = 0).
+      if (env) st.ddot_j = p.normal.dot(p.velocity_b);
       if (st.field.F > 0.0 || st.field.k > 0.0) {
         st.minv_i = inverseReflectedMass(d.Minv, J_i, idx_i, sup.n_i);  // Eq. (18)
-        st.minv_j = inverseReflectedMass(d.Minv, J_j, idx_j, sup.n_j);
-        pairDamping(st.minv_i, st.minv_j, st.field.k, c.zeta, st.D);  // Eqs. (11), (21), (22)
+        st.minv_j = inverseReflectedMass(d.Minv, J_j, idx_j, sup.n_j);  // 0 for an obstacle
+        pairDamping(st.minv_i, st.minv_j, st.field.k, zeta, st.D);      // Eqs. (11), (21), (22)
         const double f_i =
-            -st.field.F - (st.D(0, 0) * st.ddot_i + st.D(0, 1) * st.ddot_j);  // Eq. (23)
-        const double f_j = st.field.F - (st.D(1, 0) * st.ddot_i + st.D(1, 1) * st.ddot_j);
+            w * (-st.field.F - (st.D(0, 0) * st.ddot_i + st.D(0, 1) * st.ddot_j));  // Eq. (23)
+        const double f_j = w * (st.field.F - (st.D(1, 0) * st.ddot_i + st.D(1, 1) * st.ddot_j));
         for (int t = 0; t < sup.n_i; ++t) d.tau_coll[idx_i[t]] += f_i * J_i[idx_i[t]];
         for (int t = 0; t < sup.n_j; ++t) d.tau_coll[idx_j[t]] += f_j * J_j[idx_j[t]];
       }
@@ -240,10 +267,11 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
       }
       auto J_rel = d.J_rows.row(2 * s);
       for (const int k : idx) st.ddot_j += J_rel[k] * qd[k];
+      if (env) st.ddot_j += p.normal.dot(p.velocity_b);
       if (st.field.F > 0.0 || st.field.k > 0.0) {
         st.minv_i = inverseReflectedMass(d.Minv, J_rel, sup.idx, sup.size());
-        st.D(0, 0) = relativeDamping(st.minv_i, st.field.k, c.zeta);
-        const double f = st.field.F - st.D(0, 0) * st.ddot_j;
+        st.D(0, 0) = relativeDamping(st.minv_i, st.field.k, zeta);
+        const double f = w * (st.field.F - st.D(0, 0) * st.ddot_j);
         for (const int k : idx) d.tau_coll[k] += f * J_rel[k];
       }
       pairProjectorRelative(J_rel, st.a_des, c.rank, Vp, st.dirs);
@@ -251,7 +279,7 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
     if (c.mode == ProjectionMode::Classical) {
       // Eqs. (24)-(31): J_c = (F/F_max) [J_i; J_j], hard threshold eps on its singular values.
       if (projects)
-        classicalActivation(st.field.F / c.potential.F_max, c.classical_epsilon, st.dirs);
+        classicalActivation(w * st.field.F / potential.F_max, c.classical_epsilon, st.dirs);
       else
         st.dirs.count = 0;
       st.a_des = st.dirs.count > 0 ? st.dirs.a[0] : 0.0;

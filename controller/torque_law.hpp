@@ -88,6 +88,24 @@ enum class ProjectionMode { Shaped, Classical };
 enum class PairForm { TwoRow, Relative };
 enum class PriorityOrder { Identity, Distance, Input, Project };
 
+/// Parameters of the environment class (robot-obstacle pairs, issue 14, docs/obstacles.md).
+/// Same law as the self pairs (potential (7)/(8), damping (22), transition-shaped activation
+/// (34) and projector (42)-(44)), parameters of its own. The obstacle is side b: it moves no
+/// joint (J_j = 0, infinite reflected mass), so the damping (22) is designed with the robot
+/// side's reflected mass M_d,i alone, D = 2 zeta sqrt(k M_d,i), and acts on the relative
+/// velocity along the normal, d' = e^T v_b - J_i q' (v_b: the obstacle's velocity at x_b).
+struct EnvironmentParams {
+  RepulsiveParams potential{30.0, 0.10};                          ///< F_max [N], d0 [m]
+  double zeta = 0.7;                                              ///< damping ratio
+  TransitionShaping shaping{TransitionShape::Cubic, 0.05, 0.13};  ///< z1, z2 [m]
+  /// Environment pairs project level b (Eq. (45)) even when collision.project lists only
+  /// some self pairs; false: they repel but leave level b alone.
+  bool project = true;
+  /// Time [s] over which a vanished obstacle's force and activation fade out, C^1
+  /// (controller/obstacle_fade.hpp), > 0.
+  double fade_time = 0.2;
+};
+
 struct Config {
   int max_pairs = 64;                     ///< capacity of the pair workspace, >= 1
   RepulsiveParams potential{30.0, 0.10};  ///< Table III #2: F_max 30 N, d0 0.10 m
@@ -109,6 +127,12 @@ struct Config {
   /// Pairs not listed still repel (tau_coll) but leave level b alone: the paper's Exp. #2
   /// projects the impedance only into the null space of the hand-hand pair.
   std::vector<std::pair<std::string, std::string>> projected_links;
+  /// Robot-obstacle pairs (PairClass::Environment). In the hierarchy (45) they sit in the same
+  /// level as the self pairs: their torques add to tau_coll, their projectors join the product
+  /// prod N_i applied to level b, after every self pair in the fixed orders (Identity,
+  /// Project): a self pair's projector is applied last, so where a self constraint and an
+  /// environment constraint conflict on level b, the self constraint is the exact one.
+  EnvironmentParams environment;
 };
 
 /// Task targets of the lower level b.
@@ -180,7 +204,11 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& config, Law
                             const Eigen::Ref<const Eigen::VectorXd>& qd,
                             std::span<const ContactPair> pairs, const Targets& targets);
 
-/// Largest distance at which a pair still has an effect: max(d0, z2) (shaped) or d0 (classical).
+/// Largest distance at which a self pair still has an effect: max(d0, z2) (shaped) or d0
+/// (classical).
 double reachDistance(const Config& config);
+
+/// Same for a pair class: the environment's own d0, z2.
+double reachDistance(const Config& config, PairClass cls);
 
 }  // namespace tauguard::controller

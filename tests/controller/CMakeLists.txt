@@ -17,3 +17,6 @@ tauguard_add_test(test_controller_core SOURCES test_controller_core.cpp LIBS tau
 # Re-evaluation of reported pairs at q_k, reach sizing, the pipelined intake (issue 12 §1).
 tauguard_add_test(test_reevaluation SOURCES test_reevaluation.cpp
   LIBS tauguard::controller_core tauguard::collision tauguard::test_alloc)
+# The environment class (issue 14 §3): energy with zeta = 0, damping design, fade-out, parameters.
+tauguard_add_test(test_environment_law SOURCES test_environment_law.cpp
+  LIBS tauguard::controller_core tauguard::collision)
