@@ -22,7 +22,15 @@
 #include <memory>
 #include <random>
 
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/sphere.h>
+
+#include <Eigen/Geometry>
+#include <cstring>
+
 #include "collision_server/distance_query.hpp"
+#include "collision_server/environment_query.hpp"
 
 namespace tc = tauguard::collision;
 namespace tgm = tauguard::model;
@@ -281,8 +289,158 @@ void BM_NaiveFclScale(benchmark::State& s) {
   runNaiveFcl(s, "justin_hands", false, static_cast<int>(s.range(0)));
 }
 
+// ---- Environment (issue 14): the query on justin19 with N obstacles vs naive FCL ----------
+// Obstacles: N random spheres, capsules and swept rectangles (closed-form shapes; a box goes
+// through FCL in both) of 3-15 cm in the robot's reach (x -0.6..1.2, |y| <= 1.2, z 0.2..2 m),
+// spread over ceil(N / 25) sources; the same 64 scenes for every row, one per configuration of
+// the `random` set. EnvironmentQuery/justin19/N: the self query plus the robot-obstacle pairs
+// (N = 0: the self query alone, the reference of the 1.5x goal at N = 10). NaiveFclEnv/N:
+// FK + fcl::distance (nearest points) on every checked self pair and every environment volume
+// x obstacle pair, on FCL shapes of the same volumes.
+struct EnvScene {
+  std::vector<tc::ObstacleSet> sets;
+};
+
+std::vector<EnvScene> envScenes(int n) {
+  std::mt19937_64 gen(1400 + static_cast<unsigned>(n));
+  std::uniform_real_distribution<double> x(-0.6, 1.2), y(-1.2, 1.2), z(0.2, 2.0), s(0.03, 0.15);
+  std::vector<EnvScene> scenes(64);
+  for (EnvScene& sc : scenes) {
+    for (int i = 0; i < n; ++i) {
+      if (i % 25 == 0) {
+        sc.sets.emplace_back();
+        const std::string name = "source" + std::to_string(i / 25);
+        std::strncpy(sc.sets.back().source.data(), name.c_str(), tc::kSourceNameSize - 1);
+        sc.sets.back().lifetime_s = 1.0;
+      }
+      tc::ObstacleSet& set = sc.sets.back();
+      tc::Obstacle& o = set.obstacles[static_cast<std::size_t>(set.n++)];
+      o.id = static_cast<std::uint32_t>(i);
+      o.shape = i % 3 == 0
+                    ? tc::ObstacleShape::Sphere
+                    : (i % 3 == 1 ? tc::ObstacleShape::Capsule : tc::ObstacleShape::SweptRectangle);
+      o.oMo.p = tc::Vec3(x(gen), y(gen), z(gen));
+      o.oMo.R = Eigen::Quaterniond(Eigen::Vector4d::Random().normalized()).toRotationMatrix();
+      o.radius = 0.5 * s(gen);
+      o.half_length = s(gen);
+      o.half_extents = tc::Vec3(s(gen), s(gen), 0.0);
+    }
+  }
+  return scenes;
+}
+
+void runEnvironmentQuery(benchmark::State& state) {
+  Fixture& f = fixture("justin19");
+  const int n = static_cast<int>(state.range(0));
+  const std::vector<EnvScene> scenes = envScenes(n);
+  std::vector<tc::ObstacleWorld> worlds(scenes.size());
+  for (std::size_t k = 0; k < scenes.size(); ++k)
+    for (const tc::ObstacleSet& set : scenes[k].sets) worlds[k].update(set, 0);
+  const tc::CollisionModel& cm = f.robot.collision;
+  tc::CollisionData data(f.robot.model, cm);
+  tc::EnvironmentData env(cm);
+  std::size_t i = 0;
+  long env_pairs = 0, exact = 0;
+  for (auto _ : state) {
+    const tc::DistanceReport& rep =
+        tc::computeDistances(f.robot.model, cm, data, f.random_q[i % f.random_q.size()]);
+    benchmark::DoNotOptimize(rep.pairs[0].distance);
+    if (n > 0) {
+      const tc::EnvironmentReport& e =
+          tc::computeEnvironmentDistances(cm, data, worlds[i % worlds.size()], env);
+      benchmark::DoNotOptimize(e.pairs[0].distance);
+      env_pairs += e.in_range;
+      exact += e.exact_checked;
+    }
+    ++i;
+  }
+  state.counters["obstacles"] = n;
+  state.counters["env_in_range"] =
+      benchmark::Counter(static_cast<double>(env_pairs), benchmark::Counter::kAvgIterations);
+  state.counters["env_exact"] =
+      benchmark::Counter(static_cast<double>(exact), benchmark::Counter::kAvgIterations);
+  state.counters["env_candidates"] = static_cast<double>(cm.environment_volumes.size() * n);
+}
+
+void runNaiveFclEnvironment(benchmark::State& state) {
+  Fixture& f = fixture("justin19");
+  const int n = static_cast<int>(state.range(0));
+  const std::vector<EnvScene> scenes = envScenes(n);
+  const tc::CollisionModel& cm = f.robot.collision;
+  // FCL shapes of the obstacles (set-up): sphere, capsule, the rectangle as a flat convex
+  // polytope whose distance is reduced by the radius.
+  struct FclObstacle {
+    std::shared_ptr<fcl::CollisionGeometryd> g;
+    fcl::Transform3d T;
+    double extra = 0.0;
+  };
+  std::vector<std::vector<FclObstacle>> obs(scenes.size());
+  for (std::size_t k = 0; k < scenes.size(); ++k)
+    for (const tc::ObstacleSet& set : scenes[k].sets)
+      for (int j = 0; j < set.n; ++j) {
+        const tc::Obstacle& o = set.obstacles[static_cast<std::size_t>(j)];
+        FclObstacle fo;
+        fo.T.linear() = o.oMo.R;
+        fo.T.translation() = o.oMo.p;
+        if (o.shape == tc::ObstacleShape::Sphere) {
+          fo.g = std::make_shared<fcl::Sphered>(o.radius);
+        } else if (o.shape == tc::ObstacleShape::Capsule) {
+          fo.g = std::make_shared<fcl::Capsuled>(o.radius, 2.0 * o.half_length);
+        } else {
+          const double hx = o.half_extents.x(), hy = o.half_extents.y();
+          fo.g = std::make_shared<fcl::Convexd>(
+              std::make_shared<std::vector<fcl::Vector3d>>(std::vector<fcl::Vector3d>{
+                  {-hx, -hy, 0.0}, {hx, -hy, 0.0}, {hx, hy, 0.0}, {-hx, hy, 0.0}}),
+              2,
+              std::make_shared<std::vector<int>>(std::vector<int>{4, 0, 1, 2, 3, 4, 0, 3, 2, 1}));
+          fo.extra = o.radius;
+        }
+        fo.g->computeLocalAABB();
+        obs[k].push_back(fo);
+      }
+  tc::CollisionData data(f.robot.model, cm);
+  std::vector<fcl::Transform3d> T(cm.volumes.size());
+  fcl::DistanceRequestd request(true);
+  fcl::DistanceResultd result;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    tgm::forwardKinematics(f.robot.model, data.kin, f.random_q[i % f.random_q.size()]);
+    for (std::size_t v = 0; v < cm.volumes.size(); ++v) {
+      const int body = cm.volume_body[v];
+      const tc::SE3 oMv = body < 0
+                              ? cm.X_body_volume[v]
+                              : data.kin.oMi[static_cast<std::size_t>(body)] * cm.X_body_volume[v];
+      const tc::SE3 X = oMv * cm.fcl[v].X_volume_geometry;
+      T[v].linear() = X.R;
+      T[v].translation() = X.p;
+    }
+    double dmin = 1e9;
+    for (const tc::VolumePair& p : cm.pairs) {
+      result.clear();
+      fcl::distance(cm.fcl[static_cast<std::size_t>(p.a)].geometry.get(),
+                    T[static_cast<std::size_t>(p.a)],
+                    cm.fcl[static_cast<std::size_t>(p.b)].geometry.get(),
+                    T[static_cast<std::size_t>(p.b)], request, result);
+      dmin = std::min(dmin, result.min_distance);
+    }
+    for (const FclObstacle& o : obs[i % obs.size()])
+      for (int v : cm.environment_volumes) {
+        result.clear();
+        fcl::distance(cm.fcl[static_cast<std::size_t>(v)].geometry.get(),
+                      T[static_cast<std::size_t>(v)], o.g.get(), o.T, request, result);
+        dmin = std::min(
+            dmin, result.min_distance - o.extra - cm.fcl[static_cast<std::size_t>(v)].extra_radius);
+      }
+    benchmark::DoNotOptimize(dmin);
+    ++i;
+  }
+  state.counters["obstacles"] = n;
+}
+
 }  // namespace
 
+BENCHMARK(runEnvironmentQuery)->Name("EnvironmentQuery/justin19")->Arg(0)->Arg(10)->Arg(100);
+BENCHMARK(runNaiveFclEnvironment)->Name("NaiveFclEnv/justin19")->Arg(0)->Arg(10)->Arg(100);
 BENCHMARK(BM_CollisionQuery_Default_Random)->Name("CollisionQuery/justin19/random");
 BENCHMARK(BM_CollisionQuery_Default_Near)->Name("CollisionQuery/justin19/near");
 BENCHMARK(BM_NaiveFcl_Default_Random)->Name("NaiveFcl/justin19/random");
