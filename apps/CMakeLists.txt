@@ -88,3 +88,15 @@ target_link_libraries(tauguard PRIVATE tauguard::cli
 # The processes tauguard starts (demo, run): built with it.
 add_dependencies(tauguard tauguard_sim_bridge tauguard_robot_bridge tauguard_collision_server
   tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong tauguard_viz)
+
+# The scripted obstacle source (issue 14): `tauguard obstacles --scene FILE`.
+add_library(tauguard_obstacle_scene obstacles/obstacle_scene.cpp)
+add_library(tauguard::obstacle_scene ALIAS tauguard_obstacle_scene)
+target_include_directories(tauguard_obstacle_scene PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(tauguard_obstacle_scene PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_obstacle_scene PUBLIC tauguard::collision_geometry tauguard::config)
+add_executable(tauguard_obstacles obstacles/obstacles_main.cpp)
+target_compile_options(tauguard_obstacles PRIVATE ${TAUGUARD_WARNINGS})
+target_link_libraries(tauguard_obstacles PRIVATE tauguard::obstacle_scene tauguard::obstacle_messages
+  tauguard::node)
+add_dependencies(tauguard tauguard_obstacles)

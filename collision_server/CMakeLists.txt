@@ -10,4 +10,4 @@ target_link_libraries(tauguard_collision
 # The process: the library behind DDS.
 add_executable(tauguard_collision_server collision_server_node.cpp)
 target_compile_options(tauguard_collision_server PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_collision_server PRIVATE tauguard::collision tauguard::node)
+target_link_libraries(tauguard_collision_server PRIVATE tauguard::collision tauguard::node tauguard::obstacle_messages)

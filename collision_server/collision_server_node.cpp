@@ -2,6 +2,7 @@
 // contact-point pairs for every joint_state, published as contact_pairs (DESIGN.md §1).
 // The distance query is the pure library (distance_query.hpp); this file only wires it to DDS.
 // Each state is answered in the thread that receives it (one wake-up on the hop).
+#include <cstring>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -9,6 +10,8 @@
 #include "services/collision/collision_identity.hpp"
 #include "services/collision/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
+#include "collision_server/environment_query.hpp"
+#include "services/node/obstacle_messages.hpp"
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
 #include "services/node/node_runtime.hpp"
@@ -59,6 +62,11 @@ int main(int argc, char** argv) {
     const model::Model& model = setup.model;
     const collision::CollisionModel& cm = setup.collision;
     collision::CollisionData data(model, cm);
+    // Obstacles of the environment (issue 14, docs/obstacles.md): the newest set per source.
+    collision::EnvironmentData env_data(cm);
+    collision::ObstacleWorld world;
+    collision::ObstacleSet incoming;
+    std::uint64_t refused_logged = 0, expired_logged = 0;
     spdlog::info("{}: {} DOF, {} volumes, {} checked pairs, reporting distance {:.3f} m, n_p {}",
                  setup.collision_path.empty() ? setup.urdf_path : setup.collision_path, model.nv,
                  cm.volumes.size(), cm.pairs.size(), cm.options.reportingDistance(),
@@ -101,12 +109,17 @@ int main(int argc, char** argv) {
     const int st_state_age = stages.addStage("state_age");
     node::ReportCounters counters;
 
+    // Every source's writer is accepted (sources are many and named in their samples; under
+    // DDS Security only identities permitted to publish `obstacles` can, docs/security.md).
+    tauguard::dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType> obstacle_reader(
+        participant, "obstacles");
+    msg::ObstacleSet obstacle_msg;
     msg::ContactPairs out;
     Eigen::VectorXd q(model.nv);
     std::uint64_t last_seq = 0;
     bool have_last = false;
-    // One state: validated (NaN/Inf/wrong size/implausible: dropped and counted, never forwarded), its
-    // distances computed and published. Runs in Fast DDS's receive thread (one wake-up on the
+    // One state: validated (NaN/Inf/wrong size/implausible: dropped and counted, never forwarded),
+    // its distances computed and published. Runs in Fast DDS's receive thread (one wake-up on the
     // hop): the reader hands over each sample of the bridge's writer as it arrives, and only
     // those (the others are dropped there and counted, services/dds/writer_pin.hpp).
     // Finite, the right size, and plausible (joint limits, velocity limits): services/node.
@@ -148,9 +161,43 @@ int main(int argc, char** argv) {
       out.checked_pairs(static_cast<std::uint32_t>(cm.pairs.size()));
       out.reporting_distance(report.reporting_distance);
       out.cutoff_distance(report.cutoff_distance);
+      out.robot_id(identity.robot.id);
+      // The environment class: sets taken and expired on this clock, then the pairs.
+      const std::int64_t now = node::monotonicNs();
+      while (obstacle_reader.take(obstacle_msg)) {
+        node::obstacleSetFromMsg(obstacle_msg, incoming);
+        world.update(incoming, now);
+      }
+      world.expire(now);
+      const collision::EnvironmentReport& env =
+          collision::computeEnvironmentDistances(cm, data, world, env_data);
+      std::array<int, collision::kMaxEnvironmentPairsInReport> table{};
+      int n_table = 0;
+      for (int p = 0; p < env.num_pairs; ++p) {
+        const int o = env.obstacle[static_cast<std::size_t>(p)];
+        int k = 0;
+        while (k < n_table && table[static_cast<std::size_t>(k)] != o) ++k;
+        if (k == n_table) {
+          table[static_cast<std::size_t>(n_table++)] = o;
+          const collision::PlacedObstacle& po = world.placed(o);
+          msg::ReportedObstacle& r = out.obstacles()[static_cast<std::size_t>(k)];
+          const collision::ObstacleSet* set = world.sourceSet(po.source);
+          r.source_id(set->source_id);
+          std::memcpy(r.source().data(), set->source.data(), r.source().size());
+          node::obstacleToMsg(po.obstacle, r.primitive());
+        }
+        node::environmentPairToMsg(env.pairs[static_cast<std::size_t>(p)], k,
+                                   out.environment()[static_cast<std::size_t>(p)]);
+      }
+      out.n_environment(static_cast<std::uint32_t>(env.num_pairs));
+      out.environment_overflow(static_cast<std::uint32_t>(env.overflow));
+      out.environment_cutoff_distance(env.cutoff_distance);
+      out.n_obstacles(static_cast<std::uint32_t>(n_table));
+      out.obstacle_sources(static_cast<std::uint32_t>(world.sources()));
+      out.expired_sets(world.expired());
+      std::memcpy(out.expired_source().data(), world.lastExpired(), out.expired_source().size());
       const std::int64_t dt = node::monotonicNs() - t0;
       out.compute_ns(dt);
-      out.robot_id(identity.robot.id);
       pairs_writer.write(out);
       stages.record(st_query, dt);
       ++counters.cycles;
@@ -185,6 +232,16 @@ int main(int argc, char** argv) {
       counters.deadline_missed_requested = state_reader.deadlineMissed();
       counters.deadline_missed_offered = pairs_writer.deadlineMissed();
       reporter.maybePublish(node::monotonicNs(), stages, counters);
+      if (world.expired() != expired_logged) {
+        spdlog::warn("obstacle set of '{}' expired (no newer set within its lifetime); {} so far",
+                     world.lastExpired(), world.expired());
+        expired_logged = world.expired();
+      }
+      if (world.refused() != refused_logged) {
+        spdlog::warn("obstacle sets refused: {} ({})", world.refused(),
+                     collision::obstacleFaultName(world.lastFault()));
+        refused_logged = world.refused();
+      }
     }
     spdlog::info(
         "stopped after {} queries; invalid states {} (of them {} outside the joint limits, {} "

@@ -54,9 +54,21 @@ ControllerCore::ControllerCore(const model::Model& model, const Config& config, 
       kin_(model),
       q_posture_(Eigen::VectorXd::Zero(model.nv)),
       tau_(Eigen::VectorXd::Zero(model.nv)) {
-  if (collision) evaluator_.emplace(*collision);
+  if (collision) {
+    evaluator_.emplace(*collision);
+    collision_ = collision;
+    fade_.emplace(*collision, config.environment.fade_time);
+    collision::Obstacle box;  // allocates the scratch's FCL box once
+    box.shape = collision::ObstacleShape::Box;
+    box.half_extents = collision::Vec3::Constant(0.1);
+    collision::placeObstacle(box, placed_obstacle_);
+  }
   evaluated_.reserve(ContactIntake::kMaxReportPairs);
-  shifted_.reserve(static_cast<std::size_t>(config.max_pairs));
+  env_evaluated_.reserve(collision::kMaxEnvironmentPairsInReport);
+  env_obstacles_.reserve(collision::kMaxEnvironmentPairsInReport);
+  env_used_.reserve(static_cast<std::size_t>(ObstacleFade::kMaxFading * ObstacleFade::kMaxVolumes));
+  shifted_.reserve(static_cast<std::size_t>(lawCapacity(config)) +
+                   static_cast<std::size_t>(ObstacleFade::kMaxFading * ObstacleFade::kMaxVolumes));
   closest_.reserve(static_cast<std::size_t>(config.max_pairs) + 1);
   if (scene && !scene->q0.empty())
     q_posture_ = Eigen::Map<const Eigen::VectorXd>(scene->q0.data(), model.nv);
@@ -98,14 +110,48 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
       for (std::size_t i = 0; i < evaluated_.size() && ok; ++i)
         ok = evaluator_->evaluate(kin_, evaluated_[i]);
     }
+    // Environment pairs at q_k against their obstacles moved on by the report's age (docs/
+    // obstacles.md); without the collision model they cannot be re-evaluated: not used.
+    env_evaluated_.clear();
+    env_obstacles_.clear();
+    if (ok && collision_ && !report.environment.empty()) {
+      const double age = seq >= report.seq ? static_cast<double>(seq - report.seq) * period_ : 0.0;
+      for (std::size_t i = 0; i < report.environment.size() && ok; ++i) {
+        env_obstacles_.push_back(report.environment_obstacles[i].advanced(age));
+        collision::placeObstacle(env_obstacles_.back(), placed_obstacle_);
+        env_evaluated_.push_back(report.environment[i]);
+        ok = collision::evaluateEnvironmentPair(*collision_, kin_, placed_obstacle_,
+                                                report.environment[i].source_id,
+                                                env_evaluated_.back());
+      }
+    }
     if (!ok) {
       ++rejected_reports_;
       evaluated_.clear();
+      env_evaluated_.clear();
+      env_obstacles_.clear();
       contacts = Contacts::None;
     }
   }
   contacts_ = contacts;
   min_distance_ = std::numeric_limits<double>::infinity();
+  min_obstacle_distance_ = std::numeric_limits<double>::infinity();
+  // The fade runs every cycle (its clock is the scene time): an obstacle absent now fades.
+  env_used_.clear();
+  if (fade_ && contacts != Contacts::None) {
+    fade_->update(
+        scene_time_, std::span<const ContactPair>(env_evaluated_.data(), env_evaluated_.size()),
+        std::span<const collision::Obstacle>(env_obstacles_.data(), env_obstacles_.size()), kin_,
+        env_used_);
+    for (const ContactPair& p : env_used_)
+      min_obstacle_distance_ = std::min(min_obstacle_distance_, p.distance);
+    // Truncation of the environment class, as for the self pairs (reach of its own class).
+    if (report.environment_overflow > 0) {
+      const double env_shift = std::max(
+          0.0, reachDistance(config_, PairClass::Environment) - report.environment_cutoff_distance);
+      for (ContactPair& p : env_used_) p.distance += env_shift;
+    }
+  }
   Targets targets;
   targets.cartesian = target_;
   targets.q_posture = &q_posture_;
@@ -153,6 +199,7 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
     shifted_.push_back(p);  // within the reserved capacity: no allocation
     shifted_.back().distance += shift_;
   }
+  for (const ContactPair& p : env_used_) shifted_.push_back(p);  // reserved too
   tau_ = step(model_, config_, data_, q, qd,
               std::span<const ContactPair>(shifted_.data(), shifted_.size()), targets);
   recordFaults(data_.faults);
@@ -211,6 +258,10 @@ ContactIntake::ContactIntake(const model::Model& model, int max_age, std::int64_
                                 std::to_string(max_age) + "], got " + std::to_string(lag));
   held_.pairs.reserve(kMaxReportPairs);
   previous_.pairs.reserve(kMaxReportPairs);
+  for (Held* h : {&held_, &previous_}) {
+    h->environment.reserve(collision::kMaxEnvironmentPairsInReport);
+    h->obstacles.reserve(collision::kMaxEnvironmentPairsInReport);
+  }
 }
 
 bool ContactIntake::beginState(StateId state) {
@@ -290,12 +341,50 @@ PairsOffer ContactIntake::offer(StateId from, std::uint32_t n, std::span<const C
     held_.pairs[p].body_a = model_.links[static_cast<std::size_t>(held_.pairs[p].link_a)].body;
     held_.pairs[p].body_b = model_.links[static_cast<std::size_t>(held_.pairs[p].link_b)].body;
   }
+  held_.environment.clear();  // until offerEnvironment() gives this report's
+  held_.obstacles.clear();
+  held_.env_cutoff = reporting_distance;
+  held_.env_overflow = 0;
   held_.id = from;
   held_.reporting = reporting_distance;
   held_.cutoff = cutoff_distance;
   held_.overflow = overflow;
   have_ = true;
   return PairsOffer::Taken;
+}
+
+bool ContactIntake::offerEnvironment(std::span<const ContactPair> pairs,
+                                     std::span<const collision::Obstacle> obstacles,
+                                     double cutoff_distance, std::uint32_t overflow) {
+  bool ok = have_ && pairs.size() == obstacles.size() &&
+            pairs.size() <= static_cast<std::size_t>(collision::kMaxEnvironmentPairsInReport) &&
+            std::isfinite(cutoff_distance);
+  const int links = static_cast<int>(model_.links.size());
+  for (std::size_t p = 0; ok && p < pairs.size(); ++p) {
+    const ContactPair& c = pairs[p];
+    ok = c.link_a >= 0 && c.link_a < links && std::isfinite(c.distance) && c.normal.allFinite() &&
+         c.velocity_b.allFinite();
+    collision::ObstacleSet one;  // the set check, on this one primitive
+    one.source[0] = 'x';
+    one.lifetime_s = 1.0;
+    one.n = 1;
+    one.obstacles[0] = obstacles[p];
+    ok = ok && one.check() == collision::ObstacleFault::kNone;
+  }
+  if (!ok) {
+    ++invalid_;
+    return false;
+  }
+  held_.environment.assign(pairs.begin(), pairs.end());  // within the reserved capacity
+  for (ContactPair& c : held_.environment) {
+    c.cls = PairClass::Environment;
+    c.body_a = model_.links[static_cast<std::size_t>(c.link_a)].body;
+    c.body_b = -1;
+  }
+  held_.obstacles.assign(obstacles.begin(), obstacles.end());
+  held_.env_cutoff = cutoff_distance;
+  held_.env_overflow = overflow;
+  return true;
 }
 
 std::int64_t ContactIntake::waitLeft(std::int64_t start_ns, std::int64_t now_ns) const {
@@ -319,6 +408,12 @@ Contacts ContactIntake::select(ContactReport& report) const {
   report.reporting_distance = h->reporting;
   report.cutoff_distance = h->cutoff;
   report.overflow = static_cast<int>(h->overflow);
+  report.environment = std::span<const ContactPair>(h->environment.data(), h->environment.size());
+  report.environment_obstacles =
+      std::span<const collision::Obstacle>(h->obstacles.data(), h->obstacles.size());
+  report.environment_cutoff_distance = h->env_cutoff;
+  report.environment_overflow = static_cast<int>(h->env_overflow);
+  report.seq = h->id.seq;
   selected_seq_ = h->id.seq;
   return h->id.seq == state_.seq ? Contacts::Fresh : Contacts::Aged;
 }

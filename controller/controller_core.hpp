@@ -48,6 +48,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/obstacle_fade.hpp"
 #include "controller/scene.hpp"
 #include "controller/torque_law.hpp"
 #include "services/contact/volume_reach.hpp"
@@ -67,6 +68,14 @@ struct ContactReport {
   double reporting_distance = 0.0;
   double cutoff_distance = 0.0;
   int overflow = 0;
+  // Environment class (issue 14, docs/obstacles.md): robot-obstacle pairs of the same report.
+  std::span<const ContactPair> environment;  ///< cls Environment, side a robot, b obstacle
+  /// Per environment pair: its obstacle as the server used it (re-evaluated at q_k after being
+  /// moved by its velocity over the report's age).
+  std::span<const collision::Obstacle> environment_obstacles;
+  double environment_cutoff_distance = 0.0;
+  int environment_overflow = 0;
+  std::uint64_t seq = 0;  ///< the state the report was computed for
 };
 
 /// The joint state a message derives from: the bridge session (bridge_id) and its seq.
@@ -145,6 +154,14 @@ class ContactIntake {
   PairsOffer offer(StateId from, std::uint32_t n, std::span<const ContactPair> pairs,
                    double reporting_distance, double cutoff_distance, std::uint32_t overflow);
 
+  /// The environment class of the report offered last (call right after offer() returned
+  /// Taken; \p obstacles parallel to \p pairs). Pairs beyond the capacity, non-finite ones
+  /// or obstacles that fail ObstacleSet's check are refused: \return false (the report's
+  /// environment is then empty and counted invalid).
+  bool offerEnvironment(std::span<const ContactPair> pairs,
+                        std::span<const collision::Obstacle> obstacles, double cutoff_distance,
+                        std::uint32_t overflow);
+
   /// Whether the held report is of the current session and of the current state or newer (the
   /// wait for the current state is over).
   bool haveCurrent() const {
@@ -175,7 +192,11 @@ class ContactIntake {
 
  private:
   struct Held {
-    std::vector<ContactPair> pairs;  ///< capacity kMaxReportPairs
+    std::vector<ContactPair> pairs;              ///< capacity kMaxReportPairs
+    std::vector<ContactPair> environment;        ///< capacity kMaxEnvironmentPairsInReport
+    std::vector<collision::Obstacle> obstacles;  ///< parallel to environment
+    double env_cutoff = 0.0;
+    std::uint32_t env_overflow = 0;
     StateId id;
     double reporting = 0.0, cutoff = 0.0;
     std::uint32_t overflow = 0;
@@ -276,6 +297,12 @@ class ControllerCore {
   std::uint64_t saturatedCycles() const { return saturated_cycles_; }
   /// Smallest reported distance this cycle (+inf if none).
   double minDistance() const { return min_distance_; }
+  /// Smallest robot-obstacle distance used this cycle (+inf without obstacles).
+  double minObstacleDistance() const { return min_obstacle_distance_; }
+  /// Environment pairs given to the law this cycle (current and fading).
+  std::span<const ContactPair> environmentPairs() const {
+    return {env_used_.data(), env_used_.size()};
+  }
   /// Pair \p i of those given to the law this cycle (LawData::pairs[k].input_index), its
   /// distance shifted.
   const ContactPair& usedPair(std::size_t i) const { return shifted_[i]; }
@@ -299,7 +326,14 @@ class ControllerCore {
   model::Data kin_;                     ///< forward kinematics at q for the re-evaluation
   std::vector<ContactPair> evaluated_;  ///< capacity ContactIntake::kMaxReportPairs
   std::uint64_t rejected_reports_ = 0;
-  std::vector<ContactPair> shifted_;  ///< capacity max_pairs
+  std::vector<ContactPair> shifted_;  ///< capacity lawCapacity: self pairs, then environment
+  // Environment class: re-evaluated pairs and their obstacles at q_k, the fade, the law's input.
+  const collision::CollisionModel* collision_ = nullptr;
+  std::optional<ObstacleFade> fade_;
+  std::vector<ContactPair> env_evaluated_, env_used_;
+  std::vector<collision::Obstacle> env_obstacles_;
+  collision::PlacedObstacle placed_obstacle_;
+  double min_obstacle_distance_ = 0.0;
   std::vector<double> closest_;  ///< capacity max_pairs + 1: the closest distances (own truncation)
   Eigen::VectorXd q_posture_, tau_;
   CartesianTarget target_, external_target_;

@@ -145,6 +145,7 @@ Config parse(const ConfigFile& file) {
       z2.fail("must be finite and > environment.z1 (" + str(e.shaping.z1) + "), got " +
               str(e.shaping.z2));
     e.project = n.boolean("project", e.project);
+    e.max_pairs = n.integer("max_pairs", e.max_pairs, 1, 1024);
     e.fade_time = n.number("fade_time", e.fade_time, positive);
     n.finish();
   }

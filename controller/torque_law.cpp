@@ -19,12 +19,19 @@ int checkedCapacity(const Config& c) {
   if (c.max_pairs < 1)
     throw std::invalid_argument("controller: max_pairs must be >= 1 (got " +
                                 std::to_string(c.max_pairs) + ")");
+  if (c.environment.max_pairs < 1)
+    throw std::invalid_argument("controller: environment.max_pairs must be >= 1 (got " +
+                                std::to_string(c.environment.max_pairs) + ")");
   if (!(c.safe_joint_damping >= 0.0) || !std::isfinite(c.safe_joint_damping))
     throw std::invalid_argument("controller: safe_joint_damping must be finite and >= 0 (got " +
                                 std::to_string(c.safe_joint_damping) + ")");
-  return c.max_pairs;
+  return lawCapacity(c);
 }
 }  // namespace
+
+int lawCapacity(const Config& c) {
+  return c.max_pairs + c.environment.max_pairs;
+}
 
 LawData::LawData(const model::Model& model, const Config& config)
     : model_data(model),
@@ -32,10 +39,10 @@ LawData::LawData(const model::Model& model, const Config& config)
       llt(model.nv),
       Minv(model.nv, model.nv),
       J_rows(2 * checkedCapacity(config), model.nv),
-      V(model.nv, 2 * config.max_pairs),
-      pairs(static_cast<std::size_t>(config.max_pairs)),
-      order(static_cast<std::size_t>(config.max_pairs)),
-      support(static_cast<std::size_t>(config.max_pairs) * static_cast<std::size_t>(model.nv)),
+      V(model.nv, 2 * lawCapacity(config)),
+      pairs(static_cast<std::size_t>(lawCapacity(config))),
+      order(static_cast<std::size_t>(lawCapacity(config))),
+      support(static_cast<std::size_t>(lawCapacity(config)) * static_cast<std::size_t>(model.nv)),
       cartesian(model.nv),
       w(model.nv),
       tau_g(model.nv),
@@ -105,27 +112,34 @@ bool environmentLess(const ContactPair& a, const ContactPair& b, int x, int y) {
 
 void selectPairs(const Config& c, LawData& d, std::span<const ContactPair> pairs) {
   const double reach_self = reachDistance(c), reach_env = reachDistance(c, PairClass::Environment);
-  const int cap = c.max_pairs;
+  // Each class into slots of its own (obstacles never take a self pair's law slot): self pairs
+  // [0, max_pairs), environment pairs after them, at most environment.max_pairs.
   int n = 0;
   int dropped = 0;
-  for (int i = 0; i < static_cast<int>(pairs.size()); ++i) {
-    const ContactPair& pi = pairs[static_cast<std::size_t>(i)];
-    const double di = pi.distance;
-    if (!(di <= (pi.cls == PairClass::Self ? reach_self : reach_env))) continue;  // skips NaN
-    if (!(pi.weight > 0.0)) continue;                                             // faded out
-    if (n < cap) {
-      d.order[static_cast<std::size_t>(n++)] = i;
-      continue;
+  for (const PairClass cls : {PairClass::Self, PairClass::Environment}) {
+    const int base = n;
+    const int cap = cls == PairClass::Self ? c.max_pairs : c.environment.max_pairs;
+    const double reach = cls == PairClass::Self ? reach_self : reach_env;
+    for (int i = 0; i < static_cast<int>(pairs.size()); ++i) {
+      const ContactPair& pi = pairs[static_cast<std::size_t>(i)];
+      if (pi.cls != cls) continue;
+      const double di = pi.distance;
+      if (!(di <= reach)) continue;      // also skips NaN
+      if (!(pi.weight > 0.0)) continue;  // faded out
+      if (n - base < cap) {
+        d.order[static_cast<std::size_t>(n++)] = i;
+        continue;
+      }
+      // Full: replace the least critical kept pair of the class if this one is closer.
+      ++dropped;
+      int worst = base;
+      for (int k = base + 1; k < n; ++k)
+        if (pairs[static_cast<std::size_t>(d.order[static_cast<std::size_t>(k)])].distance >
+            pairs[static_cast<std::size_t>(d.order[static_cast<std::size_t>(worst)])].distance)
+          worst = k;
+      if (di < pairs[static_cast<std::size_t>(d.order[static_cast<std::size_t>(worst)])].distance)
+        d.order[static_cast<std::size_t>(worst)] = i;
     }
-    // Full: replace the least critical kept pair if this one is closer.
-    ++dropped;
-    int worst = 0;
-    for (int k = 1; k < n; ++k)
-      if (pairs[static_cast<std::size_t>(d.order[static_cast<std::size_t>(k)])].distance >
-          pairs[static_cast<std::size_t>(d.order[static_cast<std::size_t>(worst)])].distance)
-        worst = k;
-    if (di < pairs[static_cast<std::size_t>(d.order[static_cast<std::size_t>(worst)])].distance)
-      d.order[static_cast<std::size_t>(worst)] = i;
   }
   auto first = d.order.begin(), last = d.order.begin() + n;
   auto key_less = [&](int x, int y) {

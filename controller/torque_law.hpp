@@ -101,6 +101,8 @@ struct EnvironmentParams {
   /// Environment pairs project level b (Eq. (45)) even when collision.project lists only
   /// some self pairs; false: they repel but leave level b alone.
   bool project = true;
+  /// Law slots of the class, >= 1 (its own: obstacles never take a self pair's slot).
+  int max_pairs = 32;
   /// Time [s] over which a vanished obstacle's force and activation fade out, C^1
   /// (controller/obstacle_fade.hpp), > 0.
   double fade_time = 0.2;
@@ -203,6 +205,9 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& config, Law
                             const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Ref<const Eigen::VectorXd>& qd,
                             std::span<const ContactPair> pairs, const Targets& targets);
+
+/// Pair slots of the law: Config::max_pairs self pairs plus environment.max_pairs.
+int lawCapacity(const Config& config);
 
 /// Largest distance at which a self pair still has an effect: max(d0, z2) (shaped) or d0
 /// (classical).

@@ -42,6 +42,8 @@ constexpr const char* kUsage =
     "  run <process>        run one service process (sim_bridge, robot_bridge, collision_server, "
     "controller)\n"
     "  monitor              the live latency/activation monitor\n"
+    "  obstacles --scene F  a scripted obstacle source: publishes a scene's obstacles "
+    "(docs/obstacles.md)\n"
     "  record               record every topic into an MCAP file (docs/recording.md)\n"
     "  replay FILE.mcap     republish a recording on a DDS domain\n"
     "  target               move the controller's Cartesian task: publish task_target\n"
@@ -54,7 +56,7 @@ constexpr const char* kUsage =
 int execProcess(const std::string& process, int argc, char** argv) {
   static const char* kProcesses[] = {"sim_bridge", "robot_bridge", "collision_server",
                                      "controller", "monitor",      "udp_sim_peer",
-                                     "viz"};
+                                     "viz",        "obstacles"};
   bool known = false;
   for (const char* p : kProcesses) known = known || process == p;
   if (!known) {
@@ -117,6 +119,7 @@ int main(int argc, char** argv) {
   }
   if (cmd == "monitor") return execProcess("monitor", argc - 2, argv + 2);
   if (cmd == "viz") return execProcess("viz", argc - 2, argv + 2);
+  if (cmd == "obstacles") return execProcess("obstacles", argc - 2, argv + 2);
   if (cmd == "target") return tauguard::record::targetMain(argc - 1, argv + 1);
   if (cmd == "record") return tauguard::record::recordMain(argc - 1, argv + 1);
   if (cmd == "replay") return tauguard::record::replayMain(argc - 1, argv + 1);

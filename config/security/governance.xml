@@ -56,6 +56,16 @@
           <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
         <topic_rule>
+          <!-- obstacles (issue 14): only identities permitted to publish it can be a source. -->
+          <topic_expression>obstacles</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>SIGN</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
+        </topic_rule>
+        <topic_rule>
           <topic_expression>task_target</topic_expression>
           <enable_discovery_protection>true</enable_discovery_protection>
           <enable_liveliness_protection>true</enable_liveliness_protection>

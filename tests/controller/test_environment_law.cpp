@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "collision_server/environment_query.hpp"
+#include "controller/controller_core.hpp"
 #include "controller/obstacle_fade.hpp"
 #include "controller/parameters.hpp"
 #include "controller/torque_law.hpp"
@@ -345,4 +346,67 @@ TEST(EnvironmentLaw, ParametersOfTheirOwnAreReadAndValidated) {
   fails("environment: {F_max: 30, d0: 0.1, zeta: 0.5, z1: 0.05, z2: 0.13, fade: 1}\n",
         "environment.fade");
   fails("environment: {F_max: 30, zeta: 0.5, z1: 0.05, z2: 0.13}\n", "environment.d0");
+}
+
+TEST(EnvironmentLaw, TheControllerCoreReevaluatesObstaclePairsAndFadesARemovedObstacle) {
+  // Through the controller's core and its intake, as the process runs them: each state's
+  // report (self and environment pairs, lockstep, age 0) is re-evaluated at q_k; the
+  // environment pairs equal the query's at the same state; the source removes the obstacle
+  // mid-contact at 50 ms and the torque fades out no faster than the fade allows.
+  const tc::RobotSetup r = tc::loadRobot(kJustin);
+  ctl::Config c = environmentOnly(0.7);
+  c.cartesian.enabled = true;
+  c.cartesian.link = "right_tcp";
+  ctl::ControllerCore core(r.model, c, nullptr, 1e-3, 2.0, &r.collision);
+  ctl::ContactIntake intake(r.model, 2, ctl::ContactIntake::kLockstepBudgetNs);
+  Query query(r);
+  const tgm::VectorX q = armsForward(r.model);
+  const tgm::VectorX qd = tgm::VectorX::Zero(r.model.nv);
+  const Eigen::Vector3d hand = rightHand(r, q);
+  tc::ObstacleWorld probe;
+  probe.update(sphereSet(hand + Eigen::Vector3d(0, 0, 0.25), Eigen::Vector3d::Zero(), 0.1), 0);
+  const double d_probe = query.at(q, probe).pairs[0].distance;
+  tc::ObstacleWorld world;
+  tc::ObstacleSet set =
+      sphereSet(hand + Eigen::Vector3d(0, 0, 0.25 - d_probe + 0.02), Eigen::Vector3d::Zero(), 0.1);
+  set.lifetime_s = 10.0;
+  world.update(set, 0);
+  std::vector<tc::Obstacle> obstacles(16);
+  std::vector<Eigen::VectorXd> tau;
+  for (std::uint64_t k = 0; k < 400; ++k) {
+    if (k == 50) ASSERT_TRUE(world.remove(tc::sourceId("test")));
+    const tc::DistanceReport self = tc::computeDistances(r.model, r.collision, query.data, q);
+    const tc::EnvironmentReport& env =
+        tc::computeEnvironmentDistances(r.collision, query.data, world, query.env);
+    for (int i = 0; i < env.num_pairs; ++i) obstacles[i] = world.placed(env.obstacle[i]).obstacle;
+    intake.beginState({1, k});
+    ASSERT_EQ(intake.offer({1, k}, self.num_pairs, self.pairs, self.reporting_distance,
+                           self.cutoff_distance, self.overflow),
+              ctl::PairsOffer::Taken);
+    ASSERT_TRUE(intake.offerEnvironment(
+        std::span<const tauguard::ContactPair>(env.pairs.data(), env.num_pairs),
+        std::span<const tc::Obstacle>(obstacles.data(), env.num_pairs), env.cutoff_distance,
+        env.overflow));
+    ctl::ContactReport report;
+    ASSERT_EQ(intake.select(report), ctl::Contacts::Fresh);
+    tau.push_back(core.compute(k, q, qd, ctl::Contacts::Fresh, report));
+    if (k < 50) {
+      ASSERT_EQ(core.environmentPairs().size(), static_cast<std::size_t>(env.num_pairs));
+      for (int i = 0; i < env.num_pairs; ++i) {
+        EXPECT_EQ(core.environmentPairs()[i].distance, env.pairs[i].distance);
+        EXPECT_EQ(core.environmentPairs()[i].weight, 1.0);
+      }
+      EXPECT_EQ(core.minObstacleDistance(), env.pairs[0].distance);
+    }
+  }
+  const double jump = (tau[49] - tau.back()).norm();
+  double max_step = 0.0;
+  for (std::size_t k = 50; k < tau.size(); ++k)
+    max_step = std::max(max_step, (tau[k] - tau[k - 1]).norm());
+  const double allowed = 1.5 * 1e-3 / c.environment.fade_time;
+  std::printf("removed at 50 ms: step without fade %.3f Nm, largest with it %.4f Nm per ms\n", jump,
+              max_step);
+  EXPECT_GT(jump, 1.0);
+  EXPECT_LE(max_step, 2.0 * allowed * jump);
+  EXPECT_TRUE(core.environmentPairs().empty());
 }

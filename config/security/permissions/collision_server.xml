@@ -21,6 +21,7 @@
           <topics>
             <topic>joint_state</topic>
             <topic>robot_description</topic>
+            <topic>obstacles</topic>
           </topics>
         </subscribe>
       </allow_rule>

@@ -21,6 +21,7 @@
             <topic>controller_description</topic>
             <topic>controller_status</topic>
             <topic>latency_report</topic>
+            <topic>obstacles</topic>
           </topics>
         </subscribe>
       </allow_rule>
