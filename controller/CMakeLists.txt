@@ -27,4 +27,5 @@ target_link_libraries(tauguard_controller_core
 # The process: the core behind DDS.
 add_executable(tauguard_controller controller_node.cpp)
 target_compile_options(tauguard_controller PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_controller PRIVATE tauguard::controller_core tauguard::node)
+target_link_libraries(tauguard_controller PRIVATE tauguard::controller_core tauguard::node
+  tauguard::obstacle_messages)

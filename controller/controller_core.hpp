@@ -283,7 +283,9 @@ class ControllerCore {
 
   /// A report is usable only if it covers the law's reach: reporting_distance >= max(d0, z2).
   bool reportCoversLaw(const ContactReport& report) const {
-    return report.reporting_distance >= reachDistance(config_) - 1e-12;
+    // Both classes are reported up to the one reporting distance.
+    return report.reporting_distance >=
+           std::max(reachDistance(config_), reachDistance(config_, PairClass::Environment)) - 1e-12;
   }
 
   const LawData& law() const { return contacts_ == Contacts::None ? locked_data_ : data_; }

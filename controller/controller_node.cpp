@@ -19,6 +19,7 @@
 #include "services/node/identity.hpp"
 #include "services/node/law_faults.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/obstacle_messages.hpp"
 #include "services/node/transition_log.hpp"
 #include "services/node/validation.hpp"
 
@@ -295,6 +296,8 @@ int main(int argc, char** argv) {
     intake.setVolumes(collision::volumeReach(collision_setup.collision));
     std::vector<ContactPair> received(
         msg::MAX_PAIRS);  // the report being offered, before the intake takes it
+    std::vector<ContactPair> env_received(msg::MAX_ENVIRONMENT_PAIRS);
+    std::vector<collision::Obstacle> env_obstacles(msg::MAX_ENVIRONMENT_PAIRS);
     Eigen::VectorXd q(n), qd(n);
     command.n(static_cast<std::uint32_t>(n));
     std::uint64_t cycles = 0;
@@ -342,10 +345,31 @@ int main(int argc, char** argv) {
         }
         if (!refusal.empty()) continue;
         const tc::StateId from{incoming.header().bridge_id(), incoming.header().seq()};
-        if (intake.offer(from, incoming.n(), std::span<const ContactPair>(received.data(), np),
-                         incoming.reporting_distance(), incoming.cutoff_distance(),
-                         incoming.overflow()) == tc::PairsOffer::Invalid)
-          ++counters.samples_invalid;
+        const tc::PairsOffer offered = intake.offer(
+            from, incoming.n(), std::span<const ContactPair>(received.data(), np),
+            incoming.reporting_distance(), incoming.cutoff_distance(), incoming.overflow());
+        if (offered == tc::PairsOffer::Invalid) ++counters.samples_invalid;
+        if (offered == tc::PairsOffer::Taken) {
+          // The environment class of the same report (docs/obstacles.md): its pairs and the
+          // obstacles they name, as the server used them.
+          const std::size_t ne =
+              std::min<std::size_t>(incoming.n_environment(), msg::MAX_ENVIRONMENT_PAIRS);
+          bool env_ok = incoming.n_environment() <= msg::MAX_ENVIRONMENT_PAIRS;
+          for (std::size_t p = 0; p < ne && env_ok; ++p) {
+            const int k = node::environmentPairFromMsg(incoming.environment()[p], env_received[p]);
+            env_ok = k >= 0 && k < static_cast<int>(std::min<std::uint32_t>(
+                                       incoming.n_obstacles(), msg::MAX_ENVIRONMENT_PAIRS));
+            if (env_ok)
+              node::obstacleFromMsg(incoming.obstacles()[static_cast<std::size_t>(k)].primitive(),
+                                    env_obstacles[p]);
+          }
+          if (!env_ok ||
+              !intake.offerEnvironment(
+                  std::span<const ContactPair>(env_received.data(), ne),
+                  std::span<const collision::Obstacle>(env_obstacles.data(), ne),
+                  incoming.environment_cutoff_distance(), incoming.environment_overflow()))
+            ++counters.samples_invalid;
+        }
       }
     };
 
