@@ -19,4 +19,4 @@ tauguard_add_test(test_reevaluation SOURCES test_reevaluation.cpp
   LIBS tauguard::controller_core tauguard::collision tauguard::test_alloc)
 # The environment class (issue 14 §3): energy with zeta = 0, damping design, fade-out, parameters.
 tauguard_add_test(test_environment_law SOURCES test_environment_law.cpp
-  LIBS tauguard::controller_core tauguard::collision)
+  LIBS tauguard::controller_core tauguard::collision tauguard::test_alloc)

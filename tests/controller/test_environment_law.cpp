@@ -16,6 +16,7 @@
 #include "controller/torque_law.hpp"
 #include "services/model/dynamics.hpp"
 #include "services/model/kinematics.hpp"
+#include "tests/support/alloc_counter.hpp"
 #include "tests/support/config_error.hpp"
 
 namespace tc = tauguard::collision;
@@ -389,7 +390,11 @@ TEST(EnvironmentLaw, TheControllerCoreReevaluatesObstaclePairsAndFadesARemovedOb
         env.overflow));
     ctl::ContactReport report;
     ASSERT_EQ(intake.select(report), ctl::Contacts::Fresh);
-    tau.push_back(core.compute(k, q, qd, ctl::Contacts::Fresh, report));
+    // The core's cycle allocates nothing (sphere obstacles), also while one fades (k >= 50).
+    if (k >= 2) tauguard::test::AllocationCounter::start();
+    const Eigen::VectorXd& t = core.compute(k, q, qd, ctl::Contacts::Fresh, report);
+    if (k >= 2) EXPECT_EQ(tauguard::test::AllocationCounter::stop(), 0) << "state " << k;
+    tau.push_back(t);
     if (k < 50) {
       ASSERT_EQ(core.environmentPairs().size(), static_cast<std::size_t>(env.num_pairs));
       for (int i = 0; i < env.num_pairs; ++i) {

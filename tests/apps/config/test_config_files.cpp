@@ -12,6 +12,7 @@
 #include "services/collision/collision_model.hpp"
 #include "controller/parameters.hpp"
 #include "controller/scene.hpp"
+#include "apps/obstacles/obstacle_scene.hpp"
 #include "robot_bridge/bridge_core.hpp"
 #include "services/config/config_reader.hpp"
 
@@ -44,6 +45,7 @@ std::string kindOf(const fs::path& path) {
   if (top.has("volumes")) return "collision model";
   if (top.has("waypoints")) return "scene";
   if (top.has("collision") && top.has("transition")) return "controller";
+  if (top.has("obstacles")) return "obstacle scene";
   return "";
 }
 
@@ -65,6 +67,8 @@ void load(const std::string& kind, const fs::path& path) {
     tauguard::bridge::loadBridgeConfig(p);
   } else if (kind == "collision model") {
     tauguard::collision::loadRobot(p);
+  } else if (kind == "obstacle scene") {
+    tauguard::obstacles::loadObstacleScene(p);
   } else if (kind == "scene") {
     const tauguard::controller::Scene s = tauguard::controller::loadScene(p, 19);
     if (!s.controller_config.empty()) tauguard::controller::loadConfigFile(s.controller_config);
@@ -90,7 +94,8 @@ TEST(ConfigFiles, EveryYamlFileLoadsWithItsLoader) {
     }
     if (kind.empty()) {
       ADD_FAILURE() << rel
-                    << ": not a bridge config, collision model, scene or controller file (add its "
+                    << ": not a bridge config, collision model, scene, obstacle scene or "
+                       "controller file (add its "
                        "loader here)";
       continue;
     }
@@ -126,5 +131,6 @@ TEST(ConfigFiles, EveryYamlFileLoadsWithItsLoader) {
   EXPECT_GE(loaded["collision model"], 3);
   EXPECT_GE(loaded["scene"], 5);
   EXPECT_GE(loaded["controller"], 5);
+  EXPECT_GE(loaded["obstacle scene"], 1);
   EXPECT_EQ(rejected + rejected_skipped, static_cast<int>(kRejected.size()));
 }
