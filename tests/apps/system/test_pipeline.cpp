@@ -94,7 +94,9 @@ TEST(Pipeline, ForeignInvalidSamplesAreDroppedCountedAndChangeNothing) {
           << "a non-finite torque was applied";
   // The controller's answers are exactly the libraries' for the real states.
   expectEveryStateAnswered(rec.recorder(), kSteps + 1500);
-  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "pipeline");
+  // The recorder's receive thread also takes the flood (its participant writes it): it kept 232
+  // of 300 states once in CI. Every state it recorded is compared; half must be recorded.
+  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "pipeline", 0.5, false, 0.5);
   EXPECT_GT(sent.load(), 100);
 }
 
