@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -9,9 +10,11 @@
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "services/common/paths.hpp"
 #include "services/dds/participant.hpp"
+#include "services/node/identity.hpp"
 
 namespace tauguard::launch {
 
@@ -35,6 +38,35 @@ bool haveCredentials(const std::string& dir) {
   } catch (const dds::DdsError&) {
     return false;
   }
+}
+
+/// What the folder's signed documents were made from: FNV-1a 64 of config/security's
+/// governance and permission templates (names and contents, in name order), in hex.
+std::string templatesFingerprint() {
+  const fs::path root = fs::path(configDir()) / "security";
+  std::vector<fs::path> files = {root / "governance.xml"};
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(root / "permissions", ec))
+    if (e.path().extension() == ".xml") files.push_back(e.path());
+  std::sort(files.begin() + 1, files.end());
+  std::uint64_t h = node::kFnvOffset;
+  for (const auto& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    h = node::fnv1a(f.filename().string(), h);
+    h = node::fnv1a(text.str(), h);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+std::string readFingerprint(const std::string& dir) {
+  std::ifstream in(fs::path(dir) / "templates.fnv1a");
+  std::string line;
+  std::getline(in, line);
+  return line;
 }
 
 std::string quoted(const std::string& s) {
@@ -68,7 +100,9 @@ std::string defaultSecurityDir() {
 }
 
 void ensureCredentials(const std::string& dir, std::ostream& out) {
-  if (haveCredentials(dir)) {
+  const std::string fingerprint = templatesFingerprint();
+  const bool have = haveCredentials(dir);
+  if (have && readFingerprint(dir) == fingerprint) {
     ::chmod(dir.c_str(), 0700);
     return;
   }
@@ -82,8 +116,14 @@ void ensureCredentials(const std::string& dir, std::ostream& out) {
   if (ec || ::chmod(dir.c_str(), 0700) != 0)
     throw std::runtime_error("DDS Security: cannot create " + dir + " with mode 0700" +
                              (ec ? ": " + ec.message() : std::string()));
-  out << "DDS Security: generating credentials into " << dir << " (mode 0700; the CA keys apart in "
-      << (fs::path(dir) / "private").string() << ": keep them off the robot)\n";
+  if (have)  // made from other templates (an older tauguard): Fast DDS would refuse a topic
+    out << "DDS Security: the permission templates in " << configDir() << "/security changed since "
+        << dir
+        << " was made: issuing the governance, permissions and identities again with its CAs\n";
+  else
+    out << "DDS Security: generating credentials into " << dir
+        << " (mode 0700; the CA keys apart in " << (fs::path(dir) / "private").string()
+        << ": keep them off the robot)\n";
   const std::string log = dir + "/make_security.log";
   const std::string cmd =
       quoted(script.string()) + " " + quoted(dir) + " >" + quoted(log) + " 2>&1";
@@ -95,6 +135,7 @@ void ensureCredentials(const std::string& dir, std::ostream& out) {
   if (rc != 0 || !haveCredentials(dir))
     throw std::runtime_error("DDS Security: " + script.string() + " " + dir + " failed (status " +
                              std::to_string(rc) + "):\n" + text.str());
+  std::ofstream(fs::path(dir) / "templates.fnv1a") << fingerprint << "\n";
   ::chmod(dir.c_str(), 0700);
 }
 

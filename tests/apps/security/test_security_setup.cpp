@@ -83,6 +83,28 @@ TEST_F(SecuritySetup, CredentialsAreGeneratedOnFirstUseIntoAPrivateFolder) {
   EXPECT_EQ(mode(dir), 0700u);
 }
 
+TEST_F(SecuritySetup, DocumentsMadeFromOtherTemplatesAreIssuedAgainWithTheSameCas) {
+  // A folder made by an older tauguard (its permissions lack a topic a process now reads:
+  // Fast DDS refuses the reader) is signed again from config/security, with its own CAs.
+  std::ostringstream first;
+  const std::string dir = resolveSecurity({}, "tauguard demo", first);
+  const fs::path stamp = fs::path(dir) / "templates.fnv1a";
+  ASSERT_TRUE(fs::is_regular_file(stamp)) << "the templates' fingerprint is kept with them";
+  const std::string ca = read(fs::path(dir) / "identity_ca.pem");
+  const fs::path perm = fs::path(dir) / "collision_server" / "permissions.p7s";
+  std::ofstream(perm) << "signed from older templates\n";
+  std::ofstream(stamp) << "0000000000000000\n";
+  std::ostringstream again;
+  EXPECT_EQ(resolveSecurity({}, "tauguard demo", again), dir);
+  EXPECT_NE(again.str().find("changed since " + dir), std::string::npos) << again.str();
+  EXPECT_EQ(read(fs::path(dir) / "identity_ca.pem"), ca) << "the same CAs";
+  EXPECT_NE(read(perm).find("allow_rule"), std::string::npos) << "signed again";
+  // Up to date now: the next use leaves it.
+  std::ostringstream third;
+  resolveSecurity({}, "tauguard demo", third);
+  EXPECT_EQ(third.str(), "");
+}
+
 TEST_F(SecuritySetup, InsecureIsAWarningAndContradictsAFolder) {
   std::ostringstream out;
   SecurityChoice c;
