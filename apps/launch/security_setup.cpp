@@ -1,6 +1,9 @@
 #include "security_setup.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -99,7 +102,34 @@ std::string defaultSecurityDir() {
   return (fs::path(home) / ".local" / "share" / "tauguard" / "security").string();
 }
 
+namespace {
+
+/// An exclusive flock on \p path (created), held for its lifetime: two commands started at once
+/// (or two tests) must not both generate into one folder.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& path) {
+    std::error_code ec;
+    fs::create_directories(path.parent_path(), ec);
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+    if (fd_ < 0 || ::flock(fd_, LOCK_EX) != 0)
+      throw std::runtime_error("DDS Security: cannot lock " + path.string());
+  }
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);  // releases the lock
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace
+
 void ensureCredentials(const std::string& dir, std::ostream& out) {
+  const fs::path folder = fs::path(dir).lexically_normal();
+  const FolderLock lock(folder.parent_path() / ("." + folder.filename().string() + ".lock"));
   const std::string fingerprint = templatesFingerprint();
   const bool have = haveCredentials(dir);
   if (have && readFingerprint(dir) == fingerprint) {

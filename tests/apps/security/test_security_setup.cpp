@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "apps/launch/security_setup.hpp"
 
@@ -103,6 +104,23 @@ TEST_F(SecuritySetup, DocumentsMadeFromOtherTemplatesAreIssuedAgainWithTheSameCa
   std::ostringstream third;
   resolveSecurity({}, "tauguard demo", third);
   EXPECT_EQ(third.str(), "");
+}
+
+TEST_F(SecuritySetup, TwoCommandsStartedAtOnceGenerateOnce) {
+  // Two commands (or two tests) resolving the default folder at the same time: one generates,
+  // the other waits for it and uses the result.
+  std::ostringstream a, b;
+  std::string dir_a, dir_b;
+  std::thread other([&] { dir_b = resolveSecurity({}, "tauguard soak", b); });
+  dir_a = resolveSecurity({}, "tauguard demo", a);
+  other.join();
+  EXPECT_EQ(dir_a, dir_b);
+  const int generated = (a.str().find("generating credentials") != std::string::npos) +
+                        (b.str().find("generating credentials") != std::string::npos);
+  EXPECT_EQ(generated, 1) << "first: " << a.str() << "second: " << b.str();
+  std::ostringstream third;
+  resolveSecurity({}, "tauguard demo", third);
+  EXPECT_EQ(third.str(), "") << "complete and up to date after both";
 }
 
 TEST_F(SecuritySetup, InsecureIsAWarningAndContradictsAFolder) {
