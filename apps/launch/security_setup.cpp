@@ -129,7 +129,10 @@ class FolderLock {
 
 void ensureCredentials(const std::string& dir, std::ostream& out) {
   const fs::path folder = fs::path(dir).lexically_normal();
-  const FolderLock lock(folder.parent_path() / ("." + folder.filename().string() + ".lock"));
+  std::string lock_name = folder.filename().string();
+  lock_name.insert(lock_name.begin(), '.');
+  lock_name += ".lock";
+  const FolderLock lock(folder.parent_path() / lock_name);
   const std::string fingerprint = templatesFingerprint();
   const bool have = haveCredentials(dir);
   if (have && readFingerprint(dir) == fingerprint) {
