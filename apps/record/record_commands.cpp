@@ -93,8 +93,17 @@ int recordMain(int argc, char** argv) {
     std::fprintf(stderr, "record: domain %d, %zu topics -> %s (%s)\n", options.dds.domain_id,
                  topics.size(), out.c_str(), compression.c_str());
     const auto start = std::chrono::steady_clock::now();
+    // Each topic's writers as they match (stdout, one line a change): what is recorded from
+    // when, and what a script waits for before it starts the run.
+    std::vector<int> matched(topics.size(), 0);
     while (!node::stopRequested()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      for (std::size_t i = 0; i < topics.size(); ++i)
+        if (const int m = rec.matched(topics[i].topic); m != matched[i]) {
+          matched[i] = m;
+          std::printf("record: %s: %d writer(s) matched\n", topics[i].topic.c_str(), m);
+          std::fflush(stdout);
+        }
       if (duration >= 0 &&
           std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(duration))
         break;

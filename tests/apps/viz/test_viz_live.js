@@ -87,6 +87,9 @@ test.before(async () => {
     '--domain', kDomain]);
   procs.start('controller', 'tauguard_controller', ['--robot', urdf, '--scene', scene,
     '--lockstep', '--status-every', '1', '--domain', kDomain]);
+  // The recorder has the collision server's contact_pairs (its discovery of that writer once
+  // came after a 4 s run: nothing of the topic recorded).
+  await procs.waitForOutput(rec, /record: contact_pairs: [1-9]/);
   // The bridge starts once its 4 joint_state readers matched: collision server, controller,
   // the recorder and the viewer.
   const bridge = procs.start('sim_bridge', 'tauguard_sim_bridge', ['--robot', urdf, '--q0',
