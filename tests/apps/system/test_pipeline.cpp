@@ -222,8 +222,16 @@ TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
   ASSERT_GT(first_aged, 0u) << "the stop of the collision server went unnoticed";
   ASSERT_GT(first_none, 0u) << "lower-priority tasks were never locked";
   ASSERT_GT(resumed, first_none) << "contact pairs never came back";
-  EXPECT_LE(first_none - first_aged, static_cast<std::uint64_t>(kMaxAge) + 1)
-      << "locked later than the maximum contact age";
+  // Locked once the newest report is older than the maximum age: from the last report of the
+  // stopped server (recorded; a run of late reports before the stop makes the aged run longer
+  // than kMaxAge, as seen in CI, but not the lock later).
+  std::uint64_t last_report = 0;
+  for (const auto& [seq, p] : rec.pairs())
+    if (seq < first_none) last_report = std::max(last_report, seq);
+  ASSERT_GT(last_report, 0u) << "no report of the first collision server recorded";
+  EXPECT_LE(first_none - last_report, static_cast<std::uint64_t>(kMaxAge) + 1)
+      << "locked later than the maximum contact age after the last report (state " << last_report
+      << ")";
   int locked = 0, fresh_after = 0;
   for (const auto& [seq, c] : commands) {
     if (seq >= first_none && seq < resumed) {
