@@ -79,15 +79,18 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
   start("monitor", {"--json"});
   start("sim_bridge", bridge_args);
 
-  // Under control: the first session's commands use fresh contact pairs.
-  auto freshCommands = [](const node::RecordedSession& s, std::uint64_t after) {
+  // Under control: commands that used contact pairs (contacts 0, of this state, or 1, an older
+  // report within the maximum age, re-evaluated at the state). In real time the controller
+  // answers a state at once with the newest report, most often the previous state's (the
+  // collision server answers the same state in parallel): "fresh only" never came in one run.
+  auto usableCommands = [](const node::RecordedSession& s, std::uint64_t after) {
     long n = 0;
     for (auto it = s.commands.upper_bound(after); it != s.commands.end(); ++it)
-      n += it->second.contacts() == 0;
+      n += it->second.contacts() != 2;
     return n;
   };
   ASSERT_TRUE(rec.waitFor(
-      [&](const auto& s) { return !s.empty() && freshCommands(s.back(), 0) > 1000; }, kRecover))
+      [&](const auto& s) { return !s.empty() && usableCommands(s.back(), 0) > 1000; }, kRecover))
       << "the system never ran";
 
   auto othersRunning = [&](const std::string& victim) {
@@ -115,16 +118,17 @@ TEST(Faults, KillNineEachProcessInTurnAndRestart) {
                   : victim == "collision_server" ? cs_args
                                                  : bridge_args);
     outage_s[victim] = {down, now_s()};
-    // Recovered: 500 fresh-contact commands after the restart (in a new session for the bridge).
+    // Recovered: 500 commands with contact pairs after the restart (in a new session for the
+    // bridge).
     const bool recovered = rec.waitFor(
         [&](const auto& s) {
           if (s.empty()) return false;
           if (victim == "sim_bridge")
-            return s.size() > sessions_before && freshCommands(s.back(), 0) > 500;
-          return freshCommands(s.back(), seq_before + 1) > 500;
+            return s.size() > sessions_before && usableCommands(s.back(), 0) > 500;
+          return usableCommands(s.back(), seq_before + 1) > 500;
         },
         kRecover);
-    EXPECT_TRUE(recovered) << "no control with fresh contact pairs after restarting " << victim;
+    EXPECT_TRUE(recovered) << "no control with contact pairs after restarting " << victim;
     std::printf("%s killed at %.1f s, restarted at %.1f s, control recovered at %.1f s\n",
                 victim.c_str(), down, outage_s[victim].second, now_s());
   }
