@@ -174,7 +174,7 @@ test('joint_state and contact_pairs over the WebSocket equal what the recorder s
   assert.ok(js.some((v) => v.n === 19 && v.q.some((x) => x !== 0)));
 });
 
-test('scene and transforms validate against Foxglove\'s schemas; pair lines are the pairs', () => {
+test('scene and transforms validate against Foxglove\'s schemas; pair lines are the pairs', async () => {
   const ajv = new Ajv({ strict: false, allErrors: true });
   const schemaOf = (t) => JSON.parse(got.channels.find((c) => c.topic === t).schema);
   const vScene = ajv.compile(schemaOf('/scene'));
@@ -193,13 +193,23 @@ test('scene and transforms validate against Foxglove\'s schemas; pair lines are 
   const vol = scenes.at(-1).entities.find((e) => e.id === 'volumes');
   const prims = vol.spheres.length + vol.cylinders.length + vol.cubes.length + vol.triangles.length;
   assert.ok(prims > 10, `${prims} primitives`);
-  // Pair lines: each segment's end points are those of a pair of a contact_pairs sample seen.
+  // Pair lines: each segment's end points are those of a pair of a contact_pairs sample seen by
+  // this client or by the recorder. The client alone is not enough: a client past its send
+  // buffer bound is skipped (docs/viz.md), and a later scene may draw a sample it was not sent.
   const decode = decoderOf(got.channels.find((c) => c.topic === 'contact_pairs'));
   const pairPoints = new Set();
   const r = (p) => Array.from(p, (x) => x.toFixed(9)).join(",");
-  for (const b of got.byTopic.get('contact_pairs')) {
-    const v = decode(b);
+  const addPairs = (v) => {
     for (let i = 0; i < v.n; ++i) pairPoints.add(`${r(v.pairs[i].point_a)}|${r(v.pairs[i].point_b)}`);
+  };
+  for (const b of got.byTopic.get('contact_pairs')) addPairs(decode(b));
+  const { reader, close } = await openMcap(path.join(work, 'live.mcap'));
+  try {
+    const decs = decoders(reader);
+    for await (const m of reader.readMessages({ topics: ['contact_pairs'] }))
+      addPairs(decoderFor(reader, decs, m.channelId)(m.data));
+  } finally {
+    close();
   }
   let segments = 0;
   for (const s of scenes) {
