@@ -13,7 +13,12 @@
 //                        the newest genuine report with every distance set to -10 m, an empty
 //                        report (no pair: collision avoidance off), and a report of seq 2^62
 //                        (a lock-out of the lower tasks if it were taken as the newest).
-// It prints one JSON line at the end: what it sent.
+//   --blind              attacks before (or without) reading a genuine state or report, with
+//                        made-up headers: an intruder that DDS Security keeps from reading
+//                        still writes (the secured tests' adversary).
+// An endpoint that access control refuses (a secured identity without the permission) is
+// reported as refused and its attack skipped; the others go on. It prints one JSON line at
+// the end: what it sent, and per endpoint what it matched and received (or "refused").
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -31,11 +36,11 @@ using namespace tauguard;
 int main(int argc, char** argv) {
   constexpr const char* kUsage =
       "usage: tauguard_intruder [--name NAME] [--answer hold|zero] [--flood HZ] [--spoof-state]\n"
-      "                         [--foreign-bridge HZ] [--bad-pairs HZ] [--duration S] [DDS "
-      "options]\n";
+      "                         [--foreign-bridge HZ] [--bad-pairs HZ] [--blind] [--duration S]\n"
+      "                         [DDS options]\n";
   std::string name = "intruder", answer;
   double flood_hz = 0, foreign_hz = 0, bad_pairs_hz = 0, duration = -1;
-  bool spoof = false;
+  bool spoof = false, blind = false;
   node::ProcessOptions options;
   try {
     options = node::processOptions(argc, argv);
@@ -59,6 +64,8 @@ int main(int argc, char** argv) {
                      "  --bad-pairs HZ       contact_pairs at HZ for the newest state: -10 m "
                      "distances, empty,\n"
                      "                       seq 2^62, in turn\n"
+                     "  --blind              attack without a genuine state or report (made-up "
+                     "headers)\n"
                      "  --duration S         stop after S seconds (default: SIGINT/SIGTERM)\n\n"
                   << node::processOptionsHelp();
         return 0;
@@ -75,6 +82,8 @@ int main(int argc, char** argv) {
         foreign_hz = args.number(1);
       else if (a == "--bad-pairs")
         bad_pairs_hz = args.number(1);
+      else if (a == "--blind")
+        blind = true;
       else if (a == "--duration")
         duration = args.number(0.001);
       else
@@ -88,21 +97,43 @@ int main(int argc, char** argv) {
     node::setupLogging("intruder", "");
     node::installStopHandlers();
     tauguard::dds::Participant participant(options.dds, name);
-    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> states(participant,
-                                                                             "joint_state");
-    tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(
-        participant, "torque_command");
-    tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> fake_states(participant,
-                                                                                  "joint_state");
-    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> genuine_pairs(
-        participant, "contact_pairs");
-    tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType> bad_pairs(
-        participant, "contact_pairs");
+    // Each endpoint, or nullptr where access control refused it (reported, attack skipped).
+    std::vector<std::string> refused;
+    auto make = [&]<typename E>(std::unique_ptr<E>& e, const char* what, const char* topic) {
+      try {
+        e = std::make_unique<E>(participant, topic);
+      } catch (const tauguard::dds::DdsError& err) {
+        refused.emplace_back(what);
+        std::cerr << "intruder: " << what << " refused: " << err.what() << "\n";
+      }
+    };
+    using StateReader = tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType>;
+    using StateWriter = tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType>;
+    using CommandWriter = tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType>;
+    using PairsReader = tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType>;
+    using PairsWriter = tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType>;
+    std::unique_ptr<StateReader> states;
+    std::unique_ptr<CommandWriter> commands;
+    std::unique_ptr<StateWriter> fake_states;
+    std::unique_ptr<PairsReader> genuine_pairs;
+    std::unique_ptr<PairsWriter> bad_pairs;
+    make(states, "joint_state_reader", "joint_state");
+    make(commands, "torque_command_writer", "torque_command");
+    make(fake_states, "joint_state_writer", "joint_state");
+    make(genuine_pairs, "contact_pairs_reader", "contact_pairs");
+    make(bad_pairs, "contact_pairs_writer", "contact_pairs");
     std::mutex newest_mutex;
     msg::JointState newest;
     bool have_newest = false;
+    if (blind) {  // a made-up state of the robot's size (19 joints: justin19), seq 0
+      newest.header().bridge_id(1);
+      newest.n(19);
+      have_newest = true;
+    }
     std::atomic<long> answered{0}, flooded{0}, spoofed{0}, foreign{0};
     std::atomic<long> negative_distance{0}, empty_reports{0}, future_seq{0};
+    // Samples of other participants' writers (its readers also match its own writers).
+    std::atomic<long> genuine_states{0}, genuine_reports{0};
     const auto start = std::chrono::steady_clock::now();
     auto running = [&] {
       return !node::stopRequested() &&
@@ -121,7 +152,7 @@ int main(int argc, char** argv) {
       }
     };
     std::thread flood_thread, foreign_thread, pairs_thread;
-    if (bad_pairs_hz > 0)
+    if (bad_pairs_hz > 0 && bad_pairs)
       pairs_thread = std::thread([&] {
         msg::ContactPairs genuine, bad, taken;
         bool have_genuine = false;
@@ -129,12 +160,24 @@ int main(int argc, char** argv) {
         paced(bad_pairs_hz, [&] {
           // The newest report of the genuine server (not one of ours: no future seq, no -10 m,
           // not empty).
-          while (genuine_pairs.take(taken))
+          while (genuine_pairs && genuine_pairs->take(taken))
             if (taken.header().seq() < (std::uint64_t{1} << 62) && taken.n() > 0 &&
                 taken.pairs()[0].distance() != -10.0) {
+              ++genuine_reports;
               genuine = taken;
               have_genuine = true;
             }
+          if (!have_genuine && blind) {  // a made-up report: one pair of the first two links
+            genuine = msg::ContactPairs{};
+            genuine.n(1);
+            genuine.pairs()[0].link_a(0);
+            genuine.pairs()[0].link_b(1);
+            genuine.pairs()[0].normal()[2] = 1.0;
+            genuine.pairs()[0].distance(0.01);
+            genuine.reporting_distance(0.1);
+            genuine.cutoff_distance(0.1);
+            have_genuine = true;
+          }
           if (!have_genuine) return;
           bad = genuine;
           {
@@ -157,10 +200,10 @@ int main(int argc, char** argv) {
               ++future_seq;
               break;
           }
-          bad_pairs.write(bad);
+          bad_pairs->write(bad);
         });
       });
-    if (flood_hz > 0)
+    if (flood_hz > 0 && commands)
       flood_thread = std::thread([&] {
         msg::TorqueCommand c;
         long k = 0;
@@ -174,12 +217,12 @@ int main(int argc, char** argv) {
               c.tau()[j] = k % 2 ? std::numeric_limits<double>::quiet_NaN()
                                  : newest.tau_measured()[j];  // plausible: hold the measured
           }
-          commands.write(c);
+          commands->write(c);
           ++k;
           ++flooded;
         });
       });
-    if (foreign_hz > 0)
+    if (foreign_hz > 0 && fake_states)
       foreign_thread = std::thread([&] {
         msg::JointState s;
         std::uint64_t seq = 0;
@@ -191,7 +234,7 @@ int main(int argc, char** argv) {
           }
           s.header().bridge_id(s.header().bridge_id() ^ 0x5a5a5a5a5a5a5a5aull);
           s.header().seq(seq++);
-          fake_states.write(s);
+          fake_states->write(s);
           ++foreign;
         });
       });
@@ -199,29 +242,35 @@ int main(int argc, char** argv) {
     msg::JointState js, fake;
     msg::TorqueCommand c;
     while (running()) {
-      states.waitForData(std::chrono::milliseconds(50));
-      while (states.take(js)) {
+      if (!states) {  // refused: the paced attacks run on their own
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        continue;
+      }
+      states->waitForData(std::chrono::milliseconds(50));
+      while (states->take(js)) {
         if (js.header().stamp_ns() < 0) continue;  // our own spoofed states
         if (foreign_hz > 0 && have_newest && js.header().bridge_id() != newest.header().bridge_id())
           continue;  // our own foreign-session states
+        if (blind && js.header().bridge_id() == 1) continue;  // our own made-up session's
+        ++genuine_states;
         {
           std::lock_guard<std::mutex> lock(newest_mutex);
           newest = js;
           have_newest = true;
         }
-        if (!answer.empty()) {
+        if (!answer.empty() && commands) {
           c.header(js.header());
           c.n(js.n());
           for (std::size_t j = 0; j < js.n(); ++j)
             c.tau()[j] = answer == "hold" ? js.tau_measured()[j] : 0.0;
-          commands.write(c);
+          commands->write(c);
           ++answered;
         }
-        if (spoof) {
+        if (spoof && fake_states) {
           fake = js;
           fake.header().stamp_ns(-js.header().stamp_ns());
           for (std::size_t j = 0; j < js.n(); ++j) fake.q()[j] += 0.3;
-          fake_states.write(fake);
+          fake_states->write(fake);
           ++spoofed;
         }
       }
@@ -248,8 +297,25 @@ int main(int argc, char** argv) {
         .key("empty_reports")
         .value(empty_reports.load())
         .key("future_seq_reports")
-        .value(future_seq.load())
-        .endObject();
+        .value(future_seq.load());
+    // Per endpoint: the endpoints it matched (its own of the same topic among them), what its
+    // readers received of other writers than its own ("genuine"); or "refused".
+    auto endpoint = [&](const char* what, const auto& e, long genuine = -1) {
+      w.key(what);
+      if (!e) {
+        w.value("refused");
+        return;
+      }
+      w.beginObject().key("matched").value(static_cast<long>(e->matched()));
+      if (genuine >= 0) w.key("genuine").value(genuine);
+      w.endObject();
+    };
+    endpoint("joint_state_reader", states, genuine_states.load());
+    endpoint("contact_pairs_reader", genuine_pairs, genuine_reports.load());
+    endpoint("torque_command_writer", commands);
+    endpoint("joint_state_writer", fake_states);
+    endpoint("contact_pairs_writer", bad_pairs);
+    w.key("refused").strings(refused).endObject();
     std::cout << std::endl;
     return 0;
   } catch (const std::exception& e) {

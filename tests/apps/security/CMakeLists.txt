@@ -8,3 +8,5 @@ endforeach()
 set_tests_properties(test_security PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
 # The credentials folder of the commands (security on by default): no DDS traffic.
 tauguard_add_test(test_security_setup SOURCES test_security_setup.cpp LIBS tauguard::launch)
+# The intruder process of the intake tests, here without credentials (domain 206).
+add_dependencies(test_security tauguard_intruder)

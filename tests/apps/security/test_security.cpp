@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <regex>
 #include <vector>
 
 #include "services/collision/collision_model.hpp"
@@ -236,6 +238,13 @@ TEST_F(Security, ValidIdentityWithoutPublishPermissionIsRefused) {
   }
   EXPECT_NE(refusal.find("torque_command"), std::string::npos) << refusal;
   EXPECT_THROW(JointStateWriter(intruder, "joint_state"), dds::DdsError);
+  // Nor forge contact reports (-10 m, empty, future seq: issue 13), nor obstacles.
+  EXPECT_THROW((dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType>(intruder,
+                                                                            "contact_pairs")),
+               dds::DdsError);
+  EXPECT_THROW(
+      (dds::Writer<msg::ObstacleSet, msg::ObstacleSetPubSubType>(intruder, "obstacles")),
+      dds::DdsError);
   // A stolen permissions document does not help: the controller's names the controller's
   // subject, not the intruder's certificate, and the participant is refused at creation.
   const fs::path stolen = dir_.string() + "-stolen";
@@ -360,6 +369,98 @@ TEST_F(Security, LockstepPipelineWithSecurityEqualsTheLibraries) {
       std::chrono::seconds(30)));
   expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "secured pipeline");
 }
+
+// An intruder process without credentials (tests/apps/intake/intruder_main.cpp) makes every
+// attack of issue 13 at once against the secured lockstep pipeline: it answers and floods
+// torque_command, spoofs and forges joint_state and writes -10 m, empty and future-seq
+// contact_pairs, blind (DDS Security lets it read nothing, so it makes up the headers). Security
+// on: nothing matches it, no process sees one of its samples, and every command is still the
+// libraries' (the security-off half of these attacks is tests/apps/intake/test_intake.cpp).
+TEST_F(Security, IntruderProcessWithoutCredentialsMatchesNothingAndChangesNothing) {
+  System sys(206);
+  Recorder rec(secured(sys.domain(), "monitor"));
+  sys.start("collision_server", withSecurity({"--robot", "justin19"}));
+  sys.start("controller", withSecurity({"--robot", source("config/robots/justin19.urdf"), "--scene",
+                                        kScene, "--lockstep", "--status-every", "50"}));
+  // Attacking before the run starts and until after it ended (stopped below).
+  launch::ProcessSpec spec = launch::silent(launch::service(
+      "intruder", {"--answer", "hold", "--flood", "2000", "--spoof-state", "--foreign-bridge",
+                   "1000", "--bad-pairs", "1000", "--blind"}));
+  spec.program = std::string(TAUGUARD_BINARY_DIR) + "/tests/tauguard_intruder";
+  const std::size_t intruder = sys.launcher().start(spec);
+  ASSERT_TRUE(rec.waitForPairsAndCommandWriters(kDiscovery))
+      << "the recorder never matched the collision server's and controller's writers";
+  const auto bridge = sys.start(
+      "sim_bridge",
+      withSecurity({"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
+                    "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"}));
+  ASSERT_TRUE(rec.waitForBridge(kDiscovery)) << "the recorder never matched the secured bridge";
+  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300)))
+      << "the secured lockstep run did not finish";
+  EXPECT_EQ(sys.child(bridge).exit_code, 0);
+  expectEveryStateAnswered(rec.recorder(), kSteps, std::chrono::seconds(30));
+  EXPECT_TRUE(rec.waitForCommands(
+      [](const auto& c) { return !c.empty() && c.rbegin()->first >= kSteps - 1; },
+      std::chrono::seconds(30)));
+  // Every command the libraries' at its state (the applied torque: the bridge's own checks).
+  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "secured pipeline under attack");
+  // Each process's report after the run: nothing of the intruder reached its intake.
+  for (const char* p : {"controller", "collision_server"})
+    EXPECT_TRUE(rec.waitForReport(
+        p, [](const msg::LatencyReport& r) { return r.cycles() >= kSteps; }, kDiscovery))
+        << p << " published no report covering the run";
+  ASSERT_TRUE(rec.waitForReport(
+      "sim_bridge", [](const msg::LatencyReport& r) { return r.cycles() >= kSteps; }, kDiscovery));
+  sys.stop(intruder, SIGTERM);
+  ASSERT_TRUE(sys.waitExit(intruder, std::chrono::seconds(30)));
+  for (const auto& [name, r] : rec.reports()) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(r.intruder_samples(), 0u);
+    EXPECT_EQ(r.intruder_writers(), 0u);
+    EXPECT_EQ(r.samples_invalid(), 0u);
+    EXPECT_EQ(r.samples_foreign(), 0u);
+    EXPECT_EQ(r.writer_pin(), 0) << "a stream without its legitimate writer, or two candidates";
+  }
+  for (const char* topic : {"joint_state", "torque_command"})
+    EXPECT_EQ(rec.recorder().pinStatus(topic).dropped, 0u) << topic;
+  // The intruder's own account: it sent every kind of attack, and nothing matched or reached it.
+  std::ifstream in(sys.path("intruder.log"));
+  std::string line, json;
+  while (std::getline(in, line))
+    if (!line.empty() && line.front() == '{') json = line;
+  ASSERT_FALSE(json.empty()) << "the intruder printed no account";
+  std::printf("intruder without credentials: %s\n", json.c_str());
+  auto number = [&](const std::string& key) {
+    const std::size_t at = json.find("\"" + key + "\":");
+    return at == std::string::npos ? -1L : std::stol(json.substr(at + key.size() + 3));
+  };
+  for (const char* key : {"flooded", "foreign", "negative_distance_reports", "empty_reports",
+                          "future_seq_reports"})
+    EXPECT_GT(number(key), 100) << key << ": the attack did not run";
+  EXPECT_EQ(number("answered"), 0) << "it read a state to answer";
+  EXPECT_EQ(number("spoofed"), 0) << "it read a state to spoof";
+  // "endpoint":{"matched":M} for a writer, {"matched":M,"genuine":G} for a reader (G: samples
+  // of other participants' writers). A reader and a writer of one topic in the intruder's
+  // participant match each other: at most that one.
+  auto endpoint = [&](const std::string& name) {
+    std::smatch m;
+    if (!std::regex_search(json, m,
+                           std::regex("\"" + name +
+                                      "\":\\{\"matched\":(-?[0-9]+)(,\"genuine\":(-?[0-9]+))?\\}")))
+      return std::pair<long, long>{-1, -1};
+    return std::pair<long, long>{std::stol(m[1].str()), m[3].matched ? std::stol(m[3].str()) : -1};
+  };
+  EXPECT_EQ(endpoint("torque_command_writer").first, 0) << "it matched a secured reader: " << json;
+  for (const char* name : {"joint_state_writer", "contact_pairs_writer", "joint_state_reader",
+                           "contact_pairs_reader"}) {
+    const auto [matched, genuine] = endpoint(name);
+    EXPECT_TRUE(matched == 0 || matched == 1) << name << " matched more than its own: " << json;
+    if (std::string(name).ends_with("reader")) {
+      EXPECT_EQ(genuine, 0) << name << " received a secured writer's samples: " << json;
+    }
+  }
+}
+
 
 TEST_F(Security, MissingCredentialsAreNamed) {
   // No traffic: the checks happen before the participant exists (domain 204 nonetheless).
