@@ -1,7 +1,8 @@
 # The viewer and the recordings, tested with the reference JavaScript libraries (web/package.json,
 # installed by scripts/bootstrap.sh with npm ci). DDS domains 140-149.
 find_program(NODE node REQUIRED)
-set(_viz_env "NODE_PATH=${CMAKE_SOURCE_DIR}/web/node_modules")
+set(_viz_env "NODE_PATH=${CMAKE_SOURCE_DIR}/web/node_modules"
+  "TAUGUARD_SECURITY_HOME=${TAUGUARD_TEST_SECURITY_HOME}")
 set(_viz_work ${CMAKE_BINARY_DIR}/tests/viz)
 file(MAKE_DIRECTORY ${_viz_work})
 add_test(NAME test_viz_demo_mcap
