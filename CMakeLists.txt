@@ -29,6 +29,14 @@ find_package(fastcdr REQUIRED)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# The viewer (apps/viz) and its tests need web/ installed (node, web/node_modules: the Foxglove
+# schemas are generated from it). OFF for a build of the processes only, as the images' build
+# stage does (scripts/build.sh passes it with TAUGUARD_NO_WEB=1, docs/containers.md).
+option(TAUGUARD_WEB "build tauguard_viz and the tests that need web/ (node, web/node_modules)" ON)
+if(NOT TAUGUARD_WEB)
+  message(STATUS "tauguard: TAUGUARD_WEB off: tauguard_viz and the web/ tests are not built")
+endif()
+
 enable_testing()
 
 # Imports run one way (DESIGN §6): services/ (the ground) <- controller/, collision_server/,

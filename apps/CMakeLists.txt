@@ -62,7 +62,9 @@ target_link_libraries(tauguard_pingpong PRIVATE tauguard::round_trip tauguard::n
 # MCAP record/replay (tauguard record, replay, target) and the topic tap of the viewer.
 add_subdirectory(record)
 # The live viewer: Foxglove WebSocket protocol and the built-in page (web/).
-add_subdirectory(viz)
+if(TAUGUARD_WEB)
+  add_subdirectory(viz)
+endif()
 
 # The tauguard command-line front end: its commands as a library (tests call them), and main.
 add_library(tauguard_cli
@@ -87,7 +89,10 @@ target_link_libraries(tauguard PRIVATE tauguard::cli
   tauguard::model_bench tauguard::collision_bench tauguard::law_bench)
 # The processes tauguard starts (demo, run): built with it.
 add_dependencies(tauguard tauguard_sim_bridge tauguard_robot_bridge tauguard_collision_server
-  tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong tauguard_viz)
+  tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong)
+if(TAUGUARD_WEB)
+  add_dependencies(tauguard tauguard_viz)
+endif()
 
 # The scripted obstacle source (issue 14): `tauguard obstacles --scene FILE`.
 add_library(tauguard_obstacle_scene obstacles/obstacle_scene.cpp)

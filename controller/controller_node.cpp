@@ -462,8 +462,11 @@ int main(int argc, char** argv) {
       if (cycles % static_cast<std::uint64_t>(status_every) == 0) {
         const tc::LawData& law = core.law();
         status.header(state.header());
-        status.n_pairs(static_cast<std::uint32_t>(law.n_pairs));
-        for (int p = 0; p < law.n_pairs && p < static_cast<int>(msg::MAX_PAIRS); ++p) {
+        // The law may use more pairs (self and environment) than the status lists.
+        const int listed = std::min(law.n_pairs, static_cast<int>(msg::MAX_PAIRS));
+        status.n_pairs(static_cast<std::uint32_t>(listed));
+        status.pairs_not_listed(static_cast<std::uint32_t>(law.n_pairs - listed));
+        for (int p = 0; p < listed; ++p) {
           const auto& ps = law.pairs[static_cast<std::size_t>(p)];
           status.activation()[static_cast<std::size_t>(p)] = ps.a_des;
           status.distance()[static_cast<std::size_t>(p)] = ps.distance;

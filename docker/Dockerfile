@@ -18,14 +18,17 @@ ARG BASE=debian:bookworm
 
 # ---- build: the CI path (scripts/bootstrap.sh, scripts/build.sh) on a minimal Debian 12 ---------
 FROM ${BASE} AS build
-ENV DEBIAN_FRONTEND=noninteractive
+# TAUGUARD_NO_WEB: scripts/build.sh's own bootstrap run leaves web/'s part out too.
+ENV DEBIAN_FRONTEND=noninteractive TAUGUARD_NO_WEB=1
 # The same absolute source and build paths as the host's build (scripts/test-containers.sh passes
 # them): the compile definitions hold the source path, so only then can the compiler cache the
 # host filled answer here.
 ARG TAUGUARD_SRC=/opt/tauguard/src
 ARG TAUGUARD_BUILD=/opt/tauguard/src/build
+# The set-up CI runs, so that building this stage proves it complete on a minimal Debian 12;
+# without web/'s part (--no-web: Node.js, npm ci, Chromium), which the executables do not need.
 COPY scripts/bootstrap.sh ${TAUGUARD_SRC}/scripts/bootstrap.sh
-RUN ${TAUGUARD_SRC}/scripts/bootstrap.sh && rm -rf /var/lib/apt/lists/*
+RUN ${TAUGUARD_SRC}/scripts/bootstrap.sh --no-web && rm -rf /var/lib/apt/lists/*
 # The compiler cache hits only where every header is byte for byte the host's: with the host
 # build's package versions (scripts/test-containers.sh passes those of the compiler and of every
 # package with headers), the ones that differ here are installed at the host's version; where the

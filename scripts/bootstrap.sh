@@ -5,7 +5,12 @@
 #   scripts/bootstrap.sh --fuzz   also clang and its sanitizer runtime (scripts/fuzz.sh)
 #   scripts/bootstrap.sh --containers
 #                                 also the container engine of scripts/test-containers.sh
-#   (both flags may be given; scripts/test.sh gives --fuzz)
+#   scripts/bootstrap.sh --no-web also without what only web/ needs (Node.js and npm, npm ci of
+#                                 web/package-lock.json, Chromium): the images' build stage, which
+#                                 builds the executables only (docker/Dockerfile); also with
+#                                 TAUGUARD_NO_WEB=1 in the environment (scripts/build.sh runs
+#                                 this script without flags)
+#   (flags may be combined; scripts/test.sh gives --fuzz)
 set -euo pipefail
 
 PACKAGES=(
@@ -27,8 +32,12 @@ PACKAGES=(
   ccache  # scripts/build.sh compiles through it; the image build stage reuses the host's cache
   libzstd-dev liblz4-dev  # MCAP recordings (apps/record)
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev  # tauguard_viz (apps/viz)
-  chromium  # the built-in page's test in headless Chromium (playwright-core)
 )
+# web/ (the page's libraries and the JavaScript tests): the built-in page's test runs in
+# headless Chromium (playwright-core).
+WEB_PACKAGES=(chromium)
+web=1
+[ "${TAUGUARD_NO_WEB:-0}" = 1 ] && web=0
 
 for arg in "$@"; do
   case "$arg" in
@@ -36,19 +45,25 @@ for arg in "$@"; do
     # podman with runc (crun fails in some sandboxes: docs/containers.md), its networking
     # (netavark, aardvark-dns, iptables), catatonit for `init: true`, podman-compose, and
     # mmdebstrap to make the debian:bookworm base image from Debian's archive.
+    --no-web) web=0 ;;
     --containers)
       PACKAGES+=(podman runc conmon netavark aardvark-dns iptables catatonit podman-compose
                  mmdebstrap) ;;
     *)
-      echo "usage: scripts/bootstrap.sh [--fuzz] [--containers]" >&2
+      echo "usage: scripts/bootstrap.sh [--fuzz] [--containers] [--no-web]" >&2
       exit 2 ;;
   esac
 done
 
-# node and npm (web/: the page's libraries and the JavaScript tests): Debian's nodejs and npm
-# unless a node with its npm is already installed (another build of nodejs would conflict).
-if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
-  PACKAGES+=(nodejs npm)
+# node and npm (web/): Debian's nodejs and npm unless a node with its npm is already installed
+# (another build of nodejs would conflict).
+if [ "$web" -eq 1 ]; then
+  PACKAGES+=("${WEB_PACKAGES[@]}")
+  if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+    PACKAGES+=(nodejs npm)
+  fi
+else
+  echo "bootstrap: --no-web: without Node.js, npm, web/node_modules and Chromium (web/ and its tests need them)"
 fi
 
 missing=()
@@ -61,12 +76,13 @@ done
 # web/node_modules from the committed lock file (npm ci) when it is absent or older than the lock
 # file: nothing is fetched at build, test or run time.
 install_web() {
-  local web
-  web="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/web"
-  if [ ! -f "$web/node_modules/.package-lock.json" ] ||
-     [ "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]; then
+  [ "$web" -eq 1 ] || return 0
+  local dir
+  dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/web"
+  if [ ! -f "$dir/node_modules/.package-lock.json" ] ||
+     [ "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]; then
     echo "bootstrap: npm ci in web/ (web/package-lock.json)"
-    (cd "$web" && npm ci --no-audit --no-fund)
+    (cd "$dir" && npm ci --no-audit --no-fund)
   fi
 }
 

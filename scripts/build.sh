@@ -26,7 +26,14 @@ else
   echo "build: ccache not installed: compiling without a cache"
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER= -DCMAKE_C_COMPILER_LAUNCHER=)
 fi
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${CMAKE_BUILD_TYPE:-Release}" "${launcher[@]}" >/dev/null
+# TAUGUARD_NO_WEB=1 (the images' build stage): without tauguard_viz and the web/ tests, which
+# need node and web/node_modules (scripts/bootstrap.sh leaves them out then too).
+web=(-DTAUGUARD_WEB=ON)
+if [ "${TAUGUARD_NO_WEB:-0}" = 1 ]; then
+  echo "build: TAUGUARD_NO_WEB=1: without tauguard_viz and the web/ tests"
+  web=(-DTAUGUARD_WEB=OFF)
+fi
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${CMAKE_BUILD_TYPE:-Release}" "${launcher[@]}" "${web[@]}" >/dev/null
 targets=()
 for t in "$@"; do targets+=(--target "$t"); done
 cmake --build "$build" -j"$(nproc)" "${targets[@]}"
