@@ -7,7 +7,8 @@ add_library(tauguard_pipeline pipeline/inproc_pipeline.cpp)
 add_library(tauguard::pipeline ALIAS tauguard_pipeline)
 target_include_directories(tauguard_pipeline PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_pipeline PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_pipeline PUBLIC tauguard::collision tauguard::controller_core tauguard::bridge)
+target_link_libraries(tauguard_pipeline PUBLIC tauguard::collision tauguard::controller_core tauguard::bridge
+  tauguard::obstacle_scene)
 
 # Starting the processes and recording what they publish; run records (CSV, plots).
 add_library(tauguard_launch launch/launcher.cpp launch/system_recorder.cpp launch/run_record.cpp
@@ -15,7 +16,8 @@ add_library(tauguard_launch launch/launcher.cpp launch/system_recorder.cpp launc
 add_library(tauguard::launch ALIAS tauguard_launch)
 target_include_directories(tauguard_launch PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_launch PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_launch PUBLIC tauguard::pipeline tauguard::node tauguard::common)
+target_link_libraries(tauguard_launch PUBLIC tauguard::pipeline tauguard::node tauguard::common
+  tauguard::obstacle_messages)
 
 # The paper's experiments, as a library so that tests run exactly the code the command runs.
 add_library(tauguard_experiments

@@ -115,6 +115,11 @@ Scene loadScene(const std::string& path, int nv) {
     s.watch = {pair[0].text(), pair[1].text()};
     s.watch_line = watch->line();
   }
+  if (const std::optional<ConfigValue> obstacles = top.find("obstacles")) {
+    s.obstacles =
+        existingFile(*obstacles, fs::absolute(path).parent_path(), "an obstacle scene file");
+    s.obstacles_line = obstacles->line();
+  }
   // The task link and its waypoints (`task:`), or only waypoints (the controller file's link).
   std::optional<ConfigMap> task;
   const std::optional<ConfigValue> task_value = top.find("task");

@@ -14,6 +14,10 @@
 ///          `waypoints:` at the top, moves the controller file's `cartesian.link`.
 ///   watch: [LINK_A, LINK_B]   the link pair `tauguard demo` watches (default: the one pair the
 ///          controller projects, else every checked pair)
+///   obstacles: FILE       an obstacle scene (apps/obstacles/obstacle_scene.hpp, relative to the
+///          scene's folder): `tauguard demo` runs its scripted source beside the system (its
+///          content is read, with file, line and field errors, by the obstacle scene loader in
+///          apps/: this layer only checks that the file exists)
 ///
 /// Waypoints are offsets from the task link's initial position, each
 /// reached with a cubic time scaling s = 3 tau^2 - 2 tau^3 (zero velocity at both ends, peak
@@ -61,6 +65,8 @@ struct Scene {
   int task_line = 0;      ///< line of `task.link` (0: none)
   std::vector<std::string> watch;  ///< the watched link pair (two names), empty: the default
   int watch_line = 0;
+  std::string obstacles;  ///< obstacle scene (absolute, normalised path), "" = none
+  int obstacles_line = 0;  ///< line of `obstacles` (0: none)
 };
 
 /// \brief Reads and validates a scene (unknown or duplicate keys are errors).

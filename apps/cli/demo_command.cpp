@@ -27,7 +27,9 @@
 #include "services/model/kinematics.hpp"
 #include "services/node/node_runtime.hpp"
 #include "apps/launch/security_setup.hpp"
+#include "apps/obstacles/obstacle_scene.hpp"
 #include "apps/pipeline/inproc_pipeline.hpp"
+#include "services/node/obstacle_messages.hpp"
 
 namespace tauguard::cli {
 namespace {
@@ -43,12 +45,24 @@ constexpr const char* kHelp =
     "(config/scenes/exp2.yaml: justin19's right hand moves along a 0.8 m trajectory past the left "
     "hand and back,\n"
     "about 10 s); docs/own-robot.md says how to write a scene for another robot.\n"
+    "`--scene obstacle` (config/scenes/obstacle.yaml): justin19 holds its right TCP while a "
+    "scripted sphere\n"
+    "(r 0.1 m, 0.3 m/s) passes through the right arm's workspace and back (docs/obstacles.md).\n"
     "The scene names its robot (URDF, collision model, bridge parameters), its controller "
     "parameters, q0 and\n"
     "its task link's trajectory.\n"
     "It starts sim_bridge, collision_server, controller and monitor as separate OS processes on a "
     "private\n"
     "DDS domain (UDP on loopback), prints one status line per second, stops them cleanly and\n"
+    "A scene that names an obstacle scene (`obstacles: FILE`) also starts its scripted source "
+    "(`tauguard obstacles\n"
+    "--scene FILE --sim-clock PERIOD`: on the simulation's clock; identity obstacle_source under "
+    "DDS Security); the\n"
+    "summary then adds min_obstacle_distance_m (computed here from the recorded states and "
+    "obstacle sets),\n"
+    "max_obstacle_activation, obstacle_pairs_max, and obstacle.png; touching an obstacle (distance "
+    "<= 0) fails\n"
+    "the demo.\n"
     "writes into the output folder: summary.json, run.csv (per cycle), latency.csv (per second),\n"
     "run.mcap (every topic, MCAP: docs/recording.md; not with --inproc), "
     "distance.png, activations.png, torques.png (the 7 joints nearest the task link), latency.png, "
@@ -68,7 +82,9 @@ constexpr const char* kHelp =
     "  --inproc       run the same system in one process without DDS (no latency figures)\n"
     "  --out DIR      output folder (default out/demo-<date>-<time>)\n"
     "  --duration S   seconds of scene time (default: the scene's, 10)\n"
-    "  --scene YAML   scene (default config/scenes/exp2.yaml)\n"
+    "  --scene YAML   scene file, or a NAME without a folder or .yaml: config/scenes/NAME.yaml "
+    "(exp2,\n"
+    "                 obstacle, soak; default exp2)\n"
     "  --robot R      the robot, for a scene that names none (`robot:`): a name in config/robots, "
     "a\n"
     "                 *.collision.yaml, a URDF or a folder (as collision_server --robot); with a "
@@ -86,6 +102,36 @@ struct Options {
   int domain = -1;
   launch::SecurityChoice security;
 };
+
+/// The scenes of config/scenes: the *.yaml files that are not a scene's controller parameters
+/// or obstacles (NAME.controller.yaml, NAME.obstacles.yaml), by name.
+std::vector<std::string> shippedScenes() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(configDir() + "/scenes", ec)) {
+    const std::string f = e.path().filename().string();
+    if (e.path().extension() != ".yaml") continue;
+    const std::string stem = e.path().stem().string();
+    if (stem.find('.') != std::string::npos) continue;  // exp2.controller, obstacle.obstacles
+    names.push_back(stem);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// --scene: a path, or a NAME (no folder, no .yaml) of config/scenes/NAME.yaml.
+std::string resolveScene(const std::string& scene) {
+  if (scene.empty()) return configDir() + "/scenes/exp2.yaml";
+  const fs::path p(scene);
+  if (p.has_parent_path() || p.extension() == ".yaml" || p.extension() == ".yml") return scene;
+  const std::string path = configDir() + "/scenes/" + scene + ".yaml";
+  if (fs::is_regular_file(path)) return path;
+  std::string list;
+  for (const auto& n : shippedScenes()) list += (list.empty() ? "" : ", ") + n;
+  throw UsageError("--scene " + scene + ": no scene of that name (" + path +
+                   " does not exist); the scenes of " + configDir() + "/scenes: " + list +
+                   " (or give a scene file's path)");
+}
 
 /// The robot a run is on: the scene's (`robot:`), else the one --robot names.
 struct RobotChoice {
@@ -126,6 +172,8 @@ std::vector<int> jointsMoving(const model::Model& m, const std::string& link) {
 /// What the run's law and watch are: the reference lines and titles of the plots.
 struct RunParameters {
   double d0 = 0, z1 = 0, z2 = 0;
+  bool obstacles = false;                   ///< the scene names an obstacle scene
+  double env_d0 = 0, env_z1 = 0, env_z2 = 0;  ///< the environment class's (plot lines)
   std::string watched, task_link;
   std::vector<int> task_joints;  ///< jointsMoving(task_link)
   std::optional<std::pair<std::string, std::string>> links;
@@ -139,6 +187,10 @@ RunParameters runParameters(const controller::Config& law, const model::Model& m
   p.d0 = law.potential.d0;
   p.z1 = law.shaping.z1;
   p.z2 = law.shaping.z2;
+  p.obstacles = scene && !scene->obstacles.empty();
+  p.env_d0 = law.environment.potential.d0;
+  p.env_z1 = law.environment.shaping.z1;
+  p.env_z2 = law.environment.shaping.z2;
   p.links = watchedLinks(law.projected_links);
   if (scene && scene->watch.size() == 2) p.links = std::make_pair(scene->watch[0], scene->watch[1]);
   p.watched = p.links ? p.links->first + "-" + p.links->second : "all checked pairs";
@@ -240,6 +292,25 @@ std::string plotScript(const std::string& dir, const RunSummary& s, const RunPar
   }
   if (p.task_joints.empty()) g += "0 title 'no task link'";
   g += "\n";
+  if (p.obstacles) {
+    // run.csv: the obstacle columns follow the torques (13 + joints, 14 + joints, 15 + joints).
+    const std::string cd = std::to_string(13 + static_cast<int>(joints.size()));
+    const std::string ca = std::to_string(14 + static_cast<int>(joints.size()));
+    const std::string cn = std::to_string(15 + static_cast<int>(joints.size()));
+    g += "set output '" + dir + "/obstacle.png'\nset multiplot layout 2,1\nset title \"" +
+         "Robot-obstacle distance (recorded states and sets): min " + num(s.min_obstacle_distance) +
+         " m\\n" + s.closest_obstacle + "; d0 = " + num(p.env_d0) + " m, z1 = " + num(p.env_z1) +
+         " m, z2 = " + num(p.env_z2) + " m\" noenhanced\nset ylabel '[m]'\nplot '" + dir + "/run.csv' using 1:" + cd +
+         " with lines lw 2 title 'min obstacle distance', " + num(p.env_d0) + " dt 2 title 'd0', " +
+         num(p.env_z1) + " dt 3 title 'z1', " + num(p.env_z2) +
+         " dt 3 title 'z2', 0 lc 'black' title 'contact'\n"
+         "set title 'Environment pairs used: largest activation, count (controller status)'\n"
+         "set ylabel ''\nset y2label 'pairs'\nset y2tics\nset yrange [-0.05:1.1]\n"
+         "plot '" +
+         dir + "/run.csv' using 1:" + ca + " with lines lw 2 title 'max a (environment)', '' using 1:" +
+         cn + " axes x1y2 with steps title 'environment pairs'\nunset multiplot\nunset y2tics\n"
+         "unset y2label\nset autoscale y\n";
+  }
   if (have_latency)
     g += "set output '" + dir +
          "/latency.png'\nset title 'End-to-end latency (state stamped -> command received, bridge "
@@ -253,7 +324,8 @@ std::string plotScript(const std::string& dir, const RunSummary& s, const RunPar
 }
 
 /// One status line on \p out (standard output, or standard error with --json).
-void statusLine(std::FILE* out, double t, const RunRow& r, const LatencySecond* lat) {
+void statusLine(std::FILE* out, double t, const RunRow& r, const LatencySecond* lat,
+                bool obstacles) {
   std::fprintf(out,
                "t=%5.1f s  watched %6.3f m  min pair %6.3f m  pairs %2d  a1 %.2f  r_sec %.2f  "
                "contacts %-5s  bridge %-7s",
@@ -264,6 +336,8 @@ void statusLine(std::FILE* out, double t, const RunRow& r, const LatencySecond* 
                r.bridge_mode == 0   ? "running"
                : r.bridge_mode == 1 ? "SAFE"
                                     : "ramping");
+  if (obstacles)
+    std::fprintf(out, "  obstacle %6.3f m  a_env %.2f", r.obstacle_distance, r.obstacle_activation);
   if (lat) std::fprintf(out, "  e2e p50 %.0f us p99 %.0f us", lat->p50_us, lat->p99_us);
   std::fprintf(out, "\n");
   std::fflush(out);
@@ -288,8 +362,13 @@ int runInproc(const Options& o, const std::string& scene_path, RunSummary& summa
   const long steps = std::lround(duration / period);
   const long per_second = std::max(1L, std::lround(1.0 / period));
   rows.reserve(static_cast<std::size_t>(steps));
-  std::vector<std::string> closest;
+  std::vector<std::string> closest, closest_obstacle;
   closest.reserve(static_cast<std::size_t>(steps));
+  // Obstacles: the sets the pipeline fed, at their sim times (the timeline a receiver holds).
+  ObstacleTimeline timeline;
+  ObstacleDistance obstacle_distance(setup);
+  std::vector<LiveObstacle> live;
+  std::uint64_t fed = 0;
   for (long k = 0; k < steps; ++k) {
     RunRow r;
     r.t = p.time();
@@ -311,10 +390,28 @@ int runInproc(const Options& o, const std::string& scene_path, RunSummary& summa
     r.contacts = static_cast<int>(p.controller().contacts());
     r.bridge_mode = static_cast<int>(p.bridge().mode());
     r.tau = p.commanded();
+    if (params.obstacles) {
+      if (p.obstacleSets() > fed) {
+        fed = p.obstacleSets();
+        timeline.add(p.lastObstacleSetNs(), p.lastObstacleSet());
+      }
+      timeline.at(static_cast<std::int64_t>(std::llround(r.t * 1e9)), live);
+      const double d = obstacle_distance(p.q(), live);
+      r.obstacle_distance = std::isfinite(d) ? d : std::numeric_limits<double>::quiet_NaN();
+      closest_obstacle.push_back(obstacle_distance.closest());
+      for (int i = 0; i < law.n_pairs; ++i) {
+        const auto& ps = law.pairs[static_cast<std::size_t>(i)];
+        if (p.controller().usedPair(static_cast<std::size_t>(ps.input_index)).link_b >= 0)
+          continue;
+        ++r.obstacle_pairs;
+        r.obstacle_activation = std::max(r.obstacle_activation, ps.a_des);
+      }
+    }
     rows.push_back(r);
-    if (k % per_second == per_second - 1) statusLine(o.json ? stderr : stdout, r.t, r, nullptr);
+    if (k % per_second == per_second - 1)
+      statusLine(o.json ? stderr : stdout, r.t, r, nullptr, params.obstacles);
   }
-  summary = summariseRun(rows, closest);
+  summary = summariseRun(rows, closest, closest_obstacle);
   task = tracker.figures();
   summary.mode = "inproc";
   summary.duration = duration;
@@ -359,7 +456,15 @@ RunRow rowOf(const node::RecordedSession& s, std::uint64_t seq, double period, i
     r.n_pairs = static_cast<int>(cs.n_pairs());
     r.min_distance =
         cs.n_pairs() > 0 ? cs.min_distance() : std::numeric_limits<double>::quiet_NaN();
-    for (std::size_t i = 0; i < cs.n_pairs(); ++i) keepLargest(r.a, cs.activation()[i]);
+    // The status holds at most its arrays' capacity of the pairs used (the law may use more).
+    const std::size_t np = std::min<std::size_t>(cs.n_pairs(), cs.activation().size());
+    for (std::size_t i = 0; i < np; ++i) {
+      keepLargest(r.a, cs.activation()[i]);
+      if (cs.link_b()[i] < 0) {  // an environment pair (controller_node: the robot side is a)
+        ++r.obstacle_pairs;
+        r.obstacle_activation = std::max(r.obstacle_activation, cs.activation()[i]);
+      }
+    }
     r.r_sec = cs.r_sec();
     r.tau_sec = cs.tau_sec_norm();
     r.tau_sec_proj = cs.tau_sec_proj_norm();
@@ -378,6 +483,9 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   const controller::Scene scene = controller::loadScene(scene_path, m.nv);
   controller::checkSceneLinks(scene, m);
   params = runParameters(sceneLaw(scene), m, &scene);
+  // The obstacle scene is read here first: its errors (file, line, field) stop the demo before
+  // any process starts.
+  if (params.obstacles) (void)obstacles::loadObstacleScene(scene.obstacles);
   const double period = bridge::loadBridgeConfig(robot.bridge).period;
   const double duration = o.duration > 0 ? o.duration : scene.duration;
   const long steps = std::lround(duration / period) + 1;
@@ -393,6 +501,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   dds_options.security_identity = "monitor";  // the recorder reads only
   node::RecordedStreams streams;
   streams.controller_status = true;
+  streams.obstacles = params.obstacles;
   // The recorder and, on the same participant, every topic into run.mcap (docs/recording.md),
   // subscribed before the bridge starts too. Recreated together (run.mcap written anew, before
   // the bridge starts) by the launcher's discovery wait when its handshake with a service stalls.
@@ -425,16 +534,28 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
                       {"--robot", setup.urdf_path, "--collision", robot.collision, "--scene",
                        scene_path, "--status-every", "1", "--period", period_s}),
       launch::silent(launch::service("monitor", {"--json", "--csv", dir + "/monitor_status.csv"}))};
+  // The scripted obstacle source, on the simulation's clock (its obstacles move with the robot's
+  // scene time, however fast the simulation runs); under DDS Security its identity is
+  // obstacle_source. It publishes no latency_report: its discovery is the bridge's wait for it
+  // as a joint_state reader.
+  if (params.obstacles)
+    plan.services.push_back(launch::silent(
+        launch::service("obstacles", {"--scene", scene.obstacles, "--sim-clock", period_s})));
   // The bridge waits for its 5 joint_state readers (collision server, controller, monitor, this
-  // process's recorder and its MCAP recorder).
-  std::vector<std::string> bridge_args = {"--robot",    setup.urdf_path,      "--config",
-                                          robot.bridge, "--wait-subscribers", "5",
+  // process's recorder and its MCAP recorder), 6 with the obstacle source.
+  std::vector<std::string> bridge_args = {"--robot",
+                                          setup.urdf_path,
+                                          "--config",
+                                          robot.bridge,
+                                          "--wait-subscribers",
+                                          params.obstacles ? "6" : "5",
                                           "--steps",    std::to_string(steps)};
   if (!scene.q0.empty()) {
     bridge_args.push_back("--q0");
     bridge_args.push_back(launch::joinNumbers(scene.q0));
   }
   plan.driver = launch::service("sim_bridge", bridge_args);
+
   plan.max_wall_s = duration + 60;
   plan.last_state = static_cast<std::uint64_t>(steps - 1);
   std::fprintf(status, "demo: domain %d, output %s\n", domain, dir.c_str());
@@ -443,9 +564,16 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   Eigen::VectorXd q(m.nv);
   const long per_second = std::max(1L, std::lround(1.0 / period));
   std::uint64_t last_printed_second = 0;
+  // The status line's obstacle distance: the sets received so far, taken once a second.
+  ObstacleTimeline tick_timeline;
+  ObstacleDistance tick_distance(setup);
+  std::vector<LiveObstacle> tick_live;
+  std::size_t tick_sets = 0;
+  collision::ObstacleSet tick_set;
   // Once a second: the row of a state 50 ms old (its command and status have arrived).
   auto tick = [&] {
     std::optional<RunRow> row;
+    std::int64_t received_ns = 0;
     node::SystemRecorder& rec = recorders.get().recorder;
     rec.inspect([&](const std::vector<node::RecordedSession>& sessions) {
       if (sessions.empty() || sessions.back().states.empty()) return;
@@ -459,13 +587,26 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
       last_printed_second = newest / static_cast<std::uint64_t>(per_second);
       row = rowOf(s, it->first, period, m.nv);
       for (int k = 0; k < m.nv; ++k) q[k] = it->second.q()[static_cast<std::size_t>(k)];
+      if (const auto rt = s.state_received_ns.find(it->first); rt != s.state_received_ns.end())
+        received_ns = rt->second;
     });
     if (!row) return;
     row->link_distance = watched(q);
+    if (params.obstacles) {
+      for (const auto& rs : rec.obstacleSets(tick_sets)) {
+        node::obstacleSetFromMsg(rs.set, tick_set);
+        if (tick_set.check() == collision::ObstacleFault::kNone)
+          tick_timeline.add(rs.received_ns, tick_set);
+        ++tick_sets;
+      }
+      tick_timeline.at(received_ns, tick_live);
+      const double d = tick_distance(q, tick_live);
+      if (std::isfinite(d)) row->obstacle_distance = d;
+    }
     std::optional<LatencySecond> lat;
     if (const auto reports = rec.reports(); reports.count("sim_bridge"))
       lat = e2eSecond(reports.at("sim_bridge"));
-    statusLine(status, row->t, *row, lat ? &*lat : nullptr);
+    statusLine(status, row->t, *row, lat ? &*lat : nullptr, params.obstacles);
   };
   const launch::RunOutcome outcome = launch::runSystem(launcher, recorders, plan, tick);
   node::SystemRecorder& rec = recorders.get().recorder;
@@ -479,7 +620,19 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
 
   mcap.close();
   const node::RecordedSession session = rec.newest();
-  std::vector<std::string> closest;
+  // Obstacles: the sets as this process received them, matched to each state by receipt time.
+  ObstacleTimeline timeline;
+  if (params.obstacles) {
+    collision::ObstacleSet set;
+    for (const auto& rs : rec.obstacleSets()) {
+      node::obstacleSetFromMsg(rs.set, set);
+      if (set.check() == collision::ObstacleFault::kNone) timeline.add(rs.received_ns, set);
+    }
+    std::fprintf(status, "demo: %zu obstacle sets recorded\n", timeline.sets());
+  }
+  ObstacleDistance obstacle_distance(setup);
+  std::vector<LiveObstacle> live;
+  std::vector<std::string> closest, closest_obstacle;
   TaskTracker tracker(m, &scene, params.task_link);
   if (!session.states.empty())
     for (std::uint64_t seq = session.states.begin()->first; seq <= session.states.rbegin()->first;
@@ -490,14 +643,22 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
         for (int k = 0; k < m.nv; ++k) q[k] = js.q()[static_cast<std::size_t>(k)];
         r.link_distance = watched(q);
         tracker.add(static_cast<double>(seq - session.states.begin()->first) * period, q);
+        if (params.obstacles)
+          if (const auto it = session.state_received_ns.find(seq);
+              it != session.state_received_ns.end()) {
+            timeline.at(it->second, live);
+            const double d = obstacle_distance(q, live);
+            if (std::isfinite(d)) r.obstacle_distance = d;
+          }
       }
       closest.push_back(r.have_state ? watched.closest() : "");
+      closest_obstacle.push_back(r.have_state ? obstacle_distance.closest() : "");
       rows.push_back(r);
     }
   for (const auto& lr : rec.reportHistory())
     if (std::string(lr.process().data()) == "sim_bridge")
       if (const auto l = e2eSecond(lr)) latency.push_back(*l);
-  summary = summariseRun(rows, closest);
+  summary = summariseRun(rows, closest, closest_obstacle);
   task = tracker.figures();
   summary.process_failure = outcome.ok() ? "" : outcome.describe();
   summary.mode = "services";
@@ -577,7 +738,7 @@ int demoMain(int argc, char** argv) {
     node::installStopHandlers();
     const std::string dir = o.out.empty() ? defaultOut() : o.out;
     fs::create_directories(dir);
-    const std::string scene_path = o.scene.empty() ? configDir() + "/scenes/exp2.yaml" : o.scene;
+    const std::string scene_path = resolveScene(o.scene);
     RunSummary summary;
     std::vector<RunRow> rows;
     std::vector<LatencySecond> latency;
@@ -588,7 +749,7 @@ int demoMain(int argc, char** argv) {
                  ? runInproc(o, scene_path, summary, rows, joints, params, task)
                  : runServices(o, scene_path, dir, summary, rows, latency, joints, params, task);
     summary.watched = params.watched;
-    writeRunCsv(dir + "/run.csv", rows, joints);
+    writeRunCsv(dir + "/run.csv", rows, joints, params.obstacles);
     summary.files = {"run.csv"};
     if (!latency.empty()) {
       writeLatencyCsv(dir + "/latency.csv", latency);
@@ -601,8 +762,15 @@ int demoMain(int argc, char** argv) {
       for (const char* f : {"distance.png", "activations.png", "torques.png"})
         summary.files.push_back(f);
       if (!latency.empty()) summary.files.push_back("latency.png");
+      if (params.obstacles) summary.files.push_back("obstacle.png");
     }
     if (summary.collisions > 0) rc = 1;  // the watched links touched: the demo failed its purpose
+    if (summary.obstacle_touches > 0) rc = 1;  // the robot touched an obstacle: failed too
+    // A scene with obstacles whose run never had a live one did not show what it is about.
+    if (params.obstacles && std::isnan(summary.min_obstacle_distance)) {
+      std::fprintf(stderr, "demo: no obstacle set was recorded while the robot ran\n");
+      rc = 1;
+    }
     std::ofstream js(dir + "/summary.json");
     auto writeSummary = [&](std::ostream& out) {
       JsonWriter w(out);
@@ -661,6 +829,28 @@ int demoMain(int argc, char** argv) {
             .key("bridge_overruns")
             .value(summary.e2e_overall.overruns);
       }
+      // Obstacles (null when the scene has none): the distance computed here from the recorded
+      // states and obstacle sets; activation and pairs from the controller's status.
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      w.key("min_obstacle_distance_m")
+          .value(params.obstacles ? summary.min_obstacle_distance : nan)
+          .key("closest_obstacle_pair");
+      if (params.obstacles)
+        w.value(summary.closest_obstacle);
+      else
+        w.null();
+      w.key("max_obstacle_activation")
+          .value(params.obstacles ? summary.max_obstacle_activation : nan)
+          .key("obstacle_pairs_max");
+      if (params.obstacles)
+        w.value(summary.obstacle_pairs_max);
+      else
+        w.null();
+      w.key("obstacle_touched_cycles");
+      if (params.obstacles)
+        w.value(summary.obstacle_touches);
+      else
+        w.null();
       // The task link against the scene's trajectory (TaskTracker).
       w.key("task")
           .beginObject()
@@ -681,14 +871,22 @@ int demoMain(int argc, char** argv) {
       std::printf(
           "demo %s: %ld cycles, min %s distance %.4f m (%s%s), min pair distance %s m, max "
           "activation %.2f, max torque step %.3f Nm, "
-          "watchdog trips %ld, safe-torque cycles %ld, cycles without command %ld%s%s; results in "
-          "%s\n",
+          "watchdog trips %ld, safe-torque cycles %ld, cycles without command %ld%s%s%s; results "
+          "in %s\n",
           rc == 0 ? "done" : "FAILED", summary.cycles, summary.watched.c_str(),
           summary.min_link_distance, summary.collisions ? "TOUCHED" : "never touched",
           summary.closest_pair.empty() ? "" : (", closest " + summary.closest_pair).c_str(),
           std::isnan(summary.min_distance) ? "none in range" : num(summary.min_distance).c_str(),
           summary.max_activation, summary.max_tau_step, summary.watchdog_trips, summary.safe_cycles,
           summary.cycles_without_command,
+          params.obstacles
+              ? (", min obstacle distance " + num(summary.min_obstacle_distance) + " m (" +
+                 (summary.obstacle_touches ? "TOUCHED" : "never touched") +
+                 (summary.closest_obstacle.empty() ? "" : ", closest " + summary.closest_obstacle) +
+                 "), max obstacle activation " + num(summary.max_obstacle_activation) +
+                 ", obstacle pairs max " + std::to_string(summary.obstacle_pairs_max))
+                    .c_str()
+              : "",
           summary.process_failure.empty() ? "" : ", a process FAILED",
           summary.intruders.samples + summary.intruders.recorder_samples > 0
               ? (", ALERT: " + std::to_string(summary.intruders.samples) +

@@ -13,6 +13,7 @@
 #include "services/collision/collision_model.hpp"
 #include "controller/parameters.hpp"
 #include "controller/scene.hpp"
+#include "apps/obstacles/obstacle_scene.hpp"
 #include "robot_bridge/bridge_core.hpp"
 #include "services/common/cli_args.hpp"
 #include "services/config/config_reader.hpp"
@@ -41,6 +42,8 @@ constexpr const char* kUsage =
     "the\n"
     "                      files of the robot it names (`robot:` URDF, collision YAML, bridge "
     "YAML)\n"
+    "                      and the obstacle scene it names (`obstacles:`)\n"
+    "  obstacle scene YAML (top-level `obstacles:`, docs/obstacles.md) strict format\n"
     "Every problem is listed as FILE:LINE: reason. Exit 0 when there is none, 1 otherwise.\n"
     "  --help   this text\n";
 
@@ -100,6 +103,7 @@ std::string yamlKind(const std::string& path) {
   if (n["bridge"]) return "bridge";
   if (n["waypoints"] || n["task"]) return "scene";
   if (n["collision"] || n["transition"] || n["cartesian"] || n["joint_limits"]) return "controller";
+  if (n["obstacles"]) return "obstacles";
   return "";
 }
 
@@ -112,7 +116,7 @@ std::string kindOf(const std::string& path, std::string& why) {
     if (k.empty())
       why =
           "a YAML file tauguard does not know (no top-level volumes, bridge, waypoints, "
-          "collision/transition/cartesian)";
+          "collision/transition/cartesian, obstacles)";
     return k;
   }
   why = "unknown file type (expected .urdf, .srdf or .yaml)";
@@ -274,6 +278,17 @@ void checkScene(Context& c, const std::string& path) {
         c.problem(path, yamlLine(path, {"q0"}, static_cast<int>(k)), m.str());
       }
     }
+    // The obstacle scene it names (`obstacles:`): its own format, errors naming its file.
+    if (!s.obstacles.empty() &&
+        std::find(c.seen.begin(), c.seen.end(), s.obstacles) == c.seen.end()) {
+      c.seen.push_back(s.obstacles);
+      c.v.files.push_back({s.obstacles, "obstacle scene"});
+      try {
+        (void)obstacles::loadObstacleScene(s.obstacles);
+      } catch (const ConfigError& e) {
+        c.problem(e);
+      }
+    }
     if (!s.controller_config.empty() &&
         std::find(c.seen.begin(), c.seen.end(), s.controller_config) == c.seen.end()) {
       c.seen.push_back(s.controller_config);
@@ -349,6 +364,13 @@ Validation validateFiles(const std::vector<std::string>& paths) {
       checkBridge(c, p);
     else if (k == "scene")
       checkScene(c, p);
+    else if (k == "obstacles") {
+      try {
+        (void)obstacles::loadObstacleScene(p);
+      } catch (const ConfigError& e) {
+        c.problem(e);
+      }
+    }
   }
   crossCheck(c);
   return c.v;

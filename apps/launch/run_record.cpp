@@ -54,6 +54,69 @@ std::string LinkDistance::closest() const {
   return linkName(p.a) + "-" + linkName(p.b);
 }
 
+void ObstacleTimeline::add(std::int64_t received_ns, const collision::ObstacleSet& set) {
+  const std::string name = set.source.data();
+  auto it = std::find_if(sources_.begin(), sources_.end(),
+                         [&](const Source& s) { return s.name == name; });
+  if (it == sources_.end()) {
+    sources_.push_back({name, {}, {}});
+    it = sources_.end() - 1;
+  }
+  if (!it->received.empty() && received_ns < it->received.back()) return;
+  it->received.push_back(received_ns);
+  it->sets.push_back(set);
+}
+
+std::size_t ObstacleTimeline::sets() const {
+  std::size_t n = 0;
+  for (const auto& s : sources_) n += s.sets.size();
+  return n;
+}
+
+void ObstacleTimeline::at(std::int64_t t_ns, std::vector<LiveObstacle>& out) const {
+  out.clear();
+  for (const auto& s : sources_) {
+    // The newest set received at or before t.
+    const auto it = std::upper_bound(s.received.begin(), s.received.end(), t_ns);
+    if (it == s.received.begin()) continue;
+    const std::size_t k = static_cast<std::size_t>(it - s.received.begin()) - 1;
+    const collision::ObstacleSet& set = s.sets[k];
+    const double age = static_cast<double>(t_ns - s.received[k]) * 1e-9;
+    if (age > set.lifetime_s) continue;  // expired: the receivers have dropped it
+    for (int i = 0; i < set.n; ++i) {
+      const collision::Obstacle& o = set.obstacles[static_cast<std::size_t>(i)];
+      out.push_back({o.advanced(age), s.name + "/" + std::to_string(o.id)});
+    }
+  }
+}
+
+ObstacleDistance::ObstacleDistance(const collision::RobotSetup& setup)
+    : setup_(setup), data_(setup.model, setup.collision) {}
+
+double ObstacleDistance::operator()(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                    std::span<const LiveObstacle> obstacles) {
+  closest_.clear();
+  double d = std::numeric_limits<double>::infinity();
+  if (obstacles.empty()) return d;
+  const auto& cm = setup_.collision;
+  collision::computeDistances(setup_.model, cm, data_, q);  // places every volume at q
+  for (const LiveObstacle& o : obstacles) {
+    collision::placeObstacle(o.obstacle, placed_);
+    for (const int v : cm.environment_volumes) {
+      const auto uv = static_cast<std::size_t>(v);
+      const double dv =
+          collision::obstacleDistance(cm.volumes[uv], data_.placed[uv], cm.fcl[uv], placed_)
+              .distance;
+      if (dv < d) {
+        d = dv;
+        closest_ = setup_.model.links[static_cast<std::size_t>(cm.volumes[uv].link)].name +
+                   " - " + o.name;
+      }
+    }
+  }
+  return d;
+}
+
 std::optional<std::pair<std::string, std::string>> watchedLinks(
     const std::vector<std::pair<std::string, std::string>>& projected_links) {
   if (projected_links.empty()) return std::nullopt;
@@ -74,7 +137,8 @@ void keepLargest(double (&a)[3], double v) {
   if (a[1] > a[0]) std::swap(a[0], a[1]);
 }
 
-RunSummary summariseRun(const std::vector<RunRow>& rows, const std::vector<std::string>& closest) {
+RunSummary summariseRun(const std::vector<RunRow>& rows, const std::vector<std::string>& closest,
+                        const std::vector<std::string>& closest_obstacle) {
   RunSummary s;
   const RunRow* prev = nullptr;
   int prev_mode = 1;  // the bridge starts in safe torque, before its first command: not a trip
@@ -99,6 +163,17 @@ RunSummary summariseRun(const std::vector<RunRow>& rows, const std::vector<std::
     s.contacts_aged += r.contacts == 1;
     s.safe_cycles += r.bridge_mode == 1;
     s.collisions += r.link_distance < 0;
+    if (!std::isnan(r.obstacle_distance)) {
+      if (std::isnan(s.min_obstacle_distance) || r.obstacle_distance < s.min_obstacle_distance) {
+        s.min_obstacle_distance = r.obstacle_distance;
+        if (i < closest_obstacle.size()) s.closest_obstacle = closest_obstacle[i];
+      }
+      s.obstacle_touches += r.obstacle_distance <= 0;
+    }
+    if (r.have_status) {
+      s.max_obstacle_activation = std::max(s.max_obstacle_activation, r.obstacle_activation);
+      s.obstacle_pairs_max = std::max(s.obstacle_pairs_max, static_cast<long>(r.obstacle_pairs));
+    }
     if (prev && r.have_command && prev->have_command && r.tau.size() == prev->tau.size())
       s.max_tau_step = std::max(s.max_tau_step, (r.tau - prev->tau).cwiseAbs().maxCoeff());
     prev = &r;
@@ -107,12 +182,13 @@ RunSummary summariseRun(const std::vector<RunRow>& rows, const std::vector<std::
 }
 
 void writeRunCsv(const std::string& path, const std::vector<RunRow>& rows,
-                 const std::vector<std::string>& joint_names) {
+                 const std::vector<std::string>& joint_names, bool obstacles) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
   out << "t,link_distance,min_distance,n_pairs,a_1,a_2,a_3,r_sec,tau_sec,tau_sec_proj,contacts,"
          "bridge_mode";
   for (const auto& j : joint_names) out << ",tau_" << j;
+  if (obstacles) out << ",obstacle_distance,obstacle_activation,obstacle_pairs";
   out << "\n";
   char buf[64];
   for (const auto& r : rows) {
@@ -124,6 +200,11 @@ void writeRunCsv(const std::string& path, const std::vector<RunRow>& rows,
     for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(joint_names.size()); ++k) {
       out << ',';
       if (r.have_command && k < r.tau.size()) out << r.tau[k];
+    }
+    if (obstacles) {
+      out << ',';
+      field(out, r.obstacle_distance);
+      out << ',' << r.obstacle_activation << ',' << r.obstacle_pairs;
     }
     out << "\n";
   }

@@ -5,13 +5,16 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "services/collision/collision_model.hpp"
+#include "services/collision/obstacles.hpp"
 #include "collision_server/distance_query.hpp"
 
 namespace tauguard::cli {
@@ -27,6 +30,12 @@ struct RunRow {
   double a[3] = {0, 0, 0};  ///< activations of the three most critical pairs
   double r_sec = 1, tau_sec = 0, tau_sec_proj = 0;
   int contacts = 0, bridge_mode = 0;
+  /// Obstacles (a scene with obstacles): the smallest robot-obstacle distance [m] at this state
+  /// (ObstacleDistance; NaN: no live obstacle), the largest activation of an environment pair
+  /// the controller used (status pairs with link_b < 0) and their count.
+  double obstacle_distance = std::numeric_limits<double>::quiet_NaN();
+  double obstacle_activation = 0;
+  int obstacle_pairs = 0;
   Eigen::VectorXd
       tau;  ///< commanded torque (only if have_command; the tau fields are empty otherwise)
   bool have_status = false, have_command = false, have_state = false;
@@ -60,6 +69,56 @@ class LinkDistance {
   std::size_t closest_ = 0;
 };
 
+/// An obstacle live at a time, with its name "source/id".
+struct LiveObstacle {
+  collision::Obstacle obstacle;
+  std::string name;
+};
+
+/// The obstacles of a run as one receiver saw them: every source's sets with their receipt
+/// times (one clock). at(t) is what a receiver holds at t: per source, the newest set received
+/// at or before t, unless its lifetime has passed since its receipt (then the source has none,
+/// as the receivers drop it), each primitive moved on rigidly by its velocity over the set's
+/// age (Obstacle::advanced).
+class ObstacleTimeline {
+ public:
+  /// Sets in receipt order (a set received earlier than the source's last is refused).
+  void add(std::int64_t received_ns, const collision::ObstacleSet& set);
+  bool empty() const { return sources_.empty(); }
+  std::size_t sets() const;
+  /// The live obstacles at \p t_ns into \p out (cleared first).
+  void at(std::int64_t t_ns, std::vector<LiveObstacle>& out) const;
+
+ private:
+  struct Source {
+    std::string name;
+    std::vector<std::int64_t> received;
+    std::vector<collision::ObstacleSet> sets;
+  };
+  std::vector<Source> sources_;
+};
+
+/// The smallest signed distance between the robot at q and obstacles, computed by brute force
+/// (every volume the collision model pairs with obstacles, CollisionModel::environment_volumes,
+/// against every obstacle, with the collision model's own geometry: collision::obstacleDistance,
+/// no culling, no report): an independent check of what the collision server reported and the
+/// controller used.
+class ObstacleDistance {
+ public:
+  explicit ObstacleDistance(const collision::RobotSetup& setup);
+  /// +inf without obstacles.
+  double operator()(const Eigen::Ref<const Eigen::VectorXd>& q,
+                    std::span<const LiveObstacle> obstacles);
+  /// "link - source/id" of the closest pair at the last call ("" without obstacles).
+  const std::string& closest() const { return closest_; }
+
+ private:
+  const collision::RobotSetup& setup_;
+  collision::CollisionData data_;
+  collision::PlacedObstacle placed_;
+  std::string closest_;
+};
+
 /// The link pair a run watches: the first pair of the controller's collision.project
 /// (Config::projected_links: the pair the scene is about, e.g. Exp. #2's hands), or none
 /// (nullopt: the run watches all checked pairs) if the controller projects every pair.
@@ -76,6 +135,13 @@ struct RunSummary {
   double min_link_distance = std::numeric_limits<double>::infinity();
   double min_distance = std::numeric_limits<double>::quiet_NaN();  ///< NaN: no pair ever in range
   double max_activation = 0, max_tau_step = 0;
+  /// Obstacles: the smallest robot-obstacle distance (NaN: none was live), the pair that had
+  /// it, the largest environment activation, the most environment pairs in one status, and the
+  /// states at which the robot touched an obstacle (distance <= 0).
+  double min_obstacle_distance = std::numeric_limits<double>::quiet_NaN();
+  std::string closest_obstacle;
+  double max_obstacle_activation = 0;
+  long obstacle_pairs_max = 0, obstacle_touches = 0;
   long contacts_none = 0, contacts_aged = 0, safe_cycles = 0, watchdog_trips = 0, collisions = 0,
        cycles_without_command = 0;
   std::string process_failure;  ///< "" or what failed (which process, its code, its log)
@@ -94,15 +160,20 @@ struct RunSummary {
 void keepLargest(double (&a)[3], double v);
 
 /// Summarises \p rows (cycles without a state are left out). \p closest: the closest pair's
-/// name of each row (same order; may be empty). Counts a watchdog trip at each change of the
-/// bridge mode into Safe, a touch at each cycle whose watched distance is < 0.
-RunSummary summariseRun(const std::vector<RunRow>& rows, const std::vector<std::string>& closest);
+/// name of each row (same order; may be empty); \p closest_obstacle likewise for the obstacle
+/// distance. Counts a watchdog trip at each change of the bridge mode into Safe, a touch at each
+/// cycle whose watched distance is < 0, an obstacle touch at each whose obstacle distance is
+/// <= 0.
+RunSummary summariseRun(const std::vector<RunRow>& rows, const std::vector<std::string>& closest,
+                        const std::vector<std::string>& closest_obstacle = {});
 
 /// Writes rows as CSV (t, link_distance, min_distance, n_pairs, a_1..a_3, r_sec, tau_sec,
-/// tau_sec_proj, contacts, bridge_mode, tau_<joint>...). Unknown values are empty fields:
-/// min_distance without a pair in range, the torques of a cycle without a command.
+/// tau_sec_proj, contacts, bridge_mode, tau_<joint>..., and with \p obstacles:
+/// obstacle_distance, obstacle_activation, obstacle_pairs). Unknown values are empty fields:
+/// min_distance without a pair in range, the torques of a cycle without a command, the
+/// obstacle distance without a live obstacle.
 void writeRunCsv(const std::string& path, const std::vector<RunRow>& rows,
-                 const std::vector<std::string>& joint_names);
+                 const std::vector<std::string>& joint_names, bool obstacles = false);
 void writeLatencyCsv(const std::string& path, const std::vector<LatencySecond>& rows);
 
 /// Runs gnuplot on \p script (written next to the PNGs). Returns false (and says why on stderr)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "services/node/node_runtime.hpp"
+
 namespace tauguard::node {
 
 SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t joints,
@@ -10,7 +12,7 @@ SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t join
     : joints_(joints) {
   using namespace tauguard::msg;
   if (!streams.joint_state && !streams.contact_pairs && !streams.torque_command &&
-      !streams.controller_status && !streams.latency_report)
+      !streams.controller_status && !streams.latency_report && !streams.obstacles)
     throw std::invalid_argument("SystemRecorder: no stream to record");
   // What the legitimate writers published (services/dds/writer_pin.hpp): an intruder's samples
   // are counted (pinStatus), not recorded as the system's. Filtered in the receive thread into a
@@ -35,6 +37,9 @@ SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t join
   if (streams.latency_report)
     reports_reader_ = std::make_unique<dds::Reader<LatencyReport, LatencyReportPubSubType>>(
         participant, "latency_report");
+  if (streams.obstacles)
+    obstacles_ = std::make_unique<dds::Reader<ObstacleSet, ObstacleSetPubSubType>>(participant,
+                                                                                  "obstacles");
   thread_ = std::thread([this] { run(); });
 }
 
@@ -48,8 +53,10 @@ SystemRecorder::~SystemRecorder() {
     pairs_->wake();
   else if (statuses_)
     statuses_->wake();
-  else
+  else if (reports_reader_)
     reports_reader_->wake();
+  else
+    obstacles_->wake();
   thread_.join();
 }
 
@@ -74,6 +81,7 @@ void SystemRecorder::run() {
   msg::TorqueCommand tc;
   msg::ControllerStatus cs;
   msg::LatencyReport lr;
+  msg::ObstacleSet os;
   while (!stop_) {
     // Blocks on the busiest stream recorded (1 ms at most: the other streams are taken too).
     if (states_)
@@ -84,16 +92,24 @@ void SystemRecorder::run() {
       pairs_->waitForData(std::chrono::milliseconds(1));
     else if (statuses_)
       statuses_->waitForData(std::chrono::milliseconds(1));
-    else
+    else if (reports_reader_)
       reports_reader_->waitForData(std::chrono::milliseconds(20));
+    else
+      obstacles_->waitForData(std::chrono::milliseconds(20));
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      // Obstacle sets before the states: a set taken in this round was received before them.
+      if (obstacles_)
+        while (obstacles_->take(os))
+          obstacle_sets_.push_back({node::monotonicNs(), os});
       if (states_)
         while (states_->take(js)) {
           if (systemSample(js.q(), js.n()) && systemSample(js.dq(), js.n()) &&
-              systemSample(js.tau_measured(), js.n()))
-            session(js.header().bridge_id()).states.emplace(js.header().seq(), js);
-          else
+              systemSample(js.tau_measured(), js.n())) {
+            RecordedSession& rs = session(js.header().bridge_id());
+            if (rs.states.emplace(js.header().seq(), js).second && obstacles_)
+              rs.state_received_ns.emplace(js.header().seq(), node::monotonicNs());
+          } else
             ++rejected_states_;
         }
       if (pairs_)
@@ -144,6 +160,12 @@ std::map<std::string, std::chrono::steady_clock::time_point> SystemRecorder::rep
 std::vector<msg::LatencyReport> SystemRecorder::reportHistory() {
   std::lock_guard<std::mutex> lock(mutex_);
   return report_history_;
+}
+
+std::vector<RecordedObstacleSet> SystemRecorder::obstacleSets(std::size_t from) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (from >= obstacle_sets_.size()) return {};
+  return {obstacle_sets_.begin() + static_cast<std::ptrdiff_t>(from), obstacle_sets_.end()};
 }
 
 std::uint64_t SystemRecorder::newestState() {

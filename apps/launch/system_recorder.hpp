@@ -32,6 +32,16 @@ struct RecordedStreams {
   bool torque_command = true;
   bool controller_status = false;
   bool latency_report = true;
+  /// Every `obstacles` set with its receipt time (RecordedObstacleSet), and the receipt time of
+  /// every state (RecordedSession::state_received_ns): what a run's independent obstacle
+  /// distance is computed from (the newest set received before each state).
+  bool obstacles = false;
+};
+
+/// One `obstacles` sample as the recorder received it.
+struct RecordedObstacleSet {
+  std::int64_t received_ns = 0;  ///< this process's monotonic clock (node::monotonicNs) at take
+  msg::ObstacleSet set;
 };
 
 /// What one bridge session published, and what answered it.
@@ -41,6 +51,9 @@ struct RecordedSession {
   std::map<std::uint64_t, msg::ContactPairs> pairs;
   std::map<std::uint64_t, msg::TorqueCommand> commands;
   std::map<std::uint64_t, msg::ControllerStatus> statuses;
+  /// Receipt time of each state (RecordedStreams::obstacles only), the clock of
+  /// RecordedObstacleSet::received_ns.
+  std::map<std::uint64_t, std::int64_t> state_received_ns;
 };
 
 class SystemRecorder {
@@ -66,6 +79,11 @@ class SystemRecorder {
   std::map<std::string, std::chrono::steady_clock::time_point> reportTimes();
   /// Every latency_report received, in arrival order (1 Hz per process: small).
   std::vector<msg::LatencyReport> reportHistory();
+  /// The `obstacles` sets received (RecordedStreams::obstacles), in arrival order, from the
+  /// \p from-th on (a caller that keeps up copies only the new ones).
+  std::vector<RecordedObstacleSet> obstacleSets(std::size_t from = 0);
+  /// obstacles writers matched (the sources discovered).
+  int obstacleWriters() const { return obstacles_ ? obstacles_->matched() : 0; }
   /// latency_report writers matched (one per reporting process discovered).
   int reportWriters() const { return reports_reader_ ? reports_reader_->matched() : 0; }
   /// Waits until \p n latency_report writers are matched: the reporting processes were discovered.
@@ -161,7 +179,9 @@ class SystemRecorder {
   std::unique_ptr<dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType>> commands_;
   std::unique_ptr<dds::Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType>> statuses_;
   std::unique_ptr<dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType>> reports_reader_;
+  std::unique_ptr<dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType>> obstacles_;
   std::mutex mutex_;
+  std::vector<RecordedObstacleSet> obstacle_sets_;
   std::condition_variable cv_;
   std::vector<RecordedSession> sessions_;
   std::map<std::string, msg::LatencyReport> reports_;

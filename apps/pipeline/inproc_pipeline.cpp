@@ -1,5 +1,6 @@
 #include "inproc_pipeline.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "controller/parameters.hpp"
@@ -42,6 +43,16 @@ InprocPipeline::InprocPipeline(const InprocConfig& c)
   if (scene_ && !scene_->q0.empty())
     sim_->setState(Eigen::Map<const Eigen::VectorXd>(scene_->q0.data(), m.nv),
                    Eigen::VectorXd::Zero(m.nv));
+  const std::string obstacles = !c.obstacles.empty() ? c.obstacles
+                                : scene_             ? scene_->obstacles
+                                                     : std::string();
+  if (!obstacles.empty()) {
+    obstacle_scene_ = obstacles::loadObstacleScene(obstacles);
+    world_ = std::make_unique<collision::ObstacleWorld>();
+    env_data_ = std::make_unique<collision::EnvironmentData>(setup_.collision);
+    env_pairs_.resize(collision::kMaxEnvironmentPairsInReport);
+    env_obstacles_.resize(collision::kMaxEnvironmentPairsInReport);
+  }
 }
 
 const Eigen::VectorXd& InprocPipeline::step() {
@@ -51,10 +62,38 @@ const Eigen::VectorXd& InprocPipeline::step() {
   intake_->beginState({kSession, seq_});
   const collision::DistanceReport& r =
       collision::computeDistances(m, setup_.collision, *collision_data_, q_);
-  intake_->offer(
+  const controller::PairsOffer offered = intake_->offer(
       {kSession, seq_}, static_cast<std::uint32_t>(r.num_pairs),
       std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs)),
       r.reporting_distance, r.cutoff_distance, static_cast<std::uint32_t>(r.overflow));
+  if (obstacle_scene_) {
+    // The source's sets at its rate on the sim clock, then the query's environment class with
+    // the report, as the collision server does it for each state.
+    const auto now_ns = static_cast<std::int64_t>(std::llround(time() * 1e9));
+    if (now_ns >= next_set_ns_) {
+      obstacles::sceneSetAt(*obstacle_scene_, time(), set_);
+      set_.seq = sets_fed_++;
+      set_.stamp_ns = set_ns_ = now_ns;
+      world_->update(set_, now_ns);
+      next_set_ns_ = static_cast<std::int64_t>(
+          std::llround(static_cast<double>(sets_fed_) * 1e9 / obstacle_scene_->rate_hz));
+    }
+    world_->expire(now_ns);
+    const collision::EnvironmentReport& env =
+        collision::computeEnvironmentDistances(setup_.collision, *collision_data_, *world_,
+                                               *env_data_);
+    if (offered == controller::PairsOffer::Taken) {
+      const auto ne = static_cast<std::size_t>(env.num_pairs);
+      for (std::size_t p = 0; p < ne; ++p) {
+        env_pairs_[p] = env.pairs[p];
+        env_obstacles_[p] = world_->placed(env.obstacle[p]).obstacle;
+      }
+      if (!intake_->offerEnvironment(std::span<const ContactPair>(env_pairs_.data(), ne),
+                                     std::span<const collision::Obstacle>(env_obstacles_.data(), ne),
+                                     env.cutoff_distance, static_cast<std::uint32_t>(env.overflow)))
+        throw std::logic_error("the in-process environment report was refused");
+    }
+  }
   controller::ContactReport report;
   const controller::Contacts contacts = intake_->select(report);
   tau_cmd_ = controller_->compute(seq_, q_, qd_, contacts, report);

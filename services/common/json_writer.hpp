@@ -65,6 +65,11 @@ class JsonWriter {
     return *this;
   }
   JsonWriter& value(const char* s) { return value(std::string(s)); }
+  JsonWriter& null() {
+    separate();
+    out_ << "null";
+    return *this;
+  }
   template <typename Derived>
   JsonWriter& vector(const Eigen::MatrixBase<Derived>& v) {
     beginArray();

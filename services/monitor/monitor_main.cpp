@@ -3,9 +3,13 @@
 // distance, the controller mode and the law's faults (a FAULT line while commands carry
 // law_faults: the safe torque, level b dropped). --json prints one JSON object per second instead
 // of the table; --csv FILE records every controller_status sample; --duration S stops after S
-// seconds.
+// seconds. Obstacle sources (topic `obstacles`: name, age of their last set, obstacle count,
+// SILENT once a set is older than its lifetime) and the environment pairs (contact_pairs'
+// environment class, the controller's environment pairs in controller_status) are rows too.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <fstream>
 #include <iostream>
 #include <algorithm>
@@ -53,6 +57,14 @@ struct TopicRate {
     rate = static_cast<double>(count - last_count) / dt;
     last_count = count;
   }
+};
+
+/// An obstacle source as the monitor last heard it.
+struct ObstacleSource {
+  std::int64_t received_ns = 0;  ///< local clock
+  std::uint32_t obstacles = 0;
+  std::uint64_t seq = 0, sets = 0;
+  double lifetime_s = 0;
 };
 
 /// The ALERT row of a process whose pinned control streams saw other writers
@@ -115,6 +127,15 @@ int main(int argc, char** argv) {
                      "show as an ALERT line per process with the newest intruder's participant "
                      "name and writer GUID\n"
                      "(\"alerts\" in JSON, and intruder_* fields per process).\n"
+                     "Obstacle sources (topic `obstacles`, docs/obstacles.md) are rows with their "
+                     "name, the age of their\n"
+                     "last set and its obstacle count; a source whose last set is older than its "
+                     "lifetime (the receivers\n"
+                     "have dropped it) is shown SILENT. The environment pairs are a row: those "
+                     "the collision server reports\n"
+                     "(count, overflow, smallest distance, live sources, expired sets) and those "
+                     "the controller uses\n"
+                     "(count, largest activation).\n"
                      "  --json        one JSON object per second (keys: t, rates, gaps, restarts, "
                      "bridge_mode, processes\n"
                      "                [process, report_age_s, silent, counters, stages], "
@@ -122,7 +143,13 @@ int main(int argc, char** argv) {
                      "                seen, commands, commands_with_faults (this second), "
                      "inertia_fault_cycles,\n"
                      "                impedance_fault_cycles, fault_cycles (since the controller "
-                     "started)], controller)\n"
+                     "started)], controller,\n"
+                     "                obstacle_sources [source, age_s, obstacles, seq, sets, "
+                     "lifetime_s, silent],\n"
+                     "                environment [pairs_reported, overflow, min_distance, "
+                     "live_sources, expired_sets,\n"
+                     "                expired_source, pairs_used, max_activation; null when not "
+                     "seen])\n"
                      "  --csv FILE    record every controller_status sample (t_s, seq, "
                      "min_distance, n_pairs, a_1..a_3,\n"
                      "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode, "
@@ -161,6 +188,8 @@ int main(int argc, char** argv) {
         participant, "controller_status", "monitor.controller_status");
     tauguard::dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(
         participant, "latency_report");
+    tauguard::dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType> obstacle_sets(
+        participant, "obstacles");
     // The start-up exchange: kept after their writers left (a process that refused to run).
     tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_desc(
         participant, "robot_description");
@@ -189,6 +218,16 @@ int main(int argc, char** argv) {
     msg::ContactPairs cp;
     msg::ControllerStatus cs;
     msg::LatencyReport lr;
+    msg::ObstacleSet os;
+    std::map<std::string, ObstacleSource> sources;
+    // The environment class: of the newest contact_pairs, and of the newest controller_status.
+    bool have_pairs = false;
+    std::uint32_t env_reported = 0, env_overflow = 0, live_sources = 0;
+    double env_min_distance = std::numeric_limits<double>::quiet_NaN();
+    std::uint64_t expired_sets = 0;
+    std::string expired_source;
+    int env_used = 0;
+    double env_max_activation = 0;
     TopicRate r_state, r_command, r_pairs, r_status;
     std::map<std::string, msg::LatencyReport> last_report;
     std::map<std::string, std::int64_t>
@@ -214,10 +253,39 @@ int main(int argc, char** argv) {
         faults_seen |= faults_now;
         fault_commands += faults_now != 0;
       }
-      while (pairs.take(cp)) r_pairs.sample(cp.header().seq());
+      while (pairs.take(cp)) {
+        r_pairs.sample(cp.header().seq());
+        have_pairs = true;
+        env_reported = std::min<std::uint32_t>(
+            cp.n_environment(), static_cast<std::uint32_t>(cp.environment().size()));
+        env_overflow = cp.environment_overflow();
+        env_min_distance = env_reported > 0  // most critical first
+                               ? cp.environment()[0].pair().distance()
+                               : std::numeric_limits<double>::quiet_NaN();
+        live_sources = cp.obstacle_sources();
+        expired_sets = cp.expired_sets();
+        expired_source = std::string(cp.expired_source().data(),
+                                     strnlen(cp.expired_source().data(), cp.expired_source().size()));
+      }
+      while (obstacle_sets.take(os)) {
+        const std::string name(os.source().data(), strnlen(os.source().data(), os.source().size()));
+        ObstacleSource& src = sources[name];
+        src.received_ns = node::monotonicNs();
+        src.obstacles = os.n();
+        src.seq = os.seq();
+        src.lifetime_s = os.lifetime_s();
+        ++src.sets;
+      }
       while (status.take(cs)) {
         r_status.sample(cs.header().seq());
         have_status = true;
+        env_used = 0;
+        env_max_activation = 0;
+        for (std::size_t k = 0; k < std::min<std::size_t>(cs.n_pairs(), cs.link_b().size()); ++k)
+          if (cs.link_b()[k] < 0) {  // an environment pair: the obstacle has no link
+            ++env_used;
+            env_max_activation = std::max(env_max_activation, cs.activation()[k]);
+          }
         if (csv.is_open()) {
           csv << (node::monotonicNs() - start) * 1e-9 << ',' << cs.header().seq() << ','
               << cs.min_distance() << ',' << cs.n_pairs();
@@ -372,6 +440,35 @@ int main(int argc, char** argv) {
               .value(static_cast<int>(cs.mode()))
               .endObject();
         }
+        w.key("obstacle_sources").beginArray();
+        for (const auto& [name, src] : sources) {
+          const double age = static_cast<double>(now - src.received_ns) * 1e-9;
+          w.beginObject().key("source").value(name).key("age_s").value(age);
+          w.key("obstacles").value(static_cast<long>(src.obstacles));
+          w.key("seq").value(static_cast<long>(src.seq)).key("sets").value(static_cast<long>(src.sets));
+          w.key("lifetime_s").value(src.lifetime_s).key("silent").value(age > src.lifetime_s);
+          w.endObject();
+        }
+        w.endArray();
+        w.key("environment").beginObject();
+        if (have_pairs) {
+          w.key("pairs_reported").value(static_cast<long>(env_reported));
+          w.key("overflow").value(static_cast<long>(env_overflow));
+          w.key("min_distance").value(env_min_distance);  // null: no pair in range
+          w.key("live_sources").value(static_cast<long>(live_sources));
+          w.key("expired_sets").value(static_cast<long>(expired_sets));
+          w.key("expired_source").value(expired_source);
+        } else {
+          for (const char* k : {"pairs_reported", "overflow", "min_distance", "live_sources",
+                                "expired_sets", "expired_source"})
+            w.key(k).null();
+        }
+        w.key("pairs_used");
+        if (have_status)
+          w.value(env_used).key("max_activation").value(env_max_activation);
+        else
+          w.null().key("max_activation").null();
+        w.endObject();
         w.endObject();
         std::cout << std::endl;
       } else {
@@ -424,6 +521,25 @@ int main(int argc, char** argv) {
               "  controller: %u pairs, min distance %.4f m, r_sec %.3f, contacts %s, mode %s\n",
               cs.n_pairs(), cs.min_distance(), cs.r_sec(), contactsName(cs.contacts()),
               cs.mode() ? "classical" : "shaped");
+        for (const auto& [name, src] : sources) {
+          const double age = static_cast<double>(now - src.received_ns) * 1e-9;
+          std::printf("  obstacle source %-16s last set %.3f s ago, %u obstacles, seq %lu",
+                      name.c_str(), age, src.obstacles, static_cast<unsigned long>(src.seq));
+          if (age > src.lifetime_s)
+            std::printf("  SILENT: its last set is older than its lifetime (%.3f s)",
+                        src.lifetime_s);
+          std::printf("\n");
+        }
+        if (have_pairs && (env_reported > 0 || live_sources > 0 || expired_sets > 0)) {
+          std::printf("  environment pairs: %u reported (overflow %u)", env_reported, env_overflow);
+          if (env_reported > 0) std::printf(", min distance %.4f m", env_min_distance);
+          if (have_status)
+            std::printf(", %d used by the controller (max activation %.2f)", env_used,
+                        env_max_activation);
+          std::printf("; %u live source(s), %lu expired set(s)%s%s\n", live_sources,
+                      static_cast<unsigned long>(expired_sets),
+                      expired_source.empty() ? "" : ", newest of ", expired_source.c_str());
+        }
         std::fflush(stdout);
       }
       fault_commands = commands_this_second = 0;

@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- obstacle_source (tauguard obstacles, issue 14): publishes obstacle sets only.
+<!-- obstacle_source (tauguard obstacles, issue 14): publishes obstacle sets; reads the
+     simulated robot's joint_state for its --sim-clock (the obstacles move in simulation time).
      Template: scripts/make_security.sh fills in the subject and validity and signs it
      with the permissions CA. Default DENY: whatever is not listed is refused. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -16,6 +17,11 @@
             <topic>latency_report</topic>
           </topics>
         </publish>
+        <subscribe>
+          <topics>
+            <topic>joint_state</topic>
+          </topics>
+        </subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>

@@ -88,6 +88,7 @@ void load(const std::string& kind, const fs::path& path) {
     const tauguard::controller::Scene s = tauguard::controller::loadScene(p, robot.model.nv);
     tauguard::controller::checkSceneLinks(s, robot.model);
     if (!s.controller_config.empty()) tauguard::controller::loadConfigFile(s.controller_config);
+    if (!s.obstacles.empty()) tauguard::obstacles::loadObstacleScene(s.obstacles);
   } else {
     tauguard::controller::loadConfigFile(p);
   }

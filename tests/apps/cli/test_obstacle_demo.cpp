@@ -1,0 +1,295 @@
+// The obstacle demo (issue 14 §5) as a user runs it: `tauguard demo --scene obstacle` starts
+// the real processes and the scripted obstacle source on this test's DDS domain; the summary's
+// obstacle figures (the distance computed by the demo from the recorded states and obstacle
+// sets, the activation from the controller's status) say the arm yielded, never touched the
+// sphere and recovered its task. The monitor's obstacle rows are checked against a real source.
+// DDS domains 160-163 (this test's own).
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "services/node/process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int code;
+  std::string out, err;
+};
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string tempPath(const std::string& name) {
+  return (fs::temp_directory_path() /
+          ("tauguard_obsdemo_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+/// Runs `tauguard ARGS`, standard error kept apart.
+CommandResult tauguard(const std::string& args) {
+  const std::string err_path = tempPath("stderr");
+  const std::string cmd = std::string(TAUGUARD_BINARY_DIR) + "/tauguard " + args + " 2>" + err_path;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  CommandResult r{WEXITSTATUS(status), out, readFile(err_path)};
+  fs::remove(err_path);
+  return r;
+}
+
+const std::string kScenes = std::string(TAUGUARD_SOURCE_DIR) + "/config/scenes/";
+const std::string kData = std::string(TAUGUARD_SOURCE_DIR) + "/tests/apps/cli/data/";
+
+/// A private credentials folder for the secured demo (never the user's home), removed at the end.
+class PrivateSecurityHome : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    dir_ = tempPath("security");
+    ::setenv("TAUGUARD_SECURITY_HOME", dir_.c_str(), 1);
+    ::unsetenv("TAUGUARD_SECURITY_DIR");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+ private:
+  std::string dir_;
+};
+const auto* const kSecurityHome =
+    ::testing::AddGlobalTestEnvironment(new PrivateSecurityHome);  // NOLINT
+
+TEST(ObstacleDemo, TheArmYieldsToTheSphereNeverTouchesItAndRecovers) {
+  // The sphere rests 1 s, passes through the right arm's workspace (0.8 m at 0.3 m/s) and comes
+  // back by 6.3 s of the source's clock; 9 s of scene time cover the pass, the return and the
+  // recovery.
+  const std::string out = tempPath("demo");
+  const auto t0 = std::chrono::steady_clock::now();
+  const CommandResult r =
+      tauguard("demo --scene obstacle --duration 9 --domain 160 --json --out " + out);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("obstacle demo: %.1f s wall time\n%s\n", wall, r.out.c_str());
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const YAML::Node j = YAML::LoadFile(out + "/summary.json");
+  EXPECT_TRUE(j["ok"].as<bool>());
+  EXPECT_EQ(j["mode"].as<std::string>(), "services");
+  EXPECT_EQ(j["process_failure"].as<std::string>(), "");
+  EXPECT_GE(j["cycles"].as<long>(), 8900);
+  // Never touched: the obstacle (distance from the recorded states and sets) nor itself.
+  const double d_min = j["min_obstacle_distance_m"].as<double>();
+  EXPECT_GT(d_min, 0.0);
+  EXPECT_EQ(j["obstacle_touched_cycles"].as<long>(), 0);
+  EXPECT_EQ(j["touched_cycles"].as<long>(), 0);
+  EXPECT_GT(j["min_watched_distance_m"].as<double>(), 0.0);
+  // The sphere acted: it came within the environment class's z2 (0.13 m) of the arm, the
+  // controller used environment pairs and their activation rose clearly.
+  EXPECT_LT(d_min, 0.13);
+  EXPECT_GE(j["obstacle_pairs_max"].as<long>(), 1);
+  EXPECT_GT(j["max_obstacle_activation"].as<double>(), 0.3);
+  // The arm yielded (the TCP was pushed off its target) and the task recovered after the pass.
+  const double max_err = j["task"]["max_position_error_m"].as<double>();
+  const double final_err = j["task"]["final_position_error_m"].as<double>();
+  EXPECT_GT(max_err, 0.02);
+  EXPECT_LT(final_err, 0.005);
+  EXPECT_LT(final_err, 0.2 * max_err);
+  // The source ran as its own process, its log kept; the plots include the obstacle's.
+  EXPECT_TRUE(fs::exists(out + "/obstacles.log"));
+  bool have_png = false;
+  for (const auto& f : j["files"]) have_png |= f.as<std::string>() == "obstacle.png";
+  EXPECT_TRUE(have_png) << "obstacle.png not in files (gnuplot missing?)";
+  // run.csv carries the obstacle columns.
+  std::ifstream csv(out + "/run.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("obstacle_distance,obstacle_activation,obstacle_pairs"),
+            std::string::npos)
+      << header;
+  // The monitor (its --json lines in monitor.log) showed the source and the environment pairs.
+  bool monitor_source = false, monitor_pairs = false;
+  std::ifstream mon(out + "/monitor.log");
+  for (std::string line; std::getline(mon, line);) {
+    if (line.empty() || line.front() != '{') continue;
+    const YAML::Node m = YAML::Load(line);
+    for (const auto& s : m["obstacle_sources"])
+      monitor_source |= s["source"].as<std::string>() == "scripted" &&
+                        s["obstacles"].as<int>() == 2 && !s["silent"].as<bool>();
+    if (m["environment"]["pairs_reported"].IsScalar() && !m["environment"]["pairs_reported"].IsNull())
+      monitor_pairs |= m["environment"]["pairs_reported"].as<int>() >= 1;
+  }
+  EXPECT_TRUE(monitor_source);
+  EXPECT_TRUE(monitor_pairs);
+  std::printf("obstacle demo: wall time %.1f s (the test asks < 60 s of the demo)\n", wall);
+  EXPECT_LT(wall, 60.0);
+  fs::remove_all(out);
+}
+
+TEST(ObstacleDemo, InProcessTheSameSceneRunsAndATouchFailsTheDemo) {
+  // In process (sim time): the obstacle scene runs, the figures are there.
+  const std::string out = tempPath("inproc");
+  const CommandResult r = tauguard("demo --inproc --scene obstacle --duration 7 --json --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const YAML::Node j = YAML::Load(r.out);
+  EXPECT_EQ(j["mode"].as<std::string>(), "inproc");
+  EXPECT_GT(j["min_obstacle_distance_m"].as<double>(), 0.0);
+  EXPECT_GE(j["obstacle_pairs_max"].as<long>(), 1);
+  EXPECT_GT(j["max_obstacle_activation"].as<double>(), 0.3);
+  fs::remove_all(out);
+  // A controller that barely repels obstacles: the sphere runs into the arm, the demo fails.
+  const std::string touch = tempPath("inproc_touch");
+  const CommandResult t = tauguard("demo --inproc --scene " + kData +
+                                   "obstacle_touch.yaml --duration 5 --json --out " + touch);
+  EXPECT_EQ(t.code, 1) << t.out << t.err;
+  const YAML::Node k = YAML::Load(t.out);
+  EXPECT_FALSE(k["ok"].as<bool>());
+  EXPECT_LE(k["min_obstacle_distance_m"].as<double>(), 0.0);
+  EXPECT_GT(k["obstacle_touched_cycles"].as<long>(), 0);
+  fs::remove_all(touch);
+}
+
+TEST(ObstacleDemo, ASceneWithoutObstaclesHasNullObstacleFigures) {
+  const std::string out = tempPath("inproc_exp2");
+  const CommandResult r = tauguard("demo --inproc --scene exp2 --duration 0.5 --json --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const YAML::Node j = YAML::Load(r.out);
+  for (const char* k : {"min_obstacle_distance_m", "max_obstacle_activation", "obstacle_pairs_max",
+                        "obstacle_touched_cycles", "closest_obstacle_pair"}) {
+    ASSERT_TRUE(j[k].IsDefined()) << k;
+    EXPECT_TRUE(j[k].IsNull()) << k;
+  }
+  // run.csv as before: no obstacle columns.
+  std::ifstream csv(out + "/run.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.find("obstacle"), std::string::npos) << header;
+  fs::remove_all(out);
+}
+
+TEST(ObstacleDemo, SceneNamesResolveAndAnUnknownOneListsTheScenes) {
+  const CommandResult r = tauguard("demo --inproc --scene nosuch --duration 0.1");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--scene nosuch: no scene of that name"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("exp2, obstacle, soak"), std::string::npos) << r.err;
+  const CommandResult h = tauguard("demo --help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("config/scenes/NAME.yaml"), std::string::npos) << h.out;
+}
+
+TEST(ObstacleDemo, ABadObstacleFileIsRefusedNamingFileAndField) {
+  // The scene names a missing file: loadScene's error (scene file, line, field).
+  CommandResult r = tauguard("demo --inproc --scene " + kData + "obstacle_missing.yaml");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("obstacle_missing.yaml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("obstacles"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+  // The file exists but is wrong: the obstacle scene's own error (its file, line, field).
+  r = tauguard("demo --scene " + kData + "obstacle_bad.yaml --domain 162 --insecure");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("bad.obstacles.yaml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("speed"), std::string::npos) << r.err;
+  // tauguard validate says the same of the scene and of the obstacle file alone.
+  r = tauguard("validate " + kData + "obstacle_bad.yaml");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("bad.obstacles.yaml:"), std::string::npos) << r.out << r.err;
+  r = tauguard("validate " + kData + "bad.obstacles.yaml");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("speed"), std::string::npos) << r.out << r.err;
+  r = tauguard("validate " + kScenes + "obstacle.yaml");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+}
+
+/// Lines of a growing log file, read as they come.
+class LogLines {
+ public:
+  explicit LogLines(std::string path) : path_(std::move(path)) {}
+  /// The next complete line, waiting up to \p timeout for it.
+  bool next(std::string& line, std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      std::ifstream in(path_);
+      in.seekg(static_cast<std::streamoff>(offset_));
+      std::string l;
+      if (std::getline(in, l) && !in.eof()) {
+        offset_ += l.size() + 1;
+        line = l;
+        return true;
+      }
+      if (std::chrono::steady_clock::now() >= until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // polls the file
+    }
+  }
+
+ private:
+  std::string path_;
+  std::size_t offset_ = 0;
+};
+
+TEST(ObstacleMonitor, ShowsASourceItsAgeAndCountAndFlagsItSilentWhenItStops) {
+  namespace tn = tauguard::node;
+  const std::string bin = TAUGUARD_BINARY_DIR;
+  const std::string log = tempPath("monitor.log"), src_log = tempPath("source.log");
+  const std::string scene = tempPath("mon.obstacles.yaml");
+  std::ofstream(scene) << "source: montest\nrate_hz: 50\nlifetime_s: 0.2\nobstacles:\n"
+                          "  - {id: 1, shape: sphere, radius: 0.1, position: [2, 0, 1]}\n"
+                          "  - {id: 2, shape: capsule, radius: 0.05, half_length: 0.2, "
+                          "position: [2, 1, 1]}\n"
+                          "  - {id: 3, shape: sphere, radius: 0.05, position: [2, 2, 1]}\n";
+  tn::ChildProcess monitor =
+      tn::spawnProcess("monitor", {bin + "/tauguard_monitor", "--json", "--domain", "161"}, log);
+  LogLines lines(log);
+  std::string line;
+  // The monitor runs (its first line), then the source for 2 s.
+  ASSERT_TRUE(lines.next(line, std::chrono::seconds(30))) << readFile(log);
+  tn::ChildProcess source = tn::spawnProcess(
+      "obstacles",
+      {bin + "/tauguard_obstacles", "--scene", scene, "--duration", "2", "--domain", "161"},
+      src_log);
+  bool live = false, silent = false;
+  for (int k = 0; k < 30 && !(live && silent); ++k) {
+    if (!lines.next(line, std::chrono::seconds(5))) break;
+    if (line.empty() || line.front() != '{') continue;
+    const YAML::Node m = YAML::Load(line);
+    for (const auto& s : m["obstacle_sources"]) {
+      if (s["source"].as<std::string>() != "montest") continue;
+      EXPECT_EQ(s["obstacles"].as<int>(), 3) << line;
+      EXPECT_DOUBLE_EQ(s["lifetime_s"].as<double>(), 0.2) << line;
+      const double age = s["age_s"].as<double>();
+      // silent exactly when the last set is older than its lifetime
+      EXPECT_EQ(s["silent"].as<bool>(), age > 0.2) << line;
+      if (!s["silent"].as<bool>()) live = true;
+      if (live && s["silent"].as<bool>()) silent = true;
+    }
+    // No collision server on this domain: the environment row is there, null.
+    EXPECT_TRUE(m["environment"]["pairs_reported"].IsNull()) << line;
+  }
+  EXPECT_TRUE(live) << "the monitor never showed the live source:\n" << readFile(log);
+  EXPECT_TRUE(silent) << "the monitor never flagged the stopped source silent:\n" << readFile(log);
+  EXPECT_TRUE(tn::waitProcess(source, std::chrono::seconds(10)));
+  EXPECT_EQ(source.exit_code, 0) << readFile(src_log);
+  EXPECT_EQ(tn::stopProcess(monitor, SIGINT, std::chrono::seconds(10)), 0) << readFile(log);
+  // The table form says SILENT too (a short run against a source that stops at once).
+  fs::remove(log);
+  fs::remove(src_log);
+  fs::remove(scene);
+}
+
+}  // namespace
