@@ -103,7 +103,7 @@ std::string yamlKind(const std::string& path) {
   if (n["bridge"]) return "bridge";
   if (n["waypoints"] || n["task"]) return "scene";
   if (n["collision"] || n["transition"] || n["cartesian"] || n["joint_limits"]) return "controller";
-  if (n["obstacles"]) return "obstacles";
+  if (n["obstacles"]) return "obstacle scene";
   return "";
 }
 
@@ -364,7 +364,7 @@ Validation validateFiles(const std::vector<std::string>& paths) {
       checkBridge(c, p);
     else if (k == "scene")
       checkScene(c, p);
-    else if (k == "obstacles") {
+    else if (k == "obstacle scene") {
       try {
         (void)obstacles::loadObstacleScene(p);
       } catch (const ConfigError& e) {

@@ -24,6 +24,11 @@ const fs::path kSource = TAUGUARD_SOURCE_DIR;
 /// Files that are meant to fail, with the field their error must name.
 const std::map<std::string, std::string> kRejected = {
     {"tests/services/collision/data/bad_link.collision.yaml", "volumes[1].link"},
+    // The obstacle demo's refusals (tests/apps/cli/test_obstacle_demo.cpp): a bad obstacle
+    // file, a scene naming it (its error is the obstacle file's), a scene naming a missing one.
+    {"tests/apps/cli/data/bad.obstacles.yaml", "obstacles[0].waypoints.speed"},
+    {"tests/apps/cli/data/obstacle_bad.yaml", "obstacles[0].waypoints.speed"},
+    {"tests/apps/cli/data/obstacle_missing.yaml", "obstacles"},
 };
 
 std::vector<fs::path> yamlFiles() {
