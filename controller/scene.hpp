@@ -65,7 +65,7 @@ struct Scene {
   int task_line = 0;      ///< line of `task.link` (0: none)
   std::vector<std::string> watch;  ///< the watched link pair (two names), empty: the default
   int watch_line = 0;
-  std::string obstacles;  ///< obstacle scene (absolute, normalised path), "" = none
+  std::string obstacles;   ///< obstacle scene (absolute, normalised path), "" = none
   int obstacles_line = 0;  ///< line of `obstacles` (0: none)
 };
 

@@ -31,8 +31,8 @@ const char* env(const char* name) {
 }
 
 /// Every identity the system's processes and this command's recorder use.
-constexpr const char* kIdentities[] = {"sim_bridge",      "collision_server", "controller",
-                                       "monitor",         "pingpong_ping",    "pingpong_pong",
+constexpr const char* kIdentities[] = {"sim_bridge",     "collision_server", "controller",
+                                       "monitor",        "pingpong_ping",    "pingpong_pong",
                                        "obstacle_source"};
 
 bool haveCredentials(const std::string& dir) {

@@ -38,8 +38,8 @@ SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t join
     reports_reader_ = std::make_unique<dds::Reader<LatencyReport, LatencyReportPubSubType>>(
         participant, "latency_report");
   if (streams.obstacles)
-    obstacles_ = std::make_unique<dds::Reader<ObstacleSet, ObstacleSetPubSubType>>(participant,
-                                                                                  "obstacles");
+    obstacles_ =
+        std::make_unique<dds::Reader<ObstacleSet, ObstacleSetPubSubType>>(participant, "obstacles");
   thread_ = std::thread([this] { run(); });
 }
 
@@ -100,8 +100,7 @@ void SystemRecorder::run() {
       std::lock_guard<std::mutex> lock(mutex_);
       // Obstacle sets before the states: a set taken in this round was received before them.
       if (obstacles_)
-        while (obstacles_->take(os))
-          obstacle_sets_.push_back({node::monotonicNs(), os});
+        while (obstacles_->take(os)) obstacle_sets_.push_back({node::monotonicNs(), os});
       if (states_)
         while (states_->take(js)) {
           if (systemSample(js.q(), js.n()) && systemSample(js.dq(), js.n()) &&

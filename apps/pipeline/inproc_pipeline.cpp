@@ -79,18 +79,18 @@ const Eigen::VectorXd& InprocPipeline::step() {
           std::llround(static_cast<double>(sets_fed_) * 1e9 / obstacle_scene_->rate_hz));
     }
     world_->expire(now_ns);
-    const collision::EnvironmentReport& env =
-        collision::computeEnvironmentDistances(setup_.collision, *collision_data_, *world_,
-                                               *env_data_);
+    const collision::EnvironmentReport& env = collision::computeEnvironmentDistances(
+        setup_.collision, *collision_data_, *world_, *env_data_);
     if (offered == controller::PairsOffer::Taken) {
       const auto ne = static_cast<std::size_t>(env.num_pairs);
       for (std::size_t p = 0; p < ne; ++p) {
         env_pairs_[p] = env.pairs[p];
         env_obstacles_[p] = world_->placed(env.obstacle[p]).obstacle;
       }
-      if (!intake_->offerEnvironment(std::span<const ContactPair>(env_pairs_.data(), ne),
-                                     std::span<const collision::Obstacle>(env_obstacles_.data(), ne),
-                                     env.cutoff_distance, static_cast<std::uint32_t>(env.overflow)))
+      if (!intake_->offerEnvironment(
+              std::span<const ContactPair>(env_pairs_.data(), ne),
+              std::span<const collision::Obstacle>(env_obstacles_.data(), ne), env.cutoff_distance,
+              static_cast<std::uint32_t>(env.overflow)))
         throw std::logic_error("the in-process environment report was refused");
     }
   }

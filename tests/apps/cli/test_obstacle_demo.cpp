@@ -124,8 +124,7 @@ TEST(ObstacleDemo, TheArmYieldsToTheSphereNeverTouchesItAndRecovers) {
   std::ifstream csv(out + "/run.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_NE(header.find("obstacle_distance,obstacle_activation,obstacle_pairs"),
-            std::string::npos)
+  EXPECT_NE(header.find("obstacle_distance,obstacle_activation,obstacle_pairs"), std::string::npos)
       << header;
   // The monitor (its --json lines in monitor.log) showed the source and the environment pairs.
   bool monitor_source = false, monitor_pairs = false;
@@ -136,7 +135,8 @@ TEST(ObstacleDemo, TheArmYieldsToTheSphereNeverTouchesItAndRecovers) {
     for (const auto& s : m["obstacle_sources"])
       monitor_source |= s["source"].as<std::string>() == "scripted" &&
                         s["obstacles"].as<int>() == 2 && !s["silent"].as<bool>();
-    if (m["environment"]["pairs_reported"].IsScalar() && !m["environment"]["pairs_reported"].IsNull())
+    if (m["environment"]["pairs_reported"].IsScalar() &&
+        !m["environment"]["pairs_reported"].IsNull())
       monitor_pairs |= m["environment"]["pairs_reported"].as<int>() >= 1;
   }
   EXPECT_TRUE(monitor_source);
@@ -147,7 +147,8 @@ TEST(ObstacleDemo, TheArmYieldsToTheSphereNeverTouchesItAndRecovers) {
 TEST(ObstacleDemo, InProcessTheSameSceneRunsAndATouchFailsTheDemo) {
   // In process (sim time): the obstacle scene runs, the figures are there.
   const std::string out = tempPath("inproc");
-  const CommandResult r = tauguard("demo --inproc --scene obstacle --duration 7 --json --out " + out);
+  const CommandResult r =
+      tauguard("demo --inproc --scene obstacle --duration 7 --json --out " + out);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const YAML::Node j = YAML::Load(r.out);
   EXPECT_EQ(j["mode"].as<std::string>(), "inproc");

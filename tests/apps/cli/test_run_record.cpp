@@ -152,11 +152,11 @@ TEST(RunRecord, ObstacleTimelineHoldsTheNewestSetReceivedAndMovesItOn) {
 TEST(RunRecord, ObstacleDistanceIsTheCollisionServersSmallestEnvironmentPair) {
   // justin19 at its home posture, a sphere near the right hand: the brute force over every
   // environment volume equals the collision server's culled query (its most critical pair).
-  const collision::RobotSetup setup =
-      collision::loadRobot(std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.collision.yaml");
+  const collision::RobotSetup setup = collision::loadRobot(
+      std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.collision.yaml");
   Eigen::VectorXd q = Eigen::VectorXd::Zero(setup.model.nv);
-  const double home[] = {0, 0, 0, -0.60, 1.40, -0.65, 1.55, 0.85, -0.95, 0.25,
-                         0.60, 1.40, 0.65, 1.55, -0.85, -0.95, -0.25, 0, 0};
+  const double home[] = {0,    0,    0,    -0.60, 1.40,  -0.65, 1.55,  0.85, -0.95, 0.25,
+                         0.60, 1.40, 0.65, 1.55,  -0.85, -0.95, -0.25, 0,    0};
   ASSERT_EQ(setup.model.nv, 19);
   for (int k = 0; k < 19; ++k) q[k] = home[k];
   ObstacleDistance brute(setup);
