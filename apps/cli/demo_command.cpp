@@ -172,7 +172,7 @@ std::vector<int> jointsMoving(const model::Model& m, const std::string& link) {
 /// What the run's law and watch are: the reference lines and titles of the plots.
 struct RunParameters {
   double d0 = 0, z1 = 0, z2 = 0;
-  bool obstacles = false;                   ///< the scene names an obstacle scene
+  bool obstacles = false;                     ///< the scene names an obstacle scene
   double env_d0 = 0, env_z1 = 0, env_z2 = 0;  ///< the environment class's (plot lines)
   std::string watched, task_link;
   std::vector<int> task_joints;  ///< jointsMoving(task_link)
@@ -300,15 +300,17 @@ std::string plotScript(const std::string& dir, const RunSummary& s, const RunPar
     g += "set output '" + dir + "/obstacle.png'\nset multiplot layout 2,1\nset title \"" +
          "Robot-obstacle distance (recorded states and sets): min " + num(s.min_obstacle_distance) +
          " m\\n" + s.closest_obstacle + "; d0 = " + num(p.env_d0) + " m, z1 = " + num(p.env_z1) +
-         " m, z2 = " + num(p.env_z2) + " m\" noenhanced\nset ylabel '[m]'\nplot '" + dir + "/run.csv' using 1:" + cd +
-         " with lines lw 2 title 'min obstacle distance', " + num(p.env_d0) + " dt 2 title 'd0', " +
-         num(p.env_z1) + " dt 3 title 'z1', " + num(p.env_z2) +
+         " m, z2 = " + num(p.env_z2) + " m\" noenhanced\nset ylabel '[m]'\nplot '" + dir +
+         "/run.csv' using 1:" + cd + " with lines lw 2 title 'min obstacle distance', " +
+         num(p.env_d0) + " dt 2 title 'd0', " + num(p.env_z1) + " dt 3 title 'z1', " +
+         num(p.env_z2) +
          " dt 3 title 'z2', 0 lc 'black' title 'contact'\n"
          "set title 'Environment pairs used: largest activation, count (controller status)'\n"
          "set ylabel ''\nset y2label 'pairs'\nset y2tics\nset yrange [-0.05:1.1]\n"
          "plot '" +
-         dir + "/run.csv' using 1:" + ca + " with lines lw 2 title 'max a (environment)', '' using 1:" +
-         cn + " axes x1y2 with steps title 'environment pairs'\nunset multiplot\nunset y2tics\n"
+         dir + "/run.csv' using 1:" + ca +
+         " with lines lw 2 title 'max a (environment)', '' using 1:" + cn +
+         " axes x1y2 with steps title 'environment pairs'\nunset multiplot\nunset y2tics\n"
          "unset y2label\nset autoscale y\n";
   }
   if (have_latency)
@@ -401,8 +403,7 @@ int runInproc(const Options& o, const std::string& scene_path, RunSummary& summa
       closest_obstacle.push_back(obstacle_distance.closest());
       for (int i = 0; i < law.n_pairs; ++i) {
         const auto& ps = law.pairs[static_cast<std::size_t>(i)];
-        if (p.controller().usedPair(static_cast<std::size_t>(ps.input_index)).link_b >= 0)
-          continue;
+        if (p.controller().usedPair(static_cast<std::size_t>(ps.input_index)).link_b >= 0) continue;
         ++r.obstacle_pairs;
         r.obstacle_activation = std::max(r.obstacle_activation, ps.a_des);
       }
@@ -543,13 +544,10 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
         launch::service("obstacles", {"--scene", scene.obstacles, "--sim-clock", period_s})));
   // The bridge waits for its 5 joint_state readers (collision server, controller, monitor, this
   // process's recorder and its MCAP recorder), 6 with the obstacle source.
-  std::vector<std::string> bridge_args = {"--robot",
-                                          setup.urdf_path,
-                                          "--config",
-                                          robot.bridge,
-                                          "--wait-subscribers",
-                                          params.obstacles ? "6" : "5",
-                                          "--steps",    std::to_string(steps)};
+  std::vector<std::string> bridge_args = {
+      "--robot",    setup.urdf_path,      "--config",
+      robot.bridge, "--wait-subscribers", params.obstacles ? "6" : "5",
+      "--steps",    std::to_string(steps)};
   if (!scene.q0.empty()) {
     bridge_args.push_back("--q0");
     bridge_args.push_back(launch::joinNumbers(scene.q0));

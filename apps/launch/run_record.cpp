@@ -109,8 +109,8 @@ double ObstacleDistance::operator()(const Eigen::Ref<const Eigen::VectorXd>& q,
               .distance;
       if (dv < d) {
         d = dv;
-        closest_ = setup_.model.links[static_cast<std::size_t>(cm.volumes[uv].link)].name +
-                   " - " + o.name;
+        closest_ =
+            setup_.model.links[static_cast<std::size_t>(cm.volumes[uv].link)].name + " - " + o.name;
       }
     }
   }

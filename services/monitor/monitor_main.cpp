@@ -188,8 +188,8 @@ int main(int argc, char** argv) {
         participant, "controller_status", "monitor.controller_status");
     tauguard::dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(
         participant, "latency_report");
-    tauguard::dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType> obstacle_sets(
-        participant, "obstacles");
+    tauguard::dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType> obstacle_sets(participant,
+                                                                                      "obstacles");
     // The start-up exchange: kept after their writers left (a process that refused to run).
     tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_desc(
         participant, "robot_description");
@@ -256,16 +256,17 @@ int main(int argc, char** argv) {
       while (pairs.take(cp)) {
         r_pairs.sample(cp.header().seq());
         have_pairs = true;
-        env_reported = std::min<std::uint32_t>(
-            cp.n_environment(), static_cast<std::uint32_t>(cp.environment().size()));
+        env_reported = std::min<std::uint32_t>(cp.n_environment(),
+                                               static_cast<std::uint32_t>(cp.environment().size()));
         env_overflow = cp.environment_overflow();
         env_min_distance = env_reported > 0  // most critical first
                                ? cp.environment()[0].pair().distance()
                                : std::numeric_limits<double>::quiet_NaN();
         live_sources = cp.obstacle_sources();
         expired_sets = cp.expired_sets();
-        expired_source = std::string(cp.expired_source().data(),
-                                     strnlen(cp.expired_source().data(), cp.expired_source().size()));
+        expired_source =
+            std::string(cp.expired_source().data(),
+                        strnlen(cp.expired_source().data(), cp.expired_source().size()));
       }
       while (obstacle_sets.take(os)) {
         const std::string name(os.source().data(), strnlen(os.source().data(), os.source().size()));
@@ -445,7 +446,10 @@ int main(int argc, char** argv) {
           const double age = static_cast<double>(now - src.received_ns) * 1e-9;
           w.beginObject().key("source").value(name).key("age_s").value(age);
           w.key("obstacles").value(static_cast<long>(src.obstacles));
-          w.key("seq").value(static_cast<long>(src.seq)).key("sets").value(static_cast<long>(src.sets));
+          w.key("seq")
+              .value(static_cast<long>(src.seq))
+              .key("sets")
+              .value(static_cast<long>(src.sets));
           w.key("lifetime_s").value(src.lifetime_s).key("silent").value(age > src.lifetime_s);
           w.endObject();
         }
