@@ -22,6 +22,9 @@
 #include <thread>
 #include <vector>
 
+#include "idl/tauguard_msgsPubSubTypes.h"
+#include "services/dds/endpoints.hpp"
+#include "services/node/node_runtime.hpp"
 #include "services/node/process.hpp"
 
 namespace {
@@ -291,6 +294,60 @@ TEST(ObstacleMonitor, ShowsASourceItsAgeAndCountAndFlagsItSilentWhenItStops) {
   fs::remove(log);
   fs::remove(src_log);
   fs::remove(scene);
+}
+
+TEST(ObstacleSource, OnTheSimulationClockItsObstaclesMoveWithTheStatesSeqNotTheWallClock) {
+  // `tauguard obstacles --sim-clock 0.001` against states this test publishes as the bridge
+  // (participant sim_bridge: the legitimate writer), 10 ms of simulation time apart each as soon
+  // as the set of the one before arrived (far faster than the wall clock): a sphere
+  // moving along x at 1 m/s from t = 0 is at x = seq x 0.001 in the set of each state, a set
+  // every 10 ms of simulation time (rate_hz 100).
+  namespace tn = tauguard::node;
+  namespace msg = tauguard::msg;
+  const std::string bin = TAUGUARD_BINARY_DIR;
+  const std::string scene = tempPath("simclock.obstacles.yaml"), src_log = tempPath("simclock.log");
+  std::ofstream(scene) << "source: simclock\nrate_hz: 100\nlifetime_s: 0.5\nobstacles:\n"
+                          "  - {id: 1, shape: sphere, radius: 0.1, waypoints: {points: [[0, 0, "
+                          "1], [10, 0, 1]], speed: 1.0, mode: stop}}\n";
+  tauguard::dds::DdsOptions o;
+  o.domain_id = 163;
+  o.profiles_file = std::string(TAUGUARD_SOURCE_DIR) + "/config/dds_profiles.xml";
+  tauguard::dds::Participant participant(o, "sim_bridge");
+  tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> states(participant,
+                                                                           "joint_state");
+  tauguard::dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType> sets(participant,
+                                                                           "obstacles");
+  tn::ChildProcess source = tn::spawnProcess(
+      "obstacles",
+      {bin + "/tauguard_obstacles", "--scene", scene, "--sim-clock", "0.001", "--domain", "163"},
+      src_log);
+  ASSERT_TRUE(states.waitForMatched(1, std::chrono::seconds(30))) << readFile(src_log);
+  ASSERT_TRUE(sets.waitForMatched(1, std::chrono::seconds(30))) << readFile(src_log);
+  msg::JointState js;
+  js.n(19);
+  js.header().bridge_id(42);
+  msg::ObstacleSet set;
+  for (std::uint64_t seq = 0; seq <= 200; seq += 10) {
+    js.header().seq(seq);
+    js.header().stamp_ns(tn::monotonicNs());
+    bool got = false;
+    double x = -1;
+    // joint_state is best effort: the state again until its set arrives.
+    for (int attempt = 0; attempt < 100 && !got; ++attempt) {
+      states.write(js);
+      sets.waitForData(std::chrono::milliseconds(100));
+      while (sets.take(set)) {
+        got = true;
+        x = set.obstacles()[0].position()[0];
+      }
+    }
+    ASSERT_TRUE(got) << "no set for state " << seq << "\n" << readFile(src_log);
+    EXPECT_NEAR(x, static_cast<double>(seq) * 0.001, 1e-12) << "state " << seq;
+    EXPECT_STREQ(set.source().data(), "simclock");
+  }
+  EXPECT_EQ(tn::stopProcess(source, SIGINT, std::chrono::seconds(10)), 0) << readFile(src_log);
+  fs::remove(scene);
+  fs::remove(src_log);
 }
 
 }  // namespace
