@@ -338,7 +338,9 @@ void statusLine(std::FILE* out, double t, const RunRow& r, const LatencySecond* 
                r.bridge_mode == 0   ? "running"
                : r.bridge_mode == 1 ? "SAFE"
                                     : "ramping");
-  if (obstacles)
+  if (obstacles && std::isnan(r.obstacle_distance))  // no live obstacle (yet)
+    std::fprintf(out, "  obstacle  none    a_env %.2f", r.obstacle_activation);
+  else if (obstacles)
     std::fprintf(out, "  obstacle %6.3f m  a_env %.2f", r.obstacle_distance, r.obstacle_activation);
   if (lat) std::fprintf(out, "  e2e p50 %.0f us p99 %.0f us", lat->p50_us, lat->p99_us);
   std::fprintf(out, "\n");

@@ -258,12 +258,16 @@ TEST(ObstacleMonitor, ShowsASourceItsAgeAndCountAndFlagsItSilentWhenItStops) {
                           "  - {id: 2, shape: capsule, radius: 0.05, half_length: 0.2, "
                           "position: [2, 1, 1]}\n"
                           "  - {id: 3, shape: sphere, radius: 0.05, position: [2, 2, 1]}\n";
+  const std::string table_log = tempPath("monitor_table.log");
   tn::ChildProcess monitor =
       tn::spawnProcess("monitor", {bin + "/tauguard_monitor", "--json", "--domain", "161"}, log);
-  LogLines lines(log);
+  tn::ChildProcess table =
+      tn::spawnProcess("monitor", {bin + "/tauguard_monitor", "--domain", "161"}, table_log);
+  LogLines lines(log), table_lines(table_log);
   std::string line;
-  // The monitor runs (its first line), then the source for 2 s.
+  // The monitors run (their first lines), then the source for 2 s.
   ASSERT_TRUE(lines.next(line, std::chrono::seconds(30))) << readFile(log);
+  ASSERT_TRUE(table_lines.next(line, std::chrono::seconds(30))) << readFile(table_log);
   tn::ChildProcess source = tn::spawnProcess(
       "obstacles",
       {bin + "/tauguard_obstacles", "--scene", scene, "--duration", "2", "--domain", "161"},
@@ -288,6 +292,18 @@ TEST(ObstacleMonitor, ShowsASourceItsAgeAndCountAndFlagsItSilentWhenItStops) {
   }
   EXPECT_TRUE(live) << "the monitor never showed the live source:\n" << readFile(log);
   EXPECT_TRUE(silent) << "the monitor never flagged the stopped source silent:\n" << readFile(log);
+  // The table: the source's row, then SILENT.
+  bool table_row = false, table_silent = false;
+  while (!table_silent && table_lines.next(line, std::chrono::seconds(10))) {
+    if (line.find("obstacle source montest") == std::string::npos) continue;
+    table_row |= line.find("3 obstacles") != std::string::npos;
+    table_silent =
+        line.find("SILENT: its last set is older than its lifetime (0.200 s)") != std::string::npos;
+  }
+  EXPECT_TRUE(table_row) << readFile(table_log);
+  EXPECT_TRUE(table_silent) << readFile(table_log);
+  EXPECT_EQ(tn::stopProcess(table, SIGINT, std::chrono::seconds(10)), 0) << readFile(table_log);
+  fs::remove(table_log);
   EXPECT_TRUE(tn::waitProcess(source, std::chrono::seconds(10)));
   EXPECT_EQ(source.exit_code, 0) << readFile(src_log);
   EXPECT_EQ(tn::stopProcess(monitor, SIGINT, std::chrono::seconds(10)), 0) << readFile(log);
