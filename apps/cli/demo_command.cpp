@@ -37,7 +37,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
-    "usage: tauguard demo [--inproc] [--out DIR] [--duration S] [--scene YAML] [--robot R] "
+    "usage: tauguard demo [--inproc] [--out DIR] [--duration S] [--scene YAML|NAME] [--robot R] "
     "[--domain N] [--security DIR | --insecure] [--json]\n";
 constexpr const char* kHelp =
     "The main job: a scene on its robot in MuJoCo, in real time. The default scene is the paper's "
@@ -54,6 +54,11 @@ constexpr const char* kHelp =
     "It starts sim_bridge, collision_server, controller and monitor as separate OS processes on a "
     "private\n"
     "DDS domain (UDP on loopback), prints one status line per second, stops them cleanly and\n"
+    "writes into the output folder: summary.json, run.csv (per cycle), latency.csv (per second),\n"
+    "run.mcap (every topic, MCAP: docs/recording.md; not with --inproc), "
+    "distance.png, activations.png, torques.png (the 7 joints nearest the task link), latency.png, "
+    "and each\n"
+    "process's log.\n"
     "A scene that names an obstacle scene (`obstacles: FILE`) also starts its scripted source "
     "(`tauguard obstacles\n"
     "--scene FILE --sim-clock PERIOD`: on the simulation's clock; identity obstacle_source under "
@@ -63,11 +68,6 @@ constexpr const char* kHelp =
     "max_obstacle_activation, obstacle_pairs_max, and obstacle.png; touching an obstacle (distance "
     "<= 0) fails\n"
     "the demo.\n"
-    "writes into the output folder: summary.json, run.csv (per cycle), latency.csv (per second),\n"
-    "run.mcap (every topic, MCAP: docs/recording.md; not with --inproc), "
-    "distance.png, activations.png, torques.png (the 7 joints nearest the task link), latency.png, "
-    "and each\n"
-    "process's log.\n"
     "The watched distance is that of the link pair the scene's controller projects "
     "(collision.project,\n"
     "Exp. #2: the hands), or of all checked pairs if it projects every pair; the control period is "
