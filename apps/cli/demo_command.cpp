@@ -456,10 +456,10 @@ RunRow rowOf(const node::RecordedSession& s, std::uint64_t seq, double period, i
   if (const auto it = s.statuses.find(seq); it != s.statuses.end()) {
     const msg::ControllerStatus& cs = it->second;
     // The status's min_distance is meaningless without a pair in range (the controller sends -1).
-    r.n_pairs = static_cast<int>(cs.n_pairs());
+    // The law's pairs: those listed and those beyond the status's 64 (pairs_not_listed).
+    r.n_pairs = static_cast<int>(cs.n_pairs() + cs.pairs_not_listed());
     r.min_distance =
         cs.n_pairs() > 0 ? cs.min_distance() : std::numeric_limits<double>::quiet_NaN();
-    // The status holds at most its arrays' capacity of the pairs used (the law may use more).
     const std::size_t np = std::min<std::size_t>(cs.n_pairs(), cs.activation().size());
     for (std::size_t i = 0; i < np; ++i) {
       keepLargest(r.a, cs.activation()[i]);

@@ -429,8 +429,8 @@ int main(int argc, char** argv) {
         if (have_status) {
           w.key("controller")
               .beginObject()
-              .key("n_pairs")
-              .value(static_cast<long>(cs.n_pairs()))
+              .key("n_pairs")  // the law's pairs, listed in the status or not
+              .value(static_cast<long>(cs.n_pairs() + cs.pairs_not_listed()))
               .key("min_distance")
               .value(cs.min_distance());
           w.key("r_sec")
@@ -523,7 +523,8 @@ int main(int argc, char** argv) {
         if (have_status)
           std::printf(
               "  controller: %u pairs, min distance %.4f m, r_sec %.3f, contacts %s, mode %s\n",
-              cs.n_pairs(), cs.min_distance(), cs.r_sec(), contactsName(cs.contacts()),
+              cs.n_pairs() + cs.pairs_not_listed(), cs.min_distance(), cs.r_sec(),
+              contactsName(cs.contacts()),
               cs.mode() ? "classical" : "shaped");
         for (const auto& [name, src] : sources) {
           const double age = static_cast<double>(now - src.received_ns) * 1e-9;

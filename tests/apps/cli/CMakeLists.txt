@@ -9,6 +9,6 @@ tauguard_add_test(test_cli_outputs SOURCES test_cli_outputs.cpp LIBS yaml-cpp)
 add_dependencies(test_cli_outputs tauguard)
 tauguard_add_test(test_fit_validate SHARED_ROBOTS SOURCES test_fit_validate.cpp LIBS tauguard::cli)
 # The obstacle demo and the monitor's obstacle rows (issue 14): the real tauguard binary and the
-# processes it starts, DDS domains 160-163.
+# processes it starts, DDS domains 190-193.
 tauguard_add_test(test_obstacle_demo SOURCES test_obstacle_demo.cpp LIBS tauguard::node yaml-cpp)
 add_dependencies(test_obstacle_demo tauguard)

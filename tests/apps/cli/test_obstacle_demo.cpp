@@ -3,7 +3,7 @@
 // obstacle figures (the distance computed by the demo from the recorded states and obstacle
 // sets, the activation from the controller's status) say the arm yielded, never touched the
 // sphere and recovered its task. The monitor's obstacle rows are checked against a real source.
-// DDS domains 160-163 (this test's own).
+// DDS domains 190-193 (this test's own).
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -89,7 +89,7 @@ TEST(ObstacleDemo, TheArmYieldsToTheSphereNeverTouchesItAndRecovers) {
   const std::string out = tempPath("demo");
   const auto t0 = std::chrono::steady_clock::now();
   const CommandResult r =
-      tauguard("demo --scene obstacle --duration 9 --domain 160 --json --out " + out);
+      tauguard("demo --scene obstacle --duration 9 --domain 190 --json --out " + out);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The wall time is a figure, not an assertion (about 20 s on an idle 2-core machine: 9 s of
   // scene time, start-up with DDS Security and the stop).
@@ -207,7 +207,7 @@ TEST(ObstacleDemo, ABadObstacleFileIsRefusedNamingFileAndField) {
   EXPECT_NE(r.err.find("obstacles"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
   // The file exists but is wrong: the obstacle scene's own error (its file, line, field).
-  r = tauguard("demo --scene " + kData + "obstacle_bad.yaml --domain 162 --insecure");
+  r = tauguard("demo --scene " + kData + "obstacle_bad.yaml --domain 192 --insecure");
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("bad.obstacles.yaml:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("speed"), std::string::npos) << r.err;
@@ -260,9 +260,9 @@ TEST(ObstacleMonitor, ShowsASourceItsAgeAndCountAndFlagsItSilentWhenItStops) {
                           "  - {id: 3, shape: sphere, radius: 0.05, position: [2, 2, 1]}\n";
   const std::string table_log = tempPath("monitor_table.log");
   tn::ChildProcess monitor =
-      tn::spawnProcess("monitor", {bin + "/tauguard_monitor", "--json", "--domain", "161"}, log);
+      tn::spawnProcess("monitor", {bin + "/tauguard_monitor", "--json", "--domain", "191"}, log);
   tn::ChildProcess table =
-      tn::spawnProcess("monitor", {bin + "/tauguard_monitor", "--domain", "161"}, table_log);
+      tn::spawnProcess("monitor", {bin + "/tauguard_monitor", "--domain", "191"}, table_log);
   LogLines lines(log), table_lines(table_log);
   std::string line;
   // The monitors run (their first lines), then the source for 2 s.
@@ -270,7 +270,7 @@ TEST(ObstacleMonitor, ShowsASourceItsAgeAndCountAndFlagsItSilentWhenItStops) {
   ASSERT_TRUE(table_lines.next(line, std::chrono::seconds(30))) << readFile(table_log);
   tn::ChildProcess source = tn::spawnProcess(
       "obstacles",
-      {bin + "/tauguard_obstacles", "--scene", scene, "--duration", "2", "--domain", "161"},
+      {bin + "/tauguard_obstacles", "--scene", scene, "--duration", "2", "--domain", "191"},
       src_log);
   bool live = false, silent = false;
   for (int k = 0; k < 30 && !(live && silent); ++k) {
@@ -326,7 +326,7 @@ TEST(ObstacleSource, OnTheSimulationClockItsObstaclesMoveWithTheStatesSeqNotTheW
                           "  - {id: 1, shape: sphere, radius: 0.1, waypoints: {points: [[0, 0, "
                           "1], [10, 0, 1]], speed: 1.0, mode: stop}}\n";
   tauguard::dds::DdsOptions o;
-  o.domain_id = 163;
+  o.domain_id = 193;
   o.profiles_file = std::string(TAUGUARD_SOURCE_DIR) + "/config/dds_profiles.xml";
   tauguard::dds::Participant participant(o, "sim_bridge");
   tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> states(participant,
@@ -335,7 +335,7 @@ TEST(ObstacleSource, OnTheSimulationClockItsObstaclesMoveWithTheStatesSeqNotTheW
                                                                            "obstacles");
   tn::ChildProcess source = tn::spawnProcess(
       "obstacles",
-      {bin + "/tauguard_obstacles", "--scene", scene, "--sim-clock", "0.001", "--domain", "163"},
+      {bin + "/tauguard_obstacles", "--scene", scene, "--sim-clock", "0.001", "--domain", "193"},
       src_log);
   ASSERT_TRUE(states.waitForMatched(1, std::chrono::seconds(30))) << readFile(src_log);
   ASSERT_TRUE(sets.waitForMatched(1, std::chrono::seconds(30))) << readFile(src_log);
