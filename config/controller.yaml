@@ -31,6 +31,7 @@ environment:           # robot-obstacle pairs (issue 14, docs/obstacles.md): the
   z2: 0.13             # [m]
   project: true        # environment pairs project level b (after the self pairs)
   fade_time: 0.2       # [s]   a vanished obstacle's force and activation fade out (C^1) over this time
+  max_obstacle_speed: 2.0  # [m/s] obstacles move no faster (report reach check; faster ones are counted and logged)
 
 mode: shaped           # shaped | classical (Eqs. (24)-(31), hard switch, comparison only)
 classical_epsilon: 0.001

@@ -241,20 +241,38 @@ std::string defaultCollisionModel(const std::string& urdf_path) {
 
 void checkReportReach(const ReportReach& r, const std::string& collision_file) {
   if (r.covers()) return;
-  const double approach = r.approach_speed * r.max_age * r.period;
-  const int age_ok = r.approach_speed > 0.0 && r.period > 0.0 && r.reporting >= r.law_reach
-                         ? static_cast<int>(std::floor((r.reporting - r.law_reach + 1e-12) /
-                                                       (r.approach_speed * r.period)))
-                         : 0;
+  // The largest age both classes' reaches cover.
+  auto ageCovered = [&](double reach, double speed) {
+    if (r.reporting < reach - 1e-12) return 0;
+    if (!(speed > 0.0) || !(r.period > 0.0)) return std::numeric_limits<int>::max();
+    return static_cast<int>(std::floor((r.reporting - reach + 1e-12) / (speed * r.period)));
+  };
+  const int age_ok =
+      std::min(ageCovered(r.law_reach, r.approach_speed),
+               ageCovered(r.environment_reach, r.environment_robot_speed + r.obstacle_speed));
+  const bool environment = r.neededEnvironment() > r.neededSelf();
+  const double reach = environment ? r.environment_reach : r.law_reach;
+  const double speed =
+      environment ? r.environment_robot_speed + r.obstacle_speed : r.approach_speed;
+  const double approach = speed * r.max_age * r.period;
+  const std::string speeds =
+      environment ? "(" + std::to_string(r.environment_robot_speed) + " m/s of the robot + " +
+                        std::to_string(r.obstacle_speed) +
+                        " m/s environment.max_obstacle_speed of the obstacles)"
+                  : std::to_string(r.approach_speed) + " m/s";
   throw ConfigError(
       collision_file, 0, "reporting.margin",
-      "the report reaches " + std::to_string(r.reporting) + " m but must cover max(d0, z2) = " +
-          std::to_string(r.law_reach) + " m plus the closest approach within the maximum age (" +
-          std::to_string(r.max_age) + " states x " + std::to_string(r.period) + " s x " +
-          std::to_string(r.approach_speed) + " m/s = " + std::to_string(approach) +
-          " m): raise the margin by at least " + std::to_string(r.needed() - r.reporting) +
-          " m, or lower --max-contact-age to " + std::to_string(age_ok) +
-          " (or give a smaller --max-approach-speed the robot is known to respect)");
+      "the report reaches " + std::to_string(r.reporting) + " m but must cover max(d0, z2)" +
+          (environment ? " of the environment class = " : " = ") + std::to_string(reach) +
+          " m plus the closest approach within the maximum age (" + std::to_string(r.max_age) +
+          " states x " + std::to_string(r.period) + " s x " + speeds + " = " +
+          std::to_string(approach) + " m): raise the margin by at least " +
+          std::to_string(r.needed() - r.reporting) + " m, or lower --max-contact-age to " +
+          std::to_string(age_ok) +
+          (environment ? " (or a smaller environment.max_obstacle_speed or --max-approach-speed "
+                         "that the obstacles and the robot are known to respect)"
+                       : " (or give a smaller --max-approach-speed the robot is known to "
+                         "respect)"));
 }
 
 ContactIntake::ContactIntake(const model::Model& model, int max_age, std::int64_t budget_ns,
@@ -395,6 +413,28 @@ bool ContactIntake::offerEnvironment(std::span<const ContactPair> pairs,
     c.body_b = -1;
   }
   held_.obstacles.assign(obstacles.begin(), obstacles.end());
+  // The reach's speed bound (docs/obstacles.md "Report reach with moving obstacles"): an
+  // obstacle faster than it may have come closer unseen than the reach allows. Each obstacle
+  // once per report (pairs of one obstacle are neighbours or not: compare with those before).
+  bool any = false;
+  Overspeed fastest;
+  for (std::size_t p = 0; p < held_.environment.size(); ++p) {
+    const double v = collision::obstacleSpeed(held_.obstacles[p]);
+    if (!(v > max_obstacle_speed_)) continue;
+    const ContactPair& c = held_.environment[p];
+    bool seen = false;
+    for (std::size_t j = 0; j < p && !seen; ++j)
+      seen = held_.environment[j].source_id == c.source_id &&
+             held_.environment[j].obstacle_id == c.obstacle_id;
+    if (seen) continue;
+    ++overspeed_obstacles_;
+    any = true;
+    if (v > fastest.speed) fastest = {c.source_id, c.obstacle_id, v};
+  }
+  if (any) {
+    ++overspeed_reports_;
+    last_overspeed_ = fastest;
+  }
   held_.env_cutoff = cutoff_distance;
   held_.env_overflow = overflow;
   return true;

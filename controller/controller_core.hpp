@@ -42,7 +42,9 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -162,6 +164,25 @@ class ContactIntake {
                         std::span<const collision::Obstacle> obstacles, double cutoff_distance,
                         std::uint32_t overflow);
 
+  /// The obstacles' speed bound of the report reach (Config::environment.max_obstacle_speed);
+  /// set-up only. Every report's environment obstacles are checked against it
+  /// (collision::obstacleSpeed); faster ones are counted, never silently accepted (they are
+  /// still used: they are real obstacles). Infinite (the default): nothing is counted.
+  void setMaxObstacleSpeed(double v) { max_obstacle_speed_ = v; }
+  /// An obstacle of a taken report faster than the bound: which and how fast.
+  struct Overspeed {
+    std::uint64_t source_id = 0;
+    std::uint32_t obstacle_id = 0;
+    double speed = 0.0;  ///< collision::obstacleSpeed [m/s]
+  };
+  /// Obstacles over the bound, counted once per report taken (an obstacle of several pairs of
+  /// one report counts once).
+  std::uint64_t overspeedObstacles() const { return overspeed_obstacles_; }
+  /// Reports taken with at least one obstacle over the bound.
+  std::uint64_t overspeedReports() const { return overspeed_reports_; }
+  /// The fastest over-speed obstacle of the newest report that had one.
+  const Overspeed& lastOverspeed() const { return last_overspeed_; }
+
   /// Whether the held report is of the current session and of the current state or newer (the
   /// wait for the current state is over).
   bool haveCurrent() const {
@@ -214,20 +235,37 @@ class ContactIntake {
   std::uint64_t invalid_ = 0, future_seq_ = 0, implausible_ = 0;
   std::vector<VolumeReach> volumes_;
   mutable std::uint64_t selected_seq_ = 0;
+  double max_obstacle_speed_ = std::numeric_limits<double>::infinity();
+  std::uint64_t overspeed_obstacles_ = 0, overspeed_reports_ = 0;
+  Overspeed last_overspeed_;
 };
 
-/// The report reach check (docs/collision.md "Report reach"): a pair left out of a report of
-/// state s is farther than the reporting distance at s; used at state k <= s + max_age, it can
-/// have come closer by at most v_max (k - s) T. So the reporting distance must be at least
-/// max(d0, z2) + v_max max_age T for no pair to reach a force (or an activation) unseen.
+/// The report reach check (docs/collision.md "Report reach", docs/obstacles.md "Report reach
+/// with moving obstacles"): a pair left out of a report of state s is farther than the
+/// reporting distance at s; used at state k <= s + max_age, it can have come closer by at most
+/// its approach speed times (k - s) T. So the reporting distance must be at least
+///   self pairs:        max(d0, z2) + v_max max_age T,
+///   environment pairs: max(d0, z2)_env + (v_robot + v_obstacle) max_age T
+/// (v_robot bounds the speed of any point of a volume paired with obstacles, v_obstacle is
+/// environment.max_obstacle_speed: |d'| <= v_robot + v_obstacle for a robot-obstacle pair)
+/// for no pair to reach a force (or an activation) unseen.
 struct ReportReach {
   double law_reach = 0.0;       ///< max(d0, z2) of the law [m]
   double reporting = 0.0;       ///< the collision model's reporting distance [m]
   double approach_speed = 0.0;  ///< v_max [m/s]: joint velocity limits or a configured bound
   int max_age = 0;              ///< states
   double period = 0.0;          ///< T [s]
+  // The environment class (0 when the controller takes no obstacles into account).
+  double environment_reach = 0.0;        ///< max(d0, z2) of the environment class [m]
+  double environment_robot_speed = 0.0;  ///< v_robot [m/s]: maxEnvironmentApproachSpeed
+  double obstacle_speed = 0.0;           ///< v_obstacle [m/s]: environment.max_obstacle_speed
   /// max(d0, z2) + v_max max_age T.
-  double needed() const { return law_reach + approach_speed * max_age * period; }
+  double neededSelf() const { return law_reach + approach_speed * max_age * period; }
+  /// max(d0, z2)_env + (v_robot + v_obstacle) max_age T.
+  double neededEnvironment() const {
+    return environment_reach + (environment_robot_speed + obstacle_speed) * max_age * period;
+  }
+  double needed() const { return std::max(neededSelf(), neededEnvironment()); }
   bool covers() const { return reporting >= needed() - 1e-12; }
 };
 

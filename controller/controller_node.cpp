@@ -6,6 +6,7 @@
 // counted in controller_status). Targets come from a scene (config/scenes/*.yaml) or the
 // task_target topic.
 #include <array>
+#include <cstring>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -79,10 +80,14 @@ constexpr const char* kHelp =
     "plus the\n"
     "                           closest approach within N periods, else the controller refuses "
     "to start\n"
+    "                           (robot-obstacle pairs: at the robot's speed plus the YAML's\n"
+    "                           environment.max_obstacle_speed; faster obstacles are counted and "
+    "logged)\n"
     "  --max-approach-speed V   bound on |d'| of any pair [m/s] for that check (default: from "
     "the URDF's\n"
     "                           joint velocity limits; a smaller bound is the user's promise: "
-    "warned)\n"
+    "warned);\n"
+    "                           for robot-obstacle pairs it bounds the robot side\n"
     "  --lock-damping D         joint damping while lower tasks are locked [Nms/rad] (default 2); "
     "not added\n"
     "                           to the law's safe torque g - D_safe q' (D_safe: safe_joint_damping "
@@ -189,12 +194,25 @@ int main(int argc, char** argv) {
           "--max-approach-speed {:.3f} m/s is below the bound of the URDF's velocity limits "
           "({:.3f} m/s): a pair approaching faster could reach a force before it is reported",
           approach_bound, urdf_speed);
+    // The environment class: the robot side's point speed (the user's bound replaces it as for
+    // the self pairs) plus the obstacles' own (environment.max_obstacle_speed).
+    if (!collision_setup.collision.environment_volumes.empty()) {
+      reach.environment_reach = tc::reachDistance(config, PairClass::Environment);
+      reach.environment_robot_speed =
+          approach_bound >= 0
+              ? approach_bound
+              : collision::maxEnvironmentApproachSpeed(model, collision_setup.collision,
+                                                       collision::urdfVelocityLimits(model));
+      reach.obstacle_speed = config.environment.max_obstacle_speed;
+    }
     tc::checkReportReach(reach, collision_setup.collision.source);
     spdlog::info(
         "collision model {} (id {:016x}): report reach {:.3f} m covers max(d0, z2) {:.3f} m + "
-        "{} states x {:.4f} s x {:.3f} m/s = {:.3f} m",
+        "{} states x {:.4f} s x {:.3f} m/s = {:.3f} m; environment {:.3f} m + {} x {:.4f} s x "
+        "({:.3f} m/s robot + {:.3f} m/s environment.max_obstacle_speed) = {:.3f} m",
         collision_setup.collision.source, collision_id, reach.reporting, reach.law_reach, max_age,
-        period, reach.approach_speed, reach.needed());
+        period, reach.approach_speed, reach.neededSelf(), reach.environment_reach, max_age,
+        period, reach.environment_robot_speed, reach.obstacle_speed, reach.neededEnvironment());
     tc::ControllerCore core(model, config, scene ? &*scene : nullptr, period, lock_damping,
                             &collision_setup.collision);
     const int n = model.nv;
@@ -302,6 +320,12 @@ int main(int argc, char** argv) {
                              lag);
     // Reported pairs are held to the volumes of the same model (ids, depth, reach).
     intake.setVolumes(collision::volumeReach(collision_setup.collision));
+    // Obstacles faster than the reach's bound: counted (latency_report.obstacles_overspeed) and
+    // logged (the main thread, at most a line a second), still used.
+    intake.setMaxObstacleSpeed(config.environment.max_obstacle_speed);
+    std::uint64_t overspeed_logged = 0;
+    std::int64_t overspeed_logged_ns = 0;
+    std::array<char, collision::kSourceNameSize> overspeed_source{};  // of lastOverspeed()
     std::vector<ContactPair> received(
         msg::MAX_PAIRS);  // the report being offered, before the intake takes it
     std::vector<ContactPair> env_received(msg::MAX_ENVIRONMENT_PAIRS);
@@ -388,11 +412,23 @@ int main(int argc, char** argv) {
             node::obstacleFromMsg(incoming.obstacles()[static_cast<std::size_t>(k)].primitive(),
                                   env_obstacles[p]);
         }
+        const std::uint64_t overspeed_before = intake.overspeedReports();
         if (!env_ok || !intake.offerEnvironment(
                            std::span<const ContactPair>(env_received.data(), ne),
                            std::span<const collision::Obstacle>(env_obstacles.data(), ne),
                            incoming.environment_cutoff_distance(), incoming.environment_overflow()))
           ++counters.samples_invalid;
+        if (intake.overspeedReports() != overspeed_before) {  // its source's name, for the log
+          const std::uint32_t no = std::min<std::uint32_t>(incoming.n_obstacles(),
+                                                           msg::MAX_ENVIRONMENT_PAIRS);
+          for (std::uint32_t i = 0; i < no; ++i)
+            if (incoming.obstacles()[i].source_id() == intake.lastOverspeed().source_id) {
+              std::memcpy(overspeed_source.data(), incoming.obstacles()[i].source().data(),
+                          overspeed_source.size());
+              overspeed_source.back() = '\0';
+            }
+          counters.obstacles_overspeed = intake.overspeedObstacles();
+        }
       }
     };
 
@@ -575,6 +611,19 @@ int main(int argc, char** argv) {
           } else {
             wait_ns = std::min(wait_ns, left);
           }
+        }
+        if (intake.overspeedReports() != overspeed_logged &&
+            node::monotonicNs() - overspeed_logged_ns >= 1'000'000'000) {
+          const tc::ContactIntake::Overspeed& o = intake.lastOverspeed();
+          spdlog::warn(
+              "obstacle {} of source '{}' moves at {:.3f} m/s, faster than "
+              "environment.max_obstacle_speed {:.3f} m/s: the report reach does not cover its "
+              "approach (it is still avoided); {} such obstacles in {} reports so far",
+              o.obstacle_id, overspeed_source.data(), o.speed,
+              config.environment.max_obstacle_speed, intake.overspeedObstacles(),
+              intake.overspeedReports());
+          overspeed_logged = intake.overspeedReports();
+          overspeed_logged_ns = node::monotonicNs();
         }
         counters.samples_lost = state_reader.lost();
         counters.deadline_missed_requested =

@@ -147,6 +147,7 @@ Config parse(const ConfigFile& file) {
     e.project = n.boolean("project", e.project);
     e.max_pairs = n.integer("max_pairs", e.max_pairs, 1, 1024);
     e.fade_time = n.number("fade_time", e.fade_time, positive);
+    e.max_obstacle_speed = n.number("max_obstacle_speed", e.max_obstacle_speed, nonNegative);
     n.finish();
   }
 

@@ -20,7 +20,9 @@
 ///                collision/transition values above and fade_time 0.2. Present:
 ///                F_max [req, N, > 0], d0 [req, m, > 0], zeta [req, >= 0], shape (cubic | affine),
 ///                z1 [req, m, >= 0], z2 [req, m, > z1], project (bool, default true),
-///                fade_time [s, > 0, default 0.2], max_pairs [int, 1..1024, default 32]
+///                fade_time [s, > 0, default 0.2], max_pairs [int, 1..1024, default 32],
+///                max_obstacle_speed [m/s, >= 0, default 2.0: the obstacles' speed bound of
+///                the report reach check; faster obstacles are counted and logged]
 ///   mode: shaped | classical,   classical_epsilon [> 0],   gravity_compensation: bool
 ///   joint_limits: enabled, tau_max [Nm, > 0], d0 [rad, > 0], zeta [>= 0], z1 [>= 0], z2 [> z1]
 ///   cartesian:   enabled [req], link [req if enabled], K_t [req, >= 0], K_r [req, >= 0],

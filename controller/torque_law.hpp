@@ -106,6 +106,13 @@ struct EnvironmentParams {
   /// Time [s] over which a vanished obstacle's force and activation fade out, C^1
   /// (controller/obstacle_fade.hpp), > 0.
   double fade_time = 0.2;
+  /// Bound [m/s] on the speed of every obstacle's geometry (collision::obstacleSpeed: the
+  /// linear speed plus the turn rate times the core's extent), >= 0. The report reach covers
+  /// the closest approach within the maximum age at the robot's speed plus this
+  /// (ReportReach, docs/obstacles.md); an obstacle reported faster is counted and logged
+  /// (ContactIntake::overspeedObstacles). Default 2.0: the hand approach speed of
+  /// ISO 13855 (K = 2000 mm/s).
+  double max_obstacle_speed = 2.0;
 };
 
 struct Config {

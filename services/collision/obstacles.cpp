@@ -54,6 +54,24 @@ Obstacle Obstacle::advanced(double dt) const {
   return o;
 }
 
+double obstacleSpeed(const Obstacle& o) {
+  double extent = 0.0;
+  switch (o.shape) {
+    case ObstacleShape::Sphere:
+      break;
+    case ObstacleShape::Capsule:
+      extent = o.half_length;
+      break;
+    case ObstacleShape::SweptRectangle:
+      extent = std::hypot(o.half_extents.x(), o.half_extents.y());
+      break;
+    case ObstacleShape::Box:
+      extent = o.half_extents.norm();
+      break;
+  }
+  return o.v.norm() + o.w.norm() * extent;
+}
+
 std::uint64_t sourceId(std::string_view name) {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64, as services/node/identity.hpp
   for (const char c : name) {

@@ -62,6 +62,13 @@ struct Obstacle {
   Obstacle advanced(double dt) const;
 };
 
+/// Bound [m/s] on the speed of every point of \p o's geometry (its core: the centre, the
+/// segment, the rectangle or the box), hence on the rate at which its distance to a fixed
+/// point changes: |v| + |w| e, e the largest distance of a core point from the primitive's
+/// origin (sphere 0, capsule half_length, rectangle hypot(x, y), box |half_extents|). A sphere
+/// turning about its centre does not move its geometry.
+double obstacleSpeed(const Obstacle& o);
+
 /// Why an obstacle or a set is refused (ObstacleSet::check); kNone: usable.
 enum class ObstacleFault : std::uint8_t {
   kNone = 0,

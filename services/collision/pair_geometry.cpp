@@ -172,4 +172,16 @@ double maxApproachSpeed(const model::Model& model, const CollisionModel& cm,
   return worst;
 }
 
+double maxEnvironmentApproachSpeed(const model::Model& model, const CollisionModel& cm,
+                                   const std::vector<double>& joint_speed) {
+  if (joint_speed.size() != static_cast<std::size_t>(model.nv))
+    throw std::invalid_argument("maxEnvironmentApproachSpeed: " +
+                                std::to_string(joint_speed.size()) + " joint speeds for " +
+                                std::to_string(model.nv) + " joints");
+  double worst = 0.0;
+  for (int v : cm.environment_volumes)
+    worst = std::max(worst, volumeSpeedBound(model, cm, v, -1, joint_speed));
+  return worst;
+}
+
 }  // namespace tauguard::collision

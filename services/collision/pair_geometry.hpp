@@ -79,6 +79,14 @@ class PairEvaluator {
 double maxApproachSpeed(const model::Model& model, const CollisionModel& cm,
                         const std::vector<double>& joint_speed);
 
+/// Upper bound [m/s] on the speed of every point of every volume the model pairs with obstacles
+/// (CollisionModel::environment_volumes), every joint k moving at most at \p joint_speed[k]: the
+/// robot side's part of |d'| of a robot-obstacle pair (the obstacle's own speed adds to it). The
+/// same lever bound as maxApproachSpeed, over the whole chain from the root (an obstacle moves
+/// no joint). 0 without environment volumes.
+double maxEnvironmentApproachSpeed(const model::Model& model, const CollisionModel& cm,
+                                   const std::vector<double>& joint_speed);
+
 /// The URDF's velocity limits per joint; a joint without one (0) is an error naming it.
 /// \throws std::invalid_argument
 std::vector<double> urdfVelocityLimits(const model::Model& model);

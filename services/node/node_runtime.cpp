@@ -132,6 +132,7 @@ bool LatencyReporter::maybePublish(std::int64_t now_ns, latency::StageLatencies&
   report_.samples_foreign(c.samples_foreign);
   report_.cycles(c.cycles);
   report_.overruns(c.overruns);
+  report_.obstacles_overspeed(c.obstacles_overspeed);
   report_.mode(c.mode);
   // The pinned streams: totals, the newest intruder of any, the worst pin state.
   std::uint64_t intruder_samples = 0;

@@ -55,6 +55,7 @@ struct ReportCounters {
   std::uint64_t samples_foreign = 0;  ///< valid, but answering another bridge session's state
   std::uint64_t cycles = 0, overruns = 0;
   std::uint8_t mode = 0;
+  std::uint64_t obstacles_overspeed = 0;  ///< controller: obstacles over max_obstacle_speed
 };
 
 /// Publishes latency_report once per second from the loop that owns the stages (no extra

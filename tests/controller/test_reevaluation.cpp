@@ -289,10 +289,230 @@ TEST_F(Reevaluation, TheDefaultSetUpPassesTheReachCheck) {
         collision::maxApproachSpeed(s.model, s.collision, collision::urdfVelocityLimits(s.model));
     r.max_age = kDefaultMaxContactAge;
     r.period = 0.001;
+    r.environment_reach = reachDistance(defaults, PairClass::Environment);
+    r.environment_robot_speed = collision::maxEnvironmentApproachSpeed(
+        s.model, s.collision, collision::urdfVelocityLimits(s.model));
+    r.obstacle_speed = defaults.environment.max_obstacle_speed;
     EXPECT_NO_THROW(checkReportReach(r, s.collision.source)) << robot;
-    std::printf("%s: report reach %.3f m >= %.3f m (max(d0, z2) %.3f + %d x 1 ms x %.3f m/s)\n",
-                robot.c_str(), r.reporting, r.needed(), r.law_reach, r.max_age, r.approach_speed);
+    std::printf(
+        "%s: report reach %.3f m >= self %.3f m (max(d0, z2) %.3f + %d x 1 ms x %.3f m/s), "
+        "environment %.3f m (%.3f + %d x 1 ms x (%.3f + %.3f) m/s)\n",
+        robot.c_str(), r.reporting, r.neededSelf(), r.law_reach, r.max_age, r.approach_speed,
+        r.neededEnvironment(), r.environment_reach, r.max_age, r.environment_robot_speed,
+        r.obstacle_speed);
   }
+}
+
+// ---- Report reach with moving obstacles (issue 14, docs/obstacles.md) ------------------
+
+TEST_F(Reevaluation, EnvironmentApproachSpeedBoundsTheRateOfEveryRobotObstaclePair) {
+  // |d'| of a robot-obstacle pair <= the robot side's bound + obstacleSpeed(o): sampled with
+  // every joint at a corner of the velocity box and obstacles moving and turning, d from the
+  // collision engine at q -/+ h qd and the obstacle moved by -/+ h.
+  const std::vector<double> w = collision::urdfVelocityLimits(m());
+  const collision::CollisionModel& cm = setup_.collision;
+  const double robot = collision::maxEnvironmentApproachSpeed(m(), cm, w);
+  ASSERT_GT(robot, 0.0);
+  // The robot side alone bounds one volume's points over its whole chain: at least the self
+  // pairs' bound of one side, so never below half the pair bound.
+  EXPECT_GE(robot, 0.5 * collision::maxApproachSpeed(m(), cm, w));
+  std::mt19937 rng(14);
+  std::uniform_int_distribution<int> sign(0, 1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst_ratio = 0, fastest = 0;
+  int sampled = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Eigen::VectorXd q = nearConfiguration(rng, 0.8);
+    Eigen::VectorXd qd(m().nv);
+    for (int k = 0; k < m().nv; ++k) qd[k] = (sign(rng) ? 1 : -1) * w[static_cast<std::size_t>(k)];
+    collision::Obstacle o;
+    o.shape = static_cast<collision::ObstacleShape>(trial % 2 == 0 ? 0 : (trial % 4 == 1 ? 1 : 3));
+    o.radius = 0.05;
+    o.half_length = 0.2;
+    o.half_extents = collision::Vec3(0.3, 0.2, 0.0);
+    o.oMo.p = collision::Vec3(0.5 + 0.3 * u(rng), 0.4 * u(rng), 1.0 + 0.3 * u(rng));
+    o.oMo.R = Eigen::Quaterniond(Eigen::Vector4d::Random().normalized()).toRotationMatrix();
+    o.v = collision::Vec3(u(rng), u(rng), u(rng));
+    o.w = 3.0 * collision::Vec3(u(rng), u(rng), u(rng));
+    const double bound = robot + collision::obstacleSpeed(o);
+    const double h = 1e-6;
+    model::Data k0(m()), k1(m());
+    model::forwardKinematics(m(), k0, q - h * qd);
+    model::forwardKinematics(m(), k1, q + h * qd);
+    collision::PlacedObstacle p0, p1;
+    collision::placeObstacle(o.advanced(-h), p0);
+    collision::placeObstacle(o.advanced(h), p1);
+    for (int v : cm.environment_volumes) {
+      ContactPair c;
+      c.volume_a = v;
+      c.link_a = cm.volumes[static_cast<std::size_t>(v)].link;
+      ContactPair c1 = c;
+      ASSERT_TRUE(collision::evaluateEnvironmentPair(cm, k0, p0, 1, c));
+      ASSERT_TRUE(collision::evaluateEnvironmentPair(cm, k1, p1, 1, c1));
+      const double rate = std::abs(c1.distance - c.distance) / (2 * h);
+      EXPECT_LE(rate, bound * (1 + 1e-6)) << "volume " << v << ", trial " << trial;
+      worst_ratio = std::max(worst_ratio, rate / bound);
+      fastest = std::max(fastest, rate);
+      ++sampled;
+    }
+  }
+  EXPECT_GT(worst_ratio, 0.1) << "a bound far above every sampled rate";
+  std::printf(
+      "robot side of robot-obstacle pairs: bound %.3f m/s; %d pairs sampled, fastest %.3f m/s, "
+      "largest rate / (robot + obstacle bound) %.3f\n",
+      robot, sampled, fastest, worst_ratio);
+}
+
+TEST_F(Reevaluation, ReachSizingAddsTheObstacleSpeedForEnvironmentPairs) {
+  ReportReach r;
+  r.law_reach = 0.13;
+  r.approach_speed = 20.0;
+  r.max_age = 2;
+  r.period = 0.001;
+  r.environment_reach = 0.12;
+  r.environment_robot_speed = 25.0;
+  r.obstacle_speed = 2.0;
+  // Self: 0.13 + 20 x 2 ms = 0.170; environment: 0.12 + (25 + 2) x 2 ms = 0.174.
+  EXPECT_NEAR(r.neededSelf(), 0.170, 1e-15);
+  EXPECT_NEAR(r.neededEnvironment(), 0.174, 1e-15);
+  EXPECT_NEAR(r.needed(), 0.174, 1e-15);
+  r.reporting = 0.174;
+  EXPECT_TRUE(r.covers());
+  EXPECT_NO_THROW(checkReportReach(r, "robot.collision.yaml"));
+  // 1 m/s more of the obstacles: 2 mm more needed than the report reaches.
+  r.obstacle_speed = 3.0;
+  EXPECT_FALSE(r.covers());
+  tauguard::test::expectConfigError([&] { checkReportReach(r, "robot.collision.yaml"); },
+                                    "robot.collision.yaml", 0, "reporting.margin",
+                                    "of the environment class");
+  try {
+    checkReportReach(r, "robot.collision.yaml");
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("environment.max_obstacle_speed"), std::string::npos) << what;
+    // The largest age both classes cover: floor(0.054 / (28 m/s x 1 ms)) = 1.
+    EXPECT_NE(what.find("--max-contact-age to 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("0.002"), std::string::npos) << what;  // the margin missing
+  }
+  // Without the environment class (no environment volumes) only the self pairs count.
+  ReportReach self = r;
+  self.environment_reach = self.environment_robot_speed = self.obstacle_speed = 0.0;
+  EXPECT_TRUE(self.covers());
+}
+
+TEST_F(Reevaluation, TheMaxObstacleSpeedParameterIsValidated) {
+  const std::string base = std::string(TAUGUARD_SOURCE_DIR) + "/config/controller.yaml";
+  EXPECT_EQ(loadConfigFile(base).environment.max_obstacle_speed, 2.0);
+  const std::string text =
+      "collision: {F_max: 30, d0: 0.1, zeta: 0.5, max_pairs: 35}\n"
+      "transition: {z1: 0.05, z2: 0.13}\n"
+      "cartesian: {enabled: false}\n";
+  EXPECT_EQ(loadConfigString(text, "c.yaml").environment.max_obstacle_speed, 2.0);
+  const std::string env = "environment: {F_max: 30, d0: 0.1, zeta: 0.5, z1: 0.05, z2: 0.13, ";
+  EXPECT_EQ(loadConfigString(text + env + "max_obstacle_speed: 0.5}\n", "c.yaml")
+                .environment.max_obstacle_speed,
+            0.5);
+  tauguard::test::expectConfigError(
+      [&] { loadConfigString(text + env + "max_obstacle_speed: -1}\n", "c.yaml"); }, "c.yaml", 4,
+      "environment.max_obstacle_speed", "");
+  tauguard::test::expectConfigError(
+      [&] { loadConfigString(text + env + "max_obstacle_speed: .nan}\n", "c.yaml"); }, "c.yaml",
+      4, "environment.max_obstacle_speed", "");
+}
+
+TEST_F(Reevaluation, ObstaclesFasterThanTheBoundAreCountedOncePerReport) {
+  // obstacleSpeed against the sampled speed of the obstacle's core points (advanced(+-h)).
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int shape = 0; shape < 4; ++shape) {
+    collision::Obstacle o;
+    o.shape = static_cast<collision::ObstacleShape>(shape);
+    o.radius = 0.05;
+    o.half_length = 0.3;
+    o.half_extents = collision::Vec3(0.2, 0.1, 0.15);
+    o.oMo.p = collision::Vec3(0.3, 0.1, 1.0);
+    o.v = collision::Vec3(0.4, -0.2, 0.1);
+    o.w = collision::Vec3(1.0, 2.0, -0.5);
+    collision::PlacedObstacle a, b;
+    const double h = 1e-6;
+    collision::placeObstacle(o.advanced(-h), a);
+    collision::placeObstacle(o.advanced(h), b);
+    double fastest = 0;
+    if (o.shape == collision::ObstacleShape::Box) {  // its corners
+      for (int c = 0; c < 8; ++c) {
+        const collision::Vec3 x((c & 1 ? 1 : -1) * o.half_extents.x(),
+                                (c & 2 ? 1 : -1) * o.half_extents.y(),
+                                (c & 4 ? 1 : -1) * o.half_extents.z());
+        const collision::Obstacle oa = o.advanced(-h), ob = o.advanced(h);
+        fastest = std::max(
+            fastest, ((ob.oMo.R * x + ob.oMo.p) - (oa.oMo.R * x + oa.oMo.p)).norm() / (2 * h));
+      }
+    } else {
+      for (int part = 0; part < a.parts; ++part)
+        for (int j = 0; j < a.placed[part].core.n; ++j)
+          fastest = std::max(
+              fastest, (b.placed[part].core.v[j] - a.placed[part].core.v[j]).norm() / (2 * h));
+    }
+    EXPECT_LE(fastest, collision::obstacleSpeed(o) * (1 + 1e-6)) << "shape " << shape;
+    EXPECT_GE(fastest, 0.3 * collision::obstacleSpeed(o)) << "shape " << shape;
+  }
+  // The intake counts each over-speed obstacle once per report it takes.
+  ContactIntake intake(m(), 2, 0);
+  intake.setMaxObstacleSpeed(1.0);
+  const collision::DistanceReport self =
+      collision::computeDistances(m(), setup_.collision, data_, q0_);
+  auto offer = [&](std::uint64_t seq, const std::vector<collision::Obstacle>& obstacles,
+                   const std::vector<std::uint32_t>& ids) {
+    std::vector<ContactPair> pairs(obstacles.size());
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      pairs[i].cls = PairClass::Environment;
+      pairs[i].volume_a = setup_.collision.environment_volumes[i];
+      pairs[i].link_a =
+          setup_.collision.volumes[static_cast<std::size_t>(pairs[i].volume_a)].link;
+      pairs[i].distance = 0.1;
+      pairs[i].normal = Eigen::Vector3d::UnitX();
+      pairs[i].source_id = 77;
+      pairs[i].obstacle_id = ids[i];
+    }
+    intake.beginState({1, seq});
+    ASSERT_EQ(intake.offer({1, seq}, static_cast<std::uint32_t>(self.num_pairs),
+                           std::span<const ContactPair>(self.pairs.data(),
+                                                        static_cast<std::size_t>(self.num_pairs)),
+                           self.reporting_distance, self.cutoff_distance,
+                           static_cast<std::uint32_t>(self.overflow)),
+              PairsOffer::Taken);
+    ASSERT_TRUE(intake.offerEnvironment(pairs, obstacles, self.reporting_distance, 0));
+  };
+  collision::Obstacle slow, fast, turning;
+  slow.radius = fast.radius = turning.radius = 0.05;
+  slow.v = collision::Vec3(0.9, 0.0, 0.0);  // 0.9 m/s: under the bound
+  fast.id = 2;
+  fast.v = collision::Vec3(0.0, 1.2, 0.5);  // 1.3 m/s
+  turning.id = 3;
+  turning.shape = collision::ObstacleShape::Capsule;
+  turning.half_length = 0.2;
+  turning.v = collision::Vec3(0.5, 0.0, 0.0);
+  turning.w = collision::Vec3(0.0, 0.0, 4.0);  // 0.5 + 4 x 0.2 = 1.3 m/s at its ends
+  collision::Obstacle spinning_sphere = slow;   // a sphere turning moves no geometry
+  spinning_sphere.id = 4;
+  spinning_sphere.w = collision::Vec3(0.0, 0.0, 50.0);
+  offer(0, {slow, spinning_sphere}, {1, 4});
+  EXPECT_EQ(intake.overspeedObstacles(), 0u);
+  EXPECT_EQ(intake.overspeedReports(), 0u);
+  // Two pairs of the fast one, one of the turning capsule: two obstacles, one report.
+  offer(1, {fast, slow, fast, turning}, {2, 1, 2, 3});
+  EXPECT_EQ(intake.overspeedObstacles(), 2u);
+  EXPECT_EQ(intake.overspeedReports(), 1u);
+  EXPECT_EQ(intake.lastOverspeed().source_id, 77u);
+  EXPECT_NEAR(intake.lastOverspeed().speed, 1.3, 1e-12);
+  EXPECT_EQ(intake.lastOverspeed().obstacle_id, 2u);  // the first of the fastest
+  offer(2, {turning}, {3});
+  EXPECT_EQ(intake.overspeedObstacles(), 3u);
+  EXPECT_EQ(intake.overspeedReports(), 2u);
+  EXPECT_EQ(intake.lastOverspeed().obstacle_id, 3u);
+  // Without a bound (the default) nothing is counted.
+  ContactIntake unbounded(m(), 2, 0);
+  EXPECT_EQ(unbounded.overspeedObstacles(), 0u);
 }
 
 // ---- The pipelined form's intake ---------------------------------------------------------

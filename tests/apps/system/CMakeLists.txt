@@ -39,3 +39,11 @@ foreach(proc sim_bridge collision_server controller)
   add_dependencies(test_realtime tauguard_${proc})
 endforeach()
 set_tests_properties(test_realtime PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# Issue 14: multi-process lockstep with an obstacle source, both forms (domains 194, 195).
+tauguard_add_test(test_obstacle_lockstep SOURCES test_obstacle_lockstep.cpp
+  LIBS tauguard::collision tauguard::controller_core tauguard::launch tauguard::obstacle_messages)
+foreach(proc sim_bridge collision_server controller obstacles)
+  add_dependencies(test_obstacle_lockstep tauguard_${proc})
+endforeach()
+set_tests_properties(test_obstacle_lockstep PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
