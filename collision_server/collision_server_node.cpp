@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
     msg::ObstacleSet obstacle_msg;
     msg::ContactPairs out;
     Eigen::VectorXd q(model.nv);
-    std::uint64_t last_seq = 0;
+    std::uint64_t last_seq = 0, last_session = 0, repeated = 0;
     bool have_last = false;
     // One state: validated (NaN/Inf/wrong size/implausible: dropped and counted, never forwarded),
     // its distances computed and published. Runs in Fast DDS's receive thread (one wake-up on the
@@ -131,10 +131,21 @@ int main(int argc, char** argv) {
         return;
       }
       stages.record(st_state_age, node::monotonicNs() - state.header().stamp_ns());
+      if (have_last && state.header().bridge_id() == last_session &&
+          state.header().seq() == last_seq) {
+        // The bridge offered this state again (lockstep, every 50 ms while its answer is late
+        // or lost): the same report again. Computed anew it could hold other obstacle sets (the
+        // sources move on in wall time), and a state's report is one: the controller's
+        // pipelined form uses it for the next state, the lockstep tests compare against it.
+        ++repeated;
+        pairs_writer.write(out);
+        return;
+      }
       for (int k = 0; k < model.nv; ++k) q[k] = state.q()[static_cast<std::size_t>(k)];
       if (have_last && state.header().seq() > last_seq + 1)
         counters.samples_lost += state.header().seq() - last_seq - 1;
       last_seq = state.header().seq();
+      last_session = state.header().bridge_id();
       have_last = true;
 
       const std::int64_t t0 = node::monotonicNs();
@@ -245,9 +256,9 @@ int main(int argc, char** argv) {
     }
     spdlog::info(
         "stopped after {} queries; invalid states {} (of them {} outside the joint limits, {} "
-        "faster than the velocity limits)",
+        "faster than the velocity limits); states offered again, answered with their report {}",
         counters.cycles, counters.samples_invalid, plausibility.outsideLimits(),
-        plausibility.tooFast());
+        plausibility.tooFast(), repeated);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "collision_server: " << e.what() << "\n";

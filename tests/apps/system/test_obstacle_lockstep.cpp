@@ -21,7 +21,9 @@
 
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <mutex>
 #include <thread>
 
@@ -137,7 +139,8 @@ double environmentDifference(const msg::ContactPairs& p, const collision::Enviro
 }
 
 struct Figures {
-  int compared = 0, env_states = 0, env_active = 0, env_force = 0, set_checked = 0,
+  int compared = 0, env_states = 0, env_active = 0, env_force = 0, moving_force = 0,
+      set_checked = 0, first_bad = -1, bad = 0,
       set_candidates = 0, skipped_after_gap = 0;
   double worst_tau = 0, worst_d = 0, worst_env = 0, worst_set = 0, min_env_distance = 1e9,
          max_env_activation = 0, max_env_force = 0;
@@ -288,6 +291,9 @@ void expectObstacleRunMatchesLibraries(node::SystemRecorder& rec,
       f.max_env_force = std::max(f.max_env_force, ps.field.F);
       f.env_active += ps.a_des > 0;
       f.env_force += ps.field.F > 0;
+      f.moving_force +=
+          ps.field.F > 0 &&
+          reference.usedPair(static_cast<std::size_t>(ps.input_index)).velocity_b.norm() > 0;
     }
     const auto c = commands.find(static_cast<std::uint64_t>(k));
     if (c == commands.end()) {
@@ -300,26 +306,38 @@ void expectObstacleRunMatchesLibraries(node::SystemRecorder& rec,
     }
     ASSERT_EQ(c->second.contacts(), static_cast<int>(used))
         << "lockstep command " << k << " did not use the report its form prescribes";
-    f.worst_tau = std::max(f.worst_tau, (tau - vec(c->second.tau(), m.nv)).cwiseAbs().maxCoeff());
+    const double d_tau = (tau - vec(c->second.tau(), m.nv)).cwiseAbs().maxCoeff();
+    if (d_tau > 1e-12 && f.first_bad < 0) {
+      f.first_bad = k;
+      std::printf("state %d: torque differs by %.3e Nm; %zu environment pairs used (", k, d_tau,
+                  reference.environmentPairs().size());
+      for (const ContactPair& e : reference.environmentPairs())
+        std::printf(" obstacle %u volume %d d %.4f w %.4f;", e.obstacle_id, e.volume_a,
+                    e.distance, e.weight);
+      std::printf("), report %d environment pairs\n", static_cast<int>(report.n_environment()));
+    }
+    f.bad += d_tau > 1e-12;
+    f.worst_tau = std::max(f.worst_tau, d_tau);
     ++f.compared;
   }
   EXPECT_GE(f.compared, kSteps * 3 / 4) << "too few states compared; lost:" << missing;
   EXPECT_LE(f.worst_d, 1e-12);
   EXPECT_LE(f.worst_env, 1e-12);
   EXPECT_LE(f.worst_set, 1e-12);
-  EXPECT_LE(f.worst_tau, 1e-12);
+  EXPECT_LE(f.worst_tau, 1e-12) << f.bad << " states differ, the first " << f.first_bad;
   EXPECT_GT(f.env_active, 0) << "no environment pair was ever active: the obstacle never acted";
   EXPECT_GT(f.env_force, 0) << "no environment pair ever exerted a force";
+  EXPECT_GT(f.moving_force, 0) << "the moving obstacle never exerted a force";
   EXPECT_GT(f.set_checked, 0) << "no report was checked against a whole published set";
   std::printf(
       "%s with an obstacle source vs libraries: %d of %d states compared (%d after a lost "
       "state skipped), worst self pair difference %.2e, environment pair %.2e, against the "
       "whole set %.2e (%d of %d reports with obstacles), torque %.2e Nm; environment pairs in "
-      "%d states, %d active (%d with force), min distance %.4f m, max activation %.3f, max "
+      "%d states, %d active (%d with force, %d of the moving sphere), min distance %.4f m, max activation %.3f, max "
       "force %.2f N; %zu sets recorded\n",
       label.c_str(), f.compared, kSteps, f.skipped_after_gap, f.worst_d, f.worst_env,
       f.worst_set, f.set_checked, f.set_candidates, f.worst_tau, f.env_states, f.env_active,
-      f.env_force, f.min_env_distance, f.max_env_activation, f.max_env_force, sets.size());
+      f.env_force, f.moving_force, f.min_env_distance, f.max_env_activation, f.max_env_force, sets.size());
 }
 
 void runObstacleLockstep(int domain, bool pipelined) {
@@ -344,11 +362,64 @@ void runObstacleLockstep(int domain, bool pipelined) {
   expectEveryStateAnswered(rec.recorder(), kSteps);
   expectObstacleRunMatchesLibraries(rec.recorder(), log.sets(), pipelined,
                                     pipelined ? "pipelined lockstep" : "same-state lockstep");
+  // The pendulum (1.0 m/s at most) is within environment.max_obstacle_speed (2 m/s).
+  const auto reports = rec.reports();
+  ASSERT_TRUE(reports.count("controller")) << "no latency report of the controller";
+  EXPECT_EQ(reports.at("controller").obstacles_overspeed(), 0u);
+}
+
+std::string readLog(const System& sys, const std::string& name) {
+  std::ifstream in(sys.path(name + ".log"));
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 TEST(ObstacleLockstep, SameStateTorquesEqualTheLibraries) { runObstacleLockstep(194, false); }
 
 TEST(ObstacleLockstep, PipelinedTorquesEqualTheLibraries) { runObstacleLockstep(195, true); }
+
+TEST(ObstacleLockstep, AnObstacleFasterThanTheBoundIsCountedAndLogged) {
+  // The same run with environment.max_obstacle_speed 0.5 m/s (the pendulum reaches 1.0 m/s):
+  // the controller still avoids it, counts it in latency_report and says so in its log.
+  System sys(196);
+  ObstacleLog log(196);
+  Recorder rec(sys.domain());
+  sys.start("obstacles", {"--scene", kObstacles});
+  ASSERT_TRUE(log.waitForSets(5, std::chrono::seconds(120))) << "the obstacle source is silent";
+  sys.start("collision_server", {"--robot", "justin19"});
+  const auto controller = sys.start(
+      "controller",
+            {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--config",
+             source("tests/apps/system/data/obstacle_slow_bound.controller.yaml"), "--lockstep"});
+  ASSERT_TRUE(rec.waitForPairsAndCommandWriters(std::chrono::seconds(120)))
+      << "the recorder did not discover the collision server and controller";
+  const auto bridge = sys.start(
+      "sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
+                     "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"});
+  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300))) << "the lockstep run did not finish";
+  EXPECT_EQ(sys.child(bridge).exit_code, 0);
+  // The sphere's speed in the sets the source published, at the states it was reported in.
+  double fastest_reported = 0;
+  for (const auto& [seq, p] : rec.pairs())
+    for (std::uint32_t i = 0; i < p.n_obstacles(); ++i) {
+      collision::Obstacle o;
+      node::obstacleFromMsg(p.obstacles()[i].primitive(), o);
+      fastest_reported = std::max(fastest_reported, collision::obstacleSpeed(o));
+    }
+  ASSERT_GT(fastest_reported, 0.5) << "the pendulum was never reported faster than the bound";
+  EXPECT_TRUE(rec.waitForReport(
+      "controller", [](const msg::LatencyReport& r) { return r.obstacles_overspeed() > 0; },
+      std::chrono::seconds(20)))
+      << "the controller's latency_report never counted an obstacle over the bound";
+  sys.stop(controller, SIGINT);  // its log is complete
+  const std::string text = readLog(sys, "controller");
+  EXPECT_NE(text.find("faster than environment.max_obstacle_speed 0.500 m/s"), std::string::npos)
+      << text;
+  std::printf("fastest obstacle reported %.3f m/s; controller overspeed count %llu\n",
+              fastest_reported,
+              static_cast<unsigned long long>(rec.reports().at("controller").obstacles_overspeed()));
+}
 
 }  // namespace
 }  // namespace tauguard::test
