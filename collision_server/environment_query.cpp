@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 
 namespace tauguard::collision {
 
@@ -46,8 +47,20 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
   rep.obstacles = world.size();
   int nc = 0, checked = 0;
   const std::size_t nbodies = env.body_begin.size() - 1;
+  const ObstacleBounds* bounds = world.bounds();
+  // Step 0, once per query: the box around every environment volume (their boxes of this q);
+  // an obstacle whose box is farther from it than the reporting distance on one axis meets
+  // no volume (the same gap test as step 2, for all of them at once).
+  Vec3 robot_lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 robot_hi = -robot_lo;
+  for (int v : cm.environment_volumes) {
+    const auto uv = static_cast<std::size_t>(v);
+    robot_lo = robot_lo.cwiseMin(self.box_lo[uv].head<3>());
+    robot_hi = robot_hi.cwiseMax(self.box_hi[uv].head<3>());
+  }
   for (int oi = 0; oi < world.size(); ++oi) {
-    const PlacedObstacle& o = world.placed(oi);
+    const ObstacleBounds& o = bounds[oi];  // the PlacedObstacle only for exact distances
+    if ((robot_lo - o.box_hi).cwiseMax(o.box_lo - robot_hi).maxCoeff() > d_rep) continue;
     for (std::size_t k = 0; k < nbodies; ++k) {
       const int begin = env.body_begin[k], end = env.body_begin[k + 1];
       if (begin == end) continue;
@@ -64,7 +77,8 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
             (self.box_lo[uv].head<3>() - o.box_hi).cwiseMax(o.box_lo - self.box_hi[uv].head<3>());
         if (gap.maxCoeff() > d_rep) continue;
         ++checked;
-        const SsvResult r = obstacleDistance(cm.volumes[uv], self.placed[uv], cm.fcl[uv], o);
+        const SsvResult r =
+            obstacleDistance(cm.volumes[uv], self.placed[uv], cm.fcl[uv], world.placed(oi));
         if (r.distance <= d_rep) {
           EnvironmentData::Candidate& c = env.candidates[static_cast<std::size_t>(nc++)];
           c.volume = v;

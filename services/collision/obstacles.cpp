@@ -3,8 +3,10 @@
 #include <fcl/geometry/shape/box.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace tauguard::collision {
 
@@ -192,6 +194,15 @@ void placeObstacle(const Obstacle& o, PlacedObstacle& out) {
     out.box_lo = o.oMo.p - e;
     out.box_hi = o.oMo.p + e;
   }
+  if (out.parts == 2) {
+    out.rect_corner[0] = out.placed[0].core.v[0];
+    out.rect_corner[1] = out.placed[0].core.v[1];
+    out.rect_corner[2] = out.placed[0].core.v[2];
+    out.rect_corner[3] = out.placed[1].core.v[2];
+    out.rect_u = o.oMo.R.col(0);
+    out.rect_w = o.oMo.R.col(1);
+    out.rect_n = o.oMo.R.col(2);
+  }
   if (out.parts == 2) {  // one sphere around both halves: the rectangle's centre, its diagonal
     out.bs_center = o.oMo.p;
     out.bs_radius = std::hypot(o.half_extents.x(), o.half_extents.y()) + o.radius;
@@ -201,8 +212,156 @@ void placeObstacle(const Obstacle& o, PlacedObstacle& out) {
   }
 }
 
+namespace {
+
+constexpr double kRectFlat = 1e-10;  // as ssv_distance's kFlat: parallel to the plane
+constexpr double kRectTouch = 1e-12;  // as its kTouch: cores touching, the normal undefined
+
+inline void keepCloser(CoreClosest& best, double& best_d2, const Vec3& ca, const Vec3& cb) {
+  const double d2 = (cb - ca).squaredNorm();
+  if (d2 < best_d2) {
+    best_d2 = d2;
+    best.c_a = ca;
+    best.c_b = cb;
+  }
+}
+
+/// Closest point of the rectangle to \p p (world): clamped in the rectangle's frame.
+inline Vec3 closestPointRectangle(const PlacedObstacle& o, const Vec3& p) {
+  const Vec3 r = p - o.obstacle.oMo.p;
+  const double hx = o.obstacle.half_extents.x(), hy = o.obstacle.half_extents.y();
+  const double x = std::clamp(o.rect_u.dot(r), -hx, hx), y = std::clamp(o.rect_w.dot(r), -hy, hy);
+  return o.obstacle.oMo.p + x * o.rect_u + y * o.rect_w;
+}
+
+/// Segment [p0, p1] - rectangle. \return true with the result in \p best / \p best_d2 kept
+/// if closer (a crossing gives 0).
+void segmentRectangle(const PlacedObstacle& o, const Vec3& p0, const Vec3& p1, CoreClosest& best,
+                      double& best_d2) {
+  const Vec3& c = o.obstacle.oMo.p;
+  const double hx = o.obstacle.half_extents.x(), hy = o.obstacle.half_extents.y();
+  const Vec3 d = p1 - p0;
+  const double h0 = o.rect_n.dot(p0 - c), h1 = o.rect_n.dot(p1 - c);
+  if (std::abs(h0 - h1) <= kRectFlat) {
+    // Parallel to the plane: clip the segment by the rectangle's prism, take the middle.
+    const double x0 = o.rect_u.dot(p0 - c), xd = o.rect_u.dot(d);
+    const double y0 = o.rect_w.dot(p0 - c), yd = o.rect_w.dot(d);
+    double lo = 0.0, hi = 1.0;
+    auto clip = [&](double v0, double vd, double h) {
+      if (std::abs(vd) <= 1e-12) {
+        if (std::abs(v0) > h) hi = -1.0;
+        return;
+      }
+      double t0 = (-h - v0) / vd, t1 = (h - v0) / vd;
+      if (t0 > t1) std::swap(t0, t1);
+      lo = std::max(lo, t0);
+      hi = std::min(hi, t1);
+    };
+    clip(x0, xd, hx);
+    clip(y0, yd, hy);
+    if (lo <= hi) {
+      const Vec3 P = p0 + 0.5 * (lo + hi) * d;
+      keepCloser(best, best_d2, P, P - o.rect_n * o.rect_n.dot(P - c));
+      return;
+    }
+  } else if ((h0 <= 0.0 && h1 >= 0.0) || (h0 >= 0.0 && h1 <= 0.0)) {
+    const Vec3 X = p0 + (h0 / (h0 - h1)) * d;
+    if (std::abs(o.rect_u.dot(X - c)) <= hx && std::abs(o.rect_w.dot(X - c)) <= hy) {
+      keepCloser(best, best_d2, X, X);
+      return;
+    }
+  } else {
+    const Vec3 r0 = p0 - c, r1 = p1 - c;
+    const double x0 = o.rect_u.dot(r0), x1 = o.rect_u.dot(r1);
+    const double y0 = o.rect_w.dot(r0), y1 = o.rect_w.dot(r1);
+    // On one side, both ends over the rectangle: the segment stays in its prism (convex),
+    // where the distance is |h|, linear along it: the nearer end is the closest point.
+    if (std::abs(x0) <= hx && std::abs(y0) <= hy && std::abs(x1) <= hx && std::abs(y1) <= hy) {
+      const Vec3& p = std::abs(h0) <= std::abs(h1) ? p0 : p1;
+      keepCloser(best, best_d2, p, p - o.rect_n * o.rect_n.dot(p - c));
+      return;
+    }
+    // The whole segment beyond one side (x > hx, say): the rectangle's point closest to any of
+    // its points (clamped in the frame) is on that side's edge, so the edge alone gives the
+    // distance (and a corner region is on two edges: either does).
+    int edge = -1;  // from corner edge to edge + 1 (corners -x-y, +x-y, +x+y, -x+y)
+    if (x0 > hx && x1 > hx)
+      edge = 1;
+    else if (x0 < -hx && x1 < -hx)
+      edge = 3;
+    else if (y0 > hy && y1 > hy)
+      edge = 2;
+    else if (y0 < -hy && y1 < -hy)
+      edge = 0;
+    if (edge >= 0) {
+      const CoreClosest e =
+          segmentSegment(p0, p1, o.rect_corner[edge], o.rect_corner[(edge + 1) % 4]);
+      keepCloser(best, best_d2, e.c_a, e.c_b);
+      return;
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    const CoreClosest e = segmentSegment(p0, p1, o.rect_corner[i], o.rect_corner[(i + 1) % 4]);
+    keepCloser(best, best_d2, e.c_a, e.c_b);
+  }
+  for (const Vec3* p : {&p0, &p1}) keepCloser(best, best_d2, *p, closestPointRectangle(o, *p));
+}
+
+}  // namespace
+
+bool rectangleCoreDistance(const SsvCore& a, const PlacedObstacle& o, CoreClosest& out) {
+  CoreClosest best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  if (a.n == 1) {
+    keepCloser(best, best_d2, a.v[0], closestPointRectangle(o, a.v[0]));
+  } else if (a.n == 2) {
+    segmentRectangle(o, a.v[0], a.v[1], best, best_d2);
+  } else {
+    const Vec3 nt = (a.v[1] - a.v[0]).cross(a.v[2] - a.v[0]);
+    const double nt_norm = nt.norm();
+    if (!(nt_norm > 1e-12)) return false;  // a degenerate triangle: the engine's own handling
+    const Vec3 nh = nt / nt_norm;
+    if (nh.cross(o.rect_n).norm() <= 1e-9) return false;  // parallel planes: not unique
+    for (int i = 0; i < 3 && best_d2 > 0.0; ++i)
+      segmentRectangle(o, a.v[i], a.v[(i + 1) % 3], best, best_d2);
+    // The rectangle's edges crossing the triangle, its corners against it (the edge pairs are
+    // done above).
+    Vec3 m[3];
+    for (int i = 0; i < 3; ++i) m[i] = nh.cross(a.v[(i + 1) % 3] - a.v[i]);
+    for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
+      const Vec3& q0 = o.rect_corner[i];
+      const Vec3& q1 = o.rect_corner[(i + 1) % 4];
+      const double g0 = nh.dot(q0 - a.v[0]), g1 = nh.dot(q1 - a.v[0]);
+      if (std::abs(g0 - g1) > kRectFlat && ((g0 <= 0.0 && g1 >= 0.0) || (g0 >= 0.0 && g1 <= 0.0))) {
+        const Vec3 X = q0 + (g0 / (g0 - g1)) * (q1 - q0);
+        if (m[0].dot(X - a.v[0]) >= 0.0 && m[1].dot(X - a.v[1]) >= 0.0 &&
+            m[2].dot(X - a.v[2]) >= 0.0)
+          keepCloser(best, best_d2, X, X);
+      }
+    }
+    for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
+      const Vec3& q = o.rect_corner[i];
+      keepCloser(best, best_d2, closestPointTriangle(q, a.v[0], a.v[1], a.v[2]), q);
+    }
+  }
+  best.distance = std::sqrt(best_d2);
+  out = best;
+  return true;
+}
+
 SsvResult obstacleDistance(const Volume& a, const PlacedVolume& pa, const FclVolume& fa,
                            const PlacedObstacle& o) {
+  if (o.parts == 2 && isSsv(a.type)) {
+    CoreClosest c;
+    if (rectangleCoreDistance(pa.core, o, c) && c.distance > kRectTouch) {
+      SsvResult r;  // ssvDistance's (1)-(3)
+      r.normal = (c.c_b - c.c_a) / c.distance;
+      r.distance = c.distance - a.radius - o.obstacle.radius;
+      r.x_a = c.c_a + a.radius * r.normal;
+      r.x_b = c.c_b - o.obstacle.radius * r.normal;
+      return r;
+    }
+  }
   SsvResult best = volumeDistance(a, pa, o.volume[0], o.placed[0], &fa, &o.fcl);
   if (o.parts == 2) {
     const SsvResult r = volumeDistance(a, pa, o.volume[1], o.placed[1], &fa, &o.fcl);
@@ -211,7 +370,8 @@ SsvResult obstacleDistance(const Volume& a, const PlacedVolume& pa, const FclVol
   return best;
 }
 
-ObstacleWorld::ObstacleWorld() : placed_(kMaxObstacleSources * kMaxObstacles) {
+ObstacleWorld::ObstacleWorld()
+    : placed_(kMaxObstacleSources * kMaxObstacles), bounds_(kMaxObstacleSources * kMaxObstacles) {
   Volume box;
   box.type = VolumeType::Box;
   box.half_extents = Vec3::Constant(0.5);
@@ -297,6 +457,8 @@ void ObstacleWorld::rebuild() {
       PlacedObstacle& p = placed_[static_cast<std::size_t>(n_placed_++)];
       placeObstacle(sets_[k].obstacles[static_cast<std::size_t>(i)], p);
       p.source = static_cast<int>(k);
+      bounds_[static_cast<std::size_t>(n_placed_ - 1)] = {p.bs_center, p.bs_radius, p.box_lo,
+                                                          p.box_hi};
     }
   }
 }

@@ -111,16 +111,44 @@ struct PlacedObstacle {
   Vec3 bs_center = Vec3::Zero();  ///< bounding sphere, world
   double bs_radius = 0.0;
   Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();  ///< world axis-aligned bounding box
+  /// Swept rectangle, world, once per placement: the corners (-x,-y), (x,-y), (x,y), (-x,y)
+  /// and the frame's axes (u, w in the rectangle's plane, n = its normal) for the closed form
+  /// of obstacleDistance (one rectangle instead of its two triangles).
+  Vec3 rect_corner[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  Vec3 rect_u = Vec3::UnitX(), rect_w = Vec3::UnitY(), rect_n = Vec3::UnitZ();
+};
+
+/// A placed obstacle's bounds alone, contiguous in the ObstacleWorld (one or two cache lines
+/// each): the query's culling runs on these and touches a PlacedObstacle only for the pairs it
+/// computes exactly.
+struct ObstacleBounds {
+  Vec3 bs_center = Vec3::Zero();
+  double bs_radius = 0.0;
+  Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();
 };
 
 /// \brief Places \p o into \p out (volumes, world cores, bounds). No allocation.
 void placeObstacle(const Obstacle& o, PlacedObstacle& out);
 
 /// \brief Signed distance from robot volume \p a (placed as \p pa, FCL geometry \p fa) to the
-/// placed obstacle \p o: robot side a, obstacle side b (normal robot -> obstacle). For a swept
-/// rectangle, the closer of its two halves (the first on a tie).
+/// placed obstacle \p o: robot side a, obstacle side b (normal robot -> obstacle). A swept
+/// rectangle against a swept-sphere robot volume: the closed form against the whole rectangle
+/// (rectangleCoreDistance; the distance of its two triangles, computed once); where that form
+/// has no unique answer (a triangle core parallel to the rectangle, cores touching) and for
+/// other robot volumes: the closer of its two halves (the first on a tie).
 SsvResult obstacleDistance(const Volume& a, const PlacedVolume& pa, const FclVolume& fa,
                            const PlacedObstacle& o);
+
+/// \brief Closest points between the core \p a (world) and the rectangle core of the placed
+/// swept rectangle \p o (its corners and axes): point - rectangle by clamping in the
+/// rectangle's frame; segment - rectangle: the segment crossing it, parallel to it (clipped by
+/// its prism: the middle of the clip), else the closer of its endpoints' projections and its
+/// four edges; triangle - rectangle: the triangle's edges against the rectangle and the
+/// rectangle's edges crossing the triangle, its corners against the triangle. \return false
+/// (nothing written) where the closest points are not unique in a way this form does not
+/// resolve as the engine's convention asks (a triangle parallel to the rectangle): the caller
+/// takes the two triangles then.
+bool rectangleCoreDistance(const SsvCore& a, const PlacedObstacle& o, CoreClosest& out);
 
 /// The newest set of every source, with expiry. Sized once; update()/expire() do not allocate.
 class ObstacleWorld {
@@ -144,6 +172,8 @@ class ObstacleWorld {
   /// The live primitives of every source, placed: [0, size()).
   int size() const { return n_placed_; }
   const PlacedObstacle& placed(int i) const { return placed_[static_cast<std::size_t>(i)]; }
+  /// The bounds of placed(i), contiguous: [0, size()).
+  const ObstacleBounds* bounds() const { return bounds_.data(); }
   int sources() const;                           ///< sources holding a live set
   const ObstacleSet* sourceSet(int slot) const;  ///< nullptr if the slot is free
   std::int64_t receivedNs(int slot) const { return received_ns_[static_cast<std::size_t>(slot)]; }
@@ -161,6 +191,7 @@ class ObstacleWorld {
   std::array<bool, kMaxObstacleSources> live_{};
   std::array<std::int64_t, kMaxObstacleSources> received_ns_{};
   std::vector<PlacedObstacle> placed_;  ///< kMaxObstacleSources * kMaxObstacles, sized once
+  std::vector<ObstacleBounds> bounds_;  ///< parallel to placed_, sized once
   int n_placed_ = 0;
   std::uint64_t expired_ = 0, refused_ = 0, no_slot_ = 0;
   std::array<char, kSourceNameSize> last_expired_{};

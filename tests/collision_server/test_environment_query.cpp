@@ -410,3 +410,70 @@ TEST(EnvironmentQuery, NoHeapAllocation) {
   tc::ObstacleWorld another;
   EXPECT_GT(tauguard::test::AllocationCounter::stop(), 0);
 }
+
+namespace {
+
+// The swept rectangle's closed form (rectangleCoreDistance, one rectangle) against the two
+// swept triangles it replaced (coreDistance per half, the closer): on random cores around
+// random rectangles, including segments crossing it, parallel to it, above it and beyond one
+// side, and triangles tilted against it. The distance agrees to rounding; the witness points
+// are on their cores and as far apart as the distance (closest points may differ where they
+// are not unique).
+TEST(EnvironmentQuery, TheRectangleClosedFormEqualsItsTwoTriangles) {
+  std::mt19937_64 gen(1414);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), s(0.03, 0.4);
+  double worst = 0, worst_on = 0;
+  int compared[4] = {0, 0, 0, 0}, declined = 0;
+  for (int trial = 0; trial < 6000; ++trial) {
+    tc::Obstacle o;
+    o.shape = tc::ObstacleShape::SweptRectangle;
+    o.radius = 0.02;
+    o.half_extents = Eigen::Vector3d(s(gen), s(gen), 0.0);
+    o.oMo.p = Eigen::Vector3d(u(gen), u(gen), u(gen));
+    o.oMo.R = Eigen::Quaterniond(Eigen::Vector4d::Random().normalized()).toRotationMatrix();
+    tc::PlacedObstacle po;
+    tc::placeObstacle(o, po);
+    tc::SsvCore a;
+    a.n = 1 + trial % 3;
+    const Eigen::Vector3d ex = o.oMo.R.col(0), ey = o.oMo.R.col(1), ez = o.oMo.R.col(2);
+    for (int j = 0; j < a.n; ++j) {
+      // In the rectangle's frame: some flat (parallel), some crossing, some beyond a side.
+      const double x = 1.5 * o.half_extents.x() * u(gen) + (trial % 7 == 0 ? 2.0 : 0.0) * o.half_extents.x();
+      const double y = 1.5 * o.half_extents.y() * u(gen);
+      const double z = trial % 5 == 0 ? 0.1 : 0.3 * u(gen);
+      a.v[j] = o.oMo.p + x * ex + y * ey + z * ez;
+    }
+    tc::CoreClosest c;
+    if (!tc::rectangleCoreDistance(a, po, c)) {
+      ++declined;
+      EXPECT_EQ(a.n, 3) << "only a triangle parallel to the rectangle is declined";
+      continue;
+    }
+    const tc::CoreClosest h0 = tc::coreDistance(a, po.placed[0].core);
+    const tc::CoreClosest h1 = tc::coreDistance(a, po.placed[1].core);
+    const double ref = std::min(h0.distance, h1.distance);
+    worst = std::max(worst, std::abs(c.distance - ref));
+    EXPECT_NEAR(c.distance, ref, 1e-12) << "trial " << trial << ", core of " << a.n;
+    // c_b on the rectangle, c_a on the core, |c_b - c_a| = the distance.
+    const Eigen::Vector3d r = c.c_b - o.oMo.p;
+    worst_on = std::max({worst_on, std::abs(ez.dot(r)),
+                         std::max(0.0, std::abs(ex.dot(r)) - o.half_extents.x()),
+                         std::max(0.0, std::abs(ey.dot(r)) - o.half_extents.y()),
+                         std::abs((c.c_b - c.c_a).norm() - c.distance)});
+    tc::SsvCore pa;
+    pa.n = 1;
+    pa.v[0] = c.c_a;
+    worst_on = std::max(worst_on, tc::coreDistance(pa, a).distance);
+    ++compared[a.n];
+  }
+  EXPECT_LE(worst_on, 1e-12);
+  EXPECT_GT(compared[1], 1000);
+  EXPECT_GT(compared[2], 1000);
+  EXPECT_GT(compared[3], 1000);
+  std::printf(
+      "rectangle closed form vs its two triangles: %d points, %d segments, %d triangles (%d "
+      "parallel ones declined): max |d - d_ref| %.2e m, witness points off their cores %.2e m\n",
+      compared[1], compared[2], compared[3], declined, worst, worst_on);
+}
+
+}  // namespace
