@@ -35,6 +35,8 @@ EnvironmentData::EnvironmentData(const CollisionModel& cm) {
   const std::size_t cap = cm.environment_volumes.size() * kMaxObstacleSources * kMaxObstacles;
   candidates.resize(cap);
   order.resize(cap);
+  body_pass.assign(body_begin.size(), -1);
+  volume_pass.assign(body_volumes.size() + 1, -1);
 }
 
 const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
@@ -47,7 +49,6 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
   rep.obstacles = world.size();
   int nc = 0, checked = 0;
   const std::size_t nbodies = env.body_begin.size() - 1;
-  const ObstacleBounds* bounds = world.bounds();
   // Step 0, once per query: the box around every environment volume (their boxes of this q);
   // an obstacle whose box is farther from it than the reporting distance on one axis meets
   // no volume (the same gap test as step 2, for all of them at once).
@@ -58,33 +59,52 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
     robot_lo = robot_lo.cwiseMin(self.box_lo[uv].head<3>());
     robot_hi = robot_hi.cwiseMax(self.box_hi[uv].head<3>());
   }
+  const ObstacleBounds* bounds = world.bounds();
+  int* body_pass = env.body_pass.data();
+  int* volume_pass = env.volume_pass.data();
   for (int oi = 0; oi < world.size(); ++oi) {
     const ObstacleBounds& o = bounds[oi];  // the PlacedObstacle only for exact distances
     if ((robot_lo - o.box_hi).cwiseMax(o.box_lo - robot_hi).maxCoeff() > d_rep) continue;
+    // Step 1: the bodies' spheres (CollisionData's body index k: body k - 1, 0 = base), the
+    // passing ones listed without a branch on the outcome.
+    int nb = 0;
     for (std::size_t k = 0; k < nbodies; ++k) {
-      const int begin = env.body_begin[k], end = env.body_begin[k + 1];
-      if (begin == end) continue;
-      // Step 1: the body's sphere (CollisionData's body index k: body k - 1, 0 = base).
       const double body_lim = d_rep + self.body_radius[k] + o.bs_radius;
-      if ((self.body_center_world[k] - o.bs_center).squaredNorm() > body_lim * body_lim) continue;
-      for (int j = begin; j < end; ++j) {
+      const bool pass = env.body_begin[k] != env.body_begin[k + 1] &&
+                        (self.body_center_world[k] - o.bs_center).squaredNorm() <=
+                            body_lim * body_lim;
+      body_pass[nb] = static_cast<int>(k);
+      nb += pass ? 1 : 0;
+    }
+    // Step 2: their volumes' spheres, then the boxes' largest axis gap (listed the same way).
+    int nv = 0;
+    for (int b = 0; b < nb; ++b) {
+      const std::size_t k = static_cast<std::size_t>(body_pass[b]);
+      for (int j = env.body_begin[k]; j < env.body_begin[k + 1]; ++j) {
         const int v = env.body_volumes[static_cast<std::size_t>(j)];
         const auto uv = static_cast<std::size_t>(v);
-        // Step 2: the volume's sphere, then the boxes' largest axis gap.
         const double lim = d_rep + self.bs_world[uv][3] + o.bs_radius;
-        if ((self.bs_world[uv].head<3>() - o.bs_center).squaredNorm() > lim * lim) continue;
         const Vec3 gap =
             (self.box_lo[uv].head<3>() - o.box_hi).cwiseMax(o.box_lo - self.box_hi[uv].head<3>());
-        if (gap.maxCoeff() > d_rep) continue;
-        ++checked;
-        const SsvResult r =
-            obstacleDistance(cm.volumes[uv], self.placed[uv], cm.fcl[uv], world.placed(oi));
-        if (r.distance <= d_rep) {
-          EnvironmentData::Candidate& c = env.candidates[static_cast<std::size_t>(nc++)];
-          c.volume = v;
-          c.obstacle = oi;
-          c.result = r;
-        }
+        const bool pass = ((self.bs_world[uv].head<3>() - o.bs_center).squaredNorm() <=
+                           lim * lim) &
+                          (gap.maxCoeff() <= d_rep);
+        volume_pass[nv] = v;
+        nv += pass ? 1 : 0;
+      }
+    }
+    // Step 3: the exact distances.
+    const PlacedObstacle& po = world.placed(oi);
+    for (int i = 0; i < nv; ++i) {
+      const int v = volume_pass[i];
+      const auto uv = static_cast<std::size_t>(v);
+      ++checked;
+      const SsvResult r = obstacleDistance(cm.volumes[uv], self.placed[uv], cm.fcl[uv], po);
+      if (r.distance <= d_rep) {
+        EnvironmentData::Candidate& c = env.candidates[static_cast<std::size_t>(nc++)];
+        c.volume = v;
+        c.obstacle = oi;
+        c.result = r;
       }
     }
   }

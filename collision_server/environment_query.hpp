@@ -59,6 +59,9 @@ struct EnvironmentData {
     int tie, candidate;
   };
   std::vector<SortKey> order;
+  /// Per obstacle: the bodies, then the volumes that passed the bounding tests (written without
+  /// branches on the test outcome: random scenes made those branches unpredictable).
+  std::vector<int> body_pass, volume_pass;
   EnvironmentReport report;
 };
 

@@ -329,10 +329,56 @@ std::vector<EnvScene> envScenes(int n) {
   return scenes;
 }
 
-void runEnvironmentQuery(benchmark::State& state) {
+// A second scene of 10 obstacles (the first row stays as it is): a work cell rather than
+// obstacles spread through the whole reach. A table top (swept rectangle 0.8 x 1.2 m, 0.8 m
+// high) and a wall behind the robot (2 x 2 m), six objects on the table (spheres and capsules
+// of 3-8 cm), a person's hand (sphere, 6 cm) and forearm (capsule) in the right arm's
+// workspace; 64 scenes, one per configuration of the `random` set.
+std::vector<EnvScene> envWorkspaceScenes() {
+  std::mt19937_64 gen(1410);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<EnvScene> scenes(64);
+  for (EnvScene& sc : scenes) {
+    sc.sets.emplace_back();
+    tc::ObstacleSet& set = sc.sets.back();
+    std::strncpy(set.source.data(), "workcell", tc::kSourceNameSize - 1);
+    set.lifetime_s = 1.0;
+    auto add = [&](tc::ObstacleShape shape) -> tc::Obstacle& {
+      tc::Obstacle& o = set.obstacles[static_cast<std::size_t>(set.n)];
+      o.id = static_cast<std::uint32_t>(set.n++);
+      o.shape = shape;
+      return o;
+    };
+    tc::Obstacle& table = add(tc::ObstacleShape::SweptRectangle);
+    table.oMo.p = tc::Vec3(0.8, 0.0, 0.8);
+    table.radius = 0.02;
+    table.half_extents = tc::Vec3(0.4, 0.6, 0.0);
+    tc::Obstacle& wall = add(tc::ObstacleShape::SweptRectangle);
+    wall.oMo.p = tc::Vec3(-0.6, 0.0, 1.0);
+    wall.oMo.R = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    wall.radius = 0.02;
+    wall.half_extents = tc::Vec3(1.0, 1.0, 0.0);
+    for (int i = 0; i < 6; ++i) {
+      tc::Obstacle& o = add(i % 2 ? tc::ObstacleShape::Capsule : tc::ObstacleShape::Sphere);
+      o.radius = 0.03 + 0.05 * u(gen);
+      o.half_length = 0.05 + 0.05 * u(gen);
+      o.oMo.p = tc::Vec3(0.5 + 0.5 * u(gen), -0.5 + u(gen), 0.82 + o.radius);
+      o.oMo.R = Eigen::AngleAxisd(M_PI / 2 * u(gen), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    }
+    tc::Obstacle& hand = add(tc::ObstacleShape::Sphere);
+    hand.radius = 0.06;
+    hand.oMo.p = tc::Vec3(0.4 + 0.5 * u(gen), -0.6 + 0.6 * u(gen), 1.0 + 0.4 * u(gen));
+    tc::Obstacle& forearm = add(tc::ObstacleShape::Capsule);
+    forearm.radius = 0.045;
+    forearm.half_length = 0.13;
+    forearm.oMo.p = hand.oMo.p + tc::Vec3(0.0, -0.2, 0.0);
+    forearm.oMo.R = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  }
+  return scenes;
+}
+
+void runEnvironmentQueryOn(benchmark::State& state, const std::vector<EnvScene>& scenes, int n) {
   Fixture& f = fixture("justin19");
-  const int n = static_cast<int>(state.range(0));
-  const std::vector<EnvScene> scenes = envScenes(n);
   std::vector<tc::ObstacleWorld> worlds(scenes.size());
   for (std::size_t k = 0; k < scenes.size(); ++k)
     for (const tc::ObstacleSet& set : scenes[k].sets) worlds[k].update(set, 0);
@@ -360,6 +406,15 @@ void runEnvironmentQuery(benchmark::State& state) {
   state.counters["env_exact"] =
       benchmark::Counter(static_cast<double>(exact), benchmark::Counter::kAvgIterations);
   state.counters["env_candidates"] = static_cast<double>(cm.environment_volumes.size() * n);
+}
+
+void runEnvironmentQuery(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  runEnvironmentQueryOn(state, envScenes(n), n);
+}
+
+void runEnvironmentQueryWorkspace(benchmark::State& state) {
+  runEnvironmentQueryOn(state, envWorkspaceScenes(), 10);
 }
 
 void runNaiveFclEnvironment(benchmark::State& state) {
@@ -440,6 +495,7 @@ void runNaiveFclEnvironment(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(runEnvironmentQuery)->Name("EnvironmentQuery/justin19")->Arg(0)->Arg(10)->Arg(100);
+BENCHMARK(runEnvironmentQueryWorkspace)->Name("EnvironmentQuery/justin19/workcell10");
 BENCHMARK(runNaiveFclEnvironment)->Name("NaiveFclEnv/justin19")->Arg(0)->Arg(10)->Arg(100);
 BENCHMARK(BM_CollisionQuery_Default_Random)->Name("CollisionQuery/justin19/random");
 BENCHMARK(BM_CollisionQuery_Default_Near)->Name("CollisionQuery/justin19/near");

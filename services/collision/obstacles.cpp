@@ -351,6 +351,26 @@ bool rectangleCoreDistance(const SsvCore& a, const PlacedObstacle& o, CoreCloses
 
 SsvResult obstacleDistance(const Volume& a, const PlacedVolume& pa, const FclVolume& fa,
                            const PlacedObstacle& o) {
+  if (o.obstacle.shape == ObstacleShape::Sphere && isSsv(a.type)) {
+    // A sphere: the robot core's point closest to its centre (the point-core closed forms
+    // that coreDistance takes, without its dispatch).
+    const Vec3& p = o.placed[0].core.v[0];
+    const SsvCore& k = pa.core;
+    Vec3 c = k.v[0];
+    if (k.n == 2)
+      closestPointSegment(p, k.v[0], k.v[1], c);
+    else if (k.n == 3)
+      c = closestPointTriangle(p, k.v[0], k.v[1], k.v[2]);
+    const double dist = (p - c).norm();
+    if (dist > kRectTouch) {
+      SsvResult r;  // ssvDistance's (1)-(3)
+      r.normal = (p - c) / dist;
+      r.distance = dist - a.radius - o.obstacle.radius;
+      r.x_a = c + a.radius * r.normal;
+      r.x_b = p - o.obstacle.radius * r.normal;
+      return r;
+    }
+  }
   if (o.parts == 2 && isSsv(a.type)) {
     CoreClosest c;
     if (rectangleCoreDistance(pa.core, o, c) && c.distance > kRectTouch) {

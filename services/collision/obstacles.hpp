@@ -102,20 +102,22 @@ std::uint64_t sourceId(std::string_view name);
 
 /// A live primitive placed for distance queries: one or two collision volumes in the world.
 struct PlacedObstacle {
+  // The fields the exact distance reads first (the query cycles through many obstacles: they
+  // share cache lines), then the volumes' placement, the bounds, the FCL shape.
   Obstacle obstacle;
-  int source = -1;                ///< slot of its source in the ObstacleWorld
-  int parts = 1;                  ///< 1, or 2 (swept rectangle: two swept triangles)
-  Volume volume[2];               ///< world-fixed volumes (link -1), frame = the primitive's
-  PlacedVolume placed[2];         ///< their world geometry
-  FclVolume fcl;                  ///< box: FCL shape (preallocated, resized in place)
-  Vec3 bs_center = Vec3::Zero();  ///< bounding sphere, world
-  double bs_radius = 0.0;
-  Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();  ///< world axis-aligned bounding box
+  int source = -1;  ///< slot of its source in the ObstacleWorld
+  int parts = 1;    ///< 1, or 2 (swept rectangle: two swept triangles)
   /// Swept rectangle, world, once per placement: the corners (-x,-y), (x,-y), (x,y), (-x,y)
   /// and the frame's axes (u, w in the rectangle's plane, n = its normal) for the closed form
   /// of obstacleDistance (one rectangle instead of its two triangles).
   Vec3 rect_corner[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   Vec3 rect_u = Vec3::UnitX(), rect_w = Vec3::UnitY(), rect_n = Vec3::UnitZ();
+  PlacedVolume placed[2];         ///< their world geometry
+  Volume volume[2];               ///< world-fixed volumes (link -1), frame = the primitive's
+  Vec3 bs_center = Vec3::Zero();  ///< bounding sphere, world
+  double bs_radius = 0.0;
+  Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();  ///< world axis-aligned bounding box
+  FclVolume fcl;  ///< box: FCL shape (preallocated, resized in place)
 };
 
 /// A placed obstacle's bounds alone, contiguous in the ObstacleWorld (one or two cache lines
