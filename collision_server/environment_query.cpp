@@ -35,6 +35,8 @@ EnvironmentData::EnvironmentData(const CollisionModel& cm) {
   const std::size_t cap = cm.environment_volumes.size() * kMaxObstacleSources * kMaxObstacles;
   candidates.resize(cap);
   order.resize(cap);
+  for (std::size_t k = 0; k + 1 < body_begin.size(); ++k)
+    if (body_begin[k] != body_begin[k + 1]) bodies.push_back(static_cast<int>(k));
   body_pass.assign(body_begin.size(), -1);
   volume_pass.assign(body_volumes.size() + 1, -1);
 }
@@ -48,7 +50,6 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
   rep.reporting_distance = d_rep;
   rep.obstacles = world.size();
   int nc = 0, checked = 0;
-  const std::size_t nbodies = env.body_begin.size() - 1;
   // Step 0, once per query: the box around every environment volume (their boxes of this q);
   // an obstacle whose box is farther from it than the reporting distance on one axis meets
   // no volume (the same gap test as step 2, for all of them at once).
@@ -68,12 +69,12 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
     // Step 1: the bodies' spheres (CollisionData's body index k: body k - 1, 0 = base), the
     // passing ones listed without a branch on the outcome.
     int nb = 0;
-    for (std::size_t k = 0; k < nbodies; ++k) {
+    for (const int kb : env.bodies) {
+      const auto k = static_cast<std::size_t>(kb);
       const double body_lim = d_rep + self.body_radius[k] + o.bs_radius;
-      const bool pass = env.body_begin[k] != env.body_begin[k + 1] &&
-                        (self.body_center_world[k] - o.bs_center).squaredNorm() <=
-                            body_lim * body_lim;
-      body_pass[nb] = static_cast<int>(k);
+      const bool pass =
+          (self.body_center_world[k] - o.bs_center).squaredNorm() <= body_lim * body_lim;
+      body_pass[nb] = kb;
       nb += pass ? 1 : 0;
     }
     // Step 2: their volumes' spheres, then the boxes' largest axis gap (listed the same way).

@@ -49,6 +49,7 @@ struct EnvironmentData {
   /// Environment volumes grouped by body: body k (index body + 1, 0 = base) owns
   /// body_volumes[body_begin[k], body_begin[k + 1]).
   std::vector<int> body_begin, body_volumes;
+  std::vector<int> bodies;  ///< the bodies k that own environment volumes (the culling's loop)
   struct Candidate {
     int volume = -1, obstacle = -1;
     SsvResult result;
