@@ -7,7 +7,8 @@ add_library(tauguard_pipeline pipeline/inproc_pipeline.cpp)
 add_library(tauguard::pipeline ALIAS tauguard_pipeline)
 target_include_directories(tauguard_pipeline PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_pipeline PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_pipeline PUBLIC tauguard::collision tauguard::controller_core tauguard::bridge)
+target_link_libraries(tauguard_pipeline PUBLIC tauguard::collision tauguard::controller_core tauguard::bridge
+  tauguard::obstacle_scene)
 
 # Starting the processes and recording what they publish; run records (CSV, plots).
 add_library(tauguard_launch launch/launcher.cpp launch/system_recorder.cpp launch/run_record.cpp
@@ -15,7 +16,8 @@ add_library(tauguard_launch launch/launcher.cpp launch/system_recorder.cpp launc
 add_library(tauguard::launch ALIAS tauguard_launch)
 target_include_directories(tauguard_launch PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_launch PRIVATE ${TAUGUARD_WARNINGS})
-target_link_libraries(tauguard_launch PUBLIC tauguard::pipeline tauguard::node tauguard::common)
+target_link_libraries(tauguard_launch PUBLIC tauguard::pipeline tauguard::node tauguard::common
+  tauguard::obstacle_messages)
 
 # The paper's experiments, as a library so that tests run exactly the code the command runs.
 add_library(tauguard_experiments
@@ -62,7 +64,9 @@ target_link_libraries(tauguard_pingpong PRIVATE tauguard::round_trip tauguard::n
 # MCAP record/replay (tauguard record, replay, target) and the topic tap of the viewer.
 add_subdirectory(record)
 # The live viewer: Foxglove WebSocket protocol and the built-in page (web/).
-add_subdirectory(viz)
+if(TAUGUARD_WEB)
+  add_subdirectory(viz)
+endif()
 
 # The tauguard command-line front end: its commands as a library (tests call them), and main.
 add_library(tauguard_cli
@@ -87,7 +91,10 @@ target_link_libraries(tauguard PRIVATE tauguard::cli
   tauguard::model_bench tauguard::collision_bench tauguard::law_bench)
 # The processes tauguard starts (demo, run): built with it.
 add_dependencies(tauguard tauguard_sim_bridge tauguard_robot_bridge tauguard_collision_server
-  tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong tauguard_viz)
+  tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong)
+if(TAUGUARD_WEB)
+  add_dependencies(tauguard tauguard_viz)
+endif()
 
 # The scripted obstacle source (issue 14): `tauguard obstacles --scene FILE`.
 add_library(tauguard_obstacle_scene obstacles/obstacle_scene.cpp)
