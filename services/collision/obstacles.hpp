@@ -62,6 +62,13 @@ struct Obstacle {
   Obstacle advanced(double dt) const;
 };
 
+/// Bound [m/s] on the speed of every point of \p o's geometry (its core: the centre, the
+/// segment, the rectangle or the box), hence on the rate at which its distance to a fixed
+/// point changes: |v| + |w| e, e the largest distance of a core point from the primitive's
+/// origin (sphere 0, capsule half_length, rectangle hypot(x, y), box |half_extents|). A sphere
+/// turning about its centre does not move its geometry.
+double obstacleSpeed(const Obstacle& o);
+
 /// Why an obstacle or a set is refused (ObstacleSet::check); kNone: usable.
 enum class ObstacleFault : std::uint8_t {
   kNone = 0,
@@ -95,25 +102,55 @@ std::uint64_t sourceId(std::string_view name);
 
 /// A live primitive placed for distance queries: one or two collision volumes in the world.
 struct PlacedObstacle {
+  // The fields the exact distance reads first (the query cycles through many obstacles: they
+  // share cache lines), then the volumes' placement, the bounds, the FCL shape.
   Obstacle obstacle;
-  int source = -1;                ///< slot of its source in the ObstacleWorld
-  int parts = 1;                  ///< 1, or 2 (swept rectangle: two swept triangles)
-  Volume volume[2];               ///< world-fixed volumes (link -1), frame = the primitive's
+  int source = -1;  ///< slot of its source in the ObstacleWorld
+  int parts = 1;    ///< 1, or 2 (swept rectangle: two swept triangles)
+  /// Swept rectangle, world, once per placement: the corners (-x,-y), (x,-y), (x,y), (-x,y)
+  /// and the frame's axes (u, w in the rectangle's plane, n = its normal) for the closed form
+  /// of obstacleDistance (one rectangle instead of its two triangles).
+  Vec3 rect_corner[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  Vec3 rect_u = Vec3::UnitX(), rect_w = Vec3::UnitY(), rect_n = Vec3::UnitZ();
   PlacedVolume placed[2];         ///< their world geometry
-  FclVolume fcl;                  ///< box: FCL shape (preallocated, resized in place)
+  Volume volume[2];               ///< world-fixed volumes (link -1), frame = the primitive's
   Vec3 bs_center = Vec3::Zero();  ///< bounding sphere, world
   double bs_radius = 0.0;
   Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();  ///< world axis-aligned bounding box
+  FclVolume fcl;  ///< box: FCL shape (preallocated, resized in place)
+};
+
+/// A placed obstacle's bounds alone, contiguous in the ObstacleWorld (one or two cache lines
+/// each): the query's culling runs on these and touches a PlacedObstacle only for the pairs it
+/// computes exactly.
+struct ObstacleBounds {
+  Vec3 bs_center = Vec3::Zero();
+  double bs_radius = 0.0;
+  Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();
 };
 
 /// \brief Places \p o into \p out (volumes, world cores, bounds). No allocation.
 void placeObstacle(const Obstacle& o, PlacedObstacle& out);
 
 /// \brief Signed distance from robot volume \p a (placed as \p pa, FCL geometry \p fa) to the
-/// placed obstacle \p o: robot side a, obstacle side b (normal robot -> obstacle). For a swept
-/// rectangle, the closer of its two halves (the first on a tie).
+/// placed obstacle \p o: robot side a, obstacle side b (normal robot -> obstacle). A swept
+/// rectangle against a swept-sphere robot volume: the closed form against the whole rectangle
+/// (rectangleCoreDistance; the distance of its two triangles, computed once); where that form
+/// has no unique answer (a triangle core parallel to the rectangle, cores touching) and for
+/// other robot volumes: the closer of its two halves (the first on a tie).
 SsvResult obstacleDistance(const Volume& a, const PlacedVolume& pa, const FclVolume& fa,
                            const PlacedObstacle& o);
+
+/// \brief Closest points between the core \p a (world) and the rectangle core of the placed
+/// swept rectangle \p o (its corners and axes): point - rectangle by clamping in the
+/// rectangle's frame; segment - rectangle: the segment crossing it, parallel to it (clipped by
+/// its prism: the middle of the clip), else the closer of its endpoints' projections and its
+/// four edges; triangle - rectangle: the triangle's edges against the rectangle and the
+/// rectangle's edges crossing the triangle, its corners against the triangle. \return false
+/// (nothing written) where the closest points are not unique in a way this form does not
+/// resolve as the engine's convention asks (a triangle parallel to the rectangle): the caller
+/// takes the two triangles then.
+bool rectangleCoreDistance(const SsvCore& a, const PlacedObstacle& o, CoreClosest& out);
 
 /// The newest set of every source, with expiry. Sized once; update()/expire() do not allocate.
 class ObstacleWorld {
@@ -137,6 +174,8 @@ class ObstacleWorld {
   /// The live primitives of every source, placed: [0, size()).
   int size() const { return n_placed_; }
   const PlacedObstacle& placed(int i) const { return placed_[static_cast<std::size_t>(i)]; }
+  /// The bounds of placed(i), contiguous: [0, size()).
+  const ObstacleBounds* bounds() const { return bounds_.data(); }
   int sources() const;                           ///< sources holding a live set
   const ObstacleSet* sourceSet(int slot) const;  ///< nullptr if the slot is free
   std::int64_t receivedNs(int slot) const { return received_ns_[static_cast<std::size_t>(slot)]; }
@@ -154,6 +193,7 @@ class ObstacleWorld {
   std::array<bool, kMaxObstacleSources> live_{};
   std::array<std::int64_t, kMaxObstacleSources> received_ns_{};
   std::vector<PlacedObstacle> placed_;  ///< kMaxObstacleSources * kMaxObstacles, sized once
+  std::vector<ObstacleBounds> bounds_;  ///< parallel to placed_, sized once
   int n_placed_ = 0;
   std::uint64_t expired_ = 0, refused_ = 0, no_slot_ = 0;
   std::array<char, kSourceNameSize> last_expired_{};
