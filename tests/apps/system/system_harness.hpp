@@ -78,6 +78,13 @@ class System {
     return launcher_.waitExit(i, timeout);
   }
   std::string path(const std::string& file) const { return launcher_.path(file); }
+  /// The log of the process started as \p name (its log name), as it is now.
+  std::string log(const std::string& name) const {
+    std::ifstream in(path(name + ".log"));
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
   launch::Launcher& launcher() { return launcher_; }
 
  private:

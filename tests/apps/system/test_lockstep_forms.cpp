@@ -17,12 +17,6 @@ namespace {
 
 constexpr int kSteps = 300;
 
-std::string readLog(const System& sys, const std::string& name) {
-  std::ifstream in(sys.path(name + ".log"));
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 const std::string kScene = std::string(TAUGUARD_SOURCE_DIR) + "/tests/apps/system/data/reach.yaml";
 
 TEST(LockstepForms, PipelinedTorquesEqualTheLibraries) {
@@ -56,7 +50,7 @@ TEST(LockstepForms, AControllerWithAnotherCollisionModelRefusesToRun) {
   ASSERT_TRUE(sys.waitExit(controller, std::chrono::seconds(240)))
       << "the controller ran on beside a collision server of another model";
   EXPECT_EQ(sys.child(controller).exit_code, 1);
-  const std::string log = readLog(sys, "controller");
+  const std::string log = sys.log("controller");
   EXPECT_NE(log.find("refusing to run"), std::string::npos) << log;
   EXPECT_NE(log.find("is not the controller's"), std::string::npos) << log;
 }

@@ -15,12 +15,6 @@ const std::string kScene = source("tests/apps/system/data/reach.yaml");
 const std::string kJustin = source("config/robots/justin19.urdf");
 const std::string kHands = source("config/robots/justin_hands.urdf");
 
-std::string readLog(const System& sys, const std::string& name) {
-  std::ifstream in(sys.path(name + ".log"));
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// The monitor's JSON lines that list at least one mismatch containing every one of \p words.
 bool monitorShows(const std::string& log, const std::vector<std::string>& words) {
@@ -53,7 +47,7 @@ TEST(Mismatch, AControllerReachingFartherThanTheReportsRefusesInLockstep) {
   ASSERT_TRUE(sys.waitExit(controller, std::chrono::seconds(60)))
       << "the controller ran on with a reach beyond the reports";
   EXPECT_EQ(sys.child(controller).exit_code, 1);
-  const std::string log = readLog(sys, "controller");
+  const std::string log = sys.log("controller");
   EXPECT_NE(log.find("justin19.collision.yaml: reporting.margin"), std::string::npos) << log;
   EXPECT_NE(log.find("0.200000 m"), std::string::npos)
       << "the controller's reach is named: " << log;
@@ -70,15 +64,15 @@ TEST(Mismatch, ACollisionServerOfTheDefaultRobotBesideABridgeOfAnotherRefuses) {
   ASSERT_TRUE(sys.waitExit(server, std::chrono::seconds(60)))
       << "the collision server ran on beside a bridge of another robot";
   EXPECT_EQ(sys.child(server).exit_code, 1);
-  const std::string log = readLog(sys, "collision_server");
+  const std::string log = sys.log("collision_server");
   EXPECT_NE(log.find("refusing to run"), std::string::npos) << log;
   EXPECT_NE(log.find("'justin_hands' ("), std::string::npos)
       << "the bridge's robot is named: " << log;
   EXPECT_NE(log.find("'justin19' (19 joints"), std::string::npos)
       << "the collision model's robot is named: " << log;
   ASSERT_TRUE(sys.waitExit(monitor, std::chrono::seconds(60)));
-  EXPECT_TRUE(monitorShows(readLog(sys, "monitor"), {"justin_hands", "justin19"}))
-      << readLog(sys, "monitor");
+  EXPECT_TRUE(monitorShows(sys.log("monitor"), {"justin_hands", "justin19"}))
+      << sys.log("monitor");
 }
 
 TEST(Mismatch, AControllerOfAnotherRobotThanTheBridgesRefusesInRealTime) {
@@ -88,7 +82,7 @@ TEST(Mismatch, AControllerOfAnotherRobotThanTheBridgesRefusesInRealTime) {
   ASSERT_TRUE(sys.waitExit(controller, std::chrono::seconds(60)))
       << "the controller ran on beside a bridge of another robot";
   EXPECT_EQ(sys.child(controller).exit_code, 1);
-  const std::string log = readLog(sys, "controller");
+  const std::string log = sys.log("controller");
   EXPECT_NE(log.find("refusing to run"), std::string::npos) << log;
   EXPECT_NE(log.find("'justin19' (19 joints"), std::string::npos) << log;
   EXPECT_NE(log.find("'justin_hands' ("), std::string::npos) << log;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <regex>
 
 #include "services/collision/collision_model.hpp"
 #include "collision_server/distance_query.hpp"
@@ -133,10 +134,23 @@ TEST(Pipeline, KilledControllerMeansSafeTorqueThenControlResumesWithinTheRateLim
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const auto states = rec.states();
   const auto commands = rec.commands();
-  // The last command of the first controller, the first state reported in safe torque.
-  std::uint64_t last = 0;
+  // The bridge's own account of the trip: "state N: no valid command for W cycles": the last
+  // command it applied was state N - W's. The recorder may have missed that command (a SIGKILL
+  // between the controller's sends to the bridge and to the recorder), never seen a later one.
+  const std::string bridge_log = sys.log("sim_bridge");
+  std::smatch trip;
+  ASSERT_TRUE(std::regex_search(bridge_log, trip,
+                                std::regex("state ([0-9]+): no valid command for ([0-9]+) cycles")))
+      << "the bridge never logged its watchdog trip";
+  const std::uint64_t trip_state = std::stoull(trip[1].str());
+  const std::uint64_t cycles_without = std::stoull(trip[2].str());
+  EXPECT_EQ(cycles_without, static_cast<std::uint64_t>(cfg.watchdog_cycles))
+      << "the watchdog tripped after another number of cycles than configured";
+  const std::uint64_t last = trip_state - cycles_without;  // the last command applied
+  std::uint64_t last_recorded = 0;
   for (const auto& [seq, c] : commands)
-    if (seq <= 350) last = std::max(last, seq);
+    if (seq <= 350) last_recorded = std::max(last_recorded, seq);
+  EXPECT_LE(last_recorded, last) << "the recorder saw a command the bridge says it never had";
   std::uint64_t first_safe = 0;
   for (const auto& [seq, s] : states)
     if (seq > last && s.bridge_mode() == static_cast<int>(bridge::BridgeMode::Safe)) {
