@@ -13,6 +13,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "apps/record/canonical.hpp"
 #include "idl/tauguard_msgsPubSubTypes.h"
 
 namespace tauguard::record {
@@ -95,36 +96,6 @@ auto withType(const std::string& topic, Fn&& fn) {
   throw std::invalid_argument("unknown topic '" + topic + "'");
 }
 
-/// Entries beyond a message's counts are not part of it (the IDL: "counts say how many entries
-/// are valid"); writers leave stale values there. Zeroed, they compress to nothing: a recording
-/// holds the message, not the writer's leftovers.
-template <typename A>
-void zeroFrom(A& array, std::size_t n) {
-  for (std::size_t i = n; i < array.size(); ++i) array[i] = typename A::value_type{};
-}
-void canonicalize(msg::JointState& m) {
-  zeroFrom(m.q(), m.n());
-  zeroFrom(m.dq(), m.n());
-  zeroFrom(m.tau_measured(), m.n());
-}
-void canonicalize(msg::TorqueCommand& m) {
-  zeroFrom(m.tau(), m.n());
-}
-void canonicalize(msg::ContactPairs& m) {
-  zeroFrom(m.pairs(), m.n());
-}
-void canonicalize(msg::ControllerStatus& m) {
-  zeroFrom(m.activation(), m.n_pairs());
-  zeroFrom(m.distance(), m.n_pairs());
-  zeroFrom(m.link_a(), m.n_pairs());
-  zeroFrom(m.link_b(), m.n_pairs());
-}
-void canonicalize(msg::LatencyReport& m) {
-  zeroFrom(m.stages(), m.n_stages());
-}
-template <typename T>
-void canonicalize(T&) {}
-
 }  // namespace
 
 struct TopicTap::TopicReader : fdds::DataReaderListener {
@@ -168,12 +139,7 @@ struct TypedReader final : TopicTap::TopicReader {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      const std::uint32_t need = type.getSerializedSizeProvider(&sample)();
-      if (out.max_size < need) out.reserve(need);
-      canonicalize(sample);
-      // CDR alignment padding is skipped, not written, by the serializer: zero it.
-      std::memset(out.data, 0, need);
-      if (!type.serialize(&sample, &out)) continue;
+      if (!serializeCanonical(sample, type, out)) continue;
       source_ns = static_cast<std::uint64_t>(info.source_timestamp.to_ns());
       return true;
     }
