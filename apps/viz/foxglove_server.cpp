@@ -53,10 +53,15 @@ struct FoxgloveServer::Impl {
   struct Subscription {
     std::uint32_t id;
     std::uint32_t channel;
-    std::uint64_t last_sent_ns = 0;
-    bool sent_any = false;
+    std::uint64_t next_due_ns = 0;  ///< the rate cap's next slot (steady clock)
+    bool started = false;           ///< a first slot was taken (next_due_ns is set)
+    std::uint64_t sent = 0, decimated = 0, dropped = 0, bytes = 0;
+    std::uint64_t prefiltered_at_start = 0;  ///< the channel's prefiltered count at subscribe
   };
   struct Client {
+    std::uint64_t id = 0;
+    std::string address;
+    std::chrono::steady_clock::time_point since;
     std::map<std::uint32_t, Subscription> subscriptions;  // by subscription id
   };
 
@@ -64,12 +69,21 @@ struct FoxgloveServer::Impl {
   Server server;
   std::vector<ChannelSpec> channels;
   std::vector<std::atomic<int>> subscribers;  // per channel, clients subscribed
+  /// Per channel: the earliest slot of its rate-capped subscriptions (0: some subscription
+  /// takes every message, or has no slot yet). publish() copies nothing before it.
+  std::vector<std::atomic<std::uint64_t>> next_due_min;
+  /// Per channel: messages publish() skipped before its next_due_min (decimated for every
+  /// subscription of the channel).
+  std::vector<std::atomic<std::uint64_t>> prefiltered;
   std::map<Hdl, Client, std::owner_less<Hdl>> clients;
   std::map<std::string, std::pair<std::string, std::string>> files;  // path -> content, type
   std::mutex files_mutex;
   std::thread thread;
   std::atomic<std::uint64_t> n_clients{0}, sent{0}, dropped_rate{0}, dropped_backpressure{0};
   std::string session_id;
+  std::unique_ptr<asio::steady_timer> snapshot_timer;
+  mutable std::mutex snapshot_mutex;
+  std::vector<ClientStats> snapshot;  // guarded by snapshot_mutex
 
   explicit Impl(ServerOptions o) : options(std::move(o)), subscribers(0) {
     std::random_device rd;
@@ -99,24 +113,107 @@ struct FoxgloveServer::Impl {
   }
 
   void onOpen(Hdl hdl) {
-    clients[hdl] = Client{};
-    ++n_clients;
+    Client c;
+    c.id = ++n_clients;
+    c.since = std::chrono::steady_clock::now();
+    websocketpp::lib::error_code ec;
+    if (auto con = server.get_con_from_hdl(hdl, ec); !ec) c.address = con->get_remote_endpoint();
+    const std::uint64_t id = c.id;
+    const std::string address = c.address;
+    clients[hdl] = std::move(c);
     sendText(hdl, {{"op", "serverInfo"},
                    {"name", options.name},
                    {"capabilities", json::array()},
                    {"supportedEncodings", json::array()},
-                   {"metadata", json::object()},
+                   {"metadata", {{"client_id", std::to_string(id)}}},
                    {"sessionId", session_id}});
     sendText(hdl, advertisement());
-    spdlog::info("viz: client connected ({} now)", clients.size());
+    spdlog::info("viz: client {} connected from {} ({} now)", id, address, clients.size());
+    takeSnapshot();
+  }
+
+  ClientStats statsOf(const Client& c, Hdl hdl) {
+    ClientStats cs;
+    cs.id = c.id;
+    cs.address = c.address;
+    cs.connected_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - c.since).count();
+    websocketpp::lib::error_code ec;
+    auto con = server.get_con_from_hdl(hdl, ec);
+    if (!ec) cs.buffered = con->get_buffered_amount();
+    for (const auto& [id, sub] : c.subscriptions) {
+      SubscriptionStats s;
+      s.topic = channels[sub.channel].topic;
+      s.max_rate_hz = channels[sub.channel].max_rate_hz;
+      s.sent = sub.sent;
+      s.decimated = sub.decimated + (prefiltered[sub.channel].load() - sub.prefiltered_at_start);
+      s.dropped = sub.dropped;
+      s.bytes = sub.bytes;
+      cs.subscriptions.push_back(std::move(s));
+    }
+    return cs;
+  }
+
+  /// One line: the client's counts per channel, as JSON (tests and scripts parse it).
+  void logClient(const char* what, const Client& c, Hdl hdl) {
+    const ClientStats cs = statsOf(c, hdl);
+    json per = json::object();
+    for (const auto& s : cs.subscriptions)
+      per[s.topic] = {{"sent", s.sent},
+                      {"decimated", s.decimated},
+                      {"dropped", s.dropped},
+                      {"bytes", s.bytes},
+                      {"max_rate_hz", s.max_rate_hz}};
+    spdlog::info("viz: client {} {} after {:.1f} s (per channel: sent, decimated by the rate cap, "
+                 "dropped for a full send buffer): {}",
+                 cs.id, what, cs.connected_s, per.dump());
+  }
+
+  void takeSnapshot() {
+    std::vector<ClientStats> all;
+    for (const auto& [hdl, c] : clients) all.push_back(statsOf(c, hdl));
+    std::lock_guard<std::mutex> lock(snapshot_mutex);
+    snapshot = std::move(all);
+  }
+
+  void scheduleSnapshot() {
+    snapshot_timer->expires_after(std::chrono::seconds(1));
+    snapshot_timer->async_wait([this](const asio::error_code& ec) {
+      if (ec) return;
+      takeSnapshot();
+      scheduleSnapshot();
+    });
+  }
+
+  /// The earliest slot of channel \p ch's subscriptions, for publish()'s prefilter.
+  void updateNextDue(std::uint32_t ch) {
+    const bool capped = channels[ch].max_rate_hz > 0;
+    std::uint64_t due = UINT64_MAX;
+    bool any = false;
+    for (const auto& [hdl, c] : clients)
+      for (const auto& [id, sub] : c.subscriptions) {
+        if (sub.channel != ch) continue;
+        any = true;
+        due = std::min(due, capped && sub.started ? sub.next_due_ns : 0);
+      }
+    // The earliest a slot is taken: a quarter gap before it (deliver()).
+    const std::uint64_t early = capped ? static_cast<std::uint64_t>(1e9 / channels[ch].max_rate_hz) / 4 : 0;
+    next_due_min[ch] = any && due > early ? due - early : 0;
   }
 
   void onClose(Hdl hdl) {
     auto it = clients.find(hdl);
     if (it == clients.end()) return;
-    for (const auto& [id, s] : it->second.subscriptions) --subscribers[s.channel];
+    logClient("left", it->second, hdl);
+    std::set<std::uint32_t> chans;
+    for (const auto& [id, s] : it->second.subscriptions) {
+      --subscribers[s.channel];
+      chans.insert(s.channel);
+    }
     clients.erase(it);
-    spdlog::info("viz: client left ({} now)", clients.size());
+    for (const auto ch : chans) updateNextDue(ch);
+    spdlog::info("viz: {} client(s) now", clients.size());
+    takeSnapshot();
   }
 
   void onMessage(Hdl hdl, Server::message_ptr msg) {
@@ -142,17 +239,24 @@ struct FoxgloveServer::Impl {
             status(hdl, 2, "subscribe: subscription id " + std::to_string(id) + " in use");
             continue;
           }
-          it->second.subscriptions[id] = Subscription{id, ch};
+          Subscription sub{id, ch};
+          sub.prefiltered_at_start = prefiltered[ch].load();
+          it->second.subscriptions[id] = sub;
           ++subscribers[ch];
+          updateNextDue(ch);
         }
+        takeSnapshot();
       } else if (op == "unsubscribe") {
         for (const auto& s : j.at("subscriptionIds")) {
           const auto id = s.get<std::uint32_t>();
           auto sub = it->second.subscriptions.find(id);
           if (sub == it->second.subscriptions.end()) continue;
-          --subscribers[sub->second.channel];
+          const std::uint32_t ch = sub->second.channel;
+          --subscribers[ch];
           it->second.subscriptions.erase(sub);
+          updateNextDue(ch);
         }
+        takeSnapshot();
       } else {
         status(hdl, 1, "unsupported operation '" + op + "'");
       }
@@ -203,23 +307,36 @@ struct FoxgloveServer::Impl {
     return false;
   }
 
-  /// On the I/O thread: one Message Data frame to every subscribed client.
-  void deliver(std::uint32_t channel, std::uint64_t time_ns, const std::string& payload) {
+  /// On the I/O thread: one Message Data frame to every subscription whose slot is due at
+  /// \p t_ns (steady clock, when publish() was called) and whose client is under the
+  /// send-buffer bound.
+  void deliver(std::uint32_t channel, std::uint64_t t_ns, std::uint64_t time_ns,
+               const std::string& payload) {
     const double rate = channels[channel].max_rate_hz;
-    const std::uint64_t now = steadyNs();
-    const std::uint64_t min_gap = rate > 0 ? static_cast<std::uint64_t>(1e9 / rate) : 0;
+    const std::uint64_t gap = rate > 0 ? static_cast<std::uint64_t>(1e9 / rate) : 0;
     std::string frame;
     for (auto& [hdl, client] : clients) {
       for (auto& [id, sub] : client.subscriptions) {
         if (sub.channel != channel) continue;
-        if (min_gap && sub.sent_any && now - sub.last_sent_ns < min_gap) {
-          ++dropped_rate;
-          continue;
+        if (gap) {
+          if (sub.started && t_ns + gap / 4 < sub.next_due_ns) {
+            ++sub.decimated;
+            ++dropped_rate;
+            continue;
+          }
+          // The slot is taken (up to a quarter gap early: a source at the cap's own rate, the
+          // derived channels, is not decimated for its jitter): the next one is a gap later on
+          // the schedule, so the mean rate is the cap's whatever the jitter; or a gap from now
+          // after a pause.
+          sub.next_due_ns = sub.started ? sub.next_due_ns + gap : t_ns + gap;
+          if (sub.next_due_ns <= t_ns) sub.next_due_ns = t_ns + gap;
+          sub.started = true;
         }
         websocketpp::lib::error_code ec;
         auto con = server.get_con_from_hdl(hdl, ec);
         if (ec) continue;
         if (con->get_buffered_amount() > options.max_buffered_bytes) {
+          ++sub.dropped;
           ++dropped_backpressure;
           continue;
         }
@@ -229,11 +346,12 @@ struct FoxgloveServer::Impl {
         for (int i = 0; i < 8; ++i) frame[5 + i] = static_cast<char>((time_ns >> (8 * i)) & 0xFF);
         frame.append(payload);
         con->send(frame, websocketpp::frame::opcode::binary);
-        sub.last_sent_ns = now;
-        sub.sent_any = true;
+        ++sub.sent;
+        sub.bytes += frame.size();
         ++sent;
       }
     }
+    if (gap) updateNextDue(channel);
   }
 };
 
@@ -245,8 +363,11 @@ FoxgloveServer::~FoxgloveServer() {
     asio::post(impl_->server.get_io_service(), [this] {
       websocketpp::lib::error_code ec;
       impl_->server.stop_listening(ec);
-      for (auto& [hdl, c] : impl_->clients)
+      if (impl_->snapshot_timer) impl_->snapshot_timer->cancel();
+      for (auto& [hdl, c] : impl_->clients) {
+        impl_->logClient("still connected at the stop", c, hdl);
         impl_->server.close(hdl, websocketpp::close::status::going_away, "server stops", ec);
+      }
     });
     // Give the close frames a moment, then stop the loop.
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -270,6 +391,8 @@ void FoxgloveServer::addFile(const std::string& path, const std::string& content
 void FoxgloveServer::start() {
   Impl& s = *impl_;
   s.subscribers = std::vector<std::atomic<int>>(s.channels.size());
+  s.next_due_min = std::vector<std::atomic<std::uint64_t>>(s.channels.size());
+  s.prefiltered = std::vector<std::atomic<std::uint64_t>>(s.channels.size());
   s.server.clear_access_channels(websocketpp::log::alevel::all);
   s.server.clear_error_channels(websocketpp::log::elevel::all);
   s.server.init_asio();
@@ -294,6 +417,8 @@ void FoxgloveServer::start() {
   port_ = local.port();
   s.server.start_accept(ec);
   if (ec) throw std::runtime_error("accept: " + ec.message());
+  s.snapshot_timer = std::make_unique<asio::steady_timer>(s.server.get_io_service());
+  s.scheduleSnapshot();
   s.thread = std::thread([&s] { s.server.run(); });
 }
 
@@ -304,14 +429,27 @@ bool FoxgloveServer::subscribed(std::uint32_t channel) const {
 void FoxgloveServer::publish(std::uint32_t channel, std::uint64_t time_ns, const std::uint8_t* data,
                              std::size_t size) {
   if (!subscribed(channel)) return;
+  const std::uint64_t t = steadyNs();
+  // No subscription's slot is due: decimated for all of them, not even copied.
+  if (t < impl_->next_due_min[channel].load(std::memory_order_relaxed)) {
+    ++impl_->prefiltered[channel];
+    ++impl_->dropped_rate;
+    return;
+  }
   auto payload = std::make_shared<std::string>(reinterpret_cast<const char*>(data), size);
-  asio::post(impl_->server.get_io_service(),
-             [this, channel, time_ns, payload] { impl_->deliver(channel, time_ns, *payload); });
+  asio::post(impl_->server.get_io_service(), [this, channel, t, time_ns, payload] {
+    impl_->deliver(channel, t, time_ns, *payload);
+  });
 }
 
 ServerStats FoxgloveServer::stats() const {
   return {impl_->n_clients.load(), impl_->sent.load(), impl_->dropped_rate.load(),
           impl_->dropped_backpressure.load()};
+}
+
+std::vector<ClientStats> FoxgloveServer::clientStats() const {
+  std::lock_guard<std::mutex> lock(impl_->snapshot_mutex);
+  return impl_->snapshot;
 }
 
 }  // namespace tauguard::viz

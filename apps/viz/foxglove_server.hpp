@@ -6,10 +6,22 @@
 ///
 /// Protocol subset: serverInfo and advertise on connect, subscribe / unsubscribe from clients,
 /// binary Message Data frames (opcode 0x01, uint32 subscription id, uint64 timestamp [ns], the
-/// payload), status messages for client errors. Every channel has an optional rate bound: a
-/// client's subscription gets at most max_rate_hz messages a second (the newer ones in between
-/// are dropped, per client). A client whose send buffer holds more than max_buffered_bytes gets
-/// nothing more until it drains: a slow viewer costs dropped frames, never a blocked publisher.
+/// payload), status messages for client errors.
+///
+/// Two bounds keep a slow viewer from costing anything but its own frames:
+///  - a rate cap per channel and per client: a client's subscription gets at most max_rate_hz
+///    messages a second, on a fixed schedule (a message is sent when its publish time reached
+///    the subscription's next slot, up to a quarter period early; the slot then moves on by
+///    1 / rate, so the mean never exceeds the cap): the messages between slots are *decimated*
+///    for that client. 0: every message. A message no subscription's slot
+///    is due for is not even copied to the I/O thread.
+///  - the send buffer as the last resort: a client whose buffer holds more than
+///    max_buffered_bytes gets nothing until it drains; a message its slot was due for is then
+///    *dropped* (and the slot moves on, so a stalled client costs one attempt a slot, not one a
+///    message).
+/// Each client's per-channel counts (sent, decimated, dropped, bytes) are logged when it leaves
+/// and available as clientStats(); the client learns its own id from serverInfo's metadata
+/// ("client_id").
 /// All connection state lives on the server's one I/O thread; publish() only posts to it.
 
 #include <atomic>
@@ -27,7 +39,7 @@ struct ChannelSpec {
   std::string schema_name;      ///< e.g. "tauguard::msg::JointState", "foxglove.SceneUpdate"
   std::string schema;           ///< the IDL text, the JSON schema
   std::string schema_encoding;  ///< "omgidl", "jsonschema"
-  double max_rate_hz = 0;       ///< per client; 0: every message
+  double max_rate_hz = 0;       ///< per client and subscription; 0: every message
 };
 
 struct ServerOptions {
@@ -38,8 +50,28 @@ struct ServerOptions {
   std::string name = "tauguard";
 };
 
+/// Totals over every client since start.
 struct ServerStats {
-  std::uint64_t clients = 0, sent = 0, dropped_rate = 0, dropped_backpressure = 0;
+  std::uint64_t clients = 0;               ///< clients that connected
+  std::uint64_t sent = 0;                  ///< Message Data frames sent
+  std::uint64_t dropped_rate = 0;          ///< decimated by the rate caps
+  std::uint64_t dropped_backpressure = 0;  ///< dropped for clients over the send-buffer bound
+};
+
+/// One client's subscription of one channel.
+struct SubscriptionStats {
+  std::string topic;
+  double max_rate_hz = 0;
+  std::uint64_t sent = 0, decimated = 0, dropped = 0, bytes = 0;
+};
+
+/// One connected client (or one that just left).
+struct ClientStats {
+  std::uint64_t id = 0;      ///< as in serverInfo's metadata client_id and the log
+  std::string address;       ///< remote endpoint
+  double connected_s = 0;    ///< seconds since it connected
+  std::size_t buffered = 0;  ///< bytes in its send buffer now
+  std::vector<SubscriptionStats> subscriptions;
 };
 
 class FoxgloveServer {
@@ -68,6 +100,9 @@ class FoxgloveServer {
     publish(channel, time_ns, reinterpret_cast<const std::uint8_t*>(data.data()), data.size());
   }
   ServerStats stats() const;
+  /// The connected clients' counts, as of the I/O thread's last snapshot (once a second, and
+  /// when a client connects or leaves). Thread-safe.
+  std::vector<ClientStats> clientStats() const;
 
   struct Impl;
 

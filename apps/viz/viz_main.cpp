@@ -5,6 +5,7 @@
 #include <fastrtps/rtps/common/SerializedPayload.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -32,8 +33,8 @@ using json = nlohmann::json;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 constexpr const char* kUsage =
-    "usage: tauguard_viz [--port N] [--bind ADDR] [--robot NAME|URDF|YAML] [--rate HZ] [--web DIR] "
-    "[--duration S] [DDS options]\n";
+    "usage: tauguard_viz [--port N] [--bind ADDR] [--robot NAME|URDF|YAML] [--rate HZ] "
+    "[--raw-rate HZ] [--max-buffered MB] [--web DIR] [--duration S] [DDS options]\n";
 
 constexpr const char* kStatusSchema = R"json({
   "title": "tauguard.Status",
@@ -53,7 +54,8 @@ constexpr const char* kStatusSchema = R"json({
     "alarms": {"type": "object", "properties": {
       "safe_torque": {"type": "boolean"}, "law_faults": {"type": "integer"},
       "intruder_samples": {"type": "integer"}, "invalid_samples": {"type": "integer"},
-      "silent": {"type": "array", "items": {"type": "string"}}}}
+      "silent": {"type": "array", "items": {"type": "string"}}}},
+    "viz_clients": {"type": "array", "description": "the viewer's clients (id: serverInfo metadata client_id), per channel: frames sent, decimated by the rate cap, dropped for a full send buffer", "items": {"type": "object"}}
   }
 })json";
 
@@ -88,7 +90,7 @@ int main(int argc, char** argv) {
   so.web_root =
       std::getenv("TAUGUARD_WEB_DIR") ? std::getenv("TAUGUARD_WEB_DIR") : TAUGUARD_WEB_DIR_DEFAULT;
   std::string robot = "justin19", log_level;
-  double rate = 30, duration = -1;
+  double rate = 30, raw_rate = 100, duration = -1;
   node::ProcessOptions options;
   try {
     options = node::processOptions(argc, argv);
@@ -106,9 +108,16 @@ int main(int argc, char** argv) {
                "(foxglove.FrameTransforms, every link),\n"
                "/scene (foxglove.SceneUpdate: collision volumes, contact-point pairs coloured by "
                "activation),\n"
-               "/tauguard/status (plots and alarms). The URDF is served at /robot.urdf. A client "
-               "whose send buffer\n"
-               "is full is skipped (frames dropped), so a slow viewer never slows anything else.\n"
+               "/tauguard/status (plots, alarms, the viewer's clients). The URDF is served at "
+               "/robot.urdf.\n"
+               "Every channel has a rate cap per client (the DDS topics --raw-rate, the derived "
+               "ones --rate): the\n"
+               "samples between a client's slots are decimated for it. A client whose send buffer "
+               "holds more than\n"
+               "--max-buffered gets nothing until it drains (frames dropped), so a slow viewer "
+               "never slows anything\n"
+               "else. Each client's counts per channel (sent, decimated, dropped) are logged when "
+               "it leaves.\n"
                "  --port N        TCP port (default 8765; 0: any free port, printed)\n"
                "  --bind ADDR     listen address (default 127.0.0.1; 0.0.0.0 serves other "
                "hosts)\n"
@@ -116,6 +125,10 @@ int main(int argc, char** argv) {
                "its identity is\n"
                "                  checked against the bridge's robot_description\n"
                "  --rate HZ       derived channels per client (default 30)\n"
+               "  --raw-rate HZ   DDS topics per channel and client (default 100: what a browser "
+               "or Foxglove\n"
+               "                  follows of the 1 kHz streams; 0: every sample)\n"
+               "  --max-buffered MB  a client's send-buffer bound (default 4)\n"
                "  --web DIR       the page's folder (default the source tree's web/, "
                "TAUGUARD_WEB_DIR)\n"
                "  --duration S    stop after S seconds (default: on SIGINT/SIGTERM)\n"
@@ -132,6 +145,14 @@ int main(int argc, char** argv) {
       } else if (args.is("--rate")) {
         rate = args.number(0);
         if (!(rate > 0)) throw UsageError("--rate must be > 0");
+      } else if (args.is("--raw-rate")) {
+        raw_rate = args.number(0);
+        if (!(raw_rate >= 0) || !std::isfinite(raw_rate))
+          throw UsageError("--raw-rate must be >= 0 (0: every sample)");
+      } else if (args.is("--max-buffered")) {
+        const double mb = args.number(0);
+        if (!(mb > 0) || mb > 4096) throw UsageError("--max-buffered must be in (0, 4096] MB");
+        so.max_buffered_bytes = static_cast<std::size_t>(mb * 1024 * 1024);
       } else if (args.is("--web")) {
         so.web_root = args.value();
       } else if (args.is("--duration")) {
@@ -162,7 +183,7 @@ int main(int argc, char** argv) {
     std::vector<std::uint32_t> topic_channel;
     for (const auto& t : topics)
       topic_channel.push_back(
-          server.addChannel({t.topic, "cdr", t.type, record::idlText(), "omgidl", 0}));
+          server.addChannel({t.topic, "cdr", t.type, record::idlText(), "omgidl", raw_rate}));
     const std::uint32_t ch_tf =
         server.addChannel({"/tf", "json", "foxglove.FrameTransforms", viz::kFrameTransformsSchema,
                            "jsonschema", rate});
@@ -174,6 +195,10 @@ int main(int argc, char** argv) {
     server.start();
     spdlog::info("viz: robot {} ({} DOF), ws://{}:{} and http://{}:{}/ (domain {})", m.name, m.nv,
                  so.bind, server.port(), so.bind, server.port(), options.dds.domain_id);
+    spdlog::info("viz: rate caps per client: DDS topics {}, derived channels {} Hz; send-buffer "
+                 "bound {:.1f} MB",
+                 raw_rate > 0 ? fmt::format("{} Hz", raw_rate) : std::string("none"), rate,
+                 static_cast<double>(so.max_buffered_bytes) / (1024.0 * 1024.0));
     // The port on standard output (tests and scripts read it).
     std::printf("viz: listening on port %d\n", server.port());
     std::fflush(stdout);
@@ -263,6 +288,16 @@ int main(int argc, char** argv) {
                        {"invalid_samples", invalid},
                        {"silent", silent},
                        {"mismatch", mismatch}};
+        json vc = json::array();
+        for (const auto& c : server.clientStats()) {
+          json per = json::object();
+          for (const auto& sub : c.subscriptions)
+            per[sub.topic] = {{"sent", sub.sent}, {"decimated", sub.decimated},
+                              {"dropped", sub.dropped}};
+          vc.push_back({{"id", c.id}, {"connected_s", c.connected_s}, {"buffered", c.buffered},
+                        {"channels", per}});
+        }
+        s["viz_clients"] = vc;
         server.publish(ch_status, now_ns, s.dump());
       }
     };
@@ -333,14 +368,23 @@ int main(int argc, char** argv) {
       if (now - last_log >= std::chrono::seconds(10)) {
         last_log = now;
         const auto st = server.stats();
-        spdlog::info("viz: {} samples, {} frames sent, dropped {} (rate bound) {} (slow clients)",
+        spdlog::info("viz: {} samples, {} frames sent, {} decimated (rate caps), {} dropped (full "
+                     "send buffers)",
                      tap.samples(), st.sent, st.dropped_rate, st.dropped_backpressure);
+        for (const auto& c : server.clientStats()) {
+          std::uint64_t sent = 0, decimated = 0, dropped = 0;
+          for (const auto& sub : c.subscriptions)
+            sent += sub.sent, decimated += sub.decimated, dropped += sub.dropped;
+          spdlog::info("viz:   client {} ({:.0f} s, {} B buffered): {} sent, {} decimated, {} "
+                       "dropped",
+                       c.id, c.connected_s, c.buffered, sent, decimated, dropped);
+        }
       }
     }
     const auto st = server.stats();
     spdlog::info(
-        "viz: stopped: {} samples, {} clients served, {} frames sent, dropped {} (rate bound) {} "
-        "(slow clients), {} samples not decodable",
+        "viz: stopped: {} samples, {} clients served, {} frames sent, {} decimated (rate caps), {} "
+        "dropped (full send buffers), {} samples not decodable",
         tap.samples(), st.clients, st.sent, st.dropped_rate, st.dropped_backpressure, undecodable);
     return 0;
   } catch (const std::exception& e) {

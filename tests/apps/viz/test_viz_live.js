@@ -4,8 +4,11 @@
 // contact_pairs and the scene, decodes the CDR against the advertised IDL with
 // @foxglove/omgidl-serialization and finds the values `tauguard record` saw (read back with
 // @mcap/core); the scene and transforms validate against Foxglove's published JSON schemas
-// (ajv), the pair lines are the contact_pairs points, and the derived channels keep their rate
-// bound while a second, stalled client is connected.
+// (ajv), the pair lines are the contact_pairs points. Rate caps: the client gets the DDS topics
+// at --raw-rate (100 Hz of a lockstep run several times faster) and the derived channels at
+// --rate, and the viewer's own counts of what it sent, decimated and dropped for it agree. A
+// second viewer (--raw-rate 0: every sample) has a stalled client: it is skipped once its send
+// buffer is full (frames dropped, none decimated), and the lockstep run does not notice.
 // Usage: node test_viz_live.js BUILD_DIR SOURCE_DIR WORK_DIR
 'use strict';
 const test = require('node:test');
@@ -27,6 +30,7 @@ fs.mkdirSync(work, { recursive: true });
 const kDomain = '141';
 const kSteps = 1500;
 const kRate = 20;  // --rate of the derived channels [Hz]
+const kRawRate = 100;  // --raw-rate of the DDS topics [Hz]
 const scene = path.join(source, 'config/scenes/exp2.yaml');
 const urdf = path.join(source, 'config/robots/justin19.urdf');
 const kTopics = ['joint_state', 'torque_command', 'contact_pairs', 'task_target',
@@ -34,19 +38,25 @@ const kTopics = ['joint_state', 'torque_command', 'contact_pairs', 'task_target'
   'controller_description'];
 
 const procs = new Processes(bin, work);
-const got = { channels: null, byTopic: new Map(), arrivals: new Map() };
+const got = { channels: null, byTopic: new Map(), arrivals: new Map(), stamps: new Map() };
 let bridgeCode;
 
 test.before(async () => {
   const rec = procs.start('record', 'tauguard', ['record', '--out', path.join(work, 'live.mcap'),
     '--domain', kDomain]);
   const viz = procs.start('viz', 'tauguard_viz', ['--port', '0', '--domain', kDomain,
-    '--robot', 'justin19', '--rate', String(kRate)]);
+    '--robot', 'justin19', '--rate', String(kRate), '--raw-rate', String(kRawRate)]);
+  // The stalled client's viewer forwards every sample (--raw-rate 0): ~16 KB contact_pairs at
+  // the lockstep rate fill any send buffer within the run.
+  const vizStall = procs.start('viz_stall', 'tauguard_viz', ['--port', '0', '--domain', kDomain,
+    '--robot', 'justin19', '--rate', String(kRate), '--raw-rate', '0']);
   const port = (await procs.waitForOutput(viz, /listening on port (\d+)/))[1];
+  const stallPort = (await procs.waitForOutput(vizStall, /listening on port (\d+)/))[1];
   const client = new FoxgloveClient({
     ws: new WebSocket(`ws://127.0.0.1:${port}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]),
   });
   got.client = client;
+  client.on('serverInfo', (info) => { got.clientId = info.metadata?.client_id; });
   const subscribed = new Map();  // subscription id -> channel
   await new Promise((resolve, reject) => {
     client.on('error', reject);
@@ -60,21 +70,25 @@ test.before(async () => {
       resolve();
     });
   });
-  client.on('message', ({ subscriptionId, data }) => {
+  client.on('message', ({ subscriptionId, timestamp, data }) => {
     const ch = subscribed.get(subscriptionId);
     const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength).slice();
-    if (!got.byTopic.has(ch.topic)) { got.byTopic.set(ch.topic, []); got.arrivals.set(ch.topic, []); }
+    if (!got.byTopic.has(ch.topic)) {
+      got.byTopic.set(ch.topic, []); got.arrivals.set(ch.topic, []); got.stamps.set(ch.topic, []);
+    }
     got.byTopic.get(ch.topic).push(bytes);
     got.arrivals.get(ch.topic).push(process.hrtime.bigint());
+    got.stamps.get(ch.topic).push(timestamp);  // the viewer's receipt (log time) [ns]
   });
   // A stalled viewer: subscribes to every channel, then never reads its socket again. The
   // other client, the recorder and the lockstep run must not notice it.
-  const stalled = new WebSocket(`ws://127.0.0.1:${port}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+  const stalled = new WebSocket(`ws://127.0.0.1:${stallPort}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
   await new Promise((resolve, reject) => {
     stalled.on('error', reject);
     stalled.on('message', (data, isBinary) => {
       if (isBinary) return;
       const m = JSON.parse(data.toString());
+      if (m.op === 'serverInfo') got.stalledId = m.metadata?.client_id;
       if (m.op !== 'advertise') return;
       stalled.send(JSON.stringify({ op: 'subscribe',
         subscriptions: m.channels.map((c, i) => ({ id: i, channelId: c.id })) }));
@@ -90,10 +104,10 @@ test.before(async () => {
   // The recorder has the collision server's contact_pairs (its discovery of that writer once
   // came after a 4 s run: nothing of the topic recorded).
   await procs.waitForOutput(rec, /record: contact_pairs: [1-9]/);
-  // The bridge starts once its 4 joint_state readers matched: collision server, controller,
-  // the recorder and the viewer.
+  // The bridge starts once its 5 joint_state readers matched: collision server, controller,
+  // the recorder and the two viewers.
   const bridge = procs.start('sim_bridge', 'tauguard_sim_bridge', ['--robot', urdf, '--q0',
-    sceneQ0(scene), '--lockstep', '--steps', String(kSteps), '--wait-subscribers', '4',
+    sceneQ0(scene), '--lockstep', '--steps', String(kSteps), '--wait-subscribers', '5',
     '--domain', kDomain]);
   bridgeCode = await bridge.exited;
   // The last samples in flight reach the recorder and the viewer; then everything stops.
@@ -105,6 +119,28 @@ test.before(async () => {
 });
 
 test.after(async () => { await procs.stopAll(); });
+
+/// The viewer's per-client counts from its log (the line each client gets when it leaves or the
+/// viewer stops): client id -> topic -> {sent, decimated, dropped, bytes, max_rate_hz}.
+function clientCounts(name) {
+  const text = fs.readFileSync(path.join(work, `${name}.log`), 'utf8');
+  const out = new Map();
+  for (const m of text.matchAll(/viz: client (\d+) (?:left|still connected at the stop) after [\d.]+ s \([^)]*\): (\{.*\})$/gm))
+    out.set(m[1], JSON.parse(m[2]));
+  return out;
+}
+
+/// Log times [ns, BigInt] of the recording's messages of \p topic.
+async function recordedLogTimes(topic) {
+  const { reader, close } = await openMcap(path.join(work, 'live.mcap'));
+  const times = [];
+  try {
+    for await (const m of reader.readMessages({ topics: [topic] })) times.push(m.logTime);
+  } finally {
+    close();
+  }
+  return times;
+}
 
 function decoderOf(channel) {
   assert.equal(channel.schemaEncoding, 'omgidl', channel.topic);
@@ -165,10 +201,11 @@ test('joint_state and contact_pairs over the WebSocket equal what the recorder s
       assert.deepEqual(v, rec.get(k), `${topic} ${k}`);
       ++same;
     }
-    // Both are best-effort readers of the same samples (each loses some on a loaded machine:
-    // 86 % in common was seen beside other DDS tests): every sample both saw is equal (above),
-    // and at least half of them were seen by both.
-    assert.ok(same >= 0.5 * rec.size, `${topic}: ${same} of ${rec.size} seen live and recorded`);
+    // The client gets --raw-rate of the stream (a lockstep run is several times faster): every
+    // sample it got that the recorder also has is equal (above), and the recorder (a deep
+    // best-effort reader) has nearly all of them.
+    assert.ok(live.size >= 10, `${topic}: ${live.size} samples live`);
+    assert.ok(same >= 0.9 * live.size, `${topic}: ${same} of the ${live.size} live samples recorded`);
   }
   const js = [...recorded.get('joint_state').values()];
   assert.ok(js.some((v) => v.n === 19 && v.q.some((x) => x !== 0)));
@@ -229,7 +266,7 @@ test('scene and transforms validate against Foxglove\'s schemas; pair lines are 
     .some((c) => c.r !== c.g)), 'no pair coloured by an activation');
 });
 
-test('the derived channels keep their rate bound per client', () => {
+test('every channel keeps its rate cap per client; the viewer\'s counts are what the client got', async () => {
   for (const topic of ['/scene', '/tf', '/tauguard/status']) {
     const t = got.arrivals.get(topic) ?? [];
     assert.ok(t.length >= 5, `${topic}: ${t.length}`);
@@ -239,12 +276,48 @@ test('the derived channels keep their rate bound per client', () => {
     // that were sent at least 1/rate apart, never raise the mean rate above the bound.
     assert.ok(rate <= kRate * 1.05, `${topic}: ${rate.toFixed(1)} Hz > ${kRate}`);
   }
-  // Raw topics are forwarded as they arrive, to this client although another one stalled (the
-  // stalled one's frames are dropped once its send buffer is full). This client has the same
-  // 4 MB bound: with contact_pairs at ~16 KB and 1 kHz, a loaded CI-like run skipped it for a
-  // while (1242 of 1500 states), so half is asked, not all.
-  const js = got.byTopic.get('joint_state').length;
-  assert.ok(js >= 0.5 * kSteps, `joint_state is forwarded as it arrives: ${js}`);
+  const counts = clientCounts('viz').get(got.clientId);
+  assert.ok(counts, `no counts of client ${got.clientId} in viz.log`);
+  for (const topic of ['joint_state', 'contact_pairs']) {
+    // The frames' time stamps are the viewer's receipt of each sample, the clock its slots are
+    // on: a slot every 1/rate, so n frames span at least (n - 1)/rate.
+    const t = got.stamps.get(topic) ?? [];
+    assert.ok(t.length >= 10, `${topic}: ${t.length} frames`);
+    const span = Number(t.at(-1) - t[0]) / 1e9;
+    const rate = (t.length - 1) / span;
+    assert.ok(rate <= kRawRate * 1.02, `${topic}: ${rate.toFixed(1)} Hz > --raw-rate ${kRawRate}`);
+    // And not much less: the capped rate, or all samples where the stream was slower (the
+    // recorder's samples over the same span, same clock); generous (half) for a loaded machine.
+    const rec = (await recordedLogTimes(topic)).filter((x) => x >= t[0] && x <= t.at(-1)).length;
+    const expected = Math.min(kRawRate * span, rec);
+    assert.ok(t.length >= 0.5 * expected,
+      `${topic}: ${t.length} frames in ${span.toFixed(2)} s, expected about ${expected.toFixed(0)}`);
+    // The viewer's own counts for this client: what it sent is what arrived (one TCP stream, the
+    // run ended before the client left); the stream outpaced the cap, so samples were decimated.
+    const c = counts[topic];
+    assert.ok(c, `${topic} in client ${got.clientId}'s counts`);
+    assert.equal(c.sent, t.length, `${topic}: sent ${c.sent}, received ${t.length}`);
+    assert.equal(c.max_rate_hz, kRawRate);
+    assert.ok(c.decimated > 0, `${topic}: nothing decimated (${JSON.stringify(c)})`);
+  }
+});
+
+test('a stalled client is skipped (dropped, never waited for) and the lockstep run completes', () => {
+  const counts = clientCounts('viz_stall').get(got.stalledId);
+  assert.ok(counts, `no counts of client ${got.stalledId} in viz_stall.log`);
+  for (const topic of kTopics) {
+    const c = counts[topic];
+    assert.ok(c, `${topic} in the stalled client's counts`);
+    // --raw-rate 0: every sample is sent or dropped, none decimated.
+    assert.equal(c.decimated, 0, `${topic}: ${JSON.stringify(c)}`);
+    assert.equal(c.max_rate_hz, 0);
+  }
+  // Its send buffer filled: the large, frequent streams were dropped for it from then on.
+  for (const topic of ['joint_state', 'contact_pairs'])
+    assert.ok(counts[topic].dropped > 0, `${topic}: ${JSON.stringify(counts[topic])}`);
+  // Meanwhile the run went on: the bridge ran all its lockstep steps (the first test) and the
+  // recorder, another reader of the same streams, has nearly all states (the CDR test).
+  assert.equal(bridgeCode, 0);
 });
 
 test('the status channel has the plots\' and alarms\' fields', () => {
@@ -255,4 +328,8 @@ test('the status channel has the plots\' and alarms\' fields', () => {
   assert.equal(last.tau.length, 19);
   assert.ok(st.some((s) => s.n_pairs > 0 && s.min_distance > 0 && s.activations.length > 0));
   assert.equal(typeof last.alarms.safe_torque, 'boolean');
+  // The viewer's clients, this one among them with its subscriptions.
+  const me = last.viz_clients.find((c) => String(c.id) === got.clientId);
+  assert.ok(me, `client ${got.clientId} in ${JSON.stringify(last.viz_clients)}`);
+  assert.ok(me.channels.joint_state, JSON.stringify(me));
 });
