@@ -70,6 +70,7 @@ add_library(tauguard_cli
   cli/inspect_distances.cpp
   cli/bench_command.cpp
   cli/bench_latency.cpp
+  cli/bench_recording.cpp
   cli/demo_command.cpp
   cli/soak_command.cpp
   cli/fit_command.cpp
@@ -87,7 +88,8 @@ target_link_libraries(tauguard PRIVATE tauguard::cli
   tauguard::model_bench tauguard::collision_bench tauguard::law_bench)
 # The processes tauguard starts (demo, run): built with it.
 add_dependencies(tauguard tauguard_sim_bridge tauguard_robot_bridge tauguard_collision_server
-  tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong tauguard_viz)
+  tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong tauguard_viz
+  tauguard_viz_client)
 
 # The scripted obstacle source (issue 14): `tauguard obstacles --scene FILE`.
 add_library(tauguard_obstacle_scene obstacles/obstacle_scene.cpp)

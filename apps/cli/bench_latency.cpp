@@ -28,13 +28,14 @@
 #include "services/common/paths.hpp"
 #include "services/dds/endpoints.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/process.hpp"
 
 namespace tauguard::cli {
 namespace {
 
 constexpr const char* kUsage =
     "usage: tauguard bench latency [--duration S] [--block S] [--domain N] [--security DIR | "
-    "--compare-security DIR | --insecure] [--json]\n";
+    "--compare-security DIR | --insecure] [--compare-viz [--viz-idle]] [--json]\n";
 constexpr const char* kHelp =
     "End-to-end latency of the services at 1 kHz in real time against the transports alone, in "
     "the same run\n"
@@ -73,7 +74,19 @@ constexpr const char* kHelp =
     "  --insecure               without DDS Security (a warning)\n"
     "  --compare-security DIR   everything twice, without then with security, and the cost "
     "(docs/security.md);\n"
-    "                           --json: {plain, secured, security_cost_us}\n";
+    "                           --json: {plain, secured, security_cost_us}\n"
+    "  --compare-viz            each block's pipeline twice, in alternating order: as above, and "
+    "with the viewer\n"
+    "                           connected and recording on (tauguard_viz, a tauguard_viz_client "
+    "subscribed to every\n"
+    "                           channel, tauguard record of every topic); the e2e p50 and p99 "
+    "with / without\n"
+    "                           (medians over the blocks of the per-block ratios); issue 15's "
+    "goal: within 5 %\n"
+    "                           (--json: viz_cost). The three run at nice 10 (their default; "
+    "the client: a\n"
+    "                           viewer elsewhere would not compete at all)\n"
+    "  --viz-idle               the three as SCHED_IDLE instead of nice 10\n";
 
 /// One ping-pong block's figures, as tauguard_pingpong prints them.
 struct Ping {
@@ -93,6 +106,9 @@ struct Pipeline {
 struct Block {
   Ping udp, dds;
   Pipeline pipe;
+  Pipeline pipe_viz;           ///< --compare-viz: the same pipeline with viewer and recorder
+  long viz_frames = 0;         ///< frames the viewer's client received in that leg
+  long recorded_messages = 0;  ///< messages the recorder wrote in that leg
   bench::BlockFigures figures() const {
     bench::BlockFigures f;
     f.udp_p50 = udp.p50, f.udp_p99 = udp.p99;
@@ -113,6 +129,9 @@ struct Run {
   double ratio_dds_udp = 0, ratio_e2e_p50 = 0, ratio_e2e_p99 = 0;
   double unanswered_fraction = 0, lost_fraction = 0;
   double dds_trips_per_min = 0, late_runs_per_min = 0, pipe_trips_per_min = 0;
+  bool compare_viz = false;
+  Pipeline pipe_viz_total;  ///< --compare-viz: quantiles medians over blocks, counts summed
+  double viz_ratio_p50 = 0, viz_ratio_p99 = 0;  ///< medians of with / without, per block
 };
 
 std::string readAll(const std::string& path) {
@@ -155,8 +174,31 @@ int freeUdpPort() {
   return ntohs(a.sin_port);
 }
 
-Run runOnce(double duration, double block_s, int domain, const std::string& security, bool quiet) {
+/// A TCP port free on loopback now, for the viewer.
+int freeTcpPort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0)
+    throw std::runtime_error("no free TCP port on loopback");
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+/// The last number after \p key in \p text (-1 if none).
+long lastNumberAfter(const std::string& text, const std::string& key) {
+  const std::size_t at = text.rfind(key);
+  if (at == std::string::npos) return -1;
+  return std::strtol(text.c_str() + at + key.size(), nullptr, 10);
+}
+
+Run runOnce(double duration, double block_s, int domain, const std::string& security, bool quiet,
+            bool compare_viz, bool viz_idle) {
   Run run;
+  run.compare_viz = compare_viz;
   run.secured = !security.empty();
   const char* tag = run.secured ? " (DDS Security on)" : "";
   std::FILE* progress = quiet ? stderr : stdout;
@@ -221,17 +263,39 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
     return readPing(launcher.path(side + "ping.log"));
   };
 
-  auto pipeline = [&]() {
+  // with_viz: the viewer (tauguard_viz), its client subscribed to every channel and the
+  // recorder (tauguard record, every topic) run beside the pipeline.
+  long viz_frames = 0, recorded = 0;
+  auto pipeline = [&](bool with_viz) {
     launch::Launcher launcher(so);
     launch::RunPlan plan;
-    plan.services = {
-        launch::service("collision_server", {"--robot", "justin19"}),
+    if (with_viz) {
+      const int port = freeTcpPort();
+      const std::vector<std::string> background =
+          viz_idle ? std::vector<std::string>{"--idle"} : std::vector<std::string>{"--nice", "10"};
+      std::vector<std::string> viz_args = {"--port", std::to_string(port), "--robot", "justin19"};
+      std::vector<std::string> rec_args = {"record", "--out", so.log_dir + "/bench_viz.mcap"};
+      std::vector<std::string> client_args = {"--port", std::to_string(port)};
+      for (auto* v : {&viz_args, &rec_args, &client_args})
+        v->insert(v->end(), background.begin(), background.end());
+      plan.services.push_back(launch::silent(launch::service("viz", viz_args)));
+      launch::ProcessSpec recorder = launch::silent(launch::service("record", rec_args));
+      recorder.program = node::executableDir() + "/tauguard";
+      plan.services.push_back(recorder);
+      launch::ProcessSpec client = launch::silent(launch::service("viz_client", client_args));
+      client.dds = false;
+      plan.services.push_back(client);
+    }
+    plan.services.push_back(launch::service("collision_server", {"--robot", "justin19"}));
+    plan.services.push_back(
         launch::service("controller", {"--robot", setup.urdf_path, "--scene", scene_path,
-                                       "--period", launch::joinNumbers({run.period})})};
-    // The bridge waits for the joint_state readers of the collision server and the controller.
+                                       "--period", launch::joinNumbers({run.period})}));
+    // The bridge waits for the joint_state readers of the collision server and the controller
+    // (and of the viewer and the recorder).
     plan.driver = launch::service(
         "sim_bridge", {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0),
-                       "--wait-subscribers", "2", "--steps", std::to_string(per_block)});
+                       "--wait-subscribers", with_viz ? "4" : "2", "--steps",
+                       std::to_string(per_block)});
     // Discovery (with security, a participant handshake) must complete within 120 s.
     plan.discovery_timeout = std::chrono::seconds(120);
     plan.max_wall_s = block_s + 120;
@@ -258,6 +322,17 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(std::string(e.what()) + " (" + log + ")");
     }
+    if (with_viz) {
+      // "viz_client: client ID: N frames": the number after the id.
+      const std::string text = readAll(launcher.path("viz_client.log"));
+      const std::size_t at = text.rfind(": client ");
+      viz_frames = -1;
+      if (at != std::string::npos) {
+        const std::size_t colon = text.find(": ", at + 9);
+        if (colon != std::string::npos) viz_frames = std::strtol(text.c_str() + colon + 2, nullptr, 10);
+      }
+      recorded = lastNumberAfter(readAll(launcher.path("record.log")), "record: ");
+    }
     return p;
   };
 
@@ -270,7 +345,14 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
     Block blk;
     blk.udp = pingPong(true);
     blk.dds = pingPong(false);
-    blk.pipe = pipeline();
+    if (compare_viz && b % 2 == 1) {  // alternating order: a drift hits both legs alike
+      blk.pipe_viz = pipeline(true);
+      blk.pipe = pipeline(false);
+    } else {
+      blk.pipe = pipeline(false);
+      if (compare_viz) blk.pipe_viz = pipeline(true);
+    }
+    blk.viz_frames = viz_frames, blk.recorded_messages = recorded;
     const bench::BlockFigures f = blk.figures();
     std::fprintf(progress,
                  "  block %d: UDP p50 %5.0f us, Fast DDS p50 %5.0f p99 %5.0f, e2e p50 %5.0f p99 "
@@ -279,6 +361,13 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
                  f.e2e_over_dds_p50(), f.e2e_over_dds_p99(),
                  static_cast<unsigned long>(blk.dds.watchdog.trips(run.watchdog_cycles)),
                  blk.pipe.trips);
+    if (compare_viz)
+      std::fprintf(progress,
+                   "           with viewer and recorder: e2e p50 %5.0f p99 %5.0f (%+.1f %%, %+.1f %%); "
+                   "client frames %ld, recorded %ld messages\n",
+                   blk.pipe_viz.p50, blk.pipe_viz.p99, 100 * (blk.pipe_viz.p50 / blk.pipe.p50 - 1),
+                   100 * (blk.pipe_viz.p99 / blk.pipe.p99 - 1), blk.viz_frames,
+                   blk.recorded_messages);
     std::fflush(progress);
     run.blocks.push_back(std::move(blk));
   }
@@ -303,6 +392,20 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
     p.overruns += b.pipe.overruns, p.trips += b.pipe.trips;
     p.safe_cycles += b.pipe.safe_cycles;
     p.runs.merge(b.pipe.runs);
+  }
+  if (compare_viz) {
+    std::vector<double> p50, p99, r50, r99;
+    for (const Block& b : run.blocks) {
+      p50.push_back(b.pipe_viz.p50), p99.push_back(b.pipe_viz.p99);
+      r50.push_back(b.pipe_viz.p50 / b.pipe.p50), r99.push_back(b.pipe_viz.p99 / b.pipe.p99);
+      Pipeline& q = run.pipe_viz_total;
+      q.answered += b.pipe_viz.answered, q.over_1ms += b.pipe_viz.over_1ms;
+      q.cycles += b.pipe_viz.cycles, q.overruns += b.pipe_viz.overruns;
+      q.trips += b.pipe_viz.trips, q.safe_cycles += b.pipe_viz.safe_cycles;
+      q.max = std::max(q.max, b.pipe_viz.max);
+    }
+    run.pipe_viz_total.p50 = bench::median(p50), run.pipe_viz_total.p99 = bench::median(p99);
+    run.viz_ratio_p50 = bench::median(r50), run.viz_ratio_p99 = bench::median(r99);
   }
   run.udp_total.p50 = bench::median(v[0]), run.udp_total.p99 = bench::median(v[1]);
   run.dds_total.p50 = bench::median(v[2]), run.dds_total.p99 = bench::median(v[3]);
@@ -340,11 +443,17 @@ struct Goal {
 };
 
 std::vector<Goal> goals(const Run& r) {
-  return {{"dds_over_udp_p50", r.ratio_dds_udp, 3.0},
-          {"e2e_over_dds_p50", r.ratio_e2e_p50, 1.15},
-          {"e2e_over_dds_p99", r.ratio_e2e_p99, 1.3},
-          {"unanswered_fraction", r.unanswered_fraction, 2.0 * r.lost_fraction},
-          {"pipeline_trips_per_min", r.pipe_trips_per_min, 1.5 * r.dds_trips_per_min}};
+  std::vector<Goal> g = {{"dds_over_udp_p50", r.ratio_dds_udp, 3.0},
+                         {"e2e_over_dds_p50", r.ratio_e2e_p50, 1.15},
+                         {"e2e_over_dds_p99", r.ratio_e2e_p99, 1.3},
+                         {"unanswered_fraction", r.unanswered_fraction, 2.0 * r.lost_fraction},
+                         {"pipeline_trips_per_min", r.pipe_trips_per_min, 1.5 * r.dds_trips_per_min}};
+  // Issue 15: with the viewer connected and recording on, the e2e latency changes by <= 5 %.
+  if (r.compare_viz) {
+    g.push_back({"viz_e2e_p50_change", std::abs(r.viz_ratio_p50 - 1), 0.05});
+    g.push_back({"viz_e2e_p99_change", std::abs(r.viz_ratio_p99 - 1), 0.05});
+  }
+  return g;
 }
 
 void writePing(JsonWriter& w, const Ping& p, int wd, double period) {
@@ -384,6 +493,12 @@ void writeJson(JsonWriter& w, const Run& r) {
     w.key("dds_over_udp_p50").value(f.dds_over_udp_p50());
     w.key("e2e_over_dds_p50").value(f.e2e_over_dds_p50());
     w.key("e2e_over_dds_p99").value(f.e2e_over_dds_p99());
+    if (r.compare_viz) {
+      w.key("e2e_with_viz_us");
+      writePipeline(w, b.pipe_viz, r.period);
+      w.key("viz_client_frames").value(b.viz_frames);
+      w.key("recorded_messages").value(b.recorded_messages);
+    }
     w.endObject();
   }
   w.endArray();
@@ -403,6 +518,17 @@ void writeJson(JsonWriter& w, const Run& r) {
       .key("e2e_over_dds_p99")
       .value(r.ratio_e2e_p99)
       .endObject();
+  if (r.compare_viz) {
+    w.key("e2e_with_viz_us");
+    writePipeline(w, r.pipe_viz_total, r.period);
+    w.key("viz_cost")
+        .beginObject()
+        .key("e2e_p50_ratio")
+        .value(r.viz_ratio_p50)
+        .key("e2e_p99_ratio")
+        .value(r.viz_ratio_p99)
+        .endObject();
+  }
   w.key("unanswered_fraction").value(r.unanswered_fraction);
   w.key("pingpong_lost_fraction").value(r.lost_fraction);
   // Trips per minute for other watchdog_cycles, from the same runs of missed cycles.
@@ -452,6 +578,17 @@ void printText(const Run& r) {
       "cycles; watchdog trips %ld = %.2f/min, safe-torque cycles %ld)\n",
       p.p50, p.p99, p.max, p.answered, p.cycles, p.trips, r.pipe_trips_per_min, p.safe_cycles);
   std::printf("bridge overruns %ld\n", p.overruns);
+  if (r.compare_viz) {
+    const Pipeline& q = r.pipe_viz_total;
+    std::printf(
+        "with viewer+recorder p50 %7.1f us  p99 %7.1f us  max %7.1f us  (%ld commands in %ld "
+        "cycles; watchdog trips %ld)\n",
+        q.p50, q.p99, q.max, q.answered, q.cycles, q.trips);
+    std::printf("viewer+recorder cost: e2e p50 x %.3f (%+.1f %%), p99 x %.3f (%+.1f %%) (medians of "
+                "the per-block ratios)\n",
+                r.viz_ratio_p50, 100 * (r.viz_ratio_p50 - 1), r.viz_ratio_p99,
+                100 * (r.viz_ratio_p99 - 1));
+  }
   std::printf("the ping-pong's runs of %d consecutive late or lost round trips: %lu (%.2f/min)\n",
               r.watchdog_cycles,
               static_cast<unsigned long>(r.dds_total.late.trips(r.watchdog_cycles)),
@@ -475,7 +612,7 @@ void printText(const Run& r) {
 int benchLatencyMain(int argc, char** argv) {
   double duration = 60, block = 5;
   int domain = 150 + static_cast<int>(::getpid() % 50);
-  bool json = false, compare = false;
+  bool json = false, compare = false, compare_viz = false, viz_idle = false;
   std::string security;
   bool insecure = false;
   try {
@@ -500,6 +637,10 @@ int benchLatencyMain(int argc, char** argv) {
         insecure = true;
       else if (a == "--json")
         json = true;
+      else if (a == "--compare-viz")
+        compare_viz = true;
+      else if (a == "--viz-idle")
+        viz_idle = true;
       else
         args.unknown();
     }
@@ -525,8 +666,10 @@ int benchLatencyMain(int argc, char** argv) {
         dds::securityFiles(security, id);  // fail now, naming the missing file, not in a child
     }
     std::vector<Run> runs;
-    if (compare || security.empty()) runs.push_back(runOnce(duration, block, domain, "", json));
-    if (!security.empty()) runs.push_back(runOnce(duration, block, domain, security, json));
+    if (compare || security.empty())
+      runs.push_back(runOnce(duration, block, domain, "", json, compare_viz, viz_idle));
+    if (!security.empty())
+      runs.push_back(runOnce(duration, block, domain, security, json, compare_viz, viz_idle));
     if (json) {
       JsonWriter w(std::cout);
       if (!compare) {

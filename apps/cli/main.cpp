@@ -11,6 +11,7 @@
 
 #include "bench_command.hpp"
 #include "bench_latency.hpp"
+#include "bench_recording.hpp"
 #include "demo_command.hpp"
 #include "inspect_model.hpp"
 #include "soak_command.hpp"
@@ -34,6 +35,7 @@ constexpr const char* kUsage =
     "  bench                the benchmarks (model update vs MuJoCo, distance query, controller "
     "step)\n"
     "  bench latency        end-to-end latency of the services vs a raw Fast DDS ping-pong (60 s)\n"
+    "  bench recording      MB per minute of a recording of the soak at 1 kHz, per topic (60 s)\n"
     "  soak                 the whole system in real time for 10 minutes: memory growth, deadline "
     "misses\n"
     "  fit URDF -o DIR      collision volumes fitted to a robot's meshes, its pair matrix (SRDF)\n"
@@ -100,6 +102,8 @@ int main(int argc, char** argv) {
   if (cmd == "bench") {
     if (argc >= 3 && !std::strcmp(argv[2], "latency"))
       return tauguard::cli::benchLatencyMain(argc - 2, argv + 2);
+    if (argc >= 3 && !std::strcmp(argv[2], "recording"))
+      return tauguard::cli::benchRecordingMain(argc - 2, argv + 2);
     return tauguard::cli::benchMain(argc - 1, argv + 1);
   }
   if (cmd == "fit") return tauguard::cli::fitMain(argc - 1, argv + 1);

@@ -8,7 +8,7 @@ pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 file(READ ${CMAKE_SOURCE_DIR}/idl/tauguard_msgs.idl TAUGUARD_IDL_TEXT)
 configure_file(idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp @ONLY)
 add_library(tauguard_record
-  canonical.cpp mcap_writer.cpp mcap_reader.cpp topic_tap.cpp mcap_recorder.cpp record_commands.cpp
+  canonical.cpp mcap_writer.cpp mcap_reader.cpp mcap_stats.cpp topic_tap.cpp mcap_recorder.cpp record_commands.cpp
   target_command.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp)
 add_library(tauguard::record ALIAS tauguard_record)

@@ -6,21 +6,28 @@
 /// qualified name as the schema name). Log time: receipt (CLOCK_REALTIME); publish time: the
 /// writer's source timestamp. Used by `tauguard record` and `tauguard demo` (run.mcap).
 
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "apps/record/mcap_writer.hpp"
+#include "apps/record/rate_cap.hpp"
 #include "apps/record/topic_tap.hpp"
 
 namespace tauguard::record {
 
 class McapRecorder {
  public:
-  /// Opens \p path and subscribes to \p topics on \p participant (outliving the recorder).
+  /// Opens \p path and subscribes to \p topics on \p participant (outliving the recorder);
+  /// \p chunk_size and \p zstd_level as McapWriter's; \p max_rate_hz: a rate cap per topic
+  /// (RateCap, on receipt; topics not named: every sample).
   McapRecorder(dds::Participant& participant, const std::string& path, Compression compression,
-               const std::vector<TopicInfo>& topics = allTopics());
+               const std::vector<TopicInfo>& topics = allTopics(),
+               std::size_t chunk_size = McapWriter::kDefaultChunkSize,
+               int zstd_level = McapWriter::kDefaultZstdLevel,
+               const std::map<std::string, double>& max_rate_hz = {});
   /// Closes the file if close() was not called.
   ~McapRecorder();
   /// Stops recording and writes the summary; \throws std::runtime_error on a write error.
@@ -28,12 +35,16 @@ class McapRecorder {
   /// Writers matched on \p topic (0 if not recorded).
   int matched(const std::string& topic) const;
   std::uint64_t messages();
+  /// Samples of topic \p i (the tap's order) left out by its rate cap.
+  std::uint64_t decimated(std::size_t i);
   std::uint64_t bytes();
 
  private:
   std::mutex mutex_;
   std::unique_ptr<McapWriter> writer_;
   std::vector<std::uint16_t> channels_;
+  std::vector<RateCap> caps_;
+  std::vector<std::uint64_t> decimated_;
   std::unique_ptr<TopicTap> tap_;
   std::string error_;  ///< the first write error (disk full), reported by close()
 };

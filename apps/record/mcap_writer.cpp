@@ -113,10 +113,21 @@ std::uint32_t crc32(std::uint32_t crc, const std::uint8_t* data, std::size_t siz
   return crc ^ 0xFFFFFFFFu;
 }
 
-McapWriter::McapWriter(const std::string& path, Compression compression, std::size_t chunk_size)
-    : path_(path), compression_(compression), chunk_size_(chunk_size) {
+McapWriter::McapWriter(const std::string& path, Compression compression, std::size_t chunk_size,
+                       int zstd_level)
+    : path_(path), compression_(compression), chunk_size_(chunk_size), zstd_level_(zstd_level) {
+  if (zstd_level < 1 || zstd_level > ZSTD_maxCLevel())
+    throw std::invalid_argument(path + ": zstd level " + std::to_string(zstd_level) +
+                                " is not in 1-" + std::to_string(ZSTD_maxCLevel()));
   file_ = std::fopen(path.c_str(), "wb");
   if (!file_) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
+  if (compression_ == Compression::kZstd) {
+    zstd_ = ZSTD_createCCtx();
+    if (!zstd_) {
+      std::fclose(file_);
+      throw std::runtime_error(path + ": cannot create a zstd context");
+    }
+  }
   chunk_.reserve(chunk_size_ + (64 << 10));
   record_.reserve(64 << 10);
   std::vector<std::uint8_t> b;
@@ -136,6 +147,7 @@ McapWriter::~McapWriter() {
       // The destructor cannot report it; close() called by the owner does.
     }
   }
+  ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_));
 }
 
 void McapWriter::out(const std::vector<std::uint8_t>& b) {
@@ -218,7 +230,8 @@ void McapWriter::flushChunk() {
   if (compression_ == Compression::kZstd) {
     compressed_.resize(ZSTD_compressBound(chunk_.size()));
     const std::size_t n =
-        ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(), 3);
+        ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_), compressed_.data(), compressed_.size(),
+                          chunk_.data(), chunk_.size(), zstd_level_);
     if (ZSTD_isError(n)) throw std::runtime_error(path_ + ": zstd: " + ZSTD_getErrorName(n));
     payload = compressed_.data();
     payload_size = n;

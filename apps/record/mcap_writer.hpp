@@ -30,10 +30,17 @@ std::uint32_t crc32(std::uint32_t crc, const std::uint8_t* data, std::size_t siz
 
 class McapWriter {
  public:
+  /// The defaults of `tauguard record` and the demo's run.mcap (docs/viz.md: measured with
+  /// `tauguard bench recording`).
+  static constexpr std::size_t kDefaultChunkSize = 1u << 20;
+  static constexpr int kDefaultZstdLevel = 3;
+
   /// Opens \p path for writing and writes the magic and the Header (profile "" : not ROS).
-  /// \p chunk_size: uncompressed bytes of messages after which a chunk is closed.
+  /// \p chunk_size: uncompressed bytes of messages after which a chunk is closed;
+  /// \p zstd_level: zstd's compression level (1-19; kZstd only).
   /// \throws std::runtime_error naming the file if it cannot be opened.
-  McapWriter(const std::string& path, Compression compression, std::size_t chunk_size = 1 << 20);
+  McapWriter(const std::string& path, Compression compression,
+             std::size_t chunk_size = kDefaultChunkSize, int zstd_level = kDefaultZstdLevel);
   /// Closes the file (close()) if it was not closed.
   ~McapWriter();
   McapWriter(const McapWriter&) = delete;
@@ -87,6 +94,8 @@ class McapWriter {
   std::string path_;
   Compression compression_;
   std::size_t chunk_size_;
+  int zstd_level_;
+  void* zstd_ = nullptr;  ///< ZSTD_CCtx, made once (ZSTD_compress would make one a chunk)
   std::uint64_t offset_ = 0;
   std::vector<Schema> schemas_;
   std::vector<Channel> channels_;

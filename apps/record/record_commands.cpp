@@ -2,11 +2,14 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <iostream>
 #include <set>
 #include <sstream>
 #include <thread>
 
+#include "apps/record/background.hpp"
 #include "apps/record/mcap_reader.hpp"
 #include "apps/record/mcap_recorder.hpp"
 #include "services/common/cli_args.hpp"
@@ -32,11 +35,33 @@ std::string topicNames() {
 
 constexpr const char* kRecordUsage =
     "usage: tauguard record --out FILE.mcap [--topics a,b,...] [--compression zstd|lz4|none] "
+    "[--zstd-level N] [--chunk-size MiB] [--max-rate TOPIC=HZ,...] [--compact] [--nice N | --idle] "
     "[--duration S] [DDS options]\n";
 
 constexpr const char* kReplayUsage =
     "usage: tauguard replay FILE.mcap [--fast] [--topics a,b,...] [--wait-subscribers N] "
     "[DDS options]\n";
+
+/// --compact: the contact reports (~45 pairs of incompressible doubles, ~210 MB a minute at
+/// 1 kHz) at 25 Hz; states and commands complete (docs/viz.md, "Size").
+constexpr const char* kCompact = "contact_pairs=25";
+
+std::map<std::string, double> parseRates(const std::string& text) {
+  std::map<std::string, double> out;
+  for (const auto& item : splitList(text)) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos)
+      throw UsageError("--max-rate: '" + item + "' is not TOPIC=HZ");
+    const std::string topic = item.substr(0, eq);
+    selectTopics({topic});  // names the known topics if it is not one
+    char* end = nullptr;
+    const double hz = std::strtod(item.c_str() + eq + 1, &end);
+    if (end == item.c_str() + eq + 1 || *end != '\0' || !(hz > 0))
+      throw UsageError("--max-rate: '" + item + "': HZ must be a number > 0");
+    out[topic] = hz;
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -44,6 +69,11 @@ int recordMain(int argc, char** argv) {
   std::string out, compression = "zstd";
   std::vector<TopicInfo> topics = allTopics();
   double duration = -1;
+  int zstd_level = McapWriter::kDefaultZstdLevel;
+  std::size_t chunk_size = McapWriter::kDefaultChunkSize;
+  std::map<std::string, double> max_rate;
+  int nice = 10;
+  bool idle = false;
   node::ProcessOptions options;
   try {
     options = node::processOptions(argc, argv);
@@ -53,7 +83,7 @@ int recordMain(int argc, char** argv) {
         std::cout << kRecordUsage
                   << "Records every tauguard topic (or those of --topics) of a running system into "
                      "an MCAP file\n"
-                     "until SIGINT/SIGTERM or --duration: chunked (1 MiB), compressed (zstd by "
+                     "until SIGINT/SIGTERM or --duration: chunked, compressed (zstd by "
                      "default), with the\n"
                      "message index and summary so tools seek by time (Foxglove, the mcap CLI, "
                      "@mcap/core). Schemas\n"
@@ -61,7 +91,27 @@ int recordMain(int argc, char** argv) {
                      "log time = receipt\n"
                      "(CLOCK_REALTIME), publish time = the writer's source timestamp. The "
                      "control processes do not\n"
-                     "know it exists (best-effort readers with 2 s of history).\n"
+                     "know it exists (best-effort readers with 2 s of history). Entries beyond "
+                     "a message's counts\n"
+                     "are zeroed (apps/record/canonical.hpp): writers leave stale values there.\n"
+                     "  --zstd-level N    1-19 (default "
+                  << McapWriter::kDefaultZstdLevel
+                  << "; docs/viz.md has the measured sizes and costs)\n"
+                     "  --chunk-size MiB  uncompressed bytes per chunk (default "
+                  << (McapWriter::kDefaultChunkSize >> 20)
+                  << ")\n"
+                     "  --max-rate T=HZ,...  at most HZ samples a second of topic T (a fixed "
+                     "schedule on receipt;\n"
+                     "                    default: every sample of every topic)\n"
+                     "  --compact         --max-rate "
+                  << kCompact
+                  << ": every state and command, the 16 KB\n"
+                     "                    contact reports decimated; the soak at 1 kHz then "
+                     "stays below 50 MB a minute\n"
+                     "  --nice N          run at nice N, below the control processes (default "
+                     "10; 0: as started)\n"
+                     "  --idle            run as SCHED_IDLE instead: only on CPU time nothing "
+                     "else wants\n"
                   << "topics: " << topicNames() << "\n"
                   << node::processOptionsHelp();
         return 0;
@@ -72,6 +122,23 @@ int recordMain(int argc, char** argv) {
       } else if (args.is("--compression")) {
         compression = args.value();
         compressionFromName(compression);
+      } else if (args.is("--zstd-level")) {
+        zstd_level = static_cast<int>(args.whole());
+        if (zstd_level < 1 || zstd_level > 19) throw UsageError("--zstd-level must be in 1-19");
+      } else if (args.is("--chunk-size")) {
+        const double mib = args.number(0);
+        if (!(mib >= 0.0625) || mib > 256)
+          throw UsageError("--chunk-size must be in [0.0625, 256] MiB");
+        chunk_size = static_cast<std::size_t>(mib * 1024 * 1024);
+      } else if (args.is("--max-rate")) {
+        for (const auto& [t, hz] : parseRates(args.value())) max_rate[t] = hz;
+      } else if (args.is("--nice")) {
+        nice = static_cast<int>(args.whole());
+        if (nice < 0 || nice > 19) throw UsageError("--nice must be in 0-19");
+      } else if (args.is("--idle")) {
+        idle = true;
+      } else if (args.is("--compact")) {
+        for (const auto& [t, hz] : parseRates(kCompact)) max_rate[t] = hz;
       } else if (args.is("--duration")) {
         duration = args.number(0);
       } else {
@@ -85,11 +152,15 @@ int recordMain(int argc, char** argv) {
     return 2;
   }
   try {
+    // Before any thread exists: every thread of the recorder inherits it.
+    if (const std::string e = runInBackground(nice, idle); !e.empty())
+      std::fprintf(stderr, "record: %s (running at the normal priority)\n", e.c_str());
     node::installStopHandlers();
     // With DDS Security the recorder reads as the monitor (reads everything, publishes nothing).
     if (options.dds.security_identity.empty()) options.dds.security_identity = "monitor";
     dds::Participant participant(options.dds, "record");
-    McapRecorder rec(participant, out, compressionFromName(compression), topics);
+    McapRecorder rec(participant, out, compressionFromName(compression), topics, chunk_size,
+                     zstd_level, max_rate);
     std::fprintf(stderr, "record: domain %d, %zu topics -> %s (%s)\n", options.dds.domain_id,
                  topics.size(), out.c_str(), compression.c_str());
     const auto start = std::chrono::steady_clock::now();
@@ -109,6 +180,11 @@ int recordMain(int argc, char** argv) {
         break;
     }
     const auto messages = rec.messages();
+    for (std::size_t i = 0; i < topics.size(); ++i)
+      if (max_rate.count(topics[i].topic))
+        std::fprintf(stderr, "record: %s: %llu samples left out by --max-rate %g Hz\n",
+                     topics[i].topic.c_str(), static_cast<unsigned long long>(rec.decimated(i)),
+                     max_rate[topics[i].topic]);
     rec.close();
     std::fprintf(stderr, "record: %llu messages written to %s\n",
                  static_cast<unsigned long long>(messages), out.c_str());

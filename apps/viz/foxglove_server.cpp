@@ -3,6 +3,8 @@
 #define _WEBSOCKETPP_CPP11_STL_
 #include "foxglove_server.hpp"
 
+#include "apps/record/rate_cap.hpp"
+
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
@@ -53,8 +55,7 @@ struct FoxgloveServer::Impl {
   struct Subscription {
     std::uint32_t id;
     std::uint32_t channel;
-    std::uint64_t next_due_ns = 0;  ///< the rate cap's next slot (steady clock)
-    bool started = false;           ///< a first slot was taken (next_due_ns is set)
+    record::RateCap cap;  ///< the channel's max_rate_hz, on the steady clock
     std::uint64_t sent = 0, decimated = 0, dropped = 0, bytes = 0;
     std::uint64_t prefiltered_at_start = 0;  ///< the channel's prefiltered count at subscribe
   };
@@ -187,18 +188,15 @@ struct FoxgloveServer::Impl {
 
   /// The earliest slot of channel \p ch's subscriptions, for publish()'s prefilter.
   void updateNextDue(std::uint32_t ch) {
-    const bool capped = channels[ch].max_rate_hz > 0;
     std::uint64_t due = UINT64_MAX;
     bool any = false;
     for (const auto& [hdl, c] : clients)
       for (const auto& [id, sub] : c.subscriptions) {
         if (sub.channel != ch) continue;
         any = true;
-        due = std::min(due, capped && sub.started ? sub.next_due_ns : 0);
+        due = std::min(due, sub.cap.earliest());
       }
-    // The earliest a slot is taken: a quarter gap before it (deliver()).
-    const std::uint64_t early = capped ? static_cast<std::uint64_t>(1e9 / channels[ch].max_rate_hz) / 4 : 0;
-    next_due_min[ch] = any && due > early ? due - early : 0;
+    next_due_min[ch] = any ? due : 0;
   }
 
   void onClose(Hdl hdl) {
@@ -239,7 +237,7 @@ struct FoxgloveServer::Impl {
             status(hdl, 2, "subscribe: subscription id " + std::to_string(id) + " in use");
             continue;
           }
-          Subscription sub{id, ch};
+          Subscription sub{id, ch, record::RateCap(channels[ch].max_rate_hz)};
           sub.prefiltered_at_start = prefiltered[ch].load();
           it->second.subscriptions[id] = sub;
           ++subscribers[ch];
@@ -312,25 +310,15 @@ struct FoxgloveServer::Impl {
   /// send-buffer bound.
   void deliver(std::uint32_t channel, std::uint64_t t_ns, std::uint64_t time_ns,
                const std::string& payload) {
-    const double rate = channels[channel].max_rate_hz;
-    const std::uint64_t gap = rate > 0 ? static_cast<std::uint64_t>(1e9 / rate) : 0;
+    const bool capped = channels[channel].max_rate_hz > 0;
     std::string frame;
     for (auto& [hdl, client] : clients) {
       for (auto& [id, sub] : client.subscriptions) {
         if (sub.channel != channel) continue;
-        if (gap) {
-          if (sub.started && t_ns + gap / 4 < sub.next_due_ns) {
-            ++sub.decimated;
-            ++dropped_rate;
-            continue;
-          }
-          // The slot is taken (up to a quarter gap early: a source at the cap's own rate, the
-          // derived channels, is not decimated for its jitter): the next one is a gap later on
-          // the schedule, so the mean rate is the cap's whatever the jitter; or a gap from now
-          // after a pause.
-          sub.next_due_ns = sub.started ? sub.next_due_ns + gap : t_ns + gap;
-          if (sub.next_due_ns <= t_ns) sub.next_due_ns = t_ns + gap;
-          sub.started = true;
+        if (!sub.cap.take(t_ns)) {
+          ++sub.decimated;
+          ++dropped_rate;
+          continue;
         }
         websocketpp::lib::error_code ec;
         auto con = server.get_con_from_hdl(hdl, ec);
@@ -351,7 +339,7 @@ struct FoxgloveServer::Impl {
         ++sent;
       }
     }
-    if (gap) updateNextDue(channel);
+    if (capped) updateNextDue(channel);
   }
 };
 

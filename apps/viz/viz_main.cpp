@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "apps/record/background.hpp"
 #include "apps/record/topic_tap.hpp"
 #include "apps/viz/foxglove_schemas.hpp"
 #include "apps/viz/foxglove_server.hpp"
@@ -34,7 +35,7 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 constexpr const char* kUsage =
     "usage: tauguard_viz [--port N] [--bind ADDR] [--robot NAME|URDF|YAML] [--rate HZ] "
-    "[--raw-rate HZ] [--max-buffered MB] [--web DIR] [--duration S] [DDS options]\n";
+    "[--raw-rate HZ] [--max-buffered MB] [--nice N | --idle] [--web DIR] [--duration S] [DDS options]\n";
 
 constexpr const char* kStatusSchema = R"json({
   "title": "tauguard.Status",
@@ -91,6 +92,8 @@ int main(int argc, char** argv) {
       std::getenv("TAUGUARD_WEB_DIR") ? std::getenv("TAUGUARD_WEB_DIR") : TAUGUARD_WEB_DIR_DEFAULT;
   std::string robot = "justin19", log_level;
   double rate = 30, raw_rate = 100, duration = -1;
+  int nice = 10;
+  bool idle = false;
   node::ProcessOptions options;
   try {
     options = node::processOptions(argc, argv);
@@ -129,6 +132,10 @@ int main(int argc, char** argv) {
                "or Foxglove\n"
                "                  follows of the 1 kHz streams; 0: every sample)\n"
                "  --max-buffered MB  a client's send-buffer bound (default 4)\n"
+               "  --nice N        run at nice N, below the control processes (default 10; 0: as "
+               "started)\n"
+               "  --idle          run as SCHED_IDLE instead: only on CPU time nothing else "
+               "wants\n"
                "  --web DIR       the page's folder (default the source tree's web/, "
                "TAUGUARD_WEB_DIR)\n"
                "  --duration S    stop after S seconds (default: on SIGINT/SIGTERM)\n"
@@ -153,6 +160,11 @@ int main(int argc, char** argv) {
         const double mb = args.number(0);
         if (!(mb > 0) || mb > 4096) throw UsageError("--max-buffered must be in (0, 4096] MB");
         so.max_buffered_bytes = static_cast<std::size_t>(mb * 1024 * 1024);
+      } else if (args.is("--nice")) {
+        nice = static_cast<int>(args.whole());
+        if (nice < 0 || nice > 19) throw UsageError("--nice must be in 0-19");
+      } else if (args.is("--idle")) {
+        idle = true;
       } else if (args.is("--web")) {
         so.web_root = args.value();
       } else if (args.is("--duration")) {
@@ -168,7 +180,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    // Before any thread exists: every thread of the viewer inherits it (apps/record/background.hpp).
+    const std::string nice_error = record::runInBackground(nice, idle);
     node::setupLogging("viz", log_level);
+    if (!nice_error.empty()) spdlog::warn("viz: {} (running at the normal priority)", nice_error);
     node::installStopHandlers();
     if (so.bind != "127.0.0.1" && so.bind != "localhost" && so.bind != "::1")
       spdlog::warn("viz: serving {} (not loopback): anyone who reaches it sees the robot's state",
@@ -210,6 +225,40 @@ int main(int argc, char** argv) {
     msg::ControllerStatus status;
     msg::TorqueCommand command;
     bool have_pairs = false, have_status = false, have_command = false;
+    // The newest CDR of the streams the derived channels read, decoded only when they are
+    // computed (at most --rate a second), not for each of the 1 kHz samples.
+    struct Newest {
+      std::vector<std::uint8_t> cdr = std::vector<std::uint8_t>(1 << 16);
+      std::size_t size = 0;
+      bool fresh = false;
+      void keep(const std::uint8_t* p, std::size_t n) {
+        if (n > cdr.size()) cdr.resize(n);
+        std::memcpy(cdr.data(), p, n);
+        size = n;
+        fresh = true;
+      }
+    } newest_pairs, newest_status, newest_command;
+    std::uint64_t undecodable = 0;
+    auto decodeNewest = [&] {
+      if (newest_pairs.fresh) {
+        newest_pairs.fresh = false;
+        have_pairs = decode<msg::ContactPairs, msg::ContactPairsPubSubType>(
+            newest_pairs.cdr.data(), newest_pairs.size, pairs);
+        if (!have_pairs) ++undecodable;
+      }
+      if (newest_status.fresh) {
+        newest_status.fresh = false;
+        have_status = decode<msg::ControllerStatus, msg::ControllerStatusPubSubType>(
+            newest_status.cdr.data(), newest_status.size, status);
+        if (!have_status) ++undecodable;
+      }
+      if (newest_command.fresh) {
+        newest_command.fresh = false;
+        have_command = decode<msg::TorqueCommand, msg::TorqueCommandPubSubType>(
+            newest_command.cdr.data(), newest_command.size, command);
+        if (!have_command) ++undecodable;
+      }
+    };
     std::map<std::string, std::pair<msg::LatencyReport, std::chrono::steady_clock::time_point>>
         reports;
     std::string mismatch;
@@ -219,6 +268,7 @@ int main(int argc, char** argv) {
     std::vector<viz::PairLine> lines;
 
     auto derive = [&](std::uint64_t now_ns) {
+      decodeNewest();
       for (int k = 0; k < m.nv; ++k) q[k] = state.q()[static_cast<std::size_t>(k)];
       if (server.subscribed(ch_tf)) server.publish(ch_tf, now_ns, scene.frameTransforms(q, now_ns));
       const bool pairs_of_state = have_pairs;
@@ -314,7 +364,6 @@ int main(int argc, char** argv) {
       if (topics[i].topic == "latency_report") i_report = i;
       if (topics[i].topic == "robot_description") i_robot = i;
     }
-    std::uint64_t undecodable = 0;
     // On the tap's thread: forward every sample; keep what the derived channels need.
     record::TopicTap tap(
         participant, topics,
@@ -324,14 +373,11 @@ int main(int argc, char** argv) {
           std::lock_guard<std::mutex> lock(mutex);
           bool ok = true;
           if (i == i_pairs) {
-            ok = decode<msg::ContactPairs, msg::ContactPairsPubSubType>(cdr, size, pairs);
-            have_pairs = ok;
+            newest_pairs.keep(cdr, size);
           } else if (i == i_status) {
-            ok = decode<msg::ControllerStatus, msg::ControllerStatusPubSubType>(cdr, size, status);
-            have_status = ok;
+            newest_status.keep(cdr, size);
           } else if (i == i_command) {
-            ok = decode<msg::TorqueCommand, msg::TorqueCommandPubSubType>(cdr, size, command);
-            have_command = ok;
+            newest_command.keep(cdr, size);
           } else if (i == i_report) {
             msg::LatencyReport r;
             ok = decode<msg::LatencyReport, msg::LatencyReportPubSubType>(cdr, size, r);
