@@ -35,7 +35,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: tauguard bench latency [--duration S] [--block S] [--domain N] [--security DIR | "
-    "--compare-security DIR | --insecure] [--compare-viz [--viz-idle]] [--json]\n";
+    "--compare-security DIR | --insecure] [--compare-viz [--viz-idle] [--viz-parts LIST]] "
+    "[--json]\n";
 constexpr const char* kHelp =
     "End-to-end latency of the services at 1 kHz in real time against the transports alone, in "
     "the same run\n"
@@ -77,16 +78,20 @@ constexpr const char* kHelp =
     "                           --json: {plain, secured, security_cost_us}\n"
     "  --compare-viz            each block's pipeline twice, in alternating order: as above, and "
     "with the viewer\n"
-    "                           connected and recording on (tauguard_viz, a tauguard_viz_client "
-    "subscribed to every\n"
-    "                           channel, tauguard record of every topic); the e2e p50 and p99 "
+    "                           connected and recording on (tauguard_viz --record, a "
+    "tauguard_viz_client subscribed\n"
+    "                           to every channel); the e2e p50 and p99 "
     "with / without\n"
     "                           (medians over the blocks of the per-block ratios); issue 15's "
     "goal: within 5 %\n"
     "                           (--json: viz_cost). The three run at nice 10 (their default; "
     "the client: a\n"
     "                           viewer elsewhere would not compete at all)\n"
-    "  --viz-idle               the three as SCHED_IDLE instead of nice 10\n";
+    "  --viz-idle               the three as SCHED_IDLE instead of nice 10\n"
+    "  --viz-parts LIST         which of viz,client,record run in that leg (default all three: "
+    "where the cost is;\n"
+    "                           with viz, the recording is tauguard_viz --record, on the viewer's "
+    "participant)\n";
 
 /// One ping-pong block's figures, as tauguard_pingpong prints them.
 struct Ping {
@@ -196,7 +201,8 @@ long lastNumberAfter(const std::string& text, const std::string& key) {
 }
 
 Run runOnce(double duration, double block_s, int domain, const std::string& security, bool quiet,
-            bool compare_viz, bool viz_idle) {
+            bool compare_viz, bool viz_idle, const std::string& viz_parts) {
+  const auto part = [&](const char* p) { return viz_parts.find(p) != std::string::npos; };
   Run run;
   run.compare_viz = compare_viz;
   run.secured = !security.empty();
@@ -278,13 +284,17 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
       std::vector<std::string> client_args = {"--port", std::to_string(port)};
       for (auto* v : {&viz_args, &rec_args, &client_args})
         v->insert(v->end(), background.begin(), background.end());
-      plan.services.push_back(launch::silent(launch::service("viz", viz_args)));
+      // With the viewer, the recording is the viewer's (--record: one participant, so the
+      // writers send each sample once to both); alone, tauguard record.
+      if (part("viz") && part("record"))
+        viz_args.insert(viz_args.end(), {"--record", so.log_dir + "/bench_viz.mcap"});
+      if (part("viz")) plan.services.push_back(launch::silent(launch::service("viz", viz_args)));
       launch::ProcessSpec recorder = launch::silent(launch::service("record", rec_args));
       recorder.program = node::executableDir() + "/tauguard";
-      plan.services.push_back(recorder);
+      if (part("record") && !part("viz")) plan.services.push_back(recorder);
       launch::ProcessSpec client = launch::silent(launch::service("viz_client", client_args));
       client.dds = false;
-      plan.services.push_back(client);
+      if (part("viz") && part("client")) plan.services.push_back(client);
     }
     plan.services.push_back(launch::service("collision_server", {"--robot", "justin19"}));
     plan.services.push_back(
@@ -294,7 +304,10 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
     // (and of the viewer and the recorder).
     plan.driver = launch::service(
         "sim_bridge", {"--robot", setup.urdf_path, "--q0", launch::joinNumbers(scene.q0),
-                       "--wait-subscribers", with_viz ? "4" : "2", "--steps",
+                       "--wait-subscribers",
+                       std::to_string(2 + (with_viz && part("viz") ? 1 : 0) +
+                                      (with_viz && part("record") && !part("viz") ? 1 : 0)),
+                       "--steps",
                        std::to_string(per_block)});
     // Discovery (with security, a participant handshake) must complete within 120 s.
     plan.discovery_timeout = std::chrono::seconds(120);
@@ -323,15 +336,21 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
       throw std::runtime_error(std::string(e.what()) + " (" + log + ")");
     }
     if (with_viz) {
-      // "viz_client: client ID: N frames": the number after the id.
-      const std::string text = readAll(launcher.path("viz_client.log"));
-      const std::size_t at = text.rfind(": client ");
-      viz_frames = -1;
-      if (at != std::string::npos) {
-        const std::size_t colon = text.find(": ", at + 9);
-        if (colon != std::string::npos) viz_frames = std::strtol(text.c_str() + colon + 2, nullptr, 10);
+      viz_frames = recorded = -1;
+      if (part("viz") && part("client")) {
+        // "viz_client: client ID: N frames": the number after the id.
+        const std::string text = readAll(launcher.path("viz_client.log"));
+        const std::size_t at = text.rfind(": client ");
+        if (at != std::string::npos) {
+          const std::size_t colon = text.find(": ", at + 9);
+          if (colon != std::string::npos)
+            viz_frames = std::strtol(text.c_str() + colon + 2, nullptr, 10);
+        }
       }
-      recorded = lastNumberAfter(readAll(launcher.path("record.log")), "record: ");
+      if (part("record") && part("viz"))
+        recorded = lastNumberAfter(readAll(launcher.path("viz.log")), "viz: recorded ");
+      else if (part("record"))
+        recorded = lastNumberAfter(readAll(launcher.path("record.log")), "record: ");
     }
     return p;
   };
@@ -613,6 +632,7 @@ int benchLatencyMain(int argc, char** argv) {
   double duration = 60, block = 5;
   int domain = 150 + static_cast<int>(::getpid() % 50);
   bool json = false, compare = false, compare_viz = false, viz_idle = false;
+  std::string viz_parts = "viz,client,record";
   std::string security;
   bool insecure = false;
   try {
@@ -641,6 +661,8 @@ int benchLatencyMain(int argc, char** argv) {
         compare_viz = true;
       else if (a == "--viz-idle")
         viz_idle = true;
+      else if (a == "--viz-parts")
+        viz_parts = args.value();
       else
         args.unknown();
     }
@@ -667,9 +689,10 @@ int benchLatencyMain(int argc, char** argv) {
     }
     std::vector<Run> runs;
     if (compare || security.empty())
-      runs.push_back(runOnce(duration, block, domain, "", json, compare_viz, viz_idle));
+      runs.push_back(runOnce(duration, block, domain, "", json, compare_viz, viz_idle, viz_parts));
     if (!security.empty())
-      runs.push_back(runOnce(duration, block, domain, security, json, compare_viz, viz_idle));
+      runs.push_back(
+          runOnce(duration, block, domain, security, json, compare_viz, viz_idle, viz_parts));
     if (json) {
       JsonWriter w(std::cout);
       if (!compare) {

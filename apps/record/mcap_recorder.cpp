@@ -32,11 +32,9 @@ McapRecorder::McapRecorder(dds::Participant& participant, const std::string& pat
              const std::uint8_t* cdr, std::size_t size) {
         std::lock_guard<std::mutex> lock(mutex_);
         if (!writer_ || !error_.empty()) return;
-        if (caps_[topic].capped() &&
-            !caps_[topic].take(static_cast<std::uint64_t>(
-                std::chrono::duration_cast<std::chrono::nanoseconds>(
-                    std::chrono::steady_clock::now().time_since_epoch())
-                    .count()))) {
+        // On the writer's source time: a backlog worked off after a stall is thinned as the
+        // stream was (the viewer's rule).
+        if (caps_[topic].capped() && !caps_[topic].take(publish_ns)) {
           ++decimated_[topic];
           return;
         }

@@ -18,11 +18,16 @@
 
 namespace tauguard::record {
 
+/// `--compact`: the contact reports (~45 pairs of incompressible doubles, ~225 MB a minute at
+/// 1 kHz) at 25 Hz; states, commands and the rest complete (docs/viz.md, "Size").
+inline constexpr const char* kCompactTopic = "contact_pairs";
+inline constexpr double kCompactRateHz = 25;
+
 class McapRecorder {
  public:
   /// Opens \p path and subscribes to \p topics on \p participant (outliving the recorder);
   /// \p chunk_size and \p zstd_level as McapWriter's; \p max_rate_hz: a rate cap per topic
-  /// (RateCap, on receipt; topics not named: every sample).
+  /// (RateCap on the samples' source time; topics not named: every sample).
   McapRecorder(dds::Participant& participant, const std::string& path, Compression compression,
                const std::vector<TopicInfo>& topics = allTopics(),
                std::size_t chunk_size = McapWriter::kDefaultChunkSize,

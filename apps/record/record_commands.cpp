@@ -42,9 +42,9 @@ constexpr const char* kReplayUsage =
     "usage: tauguard replay FILE.mcap [--fast] [--topics a,b,...] [--wait-subscribers N] "
     "[DDS options]\n";
 
-/// --compact: the contact reports (~45 pairs of incompressible doubles, ~210 MB a minute at
-/// 1 kHz) at 25 Hz; states and commands complete (docs/viz.md, "Size").
-constexpr const char* kCompact = "contact_pairs=25";
+/// --compact (McapRecorder's kCompactTopic at kCompactRateHz).
+const std::string kCompact =
+    std::string(kCompactTopic) + "=" + std::to_string(static_cast<int>(kCompactRateHz));
 
 std::map<std::string, double> parseRates(const std::string& text) {
   std::map<std::string, double> out;
@@ -72,7 +72,7 @@ int recordMain(int argc, char** argv) {
   int zstd_level = McapWriter::kDefaultZstdLevel;
   std::size_t chunk_size = McapWriter::kDefaultChunkSize;
   std::map<std::string, double> max_rate;
-  int nice = 10;
+  int nice = 0;  // a recording should be complete: a busy machine would starve a niced one
   bool idle = false;
   node::ProcessOptions options;
   try {
@@ -101,7 +101,7 @@ int recordMain(int argc, char** argv) {
                   << (McapWriter::kDefaultChunkSize >> 20)
                   << ")\n"
                      "  --max-rate T=HZ,...  at most HZ samples a second of topic T (a fixed "
-                     "schedule on receipt;\n"
+                     "schedule on source time;\n"
                      "                    default: every sample of every topic)\n"
                      "  --compact         --max-rate "
                   << kCompact
@@ -109,7 +109,8 @@ int recordMain(int argc, char** argv) {
                      "                    contact reports decimated; the soak at 1 kHz then "
                      "stays below 50 MB a minute\n"
                      "  --nice N          run at nice N, below the control processes (default "
-                     "10; 0: as started)\n"
+                     "0: as started; a\n"
+                     "                    niced recorder loses samples when the machine is busy)\n"
                      "  --idle            run as SCHED_IDLE instead: only on CPU time nothing "
                      "else wants\n"
                   << "topics: " << topicNames() << "\n"

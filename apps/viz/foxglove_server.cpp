@@ -306,8 +306,8 @@ struct FoxgloveServer::Impl {
   }
 
   /// On the I/O thread: one Message Data frame to every subscription whose slot is due at
-  /// \p t_ns (steady clock, when publish() was called) and whose client is under the
-  /// send-buffer bound.
+  /// \p t_ns (the schedule time publish() took) and whose client is under the send-buffer
+  /// bound.
   void deliver(std::uint32_t channel, std::uint64_t t_ns, std::uint64_t time_ns,
                const std::string& payload) {
     const bool capped = channels[channel].max_rate_hz > 0;
@@ -415,9 +415,9 @@ bool FoxgloveServer::subscribed(std::uint32_t channel) const {
 }
 
 void FoxgloveServer::publish(std::uint32_t channel, std::uint64_t time_ns, const std::uint8_t* data,
-                             std::size_t size) {
+                             std::size_t size, std::uint64_t schedule_ns) {
   if (!subscribed(channel)) return;
-  const std::uint64_t t = steadyNs();
+  const std::uint64_t t = schedule_ns ? schedule_ns : steadyNs();
   // No subscription's slot is due: decimated for all of them, not even copied.
   if (t < impl_->next_due_min[channel].load(std::memory_order_relaxed)) {
     ++impl_->prefiltered[channel];

@@ -10,7 +10,8 @@
 ///
 /// Two bounds keep a slow viewer from costing anything but its own frames:
 ///  - a rate cap per channel and per client: a client's subscription gets at most max_rate_hz
-///    messages a second, on a fixed schedule (a message is sent when its publish time reached
+///    messages a second, on a fixed schedule (a message is sent when its schedule time (its
+///    source time, or when publish() was called) reached
 ///    the subscription's next slot, up to a quarter period early; the slot then moves on by
 ///    1 / rate, so the mean never exceeds the cap): the messages between slots are *decimated*
 ///    for that client. 0: every message. A message no subscription's slot
@@ -92,10 +93,11 @@ class FoxgloveServer {
   int port() const { return port_.load(); }
   /// Whether any client subscribes to \p channel (so derived data need not be computed).
   bool subscribed(std::uint32_t channel) const;
-  /// Sends \p data to every client subscribed to \p channel (subject to the rate bound and the
-  /// client's back-pressure). Thread-safe.
+  /// Sends \p data to every client subscribed to \p channel (subject to the rate caps and the
+  /// client's back-pressure), stamped \p time_ns. The rate caps schedule on \p schedule_ns (a
+  /// sample's source time; 0: the steady clock now). Thread-safe.
   void publish(std::uint32_t channel, std::uint64_t time_ns, const std::uint8_t* data,
-               std::size_t size);
+               std::size_t size, std::uint64_t schedule_ns = 0);
   void publish(std::uint32_t channel, std::uint64_t time_ns, const std::string& data) {
     publish(channel, time_ns, reinterpret_cast<const std::uint8_t*>(data.data()), data.size());
   }

@@ -82,7 +82,7 @@ std::string SceneBuilder::frameTransforms(const Eigen::VectorXd& q, std::uint64_
 }
 
 std::string SceneBuilder::sceneUpdate(const Eigen::VectorXd& q, const std::vector<PairLine>& pairs,
-                                      std::uint64_t time_ns) {
+                                      std::uint64_t time_ns, const std::string& pairs_source) {
   model::forwardKinematics(model_, data_, q);
   json cubes = json::array(), spheres = json::array(), cylinders = json::array(),
        triangles = json::array();
@@ -201,6 +201,8 @@ std::string SceneBuilder::sceneUpdate(const Eigen::VectorXd& q, const std::vecto
   volumes["triangles"] = triangles;
   json pair_entity = entity("pairs");
   pair_entity["lines"] = lines;
+  if (!pairs_source.empty())
+    pair_entity["metadata"] = json::array({{{"key", "contact_pairs"}, {"value", pairs_source}}});
   return json{{"deletions", json::array()}, {"entities", {volumes, pair_entity}}}.dump();
 }
 

@@ -30,9 +30,10 @@ class SceneBuilder {
   SceneBuilder(const model::Model& model, const collision::CollisionModel& collision);
   /// foxglove.FrameTransforms of every link (parent "world") at \p q, stamped \p time_ns.
   std::string frameTransforms(const Eigen::VectorXd& q, std::uint64_t time_ns);
-  /// foxglove.SceneUpdate: entity "volumes" at \p q and entity "pairs".
+  /// foxglove.SceneUpdate: entity "volumes" at \p q and entity "pairs"; \p pairs_source, if
+  /// not empty, is the pairs entity's metadata "contact_pairs" (which sample they are).
   std::string sceneUpdate(const Eigen::VectorXd& q, const std::vector<PairLine>& pairs,
-                          std::uint64_t time_ns);
+                          std::uint64_t time_ns, const std::string& pairs_source = "");
 
  private:
   const model::Model& model_;

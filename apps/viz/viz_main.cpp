@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "apps/record/background.hpp"
+#include "apps/record/mcap_recorder.hpp"
 #include "apps/record/topic_tap.hpp"
 #include "apps/viz/foxglove_schemas.hpp"
 #include "apps/viz/foxglove_server.hpp"
@@ -35,7 +36,8 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 constexpr const char* kUsage =
     "usage: tauguard_viz [--port N] [--bind ADDR] [--robot NAME|URDF|YAML] [--rate HZ] "
-    "[--raw-rate HZ] [--max-buffered MB] [--nice N | --idle] [--web DIR] [--duration S] [DDS options]\n";
+    "[--raw-rate HZ] [--max-buffered MB] [--nice N | --idle] [--record FILE.mcap [--compact]] "
+    "[--web DIR] [--duration S] [DDS options]\n";
 
 constexpr const char* kStatusSchema = R"json({
   "title": "tauguard.Status",
@@ -93,7 +95,8 @@ int main(int argc, char** argv) {
   std::string robot = "justin19", log_level;
   double rate = 30, raw_rate = 100, duration = -1;
   int nice = 10;
-  bool idle = false;
+  bool idle = false, compact = false;
+  std::string record_path;
   node::ProcessOptions options;
   try {
     options = node::processOptions(argc, argv);
@@ -136,6 +139,11 @@ int main(int argc, char** argv) {
                "started)\n"
                "  --idle          run as SCHED_IDLE instead: only on CPU time nothing else "
                "wants\n"
+               "  --record FILE   also record every topic into FILE.mcap (as tauguard record, "
+               "defaults), on\n"
+               "                  the viewer's participant: the writers then send each sample "
+               "once to both\n"
+               "  --compact       with --record: as tauguard record --compact\n"
                "  --web DIR       the page's folder (default the source tree's web/, "
                "TAUGUARD_WEB_DIR)\n"
                "  --duration S    stop after S seconds (default: on SIGINT/SIGTERM)\n"
@@ -165,6 +173,10 @@ int main(int argc, char** argv) {
         if (nice < 0 || nice > 19) throw UsageError("--nice must be in 0-19");
       } else if (args.is("--idle")) {
         idle = true;
+      } else if (args.is("--record")) {
+        record_path = args.value();
+      } else if (args.is("--compact")) {
+        compact = true;
       } else if (args.is("--web")) {
         so.web_root = args.value();
       } else if (args.is("--duration")) {
@@ -290,7 +302,12 @@ int main(int argc, char** argv) {
                   l.activation = status.activation()[i];
             lines.push_back(l);
           }
-        server.publish(ch_scene, now_ns, scene.sceneUpdate(q, lines, now_ns));
+        // Which contact_pairs sample the lines are (bridge session / state seq).
+        const std::string source =
+            pairs_of_state ? std::to_string(pairs.header().bridge_id()) + "/" +
+                                 std::to_string(pairs.header().seq())
+                           : std::string();
+        server.publish(ch_scene, now_ns, scene.sceneUpdate(q, lines, now_ns, source));
       }
       if (server.subscribed(ch_status)) {
         json s;
@@ -355,6 +372,17 @@ int main(int argc, char** argv) {
     // With DDS Security the viewer reads as the monitor (reads everything, publishes nothing).
     if (options.dds.security_identity.empty()) options.dds.security_identity = "monitor";
     tauguard::dds::Participant participant(options.dds, "viz");
+    // The recording on the same participant: its readers share the viewer's locators, so a
+    // writer sends one datagram to both (apps/record/mcap_recorder.hpp).
+    std::unique_ptr<record::McapRecorder> recorder;
+    if (!record_path.empty()) {
+      std::map<std::string, double> rates;
+      if (compact) rates[record::kCompactTopic] = record::kCompactRateHz;
+      recorder = std::make_unique<record::McapRecorder>(
+          participant, record_path, record::Compression::kZstd, record::allTopics(),
+          record::McapWriter::kDefaultChunkSize, record::McapWriter::kDefaultZstdLevel, rates);
+      spdlog::info("viz: recording every topic into {}{}", record_path, compact ? " (compact)" : "");
+    }
     std::size_t i_state = 0, i_pairs = 0, i_status = 0, i_command = 0, i_report = 0, i_robot = 0;
     for (std::size_t i = 0; i < topics.size(); ++i) {
       if (topics[i].topic == "joint_state") i_state = i;
@@ -367,9 +395,11 @@ int main(int argc, char** argv) {
     // On the tap's thread: forward every sample; keep what the derived channels need.
     record::TopicTap tap(
         participant, topics,
-        [&](std::size_t i, std::uint64_t log_ns, std::uint64_t, const std::uint8_t* cdr,
+        [&](std::size_t i, std::uint64_t log_ns, std::uint64_t publish_ns, const std::uint8_t* cdr,
             std::size_t size) {
-          server.publish(topic_channel[i], log_ns, cdr, size);
+          // The rate cap on the writer's source time: a backlog the tap works off after a stall
+          // is thinned as the stream was, not to a few samples of its catch-up burst.
+          server.publish(topic_channel[i], log_ns, cdr, size, publish_ns);
           std::lock_guard<std::mutex> lock(mutex);
           bool ok = true;
           if (i == i_pairs) {
@@ -426,6 +456,11 @@ int main(int argc, char** argv) {
                        c.id, c.connected_s, c.buffered, sent, decimated, dropped);
         }
       }
+    }
+    if (recorder) {
+      const auto n = recorder->messages();
+      recorder->close();
+      spdlog::info("viz: recorded {} messages into {}", n, record_path);
     }
     const auto st = server.stats();
     spdlog::info(

@@ -4,7 +4,7 @@
 // contact_pairs and the scene, decodes the CDR against the advertised IDL with
 // @foxglove/omgidl-serialization and finds the values `tauguard record` saw (read back with
 // @mcap/core); the scene and transforms validate against Foxglove's published JSON schemas
-// (ajv), the pair lines are the contact_pairs points. Rate caps: the client gets the DDS topics
+// (ajv), each scene's pair lines are the points of the contact_pairs sample it names. Rate caps: the client gets the DDS topics
 // at --raw-rate (100 Hz of a lockstep run several times faster) and the derived channels at
 // --rate, and the viewer's own counts of what it sent, decimated and dropped for it agree. A
 // second viewer (--raw-rate 0: every sample) has a stalled client: it is skipped once its send
@@ -130,17 +130,6 @@ function clientCounts(name) {
   return out;
 }
 
-/// Log times [ns, BigInt] of the recording's messages of \p topic.
-async function recordedLogTimes(topic) {
-  const { reader, close } = await openMcap(path.join(work, 'live.mcap'));
-  const times = [];
-  try {
-    for await (const m of reader.readMessages({ topics: [topic] })) times.push(m.logTime);
-  } finally {
-    close();
-  }
-  return times;
-}
 
 function decoderOf(channel) {
   assert.equal(channel.schemaEncoding, 'omgidl', channel.topic);
@@ -230,36 +219,46 @@ test('scene and transforms validate against Foxglove\'s schemas; pair lines are 
   const vol = scenes.at(-1).entities.find((e) => e.id === 'volumes');
   const prims = vol.spheres.length + vol.cylinders.length + vol.cubes.length + vol.triangles.length;
   assert.ok(prims > 10, `${prims} primitives`);
-  // Pair lines: each segment's end points are those of a pair of a contact_pairs sample seen by
-  // this client or by the recorder. The client alone is not enough: a client past its send
-  // buffer bound is skipped (docs/viz.md), and a later scene may draw a sample it was not sent.
+  // Pair lines: each scene names the contact_pairs sample it drew (the pairs entity's metadata,
+  // bridge session / state seq); where this client or the recorder has that sample, the lines
+  // are exactly its pairs' points, in order. The client gets only --raw-rate of the samples and
+  // the recorder may lose some on a loaded machine: scenes of a sample neither has are skipped,
+  // but most must be checked.
   const decode = decoderOf(got.channels.find((c) => c.topic === 'contact_pairs'));
-  const pairPoints = new Set();
-  const r = (p) => Array.from(p, (x) => x.toFixed(9)).join(",");
-  const addPairs = (v) => {
-    for (let i = 0; i < v.n; ++i) pairPoints.add(`${r(v.pairs[i].point_a)}|${r(v.pairs[i].point_b)}`);
-  };
-  for (const b of got.byTopic.get('contact_pairs')) addPairs(decode(b));
+  const samples = new Map();
+  const key = (v) => `${v.header.bridge_id}/${v.header.seq}`;
+  for (const b of got.byTopic.get('contact_pairs')) { const v = decode(b); samples.set(key(v), v); }
   const { reader, close } = await openMcap(path.join(work, 'live.mcap'));
   try {
     const decs = decoders(reader);
-    for await (const m of reader.readMessages({ topics: ['contact_pairs'] }))
-      addPairs(decoderFor(reader, decs, m.channelId)(m.data));
+    for await (const m of reader.readMessages({ topics: ['contact_pairs'] })) {
+      const v = decoderFor(reader, decs, m.channelId)(m.data);
+      samples.set(key(v), v);
+    }
   } finally {
     close();
   }
-  let segments = 0;
+  let segments = 0, checked = 0, named = 0;
   for (const s of scenes) {
-    const lines = s.entities.find((e) => e.id === 'pairs').lines[0];
+    const pe = s.entities.find((e) => e.id === 'pairs');
+    const lines = pe.lines[0];
     assert.equal(lines.type, 2);
     assert.equal(lines.colors.length, lines.points.length);
-    for (let i = 0; i + 1 < lines.points.length; i += 2) {
-      const a = lines.points[i], b = lines.points[i + 1];
-      const k = `${r([a.x, a.y, a.z])}|${r([b.x, b.y, b.z])}`;
-      assert.ok(pairPoints.has(k), `a pair line ${k} that no contact_pairs sample has`);
+    const source = pe.metadata.find((m) => m.key === 'contact_pairs')?.value;
+    if (source === undefined) continue;
+    ++named;
+    const v = samples.get(source);
+    if (!v) continue;
+    ++checked;
+    assert.equal(lines.points.length, 2 * v.n, `scene of ${source}: ${lines.points.length / 2} lines, ${v.n} pairs`);
+    for (let i = 0; i < v.n; ++i) {
+      const a = lines.points[2 * i], b = lines.points[2 * i + 1];
+      assert.deepEqual([a.x, a.y, a.z], Array.from(v.pairs[i].point_a), `${source} pair ${i} a`);
+      assert.deepEqual([b.x, b.y, b.z], Array.from(v.pairs[i].point_b), `${source} pair ${i} b`);
       ++segments;
     }
   }
+  assert.ok(checked >= 0.5 * named && checked > 0, `${checked} of ${named} scenes checked`);
   assert.ok(segments > 0, 'no pair line drawn (the hands start 0.25 m apart: pairs in range)');
   // Some pairs are active (coloured by the controller's activation, not grey).
   assert.ok(scenes.some((s) => s.entities.find((e) => e.id === 'pairs').lines[0].colors
@@ -279,19 +278,34 @@ test('every channel keeps its rate cap per client; the viewer\'s counts are what
   const counts = clientCounts('viz').get(got.clientId);
   assert.ok(counts, `no counts of client ${got.clientId} in viz.log`);
   for (const topic of ['joint_state', 'contact_pairs']) {
-    // The frames' time stamps are the viewer's receipt of each sample, the clock its slots are
-    // on: a slot every 1/rate, so n frames span at least (n - 1)/rate.
+    // The cap schedules on the samples' source time: the states' own stamps (the bridge's clock,
+    // which every sample of the state carries) are spaced as the slots, n samples spanning at
+    // least (n - 1.25) / rate.
+    const decode = decoderOf(got.channels.find((c) => c.topic === topic));
+    const stamps = (got.byTopic.get(topic) ?? []).map((b) => decode(b).header.stamp_ns)
+      .sort((x, y) => (x < y ? -1 : x > y ? 1 : 0));
     const t = got.stamps.get(topic) ?? [];
-    assert.ok(t.length >= 10, `${topic}: ${t.length} frames`);
-    const span = Number(t.at(-1) - t[0]) / 1e9;
-    const rate = (t.length - 1) / span;
-    assert.ok(rate <= kRawRate * 1.02, `${topic}: ${rate.toFixed(1)} Hz > --raw-rate ${kRawRate}`);
+    assert.ok(stamps.length >= 10, `${topic}: ${stamps.length} frames`);
+    const first = stamps[0], last = stamps.at(-1);
+    const span = Number(last - first) / 1e9;
+    const rate = (stamps.length - 1.25) / span;
+    assert.ok(rate <= kRawRate * 1.05, `${topic}: ${rate.toFixed(1)} Hz > --raw-rate ${kRawRate}`);
     // And not much less: the capped rate, or all samples where the stream was slower (the
-    // recorder's samples over the same span, same clock); generous (half) for a loaded machine.
-    const rec = (await recordedLogTimes(topic)).filter((x) => x >= t[0] && x <= t.at(-1)).length;
+    // recorder's samples of that span of states); generous (half) for a loaded machine.
+    const { reader, close } = await openMcap(path.join(work, 'live.mcap'));
+    let rec = 0;
+    try {
+      const decs = decoders(reader);
+      for await (const m of reader.readMessages({ topics: [topic] })) {
+        const s = decoderFor(reader, decs, m.channelId)(m.data).header.stamp_ns;
+        if (s >= first && s <= last) ++rec;
+      }
+    } finally {
+      close();
+    }
     const expected = Math.min(kRawRate * span, rec);
-    assert.ok(t.length >= 0.5 * expected,
-      `${topic}: ${t.length} frames in ${span.toFixed(2)} s, expected about ${expected.toFixed(0)}`);
+    assert.ok(stamps.length >= 0.5 * expected,
+      `${topic}: ${stamps.length} frames in ${span.toFixed(2)} s of states, expected about ${expected.toFixed(0)}`);
     // The viewer's own counts for this client: what it sent is what arrived (one TCP stream, the
     // run ended before the client left); the stream outpaced the cap, so samples were decimated.
     const c = counts[topic];
