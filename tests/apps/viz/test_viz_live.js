@@ -15,6 +15,7 @@ const test = require('node:test');
 const assert = require('node:assert/strict');
 const fs = require('node:fs');
 const path = require('node:path');
+const { spawnSync } = require('node:child_process');
 const WebSocket = require('ws');
 const { FoxgloveClient } = require('@foxglove/ws-protocol');
 const { parseIDL } = require('@foxglove/omgidl-parser');
@@ -31,6 +32,7 @@ const kDomain = '141';
 const kSteps = 1500;
 const kRate = 20;  // --rate of the derived channels [Hz]
 const kRawRate = 100;  // --raw-rate of the DDS topics [Hz]
+const kRecordRate = 50;  // the second recorder's --max-rate joint_state [Hz]
 const scene = path.join(source, 'config/scenes/exp2.yaml');
 const urdf = path.join(source, 'config/robots/justin19.urdf');
 const kTopics = ['joint_state', 'torque_command', 'contact_pairs', 'task_target',
@@ -44,6 +46,9 @@ let bridgeCode;
 test.before(async () => {
   const rec = procs.start('record', 'tauguard', ['record', '--out', path.join(work, 'live.mcap'),
     '--domain', kDomain]);
+  // A second recorder with a rate cap on joint_state (tauguard record --max-rate).
+  const recCapped = procs.start('record_capped', 'tauguard', ['record', '--out',
+    path.join(work, 'capped.mcap'), '--max-rate', `joint_state=${kRecordRate}`, '--domain', kDomain]);
   const viz = procs.start('viz', 'tauguard_viz', ['--port', '0', '--domain', kDomain,
     '--robot', 'justin19', '--rate', String(kRate), '--raw-rate', String(kRawRate)]);
   // The stalled client's viewer forwards every sample (--raw-rate 0): ~16 KB contact_pairs at
@@ -104,10 +109,11 @@ test.before(async () => {
   // The recorder has the collision server's contact_pairs (its discovery of that writer once
   // came after a 4 s run: nothing of the topic recorded).
   await procs.waitForOutput(rec, /record: contact_pairs: [1-9]/);
-  // The bridge starts once its 5 joint_state readers matched: collision server, controller,
-  // the recorder and the two viewers.
+  await procs.waitForOutput(recCapped, /record: contact_pairs: [1-9]/);
+  // The bridge starts once its 6 joint_state readers matched: collision server, controller,
+  // the two recorders and the two viewers.
   const bridge = procs.start('sim_bridge', 'tauguard_sim_bridge', ['--robot', urdf, '--q0',
-    sceneQ0(scene), '--lockstep', '--steps', String(kSteps), '--wait-subscribers', '5',
+    sceneQ0(scene), '--lockstep', '--steps', String(kSteps), '--wait-subscribers', '6',
     '--domain', kDomain]);
   bridgeCode = await bridge.exited;
   // The last samples in flight reach the recorder and the viewer; then everything stops.
@@ -116,6 +122,7 @@ test.before(async () => {
   stalled.terminate();
   await procs.stopAll();
   got.recordCode = await rec.exited;
+  got.recordCappedCode = await recCapped.exited;
 });
 
 test.after(async () => { await procs.stopAll(); });
@@ -346,4 +353,59 @@ test('the status channel has the plots\' and alarms\' fields', () => {
   const me = last.viz_clients.find((c) => String(c.id) === got.clientId);
   assert.ok(me, `client ${got.clientId} in ${JSON.stringify(last.viz_clients)}`);
   assert.ok(me.channels.joint_state, JSON.stringify(me));
+});
+
+test('tauguard record --max-rate: the capped topic at the cap, the others complete', async () => {
+  assert.equal(got.recordCappedCode, 0, procs.log('record_capped'));
+  const stampsOf = async (file, topic) => {
+    const { reader, close } = await openMcap(path.join(work, file));
+    const out = [];
+    try {
+      const decs = decoders(reader);
+      for await (const m of reader.readMessages({ topics: [topic] }))
+        out.push(decoderFor(reader, decs, m.channelId)(m.data).header.stamp_ns);
+    } finally {
+      close();
+    }
+    return out.sort((x, y) => (x < y ? -1 : x > y ? 1 : 0));
+  };
+  const full = await stampsOf('live.mcap', 'joint_state');
+  const capped = await stampsOf('capped.mcap', 'joint_state');
+  assert.ok(capped.length >= 10, `${capped.length} capped states`);
+  const span = Number(capped.at(-1) - capped[0]) / 1e9;
+  // On the states' source time: n samples span at least (n - 1.25) / rate.
+  assert.ok((capped.length - 1.25) / span <= kRecordRate * 1.05,
+    `${capped.length} states in ${span.toFixed(2)} s > ${kRecordRate} Hz`);
+  const inSpan = full.filter((x) => x >= capped[0] && x <= capped.at(-1)).length;
+  assert.ok(capped.length >= 0.5 * Math.min(kRecordRate * span, inSpan),
+    `${capped.length} capped states of ${inSpan} in ${span.toFixed(2)} s`);
+  // The other topics are not capped: torque_command as complete as in the full recording
+  // (both best-effort readers of the same samples).
+  const fullCmd = await stampsOf('live.mcap', 'torque_command');
+  const cappedCmd = await stampsOf('capped.mcap', 'torque_command');
+  assert.ok(cappedCmd.length >= 0.9 * fullCmd.length, `${cappedCmd.length} of ${fullCmd.length}`);
+  assert.match(procs.log('record_capped'), /joint_state: \d+ samples left out by --max-rate 50 Hz/);
+});
+
+test('tauguard bench recording --file: per-topic counts and size are the file\'s', async () => {
+  const file = path.join(work, 'live.mcap');
+  const r = spawnSync(path.join(bin, 'tauguard'), ['bench', 'recording', '--file', file, '--json',
+    '--trial-mb', '1'], { encoding: 'utf8' });
+  assert.equal(r.status, 0, r.stderr);
+  const j = JSON.parse(r.stdout);
+  assert.equal(j.file_bytes, fs.statSync(file).size);
+  const { reader, close } = await openMcap(file);
+  const counts = new Map();
+  try {
+    for await (const m of reader.readMessages()) {
+      const t = reader.channelsById.get(m.channelId).topic;
+      counts.set(t, (counts.get(t) ?? 0) + 1);
+    }
+  } finally {
+    close();
+  }
+  assert.equal(j.messages, [...counts.values()].reduce((a, b) => a + b, 0));
+  for (const t of j.topics) assert.equal(t.messages, counts.get(t.topic), t.topic);
+  assert.ok(j.mb_per_min > 0 && j.trials.length > 0);
+  assert.equal(j.goal_met, j.mb_per_min < j.goal_mb_per_min);
 });
