@@ -74,6 +74,7 @@ add_library(tauguard_cli
   cli/inspect_distances.cpp
   cli/bench_command.cpp
   cli/bench_latency.cpp
+  cli/bench_recording.cpp
   cli/demo_command.cpp
   cli/soak_command.cpp
   cli/fit_command.cpp
@@ -93,7 +94,7 @@ target_link_libraries(tauguard PRIVATE tauguard::cli
 add_dependencies(tauguard tauguard_sim_bridge tauguard_robot_bridge tauguard_collision_server
   tauguard_controller tauguard_monitor tauguard_udp_sim_peer tauguard_pingpong)
 if(TAUGUARD_WEB)
-  add_dependencies(tauguard tauguard_viz)
+  add_dependencies(tauguard tauguard_viz tauguard_viz_client)
 endif()
 
 # The scripted obstacle source (issue 14): `tauguard obstacles --scene FILE`.

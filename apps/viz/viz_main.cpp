@@ -5,6 +5,7 @@
 #include <fastrtps/rtps/common/SerializedPayload.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -15,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include "apps/record/background.hpp"
+#include "apps/record/mcap_recorder.hpp"
 #include "apps/record/topic_tap.hpp"
 #include "apps/viz/foxglove_schemas.hpp"
 #include "apps/viz/foxglove_server.hpp"
@@ -32,8 +35,9 @@ using json = nlohmann::json;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 constexpr const char* kUsage =
-    "usage: tauguard_viz [--port N] [--bind ADDR] [--robot NAME|URDF|YAML] [--rate HZ] [--web DIR] "
-    "[--duration S] [DDS options]\n";
+    "usage: tauguard_viz [--port N] [--bind ADDR] [--robot NAME|URDF|YAML] [--rate HZ] "
+    "[--raw-rate HZ] [--max-buffered MB] [--nice N | --idle] [--record FILE.mcap [--compact]] "
+    "[--web DIR] [--duration S] [DDS options]\n";
 
 constexpr const char* kStatusSchema = R"json({
   "title": "tauguard.Status",
@@ -53,7 +57,8 @@ constexpr const char* kStatusSchema = R"json({
     "alarms": {"type": "object", "properties": {
       "safe_torque": {"type": "boolean"}, "law_faults": {"type": "integer"},
       "intruder_samples": {"type": "integer"}, "invalid_samples": {"type": "integer"},
-      "silent": {"type": "array", "items": {"type": "string"}}}}
+      "silent": {"type": "array", "items": {"type": "string"}}}},
+    "viz_clients": {"type": "array", "description": "the viewer's clients (id: serverInfo metadata client_id), per channel: frames sent, decimated by the rate cap, dropped for a full send buffer", "items": {"type": "object"}}
   }
 })json";
 
@@ -88,7 +93,10 @@ int main(int argc, char** argv) {
   so.web_root =
       std::getenv("TAUGUARD_WEB_DIR") ? std::getenv("TAUGUARD_WEB_DIR") : TAUGUARD_WEB_DIR_DEFAULT;
   std::string robot = "justin19", log_level;
-  double rate = 30, duration = -1;
+  double rate = 30, raw_rate = 100, duration = -1;
+  int nice = 10;
+  bool idle = false, compact = false;
+  std::string record_path;
   node::ProcessOptions options;
   try {
     options = node::processOptions(argc, argv);
@@ -106,9 +114,16 @@ int main(int argc, char** argv) {
                "(foxglove.FrameTransforms, every link),\n"
                "/scene (foxglove.SceneUpdate: collision volumes, contact-point pairs coloured by "
                "activation),\n"
-               "/tauguard/status (plots and alarms). The URDF is served at /robot.urdf. A client "
-               "whose send buffer\n"
-               "is full is skipped (frames dropped), so a slow viewer never slows anything else.\n"
+               "/tauguard/status (plots, alarms, the viewer's clients). The URDF is served at "
+               "/robot.urdf.\n"
+               "Every channel has a rate cap per client (the DDS topics --raw-rate, the derived "
+               "ones --rate): the\n"
+               "samples between a client's slots are decimated for it. A client whose send buffer "
+               "holds more than\n"
+               "--max-buffered gets nothing until it drains (frames dropped), so a slow viewer "
+               "never slows anything\n"
+               "else. Each client's counts per channel (sent, decimated, dropped) are logged when "
+               "it leaves.\n"
                "  --port N        TCP port (default 8765; 0: any free port, printed)\n"
                "  --bind ADDR     listen address (default 127.0.0.1; 0.0.0.0 serves other "
                "hosts)\n"
@@ -116,6 +131,19 @@ int main(int argc, char** argv) {
                "its identity is\n"
                "                  checked against the bridge's robot_description\n"
                "  --rate HZ       derived channels per client (default 30)\n"
+               "  --raw-rate HZ   DDS topics per channel and client (default 100: what a browser "
+               "or Foxglove\n"
+               "                  follows of the 1 kHz streams; 0: every sample)\n"
+               "  --max-buffered MB  a client's send-buffer bound (default 4)\n"
+               "  --nice N        run at nice N, below the control processes (default 10; 0: as "
+               "started)\n"
+               "  --idle          run as SCHED_IDLE instead: only on CPU time nothing else "
+               "wants\n"
+               "  --record FILE   also record every topic into FILE.mcap (as tauguard record, "
+               "defaults), on\n"
+               "                  the viewer's participant: the writers then send each sample "
+               "once to both\n"
+               "  --compact       with --record: as tauguard record --compact\n"
                "  --web DIR       the page's folder (default the source tree's web/, "
                "TAUGUARD_WEB_DIR)\n"
                "  --duration S    stop after S seconds (default: on SIGINT/SIGTERM)\n"
@@ -132,6 +160,23 @@ int main(int argc, char** argv) {
       } else if (args.is("--rate")) {
         rate = args.number(0);
         if (!(rate > 0)) throw UsageError("--rate must be > 0");
+      } else if (args.is("--raw-rate")) {
+        raw_rate = args.number(0);
+        if (!(raw_rate >= 0) || !std::isfinite(raw_rate))
+          throw UsageError("--raw-rate must be >= 0 (0: every sample)");
+      } else if (args.is("--max-buffered")) {
+        const double mb = args.number(0);
+        if (!(mb > 0) || mb > 4096) throw UsageError("--max-buffered must be in (0, 4096] MB");
+        so.max_buffered_bytes = static_cast<std::size_t>(mb * 1024 * 1024);
+      } else if (args.is("--nice")) {
+        nice = static_cast<int>(args.whole());
+        if (nice < 0 || nice > 19) throw UsageError("--nice must be in 0-19");
+      } else if (args.is("--idle")) {
+        idle = true;
+      } else if (args.is("--record")) {
+        record_path = args.value();
+      } else if (args.is("--compact")) {
+        compact = true;
       } else if (args.is("--web")) {
         so.web_root = args.value();
       } else if (args.is("--duration")) {
@@ -147,7 +192,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    // Before any thread exists: every thread of the viewer inherits it (apps/record/background.hpp).
+    const std::string nice_error = record::runInBackground(nice, idle);
     node::setupLogging("viz", log_level);
+    if (!nice_error.empty()) spdlog::warn("viz: {} (running at the normal priority)", nice_error);
     node::installStopHandlers();
     if (so.bind != "127.0.0.1" && so.bind != "localhost" && so.bind != "::1")
       spdlog::warn("viz: serving {} (not loopback): anyone who reaches it sees the robot's state",
@@ -162,7 +210,7 @@ int main(int argc, char** argv) {
     std::vector<std::uint32_t> topic_channel;
     for (const auto& t : topics)
       topic_channel.push_back(
-          server.addChannel({t.topic, "cdr", t.type, record::idlText(), "omgidl", 0}));
+          server.addChannel({t.topic, "cdr", t.type, record::idlText(), "omgidl", raw_rate}));
     const std::uint32_t ch_tf =
         server.addChannel({"/tf", "json", "foxglove.FrameTransforms", viz::kFrameTransformsSchema,
                            "jsonschema", rate});
@@ -174,6 +222,10 @@ int main(int argc, char** argv) {
     server.start();
     spdlog::info("viz: robot {} ({} DOF), ws://{}:{} and http://{}:{}/ (domain {})", m.name, m.nv,
                  so.bind, server.port(), so.bind, server.port(), options.dds.domain_id);
+    spdlog::info("viz: rate caps per client: DDS topics {}, derived channels {} Hz; send-buffer "
+                 "bound {:.1f} MB",
+                 raw_rate > 0 ? fmt::format("{} Hz", raw_rate) : std::string("none"), rate,
+                 static_cast<double>(so.max_buffered_bytes) / (1024.0 * 1024.0));
     // The port on standard output (tests and scripts read it).
     std::printf("viz: listening on port %d\n", server.port());
     std::fflush(stdout);
@@ -185,6 +237,40 @@ int main(int argc, char** argv) {
     msg::ControllerStatus status;
     msg::TorqueCommand command;
     bool have_pairs = false, have_status = false, have_command = false;
+    // The newest CDR of the streams the derived channels read, decoded only when they are
+    // computed (at most --rate a second), not for each of the 1 kHz samples.
+    struct Newest {
+      std::vector<std::uint8_t> cdr = std::vector<std::uint8_t>(1 << 16);
+      std::size_t size = 0;
+      bool fresh = false;
+      void keep(const std::uint8_t* p, std::size_t n) {
+        if (n > cdr.size()) cdr.resize(n);
+        std::memcpy(cdr.data(), p, n);
+        size = n;
+        fresh = true;
+      }
+    } newest_pairs, newest_status, newest_command;
+    std::uint64_t undecodable = 0;
+    auto decodeNewest = [&] {
+      if (newest_pairs.fresh) {
+        newest_pairs.fresh = false;
+        have_pairs = decode<msg::ContactPairs, msg::ContactPairsPubSubType>(
+            newest_pairs.cdr.data(), newest_pairs.size, pairs);
+        if (!have_pairs) ++undecodable;
+      }
+      if (newest_status.fresh) {
+        newest_status.fresh = false;
+        have_status = decode<msg::ControllerStatus, msg::ControllerStatusPubSubType>(
+            newest_status.cdr.data(), newest_status.size, status);
+        if (!have_status) ++undecodable;
+      }
+      if (newest_command.fresh) {
+        newest_command.fresh = false;
+        have_command = decode<msg::TorqueCommand, msg::TorqueCommandPubSubType>(
+            newest_command.cdr.data(), newest_command.size, command);
+        if (!have_command) ++undecodable;
+      }
+    };
     std::map<std::string, std::pair<msg::LatencyReport, std::chrono::steady_clock::time_point>>
         reports;
     std::string mismatch;
@@ -194,6 +280,7 @@ int main(int argc, char** argv) {
     std::vector<viz::PairLine> lines;
 
     auto derive = [&](std::uint64_t now_ns) {
+      decodeNewest();
       for (int k = 0; k < m.nv; ++k) q[k] = state.q()[static_cast<std::size_t>(k)];
       if (server.subscribed(ch_tf)) server.publish(ch_tf, now_ns, scene.frameTransforms(q, now_ns));
       const bool pairs_of_state = have_pairs;
@@ -215,7 +302,12 @@ int main(int argc, char** argv) {
                   l.activation = status.activation()[i];
             lines.push_back(l);
           }
-        server.publish(ch_scene, now_ns, scene.sceneUpdate(q, lines, now_ns));
+        // Which contact_pairs sample the lines are (bridge session / state seq).
+        const std::string source =
+            pairs_of_state ? std::to_string(pairs.header().bridge_id()) + "/" +
+                                 std::to_string(pairs.header().seq())
+                           : std::string();
+        server.publish(ch_scene, now_ns, scene.sceneUpdate(q, lines, now_ns, source));
       }
       if (server.subscribed(ch_status)) {
         json s;
@@ -263,6 +355,16 @@ int main(int argc, char** argv) {
                        {"invalid_samples", invalid},
                        {"silent", silent},
                        {"mismatch", mismatch}};
+        json vc = json::array();
+        for (const auto& c : server.clientStats()) {
+          json per = json::object();
+          for (const auto& sub : c.subscriptions)
+            per[sub.topic] = {{"sent", sub.sent}, {"decimated", sub.decimated},
+                              {"dropped", sub.dropped}};
+          vc.push_back({{"id", c.id}, {"connected_s", c.connected_s}, {"buffered", c.buffered},
+                        {"channels", per}});
+        }
+        s["viz_clients"] = vc;
         server.publish(ch_status, now_ns, s.dump());
       }
     };
@@ -270,6 +372,17 @@ int main(int argc, char** argv) {
     // With DDS Security the viewer reads as the monitor (reads everything, publishes nothing).
     if (options.dds.security_identity.empty()) options.dds.security_identity = "monitor";
     tauguard::dds::Participant participant(options.dds, "viz");
+    // The recording on the same participant: its readers share the viewer's locators, so a
+    // writer sends one datagram to both (apps/record/mcap_recorder.hpp).
+    std::unique_ptr<record::McapRecorder> recorder;
+    if (!record_path.empty()) {
+      std::map<std::string, double> rates;
+      if (compact) rates[record::kCompactTopic] = record::kCompactRateHz;
+      recorder = std::make_unique<record::McapRecorder>(
+          participant, record_path, record::Compression::kZstd, record::allTopics(),
+          record::McapWriter::kDefaultChunkSize, record::McapWriter::kDefaultZstdLevel, rates);
+      spdlog::info("viz: recording every topic into {}{}", record_path, compact ? " (compact)" : "");
+    }
     std::size_t i_state = 0, i_pairs = 0, i_status = 0, i_command = 0, i_report = 0, i_robot = 0;
     for (std::size_t i = 0; i < topics.size(); ++i) {
       if (topics[i].topic == "joint_state") i_state = i;
@@ -279,24 +392,22 @@ int main(int argc, char** argv) {
       if (topics[i].topic == "latency_report") i_report = i;
       if (topics[i].topic == "robot_description") i_robot = i;
     }
-    std::uint64_t undecodable = 0;
     // On the tap's thread: forward every sample; keep what the derived channels need.
     record::TopicTap tap(
         participant, topics,
-        [&](std::size_t i, std::uint64_t log_ns, std::uint64_t, const std::uint8_t* cdr,
+        [&](std::size_t i, std::uint64_t log_ns, std::uint64_t publish_ns, const std::uint8_t* cdr,
             std::size_t size) {
-          server.publish(topic_channel[i], log_ns, cdr, size);
+          // The rate cap on the writer's source time: a backlog the tap works off after a stall
+          // is thinned as the stream was, not to a few samples of its catch-up burst.
+          server.publish(topic_channel[i], log_ns, cdr, size, publish_ns);
           std::lock_guard<std::mutex> lock(mutex);
           bool ok = true;
           if (i == i_pairs) {
-            ok = decode<msg::ContactPairs, msg::ContactPairsPubSubType>(cdr, size, pairs);
-            have_pairs = ok;
+            newest_pairs.keep(cdr, size);
           } else if (i == i_status) {
-            ok = decode<msg::ControllerStatus, msg::ControllerStatusPubSubType>(cdr, size, status);
-            have_status = ok;
+            newest_status.keep(cdr, size);
           } else if (i == i_command) {
-            ok = decode<msg::TorqueCommand, msg::TorqueCommandPubSubType>(cdr, size, command);
-            have_command = ok;
+            newest_command.keep(cdr, size);
           } else if (i == i_report) {
             msg::LatencyReport r;
             ok = decode<msg::LatencyReport, msg::LatencyReportPubSubType>(cdr, size, r);
@@ -333,14 +444,28 @@ int main(int argc, char** argv) {
       if (now - last_log >= std::chrono::seconds(10)) {
         last_log = now;
         const auto st = server.stats();
-        spdlog::info("viz: {} samples, {} frames sent, dropped {} (rate bound) {} (slow clients)",
+        spdlog::info("viz: {} samples, {} frames sent, {} decimated (rate caps), {} dropped (full "
+                     "send buffers)",
                      tap.samples(), st.sent, st.dropped_rate, st.dropped_backpressure);
+        for (const auto& c : server.clientStats()) {
+          std::uint64_t sent = 0, decimated = 0, dropped = 0;
+          for (const auto& sub : c.subscriptions)
+            sent += sub.sent, decimated += sub.decimated, dropped += sub.dropped;
+          spdlog::info("viz:   client {} ({:.0f} s, {} B buffered): {} sent, {} decimated, {} "
+                       "dropped",
+                       c.id, c.connected_s, c.buffered, sent, decimated, dropped);
+        }
       }
+    }
+    if (recorder) {
+      const auto n = recorder->messages();
+      recorder->close();
+      spdlog::info("viz: recorded {} messages into {}", n, record_path);
     }
     const auto st = server.stats();
     spdlog::info(
-        "viz: stopped: {} samples, {} clients served, {} frames sent, dropped {} (rate bound) {} "
-        "(slow clients), {} samples not decodable",
+        "viz: stopped: {} samples, {} clients served, {} frames sent, {} decimated (rate caps), {} "
+        "dropped (full send buffers), {} samples not decodable",
         tap.samples(), st.clients, st.sent, st.dropped_rate, st.dropped_backpressure, undecodable);
     return 0;
   } catch (const std::exception& e) {
