@@ -34,6 +34,7 @@ const std::vector<TopicInfo>& allTopics() {
       {"robot_description", "tauguard::msg::RobotDescription"},
       {"collision_description", "tauguard::msg::CollisionDescription"},
       {"controller_description", "tauguard::msg::ControllerDescription"},
+      {"obstacles", "tauguard::msg::ObstacleSet"},
   };
   return topics;
 }
@@ -93,6 +94,7 @@ auto withType(const std::string& topic, Fn&& fn) {
     return fn(CollisionDescription{}, CollisionDescriptionPubSubType{});
   if (topic == "controller_description")
     return fn(ControllerDescription{}, ControllerDescriptionPubSubType{});
+  if (topic == "obstacles") return fn(ObstacleSet{}, ObstacleSetPubSubType{});
   throw std::invalid_argument("unknown topic '" + topic + "'");
 }
 

@@ -28,7 +28,8 @@ target_link_libraries(tauguard_viz_lib PUBLIC tauguard::foxglove_server tauguard
 add_executable(tauguard_viz viz_main.cpp)
 target_compile_options(tauguard_viz PRIVATE ${TAUGUARD_WARNINGS})
 target_compile_definitions(tauguard_viz PRIVATE TAUGUARD_WEB_DIR_DEFAULT="${CMAKE_SOURCE_DIR}/web")
-target_link_libraries(tauguard_viz PRIVATE tauguard::viz tauguard::record tauguard::node)
+target_link_libraries(tauguard_viz PRIVATE tauguard::viz tauguard::record tauguard::node
+  tauguard::obstacle_messages)
 # A headless client (bench latency --compare-viz's viewer), C++17 for websocketpp.
 add_executable(tauguard_viz_client viz_client_main.cpp)
 set_target_properties(tauguard_viz_client PROPERTIES CXX_STANDARD 17)

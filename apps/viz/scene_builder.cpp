@@ -31,15 +31,16 @@ json color(double r, double g, double b, double a) {
 }
 const json kVolumeColor = color(0.35, 0.55, 0.85, 0.55);
 
-json sphere(const Eigen::Vector3d& c, double radius) {
+json sphere(const Eigen::Vector3d& c, double radius, const json& colour = kVolumeColor) {
   model::SE3 X;
   X.p = c;
   const double d = 2 * radius;
-  return {{"pose", pose(X)}, {"size", {{"x", d}, {"y", d}, {"z", d}}}, {"color", kVolumeColor}};
+  return {{"pose", pose(X)}, {"size", {{"x", d}, {"y", d}, {"z", d}}}, {"color", colour}};
 }
 
 /// A cylinder of \p radius between world points a and b (its z axis along b - a).
-json cylinderBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) {
+json cylinderBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+                     const json& colour = kVolumeColor) {
   model::SE3 X;
   X.p = 0.5 * (a + b);
   const Eigen::Vector3d axis = b - a;
@@ -52,7 +53,7 @@ json cylinderBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double 
           {"size", {{"x", d}, {"y", d}, {"z", length}}},
           {"bottom_scale", 1.0},
           {"top_scale", 1.0},
-          {"color", kVolumeColor}};
+          {"color", colour}};
 }
 
 /// Activation 0 (green) to 1 (red); unknown: grey.
@@ -82,7 +83,8 @@ std::string SceneBuilder::frameTransforms(const Eigen::VectorXd& q, std::uint64_
 }
 
 std::string SceneBuilder::sceneUpdate(const Eigen::VectorXd& q, const std::vector<PairLine>& pairs,
-                                      std::uint64_t time_ns, const std::string& pairs_source) {
+                                      std::uint64_t time_ns, const std::string& pairs_source,
+                                      const std::vector<collision::Obstacle>& obstacles) {
   model::forwardKinematics(model_, data_, q);
   json cubes = json::array(), spheres = json::array(), cylinders = json::array(),
        triangles = json::array();
@@ -199,11 +201,42 @@ std::string SceneBuilder::sceneUpdate(const Eigen::VectorXd& q, const std::vecto
   volumes["spheres"] = spheres;
   volumes["cylinders"] = cylinders;
   volumes["triangles"] = triangles;
+  // The obstacles, in a colour of their own (orange).
+  json obstacle_entity = entity("obstacles");
+  const json kObstacleColor = color(1.0, 0.55, 0.1, 0.5);
+  for (const auto& o : obstacles) {
+    using collision::ObstacleShape;
+    switch (o.shape) {
+      case ObstacleShape::Sphere:
+        obstacle_entity["spheres"].push_back(sphere(o.oMo.p, o.radius, kObstacleColor));
+        break;
+      case ObstacleShape::Capsule: {
+        const Eigen::Vector3d a = o.oMo.act(Eigen::Vector3d(0, 0, -o.half_length));
+        const Eigen::Vector3d b = o.oMo.act(Eigen::Vector3d(0, 0, o.half_length));
+        obstacle_entity["cylinders"].push_back(cylinderBetween(a, b, o.radius, kObstacleColor));
+        obstacle_entity["spheres"].push_back(sphere(a, o.radius, kObstacleColor));
+        obstacle_entity["spheres"].push_back(sphere(b, o.radius, kObstacleColor));
+        break;
+      }
+      case ObstacleShape::Box:
+        obstacle_entity["cubes"].push_back(
+            {{"pose", pose(o.oMo)}, {"size", vec(2 * o.half_extents)}, {"color", kObstacleColor}});
+        break;
+      case ObstacleShape::SweptRectangle: {
+        const Eigen::Vector3d size(2 * (o.half_extents.x() + o.radius),
+                                   2 * (o.half_extents.y() + o.radius), 2 * o.radius);
+        obstacle_entity["cubes"].push_back(
+            {{"pose", pose(o.oMo)}, {"size", vec(size)}, {"color", kObstacleColor}});
+        break;
+      }
+    }
+  }
   json pair_entity = entity("pairs");
   pair_entity["lines"] = lines;
   if (!pairs_source.empty())
     pair_entity["metadata"] = json::array({{{"key", "contact_pairs"}, {"value", pairs_source}}});
-  return json{{"deletions", json::array()}, {"entities", {volumes, pair_entity}}}.dump();
+  return json{{"deletions", json::array()}, {"entities", {volumes, pair_entity, obstacle_entity}}}
+      .dump();
 }
 
 }  // namespace tauguard::viz

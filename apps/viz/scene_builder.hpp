@@ -5,7 +5,9 @@
 ///  - foxglove.SceneUpdate: the collision volumes placed at q (spheres; capsules as a cylinder
 ///    and two spheres; boxes; cylinders; swept triangles as their triangle, edge cylinders and
 ///    vertex spheres; convex hulls as triangle lists; half-spaces as a 4 m floor plate), and the
-///    contact-point pairs as a line list coloured by the pair's activation (green 0 -> red 1).
+///    contact-point pairs as a line list coloured by the pair's activation (green 0 -> red 1),
+///    and the environment's obstacles (entity "obstacles": spheres, capsules as a cylinder and
+///    two spheres, boxes; a swept rectangle drawn as the box around it, rounded edges left out).
 /// Pure functions of their inputs (tests/apps/viz check them against the JSON schemas).
 
 #include <cstdint>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "services/collision/collision_model.hpp"
+#include "services/collision/obstacles.hpp"
 #include "services/model/model.hpp"
 
 namespace tauguard::viz {
@@ -30,10 +33,12 @@ class SceneBuilder {
   SceneBuilder(const model::Model& model, const collision::CollisionModel& collision);
   /// foxglove.FrameTransforms of every link (parent "world") at \p q, stamped \p time_ns.
   std::string frameTransforms(const Eigen::VectorXd& q, std::uint64_t time_ns);
-  /// foxglove.SceneUpdate: entity "volumes" at \p q and entity "pairs"; \p pairs_source, if
-  /// not empty, is the pairs entity's metadata "contact_pairs" (which sample they are).
+  /// foxglove.SceneUpdate: entity "volumes" at \p q, entity "pairs" (self and environment
+  /// pairs) and entity "obstacles"; \p pairs_source, if not empty, is the pairs entity's
+  /// metadata "contact_pairs" (which sample they are).
   std::string sceneUpdate(const Eigen::VectorXd& q, const std::vector<PairLine>& pairs,
-                          std::uint64_t time_ns, const std::string& pairs_source = "");
+                          std::uint64_t time_ns, const std::string& pairs_source = "",
+                          const std::vector<collision::Obstacle>& obstacles = {});
 
  private:
   const model::Model& model_;

@@ -27,6 +27,7 @@
 #include "services/common/cli_args.hpp"
 #include "services/node/identity.hpp"
 #include "services/node/node_runtime.hpp"
+#include "services/node/obstacle_messages.hpp"
 
 namespace {
 
@@ -273,6 +274,16 @@ int main(int argc, char** argv) {
     };
     std::map<std::string, std::pair<msg::LatencyReport, std::chrono::steady_clock::time_point>>
         reports;
+    // The newest obstacle set of each source, with its receipt time: drawn while younger than its
+    // lifetime (the receiver's clock, as the collision server holds them: docs/obstacles.md).
+    struct HeldSet {
+      collision::ObstacleSet set;
+      std::chrono::steady_clock::time_point received;
+    };
+    std::map<std::string, HeldSet> obstacle_sets;
+    std::vector<collision::Obstacle> obstacles;
+    obstacles.reserve(static_cast<std::size_t>(collision::kMaxObstacles) *
+                      collision::kMaxObstacleSources);
     std::string mismatch;
     std::uint64_t last_derived_ns = 0;
     const auto min_gap = static_cast<std::uint64_t>(1e9 / rate);
@@ -302,12 +313,37 @@ int main(int argc, char** argv) {
                   l.activation = status.activation()[i];
             lines.push_back(l);
           }
+        // The environment pairs (robot - obstacle): in the status with link_b -1.
+        if (pairs_of_state)
+          for (std::uint32_t p = 0;
+               p < std::min<std::uint32_t>(pairs.n_environment(), msg::MAX_ENVIRONMENT_PAIRS); ++p) {
+            const auto& cp = pairs.environment()[p].pair();
+            viz::PairLine l{};
+            for (int k = 0; k < 3; ++k) {
+              l.a[k] = cp.point_a()[static_cast<std::size_t>(k)];
+              l.b[k] = cp.point_b()[static_cast<std::size_t>(k)];
+            }
+            l.distance = cp.distance();
+            l.activation = -1;
+            if (have_status)
+              for (std::uint32_t i = 0; i < std::min<std::uint32_t>(status.n_pairs(), 64); ++i)
+                if (status.link_b()[i] < 0 && status.link_a()[i] == cp.link_a() &&
+                    std::abs(status.distance()[i] - cp.distance()) < 0.01)
+                  l.activation = status.activation()[i];
+            lines.push_back(l);
+          }
+        obstacles.clear();
+        const auto now = std::chrono::steady_clock::now();
+        for (const auto& [name, held] : obstacle_sets)
+          if (now - held.received <= std::chrono::duration<double>(held.set.lifetime_s))
+            for (int k = 0; k < held.set.n; ++k)
+              obstacles.push_back(held.set.obstacles[static_cast<std::size_t>(k)]);
         // Which contact_pairs sample the lines are (bridge session / state seq).
         const std::string source =
             pairs_of_state ? std::to_string(pairs.header().bridge_id()) + "/" +
                                  std::to_string(pairs.header().seq())
                            : std::string();
-        server.publish(ch_scene, now_ns, scene.sceneUpdate(q, lines, now_ns, source));
+        server.publish(ch_scene, now_ns, scene.sceneUpdate(q, lines, now_ns, source, obstacles));
       }
       if (server.subscribed(ch_status)) {
         json s;
@@ -383,7 +419,8 @@ int main(int argc, char** argv) {
           record::McapWriter::kDefaultChunkSize, record::McapWriter::kDefaultZstdLevel, rates);
       spdlog::info("viz: recording every topic into {}{}", record_path, compact ? " (compact)" : "");
     }
-    std::size_t i_state = 0, i_pairs = 0, i_status = 0, i_command = 0, i_report = 0, i_robot = 0;
+    std::size_t i_state = 0, i_pairs = 0, i_status = 0, i_command = 0, i_report = 0, i_robot = 0,
+                i_obstacles = topics.size();
     for (std::size_t i = 0; i < topics.size(); ++i) {
       if (topics[i].topic == "joint_state") i_state = i;
       if (topics[i].topic == "contact_pairs") i_pairs = i;
@@ -391,6 +428,7 @@ int main(int argc, char** argv) {
       if (topics[i].topic == "torque_command") i_command = i;
       if (topics[i].topic == "latency_report") i_report = i;
       if (topics[i].topic == "robot_description") i_robot = i;
+      if (topics[i].topic == "obstacles") i_obstacles = i;
     }
     // On the tap's thread: forward every sample; keep what the derived channels need.
     record::TopicTap tap(
@@ -412,6 +450,18 @@ int main(int argc, char** argv) {
             msg::LatencyReport r;
             ok = decode<msg::LatencyReport, msg::LatencyReportPubSubType>(cdr, size, r);
             if (ok) reports[cstr(r.process().data(), 32)] = {r, std::chrono::steady_clock::now()};
+          } else if (i == i_obstacles) {
+            msg::ObstacleSet set_msg;
+            ok = decode<msg::ObstacleSet, msg::ObstacleSetPubSubType>(cdr, size, set_msg);
+            if (ok) {
+              HeldSet held;
+              node::obstacleSetFromMsg(set_msg, held.set);
+              ok = held.set.check() == collision::ObstacleFault::kNone;
+              if (ok) {
+                held.received = std::chrono::steady_clock::now();
+                obstacle_sets[cstr(set_msg.source().data(), 32)] = held;
+              }
+            }
           } else if (i == i_robot) {
             msg::RobotDescription d;
             ok = decode<msg::RobotDescription, msg::RobotDescriptionPubSubType>(cdr, size, d);

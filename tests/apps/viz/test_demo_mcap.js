@@ -20,7 +20,7 @@ const replayDomain = Number(replayDomainArg);
 const out = path.join(work, 'demo');
 const kTopics = ['joint_state', 'torque_command', 'contact_pairs', 'task_target',
   'controller_status', 'latency_report', 'robot_description', 'collision_description',
-  'controller_description'];
+  'controller_description', 'obstacles'];
 
 /// run.csv as rows of strings keyed by column name.
 function readCsv(file) {

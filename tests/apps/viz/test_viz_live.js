@@ -34,10 +34,12 @@ const kRate = 20;  // --rate of the derived channels [Hz]
 const kRawRate = 100;  // --raw-rate of the DDS topics [Hz]
 const kRecordRate = 50;  // the second recorder's --max-rate joint_state [Hz]
 const scene = path.join(source, 'config/scenes/exp2.yaml');
+// An obstacle source of its own (wall clock): a sphere beside the left hand, a table.
+const obstacleScene = path.join(source, 'tests/apps/viz/data/live.obstacles.yaml');
 const urdf = path.join(source, 'config/robots/justin19.urdf');
 const kTopics = ['joint_state', 'torque_command', 'contact_pairs', 'task_target',
   'controller_status', 'latency_report', 'robot_description', 'collision_description',
-  'controller_description'];
+  'controller_description', 'obstacles'];
 
 const procs = new Processes(bin, work);
 const got = { channels: null, byTopic: new Map(), arrivals: new Map(), stamps: new Map() };
@@ -102,6 +104,8 @@ test.before(async () => {
     });
   });
   got.stalled = stalled;
+  procs.start('obstacles', 'tauguard', ['obstacles', '--scene', obstacleScene,
+    '--domain', kDomain]);
   procs.start('collision_server', 'tauguard_collision_server', ['--robot', 'justin19',
     '--domain', kDomain]);
   procs.start('controller', 'tauguard_controller', ['--robot', urdf, '--scene', scene,
@@ -110,6 +114,7 @@ test.before(async () => {
   // came after a 4 s run: nothing of the topic recorded).
   await procs.waitForOutput(rec, /record: contact_pairs: [1-9]/);
   await procs.waitForOutput(recCapped, /record: contact_pairs: [1-9]/);
+  await procs.waitForOutput(rec, /record: obstacles: [1-9]/);
   // The bridge starts once its 6 joint_state readers matched: collision server, controller,
   // the two recorders and the two viewers.
   const bridge = procs.start('sim_bridge', 'tauguard_sim_bridge', ['--robot', urdf, '--q0',
@@ -245,7 +250,7 @@ test('scene and transforms validate against Foxglove\'s schemas; pair lines are 
   } finally {
     close();
   }
-  let segments = 0, checked = 0, named = 0;
+  let segments = 0, checked = 0, named = 0, environmentSegments = 0;
   for (const s of scenes) {
     const pe = s.entities.find((e) => e.id === 'pairs');
     const lines = pe.lines[0];
@@ -257,16 +262,39 @@ test('scene and transforms validate against Foxglove\'s schemas; pair lines are 
     const v = samples.get(source);
     if (!v) continue;
     ++checked;
-    assert.equal(lines.points.length, 2 * v.n, `scene of ${source}: ${lines.points.length / 2} lines, ${v.n} pairs`);
-    for (let i = 0; i < v.n; ++i) {
+    // The self pairs, then the environment pairs (robot - obstacle).
+    const all = [...v.pairs.slice(0, v.n), ...v.environment.slice(0, v.n_environment).map((e) => e.pair)];
+    assert.equal(lines.points.length, 2 * all.length,
+      `scene of ${source}: ${lines.points.length / 2} lines, ${v.n} + ${v.n_environment} pairs`);
+    all.forEach((p, i) => {
       const a = lines.points[2 * i], b = lines.points[2 * i + 1];
-      assert.deepEqual([a.x, a.y, a.z], Array.from(v.pairs[i].point_a), `${source} pair ${i} a`);
-      assert.deepEqual([b.x, b.y, b.z], Array.from(v.pairs[i].point_b), `${source} pair ${i} b`);
+      assert.deepEqual([a.x, a.y, a.z], Array.from(p.point_a), `${source} pair ${i} a`);
+      assert.deepEqual([b.x, b.y, b.z], Array.from(p.point_b), `${source} pair ${i} b`);
       ++segments;
-    }
+    });
+    environmentSegments += v.n_environment;
   }
   assert.ok(checked >= 0.5 * named && checked > 0, `${checked} of ${named} scenes checked`);
   assert.ok(segments > 0, 'no pair line drawn (the hands start 0.25 m apart: pairs in range)');
+  console.log(`pair lines checked: ${segments}, of them ${environmentSegments} robot-obstacle`);
+  assert.ok(environmentSegments > 0, 'no robot-obstacle pair line (the sphere is in reach)');
+  // The obstacles as tests/apps/viz/data/live.obstacles.yaml gives them: the sphere (r 0.05 m)
+  // and the table (a swept rectangle 0.25 x 0.5 m, r 0.01 m, at (0.75, 0, 0.8)), drawn as its box.
+  const drawn = scenes.map((s) => s.entities.find((e) => e.id === 'obstacles')).filter((e) => e);
+  assert.equal(drawn.length, scenes.length, 'a scene without its obstacles entity');
+  const withBoth = drawn.filter((e) => e.spheres.length === 1 && e.cubes.length === 1);
+  assert.ok(withBoth.length > 0, 'no scene drew the source\'s two obstacles');
+  for (const e of withBoth) {
+    const near = (x, y) => Math.abs(x - y) < 1e-9;
+    const sp = e.spheres[0].size, cube = e.cubes[0];
+    assert.ok(near(sp.x, 0.1) && near(sp.y, 0.1) && near(sp.z, 0.1), JSON.stringify(sp));
+    const c = e.spheres[0].pose.position;
+    assert.ok(near(c.x, 0.65) && near(c.y, 0.276) && near(c.z, 1.11), JSON.stringify(c));
+    assert.ok(near(cube.size.x, 0.52) && near(cube.size.y, 1.02) && near(cube.size.z, 0.02),
+      JSON.stringify(cube.size));
+    const p = cube.pose.position;
+    assert.ok(near(p.x, 0.75) && near(p.y, 0) && near(p.z, 0.8), JSON.stringify(p));
+  }
   // Some pairs are active (coloured by the controller's activation, not grey).
   assert.ok(scenes.some((s) => s.entities.find((e) => e.id === 'pairs').lines[0].colors
     .some((c) => c.r !== c.g)), 'no pair coloured by an activation');
