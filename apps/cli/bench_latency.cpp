@@ -165,31 +165,20 @@ Ping readPing(const std::string& log) {
   return p;
 }
 
-/// A UDP port free on loopback now (the kernel's choice), for the UDP ping-pong.
-int freeUdpPort() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+/// A port free on loopback now (the kernel's choice) for a socket of \p type: SOCK_DGRAM for
+/// the UDP ping-pong, SOCK_STREAM for the viewer.
+int freeLoopbackPort(int type) {
+  const int fd = ::socket(AF_INET, type, 0);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   socklen_t len = sizeof a;
-  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0)
-    throw std::runtime_error("no free UDP port on loopback");
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
-
-/// A TCP port free on loopback now, for the viewer.
-int freeTcpPort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0)
-    throw std::runtime_error("no free TCP port on loopback");
-  ::close(fd);
+  const bool ok = fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
+  if (fd >= 0) ::close(fd);
+  if (!ok)
+    throw std::runtime_error(std::string("no free ") + (type == SOCK_DGRAM ? "UDP" : "TCP") +
+                             " port on loopback");
   return ntohs(a.sin_port);
 }
 
@@ -249,7 +238,7 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
     launch::Launcher launcher(so);
     launch::RunPlan plan;
     std::vector<std::string> common;
-    if (udp) common = {"--transport", "udp", "--port", std::to_string(freeUdpPort())};
+    if (udp) common = {"--transport", "udp", "--port", std::to_string(freeLoopbackPort(SOCK_DGRAM))};
     std::vector<std::string> pong = common, ping = common;
     pong.insert(pong.end(), {"--role", "pong"});
     ping.insert(ping.end(), {"--role", "ping"});
@@ -276,7 +265,7 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
     launch::Launcher launcher(so);
     launch::RunPlan plan;
     if (with_viz) {
-      const int port = freeTcpPort();
+      const int port = freeLoopbackPort(SOCK_STREAM);
       const std::vector<std::string> background =
           viz_idle ? std::vector<std::string>{"--idle"} : std::vector<std::string>{"--nice", "10"};
       std::vector<std::string> viz_args = {"--port", std::to_string(port), "--robot", "justin19"};

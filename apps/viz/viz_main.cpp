@@ -297,41 +297,35 @@ int main(int argc, char** argv) {
       const bool pairs_of_state = have_pairs;
       if (server.subscribed(ch_scene)) {
         lines.clear();
-        if (pairs_of_state)
-          for (std::uint32_t p = 0; p < std::min<std::uint32_t>(pairs.n(), msg::MAX_PAIRS); ++p) {
-            const auto& cp = pairs.pairs()[p];
-            viz::PairLine l{};
-            for (int k = 0; k < 3; ++k) {
-              l.a[k] = cp.point_a()[static_cast<std::size_t>(k)];
-              l.b[k] = cp.point_b()[static_cast<std::size_t>(k)];
-            }
-            l.distance = cp.distance();
-            l.activation = -1;
-            if (have_status)
-              for (std::uint32_t i = 0; i < std::min<std::uint32_t>(status.n_pairs(), 64); ++i)
-                if (status.link_a()[i] == cp.link_a() && status.link_b()[i] == cp.link_b())
-                  l.activation = status.activation()[i];
-            lines.push_back(l);
+        // A line per reported pair, coloured by the controller's activation of the pair it uses
+        // for it: the status entry of the same links (an environment pair's link_b is -1 in
+        // both) whose distance is nearest (a link pair may have several volume pairs).
+        auto addLine = [&](const msg::ContactPair& cp) {
+          viz::PairLine l{};
+          for (int k = 0; k < 3; ++k) {
+            l.a[k] = cp.point_a()[static_cast<std::size_t>(k)];
+            l.b[k] = cp.point_b()[static_cast<std::size_t>(k)];
           }
-        // The environment pairs (robot - obstacle): in the status with link_b -1.
-        if (pairs_of_state)
+          l.distance = cp.distance();
+          l.activation = -1;
+          double nearest = 1e300;
+          if (have_status)
+            for (std::uint32_t i = 0; i < std::min<std::uint32_t>(status.n_pairs(), 64); ++i)
+              if (status.link_a()[i] == cp.link_a() && status.link_b()[i] == cp.link_b() &&
+                  std::abs(status.distance()[i] - cp.distance()) < nearest) {
+                nearest = std::abs(status.distance()[i] - cp.distance());
+                l.activation = status.activation()[i];
+              }
+          lines.push_back(l);
+        };
+        if (pairs_of_state) {
+          for (std::uint32_t p = 0; p < std::min<std::uint32_t>(pairs.n(), msg::MAX_PAIRS); ++p)
+            addLine(pairs.pairs()[p]);
+          // The environment pairs (robot - obstacle) after the self pairs.
           for (std::uint32_t p = 0;
-               p < std::min<std::uint32_t>(pairs.n_environment(), msg::MAX_ENVIRONMENT_PAIRS); ++p) {
-            const auto& cp = pairs.environment()[p].pair();
-            viz::PairLine l{};
-            for (int k = 0; k < 3; ++k) {
-              l.a[k] = cp.point_a()[static_cast<std::size_t>(k)];
-              l.b[k] = cp.point_b()[static_cast<std::size_t>(k)];
-            }
-            l.distance = cp.distance();
-            l.activation = -1;
-            if (have_status)
-              for (std::uint32_t i = 0; i < std::min<std::uint32_t>(status.n_pairs(), 64); ++i)
-                if (status.link_b()[i] < 0 && status.link_a()[i] == cp.link_a() &&
-                    std::abs(status.distance()[i] - cp.distance()) < 0.01)
-                  l.activation = status.activation()[i];
-            lines.push_back(l);
-          }
+               p < std::min<std::uint32_t>(pairs.n_environment(), msg::MAX_ENVIRONMENT_PAIRS); ++p)
+            addLine(pairs.environment()[p].pair());
+        }
         obstacles.clear();
         const auto now = std::chrono::steady_clock::now();
         for (const auto& [name, held] : obstacle_sets)

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <vector>
 
@@ -78,6 +79,36 @@ class Security : public ::testing::Test {
   static std::size_t startBridgeAlone(System& sys) {
     return sys.start("sim_bridge", withSecurity({"--robot", source("config/robots/justin19.urdf"),
                                                  "--q0", homePosture()}));
+  }
+
+  /// The secured lockstep pipeline run to its end: collision server and controller, then
+  /// \p before_bridge (an intruder joins there), then the bridge once the recorder has matched
+  /// the services' writers (the handshakes done, so it misses none of their samples); every
+  /// state answered, every command the in-process libraries' (library_check.hpp).
+  static void runSecuredLockstep(System& sys, Recorder& rec, const std::string& label,
+                                 const std::function<void()>& before_bridge = {}) {
+    sys.start("collision_server", withSecurity({"--robot", "justin19"}));
+    sys.start("controller", withSecurity({"--robot", source("config/robots/justin19.urdf"),
+                                          "--scene", kScene, "--lockstep", "--status-every", "50"}));
+    if (before_bridge) before_bridge();
+    ASSERT_TRUE(rec.waitForPairsAndCommandWriters(kDiscovery))
+        << "the recorder never matched the collision server's and controller's writers";
+    const auto bridge = sys.start(
+        "sim_bridge",
+        withSecurity({"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
+                      "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"}));
+    // The bridge waits for its three subscribers, the recorder among them: a stalled recorder
+    // handshake is recovered here, before the bridge's first state.
+    ASSERT_TRUE(rec.waitForBridge(kDiscovery)) << "the recorder never matched the secured bridge";
+    ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300)))
+        << "the secured lockstep run did not finish";
+    EXPECT_EQ(sys.child(bridge).exit_code, 0);
+    expectEveryStateAnswered(rec.recorder(), kSteps, std::chrono::seconds(30));
+    EXPECT_TRUE(rec.waitForState(kSteps - 1, std::chrono::seconds(30)));
+    EXPECT_TRUE(rec.waitForCommands(
+        [](const auto& c) { return !c.empty() && c.rbegin()->first >= kSteps - 1; },
+        std::chrono::seconds(30)));
+    expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, label);
   }
 
   static fs::path dir_;
@@ -346,28 +377,7 @@ TEST_F(Security, LockstepPipelineWithSecurityEqualsTheLibraries) {
   System sys(203);
   Recorder rec(
       secured(sys.domain(), "monitor"));  // the recorder reads everything, as the monitor may
-  sys.start("collision_server", withSecurity({"--robot", "justin19"}));
-  sys.start("controller", withSecurity({"--robot", source("config/robots/justin19.urdf"), "--scene",
-                                        kScene, "--lockstep", "--status-every", "50"}));
-  // The handshakes done before the run starts, so the recorder misses none of its samples.
-  ASSERT_TRUE(rec.waitForPairsAndCommandWriters(kDiscovery))
-      << "the recorder never matched the collision server's and controller's writers";
-  const auto bridge = sys.start(
-      "sim_bridge",
-      withSecurity({"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
-                    "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"}));
-  // The bridge waits for its three subscribers, the recorder among them: a stalled recorder
-  // handshake is recovered here, before the bridge's first state.
-  ASSERT_TRUE(rec.waitForBridge(kDiscovery)) << "the recorder never matched the secured bridge";
-  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300)))
-      << "the secured lockstep run did not finish";
-  EXPECT_EQ(sys.child(bridge).exit_code, 0);
-  expectEveryStateAnswered(rec.recorder(), kSteps, std::chrono::seconds(30));
-  EXPECT_TRUE(rec.waitForState(kSteps - 1, std::chrono::seconds(30)));
-  EXPECT_TRUE(rec.waitForCommands(
-      [](const auto& c) { return !c.empty() && c.rbegin()->first >= kSteps - 1; },
-      std::chrono::seconds(30)));
-  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "secured pipeline");
+  runSecuredLockstep(sys, rec, "secured pipeline");
 }
 
 // An intruder process without credentials (tests/apps/intake/intruder_main.cpp) makes every
@@ -379,31 +389,16 @@ TEST_F(Security, LockstepPipelineWithSecurityEqualsTheLibraries) {
 TEST_F(Security, IntruderProcessWithoutCredentialsMatchesNothingAndChangesNothing) {
   System sys(206);
   Recorder rec(secured(sys.domain(), "monitor"));
-  sys.start("collision_server", withSecurity({"--robot", "justin19"}));
-  sys.start("controller", withSecurity({"--robot", source("config/robots/justin19.urdf"), "--scene",
-                                        kScene, "--lockstep", "--status-every", "50"}));
   // Attacking before the run starts and until after it ended (stopped below).
-  launch::ProcessSpec spec = launch::silent(launch::service(
-      "intruder", {"--answer", "hold", "--flood", "2000", "--spoof-state", "--foreign-bridge",
-                   "1000", "--bad-pairs", "1000", "--blind"}));
-  spec.program = std::string(TAUGUARD_BINARY_DIR) + "/tests/tauguard_intruder";
-  const std::size_t intruder = sys.launcher().start(spec);
-  ASSERT_TRUE(rec.waitForPairsAndCommandWriters(kDiscovery))
-      << "the recorder never matched the collision server's and controller's writers";
-  const auto bridge = sys.start(
-      "sim_bridge",
-      withSecurity({"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
-                    "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"}));
-  ASSERT_TRUE(rec.waitForBridge(kDiscovery)) << "the recorder never matched the secured bridge";
-  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300)))
-      << "the secured lockstep run did not finish";
-  EXPECT_EQ(sys.child(bridge).exit_code, 0);
-  expectEveryStateAnswered(rec.recorder(), kSteps, std::chrono::seconds(30));
-  EXPECT_TRUE(rec.waitForCommands(
-      [](const auto& c) { return !c.empty() && c.rbegin()->first >= kSteps - 1; },
-      std::chrono::seconds(30)));
-  // Every command the libraries' at its state (the applied torque: the bridge's own checks).
-  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "secured pipeline under attack");
+  std::size_t intruder = 0;
+  runSecuredLockstep(sys, rec, "secured pipeline under attack", [&] {
+    launch::ProcessSpec spec = launch::silent(launch::service(
+        "intruder", {"--answer", "hold", "--flood", "2000", "--spoof-state", "--foreign-bridge",
+                     "1000", "--bad-pairs", "1000", "--blind"}));
+    spec.program = std::string(TAUGUARD_BINARY_DIR) + "/tests/tauguard_intruder";
+    intruder = sys.launcher().start(spec);
+  });
+  if (HasFatalFailure()) return;
   // Each process's report after the run: nothing of the intruder reached its intake.
   for (const char* p : {"controller", "collision_server"})
     EXPECT_TRUE(rec.waitForReport(
