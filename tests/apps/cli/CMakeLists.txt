@@ -12,3 +12,8 @@ tauguard_add_test(test_fit_validate SHARED_ROBOTS SOURCES test_fit_validate.cpp 
 # processes it starts, DDS domains 190-193.
 tauguard_add_test(test_obstacle_demo SOURCES test_obstacle_demo.cpp LIBS tauguard::node yaml-cpp)
 add_dependencies(test_obstacle_demo tauguard)
+# Serial: the demo runs six processes in real time, secured (its default), and what it asserts
+# (the arm yields, never touches, the task recovers) needs the 1 kHz loop it is made for. Beside
+# another heavy test (ctest -j2) one CI-like run reached 51 cycles a second and the demo's own
+# wall-time bound (duration + 60 s) ended it.
+set_tests_properties(test_obstacle_demo PROPERTIES RUN_SERIAL TRUE)
