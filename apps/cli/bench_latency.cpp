@@ -213,11 +213,7 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
 
   // This process's reader of latency_report (with security: the monitor's identity, which
   // reads latency_report and publishes nothing), subscribed before anything starts.
-  dds::DdsOptions o;
-  o.domain_id = domain;
-  o.profiles_file = configDir() + "/dds_profiles.xml";
-  o.security_dir = security;
-  o.security_identity = "monitor";
+  const dds::DdsOptions o = launch::recorderOptions(domain, security);
   node::RecordedStreams streams;
   streams.joint_state = streams.torque_command = false;
   // Recreated by the launcher's discovery wait when its handshake with a service stalls.

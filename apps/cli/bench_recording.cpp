@@ -211,11 +211,7 @@ int benchRecordingMain(int argc, char** argv) {
       const std::string scene_path = configDir() + "/scenes/soak.yaml";
       const controller::Scene scene = controller::loadScene(scene_path, setup.model.nv);
       const double period = bridge::loadBridgeConfig(configDir() + "/bridge.yaml").period;
-      dds::DdsOptions o;
-      o.domain_id = domain;
-      o.profiles_file = configDir() + "/dds_profiles.xml";
-      o.security_dir = security;
-      o.security_identity = "monitor";
+      const dds::DdsOptions o = launch::recorderOptions(domain, security);
       node::RecordedStreams streams;
       streams.joint_state = streams.torque_command = false;
       dds::Recreatable<launch::RecorderParts> reports("the benchmark's reader", [&](int) {

@@ -497,11 +497,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
 
   // The recorder (this process) subscribes before the bridge starts, so nothing is missed.
   const std::string security = launch::resolveSecurity(o.security, "tauguard demo", std::cerr);
-  dds::DdsOptions dds_options;
-  dds_options.domain_id = domain;
-  dds_options.profiles_file = configDir() + "/dds_profiles.xml";
-  dds_options.security_dir = security;
-  dds_options.security_identity = "monitor";  // the recorder reads only
+  const dds::DdsOptions dds_options = launch::recorderOptions(domain, security);
   node::RecordedStreams streams;
   streams.controller_status = true;
   streams.obstacles = params.obstacles;

@@ -137,11 +137,7 @@ int soakMain(int argc, char** argv) {
 
     const std::string security =
         launch::resolveSecurity(security_choice, "tauguard soak", std::cerr);
-    dds::DdsOptions o;
-    o.domain_id = domain;
-    o.profiles_file = configDir() + "/dds_profiles.xml";
-    o.security_dir = security;
-    o.security_identity = "monitor";  // the recorder reads only
+    const dds::DdsOptions o = launch::recorderOptions(domain, security);
     node::RecordedStreams streams;    // the reports only: a long run records no control stream
     streams.joint_state = streams.torque_command = false;
     // Recreated by the launcher's discovery wait when its handshake with a service stalls.

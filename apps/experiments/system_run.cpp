@@ -159,11 +159,7 @@ RunInfo runServices(const RunSpec& spec, const RunMode& mode,
   std::map<std::uint64_t, msg::TorqueCommand> commands;
   {
     // The recorder subscribes before the bridge starts.
-    dds::DdsOptions o;
-    o.domain_id = info.domain;
-    o.profiles_file = configDir() + "/dds_profiles.xml";
-    o.security_dir = mode.security_dir;
-    o.security_identity = "monitor";  // the recorder reads only
+    const dds::DdsOptions o = launch::recorderOptions(info.domain, mode.security_dir);
     // Recreated by the launcher's discovery wait when its handshake with a service stalls.
     dds::Recreatable<launch::RecorderParts> recorder("the experiment's recorder", [&](int) {
       return std::make_unique<launch::RecorderParts>(o, "experiment_recorder",

@@ -1,4 +1,5 @@
 #include "apps/launch/launcher.hpp"
+#include "services/common/paths.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -291,6 +292,15 @@ std::string joinNumbers(const std::vector<double>& v) {
     s += buf;
   }
   return s;
+}
+
+dds::DdsOptions recorderOptions(int domain, const std::string& security_dir) {
+  dds::DdsOptions o;
+  o.domain_id = domain;
+  o.profiles_file = configDir() + "/dds_profiles.xml";
+  o.security_dir = security_dir;
+  o.security_identity = "monitor";
+  return o;
 }
 
 }  // namespace tauguard::launch

@@ -184,6 +184,11 @@ RunOutcome runSystem(Launcher& launcher, const std::function<node::SystemRecorde
 RunOutcome runSystem(Launcher& launcher, node::SystemRecorder& recorder, const RunPlan& plan,
                      const std::function<void()>& on_tick = {});
 
+/// The DDS options of a run's own recorder on \p domain: the configured profiles and, with
+/// \p security_dir (empty: none), the `monitor` identity, which reads every topic and publishes
+/// nothing.
+dds::DdsOptions recorderOptions(int domain, const std::string& security_dir);
+
 /// A run's recorder on a participant of its own (the Parts of the stall-recovering runSystem).
 struct RecorderParts {
   RecorderParts(const dds::DdsOptions& options, const std::string& name, std::uint32_t n_joints,
