@@ -23,13 +23,6 @@ namespace {
 
 const std::string kJustin = source("config/robots/justin19.urdf");
 
-std::string readLog(const System& sys, const std::string& name) {
-  std::ifstream in(sys.path(name + ".log"));
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 msg::TaskTarget target(std::uint64_t seq, const Eigen::Vector3d& p, const Eigen::Quaterniond& o) {
   msg::TaskTarget t;
   t.seq(seq);
@@ -101,20 +94,20 @@ TEST(LawFaultReport, AnUnreachableTargetDropsLevelBAndEveryReaderSeesItStartAndE
   sys.stop(monitor_json, SIGINT);
   sys.stop(monitor_text, SIGINT);
 
-  const std::string controller = readLog(sys, "controller");
+  const std::string controller = sys.log("controller");
   EXPECT_NE(controller.find("law fault: impedance damping undefined: level b dropped"),
             std::string::npos)
       << controller;
   EXPECT_NE(controller.find("law fault ended: impedance damping undefined"), std::string::npos)
       << controller;
-  const std::string bridge = readLog(sys, "sim_bridge");
+  const std::string bridge = sys.log("sim_bridge");
   EXPECT_NE(bridge.find("the controller reports a law fault: impedance failed: level b dropped"),
             std::string::npos)
       << bridge;
   EXPECT_NE(bridge.find("the controller's law faults ended"), std::string::npos) << bridge;
 
   // JSON: a second with faulted commands, the controller's counts, and seconds without.
-  std::istringstream json(readLog(sys, "monitor_json"));
+  std::istringstream json(sys.log("monitor_json"));
   bool faulted_second = false, counted = false, clear_after = false;
   for (std::string line; std::getline(json, line);) {
     if (line.find("\"seen\":\"impedance failed: level b dropped\"") != std::string::npos &&
@@ -129,8 +122,8 @@ TEST(LawFaultReport, AnUnreachableTargetDropsLevelBAndEveryReaderSeesItStartAndE
   }
   EXPECT_TRUE(faulted_second && counted && clear_after)
       << faulted_second << counted << clear_after << "\n"
-      << readLog(sys, "monitor_json");
-  const std::string text = readLog(sys, "monitor_text");
+      << sys.log("monitor_json");
+  const std::string text = sys.log("monitor_text");
   EXPECT_NE(text.find("FAULT: law: impedance failed: level b dropped in "), std::string::npos)
       << text;
 }

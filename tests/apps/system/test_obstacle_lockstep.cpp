@@ -377,13 +377,6 @@ void runObstacleLockstep(int domain, bool pipelined) {
   EXPECT_EQ(reports.at("controller").obstacles_overspeed(), 0u);
 }
 
-std::string readLog(const System& sys, const std::string& name) {
-  std::ifstream in(sys.path(name + ".log"));
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(ObstacleLockstep, SameStateTorquesEqualTheLibraries) { runObstacleLockstep(194, false); }
 
 TEST(ObstacleLockstep, PipelinedTorquesEqualTheLibraries) { runObstacleLockstep(195, true); }
@@ -422,7 +415,7 @@ TEST(ObstacleLockstep, AnObstacleFasterThanTheBoundIsCountedAndLogged) {
       std::chrono::seconds(20)))
       << "the controller's latency_report never counted an obstacle over the bound";
   sys.stop(controller, SIGINT);  // its log is complete
-  const std::string text = readLog(sys, "controller");
+  const std::string text = sys.log("controller");
   EXPECT_NE(text.find("faster than environment.max_obstacle_speed 0.500 m/s"), std::string::npos)
       << text;
   std::printf("fastest obstacle reported %.3f m/s; controller overspeed count %llu\n",
