@@ -535,11 +535,14 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
       launch::silent(launch::service("monitor", {"--json", "--csv", dir + "/monitor_status.csv"}))};
   // The scripted obstacle source, on the simulation's clock (its obstacles move with the robot's
   // scene time, however fast the simulation runs); under DDS Security its identity is
-  // obstacle_source. It publishes no latency_report: its discovery is the bridge's wait for it
-  // as a joint_state reader.
-  if (params.obstacles)
+  // obstacle_source. It publishes no latency_report: the discovery waits until this process's
+  // recorder matched its obstacles writer (RunPlan::obstacle_sources; once, under load, it had
+  // not, and the run recorded no set), the bridge until it matched its joint_state reader.
+  if (params.obstacles) {
     plan.services.push_back(launch::silent(
         launch::service("obstacles", {"--scene", scene.obstacles, "--sim-clock", period_s})));
+    plan.obstacle_sources = 1;
+  }
   // The bridge waits for its 5 joint_state readers (collision server, controller, monitor, this
   // process's recorder and its MCAP recorder), 6 with the obstacle source.
   std::vector<std::string> bridge_args = {

@@ -164,7 +164,8 @@ RunOutcome runSystem(Launcher& l, node::SystemRecorder& rec, const RunPlan& plan
           const auto slice =
               std::min<Clock::duration>(until - Clock::now(), std::chrono::milliseconds(100));
           if (rec.waitForReportWriters(
-                  reporting, std::chrono::duration_cast<std::chrono::milliseconds>(slice)))
+                  reporting, std::chrono::duration_cast<std::chrono::milliseconds>(slice)) &&
+              rec.obstacleWriters() >= plan.obstacle_sources)
             return true;
           if (abort()) return false;
         }

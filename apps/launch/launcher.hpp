@@ -131,6 +131,11 @@ struct RunPlan {
   ProcessSpec driver;
   std::chrono::milliseconds discovery_timeout{
       60000};  ///< the services' latency_report writers discovered within this
+  /// Obstacle sources among the services (they publish no latency_report): the discovery also
+  /// waits until the recorder matched this many `obstacles` writers, so that a recorder whose
+  /// handshake with a source stalled is recreated before the driver starts, like one whose
+  /// handshake with a reporting service did.
+  int obstacle_sources = 0;
   double max_wall_s =
       0;  ///< > 0: the run gives up after this long (wall clock, from the driver's start)
   double duration_s = 0;  ///< > 0: the run ends (driver stopped with SIGINT) after this long
@@ -211,7 +216,10 @@ RunOutcome runSystem(Launcher& launcher, dds::Recreatable<Parts>& parts, const R
       [&](int reporting, std::chrono::milliseconds timeout, const std::function<bool()>& abort) {
         bool aborted = false;
         const bool matched = parts.waitMatched(
-            std::to_string(reporting) + " latency_report writer(s) of the services",
+            std::to_string(reporting) + " latency_report writer(s) of the services" +
+                (plan.obstacle_sources > 0
+                     ? " and " + std::to_string(plan.obstacle_sources) + " obstacles writer(s)"
+                     : std::string()),
             [&](Parts& p, std::chrono::milliseconds wait) {
               const auto until = std::chrono::steady_clock::now() + wait;
               for (;;) {
@@ -219,7 +227,8 @@ RunOutcome runSystem(Launcher& launcher, dds::Recreatable<Parts>& parts, const R
                     until - std::chrono::steady_clock::now());
                 if (p.recorder.waitForReportWriters(reporting,
                                                     std::clamp(left, std::chrono::milliseconds(0),
-                                                               std::chrono::milliseconds(100))))
+                                                               std::chrono::milliseconds(100))) &&
+                    p.recorder.obstacleWriters() >= plan.obstacle_sources)
                   return true;
                 if (abort()) return aborted = true;  // ends the wait without a recreation
                 if (std::chrono::steady_clock::now() >= until) return false;
