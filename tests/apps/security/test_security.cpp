@@ -21,6 +21,7 @@
 #include "robot_bridge/bridge_core.hpp"
 #include "tests/apps/system/library_check.hpp"
 #include "services/dds/stall_recovery.hpp"
+#include "services/dds/writer_pin.hpp"
 #include "tests/apps/system/system_harness.hpp"
 
 namespace tauguard::test {
@@ -414,7 +415,13 @@ TEST_F(Security, IntruderProcessWithoutCredentialsMatchesNothingAndChangesNothin
     EXPECT_EQ(r.intruder_writers(), 0u);
     EXPECT_EQ(r.samples_invalid(), 0u);
     EXPECT_EQ(r.samples_foreign(), 0u);
-    EXPECT_EQ(r.writer_pin(), 0) << "a stream without its legitimate writer, or two candidates";
+    // No stream ever had two candidates. The bridge has exited by now, so the readers of its
+    // joint_state may say NoWriter (1): only the bridge's own stream (torque_command, from the
+    // controller still running) must still be pinned.
+    EXPECT_NE(r.writer_pin(), static_cast<int>(dds::PinState::Ambiguous)) << "two candidates";
+    if (name == "sim_bridge")
+      EXPECT_EQ(r.writer_pin(), static_cast<int>(dds::PinState::Pinned))
+          << "the bridge's torque_command stream lost the controller's writer";
   }
   for (const char* topic : {"joint_state", "torque_command"})
     EXPECT_EQ(rec.recorder().pinStatus(topic).dropped, 0u) << topic;
