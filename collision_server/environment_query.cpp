@@ -37,6 +37,7 @@ EnvironmentData::EnvironmentData(const CollisionModel& cm) {
   order.resize(cap);
   for (std::size_t k = 0; k + 1 < body_begin.size(); ++k)
     if (body_begin[k] != body_begin[k + 1]) bodies.push_back(static_cast<int>(k));
+  for (auto* a : {&body_x, &body_y, &body_z, &body_r, &body_gap}) a->assign(bodies.size(), 0.0);
   body_pass.assign(body_begin.size(), -1);
   volume_pass.assign(body_volumes.size() + 1, -1);
 }
@@ -60,6 +61,19 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
     robot_lo = robot_lo.cwiseMin(self.box_lo[uv].head<3>());
     robot_hi = robot_hi.cwiseMax(self.box_hi[uv].head<3>());
   }
+  const int nbody = static_cast<int>(env.bodies.size());
+  double* __restrict bx = env.body_x.data();
+  double* __restrict by = env.body_y.data();
+  double* __restrict bz = env.body_z.data();
+  double* __restrict br = env.body_r.data();
+  double* __restrict gap2 = env.body_gap.data();
+  for (int b = 0; b < nbody; ++b) {
+    const auto k = static_cast<std::size_t>(env.bodies[static_cast<std::size_t>(b)]);
+    bx[b] = self.body_center_world[k].x();
+    by[b] = self.body_center_world[k].y();
+    bz[b] = self.body_center_world[k].z();
+    br[b] = self.body_radius[k];
+  }
   const ObstacleBounds* bounds = world.bounds();
   int* body_pass = env.body_pass.data();
   int* volume_pass = env.volume_pass.data();
@@ -68,14 +82,15 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
     if ((robot_lo - o.box_hi).cwiseMax(o.box_lo - robot_hi).maxCoeff() > d_rep) continue;
     // Step 1: the bodies' spheres (CollisionData's body index k: body k - 1, 0 = base), the
     // passing ones listed without a branch on the outcome.
+    const double ox = o.bs_center.x(), oy = o.bs_center.y(), oz = o.bs_center.z();
+    const double lim0 = d_rep + o.bs_radius;
+    using Arr = Eigen::Map<Eigen::ArrayXd>;  // Eigen's packets: two bodies per instruction
+    Arr(gap2, nbody) = (Arr(bx, nbody) - ox).square() + (Arr(by, nbody) - oy).square() +
+                       (Arr(bz, nbody) - oz).square() - (Arr(br, nbody) + lim0).square();
     int nb = 0;
-    for (const int kb : env.bodies) {
-      const auto k = static_cast<std::size_t>(kb);
-      const double body_lim = d_rep + self.body_radius[k] + o.bs_radius;
-      const bool pass =
-          (self.body_center_world[k] - o.bs_center).squaredNorm() <= body_lim * body_lim;
-      body_pass[nb] = kb;
-      nb += pass ? 1 : 0;
+    for (int b = 0; b < nbody; ++b) {
+      body_pass[nb] = env.bodies[static_cast<std::size_t>(b)];
+      nb += gap2[b] <= 0.0 ? 1 : 0;
     }
     // Step 2: their volumes' spheres, then the boxes' largest axis gap (listed the same way).
     int nv = 0;
@@ -87,8 +102,7 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
         const double lim = d_rep + self.bs_world[uv][3] + o.bs_radius;
         const Vec3 gap =
             (self.box_lo[uv].head<3>() - o.box_hi).cwiseMax(o.box_lo - self.box_hi[uv].head<3>());
-        const bool pass = ((self.bs_world[uv].head<3>() - o.bs_center).squaredNorm() <=
-                           lim * lim) &
+        const bool pass = ((self.bs_world[uv].head<3>() - o.bs_center).squaredNorm() <= lim * lim) &
                           (gap.maxCoeff() <= d_rep);
         volume_pass[nv] = v;
         nv += pass ? 1 : 0;
@@ -99,6 +113,8 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
     for (int i = 0; i < nv; ++i) {
       const int v = volume_pass[i];
       const auto uv = static_cast<std::size_t>(v);
+      if (obstacleSphereLowerBound(po, self.bs_world[uv].head<3>(), self.bs_world[uv][3]) > d_rep)
+        continue;
       ++checked;
       const SsvResult r = obstacleDistance(cm.volumes[uv], self.placed[uv], cm.fcl[uv], po);
       if (r.distance <= d_rep) {

@@ -50,6 +50,9 @@ struct EnvironmentData {
   /// body_volumes[body_begin[k], body_begin[k + 1]).
   std::vector<int> body_begin, body_volumes;
   std::vector<int> bodies;  ///< the bodies k that own environment volumes (the culling's loop)
+  /// Per query, the bounding spheres of those bodies as plain arrays (centre x, y, z, radius),
+  /// and per obstacle each one's squared gap: a loop the compiler vectorizes.
+  std::vector<double> body_x, body_y, body_z, body_r, body_gap;
   struct Candidate {
     int volume = -1, obstacle = -1;
     SsvResult result;

@@ -214,7 +214,7 @@ void placeObstacle(const Obstacle& o, PlacedObstacle& out) {
 
 namespace {
 
-constexpr double kRectFlat = 1e-10;  // as ssv_distance's kFlat: parallel to the plane
+constexpr double kRectFlat = 1e-10;   // as ssv_distance's kFlat: parallel to the plane
 constexpr double kRectTouch = 1e-12;  // as its kTouch: cores touching, the normal undefined
 
 inline void keepCloser(CoreClosest& best, double& best_d2, const Vec3& ca, const Vec3& cb) {
@@ -300,14 +300,43 @@ void segmentRectangle(const PlacedObstacle& o, const Vec3& p0, const Vec3& p1, C
       return;
     }
   }
+  // Otherwise the closest pair has its rectangle point on an edge, or an end of the segment
+  // over the rectangle. The rectangle's point closest to a point P is P clamped in its frame,
+  // on the edge x = hx only if P's x >= hx: an edge is needed only if an end lies beyond (or
+  // on) its side (the segment is convex), an end's projection only if it lies over it.
+  const Vec3 r0 = p0 - c, r1 = p1 - c;
+  const double x0 = o.rect_u.dot(r0), x1 = o.rect_u.dot(r1);
+  const double y0 = o.rect_w.dot(r0), y1 = o.rect_w.dot(r1);
+  const bool beyond[4] = {std::min(y0, y1) <= -hy, std::max(x0, x1) >= hx, std::max(y0, y1) >= hy,
+                          std::min(x0, x1) <= -hx};
   for (int i = 0; i < 4; ++i) {
+    if (!beyond[i]) continue;
     const CoreClosest e = segmentSegment(p0, p1, o.rect_corner[i], o.rect_corner[(i + 1) % 4]);
     keepCloser(best, best_d2, e.c_a, e.c_b);
   }
-  for (const Vec3* p : {&p0, &p1}) keepCloser(best, best_d2, *p, closestPointRectangle(o, *p));
+  if (std::abs(x0) <= hx && std::abs(y0) <= hy)
+    keepCloser(best, best_d2, p0, closestPointRectangle(o, p0));
+  if (std::abs(x1) <= hx && std::abs(y1) <= hy)
+    keepCloser(best, best_d2, p1, closestPointRectangle(o, p1));
 }
 
 }  // namespace
+
+double obstacleSphereLowerBound(const PlacedObstacle& o, const Vec3& center, double radius) {
+  const double r = radius + o.obstacle.radius;
+  if (o.parts == 2) return (center - closestPointRectangle(o, center)).norm() - r;
+  switch (o.obstacle.shape) {
+    case ObstacleShape::Sphere:
+      return (center - o.placed[0].core.v[0]).norm() - r;
+    case ObstacleShape::Capsule: {
+      Vec3 q;
+      closestPointSegment(center, o.placed[0].core.v[0], o.placed[0].core.v[1], q);
+      return (center - q).norm() - r;
+    }
+    default:
+      return (center - o.bs_center).norm() - radius - o.bs_radius;
+  }
+}
 
 bool rectangleCoreDistance(const SsvCore& a, const PlacedObstacle& o, CoreClosest& out) {
   CoreClosest best;
@@ -325,10 +354,24 @@ bool rectangleCoreDistance(const SsvCore& a, const PlacedObstacle& o, CoreCloses
     for (int i = 0; i < 3 && best_d2 > 0.0; ++i)
       segmentRectangle(o, a.v[i], a.v[(i + 1) % 3], best, best_d2);
     // The rectangle's edges crossing the triangle, its corners against it (the edge pairs are
-    // done above).
+    // done above). As in segmentRectangle, only the edges whose side a vertex of the triangle
+    // reaches (a crossing point X of the edge x = hx has x = hx), and only the corners of two
+    // such sides (the closest rectangle point to the triangle's point is that point clamped).
+    double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 r = a.v[i] - o.obstacle.oMo.p;
+      const double x = o.rect_u.dot(r), y = o.rect_w.dot(r);
+      x_lo = std::min(x_lo, x);
+      x_hi = std::max(x_hi, x);
+      y_lo = std::min(y_lo, y);
+      y_hi = std::max(y_hi, y);
+    }
+    const double hx = o.obstacle.half_extents.x(), hy = o.obstacle.half_extents.y();
+    const bool side[4] = {y_lo <= -hy, x_hi >= hx, y_hi >= hy, x_lo <= -hx};
     Vec3 m[3];
     for (int i = 0; i < 3; ++i) m[i] = nh.cross(a.v[(i + 1) % 3] - a.v[i]);
     for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
+      if (!side[i]) continue;
       const Vec3& q0 = o.rect_corner[i];
       const Vec3& q1 = o.rect_corner[(i + 1) % 4];
       const double g0 = nh.dot(q0 - a.v[0]), g1 = nh.dot(q1 - a.v[0]);
@@ -340,6 +383,7 @@ bool rectangleCoreDistance(const SsvCore& a, const PlacedObstacle& o, CoreCloses
       }
     }
     for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
+      if (!(side[i] && side[(i + 3) % 4])) continue;
       const Vec3& q = o.rect_corner[i];
       keepCloser(best, best_d2, closestPointTriangle(q, a.v[0], a.v[1], a.v[2]), q);
     }

@@ -416,8 +416,8 @@ namespace {
 // The swept rectangle's closed form (rectangleCoreDistance, one rectangle) against the two
 // swept triangles it replaced (coreDistance per half, the closer): on random cores around
 // random rectangles, including segments crossing it, parallel to it, above it and beyond one
-// side, and triangles tilted against it. The distance agrees to rounding; the witness points
-// are on their cores and as far apart as the distance (closest points may differ where they
+// side or a corner, and triangles tilted against it. The distance agrees to rounding; the witness
+// points are on their cores and as far apart as the distance (closest points may differ where they
 // are not unique).
 TEST(EnvironmentQuery, TheRectangleClosedFormEqualsItsTwoTriangles) {
   std::mt19937_64 gen(1414);
@@ -438,8 +438,11 @@ TEST(EnvironmentQuery, TheRectangleClosedFormEqualsItsTwoTriangles) {
     const Eigen::Vector3d ex = o.oMo.R.col(0), ey = o.oMo.R.col(1), ez = o.oMo.R.col(2);
     for (int j = 0; j < a.n; ++j) {
       // In the rectangle's frame: some flat (parallel), some crossing, some beyond a side.
-      const double x = 1.5 * o.half_extents.x() * u(gen) + (trial % 7 == 0 ? 2.0 : 0.0) * o.half_extents.x();
-      const double y = 1.5 * o.half_extents.y() * u(gen);
+      // Beyond a side (+x; -y) or a corner (-x, +y) now and then.
+      const double sx = trial % 7 == 0 ? 2.0 : (trial % 7 == 3 ? -2.0 : 0.0);
+      const double sy = trial % 7 == 3 ? 2.0 : (trial % 7 == 5 ? -2.0 : 0.0);
+      const double x = (1.5 * u(gen) + sx) * o.half_extents.x();
+      const double y = (1.5 * u(gen) + sy) * o.half_extents.y();
       const double z = trial % 5 == 0 ? 0.1 : 0.3 * u(gen);
       a.v[j] = o.oMo.p + x * ex + y * ey + z * ez;
     }
