@@ -419,9 +419,10 @@ TEST_F(Security, IntruderProcessWithoutCredentialsMatchesNothingAndChangesNothin
     // joint_state may say NoWriter (1): only the bridge's own stream (torque_command, from the
     // controller still running) must still be pinned.
     EXPECT_NE(r.writer_pin(), static_cast<int>(dds::PinState::Ambiguous)) << "two candidates";
-    if (name == "sim_bridge")
+    if (name == "sim_bridge") {
       EXPECT_EQ(r.writer_pin(), static_cast<int>(dds::PinState::Pinned))
           << "the bridge's torque_command stream lost the controller's writer";
+    }
   }
   for (const char* topic : {"joint_state", "torque_command"})
     EXPECT_EQ(rec.recorder().pinStatus(topic).dropped, 0u) << topic;
