@@ -288,7 +288,10 @@ read -r c_p50 c_p99 c_n < <(monitor_log | python3 "$work/monitor.py" e2e "$t_win
 log "end-to-end latency across containers over 10 s: p50 $c_p50 us, p99 $c_p99 us (median of $c_n monitor lines)"
 python3 - "$TAUGUARD_TEST_OUT/monitor_status.csv" "$rows_before" <<'EOF' || fail "the hands touched, or too few controller_status rows"
 import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))[int(sys.argv[2]):]
+# The monitor is still writing: only the lines it has finished (the last may be half written).
+text = open(sys.argv[1]).read()
+# rows_before counted the header line too.
+rows = list(csv.DictReader(text[: text.rfind("\n") + 1].splitlines()))[max(0, int(sys.argv[2]) - 1):]
 d = [float(r["min_distance"]) for r in rows if int(r["n_pairs"]) > 0]
 print("test-containers: 10 s: %d controller_status rows, %d with pairs, smallest distance %.4f m"
       % (len(rows), len(d), min(d) if d else float("nan")))
