@@ -135,7 +135,9 @@ int main(int argc, char** argv) {
                      "the collision server reports\n"
                      "(count, overflow, smallest distance, live sources, expired sets) and those "
                      "the controller uses\n"
-                     "(count, largest activation).\n"
+                     "(count, largest activation). Obstacles the controller saw faster than "
+                     "environment.max_obstacle_speed\n"
+                     "(its latency_report's obstacles_overspeed) show as a WARNING line.\n"
                      "  --json        one JSON object per second (keys: t, rates, gaps, restarts, "
                      "bridge_mode, processes\n"
                      "                [process, report_age_s, silent, counters, stages], "
@@ -380,6 +382,7 @@ int main(int argc, char** argv) {
           w.key("intruder_participant").value(std::string(rep.intruder_participant().data()));
           w.key("intruder_guid").value(std::string(rep.intruder_guid().data()));
           w.key("writer_pin").value(static_cast<int>(rep.writer_pin()));
+          w.key("obstacles_overspeed").value(static_cast<long>(rep.obstacles_overspeed()));
           w.key("cycles")
               .value(static_cast<long>(rep.cycles()))
               .key("overruns")
@@ -507,6 +510,13 @@ int main(int argc, char** argv) {
         for (const auto& [name, rep] : last_report)
           if (const std::string a = intruderAlert(name, rep); !a.empty())
             std::printf("  ALERT: %s\n", a.c_str());
+        for (const auto& [name, rep] : last_report)
+          if (rep.obstacles_overspeed() > 0)
+            std::printf(
+                "  WARNING: %s: %lu obstacles faster than environment.max_obstacle_speed so far: "
+                "the report reach does not cover their approach (they are still avoided; "
+                "docs/obstacles.md)\n",
+                name.c_str(), static_cast<unsigned long>(rep.obstacles_overspeed()));
         if (fault_commands > 0)
           std::printf("  FAULT: law: %s in %lu of %lu commands this second (now: %s)%s\n",
                       node::lawFaultsName(faults_seen), static_cast<unsigned long>(fault_commands),
@@ -524,8 +534,7 @@ int main(int argc, char** argv) {
           std::printf(
               "  controller: %u pairs, min distance %.4f m, r_sec %.3f, contacts %s, mode %s\n",
               cs.n_pairs() + cs.pairs_not_listed(), cs.min_distance(), cs.r_sec(),
-              contactsName(cs.contacts()),
-              cs.mode() ? "classical" : "shaped");
+              contactsName(cs.contacts()), cs.mode() ? "classical" : "shaped");
         for (const auto& [name, src] : sources) {
           const double age = static_cast<double>(now - src.received_ns) * 1e-9;
           std::printf("  obstacle source %-16s last set %.3f s ago, %u obstacles, seq %lu",

@@ -22,6 +22,7 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <map>
 #include <sstream>
 #include <mutex>
@@ -140,8 +141,8 @@ double environmentDifference(const msg::ContactPairs& p, const collision::Enviro
 
 struct Figures {
   int compared = 0, env_states = 0, env_active = 0, env_force = 0, moving_force = 0,
-      set_checked = 0, set_unmatched = 0, first_bad = -1, bad = 0,
-      set_candidates = 0, skipped_after_gap = 0;
+      set_checked = 0, set_unmatched = 0, first_bad = -1, bad = 0, set_candidates = 0,
+      skipped_after_gap = 0;
   double worst_tau = 0, worst_d = 0, worst_env = 0, worst_set = 0, min_env_distance = 1e9,
          max_env_activation = 0, max_env_force = 0;
 };
@@ -217,10 +218,10 @@ void expectObstacleRunMatchesLibraries(node::SystemRecorder& rec,
     const collision::EnvironmentReport& env =
         collision::computeEnvironmentDistances(cm, cd, world, env_data);
     const double d_env = environmentDifference(report, env);
-    ASSERT_GE(d_env, 0.0) << "state " << k << ": the reported environment pairs (" << report.n_environment()
-                          << ", overflow " << report.environment_overflow()
-                          << ") are not the libraries' (" << env.num_pairs << ", overflow "
-                          << env.overflow << ")";
+    ASSERT_GE(d_env, 0.0) << "state " << k << ": the reported environment pairs ("
+                          << report.n_environment() << ", overflow "
+                          << report.environment_overflow() << ") are not the libraries' ("
+                          << env.num_pairs << ", overflow " << env.overflow << ")";
     f.worst_env = std::max(f.worst_env, d_env);
     // The table is what the source published; a set it identifies gives the same pairs whole.
     if (report.n_obstacles() > 0) {
@@ -262,13 +263,12 @@ void expectObstacleRunMatchesLibraries(node::SystemRecorder& rec,
     }
     // Through the controller's intake rule and core.
     intake.beginState({1, static_cast<std::uint64_t>(k)});
-    ASSERT_EQ(intake.offer({1, static_cast<std::uint64_t>(k)},
-                           static_cast<std::uint32_t>(r.num_pairs),
-                           std::span<const ContactPair>(r.pairs.data(),
-                                                        static_cast<std::size_t>(r.num_pairs)),
-                           r.reporting_distance, r.cutoff_distance,
-                           static_cast<std::uint32_t>(r.overflow)),
-              controller::PairsOffer::Taken);
+    ASSERT_EQ(
+        intake.offer(
+            {1, static_cast<std::uint64_t>(k)}, static_cast<std::uint32_t>(r.num_pairs),
+            std::span<const ContactPair>(r.pairs.data(), static_cast<std::size_t>(r.num_pairs)),
+            r.reporting_distance, r.cutoff_distance, static_cast<std::uint32_t>(r.overflow)),
+        controller::PairsOffer::Taken);
     const collision::EnvironmentReport& e = env_data.report;
     for (int i = 0; i < e.num_pairs; ++i)
       obstacles[static_cast<std::size_t>(i)] =
@@ -341,12 +341,15 @@ void expectObstacleRunMatchesLibraries(node::SystemRecorder& rec,
   std::printf(
       "%s with an obstacle source vs libraries: %d of %d states compared (%d after a lost "
       "state skipped), worst self pair difference %.2e, environment pair %.2e, against the "
-      "whole set %.2e (%d of %d reports with obstacles; %d unmatched), torque %.2e Nm; environment pairs in "
-      "%d states, %d active (%d with force, %d of the moving sphere), min distance %.4f m, max activation %.3f, max "
+      "whole set %.2e (%d of %d reports with obstacles; %d unmatched), torque %.2e Nm; environment "
+      "pairs in "
+      "%d states, %d active (%d with force, %d of the moving sphere), min distance %.4f m, max "
+      "activation %.3f, max "
       "force %.2f N; %zu sets recorded\n",
-      label.c_str(), f.compared, kSteps, f.skipped_after_gap, f.worst_d, f.worst_env,
-      f.worst_set, f.set_checked, f.set_candidates, f.set_unmatched, f.worst_tau, f.env_states, f.env_active,
-      f.env_force, f.moving_force, f.min_env_distance, f.max_env_activation, f.max_env_force, sets.size());
+      label.c_str(), f.compared, kSteps, f.skipped_after_gap, f.worst_d, f.worst_env, f.worst_set,
+      f.set_checked, f.set_candidates, f.set_unmatched, f.worst_tau, f.env_states, f.env_active,
+      f.env_force, f.moving_force, f.min_env_distance, f.max_env_activation, f.max_env_force,
+      sets.size());
 }
 
 void runObstacleLockstep(int domain, bool pipelined) {
@@ -356,8 +359,10 @@ void runObstacleLockstep(int domain, bool pipelined) {
   sys.start("obstacles", {"--scene", kObstacles});
   ASSERT_TRUE(log.waitForSets(5, std::chrono::seconds(120))) << "the obstacle source is silent";
   sys.start("collision_server", {"--robot", "justin19"});
-  std::vector<std::string> ctrl = {"--robot", source("config/robots/justin19.urdf"), "--scene",
-                                   kScene, "--lockstep", "--status-every", "50"};
+  std::vector<std::string> ctrl = {"--robot",    source("config/robots/justin19.urdf"),
+                                   "--scene",    kScene,
+                                   "--lockstep", "--status-every",
+                                   "50"};
   if (pipelined) ctrl.push_back("--pipelined");
   sys.start("controller", ctrl);
   ASSERT_TRUE(rec.waitForPairsAndCommandWriters(std::chrono::seconds(120)))
@@ -377,9 +382,13 @@ void runObstacleLockstep(int domain, bool pipelined) {
   EXPECT_EQ(reports.at("controller").obstacles_overspeed(), 0u);
 }
 
-TEST(ObstacleLockstep, SameStateTorquesEqualTheLibraries) { runObstacleLockstep(194, false); }
+TEST(ObstacleLockstep, SameStateTorquesEqualTheLibraries) {
+  runObstacleLockstep(194, false);
+}
 
-TEST(ObstacleLockstep, PipelinedTorquesEqualTheLibraries) { runObstacleLockstep(195, true); }
+TEST(ObstacleLockstep, PipelinedTorquesEqualTheLibraries) {
+  runObstacleLockstep(195, true);
+}
 
 TEST(ObstacleLockstep, AnObstacleFasterThanTheBoundIsCountedAndLogged) {
   // The same run with environment.max_obstacle_speed 0.5 m/s (the pendulum reaches 1.0 m/s):
@@ -392,8 +401,8 @@ TEST(ObstacleLockstep, AnObstacleFasterThanTheBoundIsCountedAndLogged) {
   sys.start("collision_server", {"--robot", "justin19"});
   const auto controller = sys.start(
       "controller",
-            {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--config",
-             source("tests/apps/system/data/obstacle_slow_bound.controller.yaml"), "--lockstep"});
+      {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene, "--config",
+       source("tests/apps/system/data/obstacle_slow_bound.controller.yaml"), "--lockstep"});
   ASSERT_TRUE(rec.waitForPairsAndCommandWriters(std::chrono::seconds(120)))
       << "the recorder did not discover the collision server and controller";
   const auto bridge = sys.start(
@@ -414,13 +423,37 @@ TEST(ObstacleLockstep, AnObstacleFasterThanTheBoundIsCountedAndLogged) {
       "controller", [](const msg::LatencyReport& r) { return r.obstacles_overspeed() > 0; },
       std::chrono::seconds(20)))
       << "the controller's latency_report never counted an obstacle over the bound";
+  // The real monitor shows the count (--json) and the warning (its table), from the
+  // controller's latency_report.
+  const auto monitor_json = sys.start("monitor", {"--json"});
+  const auto monitor_table = sys.start("monitor", {}, "monitor_table");
+  auto waitForLog = [&](const std::string& name, const std::regex& pattern) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    for (;;) {
+      if (std::regex_search(sys.log(name), pattern)) return true;
+      if (std::chrono::steady_clock::now() >= until) return false;
+      // A second per step: the monitor writes a line a second (and should not exit).
+      EXPECT_FALSE(
+          sys.waitExit(name == "monitor" ? monitor_json : monitor_table, std::chrono::seconds(1)))
+          << name << " exited";
+    }
+  };
+  EXPECT_TRUE(waitForLog("monitor",
+                         std::regex(R"("process":"controller"[^}]*"obstacles_overspeed":[1-9])")))
+      << "the monitor's JSON never showed the controller's count: " << sys.log("monitor");
+  EXPECT_TRUE(waitForLog("monitor_table",
+                         std::regex("WARNING: controller: [1-9][0-9]* obstacles faster than "
+                                    "environment.max_obstacle_speed")))
+      << "the monitor's table never warned: " << sys.log("monitor_table");
+  sys.stop(monitor_json, SIGINT);
+  sys.stop(monitor_table, SIGINT);
   sys.stop(controller, SIGINT);  // its log is complete
   const std::string text = sys.log("controller");
   EXPECT_NE(text.find("faster than environment.max_obstacle_speed 0.500 m/s"), std::string::npos)
       << text;
-  std::printf("fastest obstacle reported %.3f m/s; controller overspeed count %llu\n",
-              fastest_reported,
-              static_cast<unsigned long long>(rec.reports().at("controller").obstacles_overspeed()));
+  std::printf(
+      "fastest obstacle reported %.3f m/s; controller overspeed count %llu\n", fastest_reported,
+      static_cast<unsigned long long>(rec.reports().at("controller").obstacles_overspeed()));
 }
 
 }  // namespace
