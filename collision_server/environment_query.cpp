@@ -1,6 +1,7 @@
 #include "collision_server/environment_query.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <limits>
 
@@ -113,8 +114,6 @@ const EnvironmentReport& computeEnvironmentDistances(const CollisionModel& cm,
     for (int i = 0; i < nv; ++i) {
       const int v = volume_pass[i];
       const auto uv = static_cast<std::size_t>(v);
-      if (obstacleSphereLowerBound(po, self.bs_world[uv].head<3>(), self.bs_world[uv][3]) > d_rep)
-        continue;
       ++checked;
       const SsvResult r = obstacleDistance(cm.volumes[uv], self.placed[uv], cm.fcl[uv], po);
       if (r.distance <= d_rep) {

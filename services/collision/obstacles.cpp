@@ -226,26 +226,31 @@ inline void keepCloser(CoreClosest& best, double& best_d2, const Vec3& ca, const
   }
 }
 
-/// Closest point of the rectangle to \p p (world): clamped in the rectangle's frame.
-inline Vec3 closestPointRectangle(const PlacedObstacle& o, const Vec3& p) {
+/// A point in the rectangle's frame: x, y in its plane (along u, w), h above it (along n).
+struct RectLocal {
+  double x, y, h;
+};
+inline RectLocal rectLocal(const PlacedObstacle& o, const Vec3& p) {
   const Vec3 r = p - o.obstacle.oMo.p;
-  const double hx = o.obstacle.half_extents.x(), hy = o.obstacle.half_extents.y();
-  const double x = std::clamp(o.rect_u.dot(r), -hx, hx), y = std::clamp(o.rect_w.dot(r), -hy, hy);
-  return o.obstacle.oMo.p + x * o.rect_u + y * o.rect_w;
+  return {o.rect_u.dot(r), o.rect_w.dot(r), o.rect_n.dot(r)};
 }
 
-/// Segment [p0, p1] - rectangle. \return true with the result in \p best / \p best_d2 kept
-/// if closer (a crossing gives 0).
-void segmentRectangle(const PlacedObstacle& o, const Vec3& p0, const Vec3& p1, CoreClosest& best,
-                      double& best_d2) {
-  const Vec3& c = o.obstacle.oMo.p;
+/// Closest point of the rectangle to the point at \p l (its frame): clamped in the plane.
+inline Vec3 closestPointRectangle(const PlacedObstacle& o, const RectLocal& l) {
   const double hx = o.obstacle.half_extents.x(), hy = o.obstacle.half_extents.y();
+  return o.obstacle.oMo.p + std::clamp(l.x, -hx, hx) * o.rect_u +
+         std::clamp(l.y, -hy, hy) * o.rect_w;
+}
+
+/// Segment [p0, p1] (world; \p l0, \p l1 the same ends in the rectangle's frame) - rectangle:
+/// the result kept in \p best / \p best_d2 if closer (a crossing gives 0).
+void segmentRectangle(const PlacedObstacle& o, const Vec3& p0, const Vec3& p1, const RectLocal& l0,
+                      const RectLocal& l1, CoreClosest& best, double& best_d2) {
+  const double hx = o.obstacle.half_extents.x(), hy = o.obstacle.half_extents.y();
+  const double x0 = l0.x, x1 = l1.x, y0 = l0.y, y1 = l1.y, h0 = l0.h, h1 = l1.h;
   const Vec3 d = p1 - p0;
-  const double h0 = o.rect_n.dot(p0 - c), h1 = o.rect_n.dot(p1 - c);
   if (std::abs(h0 - h1) <= kRectFlat) {
     // Parallel to the plane: clip the segment by the rectangle's prism, take the middle.
-    const double x0 = o.rect_u.dot(p0 - c), xd = o.rect_u.dot(d);
-    const double y0 = o.rect_w.dot(p0 - c), yd = o.rect_w.dot(d);
     double lo = 0.0, hi = 1.0;
     auto clip = [&](double v0, double vd, double h) {
       if (std::abs(vd) <= 1e-12) {
@@ -257,28 +262,28 @@ void segmentRectangle(const PlacedObstacle& o, const Vec3& p0, const Vec3& p1, C
       lo = std::max(lo, t0);
       hi = std::min(hi, t1);
     };
-    clip(x0, xd, hx);
-    clip(y0, yd, hy);
+    clip(x0, x1 - x0, hx);
+    clip(y0, y1 - y0, hy);
     if (lo <= hi) {
-      const Vec3 P = p0 + 0.5 * (lo + hi) * d;
-      keepCloser(best, best_d2, P, P - o.rect_n * o.rect_n.dot(P - c));
+      const double t = 0.5 * (lo + hi);
+      const Vec3 P = p0 + t * d;
+      keepCloser(best, best_d2, P, P - o.rect_n * (h0 + t * (h1 - h0)));
       return;
     }
   } else if ((h0 <= 0.0 && h1 >= 0.0) || (h0 >= 0.0 && h1 <= 0.0)) {
-    const Vec3 X = p0 + (h0 / (h0 - h1)) * d;
-    if (std::abs(o.rect_u.dot(X - c)) <= hx && std::abs(o.rect_w.dot(X - c)) <= hy) {
+    const double t = h0 / (h0 - h1);
+    if (std::abs(x0 + t * (x1 - x0)) <= hx && std::abs(y0 + t * (y1 - y0)) <= hy) {
+      const Vec3 X = p0 + t * d;
       keepCloser(best, best_d2, X, X);
       return;
     }
   } else {
-    const Vec3 r0 = p0 - c, r1 = p1 - c;
-    const double x0 = o.rect_u.dot(r0), x1 = o.rect_u.dot(r1);
-    const double y0 = o.rect_w.dot(r0), y1 = o.rect_w.dot(r1);
     // On one side, both ends over the rectangle: the segment stays in its prism (convex),
     // where the distance is |h|, linear along it: the nearer end is the closest point.
     if (std::abs(x0) <= hx && std::abs(y0) <= hy && std::abs(x1) <= hx && std::abs(y1) <= hy) {
-      const Vec3& p = std::abs(h0) <= std::abs(h1) ? p0 : p1;
-      keepCloser(best, best_d2, p, p - o.rect_n * o.rect_n.dot(p - c));
+      const bool first = std::abs(h0) <= std::abs(h1);
+      const Vec3& p = first ? p0 : p1;
+      keepCloser(best, best_d2, p, p - o.rect_n * (first ? h0 : h1));
       return;
     }
     // The whole segment beyond one side (x > hx, say): the rectangle's point closest to any of
@@ -304,9 +309,6 @@ void segmentRectangle(const PlacedObstacle& o, const Vec3& p0, const Vec3& p1, C
   // over the rectangle. The rectangle's point closest to a point P is P clamped in its frame,
   // on the edge x = hx only if P's x >= hx: an edge is needed only if an end lies beyond (or
   // on) its side (the segment is convex), an end's projection only if it lies over it.
-  const Vec3 r0 = p0 - c, r1 = p1 - c;
-  const double x0 = o.rect_u.dot(r0), x1 = o.rect_u.dot(r1);
-  const double y0 = o.rect_w.dot(r0), y1 = o.rect_w.dot(r1);
   const bool beyond[4] = {std::min(y0, y1) <= -hy, std::max(x0, x1) >= hx, std::max(y0, y1) >= hy,
                           std::min(x0, x1) <= -hx};
   for (int i = 0; i < 4; ++i) {
@@ -314,37 +316,21 @@ void segmentRectangle(const PlacedObstacle& o, const Vec3& p0, const Vec3& p1, C
     const CoreClosest e = segmentSegment(p0, p1, o.rect_corner[i], o.rect_corner[(i + 1) % 4]);
     keepCloser(best, best_d2, e.c_a, e.c_b);
   }
-  if (std::abs(x0) <= hx && std::abs(y0) <= hy)
-    keepCloser(best, best_d2, p0, closestPointRectangle(o, p0));
-  if (std::abs(x1) <= hx && std::abs(y1) <= hy)
-    keepCloser(best, best_d2, p1, closestPointRectangle(o, p1));
+  if (std::abs(x0) <= hx && std::abs(y0) <= hy) keepCloser(best, best_d2, p0, p0 - o.rect_n * h0);
+  if (std::abs(x1) <= hx && std::abs(y1) <= hy) keepCloser(best, best_d2, p1, p1 - o.rect_n * h1);
 }
 
 }  // namespace
 
-double obstacleSphereLowerBound(const PlacedObstacle& o, const Vec3& center, double radius) {
-  const double r = radius + o.obstacle.radius;
-  if (o.parts == 2) return (center - closestPointRectangle(o, center)).norm() - r;
-  switch (o.obstacle.shape) {
-    case ObstacleShape::Sphere:
-      return (center - o.placed[0].core.v[0]).norm() - r;
-    case ObstacleShape::Capsule: {
-      Vec3 q;
-      closestPointSegment(center, o.placed[0].core.v[0], o.placed[0].core.v[1], q);
-      return (center - q).norm() - r;
-    }
-    default:
-      return (center - o.bs_center).norm() - radius - o.bs_radius;
-  }
-}
-
 bool rectangleCoreDistance(const SsvCore& a, const PlacedObstacle& o, CoreClosest& out) {
   CoreClosest best;
   double best_d2 = std::numeric_limits<double>::infinity();
+  RectLocal l[3];  // the core's vertices in the rectangle's frame, once
+  for (int i = 0; i < a.n; ++i) l[i] = rectLocal(o, a.v[i]);
   if (a.n == 1) {
-    keepCloser(best, best_d2, a.v[0], closestPointRectangle(o, a.v[0]));
+    keepCloser(best, best_d2, a.v[0], closestPointRectangle(o, l[0]));
   } else if (a.n == 2) {
-    segmentRectangle(o, a.v[0], a.v[1], best, best_d2);
+    segmentRectangle(o, a.v[0], a.v[1], l[0], l[1], best, best_d2);
   } else {
     const Vec3 nt = (a.v[1] - a.v[0]).cross(a.v[2] - a.v[0]);
     const double nt_norm = nt.norm();
@@ -352,22 +338,15 @@ bool rectangleCoreDistance(const SsvCore& a, const PlacedObstacle& o, CoreCloses
     const Vec3 nh = nt / nt_norm;
     if (nh.cross(o.rect_n).norm() <= 1e-9) return false;  // parallel planes: not unique
     for (int i = 0; i < 3 && best_d2 > 0.0; ++i)
-      segmentRectangle(o, a.v[i], a.v[(i + 1) % 3], best, best_d2);
+      segmentRectangle(o, a.v[i], a.v[(i + 1) % 3], l[i], l[(i + 1) % 3], best, best_d2);
     // The rectangle's edges crossing the triangle, its corners against it (the edge pairs are
     // done above). As in segmentRectangle, only the edges whose side a vertex of the triangle
     // reaches (a crossing point X of the edge x = hx has x = hx), and only the corners of two
     // such sides (the closest rectangle point to the triangle's point is that point clamped).
-    double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 r = a.v[i] - o.obstacle.oMo.p;
-      const double x = o.rect_u.dot(r), y = o.rect_w.dot(r);
-      x_lo = std::min(x_lo, x);
-      x_hi = std::max(x_hi, x);
-      y_lo = std::min(y_lo, y);
-      y_hi = std::max(y_hi, y);
-    }
     const double hx = o.obstacle.half_extents.x(), hy = o.obstacle.half_extents.y();
-    const bool side[4] = {y_lo <= -hy, x_hi >= hx, y_hi >= hy, x_lo <= -hx};
+    const bool side[4] = {
+        std::min({l[0].y, l[1].y, l[2].y}) <= -hy, std::max({l[0].x, l[1].x, l[2].x}) >= hx,
+        std::max({l[0].y, l[1].y, l[2].y}) >= hy, std::min({l[0].x, l[1].x, l[2].x}) <= -hx};
     Vec3 m[3];
     for (int i = 0; i < 3; ++i) m[i] = nh.cross(a.v[(i + 1) % 3] - a.v[i]);
     for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
@@ -427,7 +406,11 @@ SsvResult obstacleDistance(const Volume& a, const PlacedVolume& pa, const FclVol
     }
   }
   SsvResult best = volumeDistance(a, pa, o.volume[0], o.placed[0], &fa, &o.fcl);
-  if (o.parts == 2) {
+  // Cores touching the first half (core distance 0, ssvDistance's (1) bit for bit): the second
+  // cannot be closer, and the first wins a tie.
+  const bool first_touches =
+      isSsv(a.type) && best.distance <= 0.0 - a.radius - o.volume[0].radius;
+  if (o.parts == 2 && !first_touches) {
     const SsvResult r = volumeDistance(a, pa, o.volume[1], o.placed[1], &fa, &o.fcl);
     if (r.distance < best.distance) best = r;
   }

@@ -141,13 +141,6 @@ void placeObstacle(const Obstacle& o, PlacedObstacle& out);
 SsvResult obstacleDistance(const Volume& a, const PlacedVolume& pa, const FclVolume& fa,
                            const PlacedObstacle& o);
 
-/// \brief A lower bound of the distance between the placed obstacle \p o and anything inside
-/// the sphere (\p center, \p radius), world: the distance from the centre to the obstacle's
-/// core (point, segment, rectangle; a box: its bounding sphere), less both radii. The
-/// environment query's last test before the exact distance: tighter than the bounding spheres
-/// and boxes for elongated obstacles (capsules, tables, walls), a few dot products.
-double obstacleSphereLowerBound(const PlacedObstacle& o, const Vec3& center, double radius);
-
 /// \brief Closest points between the core \p a (world) and the rectangle core of the placed
 /// swept rectangle \p o (its corners and axes): point - rectangle by clamping in the
 /// rectangle's frame; segment - rectangle: the segment crossing it, parallel to it (clipped by
