@@ -6,40 +6,17 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <array>
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+
+#include "tests/support/tauguard_command.hpp"
 
 namespace {
 
-struct CommandResult {
-  int code;
-  std::string out, err;
-};
+using ::tauguard::test::CommandResult;
 
+/// Runs `tauguard ARGS` (tests/support/tauguard_command.hpp).
 CommandResult tauguard(const std::string& args) {
-  const std::string err_path =
-      (std::filesystem::temp_directory_path() /
-       ("tauguard_bench_latency_" + std::to_string(::getpid()) + "_stderr"))
-          .string();
-  const std::string cmd = std::string(TAUGUARD_BINARY_DIR) + "/tauguard " + args + " 2>" + err_path;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  std::ifstream in(err_path);
-  std::stringstream err;
-  err << in.rdbuf();
-  std::filesystem::remove(err_path);
-  return {WEXITSTATUS(status), out, err.str()};
+  return ::tauguard::test::runTauguard(args);
 }
 
 void expectRoundTrip(const YAML::Node& p, const std::string& what) {

@@ -5,7 +5,7 @@ tauguard_add_test(test_documented_figures SOURCES test_documented_figures.cpp LI
 tauguard_add_test(test_run_record SOURCES test_run_record.cpp LIBS tauguard::launch)
 # The commands' outputs and exit codes as a user sees them: the real tauguard binary (and, for
 # the demo and soak, the processes it starts).
-tauguard_add_test(test_cli_outputs SOURCES test_cli_outputs.cpp LIBS yaml-cpp)
+tauguard_add_test(test_cli_outputs SOURCES test_cli_outputs.cpp LIBS yaml-cpp tauguard::test_support)
 add_dependencies(test_cli_outputs tauguard)
 tauguard_add_test(test_fit_validate SHARED_ROBOTS SOURCES test_fit_validate.cpp LIBS tauguard::cli)
 # The obstacle demo and the monitor's obstacle rows (issue 14): the real tauguard binary and the

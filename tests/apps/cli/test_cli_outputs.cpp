@@ -3,24 +3,19 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "tests/support/tauguard_command.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CommandResult {
-  int code;
-  std::string out, err;  ///< standard output, standard error
-};
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path);
@@ -34,20 +29,11 @@ std::string tempPath(const std::string& name) {
       .string();
 }
 
-/// Runs `tauguard ARGS` (through the shell; \p stdin_line on its standard input), standard
-/// error kept apart.
+using ::tauguard::test::CommandResult;
+
+/// Runs `tauguard ARGS` (tests/support/tauguard_command.hpp).
 CommandResult tauguard(const std::string& args, const std::string& stdin_line = "") {
-  const std::string err_path = tempPath("stderr");
-  std::string cmd = std::string(TAUGUARD_BINARY_DIR) + "/tauguard " + args + " 2>" + err_path;
-  if (!stdin_line.empty()) cmd = "printf '%s\\n' '" + stdin_line + "' | " + cmd;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  CommandResult r{WEXITSTATUS(status), out, readFile(err_path)};
-  fs::remove(err_path);
-  return r;
+  return ::tauguard::test::runTauguard(args, stdin_line);
 }
 
 const std::string kJustin = std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.urdf";

@@ -8,10 +8,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -27,14 +25,11 @@
 #include "services/node/node_runtime.hpp"
 #include "services/node/process.hpp"
 
+#include "tests/support/tauguard_command.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CommandResult {
-  int code;
-  std::string out, err;
-};
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path);
@@ -49,18 +44,11 @@ std::string tempPath(const std::string& name) {
       .string();
 }
 
-/// Runs `tauguard ARGS`, standard error kept apart.
+using ::tauguard::test::CommandResult;
+
+/// Runs `tauguard ARGS` (tests/support/tauguard_command.hpp).
 CommandResult tauguard(const std::string& args) {
-  const std::string err_path = tempPath("stderr");
-  const std::string cmd = std::string(TAUGUARD_BINARY_DIR) + "/tauguard " + args + " 2>" + err_path;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  CommandResult r{WEXITSTATUS(status), out, readFile(err_path)};
-  fs::remove(err_path);
-  return r;
+  return ::tauguard::test::runTauguard(args);
 }
 
 const std::string kScenes = std::string(TAUGUARD_SOURCE_DIR) + "/config/scenes/";
