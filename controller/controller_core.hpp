@@ -71,10 +71,10 @@ struct ContactReport {
   double cutoff_distance = 0.0;
   int overflow = 0;
   // Environment class (issue 14, docs/obstacles.md): robot-obstacle pairs of the same report.
-  std::span<const ContactPair> environment;  ///< cls Environment, side a robot, b obstacle
+  std::span<const ContactPair> environment{};  ///< cls Environment, side a robot, b obstacle
   /// Per environment pair: its obstacle as the server used it (re-evaluated at q_k after being
   /// moved by its velocity over the report's age).
-  std::span<const collision::Obstacle> environment_obstacles;
+  std::span<const collision::Obstacle> environment_obstacles{};
   double environment_cutoff_distance = 0.0;
   int environment_overflow = 0;
   std::uint64_t seq = 0;  ///< the state the report was computed for

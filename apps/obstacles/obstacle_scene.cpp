@@ -88,17 +88,17 @@ ObstacleScene parse(const ConfigFile& file) {
       w.finish();
     } else {
       s.motion = ScriptedObstacle::Motion::Pendulum;
-      ConfigMap p = m.section("pendulum");
-      s.pivot = vec3(p.require("pivot"));
-      s.length = p.requireNumber("length", positive);
-      if (const std::optional<ConfigValue> ax = p.find("axis")) {
+      ConfigMap pend = m.section("pendulum");
+      s.pivot = vec3(pend.require("pivot"));
+      s.length = pend.requireNumber("length", positive);
+      if (const std::optional<ConfigValue> ax = pend.find("axis")) {
         s.axis = vec3(*ax);
         if (!(s.axis.norm() > 1e-9)) ax->fail("must not be zero");
         s.axis.normalize();
       }
-      s.amplitude = p.requireNumber("amplitude", nonNegative);
-      s.period_s = p.requireNumber("period_s", positive);
-      p.finish();
+      s.amplitude = pend.requireNumber("amplitude", nonNegative);
+      s.period_s = pend.requireNumber("period_s", positive);
+      pend.finish();
     }
     m.finish();
     scene.obstacles.push_back(s);

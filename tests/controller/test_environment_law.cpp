@@ -72,7 +72,8 @@ Eigen::Vector3d rightHand(const tc::RobotSetup& r, const tgm::VectorX& q) {
 
 /// Environment pairs of \p world at q (self pairs left out: these tests are about obstacles).
 struct Query {
-  explicit Query(const tc::RobotSetup& r) : r(r), data(r.model, r.collision), env(r.collision) {}
+  explicit Query(const tc::RobotSetup& robot)
+      : r(robot), data(robot.model, robot.collision), env(robot.collision) {}
   const tc::EnvironmentReport& at(const tgm::VectorX& q, const tc::ObstacleWorld& w) {
     tc::computeDistances(r.model, r.collision, data, q);
     return tc::computeEnvironmentDistances(r.collision, data, w, env);
@@ -375,7 +376,9 @@ TEST(EnvironmentLaw, TheControllerCoreReevaluatesObstaclePairsAndFadesARemovedOb
   std::vector<tc::Obstacle> obstacles(16);
   std::vector<Eigen::VectorXd> tau;
   for (std::uint64_t k = 0; k < 400; ++k) {
-    if (k == 50) ASSERT_TRUE(world.remove(tc::sourceId("test")));
+    if (k == 50) {
+      ASSERT_TRUE(world.remove(tc::sourceId("test")));
+    }
     const tc::DistanceReport self = tc::computeDistances(r.model, r.collision, query.data, q);
     const tc::EnvironmentReport& env =
         tc::computeEnvironmentDistances(r.collision, query.data, world, query.env);
@@ -393,7 +396,9 @@ TEST(EnvironmentLaw, TheControllerCoreReevaluatesObstaclePairsAndFadesARemovedOb
     // The core's cycle allocates nothing (sphere obstacles), also while one fades (k >= 50).
     if (k >= 2) tauguard::test::AllocationCounter::start();
     const Eigen::VectorXd& t = core.compute(k, q, qd, ctl::Contacts::Fresh, report);
-    if (k >= 2) EXPECT_EQ(tauguard::test::AllocationCounter::stop(), 0) << "state " << k;
+    if (k >= 2) {
+      EXPECT_EQ(tauguard::test::AllocationCounter::stop(), 0) << "state " << k;
+    }
     tau.push_back(t);
     if (k < 50) {
       ASSERT_EQ(core.environmentPairs().size(), static_cast<std::size_t>(env.num_pairs));

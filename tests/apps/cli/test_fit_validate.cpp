@@ -91,8 +91,8 @@ TEST_P(FitEnclosure, EveryMeshVertexIsInsideTheLoadedVolumes) {
 INSTANTIATE_TEST_SUITE_P(SharedRobots, FitEnclosure,
                          ::testing::Values("panda/panda.urdf", "yumi/yumi.urdf",
                                            "baxter/baxter.urdf", "talos/talos_reduced_box.urdf"),
-                         [](const auto& info) {
-                           std::string n = info.param;
+                         [](const auto& robot) {
+                           std::string n = robot.param;
                            return n.substr(0, n.find('/'));
                          });
 
@@ -221,7 +221,7 @@ struct Broken {
   const char* from;
   const char* to;
   const char* reason;   // regex on the reason
-  const char* line_at;  // the line the problem names (nullptr: the line of `to`)
+  const char* line_at = nullptr;  // the line the problem names (nullptr: the line of `to`)
 };
 
 TEST(Validate, EachBrokenVariantIsOneProblemWithFileAndLine) {

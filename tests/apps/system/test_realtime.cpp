@@ -108,8 +108,9 @@ TEST(RealTime, TenSecondsEveryStateAnsweredWithinTheCommandAgeAndContactsNeverTo
   ASSERT_EQ(by_age.size(), 8u);
   double with_report = 0;
   for (std::size_t a = 0; a < by_age.size(); ++a) {
-    if (static_cast<int>(a) > max_age)
+    if (static_cast<int>(a) > max_age) {
       EXPECT_EQ(by_age[a], 0) << "answers with a report of age " << a;
+    }
     with_report += by_age[a];
   }
   const double without = std::stod(m[4]);
