@@ -7,11 +7,14 @@
 // config/robots/README.md perturbed, kept when a left-side and a right-side volume are closer
 // than 5 cm; for robots without that posture, random configurations with a pair closer than 3 cm).
 // Same answers: at set-up every checked pair of every configuration is compared with FCL
-// (fclVolumeDistance: fcl::distance, nearest points, signed); counter `fcl_max_diff` is the largest
+// (fclVolumeDistance: fcl::distance, nearest points, signed; two swept triangles: FCL's exact
+// triangle-triangle distance on the cores, its GJK being wrong on flat polytopes); counter
+// `fcl_max_diff` is the largest
 // |d_ours - d_fcl| over the `fcl_compared` separated pairs (penetrating pairs are not compared:
 // FCL 0.7's EPA asserts on some of them).
 #include <benchmark/benchmark.h>
 
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
 #include <fcl/narrowphase/distance.h>
 
 #include "apps/bench/left_out.hpp"
@@ -159,8 +162,21 @@ Fixture& fixture(const std::string& name) {
           ++f->penetrating;
           continue;
         }
-        const double ref =
-            tc::fclVolumeDistance(data.placed[a], cm.fcl[a], data.placed[b], cm.fcl[b]).distance;
+        const tc::SsvCore& ca = data.placed[a].core;
+        const tc::SsvCore& cb = data.placed[b].core;
+        double ref;
+        if (ca.n == 3 && cb.n == 3) {
+          // Two swept triangles: FCL's exact triangle-triangle distance (PQP) on the cores. Its
+          // GJK on the triangles as flat convex polytopes (fclVolumeDistance) is off by up to
+          // 5 cm on the fitted models' finger lozenges, where dense sampling agrees with ours.
+          Eigen::Vector3d t1[3] = {ca.v[0], ca.v[1], ca.v[2]}, t2[3] = {cb.v[0], cb.v[1], cb.v[2]};
+          Eigen::Vector3d pa, pb;
+          ref = fcl::detail::TriangleDistance<double>::triDistance(t1, t2, pa, pb) -
+                cm.volumes[a].radius - cm.volumes[b].radius;
+        } else {
+          ref =
+              tc::fclVolumeDistance(data.placed[a], cm.fcl[a], data.placed[b], cm.fcl[b]).distance;
+        }
         f->fcl_max_diff = std::max(f->fcl_max_diff, std::abs(ours - ref));
         ++f->compared;
       }
