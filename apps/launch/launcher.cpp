@@ -213,14 +213,19 @@ RunOutcome runSystem(Launcher& l, const std::function<node::SystemRecorder&()>& 
   node::SystemRecorder& rec = recorder();  // after the discovery wait: it may have recreated it
   const std::size_t driver = l.start(plan.driver);
   const auto driver_start = Clock::now();
-  const auto wall_limit = plan.max_wall_s > 0
-                              ? driver_start + std::chrono::duration_cast<Clock::duration>(
-                                                   std::chrono::duration<double>(plan.max_wall_s))
-                              : Clock::time_point::max();
-  const auto duration_end = plan.duration_s > 0
-                                ? driver_start + std::chrono::duration_cast<Clock::duration>(
-                                                     std::chrono::duration<double>(plan.duration_s))
-                                : Clock::time_point::max();
+  // The run's wall limit counts from the driver's first recorded state: before it,
+  // the driver is discovering its subscribers (a stalled handshake costs it a participant
+  // recreation, 30 s each, docs/security.md), and it gets the services' discovery bound for
+  // that on top.
+  auto after = [](Clock::time_point t, double s) {
+    return s > 0 ? t + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s))
+                 : Clock::time_point::max();
+  };
+  bool running = false;
+  auto wall_limit = plan.max_wall_s > 0
+                        ? after(driver_start + plan.discovery_timeout, plan.max_wall_s)
+                        : Clock::time_point::max();
+  const auto duration_end = after(driver_start, plan.duration_s);
   auto next_tick = driver_start + plan.tick;
   Clock::time_point driver_last_running = driver_start;
   for (;;) {
@@ -235,6 +240,10 @@ RunOutcome runSystem(Launcher& l, const std::function<node::SystemRecorder&()>& 
       break;
     }
     driver_last_running = now;
+    if (!running && rec.inspect([](const auto& sessions) { return !sessions.empty(); })) {
+      running = true;
+      wall_limit = after(now, plan.max_wall_s);
+    }
     if (auto d = l.died(driver)) {
       out.end = RunOutcome::End::ProcessDied;
       out.died = d;

@@ -136,9 +136,11 @@ struct RunPlan {
   /// handshake with a source stalled is recreated before the driver starts, like one whose
   /// handshake with a reporting service did.
   int obstacle_sources = 0;
-  double max_wall_s =
-      0;  ///< > 0: the run gives up after this long (wall clock, from the driver's start)
-  double duration_s = 0;  ///< > 0: the run ends (driver stopped with SIGINT) after this long
+  /// > 0: the run gives up after this long (wall clock, from the driver's first recorded state;
+  /// before it, discovery_timeout + max_wall_s from the driver's start).
+  double max_wall_s = 0;
+  /// > 0: the run ends (driver stopped with SIGINT) this long after the driver's start.
+  double duration_s = 0;
   std::chrono::milliseconds tick{1000};  ///< on_tick period
   /// The last state the driver publishes (its --steps - 1); once it ended, runSystem waits (up
   /// to settle_timeout) until the recorder has it and its command: the last samples in flight.

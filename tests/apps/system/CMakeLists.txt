@@ -23,6 +23,7 @@ set_tests_properties(test_mismatch PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 # The launcher with shell processes standing in for the services (apps/launch/launcher.hpp).
 tauguard_add_test(test_launcher SOURCES test_launcher.cpp LIBS tauguard::launch)
+add_dependencies(test_launcher tauguard_sim_bridge)  # the wall limit's case runs a real bridge
 
 # The processes' recovery from a discovery that never completes (issue 13 §4): domains 120-122.
 tauguard_add_test(test_process_stall_recovery SOURCES test_process_stall_recovery.cpp

@@ -9,9 +9,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
+#include <thread>
 
 #include "apps/launch/launcher.hpp"
+#include "apps/launch/system_recorder.hpp"
+#include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/dds/endpoints.hpp"
 
 namespace tauguard::launch {
@@ -126,6 +130,42 @@ TEST_F(LauncherTest, ADriverThatFailsIsAProcessDeath) {
   ASSERT_EQ(out.end, RunOutcome::End::ProcessDied) << out.describe();
   EXPECT_EQ(out.died->name, "bridge");
   EXPECT_NE(out.died->tail.find("stale command"), std::string::npos);
+}
+
+// The wall limit counts from the driver's first recorded state, not from its start: a real
+// bridge that waits for a subscriber appearing only after the whole limit (as a bridge does
+// whose handshakes stall and are recovered, 30 s each) still runs its steps. (The obstacle
+// demo failed so once: two stall recoveries of the bridge took 60 s of its 69.)
+TEST_F(LauncherTest, TheWallLimitCountsFromTheDriversFirstState) {
+  SystemOptions o = system();
+  o.bin_dir = TAUGUARD_BINARY_DIR;
+  Launcher l(o);
+  node::SystemRecorder states(participant_, 19);  // records joint_state
+  RunPlan plan;
+  plan.driver = service(
+      "sim_bridge", {"--robot", std::string(TAUGUARD_SOURCE_DIR) + "/config/robots/justin19.urdf",
+                     "--steps", "100", "--wait-subscribers", "2"});
+  plan.max_wall_s = 10.0;
+  plan.discovery_timeout = std::chrono::seconds(60);
+  // The bridge's second joint_state subscriber, 12 s after the start: after the wall limit.
+  std::unique_ptr<dds::Reader<msg::JointState, msg::JointStatePubSubType>> late;
+  std::thread subscriber([&] {
+    std::this_thread::sleep_for(std::chrono::seconds(12));
+    late = std::make_unique<dds::Reader<msg::JointState, msg::JointStatePubSubType>>(participant_,
+                                                                                     "joint_state");
+  });
+  RunOutcome out;
+  try {
+    out = runSystem(l, states, plan);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << e.what();
+  }
+  subscriber.join();
+  EXPECT_TRUE(out.ok()) << out.describe() << "\n" << readFile(logs_ + "/sim_bridge.log");
+  EXPECT_EQ(out.end, RunOutcome::End::DriverFinished) << out.describe();
+  EXPECT_GT(out.wall_s, 12.0) << "the bridge started before its second subscriber";
+  EXPECT_NE(readFile(logs_ + "/sim_bridge.log").find("stopped after 100 cycles"), std::string::npos)
+      << readFile(logs_ + "/sim_bridge.log");
 }
 
 TEST_F(LauncherTest, TheDurationEndsARunWhoseDriverWouldNot) {
