@@ -830,26 +830,18 @@ int demoMain(int argc, char** argv) {
       }
       // Obstacles (null when the scene has none): the distance computed here from the recorded
       // states and obstacle sets; activation and pairs from the controller's status.
-      const double nan = std::numeric_limits<double>::quiet_NaN();
-      w.key("min_obstacle_distance_m")
-          .value(params.obstacles ? summary.min_obstacle_distance : nan)
-          .key("closest_obstacle_pair");
-      if (params.obstacles)
-        w.value(summary.closest_obstacle);
-      else
-        w.null();
-      w.key("max_obstacle_activation")
-          .value(params.obstacles ? summary.max_obstacle_activation : nan)
-          .key("obstacle_pairs_max");
-      if (params.obstacles)
-        w.value(summary.obstacle_pairs_max);
-      else
-        w.null();
-      w.key("obstacle_touched_cycles");
-      if (params.obstacles)
-        w.value(summary.obstacle_touches);
-      else
-        w.null();
+      auto obstacleField = [&](const char* key, const auto& value) {
+        w.key(key);
+        if (params.obstacles)
+          w.value(value);
+        else
+          w.null();
+      };
+      obstacleField("min_obstacle_distance_m", summary.min_obstacle_distance);
+      obstacleField("closest_obstacle_pair", summary.closest_obstacle);
+      obstacleField("max_obstacle_activation", summary.max_obstacle_activation);
+      obstacleField("obstacle_pairs_max", summary.obstacle_pairs_max);
+      obstacleField("obstacle_touched_cycles", summary.obstacle_touches);
       // The task link against the scene's trajectory (TaskTracker).
       w.key("task")
           .beginObject()

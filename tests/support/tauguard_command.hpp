@@ -22,6 +22,21 @@ struct CommandResult {
   std::string out, err;  ///< standard output, standard error
 };
 
+/// The whole text of the file at \p path ("" if it cannot be read).
+inline std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// A path in the temporary folder private to this test process: PREFIX_PID_NAME.
+inline std::string tempPath(const std::string& prefix, const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          (prefix + "_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
 /// Runs `tauguard ARGS` (the tests build \p args from fixed words and paths) with \p stdin_line
 /// and a newline on its standard input when not empty.
 inline CommandResult runTauguard(const std::string& args, const std::string& stdin_line = "") {
@@ -39,10 +54,7 @@ inline CommandResult runTauguard(const std::string& args, const std::string& std
     const int status = ::pclose(p);
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
-  std::ifstream in(err_path);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.err = s.str();
+  r.err = readFile(err_path);
   std::error_code ec;
   std::filesystem::remove(err_path, ec);
   return r;

@@ -17,16 +17,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using ::tauguard::test::readFile;
 
 std::string tempPath(const std::string& name) {
-  return (fs::temp_directory_path() / ("tauguard_cli_" + std::to_string(::getpid()) + "_" + name))
-      .string();
+  return ::tauguard::test::tempPath("tauguard_cli", name);
 }
 
 using ::tauguard::test::CommandResult;

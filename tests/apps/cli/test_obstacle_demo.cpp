@@ -31,17 +31,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using ::tauguard::test::readFile;
 
 std::string tempPath(const std::string& name) {
-  return (fs::temp_directory_path() /
-          ("tauguard_obsdemo_" + std::to_string(::getpid()) + "_" + name))
-      .string();
+  return ::tauguard::test::tempPath("tauguard_obsdemo", name);
 }
 
 using ::tauguard::test::CommandResult;

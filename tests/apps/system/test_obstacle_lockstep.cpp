@@ -352,6 +352,16 @@ void expectObstacleRunMatchesLibraries(node::SystemRecorder& rec,
       sets.size());
 }
 
+/// The lockstep bridge of these runs (kSteps states; it waits for its three joint_state
+/// subscribers: collision server, controller, recorder), to its exit with code 0.
+void runLockstepBridge(System& sys) {
+  const auto bridge = sys.start(
+      "sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
+                     "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"});
+  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300))) << "the lockstep run did not finish";
+  EXPECT_EQ(sys.child(bridge).exit_code, 0);
+}
+
 void runObstacleLockstep(int domain, bool pipelined) {
   System sys(domain);
   ObstacleLog log(domain);
@@ -367,11 +377,8 @@ void runObstacleLockstep(int domain, bool pipelined) {
   sys.start("controller", ctrl);
   ASSERT_TRUE(rec.waitForPairsAndCommandWriters(std::chrono::seconds(120)))
       << "the recorder did not discover the collision server and controller";
-  const auto bridge = sys.start(
-      "sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
-                     "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"});
-  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300))) << "the lockstep run did not finish";
-  EXPECT_EQ(sys.child(bridge).exit_code, 0);
+  runLockstepBridge(sys);
+  if (::testing::Test::HasFatalFailure()) return;
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   expectEveryStateAnswered(rec.recorder(), kSteps);
   expectObstacleRunMatchesLibraries(rec.recorder(), log.sets(), pipelined,
@@ -405,11 +412,8 @@ TEST(ObstacleLockstep, AnObstacleFasterThanTheBoundIsCountedAndLogged) {
        source("tests/apps/system/data/obstacle_slow_bound.controller.yaml"), "--lockstep"});
   ASSERT_TRUE(rec.waitForPairsAndCommandWriters(std::chrono::seconds(120)))
       << "the recorder did not discover the collision server and controller";
-  const auto bridge = sys.start(
-      "sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
-                     "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"});
-  ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(300))) << "the lockstep run did not finish";
-  EXPECT_EQ(sys.child(bridge).exit_code, 0);
+  runLockstepBridge(sys);
+  if (::testing::Test::HasFatalFailure()) return;
   // The sphere's speed in the sets the source published, at the states it was reported in.
   double fastest_reported = 0;
   for (const auto& [seq, p] : rec.pairs())
