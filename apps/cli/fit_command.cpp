@@ -45,7 +45,9 @@ constexpr const char* kUsage =
     "  --samples N            pair matrix: random configurations (default 20000)\n"
     "  --never-margin M       pair matrix: disable pairs never closer than M [m] (default: the\n"
     "                         reporting distance max(d0, z2) + margin = 0.19)\n"
-    "  --always-fraction F    pair matrix: disable pairs penetrating in >= F of samples (0.95)\n"
+    "  --always-fraction F    pair matrix: disable pairs in contact in >= F of samples (0.95)\n"
+    "  --contact-margin M     pair matrix: in contact = closer than M [m] (default 0.01; 0: only\n"
+    "                         penetration counts, as MoveIt's \"Always\")\n"
     "  --home q1,q2,...       the default posture (default: q = 0 clamped into the limits)\n"
     "  --seed S               sampling seed (default 1)\n"
     "  --help                 this text\n";
@@ -196,6 +198,9 @@ int fitMain(int argc, char** argv) {
         po.always_fraction = args.number(0.0);
         if (!(po.always_fraction > 0 && po.always_fraction <= 1))
           throw UsageError("--always-fraction must be in (0, 1]");
+      } else if (args.is("--contact-margin")) {
+        po.contact_margin = args.number(0.0);
+        if (!(po.contact_margin >= 0)) throw UsageError("--contact-margin must be >= 0");
       } else if (args.is("--home"))
         home = parseNumberList(args.value(), "--home");
       else if (args.is("--seed"))
@@ -253,11 +258,32 @@ int fitMain(int argc, char** argv) {
     text += buf;
     std::snprintf(
         buf, sizeof buf,
-        "pair matrix: %d link pairs over %d samples: %d adjacent, %d always in collision, "
-        "%d never closer than %.3f m disabled; %d kept\n",
-        static_cast<int>(pm.pairs.size()), pm.samples, pm.adjacent, pm.always, pm.never, po.margin,
-        pm.kept);
+        "pair matrix: %d link pairs over %d samples: %d adjacent, %d always in contact (closer "
+        "than %.3f m), %d never closer than %.3f m disabled; %d kept\n",
+        static_cast<int>(pm.pairs.size()), pm.samples, pm.adjacent, pm.always, po.contact_margin,
+        pm.never, po.margin, pm.kept);
     text += buf;
+    const double reach = std::max(ro.d0, ro.z2);
+    for (const fit::PairStats& s : pm.pairs) {
+      const char* a = model.links[static_cast<std::size_t>(s.pair.link_a)].name.c_str();
+      const char* b = model.links[static_cast<std::size_t>(s.pair.link_b)].name.c_str();
+      if (s.reason == fit::PairReason::Always && s.colliding > 0)
+        // Given up on purpose: say how often these volumes do penetrate.
+        std::snprintf(buf, sizeof buf,
+                      "disabled %s - %s: in contact in %.1f %% of the samples, penetrating in "
+                      "%.1f %%, never more than %.4f m apart\n",
+                      a, b, 100.0 * s.in_contact / pm.samples, 100.0 * s.colliding / pm.samples,
+                      s.max_distance);
+      else if (s.reason == fit::PairReason::Kept && s.max_distance < reach)
+        // A field reaching farther than max_distance acts on this pair in every posture.
+        std::snprintf(buf, sizeof buf,
+                      "kept %s - %s: always within %.4f m (from %.4f m): a controller's d0 above "
+                      "that acts on it in every posture\n",
+                      a, b, s.max_distance, s.min_distance);
+      else
+        continue;
+      text += buf;
+    }
     std::snprintf(buf, sizeof buf, "collision model: %zu volumes, %zu checked pairs\n",
                   cm.volumes.size(), cm.pairs.size());
     text += buf;

@@ -55,6 +55,8 @@ PairMatrix computePairMatrix(const model::Model& model, const std::vector<int>& 
                              const PairMatrixOptions& o) {
   if (o.samples < 1) throw std::invalid_argument("pair matrix: samples must be >= 1");
   if (!(o.margin >= 0)) throw std::invalid_argument("pair matrix: margin must be >= 0");
+  if (!(o.contact_margin >= 0))
+    throw std::invalid_argument("pair matrix: contact_margin must be >= 0");
   if (!(o.always_fraction > 0 && o.always_fraction <= 1))
     throw std::invalid_argument("pair matrix: always_fraction must be in (0, 1]");
   PairMatrix m;
@@ -74,6 +76,7 @@ PairMatrix computePairMatrix(const model::Model& model, const std::vector<int>& 
     wanted[i] = !adjacentLinks(model, pairs[i].link_a, pairs[i].link_b);
     s.reason = wanted[i] ? PairReason::Kept : PairReason::Adjacent;
     s.min_distance = wanted[i] ? std::numeric_limits<double>::infinity() : nan;
+    s.max_distance = wanted[i] ? -std::numeric_limits<double>::infinity() : nan;
     s.default_distance = nan;
   }
   std::vector<double> d(pairs.size(), nan);
@@ -85,13 +88,16 @@ PairMatrix computePairMatrix(const model::Model& model, const std::vector<int>& 
     distances(sampleConfiguration(model, state), pairs, wanted, d);
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       if (!wanted[i]) continue;
-      m.pairs[i].min_distance = std::min(m.pairs[i].min_distance, d[i]);
-      if (d[i] < 0) ++m.pairs[i].colliding;
+      PairStats& s = m.pairs[i];
+      s.min_distance = std::min(s.min_distance, d[i]);
+      s.max_distance = std::max(s.max_distance, d[i]);
+      if (d[i] < 0) ++s.colliding;
+      if (d[i] < o.contact_margin) ++s.in_contact;
     }
   }
   for (PairStats& s : m.pairs) {
     if (s.reason == PairReason::Kept) {
-      if (s.colliding >= o.always_fraction * o.samples)
+      if (s.in_contact >= o.always_fraction * o.samples)
         s.reason = PairReason::Always;
       else if (s.min_distance > o.margin)
         s.reason = PairReason::Never;
@@ -121,7 +127,8 @@ std::string srdfText(const model::Model& model, const PairMatrix& m, const PairM
     << "<!-- Written by `tauguard fit` (pair matrix): " << m.samples
     << " random configurations within the joint limits (seed " << o.seed << ").\n"
     << "     Disabled: Adjacent " << m.adjacent << " (same body or one joint apart), Always "
-    << m.always << " (penetrating in >= " << 100 * o.always_fraction << " % of the samples), Never "
+    << m.always << " (closer than " << o.contact_margin << " m in >= " << 100 * o.always_fraction
+    << " % of the samples), Never "
     << m.never << " (never closer than " << o.margin << " m). Kept: " << m.kept
     << " link pairs. -->\n"
     << "<robot name=\"" << model.name << "\">\n";

@@ -107,7 +107,11 @@ TEST(FitPairMatrix, MatchesBruteForceOverEveryVolumePair) {
   const fit::PairMatrix pm = cli::pairMatrixOf(f.model, f.cm, home, o);
   // Brute force: the same configurations, every volume pair of every link pair, the closed form
   // on the volumes placed from the link poses (no culling, no pair list, no CollisionData).
-  std::map<std::pair<int, int>, std::pair<double, int>> ref;  // min distance, colliding samples
+  struct Ref {
+    double min = std::numeric_limits<double>::infinity(), max = -min;
+    int colliding = 0, in_contact = 0;  // samples with d < 0, with d < o.contact_margin
+  };
+  std::map<std::pair<int, int>, Ref> ref;
   model::Data data(f.model);
   std::vector<collision::PlacedVolume> placed(f.cm.volumes.size());
   std::uint64_t state = o.seed;
@@ -129,9 +133,11 @@ TEST(FitPairMatrix, MatchesBruteForceOverEveryVolumePair) {
         d[key] = it == d.end() ? dist : std::min(it->second, dist);
       }
     for (const auto& [key, dist] : d) {
-      auto& r = ref.try_emplace(key, std::numeric_limits<double>::infinity(), 0).first->second;
-      r.first = std::min(r.first, dist);
-      if (dist < 0) ++r.second;
+      Ref& r = ref[key];
+      r.min = std::min(r.min, dist);
+      r.max = std::max(r.max, dist);
+      if (dist < 0) ++r.colliding;
+      if (dist < o.contact_margin) ++r.in_contact;
     }
   }
   int compared = 0;
@@ -142,13 +148,15 @@ TEST(FitPairMatrix, MatchesBruteForceOverEveryVolumePair) {
       continue;
     }
     ASSERT_EQ(ref.count(key), 1u);
-    const auto [dmin, colliding] = ref.at(key);
-    EXPECT_NEAR(s.min_distance, dmin, 1e-9);
-    EXPECT_EQ(s.colliding, colliding);
-    const fit::PairReason expected = colliding >= o.always_fraction * o.samples
+    const Ref& r = ref.at(key);
+    EXPECT_NEAR(s.min_distance, r.min, 1e-9);
+    EXPECT_NEAR(s.max_distance, r.max, 1e-9);
+    EXPECT_EQ(s.colliding, r.colliding);
+    EXPECT_EQ(s.in_contact, r.in_contact);
+    const fit::PairReason expected = r.in_contact >= o.always_fraction * o.samples
                                          ? fit::PairReason::Always
-                                     : dmin > o.margin ? fit::PairReason::Never
-                                                       : fit::PairReason::Kept;
+                                     : r.min > o.margin ? fit::PairReason::Never
+                                                        : fit::PairReason::Kept;
     EXPECT_EQ(s.reason, expected);
     ++compared;
   }

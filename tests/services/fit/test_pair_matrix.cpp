@@ -118,6 +118,45 @@ TEST(PairMatrix, ClassifiesAgainstTheClosedFormClosestApproach) {
   EXPECT_EQ(srdf.find("link1=\"base\" link2=\"link3\""), std::string::npos);
 }
 
+TEST(PairMatrix, APairNeverFartherThanTheContactMarginIsAlwaysInContact) {
+  // link1-link3 as nested volumes would be: between 2 and 8 mm apart in every posture (never
+  // penetrating), the distance varying with q3. In contact at the default margin (1 cm), kept
+  // when only penetration counts (contact_margin 0, MoveIt's "Always").
+  Fixture f;
+  const int l1 = f.m.linkIndex("link1"), l3 = f.m.linkIndex("link3");
+  const LinkPairDistances base = f.fn();
+  const LinkPairDistances nested = [&](const Eigen::VectorXd& q, const std::vector<LinkPair>& pairs,
+                                       const std::vector<char>& wanted, std::vector<double>& d) {
+    base(q, pairs, wanted, d);
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      if (pairs[i].link_a == std::min(l1, l3) && pairs[i].link_b == std::max(l1, l3))
+        d[i] = 0.005 + 0.003 * std::sin(q[2]);
+  };
+  PairMatrixOptions o;
+  o.samples = 2000;
+  const PairMatrix in_contact = computePairMatrix(f.m, f.links, nested, Eigen::Vector3d(0, 0, 1), o);
+  const PairStats& s = f.stats(in_contact, "link1", "link3");
+  EXPECT_EQ(s.reason, PairReason::Always);
+  EXPECT_EQ(s.colliding, 0);
+  EXPECT_EQ(s.in_contact, o.samples);
+  EXPECT_GE(s.min_distance, 0.002 - 1e-12);
+  EXPECT_LE(s.max_distance, 0.008 + 1e-12);
+  EXPECT_GT(s.max_distance - s.min_distance, 0.005);  // sampled over q3's range [-3, 3]
+  EXPECT_NE(srdfText(f.m, in_contact, o).find("closer than 0.01 m in >= 95 % of the samples"),
+            std::string::npos);
+  o.contact_margin = 0.0;
+  const PairMatrix penetration = computePairMatrix(f.m, f.links, nested, Eigen::Vector3d(0, 0, 1), o);
+  EXPECT_EQ(f.stats(penetration, "link1", "link3").reason, PairReason::Kept);
+  EXPECT_EQ(f.stats(penetration, "link1", "link3").in_contact, 0);
+  // Just outside the margin in some postures: 5 mm +- 3 mm against a 6 mm margin is in contact
+  // in about 70 % of the samples, below the 95 % of "always".
+  o.contact_margin = 0.006;
+  EXPECT_EQ(f.stats(computePairMatrix(f.m, f.links, nested, Eigen::Vector3d(0, 0, 1), o), "link1",
+                    "link3")
+                .reason,
+            PairReason::Kept);
+}
+
 TEST(PairMatrix, SamplesInsideTheLimitsReproducibly) {
   Fixture f;
   std::uint64_t s1 = 5, s2 = 5;
@@ -131,6 +170,10 @@ TEST(PairMatrix, SamplesInsideTheLimitsReproducibly) {
   }
   PairMatrixOptions bad;
   bad.always_fraction = 0;
+  EXPECT_THROW(computePairMatrix(f.m, f.links, f.fn(), Eigen::Vector3d::Zero(), bad),
+               std::invalid_argument);
+  bad = {};
+  bad.contact_margin = -0.001;
   EXPECT_THROW(computePairMatrix(f.m, f.links, f.fn(), Eigen::Vector3d::Zero(), bad),
                std::invalid_argument);
 }
