@@ -174,7 +174,7 @@ TEST(ObstacleDemo, SceneNamesResolveAndAnUnknownOneListsTheScenes) {
   const CommandResult r = tauguard("demo --inproc --scene nosuch --duration 0.1");
   EXPECT_EQ(r.code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("--scene nosuch: no scene of that name"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("exp2, obstacle, soak"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("exp2, obstacle, panda, soak, yumi"), std::string::npos) << r.err;
   const CommandResult h = tauguard("demo --help");
   EXPECT_EQ(h.code, 0);
   EXPECT_NE(h.out.find("config/scenes/NAME.yaml"), std::string::npos) << h.out;

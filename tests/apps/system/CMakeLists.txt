@@ -48,3 +48,11 @@ foreach(proc sim_bridge collision_server controller obstacles)
   add_dependencies(test_obstacle_lockstep tauguard_${proc})
 endforeach()
 set_tests_properties(test_obstacle_lockstep PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The shipped Panda and YuMi scenes as multi-process lockstep runs (issue 16 §4): domains 207, 208.
+tauguard_add_test(test_robot_scenes SOURCES test_robot_scenes.cpp
+  LIBS tauguard::collision tauguard::controller_core tauguard::launch)
+foreach(proc sim_bridge collision_server controller)
+  add_dependencies(test_robot_scenes tauguard_${proc})
+endforeach()
+set_tests_properties(test_robot_scenes PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

@@ -30,15 +30,17 @@ inline Eigen::VectorXd vec(const std::array<double, 64>& a, int n) {
 /// on, and \p min_fraction of all (below 0.9 where discovery may let the recorder start late).
 /// \p label names the set-up in the printed line. \p pipelined: the controller ran
 /// `--lockstep --pipelined` (state k answered with state k-1's report re-evaluated at q_k; the
-/// first state with none); the reference then goes through the same intake rule.
+/// first state with none); the reference then goes through the same intake rule. \p robot: the
+/// collision server's `--robot` (collision::loadRobot's forms).
 inline void expectPipelineMatchesLibraries(node::SystemRecorder& rec, int steps,
                                            const std::string& scene_path, const std::string& label,
                                            double min_fraction = 0.9, bool pipelined = false,
-                                           double recorded_fraction = 0.9) {
+                                           double recorded_fraction = 0.9,
+                                           const std::string& robot = "justin19") {
   const auto states = rec.states();
   const auto pairs = rec.pairs();
   const auto commands = rec.commands();
-  const collision::RobotSetup setup = collision::loadRobot("justin19");
+  const collision::RobotSetup setup = collision::loadRobot(robot);
   const model::Model& m = setup.model;
   collision::CollisionData cd(m, setup.collision);
   const controller::Scene scene = controller::loadScene(scene_path, m.nv);

@@ -109,14 +109,17 @@ class System {
 /// take participant() and recorder() anew after them.
 class Recorder {
  public:
-  explicit Recorder(int domain) : Recorder(options(domain)) {}
+  /// \p joints: the robot's joint count (samples of another size are dropped; 19: justin19).
+  explicit Recorder(int domain, std::uint32_t joints = 19) : Recorder(options(domain), {}, joints) {}
   /// With other DDS options (e.g. DDS Security credentials, tests/apps/security/).
-  explicit Recorder(const dds::DdsOptions& o, dds::StallPolicy policy = {})
+  explicit Recorder(const dds::DdsOptions& o, dds::StallPolicy policy = {},
+                    std::uint32_t joints = 19)
       : parts_(
             "test recorder",
-            [o](int attempt) {
+            [o, joints](int attempt) {
               return std::make_unique<Parts>(
-                  o, attempt == 1 ? "test_recorder" : "test_recorder_" + std::to_string(attempt));
+                  o, attempt == 1 ? "test_recorder" : "test_recorder_" + std::to_string(attempt),
+                  joints);
             },
             policy) {}
   dds::Participant& participant() { return parts_.get().participant; }
@@ -184,8 +187,8 @@ class Recorder {
   }
   /// The participant and the recorder on it (destroyed in reverse order).
   struct Parts {
-    Parts(const dds::DdsOptions& o, const std::string& name)
-        : participant(o, name), recorder(participant, 19, streams()) {}
+    Parts(const dds::DdsOptions& o, const std::string& name, std::uint32_t joints)
+        : participant(o, name), recorder(participant, joints, streams()) {}
     dds::Participant participant;
     node::SystemRecorder recorder;
   };
