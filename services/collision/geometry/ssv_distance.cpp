@@ -190,11 +190,26 @@ CoreClosest segmentTriangle(const Vec3& p0, const Vec3& p1, const Vec3 t[3]) {
   for (int i = 0; i < 3; ++i) {
     const CoreClosest c = segmentSegment(p0, p1, t[i], t[(i + 1) % 3]);
     keepBest(best, c.distance * c.distance, c.c_a, c.c_b, best_d2);
+    // The slab normal to v = y - x between the closest points separates segment and triangle:
+    // this pair is the answer (as in triangleTriangle).
+    const Vec3 v = c.c_b - c.c_a;
+    if (c.distance > 0.0 && (p0 - c.c_a).dot(v) <= 0.0 && (p1 - c.c_a).dot(v) <= 0.0 &&
+        (t[(i + 2) % 3] - c.c_b).dot(v) >= 0.0 && (t[i] - c.c_b).dot(v) >= 0.0 &&
+        (t[(i + 1) % 3] - c.c_b).dot(v) >= 0.0)
+      return c;
   }
   if (tri_ok) {
+    // An endpoint over the face, with its projection; one outside the prism is nearest to an
+    // edge, which the segment-edge pairs above cover.
+    const Vec3 nh = n / n.norm();
     for (const Vec3* p : {&p0, &p1}) {
-      const Vec3 q = closestPointTriangle(*p, t[0], t[1], t[2]);
-      keepBest(best, (q - *p).squaredNorm(), *p, q, best_d2);
+      bool over = true;
+      for (int i = 0; i < 3 && over; ++i)
+        over = nh.cross(t[(i + 1) % 3] - t[i]).dot(*p - t[i]) >= 0.0;
+      if (over) {
+        const Vec3 q = *p - nh * nh.dot(*p - t[0]);
+        keepBest(best, (q - *p).squaredNorm(), *p, q, best_d2);
+      }
     }
   }
   best.distance = std::sqrt(best_d2);
@@ -250,19 +265,103 @@ bool parallelTriangles(const Vec3 s[3], const Vec3 t[3], CoreClosest& out) {
 
 }  // namespace
 
+namespace {
+
+/// A triangle's plane and the inward normals of its edges (point P is in the triangle's prism iff
+/// m_i.(P - t_i) >= 0 for all i); ok is false for a degenerate triangle.
+struct Face {
+  bool ok = false;
+  Vec3 nh = Vec3::Zero();
+  Vec3 m[3];
+};
+
+Face faceOf(const Vec3 t[3]) {
+  Face f;
+  Vec3 n;
+  f.ok = triangleNormal(t, n);
+  if (!f.ok) return f;
+  f.nh = n / n.norm();
+  for (int i = 0; i < 3; ++i) f.m[i] = f.nh.cross(t[(i + 1) % 3] - t[i]);
+  return f;
+}
+
+/// The candidates of segment [p0, p1] against triangle t's face (segmentTriangle without its
+/// segment-edge part): parallel to the plane over the triangle, the middle of its overlap with
+/// the prism; crossing the plane inside the triangle, distance 0; otherwise each endpoint over
+/// the triangle with its projection. An endpoint outside the prism is nearest to an edge, which
+/// the caller's segment-edge pairs cover. \p swap: the segment is core b.
+void faceCandidates(const Vec3& p0, const Vec3& p1, const Vec3 t[3], const Face& f, bool swap,
+                    CoreClosest& best, double& best_d2) {
+  if (!f.ok) return;
+  auto keep = [&](const Vec3& on_segment, const Vec3& on_face) {
+    const double d2 = (on_face - on_segment).squaredNorm();
+    if (swap)
+      keepBest(best, d2, on_face, on_segment, best_d2);
+    else
+      keepBest(best, d2, on_segment, on_face, best_d2);
+  };
+  const Vec3 d = p1 - p0;
+  const double h0 = f.nh.dot(p0 - t[0]), h1 = f.nh.dot(p1 - t[0]);
+  if (std::abs(h0 - h1) <= kFlat) {
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 3 && lo <= hi; ++i) {
+      const double g0 = f.m[i].dot(p0 - t[i]), gd = f.m[i].dot(d);
+      if (std::abs(gd) <= kTiny2) {
+        if (g0 < 0.0) hi = -1.0;
+      } else if (gd > 0.0) {
+        lo = std::max(lo, -g0 / gd);
+      } else {
+        hi = std::min(hi, -g0 / gd);
+      }
+    }
+    if (lo <= hi) {
+      const Vec3 P = p0 + 0.5 * (lo + hi) * d;
+      keep(P, P - f.nh * f.nh.dot(P - t[0]));
+    }
+    return;
+  }
+  if ((h0 <= 0.0 && h1 >= 0.0) || (h0 >= 0.0 && h1 <= 0.0)) {
+    const Vec3 X = p0 + (h0 / (h0 - h1)) * d;
+    if (f.m[0].dot(X - t[0]) >= 0.0 && f.m[1].dot(X - t[1]) >= 0.0 &&
+        f.m[2].dot(X - t[2]) >= 0.0) {
+      keep(X, X);
+      return;
+    }
+  }
+  for (const Vec3* p : {&p0, &p1})
+    if (f.m[0].dot(*p - t[0]) >= 0.0 && f.m[1].dot(*p - t[1]) >= 0.0 &&
+        f.m[2].dot(*p - t[2]) >= 0.0)
+      keep(*p, *p - f.nh * f.nh.dot(*p - t[0]));
+}
+
+}  // namespace
+
+// Two triangles: the closest points are an edge pair, or a vertex over the other's face (or the
+// triangles intersect, found by an edge crossing the other's face). Each of the 9 edge pairs
+// once, as PQP's TriDist: an edge pair whose closest points x, y have every vertex of s on x's
+// side and every vertex of t on y's side of the planes normal to v = y - x is the answer (the
+// slab between them separates the triangles), which ends most queries early. Otherwise each edge
+// against the other's face.
 CoreClosest triangleTriangle(const Vec3 s[3], const Vec3 t[3]) {
   CoreClosest best;
   if (parallelTriangles(s, t, best)) return best;
   double best_d2 = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    const CoreClosest c = segmentTriangle(s[i], s[(i + 1) % 3], t);
-    keepBest(best, c.distance * c.distance, c.c_a, c.c_b, best_d2);
-    if (best_d2 == 0.0) break;
-  }
-  for (int i = 0; i < 3 && best_d2 > 0.0; ++i) {
-    const CoreClosest c = segmentTriangle(t[i], t[(i + 1) % 3], s);
-    keepBest(best, c.distance * c.distance, c.c_b, c.c_a, best_d2);
-  }
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const CoreClosest c = segmentSegment(s[i], s[(i + 1) % 3], t[j], t[(j + 1) % 3]);
+      keepBest(best, c.distance * c.distance, c.c_a, c.c_b, best_d2);
+      const Vec3 v = c.c_b - c.c_a;
+      if (c.distance > 0.0 && (s[(i + 2) % 3] - c.c_a).dot(v) <= 0.0 &&
+          (s[i] - c.c_a).dot(v) <= 0.0 && (s[(i + 1) % 3] - c.c_a).dot(v) <= 0.0 &&
+          (t[(j + 2) % 3] - c.c_b).dot(v) >= 0.0 && (t[j] - c.c_b).dot(v) >= 0.0 &&
+          (t[(j + 1) % 3] - c.c_b).dot(v) >= 0.0)
+        return c;
+    }
+  const Face fs = faceOf(s), ft = faceOf(t);
+  for (int i = 0; i < 3 && best_d2 > 0.0; ++i)
+    faceCandidates(s[i], s[(i + 1) % 3], t, ft, false, best, best_d2);
+  for (int i = 0; i < 3 && best_d2 > 0.0; ++i)
+    faceCandidates(t[i], t[(i + 1) % 3], s, fs, true, best, best_d2);
   best.distance = std::sqrt(best_d2);
   return best;
 }
