@@ -239,6 +239,32 @@ std::string defaultCollisionModel(const std::string& urdf_path) {
   return std::filesystem::is_regular_file(yaml, ec) ? yaml.string() : urdf_path;
 }
 
+ReportReach reportReachOf(const model::Model& model, const collision::CollisionModel& cm,
+                          const Config& config, int max_age, double period,
+                          double approach_bound) {
+  ReportReach reach;
+  reach.law_reach = reachDistance(config);
+  reach.reporting = cm.options.reportingDistance();
+  reach.max_age = max_age;
+  reach.period = period;
+  reach.approach_speed =
+      approach_bound >= 0
+          ? approach_bound
+          : collision::maxApproachSpeed(model, cm, collision::urdfVelocityLimits(model));
+  // The environment class: the robot side's point speed (the user's bound replaces it as for
+  // the self pairs) plus the obstacles' own (environment.max_obstacle_speed).
+  if (!cm.environment_volumes.empty()) {
+    reach.environment_reach = reachDistance(config, PairClass::Environment);
+    reach.environment_robot_speed =
+        approach_bound >= 0
+            ? approach_bound
+            : collision::maxEnvironmentApproachSpeed(model, cm,
+                                                     collision::urdfVelocityLimits(model));
+    reach.obstacle_speed = config.environment.max_obstacle_speed;
+  }
+  return reach;
+}
+
 void checkReportReach(const ReportReach& r, const std::string& collision_file) {
   if (r.covers()) return;
   // The largest age both classes' reaches cover.

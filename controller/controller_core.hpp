@@ -269,6 +269,15 @@ struct ReportReach {
   bool covers() const { return reporting >= needed() - 1e-12; }
 };
 
+/// The report reach of controller parameters \p config on collision model \p cm of \p model,
+/// for reports at most \p max_age states old at period \p period [s]: v_max from the URDF's
+/// velocity limits, or \p approach_bound [m/s] when it is >= 0. `reporting` is the model's
+/// reporting distance. One place for the controller's start-up check and `tauguard fit
+/// --controller`, which sizes a model's margin with it.
+ReportReach reportReachOf(const model::Model& model, const collision::CollisionModel& cm,
+                          const Config& config, int max_age, double period,
+                          double approach_bound = -1.0);
+
 /// The collision model for a controller given only its URDF: `<stem>.collision.yaml` beside the
 /// URDF if present (config/robots/justin19.urdf -> justin19.collision.yaml, the collision
 /// server's default model), else the URDF itself (its <collision> elements). The collision

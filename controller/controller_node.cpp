@@ -181,30 +181,15 @@ int main(int argc, char** argv) {
     const int lag = pipelined ? 1 : 0;
     if (lockstep) max_age = lag;
     // The report reach (docs/collision.md "Report reach"): checked before anything runs.
-    tc::ReportReach reach;
-    reach.law_reach = tc::reachDistance(config);
-    reach.reporting = collision_setup.collision.options.reportingDistance();
-    reach.max_age = max_age;
-    reach.period = period;
+    const tc::ReportReach reach = tc::reportReachOf(model, collision_setup.collision, config,
+                                                    max_age, period, approach_bound);
     const double urdf_speed = collision::maxApproachSpeed(model, collision_setup.collision,
                                                           collision::urdfVelocityLimits(model));
-    reach.approach_speed = approach_bound >= 0 ? approach_bound : urdf_speed;
     if (approach_bound >= 0 && approach_bound < urdf_speed)
       spdlog::warn(
           "--max-approach-speed {:.3f} m/s is below the bound of the URDF's velocity limits "
           "({:.3f} m/s): a pair approaching faster could reach a force before it is reported",
           approach_bound, urdf_speed);
-    // The environment class: the robot side's point speed (the user's bound replaces it as for
-    // the self pairs) plus the obstacles' own (environment.max_obstacle_speed).
-    if (!collision_setup.collision.environment_volumes.empty()) {
-      reach.environment_reach = tc::reachDistance(config, PairClass::Environment);
-      reach.environment_robot_speed =
-          approach_bound >= 0
-              ? approach_bound
-              : collision::maxEnvironmentApproachSpeed(model, collision_setup.collision,
-                                                       collision::urdfVelocityLimits(model));
-      reach.obstacle_speed = config.environment.max_obstacle_speed;
-    }
     tc::checkReportReach(reach, collision_setup.collision.source);
     spdlog::info(
         "collision model {} (id {:016x}): report reach {:.3f} m covers max(d0, z2) {:.3f} m + "

@@ -10,6 +10,8 @@
 #include <map>
 
 #include "collision_server/distance_query.hpp"
+#include "controller/controller_core.hpp"
+#include "controller/parameters.hpp"
 #include "services/common/cli_args.hpp"
 #include "services/config/config_reader.hpp"
 #include "services/model/urdf_loader.hpp"
@@ -17,6 +19,9 @@
 namespace tauguard::cli {
 namespace fs = std::filesystem;
 namespace {
+
+/// The control period `--controller` sizes the report margin for [s] (the bridges' default).
+constexpr double kControlPeriod = 0.001;
 
 constexpr const char* kUsage =
     "usage: tauguard fit URDF -o DIR [options]\n"
@@ -49,6 +54,12 @@ constexpr const char* kUsage =
     "  --contact-margin M     pair matrix: in contact = closer than M [m] (default 0.01; 0: only\n"
     "                         penetration counts, as MoveIt's \"Always\")\n"
     "  --home q1,q2,...       the default posture (default: q = 0 clamped into the limits)\n"
+    "  --controller FILE      the controller parameters the model serves: its reporting distance\n"
+    "                         is max(d0, z2) of FILE plus the closest approach within the\n"
+    "                         controller's default maximum contact age at 1 kHz at the URDF's\n"
+    "                         velocity limits (what the controller checks at start-up), to the\n"
+    "                         mm; default d0 0.10, z2 0.13, margin 0.06 m (Table III: 0.19 m).\n"
+    "                         --never-margin's default follows it\n"
     "  --seed S               sampling seed (default 1)\n"
     "  --help                 this text\n";
 
@@ -157,6 +168,7 @@ int fitMain(int argc, char** argv) {
   fit::PairMatrixOptions po;
   bool never_given = false;
   std::vector<double> home;
+  std::string controller_file;
   try {
     ArgReader args(argc, argv);
     while (args.next()) {
@@ -203,6 +215,8 @@ int fitMain(int argc, char** argv) {
         if (!(po.contact_margin >= 0)) throw UsageError("--contact-margin must be >= 0");
       } else if (args.is("--home"))
         home = parseNumberList(args.value(), "--home");
+      else if (args.is("--controller"))
+        controller_file = args.value();
       else if (args.is("--seed"))
         po.seed = static_cast<unsigned>(args.whole());
       else if (!args.arg().empty() && args.arg()[0] != '-' && urdf.empty())
@@ -238,10 +252,22 @@ int fitMain(int argc, char** argv) {
             .lexically_relative(fs::absolute(out_dir).lexically_normal())
             .string();
     fit::ReportingOptions ro;
-    if (!never_given) po.margin = ro.margin + std::max(ro.d0, ro.z2);
     // 1. the volumes, loaded back as the collision server loads them, vertices checked inside.
     writeFile(yaml, fit::collisionYaml(rf, urdf_rel, "", ro));
     collision::CollisionModel cm = collision::loadCollisionYaml(model, yaml.string());
+    if (!controller_file.empty()) {
+      // The field the model is to report for, and the approach its volumes allow within the
+      // controller's default maximum age (its start-up check, controller::checkReportReach).
+      const controller::Config c = controller::loadConfigFile(controller_file);
+      const controller::ReportReach reach = controller::reportReachOf(
+          model, cm, c, controller::kDefaultMaxContactAge, kControlPeriod);
+      ro.d0 = c.potential.d0;
+      ro.z2 = c.shaping.z2;
+      ro.margin = std::ceil((reach.needed() - std::max(ro.d0, ro.z2)) * 1e3 - 1e-9) * 1e-3;
+      writeFile(yaml, fit::collisionYaml(rf, urdf_rel, "", ro));
+      cm = collision::loadCollisionYaml(model, yaml.string());
+    }
+    if (!never_given) po.margin = ro.margin + std::max(ro.d0, ro.z2);
     std::string worst_link;
     const double margin = loadedWorstMargin(model, cm, rf, &worst_link);
     // 2. the pair matrix, then the YAML naming the SRDF.
@@ -284,8 +310,12 @@ int fitMain(int argc, char** argv) {
         continue;
       text += buf;
     }
-    std::snprintf(buf, sizeof buf, "collision model: %zu volumes, %zu checked pairs\n",
-                  cm.volumes.size(), cm.pairs.size());
+    std::snprintf(buf, sizeof buf,
+                  "collision model: %zu volumes, %zu checked pairs, reporting distance %.3f m = "
+                  "max(d0 %.3f, z2 %.3f) + margin %.3f (%s)\n",
+                  cm.volumes.size(), cm.pairs.size(), std::max(ro.d0, ro.z2) + ro.margin, ro.d0,
+                  ro.z2, ro.margin,
+                  controller_file.empty() ? "Table III" : controller_file.c_str());
     text += buf;
     for (const fit::LinkPair& p : pm.colliding_at_default) {
       double d = 0;

@@ -3,7 +3,7 @@
 # Lozenges (sphere-swept rectangles) are written as two swept triangles of one radius.
 robot: ../../../../shared/robots/panda/panda.urdf
 srdf: panda.srdf
-reporting: {d0: 0.1, z2: 0.13, margin: 0.06, max_pairs: 64}
+reporting: {d0: 0.05, z2: 0.05, margin: 0.027, max_pairs: 64}
 volumes:
   - {name: panda_link0, link: panda_link0, type: capsule, a: [-0.056777, -0.000097, 0.016724], b: [-0.00001, -0.000011, 0.051167], radius: 0.104599}
   - {name: panda_link1, link: panda_link1, type: capsule, a: [0.000255, -0.000186, -0.139718], b: [0.000028, -0.053388, 0.002106], radius: 0.076244}

@@ -3,7 +3,7 @@
 # Lozenges (sphere-swept rectangles) are written as two swept triangles of one radius.
 robot: ../../../../shared/robots/yumi/yumi.urdf
 srdf: yumi.srdf
-reporting: {d0: 0.1, z2: 0.13, margin: 0.06, max_pairs: 64}
+reporting: {d0: 0.03, z2: 0.03, margin: 0.063, max_pairs: 64}
 volumes:
   - {name: yumi_body_1_a, link: yumi_body, type: swept_triangle, vertices: [[0.037019, 0.100247, 0.00468], [-0.304419, 0.132804, 0.018665], [-0.327799, -0.111827, 0.017344]], radius: 0.118673}
   - {name: yumi_body_1_b, link: yumi_body, type: swept_triangle, vertices: [[0.037019, 0.100247, 0.00468], [-0.327799, -0.111827, 0.017344], [0.013639, -0.144384, 0.003359]], radius: 0.118673}
