@@ -2,7 +2,8 @@
 # The field is sized for the Panda, not for Justin: at its ready posture the paper's d0 = 0.1 m
 # reaches 47 pairs of the fitted model (panda_link5-panda_link7 is never more than 15 mm apart,
 # see config/robots/fitted/panda.fit.txt), whose forces hold the hand 20 cm off its target.
-# d0 = 0.05 m, z1 = 0.015 m, z2 = 0.05 m (N'_max = 1.5 / (z2 - z1)); the rest as Table III #2.
+# d0 = 0.05 m, z1 = 0.015 m, z2 = 0.05 m (N'_max = 1.5 / (z2 - z1)); cartesian.lambda_reg 1e-3;
+# the rest as Table III #2.
 
 collision:
   F_max: 30.0          # [N]   maximum repulsive force F_rep(0), Eq. (8)
@@ -46,7 +47,8 @@ cartesian:             # lower level b: 6-DOF Cartesian impedance
   K_t: 500.0           # [N/m]    Table III
   K_r: 100.0           # [Nm/rad] Table III
   zeta: 0.7
-  lambda_reg: 1.0e-6
+  lambda_reg: 1.0e-3   # [1/kg] of the task's J M^-1 J^T: the trajectory ends near an arm singularity,
+                       # where 1e-6 drove the wrist beyond 4x its velocity limit (docs/own-robot.md)
 
 posture:               # below the impedance, in its null space
   enabled: true

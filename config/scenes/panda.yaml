@@ -1,7 +1,8 @@
-# The Panda scene (issue 16): one arm; its hand goes down and in beside its own base (12 cm from
-# it) and back, its wrist and finger pairs within the field throughout. Deeper trajectories
-# (0.5-0.55 m down) drive the simulated wrist (panda_joint5) beyond 3x its velocity limit, and the
-# services refuse such states (docs/own-robot.md).
+# The Panda scene (issue 16): one arm; its hand is sent down and in beside its own base, to a
+# target near an arm singularity, and back; its wrist and finger pairs are within the field
+# throughout. The hand stops 13 cm from the base, 22 cm short of the target: the impedance's
+# regularisation (panda.controller.yaml, lambda_reg) yields there. With the paper's 1e-6 the wrist
+# spun beyond 4x its velocity limit and the services refused those states (docs/own-robot.md).
 # Made with the commands of docs/own-robot.md: `tauguard fit` wrote the model and its pair matrix
 # (config/robots/fitted/panda.*), nothing in them is hand-edited.
 name: panda
@@ -15,5 +16,5 @@ q0: [0, -0.785, 0, -2.356, 0, 1.571, 0.785, 0.035, 0.035]
 task:
   link: panda_hand_tcp
   waypoints:
-    - {offset: [-0.15, 0.30, -0.45], duration: 3.0}   # down and in, beside the base
+    - {offset: [-0.25, 0.20, -0.55], duration: 3.0}   # down and in, beside the base
     - {offset: [0.0, 0.0, 0.0], duration: 3.0}        # and back

@@ -13,7 +13,8 @@
 //    pair came within the controller's d0 (the Panda's hand passes its base just outside it,
 //    while its wrist and finger pairs are active);
 //  - the task recovered: the task link ends within 1.5 cm of where it started (the waypoints
-//    end at offset 0).
+//    end at offset 0);
+//  - no joint moved faster than the services accept (1.5x its URDF velocity limit).
 // Skipped, with the reason, in a clone without ../shared (the URDFs are third-party robots).
 #include <gtest/gtest.h>
 
@@ -103,6 +104,9 @@ void runSceneLockstep(int domain, const std::string& name, bool watched_in_field
   std::printf("%s: fastest joint %s at %.2f x its velocity limit\n", name.c_str(),
               m.joints[static_cast<std::size_t>(fastest_joint)].name.c_str(),
               fastest[fastest_joint]);
+  // A run a real robot could make: within the services' plausibility bound (1.5x the URDF's
+  // velocity limits, model::StatePlausibilityOptions), which refuses faster states.
+  EXPECT_LE(fastest[fastest_joint], 1.5) << m.joints[static_cast<std::size_t>(fastest_joint)].name;
   EXPECT_GT(min_pair, 0.0) << "a pair penetrated: " << closest;
   if (watched_in_field) {
     EXPECT_LT(min_watched, d0) << "the watched pair never came into the field";
