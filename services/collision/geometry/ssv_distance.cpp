@@ -149,44 +149,88 @@ CoreClosest segmentSegment(const Vec3& p0, const Vec3& p1, const Vec3& q0, const
   return finish(p0 + s * d1, q0 + t * d2);
 }
 
-CoreClosest segmentTriangle(const Vec3& p0, const Vec3& p1, const Vec3 t[3]) {
+namespace {
+
+/// A triangle's plane and the inward normals of its edges (point P is in the triangle's prism iff
+/// m_i.(P - t_i) >= 0 for all i); ok is false for a degenerate triangle.
+struct Face {
+  bool ok = false;
+  Vec3 nh = Vec3::Zero();
+  Vec3 m[3];
+};
+
+Face faceOf(const Vec3 t[3]) {
+  Face f;
   Vec3 n;
-  const bool tri_ok = triangleNormal(t, n);
+  f.ok = triangleNormal(t, n);
+  if (!f.ok) return f;
+  f.nh = n / n.norm();
+  for (int i = 0; i < 3; ++i) f.m[i] = f.nh.cross(t[(i + 1) % 3] - t[i]);
+  return f;
+}
+
+/// The candidates of segment [p0, p1] against triangle t's face (segment-triangle without its
+/// segment-edge pairs): parallel to the plane over the triangle, the middle of its overlap with
+/// the prism (continuous as the segment slides); crossing the plane inside the triangle,
+/// distance 0; otherwise each endpoint over the triangle with its projection. An endpoint outside
+/// the prism is nearest to an edge, which the caller's segment-edge pairs cover. \p swap: the
+/// segment is core b. Returns true when the candidate is the segment's closest point (the first
+/// two cases): no segment-edge pair is nearer.
+bool faceCandidates(const Vec3& p0, const Vec3& p1, const Vec3 t[3], const Face& f, bool swap,
+                    CoreClosest& best, double& best_d2) {
+  if (!f.ok) return false;
+  auto keep = [&](const Vec3& on_segment, const Vec3& on_face) {
+    const double d2 = (on_face - on_segment).squaredNorm();
+    if (swap)
+      keepBest(best, d2, on_face, on_segment, best_d2);
+    else
+      keepBest(best, d2, on_segment, on_face, best_d2);
+  };
   const Vec3 d = p1 - p0;
-  if (tri_ok) {
-    const double inv_n = 1.0 / n.norm();
-    const Vec3 nh = n * inv_n;
-    const double h0 = nh.dot(p0 - t[0]), h1 = nh.dot(p1 - t[0]);
-    // Inward edge normals m_i = n x (t_{i+1} - t_i): point P is in the triangle's prism iff
-    // m_i.(P - t_i) >= 0 for all i.
-    Vec3 m[3];
-    for (int i = 0; i < 3; ++i) m[i] = nh.cross(t[(i + 1) % 3] - t[i]);
-    if (std::abs(h0 - h1) <= kFlat) {
-      // Parallel to the plane: clip the segment by the prism, take the middle.
-      double lo = 0.0, hi = 1.0;
-      for (int i = 0; i < 3 && lo <= hi; ++i) {
-        const double g0 = m[i].dot(p0 - t[i]), gd = m[i].dot(d);
-        if (std::abs(gd) <= kTiny2) {
-          if (g0 < 0.0) hi = -1.0;
-        } else if (gd > 0.0) {
-          lo = std::max(lo, -g0 / gd);
-        } else {
-          hi = std::min(hi, -g0 / gd);
-        }
+  const double h0 = f.nh.dot(p0 - t[0]), h1 = f.nh.dot(p1 - t[0]);
+  if (std::abs(h0 - h1) <= kFlat) {
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 3 && lo <= hi; ++i) {
+      const double g0 = f.m[i].dot(p0 - t[i]), gd = f.m[i].dot(d);
+      if (std::abs(gd) <= kTiny2) {
+        if (g0 < 0.0) hi = -1.0;
+      } else if (gd > 0.0) {
+        lo = std::max(lo, -g0 / gd);
+      } else {
+        hi = std::min(hi, -g0 / gd);
       }
-      if (lo <= hi) {
-        const Vec3 P = p0 + 0.5 * (lo + hi) * d;
-        return finish(P, P - nh * nh.dot(P - t[0]));
-      }
-    } else if ((h0 <= 0.0 && h1 >= 0.0) || (h0 >= 0.0 && h1 <= 0.0)) {
-      // Crossing the plane: intersection inside the triangle means distance 0.
-      const Vec3 X = p0 + (h0 / (h0 - h1)) * d;
-      if (m[0].dot(X - t[0]) >= 0.0 && m[1].dot(X - t[1]) >= 0.0 && m[2].dot(X - t[2]) >= 0.0)
-        return finish(X, X);
+    }
+    if (lo <= hi) {
+      const Vec3 P = p0 + 0.5 * (lo + hi) * d;
+      keep(P, P - f.nh * f.nh.dot(P - t[0]));
+      return true;
+    }
+    return false;
+  }
+  if ((h0 <= 0.0 && h1 >= 0.0) || (h0 >= 0.0 && h1 <= 0.0)) {
+    const Vec3 X = p0 + (h0 / (h0 - h1)) * d;
+    if (f.m[0].dot(X - t[0]) >= 0.0 && f.m[1].dot(X - t[1]) >= 0.0 &&
+        f.m[2].dot(X - t[2]) >= 0.0) {
+      keep(X, X);
+      return true;
     }
   }
+  for (const Vec3* p : {&p0, &p1})
+    if (f.m[0].dot(*p - t[0]) >= 0.0 && f.m[1].dot(*p - t[1]) >= 0.0 &&
+        f.m[2].dot(*p - t[2]) >= 0.0)
+      keep(*p, *p - f.nh * f.nh.dot(*p - t[0]));
+  return false;
+}
+
+}  // namespace
+
+CoreClosest segmentTriangle(const Vec3& p0, const Vec3& p1, const Vec3 t[3]) {
   CoreClosest best;
   double best_d2 = std::numeric_limits<double>::infinity();
+  if (faceCandidates(p0, p1, t, faceOf(t), false, best, best_d2)) {
+    best.distance = std::sqrt(best_d2);
+    return best;
+  }
   for (int i = 0; i < 3; ++i) {
     const CoreClosest c = segmentSegment(p0, p1, t[i], t[(i + 1) % 3]);
     keepBest(best, c.distance * c.distance, c.c_a, c.c_b, best_d2);
@@ -197,20 +241,6 @@ CoreClosest segmentTriangle(const Vec3& p0, const Vec3& p1, const Vec3 t[3]) {
         (t[(i + 2) % 3] - c.c_b).dot(v) >= 0.0 && (t[i] - c.c_b).dot(v) >= 0.0 &&
         (t[(i + 1) % 3] - c.c_b).dot(v) >= 0.0)
       return c;
-  }
-  if (tri_ok) {
-    // An endpoint over the face, with its projection; one outside the prism is nearest to an
-    // edge, which the segment-edge pairs above cover.
-    const Vec3 nh = n / n.norm();
-    for (const Vec3* p : {&p0, &p1}) {
-      bool over = true;
-      for (int i = 0; i < 3 && over; ++i)
-        over = nh.cross(t[(i + 1) % 3] - t[i]).dot(*p - t[i]) >= 0.0;
-      if (over) {
-        const Vec3 q = *p - nh * nh.dot(*p - t[0]);
-        keepBest(best, (q - *p).squaredNorm(), *p, q, best_d2);
-      }
-    }
   }
   best.distance = std::sqrt(best_d2);
   return best;
@@ -261,77 +291,6 @@ bool parallelTriangles(const Vec3 s[3], const Vec3 t[3], CoreClosest& out) {
   const Vec3 P = std::abs(area) > 1e-12 * scale2 ? Vec3(c / area) : avg;
   out = finish(P, P - nh * nh.dot(P - t[0]));
   return true;
-}
-
-}  // namespace
-
-namespace {
-
-/// A triangle's plane and the inward normals of its edges (point P is in the triangle's prism iff
-/// m_i.(P - t_i) >= 0 for all i); ok is false for a degenerate triangle.
-struct Face {
-  bool ok = false;
-  Vec3 nh = Vec3::Zero();
-  Vec3 m[3];
-};
-
-Face faceOf(const Vec3 t[3]) {
-  Face f;
-  Vec3 n;
-  f.ok = triangleNormal(t, n);
-  if (!f.ok) return f;
-  f.nh = n / n.norm();
-  for (int i = 0; i < 3; ++i) f.m[i] = f.nh.cross(t[(i + 1) % 3] - t[i]);
-  return f;
-}
-
-/// The candidates of segment [p0, p1] against triangle t's face (segmentTriangle without its
-/// segment-edge part): parallel to the plane over the triangle, the middle of its overlap with
-/// the prism; crossing the plane inside the triangle, distance 0; otherwise each endpoint over
-/// the triangle with its projection. An endpoint outside the prism is nearest to an edge, which
-/// the caller's segment-edge pairs cover. \p swap: the segment is core b.
-void faceCandidates(const Vec3& p0, const Vec3& p1, const Vec3 t[3], const Face& f, bool swap,
-                    CoreClosest& best, double& best_d2) {
-  if (!f.ok) return;
-  auto keep = [&](const Vec3& on_segment, const Vec3& on_face) {
-    const double d2 = (on_face - on_segment).squaredNorm();
-    if (swap)
-      keepBest(best, d2, on_face, on_segment, best_d2);
-    else
-      keepBest(best, d2, on_segment, on_face, best_d2);
-  };
-  const Vec3 d = p1 - p0;
-  const double h0 = f.nh.dot(p0 - t[0]), h1 = f.nh.dot(p1 - t[0]);
-  if (std::abs(h0 - h1) <= kFlat) {
-    double lo = 0.0, hi = 1.0;
-    for (int i = 0; i < 3 && lo <= hi; ++i) {
-      const double g0 = f.m[i].dot(p0 - t[i]), gd = f.m[i].dot(d);
-      if (std::abs(gd) <= kTiny2) {
-        if (g0 < 0.0) hi = -1.0;
-      } else if (gd > 0.0) {
-        lo = std::max(lo, -g0 / gd);
-      } else {
-        hi = std::min(hi, -g0 / gd);
-      }
-    }
-    if (lo <= hi) {
-      const Vec3 P = p0 + 0.5 * (lo + hi) * d;
-      keep(P, P - f.nh * f.nh.dot(P - t[0]));
-    }
-    return;
-  }
-  if ((h0 <= 0.0 && h1 >= 0.0) || (h0 >= 0.0 && h1 <= 0.0)) {
-    const Vec3 X = p0 + (h0 / (h0 - h1)) * d;
-    if (f.m[0].dot(X - t[0]) >= 0.0 && f.m[1].dot(X - t[1]) >= 0.0 &&
-        f.m[2].dot(X - t[2]) >= 0.0) {
-      keep(X, X);
-      return;
-    }
-  }
-  for (const Vec3* p : {&p0, &p1})
-    if (f.m[0].dot(*p - t[0]) >= 0.0 && f.m[1].dot(*p - t[1]) >= 0.0 &&
-        f.m[2].dot(*p - t[2]) >= 0.0)
-      keep(*p, *p - f.nh * f.nh.dot(*p - t[0]));
 }
 
 }  // namespace
