@@ -174,6 +174,16 @@ class Recorder {
   bool waitForCommands(Pred pred, std::chrono::seconds timeout) {
     return recorder().waitForCommands(pred, timeout);
   }
+  /// After a lockstep run of \p steps states has ended: waits until the recorder holds the last
+  /// state and its command (at most \p timeout), so that what is still in flight is recorded
+  /// before the checks read it. Not an assertion: a best-effort sample can be lost on the way to
+  /// the recorder, and the checks say what is missing.
+  void settleAfterLockstep(int steps, std::chrono::seconds timeout = std::chrono::seconds(10)) {
+    const auto last = static_cast<std::uint64_t>(steps - 1);
+    if (waitForState(last, timeout))
+      waitForCommands([&](const auto& c) { return !c.empty() && c.rbegin()->first >= last; },
+                      timeout);
+  }
   template <typename Pred>
   bool waitForReport(const std::string& process, Pred pred, std::chrono::seconds timeout) {
     return recorder().waitForReport(process, pred, timeout);

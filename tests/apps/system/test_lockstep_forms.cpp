@@ -32,7 +32,7 @@ TEST(LockstepForms, PipelinedTorquesEqualTheLibraries) {
                      "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"});
   ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240))) << "the lockstep run did not finish";
   EXPECT_EQ(sys.child(bridge).exit_code, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  rec.settleAfterLockstep(kSteps);
   expectEveryStateAnswered(rec.recorder(), kSteps);
   expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "pipelined lockstep", 0.9,
                                  /*pipelined=*/true);

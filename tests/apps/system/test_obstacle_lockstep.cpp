@@ -379,7 +379,7 @@ void runObstacleLockstep(int domain, bool pipelined) {
       << "the recorder did not discover the collision server and controller";
   runLockstepBridge(sys);
   if (::testing::Test::HasFatalFailure()) return;
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  rec.settleAfterLockstep(kSteps);
   expectEveryStateAnswered(rec.recorder(), kSteps);
   expectObstacleRunMatchesLibraries(rec.recorder(), log.sets(), pipelined,
                                     pipelined ? "pipelined lockstep" : "same-state lockstep");

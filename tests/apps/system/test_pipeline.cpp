@@ -36,7 +36,7 @@ TEST(Pipeline, LockstepTorquesEqualTheLibraries) {
                      "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"});
   ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240))) << "the lockstep run did not finish";
   EXPECT_EQ(sys.child(bridge).exit_code, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  rec.settleAfterLockstep(kSteps);
   expectEveryStateAnswered(rec.recorder(), kSteps);
   expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "pipeline");
 }
@@ -88,7 +88,7 @@ TEST(Pipeline, ForeignInvalidSamplesAreDroppedCountedAndChangeNothing) {
   flooding = false;
   flood.join();
   ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240)));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  rec.settleAfterLockstep(kSteps + 1500);
   for (const auto& [seq, s] : rec.states())
     for (int k = 0; k < 19; ++k)
       ASSERT_TRUE(std::isfinite(s.tau_measured()[static_cast<std::size_t>(k)]))
@@ -239,9 +239,13 @@ TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
   // Locked once the newest report is older than the maximum age: from the last report of the
   // stopped server (recorded; a run of late reports before the stop makes the aged run longer
   // than kMaxAge, as seen in CI, but not the lock later).
+  // A report the recorder lost (best effort, on a loaded machine) still shows in the command
+  // that used it: a fresh command (contacts 0) at state k used state k's report.
   std::uint64_t last_report = 0;
   for (const auto& [seq, p] : rec.pairs())
     if (seq < first_none) last_report = std::max(last_report, seq);
+  for (const auto& [seq, c] : commands)
+    if (seq < first_none && c.contacts() == 0) last_report = std::max(last_report, seq);
   ASSERT_GT(last_report, 0u) << "no report of the first collision server recorded";
   EXPECT_LE(first_none - last_report, static_cast<std::uint64_t>(kMaxAge) + 1)
       << "locked later than the maximum contact age after the last report (state " << last_report
@@ -277,7 +281,7 @@ TEST(Pipeline, UdpRobotBridgeFollowsTheSameTrajectoryAsSimBridge) {
         "sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
                        "--lockstep", "--steps", std::to_string(kSteps), "--wait-subscribers", "3"});
     ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240)));
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    rec.settleAfterLockstep(kSteps);
     sim_states = rec.states();
   }
   {
@@ -296,7 +300,7 @@ TEST(Pipeline, UdpRobotBridgeFollowsTheSameTrajectoryAsSimBridge) {
                    {"--robot", source("config/robots/justin19.urdf"), "--bridge-address",
                     "127.0.0.1:" + std::to_string(port), "--q0", homePosture(), "--lockstep"});
     ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(240)));
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    rec.settleAfterLockstep(kSteps);
     udp_states = rec.states();
   }
   // Both runs are lockstep, so both bridges sent every state; the recorder's best-effort

@@ -55,7 +55,7 @@ void runSceneLockstep(int domain, const std::string& name, bool watched_in_field
                                std::to_string(steps), "--wait-subscribers", "3"});
   ASSERT_TRUE(sys.waitExit(bridge, std::chrono::seconds(600))) << "the lockstep run did not finish";
   EXPECT_EQ(sys.child(bridge).exit_code, 0) << sys.log("sim_bridge");
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  rec.settleAfterLockstep(steps);
   expectEveryStateAnswered(rec.recorder(), steps);
   expectPipelineMatchesLibraries(rec.recorder(), steps, scene_path, name + " lockstep", 0.9, false,
                                  0.9, robot.collision);
