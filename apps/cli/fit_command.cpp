@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "collision_server/distance_query.hpp"
 #include "controller/controller_core.hpp"
@@ -255,15 +256,21 @@ int fitMain(int argc, char** argv) {
     // 1. the volumes, loaded back as the collision server loads them, vertices checked inside.
     writeFile(yaml, fit::collisionYaml(rf, urdf_rel, "", ro));
     collision::CollisionModel cm = collision::loadCollisionYaml(model, yaml.string());
-    if (!controller_file.empty()) {
-      // The field the model is to report for, and the approach its volumes allow within the
-      // controller's default maximum age (its start-up check, controller::checkReportReach).
-      const controller::Config c = controller::loadConfigFile(controller_file);
+    // The field the model is to report for, and the margin for the approach its volumes allow
+    // within the controller's default maximum age (its start-up check,
+    // controller::checkReportReach), to the mm.
+    std::optional<controller::Config> served;
+    if (!controller_file.empty()) served = controller::loadConfigFile(controller_file);
+    auto sizeMargin = [&](const collision::CollisionModel& of) {
       const controller::ReportReach reach = controller::reportReachOf(
-          model, cm, c, controller::kDefaultMaxContactAge, kControlPeriod);
-      ro.d0 = c.potential.d0;
-      ro.z2 = c.shaping.z2;
-      ro.margin = std::ceil((reach.needed() - std::max(ro.d0, ro.z2)) * 1e3 - 1e-9) * 1e-3;
+          model, of, *served, controller::kDefaultMaxContactAge, kControlPeriod);
+      return std::ceil((reach.needed() - std::max(ro.d0, ro.z2)) * 1e3 - 1e-9) * 1e-3;
+    };
+    if (served) {
+      // First on every non-adjacent pair: the pair matrix's "never" margin follows from it.
+      ro.d0 = served->potential.d0;
+      ro.z2 = served->shaping.z2;
+      ro.margin = sizeMargin(cm);
       writeFile(yaml, fit::collisionYaml(rf, urdf_rel, "", ro));
       cm = collision::loadCollisionYaml(model, yaml.string());
     }
@@ -275,6 +282,16 @@ int fitMain(int argc, char** argv) {
     writeFile(srdf, fit::srdfText(model, pm, po));
     writeFile(yaml, fit::collisionYaml(rf, urdf_rel, srdf.filename().string(), ro));
     cm = collision::loadCollisionYaml(model, yaml.string());
+    if (served) {
+      // Then on the pairs the SRDF leaves: the smallest margin the controller accepts (a pair
+      // disabled as never closer than the first margin is never within a smaller one either).
+      const double margin_kept = sizeMargin(cm);
+      if (margin_kept < ro.margin) {
+        ro.margin = margin_kept;
+        writeFile(yaml, fit::collisionYaml(rf, urdf_rel, srdf.filename().string(), ro));
+        cm = collision::loadCollisionYaml(model, yaml.string());
+      }
+    }
     std::string text = fit::fitReport(rf);
     char buf[512];
     std::snprintf(

@@ -14,6 +14,8 @@
 #include "apps/cli/fit_command.hpp"
 #include "apps/cli/validate_command.hpp"
 #include "collision_server/distance_query.hpp"
+#include "controller/controller_core.hpp"
+#include "controller/parameters.hpp"
 #include "services/model/kinematics.hpp"
 #include "services/model/urdf_loader.hpp"
 #include "tests/support/robots.hpp"
@@ -310,6 +312,37 @@ TEST(Validate, FittedPandaFilesValidate) {
       {urdf, (dir / "panda.collision.yaml").string(), (dir / "panda.srdf").string()});
   EXPECT_TRUE(v.problems.empty()) << describe(v);
   EXPECT_EQ(v.files.size(), 3u);
+}
+
+// --controller: the model reports for that controller's field, with the smallest margin (to the
+// mm) the controller's own start-up check accepts on the pairs the model keeps. YuMi's wrists
+// approach at up to 31 m/s: Table III's fixed 0.06 m is not the right margin for it.
+TEST(Fit, ControllerSizesTheReportingDistanceToTheSmallestTheControllerAccepts) {
+  const std::string urdf = test::sharedRobot("yumi/yumi.urdf");
+  TAUGUARD_SKIP_WITHOUT_SHARED(urdf);
+  const std::string controller_file =
+      std::string(TAUGUARD_SOURCE_DIR) + "/config/scenes/yumi.controller.yaml";
+  const fs::path dir = tempDir("fitcontroller");
+  std::vector<std::string> args = {"fit",      urdf, "-o", dir.string(), "--samples", "300",
+                                   "--controller", controller_file};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  ASSERT_EQ(cli::fitMain(static_cast<int>(argv.size()), argv.data()), 0);
+  const std::string yaml = (dir / "yumi.collision.yaml").string();
+  const model::Model model = model::loadUrdfFile(urdf);
+  const collision::CollisionModel cm = collision::loadCollisionYaml(model, yaml);
+  const controller::Config law = controller::loadConfigFile(controller_file);
+  EXPECT_EQ(cm.options.d0, law.potential.d0);
+  EXPECT_EQ(cm.options.z2, law.shaping.z2);
+  EXPECT_NE(cm.options.margin, 0.06);
+  controller::ReportReach reach = controller::reportReachOf(
+      model, cm, law, controller::kDefaultMaxContactAge, 0.001);
+  EXPECT_NO_THROW(controller::checkReportReach(reach, yaml));
+  reach.reporting -= 0.001;  // a millimetre less: the controller refuses to run
+  EXPECT_THROW(controller::checkReportReach(reach, yaml), ConfigError);
+  // The validator agrees: the controller's reach is within the model's reporting distance.
+  const cli::Validation v = cli::validateFiles({urdf, yaml, controller_file});
+  EXPECT_TRUE(v.problems.empty()) << describe(v);
 }
 
 }  // namespace
