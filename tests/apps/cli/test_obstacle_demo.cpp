@@ -324,13 +324,13 @@ TEST(ObstacleSource, OnTheSimulationClockItsObstaclesMoveWithTheStatesSeqNotTheW
   js.n(19);
   js.header().bridge_id(42);
   msg::ObstacleSet set;
-  for (std::uint64_t seq = 0; seq <= 200; seq += 10) {
+  // State seq until its set arrives (joint_state is best effort: the state again), at most
+  // \p attempts times 100 ms; the x of the sphere in that set.
+  auto exchange = [&](std::uint64_t seq, int attempts, double& x) {
     js.header().seq(seq);
     js.header().stamp_ns(tn::monotonicNs());
     bool got = false;
-    double x = -1;
-    // joint_state is best effort: the state again until its set arrives.
-    for (int attempt = 0; attempt < 100 && !got; ++attempt) {
+    for (int attempt = 0; attempt < attempts && !got; ++attempt) {
       states.write(js);
       sets.waitForData(std::chrono::milliseconds(100));
       while (sets.take(set)) {
@@ -338,7 +338,27 @@ TEST(ObstacleSource, OnTheSimulationClockItsObstaclesMoveWithTheStatesSeqNotTheW
         x = set.obstacles()[0].position()[0];
       }
     }
-    ASSERT_TRUE(got) << "no set for state " << seq << "\n" << readFile(src_log);
+    return got;
+  };
+  // Discovery: the source publishes one set per 10 ms of simulation time, on a volatile topic,
+  // so a set written before its writer has matched this reader (the two sides match at
+  // different moments) is gone for good. States 10 ms apart until the first set arrives (it
+  // failed once in CI at state 0, 10 s of the same state and no set); then 20 more.
+  std::uint64_t seq = 0;
+  double x = -1;
+  bool started = false;
+  for (int tries = 0; tries < 60 && !started; ++tries, seq += 10) started = exchange(seq, 5, x);
+  ASSERT_TRUE(started) << "no set for any state up to " << seq << "\n" << readFile(src_log);
+  // A set of an earlier state still on its way would be taken for the next state's: 300 ms of
+  // quiet first.
+  for (const auto quiet = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+       std::chrono::steady_clock::now() < quiet;) {
+    sets.waitForData(std::chrono::milliseconds(50));
+    while (sets.take(set)) {
+    }
+  }
+  for (const std::uint64_t end = seq + 200; seq <= end; seq += 10) {
+    ASSERT_TRUE(exchange(seq, 100, x)) << "no set for state " << seq << "\n" << readFile(src_log);
     EXPECT_NEAR(x, static_cast<double>(seq) * 0.001, 1e-12) << "state " << seq;
     EXPECT_STREQ(set.source().data(), "simclock");
   }
