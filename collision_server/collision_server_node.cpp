@@ -254,11 +254,12 @@ int main(int argc, char** argv) {
         refused_logged = world.refused();
       }
     }
+    std::lock_guard<std::mutex> lock(report_mutex);  // the receive thread may still answer
     spdlog::info(
-        "stopped after {} queries; invalid states {} (of them {} outside the joint limits, {} "
+        "stopped after {} queries{}; invalid states {} (of them {} outside the joint limits, {} "
         "faster than the velocity limits); states offered again, answered with their report {}",
-        counters.cycles, counters.samples_invalid, plausibility.outsideLimits(),
-        plausibility.tooFast(), repeated);
+        counters.cycles, have_last ? fmt::format(" (the last of state {})", last_seq) : "",
+        counters.samples_invalid, plausibility.outsideLimits(), plausibility.tooFast(), repeated);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "collision_server: " << e.what() << "\n";

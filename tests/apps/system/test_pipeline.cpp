@@ -239,13 +239,19 @@ TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
   // Locked once the newest report is older than the maximum age: from the last report of the
   // stopped server (recorded; a run of late reports before the stop makes the aged run longer
   // than kMaxAge, as seen in CI, but not the lock later).
-  // A report the recorder lost (best effort, on a loaded machine) still shows in the command
-  // that used it: a fresh command (contacts 0) at state k used state k's report.
+  // The recorder can lose the last reports (best effort, on a loaded machine: CI had it lock 7
+  // states after the last recorded one), so the stopped server's own last answer counts too:
+  // its log says which state it was.
   std::uint64_t last_report = 0;
   for (const auto& [seq, p] : rec.pairs())
     if (seq < first_none) last_report = std::max(last_report, seq);
-  for (const auto& [seq, c] : commands)
-    if (seq < first_none && c.contacts() == 0) last_report = std::max(last_report, seq);
+  std::smatch last_answered;
+  const std::string server_log = sys.log("collision_server_1");
+  if (std::regex_search(server_log, last_answered,
+                        std::regex(R"(stopped after \d+ queries \(the last of state (\d+)\))")))
+    last_report = std::max<std::uint64_t>(last_report, std::stoull(last_answered[1].str()));
+  else
+    ADD_FAILURE() << "the first collision server did not log its last answer: " << server_log;
   ASSERT_GT(last_report, 0u) << "no report of the first collision server recorded";
   EXPECT_LE(first_none - last_report, static_cast<std::uint64_t>(kMaxAge) + 1)
       << "locked later than the maximum contact age after the last report (state " << last_report
