@@ -7,6 +7,9 @@ tauguard_add_test(test_run_record SOURCES test_run_record.cpp LIBS tauguard::lau
 # the demo and soak, the processes it starts).
 tauguard_add_test(test_cli_outputs SOURCES test_cli_outputs.cpp LIBS yaml-cpp tauguard::test_support)
 add_dependencies(test_cli_outputs tauguard)
+# Serial: its demo and soak run the processes in real time and assert the cycles a 1 kHz loop
+# makes; beside the benchmarks (ctest -j2) one run made 426 of 2000 cycles.
+set_tests_properties(test_cli_outputs PROPERTIES RUN_SERIAL TRUE)
 tauguard_add_test(test_fit_validate SHARED_ROBOTS SOURCES test_fit_validate.cpp LIBS tauguard::cli)
 # The obstacle demo and the monitor's obstacle rows (issue 14): the real tauguard binary and the
 # processes it starts, DDS domains 190-193.
