@@ -22,6 +22,7 @@
 #include <websocketpp/client.hpp>
 
 #include "apps/record/background.hpp"
+#include "services/node/cpu_affinity.hpp"
 #include <websocketpp/config/asio_no_tls_client.hpp>
 
 namespace {
@@ -34,7 +35,7 @@ void onSignal(int) { g_stop = true; }
 
 constexpr const char* kUsage =
     "usage: tauguard_viz_client [--host H] [--port N] [--topics a,b,...] [--duration S] "
-    "[--connect-timeout S] [--nice N | --idle]\n";
+    "[--connect-timeout S] [--nice N | --idle] [--cpus LIST]\n";
 
 struct Counts {
   std::string topic;
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
   double duration = -1, connect_timeout = 60;
   int nice = 0;
   bool idle = false;
+  std::vector<int> cpus;  // --cpus: the CPU plan of bench latency (apps/launch/cpu_plan.hpp)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -70,7 +72,8 @@ int main(int argc, char** argv) {
                    "  --duration S         stop after S seconds (default: SIGINT/SIGTERM)\n"
                    "  --connect-timeout S  retry connecting this long (default 60)\n"
                    "  --nice N             run at nice N (default 0)\n"
-                   "  --idle               run as SCHED_IDLE\n";
+                   "  --idle               run as SCHED_IDLE\n"
+                   "  --cpus LIST          run only on these CPUs, e.g. 0 or 0,1\n";
       return 0;
     } else if (a == "--host") {
       host = value();
@@ -84,6 +87,13 @@ int main(int argc, char** argv) {
       nice = std::atoi(value().c_str());
     } else if (a == "--idle") {
       idle = true;
+    } else if (a == "--cpus") {
+      try {
+        cpus = tauguard::node::parseCpuList(value(), "--cpus");
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "tauguard_viz_client: " << e.what() << "\n" << kUsage;
+        return 2;
+      }
     } else if (a == "--connect-timeout") {
       connect_timeout = std::atof(value().c_str());
     } else {
@@ -98,6 +108,12 @@ int main(int argc, char** argv) {
     while (std::getline(ss, t, ','))
       if (!t.empty()) wanted.insert(t);
   }
+  if (!cpus.empty())
+    if (const int err = tauguard::node::setCpuAffinity(cpus); err != 0) {
+      std::cerr << "tauguard_viz_client: --cpus: sched_setaffinity failed: " << std::strerror(err)
+                << "\n";
+      return 1;
+    }
   if (const std::string e = tauguard::record::runInBackground(nice, idle); !e.empty())
     std::cerr << "tauguard_viz_client: " << e << "\n";
   ::signal(SIGINT, onSignal);

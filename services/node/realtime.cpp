@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "services/common/cli_args.hpp"
+#include "services/node/cpu_affinity.hpp"
 
 namespace tauguard::node {
 
@@ -25,22 +26,6 @@ int parsePriority(const std::string& text, const std::string& from) {
                                 std::to_string(max) + " (0: normal scheduling), got '" + text +
                                 "'");
   return static_cast<int>(v);
-}
-
-std::vector<int> parseCpus(const std::string& text, const std::string& from) {
-  std::vector<int> cpus;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    char* end = nullptr;
-    const long v = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || *end != '\0' || v < 0 || v >= CPU_SETSIZE)
-      throw std::invalid_argument(
-          from + ": CPU list must be comma-separated CPU numbers (e.g. 0,1), got '" + text + "'");
-    cpus.push_back(static_cast<int>(v));
-  }
-  if (cpus.empty()) throw std::invalid_argument(from + ": empty CPU list");
-  return cpus;
 }
 
 std::string systemReason(int err) {
@@ -64,14 +49,14 @@ RealtimeOptions realtimeOptions(int& argc, char** argv) {
       throw std::invalid_argument("TAUGUARD_LOCK_MEMORY: must be 0 or 1, got '" + v + "'");
     o.lock_memory = v == "1";
   }
-  if (const char* e = std::getenv("TAUGUARD_CPUS"); e && *e) o.cpus = parseCpus(e, "TAUGUARD_CPUS");
+  if (const char* e = std::getenv("TAUGUARD_CPUS"); e && *e) o.cpus = parseCpuList(e, "TAUGUARD_CPUS");
   consumeOptions(argc, argv, [&](const std::string& a, auto value) {
     if (a == "--rt-priority")
       o.fifo_priority = parsePriority(value(), "--rt-priority");
     else if (a == "--lock-memory")
       o.lock_memory = true;
     else if (a == "--cpus")
-      o.cpus = parseCpus(value(), "--cpus");
+      o.cpus = parseCpuList(value(), "--cpus");
     else
       return false;
     return true;
@@ -106,13 +91,9 @@ std::vector<std::string> realtimeArguments(const RealtimeOptions& o) {
 }
 
 void applyRealtime(const RealtimeOptions& o) {
-  if (!o.cpus.empty()) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    for (int c : o.cpus) CPU_SET(c, &set);
-    if (sched_setaffinity(0, sizeof(set), &set) != 0)
-      throw std::runtime_error("--cpus: sched_setaffinity failed: " + systemReason(errno));
-  }
+  if (!o.cpus.empty())
+    if (const int err = setCpuAffinity(o.cpus); err != 0)
+      throw std::runtime_error("--cpus: sched_setaffinity failed: " + systemReason(err));
   if (o.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     throw std::runtime_error("--lock-memory: mlockall failed: " + systemReason(errno));
   if (o.fifo_priority > 0) {
