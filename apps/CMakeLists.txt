@@ -12,7 +12,7 @@ target_link_libraries(tauguard_pipeline PUBLIC tauguard::collision tauguard::con
 
 # Starting the processes and recording what they publish; run records (CSV, plots).
 add_library(tauguard_launch launch/launcher.cpp launch/system_recorder.cpp launch/run_record.cpp
-  launch/security_setup.cpp)
+  launch/security_setup.cpp launch/cpu_plan.cpp)
 add_library(tauguard::launch ALIAS tauguard_launch)
 target_include_directories(tauguard_launch PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tauguard_launch PRIVATE ${TAUGUARD_WARNINGS})

@@ -17,6 +17,7 @@
 
 #include "apps/bench/round_trip.hpp"
 #include "apps/launch/launcher.hpp"
+#include "apps/launch/cpu_plan.hpp"
 #include "apps/launch/security_setup.hpp"
 #include "apps/launch/system_recorder.hpp"
 #include "services/collision/collision_model.hpp"
@@ -36,7 +37,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: tauguard bench latency [--duration S] [--block S] [--domain N] [--security DIR | "
     "--compare-security DIR | --insecure] [--compare-viz [--viz-idle] [--viz-parts LIST]] "
-    "[--json]\n";
+    "[--loop-cpu N] [--json]\n";
 constexpr const char* kHelp =
     "End-to-end latency of the services at 1 kHz in real time against the transports alone, in "
     "the same run\n"
@@ -91,7 +92,13 @@ constexpr const char* kHelp =
     "  --viz-parts LIST         which of viz,client,record run in that leg (default all three: "
     "where the cost is;\n"
     "                           with viz, the recording is tauguard_viz --record, on the viewer's "
-    "participant)\n";
+    "participant)\n"
+    "  --loop-cpu N             the CPU plan of apps/launch/cpu_plan.hpp: the bridge and the "
+    "controller on CPU N,\n"
+    "                           the other processes on the other CPUs; the ping-pongs' two ends on "
+    "N too, so the\n"
+    "                           baselines are placed like the loop (default: the scheduler places "
+    "everything)\n";
 
 /// One ping-pong block's figures, as tauguard_pingpong prints them.
 struct Ping {
@@ -137,6 +144,7 @@ struct Run {
   bool compare_viz = false;
   Pipeline pipe_viz_total;  ///< --compare-viz: quantiles medians over blocks, counts summed
   double viz_ratio_p50 = 0, viz_ratio_p99 = 0;  ///< medians of with / without, per block
+  launch::CpuPlan cpus;                         ///< where the processes ran (--loop-cpu)
 };
 
 std::string readAll(const std::string& path) {
@@ -190,10 +198,12 @@ long lastNumberAfter(const std::string& text, const std::string& key) {
 }
 
 Run runOnce(double duration, double block_s, int domain, const std::string& security, bool quiet,
-            bool compare_viz, bool viz_idle, const std::string& viz_parts) {
+            bool compare_viz, bool viz_idle, const std::string& viz_parts,
+            const launch::CpuPlan& cpus) {
   const auto part = [&](const char* p) { return viz_parts.find(p) != std::string::npos; };
   Run run;
   run.compare_viz = compare_viz;
+  run.cpus = cpus;
   run.secured = !security.empty();
   const char* tag = run.secured ? " (DDS Security on)" : "";
   std::FILE* progress = quiet ? stderr : stdout;
@@ -247,6 +257,7 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
     plan.driver.program = "pingpong";
     plan.driver.dds = !udp;
     plan.max_wall_s = block_s + 240;  // discovery (120 s at most) and the block
+    cpus.place(plan);
     const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan);
     if (!outcome.ok())
       throw std::runtime_error(std::string(udp ? "the UDP" : "the Fast DDS") +
@@ -297,6 +308,7 @@ Run runOnce(double duration, double block_s, int domain, const std::string& secu
     // Discovery (with security, a participant handshake) must complete within 120 s.
     plan.discovery_timeout = std::chrono::seconds(120);
     plan.max_wall_s = block_s + 120;
+    cpus.place(plan);
     const launch::RunOutcome outcome = launch::runSystem(launcher, rec, plan);
     if (!outcome.ok())
       throw std::runtime_error(std::string("the pipeline run failed") + tag + ": " +
@@ -485,6 +497,11 @@ void writePipeline(JsonWriter& w, const Pipeline& p, double period) {
 
 void writeJson(JsonWriter& w, const Run& r) {
   w.beginObject().key("security").value(r.secured).key("watchdog_cycles").value(r.watchdog_cycles);
+  w.key("loop_cpu");
+  if (r.cpus.active())
+    w.value(r.cpus.loop_cpu);
+  else
+    w.null();
   w.key("blocks").beginArray();
   for (const Block& b : r.blocks) {
     const bench::BlockFigures f = b.figures();
@@ -564,7 +581,8 @@ void writeJson(JsonWriter& w, const Run& r) {
 
 void printText(const Run& r) {
   if (r.secured) std::printf("-- with DDS Security --\n");
-  std::printf("%zu blocks; p50 and p99: medians over the blocks\n", r.blocks.size());
+  std::printf("%zu blocks; p50 and p99: medians over the blocks; CPU plan: %s\n", r.blocks.size(),
+              r.cpus.describe().c_str());
   const auto ping = [&](const char* name, const Ping& p) {
     std::printf(
         "%-19s p50 %7.1f us  p99 %7.1f us  max %7.1f us  (%ld cycles, %ld lost, %ld late or "
@@ -618,6 +636,8 @@ int benchLatencyMain(int argc, char** argv) {
   int domain = 150 + static_cast<int>(::getpid() % 50);
   bool json = false, compare = false, compare_viz = false, viz_idle = false;
   std::string viz_parts = "viz,client,record";
+  int loop_cpu = -1;
+  launch::CpuPlan cpus;
   std::string security;
   bool insecure = false;
   try {
@@ -648,12 +668,21 @@ int benchLatencyMain(int argc, char** argv) {
         viz_idle = true;
       else if (a == "--viz-parts")
         viz_parts = args.value();
+      else if (a == "--loop-cpu")
+        loop_cpu = static_cast<int>(args.whole());
       else
         args.unknown();
     }
     if (compare && insecure) throw UsageError("--compare-security and --insecure contradict");
     if (!(duration > 0) || !(block >= 0.2) || !std::isfinite(duration) || !std::isfinite(block))
       throw UsageError("--duration must be > 0 and --block >= 0.2");
+    if (loop_cpu >= 0) {
+      try {
+        cpus = launch::CpuPlan::split(loop_cpu, launch::allowedCpus());
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
+    }
   } catch (const UsageError& e) {
     std::cerr << "tauguard bench latency: " << e.what() << "\n" << kUsage;
     return 2;
@@ -674,10 +703,10 @@ int benchLatencyMain(int argc, char** argv) {
     }
     std::vector<Run> runs;
     if (compare || security.empty())
-      runs.push_back(runOnce(duration, block, domain, "", json, compare_viz, viz_idle, viz_parts));
+      runs.push_back(runOnce(duration, block, domain, "", json, compare_viz, viz_idle, viz_parts, cpus));
     if (!security.empty())
       runs.push_back(
-          runOnce(duration, block, domain, security, json, compare_viz, viz_idle, viz_parts));
+          runOnce(duration, block, domain, security, json, compare_viz, viz_idle, viz_parts, cpus));
     if (json) {
       JsonWriter w(std::cout);
       if (!compare) {

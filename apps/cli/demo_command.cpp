@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "idl/tauguard_msgsPubSubTypes.h"
+#include "apps/launch/cpu_plan.hpp"
 #include "apps/launch/launcher.hpp"
 #include "apps/launch/run_record.hpp"
 #include "apps/launch/system_recorder.hpp"
@@ -38,7 +39,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
     "usage: tauguard demo [--inproc] [--out DIR] [--duration S] [--scene YAML|NAME] [--robot R] "
-    "[--domain N] [--security DIR | --insecure] [--json]\n";
+    "[--domain N] [--loop-cpu N] [--security DIR | --insecure] [--json]\n";
 constexpr const char* kHelp =
     "The main job: a scene on its robot in MuJoCo, in real time. The default scene is the paper's "
     "Experiment #2\n"
@@ -94,6 +95,10 @@ constexpr const char* kHelp =
     "scene that\n"
     "                 names its robot, an error\n"
     "  --domain N     DDS domain id (default: 100 + pid % 100)\n"
+    "  --loop-cpu N   the bridge and the controller on CPU N, the other processes on the other "
+    "CPUs\n"
+    "                 (apps/launch/cpu_plan.hpp, docs/latency.md; default: the scheduler places "
+    "them)\n"
     "  --json         print the summary as JSON on stdout at the end\n"
     "DDS Security is on (every process and the recorder with their identities; "
     "docs/security.md):\n";
@@ -104,6 +109,7 @@ struct Options {
   double duration = -1;
   int domain = -1;
   launch::SecurityChoice security;
+  launch::CpuPlan cpus;  ///< --loop-cpu
 };
 
 /// The scenes of config/scenes: the *.yaml files that are not a scene's controller parameters
@@ -610,6 +616,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
       lat = e2eSecond(reports.at("sim_bridge"));
     statusLine(status, row->t, *row, lat ? &*lat : nullptr, params.obstacles);
   };
+  o.cpus.place(plan);
   const launch::RunOutcome outcome = launch::runSystem(launcher, recorders, plan, tick);
   node::SystemRecorder& rec = recorders.get().recorder;
   record::McapRecorder& mcap = recorders.get().mcap;
@@ -704,6 +711,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
 
 int demoMain(int argc, char** argv) {
   Options o;
+  int loop_cpu = -1;
   try {
     ArgReader args(argc, argv);
     while (args.next()) {
@@ -729,8 +737,18 @@ int demoMain(int argc, char** argv) {
       } else if (a == "--domain") {
         o.domain = static_cast<int>(args.number());
         if (o.domain < 0 || o.domain > 232) throw UsageError("--domain must be in 0..232");
-      } else
+      } else if (a == "--loop-cpu")
+        loop_cpu = static_cast<int>(args.whole());
+      else
         args.unknown();
+    }
+    if (loop_cpu >= 0) {
+      if (o.inproc) throw UsageError("--loop-cpu places processes: not with --inproc");
+      try {
+        o.cpus = launch::CpuPlan::split(loop_cpu, launch::allowedCpus());
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
     }
   } catch (const UsageError& e) {
     std::cerr << "tauguard demo: " << e.what() << "\n" << kUsage;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "idl/tauguard_msgsPubSubTypes.h"
+#include "apps/launch/cpu_plan.hpp"
 #include "apps/launch/launcher.hpp"
 #include "apps/launch/security_setup.hpp"
 #include "apps/launch/system_recorder.hpp"
@@ -30,7 +31,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: tauguard soak [--duration S] [--warmup S] [--domain N] [--csv FILE] [--logs DIR] "
-    "[--security DIR | --insecure] [--json] [real-time options]\n";
+    "[--security DIR | --insecure] [--json] [--loop-cpu N] [real-time options]\n";
 constexpr const char* kHelp =
     "A long real-time run of the whole system: sim_bridge (real time, 1 kHz), collision_server, "
     "controller\n"
@@ -55,7 +56,10 @@ constexpr const char* kHelp =
     "  --csv FILE     one row per second: t_s, then the RSS [kB] of each process\n"
     "  --logs DIR     the processes' logs (default: a new folder tauguard-soak-PID in the "
     "temporary directory)\n"
-    "  --json         the figures as one JSON object\n";
+    "  --json         the figures as one JSON object\n"
+    "  --loop-cpu N   the bridge and the controller on CPU N, the other processes on the other "
+    "CPUs\n"
+    "                 (apps/launch/cpu_plan.hpp, docs/latency.md; not with --cpus)\n";
 
 /// Resident memory [kB] of \p pid, -1 if it is gone.
 long residentKb(pid_t pid) {
@@ -91,6 +95,8 @@ int soakMain(int argc, char** argv) {
   launch::SecurityChoice security_choice;
   std::string csv_path, logs;
   node::RealtimeOptions realtime;
+  int loop_cpu = -1;
+  launch::CpuPlan cpus;
   try {
     realtime = node::realtimeOptions(argc, argv);
     ArgReader args(argc, argv);
@@ -114,11 +120,22 @@ int soakMain(int argc, char** argv) {
         logs = args.value();
       else if (a == "--json")
         json = true;
+      else if (a == "--loop-cpu")
+        loop_cpu = static_cast<int>(args.whole());
       else if (!launch::parseSecurityOption(
                    a, [&] { return args.value(); }, security_choice))
         args.unknown();
     }
     if (warmup >= duration) throw UsageError("--warmup must be shorter than --duration");
+    if (loop_cpu >= 0) {
+      if (!realtime.cpus.empty())
+        throw UsageError("--loop-cpu and --cpus (TAUGUARD_CPUS) both place the processes: give one");
+      try {
+        cpus = launch::CpuPlan::split(loop_cpu, launch::allowedCpus());
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
+    }
   } catch (const std::exception& e) {
     std::cerr << "tauguard soak: " << e.what() << "\n" << kUsage;
     return 2;
@@ -171,6 +188,7 @@ int soakMain(int argc, char** argv) {
          "3", "--steps", std::to_string(std::lround(duration / period))},
         true);
     plan.max_wall_s = duration + 120;
+    cpus.place(plan);
     const std::vector<std::string> names = {"collision_server", "controller", "monitor",
                                             "sim_bridge"};
 
@@ -182,6 +200,7 @@ int soakMain(int argc, char** argv) {
       for (const auto& n : names) csv << ',' << n << "_rss_kb";
       csv << '\n';
     }
+    std::fprintf(progress, "soak: CPU plan: %s\n", cpus.describe().c_str());
     std::fprintf(progress, "soak: %.0f s (warm-up %.0f s) on domain %d, logs in %s\n", duration,
                  warmup, domain, dir.c_str());
     std::fflush(progress);

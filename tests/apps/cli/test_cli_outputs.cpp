@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <sched.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/support/tauguard_command.hpp"
 
@@ -172,6 +174,30 @@ TEST(DemoOutputs, ServicesRunReportsWatchdogAndSafeCyclesAndKeepsLogs) {
         << "zero torques written: " << line;
   }
   EXPECT_GE(rows, 1900);
+  fs::remove_all(out);
+}
+
+TEST(DemoOutputs, LoopCpuRunsTheBridgeAndTheControllerOnItsCpuAndTheOthersElsewhere) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  ASSERT_EQ(sched_getaffinity(0, sizeof(set), &set), 0);
+  std::vector<int> cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  if (cpus.size() < 2) GTEST_SKIP() << "one CPU only: --loop-cpu needs another for the rest";
+  const int loop = cpus.back();
+  std::string others;  // as the processes log their affinity: "CPUs 0 1"
+  for (std::size_t i = 0; i + 1 < cpus.size(); ++i) others += " " + std::to_string(cpus[i]);
+  const std::string out = tempPath("demo_loop_cpu");
+  const CommandResult r = tauguard("demo --duration 1 --domain 209 --loop-cpu " +
+                                   std::to_string(loop) + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  for (const char* log : {"sim_bridge.log", "controller.log"})
+    EXPECT_NE(readFile(out + "/" + log).find("CPUs " + std::to_string(loop) + "\n"),
+              std::string::npos)
+        << log;
+  for (const char* log : {"collision_server.log", "monitor.log"})
+    EXPECT_NE(readFile(out + "/" + log).find("CPUs" + others + "\n"), std::string::npos) << log;
   fs::remove_all(out);
 }
 

@@ -23,6 +23,8 @@ set_tests_properties(test_mismatch PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 # The launcher with shell processes standing in for the services (apps/launch/launcher.hpp).
 tauguard_add_test(test_launcher SOURCES test_launcher.cpp LIBS tauguard::launch)
+# The CPU plan (--loop-cpu) of demo, soak and bench latency: pure, no process.
+tauguard_add_test(test_cpu_plan SOURCES test_cpu_plan.cpp LIBS tauguard::launch)
 add_dependencies(test_launcher tauguard_sim_bridge)  # the wall limit's case runs a real bridge
 
 # The processes' recovery from a discovery that never completes (issue 13 §4): domains 120-122.
