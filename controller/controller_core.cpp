@@ -247,10 +247,9 @@ ReportReach reportReachOf(const model::Model& model, const collision::CollisionM
   reach.reporting = cm.options.reportingDistance();
   reach.max_age = max_age;
   reach.period = period;
-  reach.approach_speed =
-      approach_bound >= 0
-          ? approach_bound
-          : collision::maxApproachSpeed(model, cm, collision::urdfVelocityLimits(model));
+  reach.urdf_approach_speed =
+      collision::maxApproachSpeed(model, cm, collision::urdfVelocityLimits(model));
+  reach.approach_speed = approach_bound >= 0 ? approach_bound : reach.urdf_approach_speed;
   // The environment class: the robot side's point speed (the user's bound replaces it as for
   // the self pairs) plus the obstacles' own (environment.max_obstacle_speed).
   if (!cm.environment_volumes.empty()) {

@@ -253,6 +253,7 @@ struct ReportReach {
   double law_reach = 0.0;       ///< max(d0, z2) of the law [m]
   double reporting = 0.0;       ///< the collision model's reporting distance [m]
   double approach_speed = 0.0;  ///< v_max [m/s]: joint velocity limits or a configured bound
+  double urdf_approach_speed = 0.0;  ///< v_max of the URDF's joint velocity limits [m/s]
   int max_age = 0;              ///< states
   double period = 0.0;          ///< T [s]
   // The environment class (0 when the controller takes no obstacles into account).

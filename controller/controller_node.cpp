@@ -183,8 +183,7 @@ int main(int argc, char** argv) {
     // The report reach (docs/collision.md "Report reach"): checked before anything runs.
     const tc::ReportReach reach = tc::reportReachOf(model, collision_setup.collision, config,
                                                     max_age, period, approach_bound);
-    const double urdf_speed = collision::maxApproachSpeed(model, collision_setup.collision,
-                                                          collision::urdfVelocityLimits(model));
+    const double urdf_speed = reach.urdf_approach_speed;
     if (approach_bound >= 0 && approach_bound < urdf_speed)
       spdlog::warn(
           "--max-approach-speed {:.3f} m/s is below the bound of the URDF's velocity limits "
