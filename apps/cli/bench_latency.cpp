@@ -636,7 +636,6 @@ int benchLatencyMain(int argc, char** argv) {
   int domain = 150 + static_cast<int>(::getpid() % 50);
   bool json = false, compare = false, compare_viz = false, viz_idle = false;
   std::string viz_parts = "viz,client,record";
-  int loop_cpu = -1;
   launch::CpuPlan cpus;
   std::string security;
   bool insecure = false;
@@ -669,20 +668,13 @@ int benchLatencyMain(int argc, char** argv) {
       else if (a == "--viz-parts")
         viz_parts = args.value();
       else if (a == "--loop-cpu")
-        loop_cpu = static_cast<int>(args.whole());
+        cpus = launch::loopCpuPlan(args.whole());
       else
         args.unknown();
     }
     if (compare && insecure) throw UsageError("--compare-security and --insecure contradict");
     if (!(duration > 0) || !(block >= 0.2) || !std::isfinite(duration) || !std::isfinite(block))
       throw UsageError("--duration must be > 0 and --block >= 0.2");
-    if (loop_cpu >= 0) {
-      try {
-        cpus = launch::CpuPlan::split(loop_cpu, launch::allowedCpus());
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(e.what());
-      }
-    }
   } catch (const UsageError& e) {
     std::cerr << "tauguard bench latency: " << e.what() << "\n" << kUsage;
     return 2;
@@ -703,10 +695,11 @@ int benchLatencyMain(int argc, char** argv) {
     }
     std::vector<Run> runs;
     if (compare || security.empty())
-      runs.push_back(runOnce(duration, block, domain, "", json, compare_viz, viz_idle, viz_parts, cpus));
-    if (!security.empty())
       runs.push_back(
-          runOnce(duration, block, domain, security, json, compare_viz, viz_idle, viz_parts, cpus));
+          runOnce(duration, block, domain, "", json, compare_viz, viz_idle, viz_parts, cpus));
+    if (!security.empty())
+      runs.push_back(runOnce(duration, block, domain, security, json, compare_viz, viz_idle,
+                             viz_parts, cpus));
     if (json) {
       JsonWriter w(std::cout);
       if (!compare) {

@@ -711,7 +711,6 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
 
 int demoMain(int argc, char** argv) {
   Options o;
-  int loop_cpu = -1;
   try {
     ArgReader args(argc, argv);
     while (args.next()) {
@@ -738,18 +737,12 @@ int demoMain(int argc, char** argv) {
         o.domain = static_cast<int>(args.number());
         if (o.domain < 0 || o.domain > 232) throw UsageError("--domain must be in 0..232");
       } else if (a == "--loop-cpu")
-        loop_cpu = static_cast<int>(args.whole());
+        o.cpus = launch::loopCpuPlan(args.whole());
       else
         args.unknown();
     }
-    if (loop_cpu >= 0) {
-      if (o.inproc) throw UsageError("--loop-cpu places processes: not with --inproc");
-      try {
-        o.cpus = launch::CpuPlan::split(loop_cpu, launch::allowedCpus());
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(e.what());
-      }
-    }
+    if (o.inproc && o.cpus.active())
+      throw UsageError("--loop-cpu places processes: not with --inproc");
   } catch (const UsageError& e) {
     std::cerr << "tauguard demo: " << e.what() << "\n" << kUsage;
     return 2;

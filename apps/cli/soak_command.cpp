@@ -95,7 +95,6 @@ int soakMain(int argc, char** argv) {
   launch::SecurityChoice security_choice;
   std::string csv_path, logs;
   node::RealtimeOptions realtime;
-  int loop_cpu = -1;
   launch::CpuPlan cpus;
   try {
     realtime = node::realtimeOptions(argc, argv);
@@ -121,21 +120,14 @@ int soakMain(int argc, char** argv) {
       else if (a == "--json")
         json = true;
       else if (a == "--loop-cpu")
-        loop_cpu = static_cast<int>(args.whole());
+        cpus = launch::loopCpuPlan(args.whole());
       else if (!launch::parseSecurityOption(
                    a, [&] { return args.value(); }, security_choice))
         args.unknown();
     }
     if (warmup >= duration) throw UsageError("--warmup must be shorter than --duration");
-    if (loop_cpu >= 0) {
-      if (!realtime.cpus.empty())
-        throw UsageError("--loop-cpu and --cpus (TAUGUARD_CPUS) both place the processes: give one");
-      try {
-        cpus = launch::CpuPlan::split(loop_cpu, launch::allowedCpus());
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(e.what());
-      }
-    }
+    if (cpus.active() && !realtime.cpus.empty())
+      throw UsageError("--loop-cpu and --cpus (TAUGUARD_CPUS) both place the processes: give one");
   } catch (const std::exception& e) {
     std::cerr << "tauguard soak: " << e.what() << "\n" << kUsage;
     return 2;

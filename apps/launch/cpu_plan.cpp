@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "services/common/cli_args.hpp"
+
 namespace tauguard::launch {
 
 namespace {
@@ -46,6 +48,12 @@ CpuPlan CpuPlan::split(int loop_cpu, const std::vector<int>& allowed) {
   return p;
 }
 
+CpuPlan CpuPlan::forLoopCpu(long n) {
+  if (n < 0 || n >= CPU_SETSIZE)
+    throw std::invalid_argument("--loop-cpu " + std::to_string(n) + ": not a CPU number");
+  return split(static_cast<int>(n), allowedCpus());
+}
+
 void CpuPlan::place(RunPlan& plan) const {
   if (!active()) return;
   const std::string loop = std::to_string(loop_cpu), rest = cpuList(others);
@@ -57,6 +65,14 @@ std::string CpuPlan::describe() const {
   if (!active()) return "none (the scheduler places every process)";
   return "the loop (bridge, controller) on CPU " + std::to_string(loop_cpu) +
          ", the other processes on CPU " + cpuList(others);
+}
+
+CpuPlan loopCpuPlan(long n) {
+  try {
+    return CpuPlan::forLoopCpu(n);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
 }
 
 std::vector<int> allowedCpus() {

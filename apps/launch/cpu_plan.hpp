@@ -36,6 +36,10 @@ struct CpuPlan {
   /// \p allowed, or it is the only one (nothing left for the other processes).
   static CpuPlan split(int loop_cpu, const std::vector<int>& allowed);
 
+  /// The plan of `--loop-cpu N` for this process: split(N, allowedCpus()). \throws
+  /// std::invalid_argument as split(), and for a negative N.
+  static CpuPlan forLoopCpu(long n);
+
   /// Appends `--cpus` to every process of \p plan (services and driver): the loop's path on
   /// loop_cpu, the others on the other CPUs. Nothing when inactive. \throws
   /// std::invalid_argument if a process already has --cpus (two placements would contradict).
@@ -47,5 +51,9 @@ struct CpuPlan {
 
 /// The CPUs the calling process may run on (sched_getaffinity), ascending.
 std::vector<int> allowedCpus();
+
+/// CpuPlan::forLoopCpu(n) for a command's `--loop-cpu N`, its refusal a UsageError
+/// (services/common/cli_args.hpp: the command prints it with its usage and exits 2).
+CpuPlan loopCpuPlan(long n);
 
 }  // namespace tauguard::launch

@@ -39,10 +39,18 @@ TEST(BenchLatencyOutputs, BadBlockIsAUsageError) {
   EXPECT_NE(r.err.find("--block"), std::string::npos) << r.err;
 }
 
+TEST(BenchLatencyOutputs, ALoopCpuThisProcessMayNotUseIsAUsageError) {
+  const CommandResult r = tauguard("bench latency --loop-cpu 1000");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--loop-cpu 1000: not a CPU this process may use"), std::string::npos)
+      << r.err;
+}
+
 TEST(BenchLatencyOutputs, TwoBlocksReportConsistentRatiosTripsAndGoals) {
   const CommandResult r = tauguard("bench latency --duration 4 --block 1 --domain 181 --json");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const YAML::Node j = YAML::Load(r.out);
+  EXPECT_TRUE(j["loop_cpu"].IsNull()) << "no CPU plan unless --loop-cpu";
   ASSERT_TRUE(j["blocks"].IsSequence()) << r.out;
   ASSERT_EQ(j["blocks"].size(), 2u) << r.out;
   const int wd = j["watchdog_cycles"].as<int>();

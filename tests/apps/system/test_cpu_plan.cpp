@@ -74,6 +74,13 @@ TEST(CpuPlan, RefusesACpuNotAllowedTheOnlyCpuAndASecondPlacement) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("the only CPU"), std::string::npos) << e.what();
   }
+  try {
+    CpuPlan::forLoopCpu(-1);
+    FAIL() << "a negative CPU";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--loop-cpu -1: not a CPU number"), std::string::npos)
+        << e.what();
+  }
   RunPlan plan;
   plan.services.push_back(tauguard::launch::service("monitor", {"--cpus", "1"}));
   plan.driver = tauguard::launch::service("sim_bridge", {});
