@@ -3,7 +3,7 @@
 # a host folder; no tty. Everything else (images, network, security mounts) is compose.yml's.
 services:
   monitor:
-    command: "--json --csv /out/monitor_status.csv"   # strings: see compose.yml
+    command: "--json --csv /out/monitor_status.csv --expect collision_server,controller"   # strings: see compose.yml
     tty: false
     volumes:
       - ${TAUGUARD_TEST_OUT:?TAUGUARD_TEST_OUT must name the monitor's output folder}:/out

@@ -77,7 +77,10 @@ services:
     <<: *tauguard
     build: {context: .., dockerfile: docker/Dockerfile, target: monitor}
     image: tauguard/monitor:${TAUGUARD_TAG:-latest}
-    command: "--csv /var/lib/tauguard/monitor_status.csv"   # a string: see controller
+    # --expect: a process that has not reported within 30 s means a stalled DDS Security
+    # handshake with it: the monitor makes its participant anew (docs/security.md, Limits). The
+    # bridge does the same for its own readers (--wait-subscribers).
+    command: "--csv /var/lib/tauguard/monitor_status.csv --expect collision_server,controller"   # a string: see controller
     tty: true             # the live table redraws in place in `up` / `attach`
     volumes:
       - ../config/dds_profiles.xml:/etc/tauguard/dds_profiles.xml:ro

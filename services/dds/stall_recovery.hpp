@@ -68,20 +68,36 @@ class Recreatable {
       if (matched(*current_, wait)) return true;
       const auto waited =
           std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - started);
-      if (attempt_ >= policy_.attempts || Clock::now() >= until) {
+      if (Clock::now() >= until) {
         report_(what_ + ": " + peer + " not matched within " + seconds(waited) + " s on attempt " +
                 std::to_string(attempt_) + " of " + std::to_string(policy_.attempts) +
                 ": giving up");
         return false;
       }
-      report_(what_ + ": " + peer + " not matched within " + seconds(waited) +
-              " s (a stalled DDS handshake, docs/security.md): participant recreated, attempt " +
-              std::to_string(attempt_ + 1) + " of " + std::to_string(policy_.attempts));
-      current_.reset();  // the old participant leaves first: its GUID is gone for the peers
-      current_ = make_(++attempt_);
-      ++recreations_;
+      if (!recreate(peer, waited)) return false;
     }
   }
+
+  /// For a caller that watches the match itself (the monitor, which waits for nothing): \p peer
+  /// has not matched within \p waited. Destroys the T and makes a new one (reported) while the
+  /// policy's attempts last; false (reported: giving up) when they are spent.
+  bool recreate(const std::string& peer, std::chrono::milliseconds waited) {
+    if (attempt_ >= policy_.attempts) {
+      report_(what_ + ": " + peer + " not matched within " + seconds(waited) + " s on attempt " +
+              std::to_string(attempt_) + " of " + std::to_string(policy_.attempts) +
+              ": giving up");
+      return false;
+    }
+    report_(what_ + ": " + peer + " not matched within " + seconds(waited) +
+            " s (a stalled DDS handshake, docs/security.md): participant recreated, attempt " +
+            std::to_string(attempt_ + 1) + " of " + std::to_string(policy_.attempts));
+    current_.reset();  // the old participant leaves first: its GUID is gone for the peers
+    current_ = make_(++attempt_);
+    ++recreations_;
+    return true;
+  }
+
+  const StallPolicy& policy() const { return policy_; }
 
   /// Participants recreated so far (0: the first one matched).
   int recreations() const { return recreations_; }

@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <map>
 #include <optional>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 #include <thread>
@@ -23,6 +25,7 @@
 #include "services/common/cli_args.hpp"
 #include "services/common/json_writer.hpp"
 #include "services/dds/endpoints.hpp"
+#include "services/dds/stall_recovery.hpp"
 #include "services/node/identity.hpp"
 #include "services/node/law_faults.hpp"
 #include "services/node/node_runtime.hpp"
@@ -32,7 +35,9 @@ using namespace tauguard;
 namespace {
 
 constexpr const char* kUsage =
-    "usage: tauguard_monitor [--json] [--csv FILE] [--duration S] [--log-level L] [DDS options]\n";
+    "usage: tauguard_monitor [--json] [--csv FILE] [--duration S] [--expect P1,P2,...] "
+    "[--stall-bound S] [--log-level L]\n"
+    "                        [DDS options]\n";
 
 const char* contactsName(int c) {
   return c == 0 ? "fresh" : c == 1 ? "aged" : "none";
@@ -87,10 +92,44 @@ std::string intruderAlert(const std::string& process, const msg::LatencyReport& 
 
 }  // namespace
 
+/// The monitor's participant and readers, recreated together when an expected process has not
+/// reported to them within the stall bound (services/dds/stall_recovery.hpp).
+struct MonitorReaders {
+  explicit MonitorReaders(const tauguard::dds::DdsOptions& o)
+      : participant(o, "monitor"),
+        states(participant, "joint_state", "monitor.joint_state"),
+        commands(participant, "torque_command", "monitor.torque_command"),
+        pairs(participant, "contact_pairs", "monitor.contact_pairs"),
+        status(participant, "controller_status", "monitor.controller_status"),
+        reports(participant, "latency_report"),
+        obstacle_sets(participant, "obstacles"),
+        robot_desc(participant, "robot_description"),
+        collision_desc(participant, "collision_description", "robot_description"),
+        controller_desc(participant, "controller_description", "robot_description"),
+        created_ns(node::monotonicNs()) {}
+  tauguard::dds::Participant participant;
+  tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> states;
+  tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands;
+  tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs;
+  tauguard::dds::Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType> status;
+  tauguard::dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports;
+  tauguard::dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType> obstacle_sets;
+  // The start-up exchange: kept after their writers left (a process that refused to run).
+  tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_desc;
+  tauguard::dds::Reader<msg::CollisionDescription, msg::CollisionDescriptionPubSubType>
+      collision_desc;
+  tauguard::dds::Reader<msg::ControllerDescription, msg::ControllerDescriptionPubSubType>
+      controller_desc;
+  std::int64_t created_ns;
+  std::set<std::string> reported;  ///< the processes whose latency_report reached these readers
+};
+
 int main(int argc, char** argv) {
   bool json = false;
   std::string csv_path, log_level;
-  double duration = -1;
+  double duration = -1, stall_bound_s = 30;
+  std::vector<std::string> expect;
+  bool gave_up = false;
   node::ProcessOptions options;
   try {
     options = node::processOptions(argc, argv);
@@ -156,7 +195,16 @@ int main(int argc, char** argv) {
                      "min_distance, n_pairs, a_1..a_3,\n"
                      "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode, "
                      "law_faults)\n"
-                     "  --duration S  stop after S seconds (default: until SIGINT/SIGTERM)\n\n"
+                     "  --duration S  stop after S seconds (default: until SIGINT/SIGTERM)\n"
+                     "  --expect P1,P2,...  processes that must report (latency_report): one that "
+                     "has not reported to\n"
+                     "                the monitor's participant within the stall bound means a "
+                     "stalled DDS Security\n"
+                     "                handshake (docs/security.md): the participant and its "
+                     "readers are made anew,\n"
+                     "                4 participants at most (each logged); default: none "
+                     "expected\n"
+                     "  --stall-bound S  that bound (default 30)\n\n"
                   << node::processOptionsHelp();
         return 0;
       } else if (a == "--json")
@@ -166,6 +214,14 @@ int main(int argc, char** argv) {
       else if (a == "--duration") {
         duration = args.number();
         if (!(duration > 0)) throw UsageError("--duration must be > 0 (seconds)");
+      } else if (a == "--expect") {
+        std::stringstream list(args.value());
+        for (std::string p; std::getline(list, p, ',');)
+          if (!p.empty()) expect.push_back(p);
+        if (expect.empty()) throw UsageError("--expect needs process names (e.g. controller)");
+      } else if (a == "--stall-bound") {
+        stall_bound_s = args.number();
+        if (!(stall_bound_s > 0)) throw UsageError("--stall-bound must be > 0 (seconds)");
       } else if (a == "--log-level")
         log_level = args.value();
       else
@@ -179,26 +235,15 @@ int main(int argc, char** argv) {
     node::setupLogging("monitor", log_level);
     node::installStopHandlers();
     node::applyRealtime(options.realtime);
-    tauguard::dds::Participant participant(options.dds, "monitor");
-    tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> states(
-        participant, "joint_state", "monitor.joint_state");
-    tauguard::dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> commands(
-        participant, "torque_command", "monitor.torque_command");
-    tauguard::dds::Reader<msg::ContactPairs, msg::ContactPairsPubSubType> pairs(
-        participant, "contact_pairs", "monitor.contact_pairs");
-    tauguard::dds::Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType> status(
-        participant, "controller_status", "monitor.controller_status");
-    tauguard::dds::Reader<msg::LatencyReport, msg::LatencyReportPubSubType> reports(
-        participant, "latency_report");
-    tauguard::dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType> obstacle_sets(participant,
-                                                                                      "obstacles");
-    // The start-up exchange: kept after their writers left (a process that refused to run).
-    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_desc(
-        participant, "robot_description");
-    tauguard::dds::Reader<msg::CollisionDescription, msg::CollisionDescriptionPubSubType>
-        collision_desc(participant, "collision_description", "robot_description");
-    tauguard::dds::Reader<msg::ControllerDescription, msg::ControllerDescriptionPubSubType>
-        controller_desc(participant, "controller_description", "robot_description");
+    // --expect: a process that has not reported to this participant within the stall bound
+    // means a stalled DDS Security handshake (docs/security.md, Limits): the participant and its
+    // readers are made anew (a new GUID, a new handshake with every peer), at most 4 in all.
+    tauguard::dds::StallPolicy stall;
+    stall.bound = std::chrono::milliseconds(std::lround(stall_bound_s * 1e3));
+    tauguard::dds::Recreatable<MonitorReaders> endpoints(
+        "monitor participant",
+        [&](int) { return std::make_unique<MonitorReaders>(options.dds); }, stall,
+        [](const std::string& line) { spdlog::warn("{}", line); });
     std::optional<node::RobotIdentity> bridge_id;
     std::optional<node::CollisionIdentity> collision_id;
     std::optional<node::ControllerNeeds> controller_id;
@@ -206,7 +251,7 @@ int main(int argc, char** argv) {
     msg::RobotDescription rd;
     msg::CollisionDescription cd;
     msg::ControllerDescription ctd;
-    spdlog::debug("joint_state history depth {}", states.historyDepth());
+    spdlog::debug("joint_state history depth {}", endpoints.get().states.historyDepth());
     std::ofstream csv;
     if (!csv_path.empty()) {
       csv.open(csv_path);
@@ -244,6 +289,16 @@ int main(int argc, char** argv) {
     std::int64_t next_print = start + 1'000'000'000;
     while (!node::stopRequested()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      MonitorReaders& ep = endpoints.get();
+      auto& states = ep.states;
+      auto& commands = ep.commands;
+      auto& pairs = ep.pairs;
+      auto& obstacle_sets = ep.obstacle_sets;
+      auto& status = ep.status;
+      auto& reports = ep.reports;
+      auto& robot_desc = ep.robot_desc;
+      auto& collision_desc = ep.collision_desc;
+      auto& controller_desc = ep.controller_desc;
       while (states.take(js)) {
         r_state.sample(js.header().seq());
         bridge_mode = js.bridge_mode();
@@ -302,6 +357,7 @@ int main(int argc, char** argv) {
       while (reports.take(lr)) {
         last_report[std::string(lr.process().data())] = lr;
         last_report_ns[std::string(lr.process().data())] = node::monotonicNs();
+        ep.reported.insert(std::string(lr.process().data()));
       }
 
       while (robot_desc.take(rd))
@@ -325,6 +381,16 @@ int main(int argc, char** argv) {
 
       const std::int64_t now = node::monotonicNs();
       if (now < next_print) continue;
+      if (!expect.empty() && !gave_up && now - ep.created_ns >= stall.bound.count() * 1'000'000) {
+        std::string missing;
+        for (const std::string& p : expect)
+          if (!ep.reported.count(p)) missing += (missing.empty() ? "" : ", ") + p;
+        if (!missing.empty()) {
+          const auto waited = std::chrono::milliseconds((now - ep.created_ns) / 1'000'000);
+          gave_up = !endpoints.recreate("latency_report of " + missing, waited);
+          continue;  // ep and its readers are gone: take them anew
+        }
+      }
       std::vector<std::string> mismatches = node::systemMismatches(
           bridge_id ? &*bridge_id : nullptr, collision_id ? &*collision_id : nullptr,
           controller_id ? &*controller_id : nullptr);

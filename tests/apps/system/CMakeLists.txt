@@ -27,10 +27,10 @@ tauguard_add_test(test_launcher SOURCES test_launcher.cpp LIBS tauguard::launch)
 tauguard_add_test(test_cpu_plan SOURCES test_cpu_plan.cpp LIBS tauguard::launch)
 add_dependencies(test_launcher tauguard_sim_bridge)  # the wall limit's case runs a real bridge
 
-# The processes' recovery from a discovery that never completes (issue 13 §4): domains 120-122.
+# The processes' recovery from a discovery that never completes (issue 13 §4): domains 120-122, 172.
 tauguard_add_test(test_process_stall_recovery SOURCES test_process_stall_recovery.cpp
   LIBS tauguard::launch)
-foreach(proc sim_bridge collision_server)
+foreach(proc sim_bridge collision_server monitor)
   add_dependencies(test_process_stall_recovery tauguard_${proc})
 endforeach()
 set_tests_properties(test_process_stall_recovery PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -7,6 +7,8 @@
 //   completes with every state recorded.
 // - sim_bridge --wait-subscribers recreates its participant when its readers do not match within
 //   --stall-bound, and the new participant's states reach a reader that joins afterwards.
+// - tauguard_monitor --expect recreates its participant while an expected process has not
+//   reported to it, and stops once it has (domain 172).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -81,6 +83,45 @@ TEST(ProcessStallRecovery, TheBridgeRecreatesItsParticipantUntilItsReadersMatch)
   // loses some, as in the other multi-process tests at least half arrive).
   EXPECT_EQ(rec.recorder().sessions().size(), 1u);
   EXPECT_GE(rec.states().size(), 100u);
+}
+
+TEST(ProcessStallRecovery, TheMonitorRecreatesItsParticipantUntilTheExpectedProcessesReport) {
+  // tauguard_monitor --expect: a process that has not reported to its participant within the
+  // stall bound (here: the collision server, not started yet) makes it recreate the participant
+  // and its readers; once the process reports, nothing more is recreated. Domain 172.
+  System sys(172);
+  const auto monitor = sys.start(
+      "monitor", {"--json", "--expect", "collision_server", "--stall-bound", "3"});
+  const std::string log = sys.path("monitor.log");
+  auto count = [&](const std::string& what) {
+    const std::string text = readLog(log);
+    std::size_t n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+      ++n;
+    return n;
+  };
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (count("participant recreated") == 0 && std::chrono::steady_clock::now() < until &&
+         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
+  }
+  ASSERT_GE(count("participant recreated"), 1u) << readLog(log);
+  EXPECT_NE(readLog(log).find("latency_report of collision_server not matched within"),
+            std::string::npos)
+      << readLog(log);
+  sys.start("collision_server", {"--robot", "justin19"});
+  const std::string seen = "\"process\":\"collision_server\"";
+  while (count(seen) == 0 && std::chrono::steady_clock::now() < until &&
+         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
+  }
+  ASSERT_GE(count(seen), 1u) << "the monitor never showed the collision server\n" << readLog(log);
+  // Reported: two more stall bounds pass without another participant.
+  const std::size_t recreated = count("participant recreated");
+  const std::size_t lines = count(seen);
+  while (count(seen) < lines + 7 && std::chrono::steady_clock::now() < until &&
+         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
+  }
+  EXPECT_GE(count(seen), lines + 7) << "the monitor stopped printing";
+  EXPECT_EQ(count("participant recreated"), recreated) << readLog(log);
 }
 
 }  // namespace

@@ -92,6 +92,27 @@ TEST(StallRecovery, GivesUpAfterTheAttempts) {
   EXPECT_EQ(h.made.size(), 3u);
 }
 
+TEST(StallRecovery, RecreatedOnDemandWithinTheSameAttempts) {
+  // The monitor's use: it watches the reports itself and asks for a new participant.
+  Harness h;
+  auto r = h.make({5ms, 3});
+  EXPECT_TRUE(r.recreate("collision_server's latency_report", 30000ms));
+  EXPECT_TRUE(r.recreate("collision_server's latency_report", 30000ms));
+  EXPECT_EQ(h.made, std::vector<int>({1, 2, 3}));
+  EXPECT_EQ(h.max_alive, 1) << "the old participant must be gone before the next exists";
+  EXPECT_EQ(r.recreations(), 2);
+  EXPECT_FALSE(r.recreate("collision_server's latency_report", 30000ms));
+  EXPECT_EQ(h.made.size(), 3u) << "no participant beyond the policy's attempts";
+  ASSERT_EQ(h.reports.size(), 3u);
+  EXPECT_NE(h.reports[0].find("fake: collision_server's latency_report not matched within 30.0 s"),
+            std::string::npos)
+      << h.reports[0];
+  EXPECT_NE(h.reports[1].find("participant recreated, attempt 3 of 3"), std::string::npos)
+      << h.reports[1];
+  EXPECT_NE(h.reports[2].find("on attempt 3 of 3: giving up"), std::string::npos)
+      << h.reports[2];
+}
+
 TEST(StallRecovery, TheTimeoutBoundsTheWholeWait) {
   Harness h;
   auto r = h.make({1000ms, 100});
