@@ -1,11 +1,10 @@
 #include "apps/launch/cpu_plan.hpp"
 
-#include <sched.h>
-
 #include <algorithm>
 #include <stdexcept>
 
 #include "services/common/cli_args.hpp"
+#include "services/node/cpu_affinity.hpp"
 
 namespace tauguard::launch {
 
@@ -51,7 +50,7 @@ CpuPlan CpuPlan::split(int loop_cpu, const std::vector<int>& allowed) {
 CpuPlan CpuPlan::forLoopCpu(long n) {
   if (n < 0 || n >= CPU_SETSIZE)
     throw std::invalid_argument("--loop-cpu " + std::to_string(n) + ": not a CPU number");
-  return split(static_cast<int>(n), allowedCpus());
+  return split(static_cast<int>(n), node::allowedCpus());
 }
 
 void CpuPlan::place(RunPlan& plan) const {
@@ -73,16 +72,6 @@ CpuPlan loopCpuPlan(long n) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-}
-
-std::vector<int> allowedCpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  std::vector<int> cpus;
-  if (sched_getaffinity(0, sizeof(set), &set) != 0) return cpus;
-  for (int c = 0; c < CPU_SETSIZE; ++c)
-    if (CPU_ISSET(c, &set)) cpus.push_back(c);
-  return cpus;
 }
 
 }  // namespace tauguard::launch

@@ -36,7 +36,7 @@ struct CpuPlan {
   /// \p allowed, or it is the only one (nothing left for the other processes).
   static CpuPlan split(int loop_cpu, const std::vector<int>& allowed);
 
-  /// The plan of `--loop-cpu N` for this process: split(N, allowedCpus()). \throws
+  /// The plan of `--loop-cpu N` for this process: split(N, node::allowedCpus()). \throws
   /// std::invalid_argument as split(), and for a negative N.
   static CpuPlan forLoopCpu(long n);
 
@@ -48,9 +48,6 @@ struct CpuPlan {
   /// "the loop (bridge, controller) on CPU 1, the other processes on CPU 0" (or "none").
   std::string describe() const;
 };
-
-/// The CPUs the calling process may run on (sched_getaffinity), ascending.
-std::vector<int> allowedCpus();
 
 /// CpuPlan::forLoopCpu(n) for a command's `--loop-cpu N`, its refusal a UsageError
 /// (services/common/cli_args.hpp: the command prints it with its usage and exits 2).

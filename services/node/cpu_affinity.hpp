@@ -31,6 +31,18 @@ inline std::vector<int> parseCpuList(const std::string& text, const std::string&
   return cpus;
 }
 
+/// The CPUs the calling process may run on (sched_getaffinity), ascending; empty if the call
+/// fails.
+inline std::vector<int> allowedCpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cpus;
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) return cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  return cpus;
+}
+
 /// Restricts the calling process (and the threads it creates afterwards) to \p cpus. Returns 0
 /// or the errno of the refusal.
 inline int setCpuAffinity(const std::vector<int>& cpus) {

@@ -113,11 +113,9 @@ std::string describeScheduling() {
   sched_getparam(0, &p);
   s << (policy == SCHED_FIFO ? "SCHED_FIFO" : policy == SCHED_RR ? "SCHED_RR" : "SCHED_OTHER");
   if (policy == SCHED_FIFO || policy == SCHED_RR) s << " priority " << p.sched_priority;
-  cpu_set_t set;
-  if (sched_getaffinity(0, sizeof(set), &set) == 0) {
+  if (const std::vector<int> cpus = allowedCpus(); !cpus.empty()) {
     s << ", CPUs";
-    for (int c = 0; c < CPU_SETSIZE; ++c)
-      if (CPU_ISSET(c, &set)) s << ' ' << c;
+    for (int c : cpus) s << ' ' << c;
   }
   return s.str();
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "apps/launch/cpu_plan.hpp"
+#include "services/node/cpu_affinity.hpp"
 
 namespace {
 
@@ -94,7 +95,7 @@ TEST(CpuPlan, RefusesACpuNotAllowedTheOnlyCpuAndASecondPlacement) {
 }
 
 TEST(CpuPlan, AllowedCpusAreTheCallersAffinityInOrder) {
-  const std::vector<int> cpus = tauguard::launch::allowedCpus();
+  const std::vector<int> cpus = tauguard::node::allowedCpus();
   ASSERT_FALSE(cpus.empty());
   EXPECT_TRUE(std::is_sorted(cpus.begin(), cpus.end()));
 }
