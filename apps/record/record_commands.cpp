@@ -6,7 +6,6 @@
 #include <map>
 #include <iostream>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include "apps/record/background.hpp"
@@ -17,15 +16,6 @@
 
 namespace tauguard::record {
 namespace {
-
-std::vector<std::string> splitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 std::string topicNames() {
   std::string s;

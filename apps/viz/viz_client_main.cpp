@@ -16,12 +16,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <websocketpp/client.hpp>
 
 #include "apps/record/background.hpp"
+#include "services/common/cli_args.hpp"
 #include "services/node/cpu_affinity.hpp"
 #include <websocketpp/config/asio_no_tls_client.hpp>
 
@@ -101,13 +101,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::set<std::string> wanted;
-  {
-    std::stringstream ss(topics_arg);
-    std::string t;
-    while (std::getline(ss, t, ','))
-      if (!t.empty()) wanted.insert(t);
-  }
+  const std::vector<std::string> topic_list = tauguard::splitList(topics_arg);
+  const std::set<std::string> wanted(topic_list.begin(), topic_list.end());
   if (!cpus.empty())
     if (const int err = tauguard::node::setCpuAffinity(cpus); err != 0) {
       std::cerr << "tauguard_viz_client: --cpus: sched_setaffinity failed: " << std::strerror(err)

@@ -2,6 +2,7 @@
 /// \file
 /// Command-line helpers shared by the tauguard subcommands.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -15,6 +16,18 @@ class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// "a,b,,c" -> {a, b, c}: the non-empty items of a comma-separated list (names, topics).
+inline std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    if (comma > start) out.push_back(text.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
 
 /// Parses "a,b,c" into numbers; \p what names the option in messages.
 inline std::vector<double> parseNumberList(const std::string& text, const std::string& what) {

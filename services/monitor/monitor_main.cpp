@@ -16,7 +16,6 @@
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 #include <thread>
@@ -215,9 +214,7 @@ int main(int argc, char** argv) {
         duration = args.number();
         if (!(duration > 0)) throw UsageError("--duration must be > 0 (seconds)");
       } else if (a == "--expect") {
-        std::stringstream list(args.value());
-        for (std::string p; std::getline(list, p, ',');)
-          if (!p.empty()) expect.push_back(p);
+        expect = splitList(args.value());
         if (expect.empty()) throw UsageError("--expect needs process names (e.g. controller)");
       } else if (a == "--stall-bound") {
         stall_bound_s = args.number();
