@@ -68,12 +68,7 @@ class Recreatable {
       if (matched(*current_, wait)) return true;
       const auto waited =
           std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - started);
-      if (Clock::now() >= until) {
-        report_(what_ + ": " + peer + " not matched within " + seconds(waited) + " s on attempt " +
-                std::to_string(attempt_) + " of " + std::to_string(policy_.attempts) +
-                ": giving up");
-        return false;
-      }
+      if (Clock::now() >= until) return giveUp(peer, waited);
       if (!recreate(peer, waited)) return false;
     }
   }
@@ -82,12 +77,7 @@ class Recreatable {
   /// has not matched within \p waited. Destroys the T and makes a new one (reported) while the
   /// policy's attempts last; false (reported: giving up) when they are spent.
   bool recreate(const std::string& peer, std::chrono::milliseconds waited) {
-    if (attempt_ >= policy_.attempts) {
-      report_(what_ + ": " + peer + " not matched within " + seconds(waited) + " s on attempt " +
-              std::to_string(attempt_) + " of " + std::to_string(policy_.attempts) +
-              ": giving up");
-      return false;
-    }
+    if (attempt_ >= policy_.attempts) return giveUp(peer, waited);
     report_(what_ + ": " + peer + " not matched within " + seconds(waited) +
             " s (a stalled DDS handshake, docs/security.md): participant recreated, attempt " +
             std::to_string(attempt_ + 1) + " of " + std::to_string(policy_.attempts));
@@ -97,13 +87,18 @@ class Recreatable {
     return true;
   }
 
-  const StallPolicy& policy() const { return policy_; }
-
   /// Participants recreated so far (0: the first one matched).
   int recreations() const { return recreations_; }
   int attempt() const { return attempt_; }
 
  private:
+  /// Reports that \p peer did not match and no participant follows; false.
+  bool giveUp(const std::string& peer, std::chrono::milliseconds waited) {
+    report_(what_ + ": " + peer + " not matched within " + seconds(waited) + " s on attempt " +
+            std::to_string(attempt_) + " of " + std::to_string(policy_.attempts) + ": giving up");
+    return false;
+  }
+
   static std::string seconds(std::chrono::milliseconds d) {
     char text[32];
     std::snprintf(text, sizeof text, "%.1f", static_cast<double>(d.count()) * 1e-3);
