@@ -14,6 +14,7 @@
 #include "services/node/obstacle_messages.hpp"
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
+#include "services/dds/observer_copy.hpp"
 #include "services/node/node_runtime.hpp"
 #include "services/node/validation.hpp"
 
@@ -100,7 +101,8 @@ int main(int argc, char** argv) {
       description_writer.write(d);
     }
     msg::RobotDescription bridge_description;
-    tauguard::dds::Writer<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer(
+    // With the observers' copy (services/dds/observer_copy.hpp).
+    tauguard::dds::ObservedWriter<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer(
         participant, "contact_pairs");
     node::LatencyReporter reporter(participant, "collision_server");
     latency::StageLatencies stages;
@@ -242,6 +244,7 @@ int main(int argc, char** argv) {
       std::lock_guard<std::mutex> lock(report_mutex);
       counters.deadline_missed_requested = state_reader.deadlineMissed();
       counters.deadline_missed_offered = pairs_writer.deadlineMissed();
+      counters.observer_copies_dropped = pairs_writer.copy().dropped();
       reporter.maybePublish(node::monotonicNs(), stages, counters);
       if (world.expired() != expired_logged) {
         spdlog::warn("obstacle set of '{}' expired (no newer set within its lifetime); {} so far",

@@ -219,6 +219,35 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>RELIABLE</kind></reliability></qos>
     </data_reader>
+    <!-- The observers' partition (services/dds/observer_copy.hpp, docs/dds.md "Observers"):
+         the control processes publish a copy of each 1 kHz stream here, off their loop, and
+         the monitor, the viewer and the recorder read it here. The partition keeps the two
+         apart: a reader in it never matches a control writer (the control partition is the
+         default, empty one), so an observer costs the loop no send. The profile "observers"
+         gives the observers' publisher and subscriber their partition; "observer.<topic>" are
+         the copies' writers (best effort, a history as deep as one batch of copies). -->
+    <data_writer profile_name="observers">
+      <qos><partition><names><name>tauguard_observers</name></names></partition></qos>
+    </data_writer>
+    <data_reader profile_name="observers">
+      <qos><partition><names><name>tauguard_observers</name></names></partition></qos>
+    </data_reader>
+    <data_writer profile_name="observer.joint_state">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>BEST_EFFORT</kind></reliability></qos>
+    </data_writer>
+    <data_writer profile_name="observer.torque_command">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>BEST_EFFORT</kind></reliability></qos>
+    </data_writer>
+    <data_writer profile_name="observer.contact_pairs">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>BEST_EFFORT</kind></reliability></qos>
+    </data_writer>
+    <data_writer profile_name="observer.controller_status">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>BEST_EFFORT</kind></reliability></qos>
+    </data_writer>
     <!-- The monitor counts every sample of the control streams: same QoS, deeper history
          (a keep-last-1 reader polled by a slower loop would report its own overwrites as loss),
          and no data sharing (as everywhere; see the top). -->

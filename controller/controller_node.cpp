@@ -20,6 +20,7 @@
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
 #include "services/common/paths.hpp"
+#include "services/dds/observer_copy.hpp"
 #include "services/model/urdf_loader.hpp"
 #include "services/node/identity.hpp"
 #include "services/node/law_faults.hpp"
@@ -206,10 +207,12 @@ int main(int argc, char** argv) {
     // The joint_state and contact_pairs readers are created last (below): their callbacks answer.
     tauguard::dds::Reader<msg::TaskTarget, msg::TaskTargetPubSubType> target_reader(participant,
                                                                                     "task_target");
-    tauguard::dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_writer(
+    // Both with the observers' copy (services/dds/observer_copy.hpp): the monitor, the viewer
+    // and the recorder read the copies, never these writers.
+    tauguard::dds::ObservedWriter<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_writer(
         participant, "torque_command");
-    tauguard::dds::Writer<msg::ControllerStatus, msg::ControllerStatusPubSubType> status_writer(
-        participant, "controller_status");
+    tauguard::dds::ObservedWriter<msg::ControllerStatus, msg::ControllerStatusPubSubType>
+        status_writer(participant, "controller_status");
     node::LatencyReporter reporter(participant, "controller");
 
     // Start-up exchange (services/node/identity.hpp): what this controller needs; the bridge's
@@ -508,6 +511,8 @@ int main(int argc, char** argv) {
       }
       counters.cycles = cycles;
       counters.deadline_missed_offered = command_writer.deadlineMissed();
+      counters.observer_copies_dropped =
+          command_writer.copy().dropped() + status_writer.copy().dropped();
       counters.mode = static_cast<std::uint8_t>(contacts);
     };
 

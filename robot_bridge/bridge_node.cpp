@@ -16,6 +16,7 @@
 #include "services/common/paths.hpp"
 #include "services/config/config_reader.hpp"
 #include "services/dds/endpoints.hpp"
+#include "services/dds/observer_copy.hpp"
 #include "services/dds/stall_recovery.hpp"
 #include "services/model/urdf_loader.hpp"
 #include "services/node/identity.hpp"
@@ -34,7 +35,8 @@ constexpr const char* kCommonHelp =
     "                           state is offered again every 50 ms until answered or "
     "lockstep_timeout\n"
     "  --steps N                stop after N cycles (default: until SIGINT/SIGTERM)\n"
-    "  --wait-subscribers N     before the first cycle, wait until N joint_state readers match;\n"
+    "  --wait-subscribers N     before the first cycle, wait until N joint_state readers match\n"
+    "                           (the loop's, and the observers' of its copy: docs/dds.md);\n"
     "                           the participant is recreated each time they have not within the\n"
     "                           stall bound (a stalled DDS Security handshake, docs/security.md)\n"
     "  --stall-bound S          that bound in seconds (default 30)\n"
@@ -63,7 +65,8 @@ struct BridgeEndpoints {
     reporter.watch([this] { return command_reader.pinStatus(); });
   }
   dds::Participant participant;
-  dds::Writer<msg::JointState, msg::JointStatePubSubType> state_writer;
+  /// With the observers' copy (services/dds/observer_copy.hpp): no observer reads the loop's.
+  dds::ObservedWriter<msg::JointState, msg::JointStatePubSubType> state_writer;
   dds::Writer<msg::RobotDescription, msg::RobotDescriptionPubSubType> description_writer;
   dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_reader;
   node::LatencyReporter reporter;
@@ -170,7 +173,9 @@ int runBridge(
           [&](BridgeEndpoints& e, std::chrono::milliseconds wait) {
             const auto until = std::chrono::steady_clock::now() + wait;
             while (!node::stopRequested()) {
-              if (e.state_writer.waitForMatched(o.wait_subscribers, std::chrono::milliseconds(200)))
+              // The loop's readers and the observers of its copy (a recorder that should see
+              // the first state): services/dds/observer_copy.hpp.
+              if (e.state_writer.waitForReaders(o.wait_subscribers, std::chrono::milliseconds(200)))
                 return true;
               if (std::chrono::steady_clock::now() >= until) return false;
             }
@@ -311,6 +316,7 @@ int runBridge(
       }
       counters.mode = static_cast<std::uint8_t>(core.mode());
       counters.deadline_missed_offered = state_writer.deadlineMissed();
+      counters.observer_copies_dropped = state_writer.copy().dropped();
       counters.deadline_missed_requested = command_reader.deadlineMissed();
       reporter.maybePublish(node::monotonicNs(), stages, counters);
 

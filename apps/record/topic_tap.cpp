@@ -15,6 +15,7 @@
 
 #include "apps/record/canonical.hpp"
 #include "idl/tauguard_msgsPubSubTypes.h"
+#include "services/dds/observer_copy.hpp"
 
 namespace tauguard::record {
 
@@ -121,7 +122,9 @@ template <typename T, typename PubSub>
 struct TypedReader final : TopicTap::TopicReader {
   TypedReader(dds::Participant& p, const std::string& topic, std::function<void()> w) {
     wake = std::move(w);
-    subscriber = p.subscriber();
+    // The 1 kHz control streams from the copies the control processes publish for observers
+    // (services/dds/observer_copy.hpp): this reader never adds to the loop's sends.
+    subscriber = dds::observedStream(topic) ? p.observerSubscriber() : p.subscriber();
     auto* t = p.topic(topic, fdds::TypeSupport(new PubSub()));
     const std::string recorder = "recorder." + topic;
     fdds::DataReaderQos qos;
@@ -221,9 +224,12 @@ template <typename T, typename PubSub>
 struct TypedWriter final : TopicWriter::Impl {
   TypedWriter(dds::Participant& p, const std::string& name) {
     topic = name;
-    publisher = p.publisher();
+    // A replay is for observers (the monitor, the viewer): the control streams go to the
+    // observers' partition, where no bridge or controller reads (services/dds/observer_copy.hpp).
+    const bool observed = dds::observedStream(name);
+    publisher = observed ? p.observerPublisher() : p.publisher();
     auto* t = p.topic(name, fdds::TypeSupport(new PubSub()));
-    const std::string profile = profileOf(name);
+    const std::string profile = observed ? "observer." + name : profileOf(name);
     writer = publisher->create_datawriter_with_profile(t, profile);
     if (!writer)
       throw dds::DdsError("create writer for " + name + " with profile '" + profile + "' failed");

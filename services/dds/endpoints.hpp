@@ -37,23 +37,25 @@ namespace tauguard::dds {
 template <typename T, typename PubSubType>
 class Writer : private eprosima::fastdds::dds::DataWriterListener {
  public:
-  /// QoS from the profile named \p profile, by default the topic's name.
-  Writer(Participant& p, const std::string& topic_name, const std::string& profile = "")
-      : participant_(p) {
+  /// QoS from the profile named \p profile, by default the topic's name; in the control
+  /// partition, or in the observers' (observer_copy.hpp).
+  Writer(Participant& p, const std::string& topic_name, const std::string& profile = "",
+         Partition partition = Partition::Control)
+      : publisher_(partition == Partition::Observers ? p.observerPublisher() : p.publisher()) {
     const std::string prof = profile.empty() ? topic_name : profile;
     auto* t = p.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
-    writer_ = p.publisher()->create_datawriter_with_profile(t, prof, this);
+    writer_ = publisher_->create_datawriter_with_profile(t, prof, this);
     if (!writer_)
       throw DdsError("create writer for " + topic_name + " with profile '" + prof + "' failed");
     eprosima::fastdds::dds::DataWriterQos q;
-    if (p.publisher()->get_datawriter_qos_from_profile("deadline." + prof, q) ==
+    if (publisher_->get_datawriter_qos_from_profile("deadline." + prof, q) ==
         ReturnCode_t::RETCODE_OK)
       gap_.setPeriod(q.deadline().period.to_ns());
   }
   ~Writer() override {
     if (writer_) {
       writer_->set_listener(nullptr);
-      participant_.publisher()->delete_datawriter(writer_);
+      publisher_->delete_datawriter(writer_);
     }
   }
   Writer(const Writer&) = delete;
@@ -64,6 +66,15 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
                      std::chrono::steady_clock::now().time_since_epoch())
                      .count());
     return writer_->write(const_cast<T*>(&sample));
+  }
+  /// As write, with the source timestamp \p source_ns (system clock, ns since the epoch)
+  /// instead of now: a copy keeps its original's (observer_copy.hpp).
+  bool write(const T& sample, std::int64_t source_ns) {
+    const eprosima::fastrtps::Time_t stamp(static_cast<std::int32_t>(source_ns / 1'000'000'000),
+                                           static_cast<std::uint32_t>(source_ns % 1'000'000'000));
+    return writer_->write_w_timestamp(const_cast<T*>(&sample),
+                                      eprosima::fastdds::dds::HANDLE_NIL,
+                                      stamp) == ReturnCode_t::RETCODE_OK;
   }
   int matched() const { return matched_.load(); }
   /// Reliable writers: waits until every matched reader acknowledged what was written.
@@ -93,7 +104,7 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
     ++deadline_missed_;
   }
 
-  Participant& participant_;
+  eprosima::fastdds::dds::Publisher* publisher_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   latency::GapDeadline gap_;
   std::atomic<int> matched_{0};
@@ -158,16 +169,18 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   using Callback = std::function<void(const T&)>;
 
   /// Every writer accepted (Delivery::Direct). QoS from the profile named \p profile, by
-  /// default the topic's name.
-  Reader(Participant& p, const std::string& topic_name, const std::string& profile = "")
-      : Reader(p, topic_name, profile, std::nullopt, Delivery::Direct, nullptr) {}
+  /// default the topic's name; in the control partition, or in the observers' (the copies of
+  /// the control streams: observer_copy.hpp).
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile = "",
+         Partition partition = Partition::Control)
+      : Reader(p, topic_name, profile, std::nullopt, Delivery::Direct, nullptr, partition) {}
 
   /// A control stream: only its legitimate writer (\p pin: writer_pin.hpp) is accepted, filtered
   /// in the receive thread; \p delivery Mailbox, Callback (with \p callback) or WaitSet.
   Reader(Participant& p, const std::string& topic_name, const std::string& profile, WriterPin pin,
          Delivery delivery = Delivery::Mailbox, Callback callback = nullptr)
       : Reader(p, topic_name, profile, std::optional<WriterPin>(std::move(pin)), delivery,
-               std::move(callback)) {}
+               std::move(callback), Partition::Control) {}
 
   ~Reader() override {
     if (observer_ >= 0) participant_.removeNameObserver(observer_);
@@ -182,7 +195,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
         waitset_.reset();
       }
       reader_->set_listener(nullptr);
-      participant_.subscriber()->delete_datareader(reader_);
+      subscriber_->delete_datareader(reader_);
     }
   }
   Reader(const Reader&) = delete;
@@ -297,8 +310,12 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
 
  private:
   Reader(Participant& p, const std::string& topic_name, const std::string& profile,
-         std::optional<WriterPin> pin, Delivery delivery, Callback callback)
-      : participant_(p), pin_(std::move(pin)), delivery_(delivery), callback_(std::move(callback)) {
+         std::optional<WriterPin> pin, Delivery delivery, Callback callback, Partition partition)
+      : participant_(p),
+        subscriber_(partition == Partition::Observers ? p.observerSubscriber() : p.subscriber()),
+        pin_(std::move(pin)),
+        delivery_(delivery),
+        callback_(std::move(callback)) {
     if (delivery_ == Delivery::Callback && !callback_)
       throw DdsError("reader for " + topic_name + ": Delivery::Callback without a callback");
     if (pin_)  // names that discovery learns after the match (normally before it)
@@ -320,11 +337,11 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     // end takes it. No lock is held across create_datareader: Fast DDS calls the listener with
     // its reader's mutex held, and enabling the reader takes that mutex (a monitor joining a
     // running system deadlocked that way).
-    reader_ = p.subscriber()->create_datareader_with_profile(t, prof, this, mask);
+    reader_ = subscriber_->create_datareader_with_profile(t, prof, this, mask);
     if (!reader_)
       throw DdsError("create reader for " + topic_name + " with profile '" + prof + "' failed");
     eprosima::fastdds::dds::DataReaderQos deadline_qos;
-    if (p.subscriber()->get_datareader_qos_from_profile("deadline." + prof, deadline_qos) ==
+    if (subscriber_->get_datareader_qos_from_profile("deadline." + prof, deadline_qos) ==
         ReturnCode_t::RETCODE_OK)
       gap_.setPeriod(deadline_qos.deadline().period.to_ns());
     if (delivery_ == Delivery::Mailbox)
@@ -429,6 +446,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   }
 
   Participant& participant_;
+  eprosima::fastdds::dds::Subscriber* subscriber_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   latency::GapDeadline gap_;
   std::optional<WriterPin> pin_;

@@ -271,6 +271,38 @@ Participant::~Participant() {
   }
 }
 
+Publisher* Participant::observerPublisher() {
+  std::lock_guard<std::mutex> lock(observers_mutex_);
+  if (observer_publisher_) return observer_publisher_;
+  PublisherQos qos;
+  if (participant_->get_publisher_qos_from_profile(kObserversProfile, qos) !=
+      ReturnCode_t::RETCODE_OK)
+    throw DdsError(options_.profiles_file + ": no data_writer profile '" + kObserversProfile +
+                   "' (the observers' partition, docs/dds.md)");
+  if (qos.partition().empty())
+    throw DdsError(options_.profiles_file + ": profile '" + kObserversProfile +
+                   "' names no partition (the observers' copies would reach the control readers)");
+  observer_publisher_ = participant_->create_publisher(qos);
+  if (!observer_publisher_) throw DdsError("create the observers' publisher failed");
+  return observer_publisher_;
+}
+
+Subscriber* Participant::observerSubscriber() {
+  std::lock_guard<std::mutex> lock(observers_mutex_);
+  if (observer_subscriber_) return observer_subscriber_;
+  SubscriberQos qos;
+  if (participant_->get_subscriber_qos_from_profile(kObserversProfile, qos) !=
+      ReturnCode_t::RETCODE_OK)
+    throw DdsError(options_.profiles_file + ": no data_reader profile '" + kObserversProfile +
+                   "' (the observers' partition, docs/dds.md)");
+  if (qos.partition().empty())
+    throw DdsError(options_.profiles_file + ": profile '" + kObserversProfile +
+                   "' names no partition (the observers would read the control writers)");
+  observer_subscriber_ = participant_->create_subscriber(qos);
+  if (!observer_subscriber_) throw DdsError("create the observers' subscriber failed");
+  return observer_subscriber_;
+}
+
 Topic* Participant::topic(const std::string& name, TypeSupport type) {
   if (auto it = topics_.find(name); it != topics_.end()) return it->second;
   if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)

@@ -30,6 +30,17 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The two DDS partitions (DESIGN.md §2, docs/dds.md "Observers"). The control partition (the
+/// default one) carries the loop: its writers have only the loop's own readers. The observers'
+/// partition carries a copy of each 1 kHz control stream, published by the control processes
+/// off their loop (observer_copy.hpp), for the monitor, the viewer and the recorder: a reader
+/// there never matches a control writer, so an observer adds nothing to the loop's sends.
+enum class Partition { Control, Observers };
+
+/// The profile (data_writer and data_reader of that name in the profiles file) whose partition
+/// the observers' publisher and subscriber take.
+inline constexpr const char* kObserversProfile = "observers";
+
 /// Which DDS domain, profiles file and participant profile a process uses, and its DDS
 /// Security credentials if any. From the command line (--domain, --profiles,
 /// --participant-profile, --security, --security-identity) or the environment
@@ -98,6 +109,11 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+  /// The observers' publisher and subscriber (their partition from the profile "observers"),
+  /// created on first use. \throws DdsError when the profiles file has no such profile or it
+  /// names no partition.
+  eprosima::fastdds::dds::Publisher* observerPublisher();
+  eprosima::fastdds::dds::Subscriber* observerSubscriber();
   const DdsOptions& options() const { return options_; }
   const std::string& name() const { return name_; }
   /// The DDS Security identity, empty when security is off.
@@ -129,6 +145,9 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex observers_mutex_;
+  eprosima::fastdds::dds::Publisher* observer_publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* observer_subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
 };
 

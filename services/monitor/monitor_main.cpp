@@ -94,12 +94,14 @@ std::string intruderAlert(const std::string& process, const msg::LatencyReport& 
 /// The monitor's participant and readers, recreated together when an expected process has not
 /// reported to them within the stall bound (services/dds/stall_recovery.hpp).
 struct MonitorReaders {
+  static constexpr auto Observers = tauguard::dds::Partition::Observers;
   explicit MonitorReaders(const tauguard::dds::DdsOptions& o)
       : participant(o, "monitor"),
-        states(participant, "joint_state", "monitor.joint_state"),
-        commands(participant, "torque_command", "monitor.torque_command"),
-        pairs(participant, "contact_pairs", "monitor.contact_pairs"),
-        status(participant, "controller_status", "monitor.controller_status"),
+        // The 1 kHz streams from the observers' copies (services/dds/observer_copy.hpp).
+        states(participant, "joint_state", "monitor.joint_state", Observers),
+        commands(participant, "torque_command", "monitor.torque_command", Observers),
+        pairs(participant, "contact_pairs", "monitor.contact_pairs", Observers),
+        status(participant, "controller_status", "monitor.controller_status", Observers),
         reports(participant, "latency_report"),
         obstacle_sets(participant, "obstacles"),
         robot_desc(participant, "robot_description"),

@@ -133,6 +133,7 @@ bool LatencyReporter::maybePublish(std::int64_t now_ns, latency::StageLatencies&
   report_.cycles(c.cycles);
   report_.overruns(c.overruns);
   report_.obstacles_overspeed(c.obstacles_overspeed);
+  report_.observer_copies_dropped(c.observer_copies_dropped);
   report_.mode(c.mode);
   // The pinned streams: totals, the newest intruder of any, the worst pin state.
   std::uint64_t intruder_samples = 0;

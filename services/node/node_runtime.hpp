@@ -56,6 +56,7 @@ struct ReportCounters {
   std::uint64_t cycles = 0, overruns = 0;
   std::uint8_t mode = 0;
   std::uint64_t obstacles_overspeed = 0;  ///< controller: obstacles over max_obstacle_speed
+  std::uint64_t observer_copies_dropped = 0;  ///< observer_copy.hpp: a full ring, all streams
 };
 
 /// Publishes latency_report once per second from the loop that owns the stages (no extra

@@ -24,6 +24,14 @@
             <topic>obstacles</topic>
           </topics>
         </subscribe>
+        <!-- The copies for the observers (services/dds/observer_copy.hpp): the same streams
+             in the observers' partition. -->
+        <publish>
+          <topics>
+            <topic>contact_pairs</topic>
+          </topics>
+          <partitions><partition>tauguard_observers</partition></partitions>
+        </publish>
       </allow_rule>
       <default>DENY</default>
     </grant>

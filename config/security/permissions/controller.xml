@@ -27,6 +27,15 @@
             <topic>collision_description</topic>
           </topics>
         </subscribe>
+        <!-- The copies for the observers (services/dds/observer_copy.hpp): the same streams
+             in the observers' partition. -->
+        <publish>
+          <topics>
+            <topic>torque_command</topic>
+            <topic>controller_status</topic>
+          </topics>
+          <partitions><partition>tauguard_observers</partition></partitions>
+        </publish>
       </allow_rule>
       <default>DENY</default>
     </grant>

@@ -24,6 +24,17 @@
             <topic>obstacles</topic>
           </topics>
         </subscribe>
+        <!-- The 1 kHz streams from the observers' copies (services/dds/observer_copy.hpp),
+             in the observers' partition. -->
+        <subscribe>
+          <topics>
+            <topic>joint_state</topic>
+            <topic>torque_command</topic>
+            <topic>contact_pairs</topic>
+            <topic>controller_status</topic>
+          </topics>
+          <partitions><partition>tauguard_observers</partition></partitions>
+        </subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>

@@ -22,6 +22,14 @@
             <topic>torque_command</topic>
           </topics>
         </subscribe>
+        <!-- The copies for the observers (services/dds/observer_copy.hpp): the same streams
+             in the observers' partition. -->
+        <publish>
+          <topics>
+            <topic>joint_state</topic>
+          </topics>
+          <partitions><partition>tauguard_observers</partition></partitions>
+        </publish>
       </allow_rule>
       <default>DENY</default>
     </grant>
