@@ -20,10 +20,12 @@
 /// An observer thus sees every sample the loop wrote, up to `period` later, with the loop's own
 /// timestamps; the recording is of the copies, not of the control traffic itself.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -44,6 +46,12 @@ bool observedStream(const std::string& topic);
 struct ObserverCopyLimits {
   std::chrono::milliseconds period{10};
   std::size_t capacity = 256;  ///< 256 ms of a 1 kHz stream; the copy thread is woken at half
+  /// The copies are written no sooner than this after the loop's newest write: in the loop's
+  /// idle part of the cycle, after its round trip (the e2e p99 is ~200-300 µs at 1 kHz), not
+  /// during it.
+  std::chrono::microseconds quiet_after_write{300};
+  /// The longest burst of copies written in one of those idle parts.
+  std::chrono::microseconds burst_budget{200};
 };
 
 namespace detail {
@@ -63,6 +71,10 @@ class ObserverCopy {
   ObserverCopy(Participant& p, const std::string& topic, ObserverCopyLimits limits = {})
       : writer_(p, topic, "observer." + topic, Partition::Observers),
         period_(limits.period),
+        quiet_ns_(std::chrono::duration_cast<std::chrono::nanoseconds>(limits.quiet_after_write)
+                      .count()),
+        budget_ns_(std::chrono::duration_cast<std::chrono::nanoseconds>(limits.burst_budget)
+                       .count()),
         ring_(limits.capacity) {
     if (limits.capacity < 2) throw DdsError("observer copy of " + topic + ": capacity below 2");
     thread_ = std::thread([this] { run(); });
@@ -91,6 +103,10 @@ class ObserverCopy {
     Slot& s = ring_[head % ring_.size()];
     s.sample = sample;
     s.source_ns = detail::systemNs();
+    const std::int64_t now = steadyNs();
+    offer_interval_ns_.store(now - last_offer_ns_.load(std::memory_order_relaxed),
+                             std::memory_order_relaxed);
+    last_offer_ns_.store(now, std::memory_order_relaxed);
     head_.store(head + 1, std::memory_order_release);
     if (head + 1 - tail_.load(std::memory_order_relaxed) == ring_.size() / 2) {
       half_full_.store(true, std::memory_order_release);
@@ -120,32 +136,62 @@ class ObserverCopy {
       const bool stopping = stop_;
       half_full_.store(false, std::memory_order_relaxed);
       lock.unlock();
-      drain();
+      if (stopping) {
+        drain(std::numeric_limits<std::int64_t>::max());
+        return;
+      }
+      drainInTheLoopsIdleTime();
       lock.lock();
-      if (stopping) return;
     }
   }
-  /// Writes what the ring holds (the copy thread only): each slot is written from where it
-  /// lies, then given back to the producer.
-  void drain() {
+  /// Writes what the ring holds in windows out of the loop's way: each starts quiet_after_write
+  /// after the loop's newest write and lasts at most burst_budget; what is left waits for the
+  /// next cycle's window (the loop's next write is expected one write interval after its last).
+  void drainInTheLoopsIdleTime() {
+    std::int64_t previous_last = -1;
+    while (!empty() && !stop_) {
+      const std::int64_t last = last_offer_ns_.load(std::memory_order_relaxed);
+      const std::int64_t interval =
+          std::min<std::int64_t>(offer_interval_ns_.load(std::memory_order_relaxed),
+                                 std::chrono::nanoseconds(period_).count());
+      std::int64_t start = last + quiet_ns_;
+      if (last == previous_last) start += interval;  // no write since the last window
+      const std::int64_t now = steadyNs();
+      // A loop that has not written for longer than its interval (paused, stopping) is not
+      // waited for.
+      if (now < start && start - now <= interval + quiet_ns_)
+        std::this_thread::sleep_for(std::chrono::nanoseconds(start - now));
+      drain(steadyNs() + budget_ns_);
+      previous_last = last;
+    }
+  }
+  bool empty() const {
+    return tail_.load(std::memory_order_relaxed) == head_.load(std::memory_order_acquire);
+  }
+  /// Writes what the ring holds until \p until_ns (steady clock; the copy thread only): each
+  /// slot is written from where it lies, then given back to the producer.
+  void drain(std::int64_t until_ns) {
     std::size_t tail = tail_.load(std::memory_order_relaxed);
     const std::size_t head = head_.load(std::memory_order_acquire);
     for (; tail != head; ++tail) {
       const Slot& s = ring_[tail % ring_.size()];
       if (writer_.write(s.sample, s.source_ns)) copied_.fetch_add(1, std::memory_order_relaxed);
       tail_.store(tail + 1, std::memory_order_release);
+      if (steadyNs() >= until_ns) return;
     }
   }
 
   Writer<T, PubSubType> writer_;
   const std::chrono::milliseconds period_;
+  const std::int64_t quiet_ns_, budget_ns_;
+  std::atomic<std::int64_t> last_offer_ns_{0}, offer_interval_ns_{0};
   std::vector<Slot> ring_;
   std::atomic<std::size_t> head_{0}, tail_{0};
   std::mutex producer_;
   std::atomic<std::uint64_t> copied_{0}, dropped_{0};
   std::mutex sleep_mutex_;
   std::condition_variable sleep_cv_;
-  bool stop_ = false;
+  std::atomic<bool> stop_{false};
   std::atomic<bool> half_full_{false};
   std::thread thread_;
 };
