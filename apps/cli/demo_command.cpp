@@ -510,6 +510,10 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   node::RecordedStreams streams;
   streams.controller_status = true;
   streams.obstacles = params.obstacles;
+  // From the observers' copies: the demo's recorder adds no send to the loop. Not with
+  // obstacles: their check takes the newest set received before each state, and a copy's state
+  // arrives up to 10 ms after the loop's.
+  streams.from_observer_copies = !params.obstacles;
   // The recorder and, on the same participant, every topic into run.mcap (docs/recording.md),
   // subscribed before the bridge starts too. Recreated together (run.mcap written anew, before
   // the bridge starts) by the launcher's discovery wait when its handshake with a service stalls.

@@ -19,21 +19,23 @@ SystemRecorder::SystemRecorder(dds::Participant& participant, std::uint32_t join
   // mailbox as deep as the profile's history, so a flood cannot push the system's samples out
   // while this recorder's thread is descheduled.
   const dds::DdsOptions& o = participant.options();
+  const dds::Partition from =
+      streams.from_observer_copies ? dds::Partition::Observers : dds::Partition::Control;
   if (streams.joint_state)
     states_ = std::make_unique<dds::Reader<JointState, JointStatePubSubType>>(
         participant, "joint_state", "recorder.joint_state", dds::controlStreamPin(o, "joint_state"),
-        dds::Delivery::Mailbox);
+        dds::Delivery::Mailbox, nullptr, from);
   if (streams.contact_pairs)
     pairs_ = std::make_unique<dds::Reader<ContactPairs, ContactPairsPubSubType>>(
         participant, "contact_pairs", "recorder.contact_pairs",
-        dds::controlStreamPin(o, "contact_pairs"), dds::Delivery::Mailbox);
+        dds::controlStreamPin(o, "contact_pairs"), dds::Delivery::Mailbox, nullptr, from);
   if (streams.torque_command)
     commands_ = std::make_unique<dds::Reader<TorqueCommand, TorqueCommandPubSubType>>(
         participant, "torque_command", "recorder.torque_command",
-        dds::controlStreamPin(o, "torque_command"), dds::Delivery::Mailbox);
+        dds::controlStreamPin(o, "torque_command"), dds::Delivery::Mailbox, nullptr, from);
   if (streams.controller_status)
     statuses_ = std::make_unique<dds::Reader<ControllerStatus, ControllerStatusPubSubType>>(
-        participant, "controller_status", "recorder.controller_status");
+        participant, "controller_status", "recorder.controller_status", from);
   if (streams.latency_report)
     reports_reader_ = std::make_unique<dds::Reader<LatencyReport, LatencyReportPubSubType>>(
         participant, "latency_report");

@@ -36,6 +36,11 @@ struct RecordedStreams {
   /// every state (RecordedSession::state_received_ns): what a run's independent obstacle
   /// distance is computed from (the newest set received before each state).
   bool obstacles = false;
+  /// joint_state, contact_pairs, torque_command and controller_status from the observers'
+  /// copies (services/dds/observer_copy.hpp: the same samples, up to 10 ms later, and no send
+  /// added to the loop) instead of the loop's own writers: the demo's recorder. The tests and
+  /// experiments record the loop's traffic itself.
+  bool from_observer_copies = false;
 };
 
 /// One `obstacles` sample as the recorder received it.

@@ -176,11 +176,13 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
       : Reader(p, topic_name, profile, std::nullopt, Delivery::Direct, nullptr, partition) {}
 
   /// A control stream: only its legitimate writer (\p pin: writer_pin.hpp) is accepted, filtered
-  /// in the receive thread; \p delivery Mailbox, Callback (with \p callback) or WaitSet.
+  /// in the receive thread; \p delivery Mailbox, Callback (with \p callback) or WaitSet; the
+  /// stream itself, or its observers' copy (written by the same participant).
   Reader(Participant& p, const std::string& topic_name, const std::string& profile, WriterPin pin,
-         Delivery delivery = Delivery::Mailbox, Callback callback = nullptr)
+         Delivery delivery = Delivery::Mailbox, Callback callback = nullptr,
+         Partition partition = Partition::Control)
       : Reader(p, topic_name, profile, std::optional<WriterPin>(std::move(pin)), delivery,
-               std::move(callback), Partition::Control) {}
+               std::move(callback), partition) {}
 
   ~Reader() override {
     if (observer_ >= 0) participant_.removeNameObserver(observer_);
