@@ -5,11 +5,16 @@
 //    observer's, and the observer gets every sample, in order, with its original's source
 //    timestamp.
 //  - In one process (domain 174): the ring's bound (a full ring drops and counts, never waits),
-//    nothing copied while no observer is matched, and no allocation in offer().
+//    nothing copied while no observer is matched, no allocation in offer(), and the copy
+//    thread's scheduling (normal, nice 10) whatever the process's.
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -209,6 +214,26 @@ TEST(ObserverCopy, NothingIsCopiedWithoutAnObserverAndOfferNeverAllocates) {
     while (observer.take(js)) seqs.push_back(js.header().seq());
   }
   EXPECT_EQ(seqs, (std::vector<std::uint64_t>{1, 2, 3, 4, 5, 6}));
+}
+
+TEST(ObserverCopy, TheCopyThreadLeavesARealTimeProcesssSchedulingForNormalAtNice10) {
+  // As in a control process run with --rt-priority: a SCHED_FIFO thread starts the copy thread.
+  int policy = -1, nice_value = -100;
+  bool fifo = false;
+  std::thread t([&] {
+    sched_param rt{};
+    rt.sched_priority = 10;
+    fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &rt) == 0;
+    if (!fifo) return;
+    detail::copyThreadScheduling();
+    sched_param now{};
+    pthread_getschedparam(pthread_self(), &policy, &now);
+    nice_value = getpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)));
+  });
+  t.join();
+  if (!fifo) GTEST_SKIP() << "SCHED_FIFO not permitted here (needs CAP_SYS_NICE)";
+  EXPECT_EQ(policy, SCHED_OTHER);
+  EXPECT_EQ(nice_value, 10);
 }
 
 }  // namespace
