@@ -145,7 +145,10 @@ int main(int argc, char** argv) {
                      "per-process stage\n"
                      "latencies p50/p99/max, deadline misses, dropped/invalid samples, active "
                      "pairs, minimum distance\n"
-                     "and controller mode, refreshed once a second.\n"
+                     "and controller mode, refreshed once a second. The 1 kHz streams are read "
+                     "from the observers'\n"
+                     "copies (partition tauguard_observers, docs/dds.md): the monitor adds no send "
+                     "to the loop.\n"
                      "Processes that disagree (services/node/identity.hpp: the bridge's, the "
                      "collision server's and the\n"
                      "controller's robot; the controller's reach max(d0, z2) against the server's "
@@ -441,6 +444,9 @@ int main(int argc, char** argv) {
           w.key("samples_invalid").value(static_cast<long>(rep.samples_invalid()));
           w.key("samples_lost").value(static_cast<long>(rep.samples_lost()));
           w.key("samples_foreign").value(static_cast<long>(rep.samples_foreign()));
+          // Copies of its streams this monitor (an observer) may have missed: a full copy ring.
+          w.key("observer_copies_dropped")
+              .value(static_cast<long>(rep.observer_copies_dropped()));
           w.key("intruder_samples").value(static_cast<long>(rep.intruder_samples()));
           w.key("intruder_writers").value(static_cast<long>(rep.intruder_writers()));
           w.key("intruder_topic").value(std::string(rep.intruder_topic().data()));
