@@ -107,9 +107,7 @@ int targetMain(int argc, char** argv) {
     dds::Writer<msg::TaskTarget, msg::TaskTargetPubSubType> writer(participant, "task_target");
     msg::TaskTarget t;
     // A later target has a larger seq, whichever process sent it.
-    t.seq(static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                         std::chrono::system_clock::now().time_since_epoch())
-                                         .count()));
+    t.seq(static_cast<std::uint64_t>(dds::systemNs()));
     for (int k = 0; k < 3; ++k) t.position()[static_cast<std::size_t>(k)] = position[k];
     for (int k = 0; k < 4; ++k) t.orientation()[static_cast<std::size_t>(k)] = orientation[k];
     t.stiffness_translational(k_t);

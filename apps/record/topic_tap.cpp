@@ -7,7 +7,6 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastrtps/rtps/common/SerializedPayload.h>
-#include <time.h>
 
 #include <chrono>
 #include <cstring>
@@ -73,12 +72,6 @@ std::string profileOf(const std::string& topic) {
   return topic;
 }
 
-std::uint64_t realtimeNs() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull +
-         static_cast<std::uint64_t>(ts.tv_nsec);
-}
 
 /// The TypeSupport of a topic, by name.
 template <typename Fn>
@@ -204,7 +197,7 @@ void TopicTap::run() {
         if (!readers_[i]->takeSerialized(payload, source_ns)) continue;
         any = true;
         ++samples_;
-        sink_(i, realtimeNs(), source_ns, payload.data, payload.length);
+        sink_(i, static_cast<std::uint64_t>(dds::systemNs()), source_ns, payload.data, payload.length);
       }
     }
   }

@@ -41,7 +41,7 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
   /// partition, or in the observers' (observer_copy.hpp).
   Writer(Participant& p, const std::string& topic_name, const std::string& profile = "",
          Partition partition = Partition::Control)
-      : publisher_(partition == Partition::Observers ? p.observerPublisher() : p.publisher()) {
+      : publisher_(p.publisher(partition)) {
     const std::string prof = profile.empty() ? topic_name : profile;
     auto* t = p.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     writer_ = publisher_->create_datawriter_with_profile(t, prof, this);
@@ -160,6 +160,14 @@ enum class Delivery {
 inline std::int64_t steadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+/// System clock [ns since the epoch]: the clock of Fast DDS's source timestamps (a copy's,
+/// observer_copy.hpp), of a recording's receive times, of `tauguard target`'s sequence.
+inline std::int64_t systemNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -314,7 +322,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   Reader(Participant& p, const std::string& topic_name, const std::string& profile,
          std::optional<WriterPin> pin, Delivery delivery, Callback callback, Partition partition)
       : participant_(p),
-        subscriber_(partition == Partition::Observers ? p.observerSubscriber() : p.subscriber()),
+        subscriber_(p.subscriber(partition)),
         pin_(std::move(pin)),
         delivery_(delivery),
         callback_(std::move(callback)) {

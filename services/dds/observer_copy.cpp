@@ -39,11 +39,5 @@ bool copyThreadScheduling() {
   return normal && nice;
 }
 
-std::int64_t systemNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 }  // namespace detail
 }  // namespace tauguard::dds

@@ -58,8 +58,6 @@ namespace detail {
 /// The calling (copy) thread: SCHED_OTHER at nice 10, whatever it inherited (a SCHED_FIFO
 /// control process's threads are SCHED_FIFO). Returns false if the kernel refused.
 bool copyThreadScheduling();
-/// System clock [ns since the epoch]: the source timestamps Fast DDS gives its samples.
-std::int64_t systemNs();
 }  // namespace detail
 
 /// A control stream's copy for the observers: see the file's comment.
@@ -102,7 +100,7 @@ class ObserverCopy {
     }
     Slot& s = ring_[head % ring_.size()];
     s.sample = sample;
-    s.source_ns = detail::systemNs();
+    s.source_ns = systemNs();
     const std::int64_t now = steadyNs();
     offer_interval_ns_.store(now - last_offer_ns_.load(std::memory_order_relaxed),
                              std::memory_order_relaxed);
@@ -226,7 +224,6 @@ class ObservedWriter {
     return true;
   }
   std::uint64_t deadlineMissed() const { return writer_.deadlineMissed(); }
-  Writer<T, PubSubType>& control() { return writer_; }
   ObserverCopy<T, PubSubType>& copy() { return copy_; }
 
  private:

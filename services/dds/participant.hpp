@@ -114,6 +114,13 @@ class Participant {
   /// names no partition.
   eprosima::fastdds::dds::Publisher* observerPublisher();
   eprosima::fastdds::dds::Subscriber* observerSubscriber();
+  /// The publisher and the subscriber of \p partition.
+  eprosima::fastdds::dds::Publisher* publisher(Partition partition) {
+    return partition == Partition::Observers ? observerPublisher() : publisher_;
+  }
+  eprosima::fastdds::dds::Subscriber* subscriber(Partition partition) {
+    return partition == Partition::Observers ? observerSubscriber() : subscriber_;
+  }
   const DdsOptions& options() const { return options_; }
   const std::string& name() const { return name_; }
   /// The DDS Security identity, empty when security is off.

@@ -66,14 +66,14 @@ struct ChildReport {
     if (ready) {
       msg::JointState js;
       js.n(19);
-      r.first_write_ns = detail::systemNs();
+      r.first_write_ns = systemNs();
       for (int k = 1; k <= kSamples; ++k) {
         js.header().seq(static_cast<std::uint64_t>(k));
         js.q()[0] = 0.001 * k;
         w.write(js);
         std::this_thread::sleep_for(1ms);
       }
-      r.last_write_ns = detail::systemNs();
+      r.last_write_ns = systemNs();
       std::this_thread::sleep_for(200ms);  // the readers' matches are still there
       r.control_matched = w.matched();
       r.observers = w.copy().observers();
