@@ -2,7 +2,8 @@
 // (--lockstep), collision_server, controller and a real `tauguard obstacles --scene FILE`
 // process (a sphere on a pendulum swinging through the space above the right hand, a static
 // capsule beside the left forearm) on DDS domains 194 and 195. Both lockstep forms, as
-// test_pipeline (same-state) and test_lockstep_forms (pipelined) do for the self pairs.
+// test_pipeline (same-state) and test_lockstep_forms (pipelined) do for the self pairs. On
+// domain 196, a sphere at a constant 1.0 m/s against a bound of 0.5 m/s: counted and logged.
 //
 // The reference, per recorded state k, in this process:
 //  - the obstacles as the collision server reported them (the report's obstacle table, by
@@ -41,6 +42,8 @@ const std::string kScene =
     std::string(TAUGUARD_SOURCE_DIR) + "/tests/apps/system/data/obstacle_reach.yaml";
 const std::string kObstacles =
     std::string(TAUGUARD_SOURCE_DIR) + "/tests/apps/system/data/obstacle_reach.obstacles.yaml";
+const std::string kFastObstacles =
+    std::string(TAUGUARD_SOURCE_DIR) + "/tests/apps/system/data/obstacle_fast.obstacles.yaml";
 
 /// Every set published on `obstacles`, by seq (a participant of its own: the recorder's may be
 /// recreated by its stall recovery).
@@ -398,12 +401,14 @@ TEST(ObstacleLockstep, PipelinedTorquesEqualTheLibraries) {
 }
 
 TEST(ObstacleLockstep, AnObstacleFasterThanTheBoundIsCountedAndLogged) {
-  // The same run with environment.max_obstacle_speed 0.5 m/s (the pendulum reaches 1.0 m/s):
-  // the controller still avoids it, counts it in latency_report and says so in its log.
+  // The same run with environment.max_obstacle_speed 0.5 m/s and a sphere moving at a constant
+  // 1.0 m/s above the hand (not the pendulum: a run of 600 states as fast as possible can lie
+  // wholly near the end of its swing, where it is slower than the bound): the controller still
+  // avoids it, counts it in latency_report and says so in its log.
   System sys(196);
   ObstacleLog log(196);
   Recorder rec(sys.domain());
-  sys.start("obstacles", {"--scene", kObstacles});
+  sys.start("obstacles", {"--scene", kFastObstacles});
   ASSERT_TRUE(log.waitForSets(5, std::chrono::seconds(120))) << "the obstacle source is silent";
   sys.start("collision_server", {"--robot", "justin19"});
   const auto controller = sys.start(
@@ -422,7 +427,7 @@ TEST(ObstacleLockstep, AnObstacleFasterThanTheBoundIsCountedAndLogged) {
       node::obstacleFromMsg(p.obstacles()[i].primitive(), o);
       fastest_reported = std::max(fastest_reported, collision::obstacleSpeed(o));
     }
-  ASSERT_GT(fastest_reported, 0.5) << "the pendulum was never reported faster than the bound";
+  ASSERT_GT(fastest_reported, 0.5) << "the sphere was never reported faster than the bound";
   EXPECT_TRUE(rec.waitForReport(
       "controller", [](const msg::LatencyReport& r) { return r.obstacles_overspeed() > 0; },
       std::chrono::seconds(20)))

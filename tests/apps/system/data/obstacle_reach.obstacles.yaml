@@ -1,7 +1,8 @@
 # The obstacle source of test_obstacle_lockstep (`tauguard obstacles --scene FILE`): a sphere
 # (r 0.1 m) on a 0.7 m pendulum above justin19's right hand, swinging across it (in y) with a
-# period of 1.5 s: at the bottom its surface is a few cm from the hand (force), at the ends of
-# the swing 0.24 m to the side (out of the report). Its largest speed is 1.0 m/s. A static
+# period of 1.5 s: at the bottom its surface is a few cm from the hand, at the ends of the
+# swing 0.24 m to the side and farther (still within the reporting distance, still a force).
+# Its largest speed is 1.0 m/s, near the ends much less. A static
 # capsule, tilted, beside the left forearm stays within the reporting distance.
 source: lockstep_test
 rate_hz: 100

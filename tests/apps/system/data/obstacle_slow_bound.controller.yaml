@@ -31,7 +31,7 @@ environment:           # robot-obstacle pairs (issue 14, docs/obstacles.md): the
   z2: 0.13             # [m]
   project: true        # environment pairs project level b (after the self pairs)
   fade_time: 0.2
-  max_obstacle_speed: 0.5  # [m/s] below the pendulum of obstacle_reach.obstacles.yaml (1.0 m/s)
+  max_obstacle_speed: 0.5  # [m/s] below the sphere of obstacle_fast.obstacles.yaml (1.0 m/s)
 
 mode: shaped           # shaped | classical (Eqs. (24)-(31), hard switch, comparison only)
 classical_epsilon: 0.001
