@@ -47,6 +47,8 @@ constexpr const char* kUsage =
     "                         volume (default 0.15)\n"
     "  --inflate M            margin added to every radius [m] (default 0)\n"
     "  --skip L1,L2           links given no volume\n"
+    "  --single L1,L2         links given one volume whatever --max-volumes (each lozenge a\n"
+    "                         link is split into is two more volumes in every pair it checks)\n"
     "  --shapes LIST          shapes allowed: sphere,capsule,lozenge (default all)\n"
     "  --samples N            pair matrix: random configurations (default 20000)\n"
     "  --never-margin M       pair matrix: disable pairs never closer than M [m] (default: the\n"
@@ -190,6 +192,8 @@ int fitMain(int argc, char** argv) {
         fo.fit.inflation = args.number(0.0);
       else if (args.is("--skip"))
         fo.skip_links = splitComma(args.value());
+      else if (args.is("--single"))
+        fo.single_links = splitComma(args.value());
       else if (args.is("--shapes")) {
         fo.fit.allow_sphere = fo.fit.allow_capsule = fo.fit.allow_lozenge = false;
         for (const std::string& s : splitComma(args.value())) {

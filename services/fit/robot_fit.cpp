@@ -226,12 +226,17 @@ RobotFit fitRobot(const std::string& urdf_path, const RobotFitOptions& o) {
       out.no_geometry.push_back(name);
       continue;
     }
-    fl.fit = fitVolumes(fl.points, fl.triangles, o.fit);
+    FitOptions link_options = o.fit;
+    if (std::find(o.single_links.begin(), o.single_links.end(), name) != o.single_links.end())
+      link_options.max_volumes = 1;
+    fl.fit = fitVolumes(fl.points, fl.triangles, link_options);
     out.links.push_back(std::move(fl));
   }
-  for (const std::string& s : o.skip_links)
-    if (!links_seen.count(s))
-      throw ConfigError(urdf_path, 0, "--skip", "no link '" + s + "' in the URDF");
+  for (const auto& [option, links] : {std::pair{"--skip", &o.skip_links},
+                                      std::pair{"--single", &o.single_links}})
+    for (const std::string& s : *links)
+      if (!links_seen.count(s))
+        throw ConfigError(urdf_path, 0, option, "no link '" + s + "' in the URDF");
   return out;
 }
 
@@ -281,12 +286,14 @@ std::string fitReport(const RobotFit& fit) {
   std::ostringstream s;
   char buf[512];
   s << "fit report: " << fit.robot_name << " (" << fit.urdf_path << ")\n";
-  s << "excess = sum of the link's volumes / volume of its vertices' convex hull - 1; margin = "
-       "the\n"
-       "worst vertex's distance inside its volume (>= 0: every vertex enclosed)\n\n";
-  std::snprintf(buf, sizeof buf, "%-28s %-9s %6s  %-44s %10s %10s %8s %9s\n", "link", "source",
-                "points", "volumes (core half-lengths, radius) [mm]", "hull[cm3]", "fit[cm3]",
-                "excess", "margin");
+  s << "fit = volume of the union of the link's volumes (overlaps once; midpoint rule on "
+    << kUnionCells
+    << " cells along\nits longest side), sum = their volumes added; excess = fit / volume of "
+       "the vertices' convex hull - 1;\nmargin = the worst vertex's distance inside its volume "
+       "(>= 0: every vertex enclosed)\n\n";
+  std::snprintf(buf, sizeof buf, "%-28s %-9s %6s  %-44s %10s %10s %10s %8s %9s\n", "link",
+                "source", "points", "volumes (core lengths, radius) [mm]", "hull[cm3]",
+                "fit[cm3]", "sum[cm3]", "excess", "margin");
   s << buf;
   for (const FittedLink& l : fit.links) {
     std::string shapes;
@@ -306,9 +313,10 @@ std::string fitReport(const RobotFit& fit) {
       std::snprintf(excess, sizeof excess, "%.1f%%", 100 * l.fit.excess);
     else
       std::snprintf(excess, sizeof excess, "flat");
-    std::snprintf(buf, sizeof buf, "%-28s %-9s %6d  %-44s %10.1f %10.1f %8s %7.3fmm\n",
+    std::snprintf(buf, sizeof buf, "%-28s %-9s %6d  %-44s %10.1f %10.1f %10.1f %8s %7.3fmm\n",
                   l.link.c_str(), l.source.c_str(), l.fit.points, shapes.c_str(),
-                  1e6 * l.fit.hull_volume, 1e6 * l.fit.volume, excess, 1e3 * l.fit.worst_margin);
+                  1e6 * l.fit.hull_volume, 1e6 * l.fit.volume, 1e6 * l.fit.volume_sum, excess,
+                  1e3 * l.fit.worst_margin);
     s << buf;
   }
   std::snprintf(buf, sizeof buf, "\nlinks fitted: %zu, mean excess %.1f%%\n", fit.links.size(),

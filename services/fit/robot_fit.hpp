@@ -20,6 +20,7 @@ struct RobotFitOptions {
   FitOptions fit;
   std::vector<std::string> package_path;  ///< folders for package:// (before ROS_PACKAGE_PATH)
   std::vector<std::string> skip_links;    ///< links given no volume
+  std::vector<std::string> single_links;  ///< links given one volume whatever fit.max_volumes
 };
 
 /// The fit of one link.
@@ -44,7 +45,7 @@ struct RobotFit {
 
 /// \throws tauguard::ConfigError (URDF file, line of the element, element, reason) for an
 /// unreadable URDF, a mesh that cannot be found or read, a geometry type it cannot enclose, or a
-/// skipped link that does not exist.
+/// skipped or single link that does not exist.
 RobotFit fitRobot(const std::string& urdf_path, const RobotFitOptions& options);
 
 /// Reporting parameters written into the YAML (docs/collision.md `reporting:`).

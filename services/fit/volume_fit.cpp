@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -380,6 +381,48 @@ std::vector<Vec3> FittedVolume::corners() const {
           center - hu * u + hv * v};
 }
 
+double unionVolume(const std::vector<FittedVolume>& volumes, int cells_per_axis) {
+  if (volumes.empty()) return 0.0;
+  if (cells_per_axis < 1) throw std::invalid_argument("unionVolume: cells_per_axis must be >= 1");
+  // Each volume's axis-aligned bounding box: the core's extent plus the radius.
+  auto halfBox = [](const FittedVolume& v) -> Vec3 {
+    return (v.hu * v.u.cwiseAbs() + v.hv * v.v.cwiseAbs()).array() + v.radius;
+  };
+  Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
+  for (const FittedVolume& v : volumes) {
+    lo = lo.cwiseMin(v.center - halfBox(v));
+    hi = hi.cwiseMax(v.center + halfBox(v));
+  }
+  const double h = (hi - lo).maxCoeff() / cells_per_axis;
+  if (!(h > 0)) return 0.0;
+  std::array<int, 3> dims{};
+  for (int a = 0; a < 3; ++a) dims[a] = std::max(1, static_cast<int>(std::ceil((hi[a] - lo[a]) / h)));
+  std::vector<std::uint8_t> inside(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2], 0);
+  for (const FittedVolume& v : volumes) {
+    // The cells whose centres lo + (i + 1/2) h lie in this volume's box.
+    std::array<int, 3> first{}, last{};
+    const Vec3 vlo = v.center - halfBox(v), vhi = v.center + halfBox(v);
+    for (int a = 0; a < 3; ++a) {
+      first[a] = std::max(0, static_cast<int>(std::ceil((vlo[a] - lo[a]) / h - 0.5)));
+      last[a] = std::min(dims[a] - 1, static_cast<int>(std::floor((vhi[a] - lo[a]) / h - 0.5)));
+    }
+    const double r2 = v.radius * v.radius;
+    for (int k = first[2]; k <= last[2]; ++k)
+      for (int j = first[1]; j <= last[1]; ++j)
+        for (int i = first[0]; i <= last[0]; ++i) {
+          std::uint8_t& cell =
+              inside[(static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i];
+          if (cell) continue;
+          const Vec3 d = lo + h * Vec3(i + 0.5, j + 0.5, k + 0.5) - v.center;
+          const double a = std::clamp(d.dot(v.u), -v.hu, v.hu);
+          const double b = std::clamp(d.dot(v.v), -v.hv, v.hv);
+          if ((d - a * v.u - b * v.v).squaredNorm() <= r2) cell = 1;
+        }
+  }
+  const auto n = static_cast<double>(std::count(inside.begin(), inside.end(), 1));
+  return n * h * h * h;
+}
+
 double worstMargin(const std::vector<FittedVolume>& volumes, const std::vector<Vec3>& points) {
   double worst = kInf;
   for (const Vec3& p : points) {
@@ -416,10 +459,20 @@ LinkFit fitVolumes(const std::vector<Vec3>& points, const std::vector<Eigen::Vec
     parts[0].surface.push_back({tv[t[0]], tv[t[1]], tv[t[2]]});
   }
   parts[0].volume = fitOne(parts[0].hull.vertices, o);
-  // Greedy splits: cut the part whose best cut (across its longest principal axis) saves most.
+  // The union of the parts' volumes with part i replaced by a and b (the split's candidates are
+  // ranked on a coarse grid; overlaps near a cut count once).
+  auto unionWith = [&](std::size_t i, const FittedVolume* a, const FittedVolume* b, int cells) {
+    std::vector<FittedVolume> vs;
+    for (std::size_t k = 0; k < parts.size(); ++k)
+      if (k != i) vs.push_back(parts[k].volume);
+    if (a) vs.push_back(*a), vs.push_back(*b);
+    else vs.push_back(parts[i].volume);
+    return unionVolume(vs, cells);
+  };
+  constexpr int kSearchCells = 48, kAcceptCells = 96;
+  // Greedy splits: cut the part whose best cut (across one of its principal axes) saves most.
   while (static_cast<int>(parts.size()) < o.max_volumes) {
-    double total = 0.0;
-    for (const Part& p : parts) total += p.volume.volume();
+    const double total = unionWith(0, nullptr, nullptr, kSearchCells);
     double best_gain = 0.0;
     int best_part = -1;
     Part best_a, best_b;
@@ -441,7 +494,7 @@ LinkFit fitVolumes(const std::vector<Vec3>& points, const std::vector<Eigen::Vec
           b.hull = convexHull(surfacePoints(b.surface));
           a.volume = fitOne(a.hull.vertices, o, true);
           b.volume = fitOne(b.hull.vertices, o, true);
-          const double gain = parts[i].volume.volume() - a.volume.volume() - b.volume.volume();
+          const double gain = total - unionWith(i, &a.volume, &b.volume, kSearchCells);
           if (gain > best_gain)
             best_gain = gain, best_part = static_cast<int>(i), best_a = a, best_b = b;
         }
@@ -451,18 +504,20 @@ LinkFit fitVolumes(const std::vector<Vec3>& points, const std::vector<Eigen::Vec
     // The chosen cut, fitted in full (kept only if it still saves enough).
     best_a.volume = fitOne(best_a.hull.vertices, o);
     best_b.volume = fitOne(best_b.hull.vertices, o);
-    if (parts[static_cast<std::size_t>(best_part)].volume.volume() - best_a.volume.volume() -
-            best_b.volume.volume() <
-        o.split_gain * total)
+    const auto bp = static_cast<std::size_t>(best_part);
+    const double before = unionWith(bp, nullptr, nullptr, kAcceptCells);
+    if (before - unionWith(bp, &best_a.volume, &best_b.volume, kAcceptCells) <
+        o.split_gain * before)
       break;
-    parts[static_cast<std::size_t>(best_part)] = best_a;
+    parts[bp] = best_a;
     parts.push_back(best_b);
   }
   for (Part& p : parts) {
     p.volume.radius += o.inflation;
     fit.volumes.push_back(p.volume);
-    fit.volume += p.volume.volume();
+    fit.volume_sum += p.volume.volume();
   }
+  fit.volume = fit.volumes.size() == 1 ? fit.volume_sum : unionVolume(fit.volumes);
   fit.excess = fit.hull_volume > 0 ? fit.volume / fit.hull_volume - 1.0 : kInf;
   fit.worst_margin = worstMargin(fit.volumes, points);
   return fit;

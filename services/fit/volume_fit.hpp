@@ -51,7 +51,8 @@ struct FitOptions {
 struct LinkFit {
   std::vector<FittedVolume> volumes;
   double hull_volume = 0.0;   ///< volume of the points' convex hull [m^3]
-  double volume = 0.0;        ///< sum of the volumes [m^3] (overlaps counted twice)
+  double volume = 0.0;        ///< volume of the union of the volumes [m^3] (unionVolume)
+  double volume_sum = 0.0;    ///< sum of the volumes [m^3] (their overlaps counted twice)
   double excess = 0.0;        ///< volume / hull_volume - 1 (infinite for a flat hull)
   double worst_margin = 0.0;  ///< min over the points of max over volumes of (r - core distance)
   int points = 0;             ///< points fitted (mesh vertices)
@@ -66,6 +67,17 @@ LinkFit fitVolumes(const std::vector<Vec3>& points, const FitOptions& options);
 /// they cut the points' convex hull.
 LinkFit fitVolumes(const std::vector<Vec3>& points, const std::vector<Eigen::Vector3i>& triangles,
                    const FitOptions& options);
+
+/// Cells per axis of the grid on which unionVolume measures a link's fit.
+constexpr int kUnionCells = 160;
+
+/// \brief Volume of the union of \p volumes [m^3], their overlaps counted once: the midpoint
+/// rule on a grid of \p cells_per_axis cells along the longest side of their bounding box
+/// (cubic cells). Each volume marks the cells of its own bounding box whose centre it contains.
+/// For one volume the error against Steiner's formula is below 0.5 % at 64 cells, 0.1 % at
+/// kUnionCells (test_volume_fit); the cells are sized by the whole box, so volumes small
+/// against their spread are measured more coarsely (a link's volumes are not).
+double unionVolume(const std::vector<FittedVolume>& volumes, int cells_per_axis = kUnionCells);
 
 /// The worst enclosure margin of \p points in \p volumes (>= 0: every point inside one).
 double worstMargin(const std::vector<FittedVolume>& volumes, const std::vector<Vec3>& points);

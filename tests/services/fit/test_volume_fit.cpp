@@ -117,8 +117,52 @@ TEST(VolumeFit, EnclosesEveryPointOfRandomClouds) {
       EXPECT_GE(best, o.inflation - 1e-12) << "trial " << trial;
     }
     EXPECT_LE(static_cast<int>(f.volumes.size()), o.max_volumes);
-    EXPECT_GE(f.volume, f.hull_volume);  // what encloses the hull is at least the hull
+    // What encloses the hull is at least the hull (the union's grid estimate within 0.2 %).
+    EXPECT_GE(f.volume, f.hull_volume * (1 - 2e-3)) << "trial " << trial;
+    EXPECT_LE(f.volume, f.volume_sum * (1 + 2e-3)) << "trial " << trial;
   }
+}
+
+/// A capsule (segment along u), a lozenge (rectangle in u, v) or a sphere, placed and turned.
+FittedVolume volumeOf(Shape shape, double hu, double hv, double r, const Vec3& at,
+                      const Eigen::Matrix3d& R) {
+  FittedVolume v;
+  v.shape = shape;
+  v.center = at;
+  v.u = R.col(0), v.v = R.col(1);
+  v.hu = hu, v.hv = hv, v.radius = r;
+  return v;
+}
+
+TEST(VolumeFit, UnionVolumeOfOneVolumeIsSteinersFormula) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.9, Vec3(0.3, -1, 2).normalized()).toRotationMatrix();
+  for (const FittedVolume& v :
+       {volumeOf(Shape::Sphere, 0, 0, 0.05, Vec3(0.1, 0, 0), R),
+        volumeOf(Shape::Capsule, 0.08, 0, 0.03, Vec3(0, 0.2, -0.1), R),
+        volumeOf(Shape::Lozenge, 0.06, 0.02, 0.01, Vec3(-0.3, 0.1, 0.2), R)}) {
+    const double truth = v.volume();
+    EXPECT_NEAR(unionVolume({v}, 64), truth, 5e-3 * truth) << shapeName(v.shape);
+    EXPECT_NEAR(unionVolume({v}), truth, 1e-3 * truth) << shapeName(v.shape);
+  }
+}
+
+TEST(VolumeFit, UnionVolumeCountsOverlapsOnce) {
+  // Two spheres of radius r whose centres are d apart overlap in a lens of volume
+  // pi (4r + d) (2r - d)^2 / 12.
+  const double r = 0.05;
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const double sphere = 4.0 / 3 * kPi * r * r * r;
+  for (double d : {0.0, 0.02, 0.05, 0.09}) {
+    const double lens = kPi * (4 * r + d) * std::pow(2 * r - d, 2) / 12;
+    const double u = unionVolume({volumeOf(Shape::Sphere, 0, 0, r, Vec3::Zero(), I),
+                                  volumeOf(Shape::Sphere, 0, 0, r, Vec3(d, 0, 0), I)});
+    EXPECT_NEAR(u, 2 * sphere - lens, 2e-3 * sphere) << "d = " << d;
+  }
+  // Apart, the union is the sum.
+  const FittedVolume a = volumeOf(Shape::Capsule, 0.1, 0, 0.02, Vec3::Zero(), I);
+  const FittedVolume b = volumeOf(Shape::Lozenge, 0.03, 0.04, 0.01, Vec3(0, 0.12, 0), I);
+  EXPECT_NEAR(unionVolume({a, b}), a.volume() + b.volume(), 5e-3 * (a.volume() + b.volume()));
+  EXPECT_EQ(unionVolume({}), 0.0);
 }
 
 /// The 12 outward triangles of boxCorners' box (corner index bits: x, y, z).
@@ -142,6 +186,8 @@ TEST(VolumeFit, SplittingAnLShapeSavesVolumeAndStillEncloses) {
   const LinkFit f1 = fitVolumes(pts, tris, one), f2 = fitVolumes(pts, tris, two);
   EXPECT_EQ(f2.volumes.size(), 2u);
   EXPECT_LT(f2.volume, 0.5 * f1.volume);
+  // Both parts enclose the cut's edge: their volumes overlap there, and the fit counts that once.
+  EXPECT_LT(f2.volume, f2.volume_sum);
   EXPECT_GE(f2.worst_margin, 0.0);
   // Every point of the two boxes' solids (a grid through them) is inside a volume.
   std::vector<Vec3> solid;
@@ -301,6 +347,25 @@ TEST(RobotFit, UrdfWithMeshesAndPrimitivesIsEnclosed) {
   RobotFitOptions skip = o;
   skip.skip_links = {"nope"};
   EXPECT_THROW(fitRobot((d / "toy.urdf").string(), skip), ConfigError);
+  // --single: the link gets one volume whatever max_volumes, the others are fitted as before.
+  RobotFitOptions many = o;
+  many.fit.max_volumes = 3;
+  many.fit.split_gain = 0.0;  // every split that saves volume is taken
+  const RobotFit split = fitRobot((d / "toy.urdf").string(), many);
+  EXPECT_GE(split.links[0].fit.volumes.size(), 2u);
+  many.single_links = {"base"};
+  const RobotFit single = fitRobot((d / "toy.urdf").string(), many);
+  ASSERT_EQ(single.links[0].fit.volumes.size(), 1u);
+  EXPECT_GE(worstMargin(single.links[0].fit.volumes, base_ref), -1e-12);
+  EXPECT_EQ(single.links[1].fit.volumes.size(), split.links[1].fit.volumes.size());
+  many.single_links = {"nope"};
+  try {
+    fitRobot((d / "toy.urdf").string(), many);
+    FAIL() << "--single accepted a link the URDF does not have";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--single"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no link 'nope'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
