@@ -97,6 +97,20 @@ void runSceneLockstep(int domain, const std::string& name, bool watched_in_field
     if (seq == states.begin()->first) p_first = p, first = seq;
     p_last = p, last = seq;
   }
+  // A full report (more pairs in range than its 64) leaves the farthest out and gives the
+  // distance of the closest one left out; the law then shifts every distance by what that
+  // cutoff lacks of its reach max(d0, z2) (docs/collision.md, "Query"), weakening every force.
+  // In these scenes the cutoff must stay beyond the reach: no force was ever weakened.
+  const double reach = controller::reachDistance(law);
+  std::uint32_t worst_overflow = 0, most_pairs = 0;
+  double lowest_cutoff = std::numeric_limits<double>::infinity();
+  for (const auto& [seq, p] : rec.recorder().pairs()) {
+    worst_overflow = std::max(worst_overflow, p.overflow());
+    most_pairs = std::max(most_pairs, p.n());
+    if (p.overflow() > 0) lowest_cutoff = std::min(lowest_cutoff, p.cutoff_distance());
+  }
+  EXPECT_GE(lowest_cutoff, reach) << "a full report's cutoff came within the law's reach "
+                                  << reach << " m (" << worst_overflow << " pairs left out)";
   EXPECT_EQ(first, 0u) << "the recorder missed the first state";
   EXPECT_GE(last + 1, static_cast<std::uint64_t>(steps) - 5) << "the recorder missed the end";
   int fastest_joint = 0;
@@ -115,8 +129,10 @@ void runSceneLockstep(int domain, const std::string& name, bool watched_in_field
   EXPECT_LT(final_error, 0.015) << "the task link did not come back";
   std::printf(
       "%s: %d states, smallest pair distance %.4f m (%s), watched pair %.4f m (d0 %.3f m), task "
-      "link %.4f m from its start at the end\n",
-      name.c_str(), steps, min_pair, closest.c_str(), min_watched, d0, final_error);
+      "link %.4f m from its start at the end; at most %u pairs in a report, %u left out of "
+      "one, closest left out %.4f m (reach %.3f m)\n",
+      name.c_str(), steps, min_pair, closest.c_str(), min_watched, d0, final_error, most_pairs,
+      worst_overflow, lowest_cutoff, reach);
 }
 
 TEST(RobotScenes, PandaHandPassesItsBaseNeverTouchesAndComesBack) {
