@@ -232,8 +232,8 @@ RobotFit fitRobot(const std::string& urdf_path, const RobotFitOptions& o) {
     fl.fit = fitVolumes(fl.points, fl.triangles, link_options);
     out.links.push_back(std::move(fl));
   }
-  for (const auto& [option, links] : {std::pair{"--skip", &o.skip_links},
-                                      std::pair{"--single", &o.single_links}})
+  for (const auto& [option, links] :
+       {std::pair{"--skip", &o.skip_links}, std::pair{"--single", &o.single_links}})
     for (const std::string& s : *links)
       if (!links_seen.count(s))
         throw ConfigError(urdf_path, 0, option, "no link '" + s + "' in the URDF");
@@ -291,9 +291,9 @@ std::string fitReport(const RobotFit& fit) {
     << " cells along\nits longest side), sum = their volumes added; excess = fit / volume of "
        "the vertices' convex hull - 1;\nmargin = the worst vertex's distance inside its volume "
        "(>= 0: every vertex enclosed)\n\n";
-  std::snprintf(buf, sizeof buf, "%-28s %-9s %6s  %-44s %10s %10s %10s %8s %9s\n", "link",
-                "source", "points", "volumes (core lengths, radius) [mm]", "hull[cm3]",
-                "fit[cm3]", "sum[cm3]", "excess", "margin");
+  std::snprintf(buf, sizeof buf, "%-28s %-9s %6s  %-44s %10s %10s %10s %8s %9s\n", "link", "source",
+                "points", "volumes (core lengths, radius) [mm]", "hull[cm3]", "fit[cm3]",
+                "sum[cm3]", "excess", "margin");
   s << buf;
   for (const FittedLink& l : fit.links) {
     std::string shapes;

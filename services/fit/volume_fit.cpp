@@ -396,7 +396,8 @@ double unionVolume(const std::vector<FittedVolume>& volumes, int cells_per_axis)
   const double h = (hi - lo).maxCoeff() / cells_per_axis;
   if (!(h > 0)) return 0.0;
   std::array<int, 3> dims{};
-  for (int a = 0; a < 3; ++a) dims[a] = std::max(1, static_cast<int>(std::ceil((hi[a] - lo[a]) / h)));
+  for (int a = 0; a < 3; ++a)
+    dims[a] = std::max(1, static_cast<int>(std::ceil((hi[a] - lo[a]) / h)));
   std::vector<std::uint8_t> inside(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2], 0);
   for (const FittedVolume& v : volumes) {
     // The cells whose centres lo + (i + 1/2) h lie in this volume's box.
@@ -410,8 +411,7 @@ double unionVolume(const std::vector<FittedVolume>& volumes, int cells_per_axis)
     for (int k = first[2]; k <= last[2]; ++k)
       for (int j = first[1]; j <= last[1]; ++j)
         for (int i = first[0]; i <= last[0]; ++i) {
-          std::uint8_t& cell =
-              inside[(static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i];
+          std::uint8_t& cell = inside[(static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i];
           if (cell) continue;
           const Vec3 d = lo + h * Vec3(i + 0.5, j + 0.5, k + 0.5) - v.center;
           const double a = std::clamp(d.dot(v.u), -v.hu, v.hu);
@@ -465,8 +465,10 @@ LinkFit fitVolumes(const std::vector<Vec3>& points, const std::vector<Eigen::Vec
     std::vector<FittedVolume> vs;
     for (std::size_t k = 0; k < parts.size(); ++k)
       if (k != i) vs.push_back(parts[k].volume);
-    if (a) vs.push_back(*a), vs.push_back(*b);
-    else vs.push_back(parts[i].volume);
+    if (a)
+      vs.push_back(*a), vs.push_back(*b);
+    else
+      vs.push_back(parts[i].volume);
     return unionVolume(vs, cells);
   };
   constexpr int kSearchCells = 48, kAcceptCells = 96;

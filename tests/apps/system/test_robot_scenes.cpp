@@ -109,8 +109,8 @@ void runSceneLockstep(int domain, const std::string& name, bool watched_in_field
     most_pairs = std::max(most_pairs, p.n());
     if (p.overflow() > 0) lowest_cutoff = std::min(lowest_cutoff, p.cutoff_distance());
   }
-  EXPECT_GE(lowest_cutoff, reach) << "a full report's cutoff came within the law's reach "
-                                  << reach << " m (" << worst_overflow << " pairs left out)";
+  EXPECT_GE(lowest_cutoff, reach) << "a full report's cutoff came within the law's reach " << reach
+                                  << " m (" << worst_overflow << " pairs left out)";
   EXPECT_EQ(first, 0u) << "the recorder missed the first state";
   EXPECT_GE(last + 1, static_cast<std::uint64_t>(steps) - 5) << "the recorder missed the end";
   int fastest_joint = 0;

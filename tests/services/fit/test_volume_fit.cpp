@@ -135,7 +135,8 @@ FittedVolume volumeOf(Shape shape, double hu, double hv, double r, const Vec3& a
 }
 
 TEST(VolumeFit, UnionVolumeOfOneVolumeIsSteinersFormula) {
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.9, Vec3(0.3, -1, 2).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.9, Vec3(0.3, -1, 2).normalized()).toRotationMatrix();
   for (const FittedVolume& v :
        {volumeOf(Shape::Sphere, 0, 0, 0.05, Vec3(0.1, 0, 0), R),
         volumeOf(Shape::Capsule, 0.08, 0, 0.03, Vec3(0, 0.2, -0.1), R),
