@@ -195,12 +195,23 @@ RobotFit fitRobot(const std::string& urdf_path, const RobotFitOptions& o) {
   out.robot_name =
       robot->Attribute("name") ? robot->Attribute("name") : fs::path(urdf_path).stem().string();
   const std::string urdf_dir = fs::path(urdf_path).parent_path().string();
+  // The links the options name must exist: checked before any mesh is read or fitted.
   std::set<std::string> links_seen;
   for (const tinyxml2::XMLElement* l = robot->FirstChildElement("link"); l;
        l = l->NextSiblingElement("link")) {
     const char* name = l->Attribute("name");
     if (name == nullptr) throw ConfigError(urdf_path, l->GetLineNum(), "link.name", "missing");
     links_seen.insert(name);
+  }
+  for (const auto& [option, links] :
+       {std::pair{"--skip", &o.skip_links}, std::pair{"--single", &o.single_links}})
+    for (const std::string& s : *links)
+      if (!links_seen.count(s))
+        throw ConfigError(urdf_path, robot->GetLineNum(), option,
+                          "no link '" + s + "' in the URDF");
+  for (const tinyxml2::XMLElement* l = robot->FirstChildElement("link"); l;
+       l = l->NextSiblingElement("link")) {
+    const char* name = l->Attribute("name");
     if (std::find(o.skip_links.begin(), o.skip_links.end(), name) != o.skip_links.end()) {
       out.skipped.push_back(name);
       continue;
@@ -232,11 +243,6 @@ RobotFit fitRobot(const std::string& urdf_path, const RobotFitOptions& o) {
     fl.fit = fitVolumes(fl.points, fl.triangles, link_options);
     out.links.push_back(std::move(fl));
   }
-  for (const auto& [option, links] :
-       {std::pair{"--skip", &o.skip_links}, std::pair{"--single", &o.single_links}})
-    for (const std::string& s : *links)
-      if (!links_seen.count(s))
-        throw ConfigError(urdf_path, 0, option, "no link '" + s + "' in the URDF");
   return out;
 }
 

@@ -366,6 +366,7 @@ TEST(RobotFit, UrdfWithMeshesAndPrimitivesIsEnclosed) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("--single"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("no link 'nope'"), std::string::npos) << e.what();
+    EXPECT_EQ(e.line(), 1);  // the <robot> element: told before any link is fitted
   }
 }
 
