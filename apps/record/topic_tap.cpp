@@ -72,7 +72,6 @@ std::string profileOf(const std::string& topic) {
   return topic;
 }
 
-
 /// The TypeSupport of a topic, by name.
 template <typename Fn>
 auto withType(const std::string& topic, Fn&& fn) {
@@ -197,7 +196,8 @@ void TopicTap::run() {
         if (!readers_[i]->takeSerialized(payload, source_ns)) continue;
         any = true;
         ++samples_;
-        sink_(i, static_cast<std::uint64_t>(dds::systemNs()), source_ns, payload.data, payload.length);
+        sink_(i, static_cast<std::uint64_t>(dds::systemNs()), source_ns, payload.data,
+              payload.length);
       }
     }
   }
