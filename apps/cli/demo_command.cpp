@@ -271,10 +271,11 @@ std::string plotScript(const std::string& dir, const RunSummary& s, const RunPar
       "set datafile separator ','\nset terminal pngcairo size 1000,600\nset grid\nset key outside "
       "right\nset xlabel 't [s]'\n";
   // Every distance is drawn as it is, penetrations (< 0) included; empty fields are gaps.
-  // Two title lines (a double-quoted gnuplot string reads \n), so the title fits the width.
-  g += "set output '" + dir + "/distance.png'\nset title \"" + p.watched +
-       " distance (closest: " + s.closest_pair + ", min " + num(s.min_link_distance) +
-       " m)\\nand the smallest pair distance (d0 = " + num(p.d0) + " m, z1 = " + num(p.z1) +
+  // Three title lines (a double-quoted gnuplot string reads \n), so that long link names fit
+  // the width: the title is centred over the plot, and the key takes the right of the canvas.
+  g += "set output '" + dir + "/distance.png'\nset title \"" + p.watched + " distance, min " +
+       num(s.min_link_distance) + " m\\n(closest: " + s.closest_pair +
+       ")\\nand the smallest pair distance (d0 = " + num(p.d0) + " m, z1 = " + num(p.z1) +
        " m, z2 = " + num(p.z2) +
        " m)\" noenhanced\n"
        "set ylabel '[m]'\nplot '" +
