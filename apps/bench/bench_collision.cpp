@@ -21,6 +21,7 @@
 
 #include <filesystem>
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -165,14 +166,19 @@ Fixture& fixture(const std::string& name) {
         const tc::SsvCore& ca = data.placed[a].core;
         const tc::SsvCore& cb = data.placed[b].core;
         double ref;
-        if (ca.n == 3 && cb.n == 3) {
-          // Two swept triangles: FCL's exact triangle-triangle distance (PQP) on the cores. Its
-          // GJK on the triangles as flat convex polytopes (fclVolumeDistance) is off by up to
-          // 5 cm on the fitted models' finger lozenges, where dense sampling agrees with ours.
-          Eigen::Vector3d t1[3] = {ca.v[0], ca.v[1], ca.v[2]}, t2[3] = {cb.v[0], cb.v[1], cb.v[2]};
-          Eigen::Vector3d pa, pb;
-          ref = fcl::detail::TriangleDistance<double>::triDistance(t1, t2, pa, pb) -
-                cm.volumes[a].radius - cm.volumes[b].radius;
+        if (ca.n >= 3 && cb.n >= 3) {
+          // Swept triangles and lozenges: FCL's exact triangle-triangle distance (PQP) on the
+          // cores (a rectangle as its two halves, the closest pair of them). Its GJK on the
+          // cores as flat convex polytopes (fclVolumeDistance) is off by up to 5 cm on the
+          // fitted models' finger lozenges, where dense sampling agrees with ours.
+          Eigen::Vector3d t1[2][3], t2[2][3], pa, pb;
+          const int n1 = tc::coreTriangles(ca, t1), n2 = tc::coreTriangles(cb, t2);
+          double core = std::numeric_limits<double>::infinity();
+          for (int i = 0; i < n1; ++i)
+            for (int j = 0; j < n2; ++j)
+              core = std::min(
+                  core, fcl::detail::TriangleDistance<double>::triDistance(t1[i], t2[j], pa, pb));
+          ref = core - cm.volumes[a].radius - cm.volumes[b].radius;
         } else {
           ref =
               tc::fclVolumeDistance(data.placed[a], cm.fcl[a], data.placed[b], cm.fcl[b]).distance;

@@ -56,6 +56,29 @@ json cylinderBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double 
           {"color", colour}};
 }
 
+/// A lozenge (rectangle \p corner, world, in order; \p radius) as the shape it is: the slab
+/// over its rectangle (a cube 2 radius thick), a cylinder along each edge, a sphere at each
+/// corner.
+void addLozenge(const Eigen::Vector3d corner[4], double radius, const json& colour, json& cubes,
+                json& cylinders, json& spheres) {
+  collision::SsvCore core;
+  core.n = 4;
+  for (int k = 0; k < 4; ++k) core.v[k] = corner[k];
+  const collision::Rectangle r = collision::rectangleOf(core);
+  model::SE3 X;
+  X.p = r.centre;
+  X.R.col(0) = r.u;
+  X.R.col(1) = r.w;
+  X.R.col(2) = r.n;
+  cubes.push_back({{"pose", pose(X)},
+                   {"size", vec(Eigen::Vector3d(2 * r.hx, 2 * r.hy, 2 * radius))},
+                   {"color", colour}});
+  for (int k = 0; k < 4; ++k) {
+    cylinders.push_back(cylinderBetween(corner[k], corner[(k + 1) % 4], radius, colour));
+    spheres.push_back(sphere(corner[k], radius, colour));
+  }
+}
+
 /// Activation 0 (green) to 1 (red); unknown: grey.
 json activationColor(double a) {
   if (a < 0) return color(0.6, 0.6, 0.6, 1.0);
@@ -120,6 +143,12 @@ std::string SceneBuilder::sceneUpdate(const Eigen::VectorXd& q, const std::vecto
                              {"color", kVolumeColor},
                              {"colors", json::array()},
                              {"indices", json::array()}});
+        break;
+      }
+      case VolumeType::Lozenge: {
+        Eigen::Vector3d corner[4];
+        for (int k = 0; k < 4; ++k) corner[k] = X.act(v.core.v[k]);
+        addLozenge(corner, v.radius, kVolumeColor, cubes, cylinders, spheres);
         break;
       }
       case VolumeType::Box:
@@ -223,10 +252,12 @@ std::string SceneBuilder::sceneUpdate(const Eigen::VectorXd& q, const std::vecto
             {{"pose", pose(o.oMo)}, {"size", vec(2 * o.half_extents)}, {"color", kObstacleColor}});
         break;
       case ObstacleShape::SweptRectangle: {
-        const Eigen::Vector3d size(2 * (o.half_extents.x() + o.radius),
-                                   2 * (o.half_extents.y() + o.radius), 2 * o.radius);
-        obstacle_entity["cubes"].push_back(
-            {{"pose", pose(o.oMo)}, {"size", vec(size)}, {"color", kObstacleColor}});
+        const double hx = o.half_extents.x(), hy = o.half_extents.y();
+        const Eigen::Vector3d corner[4] = {
+            o.oMo.act(Eigen::Vector3d(-hx, -hy, 0)), o.oMo.act(Eigen::Vector3d(hx, -hy, 0)),
+            o.oMo.act(Eigen::Vector3d(hx, hy, 0)), o.oMo.act(Eigen::Vector3d(-hx, hy, 0))};
+        addLozenge(corner, o.radius, kObstacleColor, obstacle_entity["cubes"],
+                   obstacle_entity["cylinders"], obstacle_entity["spheres"]);
         break;
       }
     }

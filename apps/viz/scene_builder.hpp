@@ -4,10 +4,11 @@
 ///  - foxglove.FrameTransforms: the world pose of every link at q (forward kinematics);
 ///  - foxglove.SceneUpdate: the collision volumes placed at q (spheres; capsules as a cylinder
 ///    and two spheres; boxes; cylinders; swept triangles as their triangle, edge cylinders and
-///    vertex spheres; convex hulls as triangle lists; half-spaces as a 4 m floor plate), and the
+///    vertex spheres; lozenges as the slab over their rectangle, edge cylinders and corner
+///    spheres; convex hulls as triangle lists; half-spaces as a 4 m floor plate), and the
 ///    contact-point pairs as a line list coloured by the pair's activation (green 0 -> red 1),
 ///    and the environment's obstacles (entity "obstacles": spheres, capsules as a cylinder and
-///    two spheres, boxes; a swept rectangle drawn as the box around it, rounded edges left out).
+///    two spheres, boxes; a swept rectangle as a lozenge).
 /// Pure functions of their inputs (tests/apps/viz check them against the JSON schemas).
 
 #include <cstdint>

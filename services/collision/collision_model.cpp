@@ -171,7 +171,7 @@ Volume readYamlVolume(const model::Model& model, const ConfigValue& item, int in
   vol.link = model.linkIndex(link);
   if (vol.link < 0) link_value.fail("unknown link '" + link + "' in " + model.source);
   const std::string type = v.require("type").choice(
-      {"sphere", "capsule", "swept_triangle", "box", "cylinder", "convex", "halfspace"});
+      {"sphere", "capsule", "swept_triangle", "lozenge", "box", "cylinder", "convex", "halfspace"});
   const bool has_origin = v.has("origin");
   vol.X_link_volume = getOrigin(v);
   auto radius = [&] { return v.requireNumber("radius", robotSizedNonNegative); };
@@ -200,6 +200,14 @@ Volume readYamlVolume(const model::Model& model, const ConfigValue& item, int in
     if (!vs.isList() || vs.list().size() != 3) vs.fail("must be a list of 3 vertices");
     for (int i = 0; i < 3; ++i)
       vol.core.v[i] = getPoint(model, vol.link, vs.list()[static_cast<std::size_t>(i)], has_origin);
+    vol.radius = radius();
+  } else if (type == "lozenge") {
+    vol.type = VolumeType::Lozenge;
+    const ConfigValue cs = v.require("corners");
+    if (!cs.isList() || cs.list().size() != 4)
+      cs.fail("must be a list of the rectangle's 4 corners, in order around it");
+    for (int i = 0; i < 4; ++i)
+      vol.core.v[i] = getPoint(model, vol.link, cs.list()[static_cast<std::size_t>(i)], has_origin);
     vol.radius = radius();
   } else if (type == "box") {
     vol.type = VolumeType::Box;

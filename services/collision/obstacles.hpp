@@ -6,12 +6,10 @@
 /// (geometry/ssv_distance.hpp): the robot volume is side a, the obstacle side b, so the normal e
 /// points from the robot to the obstacle and x_b - x_a = d e for every sign of d.
 ///
-/// Shapes: sphere and capsule are swept-sphere volumes (closed form); the swept-sphere
-/// rectangle (a rectangle core inflated by a radius: walls, table tops) is the union of two
-/// swept triangles over the rectangle's halves, its distance the smaller of the two (closed
-/// form; both halves give the same point on the shared diagonal, so d and the points are
-/// continuous across it); a box goes through FCL 0.7 like the robot's boxes (allocates inside
-/// FCL: fine for inspection, not for the 1 kHz query; see docs/collision.md).
+/// Shapes: sphere, capsule and the swept-sphere rectangle (a rectangle core inflated by a
+/// radius: walls, table tops; the robot's lozenge) are swept-sphere volumes (closed forms,
+/// geometry/ssv_distance.hpp); a box goes through FCL 0.7 like the robot's boxes (allocates
+/// inside FCL: fine for inspection, not for the 1 kHz query; see docs/collision.md).
 ///
 /// ObstacleWorld holds the newest set of every source (bounded: kMaxObstacleSources sources,
 /// kMaxObstacles primitives each, all storage sized at construction) and drops a set whose
@@ -100,20 +98,14 @@ struct ObstacleSet {
 /// FNV-1a 64 of a source name (the pairs' source_id).
 std::uint64_t sourceId(std::string_view name);
 
-/// A live primitive placed for distance queries: one or two collision volumes in the world.
+/// A live primitive placed for distance queries: one collision volume in the world.
 struct PlacedObstacle {
   // The fields the exact distance reads first (the query cycles through many obstacles: they
-  // share cache lines), then the volumes' placement, the bounds, the FCL shape.
+  // share cache lines), then the volume's placement, the bounds, the FCL shape.
   Obstacle obstacle;
-  int source = -1;  ///< slot of its source in the ObstacleWorld
-  int parts = 1;    ///< 1, or 2 (swept rectangle: two swept triangles)
-  /// Swept rectangle, world, once per placement: the corners (-x,-y), (x,-y), (x,y), (-x,y)
-  /// and the frame's axes (u, w in the rectangle's plane, n = its normal) for the closed form
-  /// of obstacleDistance (one rectangle instead of its two triangles).
-  Vec3 rect_corner[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-  Vec3 rect_u = Vec3::UnitX(), rect_w = Vec3::UnitY(), rect_n = Vec3::UnitZ();
-  PlacedVolume placed[2];         ///< their world geometry
-  Volume volume[2];               ///< world-fixed volumes (link -1), frame = the primitive's
+  int source = -1;                ///< slot of its source in the ObstacleWorld
+  PlacedVolume placed;            ///< its world geometry
+  Volume volume;                  ///< world-fixed volume (link -1), frame = the primitive's
   Vec3 bs_center = Vec3::Zero();  ///< bounding sphere, world
   double bs_radius = 0.0;
   Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();  ///< world axis-aligned bounding box
@@ -133,24 +125,10 @@ struct ObstacleBounds {
 void placeObstacle(const Obstacle& o, PlacedObstacle& out);
 
 /// \brief Signed distance from robot volume \p a (placed as \p pa, FCL geometry \p fa) to the
-/// placed obstacle \p o: robot side a, obstacle side b (normal robot -> obstacle). A swept
-/// rectangle against a swept-sphere robot volume: the closed form against the whole rectangle
-/// (rectangleCoreDistance; the distance of its two triangles, computed once); where that form
-/// has no unique answer (a triangle core parallel to the rectangle, cores touching) and for
-/// other robot volumes: the closer of its two halves (the first on a tie).
+/// placed obstacle \p o: robot side a, obstacle side b (normal robot -> obstacle). A sphere
+/// obstacle goes straight to the point-core closed forms; every other pair is volumeDistance.
 SsvResult obstacleDistance(const Volume& a, const PlacedVolume& pa, const FclVolume& fa,
                            const PlacedObstacle& o);
-
-/// \brief Closest points between the core \p a (world) and the rectangle core of the placed
-/// swept rectangle \p o (its corners and axes): point - rectangle by clamping in the
-/// rectangle's frame; segment - rectangle: the segment crossing it, parallel to it (clipped by
-/// its prism: the middle of the clip), else the closer of its endpoints' projections and its
-/// four edges; triangle - rectangle: the triangle's edges against the rectangle and the
-/// rectangle's edges crossing the triangle, its corners against the triangle. \return false
-/// (nothing written) where the closest points are not unique in a way this form does not
-/// resolve as the engine's convention asks (a triangle parallel to the rectangle): the caller
-/// takes the two triangles then.
-bool rectangleCoreDistance(const SsvCore& a, const PlacedObstacle& o, CoreClosest& out);
 
 /// The newest set of every source, with expiry. Sized once; update()/expire() do not allocate.
 class ObstacleWorld {

@@ -156,9 +156,10 @@ std::vector<Vec3> geometryPoints(const tinyxml2::XMLElement* g, const std::strin
   return pts;
 }
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
+/// v with \p decimals decimals, trailing zeros dropped.
+std::string num(double v, int decimals = 6) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   std::string s = buf;
   while (s.size() > 1 && s.back() == '0') s.pop_back();
   if (s.back() == '.') s.pop_back();
@@ -167,6 +168,11 @@ std::string num(double v) {
 }
 std::string point(const Vec3& p) {
   return "[" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + "]";
+}
+/// A point to the nanometre (a lozenge's corners: rounded to the micrometre they would be a
+/// rectangle only to about 1e-6 m, and the reader makes them an exact one).
+std::string point9(const Vec3& p) {
+  return "[" + num(p.x(), 9) + ", " + num(p.y(), 9) + ", " + num(p.z(), 9) + "]";
 }
 /// Radius rounded up to the micrometre, plus the worst shift of a core rounded to the micrometre.
 std::string radiusUp(double r) {
@@ -252,7 +258,8 @@ std::string collisionYaml(const RobotFit& fit, const std::string& urdf_relative,
   y << "# Collision model of " << fit.robot_name << ", written by `tauguard fit` from "
     << fs::path(fit.urdf_path).filename().string() << " (format: docs/collision.md).\n"
     << "# Every volume encloses every vertex of its link's meshes (see the fit report).\n"
-    << "# Lozenges (sphere-swept rectangles) are written as two swept triangles of one radius.\n";
+    << "# Lozenge corners are written to the nanometre (the reader takes them as an exact "
+       "rectangle).\n";
   y << "robot: " << urdf_relative << "\n";
   if (!srdf_relative.empty()) y << "srdf: " << srdf_relative << "\n";
   y << "reporting: {d0: " << num(r.d0) << ", z2: " << num(r.z2) << ", margin: " << num(r.margin)
@@ -276,10 +283,9 @@ std::string collisionYaml(const RobotFit& fit, const std::string& urdf_relative,
           break;
         case Shape::Lozenge: {
           const std::vector<Vec3> c = v.corners();
-          y << head << "_a" << link << ", type: swept_triangle, vertices: [" << point(c[0]) << ", "
-            << point(c[1]) << ", " << point(c[2]) << "], radius: " << radiusUp(v.radius) << "}\n";
-          y << head << "_b" << link << ", type: swept_triangle, vertices: [" << point(c[0]) << ", "
-            << point(c[2]) << ", " << point(c[3]) << "], radius: " << radiusUp(v.radius) << "}\n";
+          y << head << link << ", type: lozenge, corners: [" << point9(c[0]) << ", " << point9(c[1])
+            << ", " << point9(c[2]) << ", " << point9(c[3]) << "], radius: " << radiusUp(v.radius)
+            << "}\n";
           break;
         }
       }

@@ -6,8 +6,7 @@
 /// <collision>), in the link frame (the element's <origin> and the mesh's scale applied): mesh
 /// files through assimp (STL, COLLADA, OBJ, ...), boxes by their corners, cylinders and spheres by
 /// circumscribed polyhedra (so enclosing the points encloses the primitive). Then fitVolumes()
-/// (volume_fit.hpp), and the collision YAML of docs/collision.md: spheres, capsules, and each
-/// lozenge as two swept triangles of one radius.
+/// (volume_fit.hpp), and the collision YAML of docs/collision.md: spheres, capsules and lozenges.
 
 #include <string>
 #include <vector>

@@ -276,8 +276,8 @@ FittedVolume searchOrientation(const std::vector<Mat3>& starts, Make make, bool 
 FittedVolume fitOne(const std::vector<Vec3>& pts, const FitOptions& o, bool quick = false) {
   const Mat3 P = principalAxes(pts);
   // Candidates, compared by volume weighted for their cost at query time: a sphere (no
-  // orientation, unique closest points) is taken within 2 % of the best, a lozenge (two swept
-  // triangles, each pair checked twice) only when 10 % smaller.
+  // orientation, unique closest points) is taken within 2 % of the best, a lozenge (a rectangle
+  // core: its pairs cost more than a segment's) only when 10 % smaller.
   constexpr double kSphereWeight = 1.0 / 1.02, kLozengeWeight = 1.0 / 0.9;
   FittedVolume best;
   double best_cost = kInf;

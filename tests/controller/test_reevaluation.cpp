@@ -448,10 +448,8 @@ TEST_F(Reevaluation, ObstaclesFasterThanTheBoundAreCountedOncePerReport) {
             fastest, ((ob.oMo.R * x + ob.oMo.p) - (oa.oMo.R * x + oa.oMo.p)).norm() / (2 * h));
       }
     } else {
-      for (int part = 0; part < a.parts; ++part)
-        for (int j = 0; j < a.placed[part].core.n; ++j)
-          fastest = std::max(
-              fastest, (b.placed[part].core.v[j] - a.placed[part].core.v[j]).norm() / (2 * h));
+      for (int j = 0; j < a.placed.core.n; ++j)
+        fastest = std::max(fastest, (b.placed.core.v[j] - a.placed.core.v[j]).norm() / (2 * h));
     }
     EXPECT_LE(fastest, collision::obstacleSpeed(o) * (1 + 1e-6)) << "shape " << shape;
     EXPECT_GE(fastest, 0.3 * collision::obstacleSpeed(o)) << "shape " << shape;

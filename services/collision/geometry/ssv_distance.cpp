@@ -248,32 +248,40 @@ CoreClosest segmentTriangle(const Vec3& p0, const Vec3& p1, const Vec3 t[3]) {
 
 namespace {
 
-/// Parallel triangles: clip s by t's prism; if the overlap is non-empty, return its centroid
-/// and its projection on t. Returns false when the triangles are not parallel or do not overlap.
-bool parallelTriangles(const Vec3 s[3], const Vec3 t[3], CoreClosest& out) {
+/// Parallel convex polygons (triangles, rectangles: \p ns, \p nt vertices in order): clip s
+/// by t's prism; if the overlap is non-empty, return its centroid and its projection on t.
+/// Returns false when the polygons are not parallel, coplanar or do not overlap.
+bool parallelPolygons(const Vec3* s, int ns, const Vec3* t, int nt, CoreClosest& out) {
   Vec3 n;
   if (!triangleNormal(t, n)) return false;
-  Vec3 ns;
-  if (!triangleNormal(s, ns)) return false;
+  Vec3 n_s;
+  if (!triangleNormal(s, n_s)) return false;
   const Vec3 nh = n.normalized();
-  const double h0 = nh.dot(s[0] - t[0]), h1 = nh.dot(s[1] - t[0]), h2 = nh.dot(s[2] - t[0]);
-  if (std::max({h0, h1, h2}) - std::min({h0, h1, h2}) > kFlat) return false;
-  if (h0 == 0.0 && h1 == 0.0 && h2 == 0.0) return false;  // coplanar: handled by the general path
-  // Sutherland-Hodgman, fixed buffers (a triangle clipped by 3 half-planes has <= 6 vertices).
-  Vec3 poly[9], tmp[9];
-  int np = 3;
-  for (int i = 0; i < 3; ++i) poly[i] = s[i];
-  for (int e = 0; e < 3 && np > 0; ++e) {
-    const Vec3 m = nh.cross(t[(e + 1) % 3] - t[e]);
-    int nt = 0;
+  double h_lo = std::numeric_limits<double>::infinity(), h_hi = -h_lo;
+  bool all_zero = true;
+  for (int i = 0; i < ns; ++i) {
+    const double h = nh.dot(s[i] - t[0]);
+    h_lo = std::min(h_lo, h);
+    h_hi = std::max(h_hi, h);
+    all_zero = all_zero && h == 0.0;
+  }
+  if (h_hi - h_lo > kFlat) return false;
+  if (all_zero) return false;  // coplanar: handled by the general path
+  // Sutherland-Hodgman, fixed buffers (an n-gon clipped by m half-planes has <= n + m vertices).
+  Vec3 poly[12], tmp[12];
+  int np = ns;
+  for (int i = 0; i < ns; ++i) poly[i] = s[i];
+  for (int e = 0; e < nt && np > 0; ++e) {
+    const Vec3 m = nh.cross(t[(e + 1) % nt] - t[e]);
+    int k = 0;
     for (int i = 0; i < np; ++i) {
       const Vec3& A = poly[i];
       const Vec3& B = poly[(i + 1) % np];
       const double ga = m.dot(A - t[e]), gb = m.dot(B - t[e]);
-      if (ga >= 0.0) tmp[nt++] = A;
-      if ((ga >= 0.0) != (gb >= 0.0)) tmp[nt++] = A + (ga / (ga - gb)) * (B - A);
+      if (ga >= 0.0) tmp[k++] = A;
+      if ((ga >= 0.0) != (gb >= 0.0)) tmp[k++] = A + (ga / (ga - gb)) * (B - A);
     }
-    np = nt;
+    np = k;
     for (int i = 0; i < np; ++i) poly[i] = tmp[i];
   }
   if (np == 0) return false;
@@ -303,7 +311,7 @@ bool parallelTriangles(const Vec3 s[3], const Vec3 t[3], CoreClosest& out) {
 // against the other's face.
 CoreClosest triangleTriangle(const Vec3 s[3], const Vec3 t[3]) {
   CoreClosest best;
-  if (parallelTriangles(s, t, best)) return best;
+  if (parallelPolygons(s, 3, t, 3, best)) return best;
   double best_d2 = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
@@ -325,25 +333,250 @@ CoreClosest triangleTriangle(const Vec3 s[3], const Vec3 t[3]) {
   return best;
 }
 
+int coreTriangles(const SsvCore& c, Vec3 t[2][3]) {
+  if (c.n == 4) {
+    const int h[2][3] = {{0, 1, 2}, {0, 2, 3}};
+    for (int k = 0; k < 2; ++k)
+      for (int i = 0; i < 3; ++i) t[k][i] = c.v[h[k][i]];
+    return 2;
+  }
+  for (int i = 0; i < 3; ++i) t[0][i] = c.v[std::min(i, c.n - 1)];
+  return 1;
+}
+
+Rectangle rectangleOf(const SsvCore& c) {
+  Rectangle r;
+  for (int k = 0; k < 4; ++k) r.corner[k] = c.v[k];
+  r.centre = 0.5 * (c.v[0] + c.v[2]);
+  const Vec3 e1 = c.v[1] - c.v[0], e2 = c.v[3] - c.v[0];
+  const double l1 = e1.norm(), l2 = e2.norm();
+  r.u = e1 / l1;
+  r.w = e2 / l2;
+  r.n = r.u.cross(r.w);
+  r.hx = 0.5 * l1;
+  r.hy = 0.5 * l2;
+  return r;
+}
+
+namespace {
+
+/// A point in a rectangle's frame: x, y in its plane (along u, w), h above it (along n).
+struct RectLocal {
+  double x, y, h;
+};
+inline RectLocal rectLocal(const Rectangle& r, const Vec3& p) {
+  const Vec3 d = p - r.centre;
+  return {r.u.dot(d), r.w.dot(d), r.n.dot(d)};
+}
+
+inline void keepCloser(CoreClosest& best, double& best_d2, const Vec3& ca, const Vec3& cb) {
+  keepBest(best, (cb - ca).squaredNorm(), ca, cb, best_d2);
+}
+
+/// segmentRectangle with the ends already in the rectangle's frame; the result kept in \p best
+/// / \p best_d2 if closer (a crossing gives 0).
+void segmentRectangleLocal(const Rectangle& r, const Vec3& p0, const Vec3& p1, const RectLocal& l0,
+                           const RectLocal& l1, CoreClosest& best, double& best_d2) {
+  const double hx = r.hx, hy = r.hy;
+  const double x0 = l0.x, x1 = l1.x, y0 = l0.y, y1 = l1.y, h0 = l0.h, h1 = l1.h;
+  const Vec3 d = p1 - p0;
+  if (std::abs(h0 - h1) <= kFlat) {
+    // Parallel to the plane: clip the segment by the rectangle's prism, take the middle.
+    double lo = 0.0, hi = 1.0;
+    auto clip = [&](double v0, double vd, double h) {
+      if (std::abs(vd) <= 1e-12) {
+        if (std::abs(v0) > h) hi = -1.0;
+        return;
+      }
+      double t0 = (-h - v0) / vd, t1 = (h - v0) / vd;
+      if (t0 > t1) std::swap(t0, t1);
+      lo = std::max(lo, t0);
+      hi = std::min(hi, t1);
+    };
+    clip(x0, x1 - x0, hx);
+    clip(y0, y1 - y0, hy);
+    if (lo <= hi) {
+      const double t = 0.5 * (lo + hi);
+      const Vec3 P = p0 + t * d;
+      keepCloser(best, best_d2, P, P - r.n * (h0 + t * (h1 - h0)));
+      return;
+    }
+  } else if ((h0 <= 0.0 && h1 >= 0.0) || (h0 >= 0.0 && h1 <= 0.0)) {
+    const double t = h0 / (h0 - h1);
+    if (std::abs(x0 + t * (x1 - x0)) <= hx && std::abs(y0 + t * (y1 - y0)) <= hy) {
+      const Vec3 X = p0 + t * d;
+      keepCloser(best, best_d2, X, X);
+      return;
+    }
+  } else {
+    // On one side, both ends over the rectangle: the segment stays in its prism (convex),
+    // where the distance is |h|, linear along it: the nearer end is the closest point.
+    if (std::abs(x0) <= hx && std::abs(y0) <= hy && std::abs(x1) <= hx && std::abs(y1) <= hy) {
+      const bool first = std::abs(h0) <= std::abs(h1);
+      const Vec3& p = first ? p0 : p1;
+      keepCloser(best, best_d2, p, p - r.n * (first ? h0 : h1));
+      return;
+    }
+    // The whole segment beyond one side (x > hx, say): the rectangle's point closest to any of
+    // its points (clamped in the frame) is on that side's edge, so the edge alone gives the
+    // distance (and a corner region is on two edges: either does).
+    int edge = -1;
+    if (x0 > hx && x1 > hx)
+      edge = 1;
+    else if (x0 < -hx && x1 < -hx)
+      edge = 3;
+    else if (y0 > hy && y1 > hy)
+      edge = 2;
+    else if (y0 < -hy && y1 < -hy)
+      edge = 0;
+    if (edge >= 0) {
+      const CoreClosest e = segmentSegment(p0, p1, r.corner[edge], r.corner[(edge + 1) % 4]);
+      keepCloser(best, best_d2, e.c_a, e.c_b);
+      return;
+    }
+  }
+  // Otherwise the closest pair has its rectangle point on an edge, or an end of the segment
+  // over the rectangle. The rectangle's point closest to a point P is P clamped in its frame,
+  // on the edge x = hx only if P's x >= hx: an edge is needed only if an end lies beyond (or
+  // on) its side (the segment is convex), an end's projection only if it lies over it.
+  const bool beyond[4] = {std::min(y0, y1) <= -hy, std::max(x0, x1) >= hx, std::max(y0, y1) >= hy,
+                          std::min(x0, x1) <= -hx};
+  for (int i = 0; i < 4; ++i) {
+    if (!beyond[i]) continue;
+    const CoreClosest e = segmentSegment(p0, p1, r.corner[i], r.corner[(i + 1) % 4]);
+    keepCloser(best, best_d2, e.c_a, e.c_b);
+  }
+  if (std::abs(x0) <= hx && std::abs(y0) <= hy) keepCloser(best, best_d2, p0, p0 - r.n * h0);
+  if (std::abs(x1) <= hx && std::abs(y1) <= hy) keepCloser(best, best_d2, p1, p1 - r.n * h1);
+}
+
+/// The closed form of triangle - rectangle for a non-degenerate triangle whose plane is not
+/// parallel to the rectangle's; false (nothing written) otherwise.
+bool triangleRectangleClosedForm(const Vec3 t[3], const Rectangle& r, CoreClosest& out) {
+  const Vec3 nt = (t[1] - t[0]).cross(t[2] - t[0]);
+  const double nt_norm = nt.norm();
+  if (!(nt_norm > 1e-12)) return false;  // a degenerate triangle
+  const Vec3 nh = nt / nt_norm;
+  if (nh.cross(r.n).norm() <= 1e-9) return false;  // parallel planes
+  CoreClosest best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  RectLocal l[3];  // the triangle's vertices in the rectangle's frame, once
+  for (int i = 0; i < 3; ++i) l[i] = rectLocal(r, t[i]);
+  for (int i = 0; i < 3 && best_d2 > 0.0; ++i)
+    segmentRectangleLocal(r, t[i], t[(i + 1) % 3], l[i], l[(i + 1) % 3], best, best_d2);
+  // The rectangle's edges crossing the triangle, its corners against it (the edge pairs are
+  // done above). As in segmentRectangleLocal, only the edges whose side a vertex of the triangle
+  // reaches (a crossing point X of the edge x = hx has x = hx), and only the corners of two
+  // such sides (the closest rectangle point to the triangle's point is that point clamped).
+  const double hx = r.hx, hy = r.hy;
+  const bool side[4] = {
+      std::min({l[0].y, l[1].y, l[2].y}) <= -hy, std::max({l[0].x, l[1].x, l[2].x}) >= hx,
+      std::max({l[0].y, l[1].y, l[2].y}) >= hy, std::min({l[0].x, l[1].x, l[2].x}) <= -hx};
+  Vec3 m[3];
+  for (int i = 0; i < 3; ++i) m[i] = nh.cross(t[(i + 1) % 3] - t[i]);
+  for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
+    if (!side[i]) continue;
+    const Vec3& q0 = r.corner[i];
+    const Vec3& q1 = r.corner[(i + 1) % 4];
+    const double g0 = nh.dot(q0 - t[0]), g1 = nh.dot(q1 - t[0]);
+    if (std::abs(g0 - g1) > kFlat && ((g0 <= 0.0 && g1 >= 0.0) || (g0 >= 0.0 && g1 <= 0.0))) {
+      const Vec3 X = q0 + (g0 / (g0 - g1)) * (q1 - q0);
+      if (m[0].dot(X - t[0]) >= 0.0 && m[1].dot(X - t[1]) >= 0.0 && m[2].dot(X - t[2]) >= 0.0)
+        keepCloser(best, best_d2, X, X);
+    }
+  }
+  for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
+    if (!(side[i] && side[(i + 3) % 4])) continue;
+    const Vec3& q = r.corner[i];
+    keepCloser(best, best_d2, closestPointTriangle(q, t[0], t[1], t[2]), q);
+  }
+  best.distance = std::sqrt(best_d2);
+  out = best;
+  return true;
+}
+
+/// The rectangle's halves (corners 0, 1, 2 and 0, 2, 3), triangle t against each: the closer.
+CoreClosest triangleAgainstHalves(const Vec3 t[3], const Rectangle& r) {
+  const Vec3 h0[3] = {r.corner[0], r.corner[1], r.corner[2]};
+  const Vec3 h1[3] = {r.corner[0], r.corner[2], r.corner[3]};
+  const CoreClosest a = triangleTriangle(t, h0);
+  if (a.distance <= 0.0) return a;
+  const CoreClosest b = triangleTriangle(t, h1);
+  return b.distance < a.distance ? b : a;
+}
+
+}  // namespace
+
+Vec3 closestPointRectangle(const Vec3& p, const Rectangle& r) {
+  const RectLocal l = rectLocal(r, p);
+  return r.centre + std::clamp(l.x, -r.hx, r.hx) * r.u + std::clamp(l.y, -r.hy, r.hy) * r.w;
+}
+
+Vec3 closestPointCore(const Vec3& p, const SsvCore& c) {
+  Vec3 q = c.v[0];
+  if (c.n == 2)
+    closestPointSegment(p, c.v[0], c.v[1], q);
+  else if (c.n == 3)
+    q = closestPointTriangle(p, c.v[0], c.v[1], c.v[2]);
+  else if (c.n == 4)
+    q = closestPointRectangle(p, rectangleOf(c));
+  return q;
+}
+
+CoreClosest segmentRectangle(const Vec3& p0, const Vec3& p1, const Rectangle& r) {
+  CoreClosest best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  segmentRectangleLocal(r, p0, p1, rectLocal(r, p0), rectLocal(r, p1), best, best_d2);
+  best.distance = std::sqrt(best_d2);
+  return best;
+}
+
+CoreClosest triangleRectangle(const Vec3 t[3], const Rectangle& r) {
+  CoreClosest c;
+  if (triangleRectangleClosedForm(t, r, c)) return c;
+  if (parallelPolygons(t, 3, r.corner, 4, c)) return c;
+  return triangleAgainstHalves(t, r);
+}
+
+CoreClosest rectangleRectangle(const Rectangle& a, const Rectangle& b) {
+  CoreClosest best;
+  if (a.n.cross(b.n).norm() <= 1e-9 && parallelPolygons(a.corner, 4, b.corner, 4, best))
+    return best;
+  const Vec3 h0[3] = {a.corner[0], a.corner[1], a.corner[2]};
+  const Vec3 h1[3] = {a.corner[0], a.corner[2], a.corner[3]};
+  best = triangleRectangle(h0, b);
+  if (best.distance <= 0.0) return best;
+  const CoreClosest c = triangleRectangle(h1, b);
+  return c.distance < best.distance ? c : best;
+}
+
 CoreClosest coreDistance(const SsvCore& a, const SsvCore& b) {
   if (a.n > b.n) {
     CoreClosest r = coreDistance(b, a);
     std::swap(r.c_a, r.c_b);
     return r;
   }
-  switch (a.n * 4 + b.n) {
-    case 1 * 4 + 1:
+  switch (a.n * 5 + b.n) {  // a.n <= b.n
+    case 1 * 5 + 1:
       return finish(a.v[0], b.v[0]);
-    case 1 * 4 + 2:
+    case 1 * 5 + 2:
       return pointSegment(a.v[0], b.v[0], b.v[1]);
-    case 1 * 4 + 3:
+    case 1 * 5 + 3:
       return finish(a.v[0], closestPointTriangle(a.v[0], b.v[0], b.v[1], b.v[2]));
-    case 2 * 4 + 2:
+    case 2 * 5 + 2:
       return segmentSegment(a.v[0], a.v[1], b.v[0], b.v[1]);
-    case 2 * 4 + 3:
+    case 2 * 5 + 3:
       return segmentTriangle(a.v[0], a.v[1], b.v);
-    default:
+    case 3 * 5 + 3:
       return triangleTriangle(a.v, b.v);
+    case 1 * 5 + 4:
+      return finish(a.v[0], closestPointRectangle(a.v[0], rectangleOf(b)));
+    case 2 * 5 + 4:
+      return segmentRectangle(a.v[0], a.v[1], rectangleOf(b));
+    case 3 * 5 + 4:
+      return triangleRectangle(a.v, rectangleOf(b));
+    default:
+      return rectangleRectangle(rectangleOf(a), rectangleOf(b));
   }
 }
 
@@ -358,9 +591,9 @@ Vec3 centroid(const SsvCore& c) {
 /// Normal when the cores touch: the cores' common normal, oriented from a to b.
 Vec3 touchingNormal(const SsvCore& a, const SsvCore& b) {
   Vec3 n = Vec3::Zero();
-  if (a.n == 3) {
+  if (a.n >= 3) {
     n = (a.v[1] - a.v[0]).cross(a.v[2] - a.v[0]);
-  } else if (b.n == 3) {
+  } else if (b.n >= 3) {
     n = (b.v[1] - b.v[0]).cross(b.v[2] - b.v[0]);
   } else if (a.n == 2 && b.n == 2) {
     n = (a.v[1] - a.v[0]).cross(b.v[1] - b.v[0]);
@@ -389,7 +622,7 @@ SsvResult ssvDistance(const SsvCore& a, double ra, const SsvCore& b, double rb) 
 }
 
 SsvResult ssvHalfspaceDistance(const SsvCore& a, double ra, const Vec3& n, double offset) {
-  double h[3];
+  double h[4];
   double hmin = std::numeric_limits<double>::infinity();
   for (int i = 0; i < a.n; ++i) {
     h[i] = n.dot(a.v[i]) - offset;

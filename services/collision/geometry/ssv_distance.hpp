@@ -2,13 +2,13 @@
 /// \file
 /// Closed-form distances between swept-sphere volumes (SSV).
 ///
-/// A swept-sphere volume is a convex *core* (a point, a segment or a triangle) inflated by a
-/// radius r: the set of points at distance <= r from the core. Sphere = point core, capsule
-/// ("rounded cylinder") = segment core, swept-sphere triangle = triangle core (the paper's
-/// "bodies obtained by unrolling spheres on triangles", Fig. 4). The distance between two SSVs
-/// is the distance between their cores minus the radii, so every pair reduces to one of six
-/// core pairs: point-point, point-segment, point-triangle, segment-segment, segment-triangle,
-/// triangle-triangle [Ericson 2005, §5.1; Larsen et al. 2000].
+/// A swept-sphere volume is a convex *core* (a point, a segment, a triangle or a rectangle)
+/// inflated by a radius r: the set of points at distance <= r from the core. Sphere = point
+/// core, capsule ("rounded cylinder") = segment core, swept-sphere triangle = triangle core (the
+/// paper's "bodies obtained by unrolling spheres on triangles", Fig. 4), lozenge (the paper's
+/// rectangle-swept sphere) = rectangle core. The distance between two SSVs is the distance
+/// between their cores minus the radii, so every pair reduces to one of ten core pairs: point,
+/// segment, triangle and rectangle against each other [Ericson 2005, §5.1; Larsen et al. 2000].
 ///
 /// Sign and normal convention (used by the whole collision engine):
 ///   (1) d = ||c_b - c_a|| - r_a - r_b, with c_a, c_b the closest core points;
@@ -37,9 +37,29 @@ using Vec3 = Eigen::Vector3d;
 
 /// The core of a swept-sphere volume, in whatever frame its vertices are given.
 struct SsvCore {
-  int n = 1;  ///< number of vertices: 1 point, 2 segment, 3 triangle
-  Vec3 v[3] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  /// Number of vertices: 1 point, 2 segment, 3 triangle, 4 rectangle (corners in order around
+  /// it: v[1] - v[0] and v[3] - v[0] are its sides, at right angles; Volume::finalize makes it so).
+  int n = 1;
+  Vec3 v[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
 };
+
+/// A rectangle core in its own frame: centre, unit axes u = (v1 - v0) / |v1 - v0| and
+/// w = (v3 - v0) / |v3 - v0| along its sides, normal n = u x w, half side lengths; corner k of
+/// the core is centre -+ hx u -+ hy w in the order (-,-), (+,-), (+,+), (-,+), and edge k runs
+/// from corner k to k + 1 (edge 0 at y = -hy, 1 at x = +hx, 2 at y = +hy, 3 at x = -hx).
+struct Rectangle {
+  Vec3 centre, u, w, n;
+  double hx = 0.0, hy = 0.0;
+  Vec3 corner[4];
+};
+/// The frame of a rectangle core (c.n == 4).
+Rectangle rectangleOf(const SsvCore& c);
+
+/// A core as triangles: a rectangle's two halves (corners 0, 1, 2 and 0, 2, 3), a triangle
+/// itself, a point or a segment as a degenerate triangle (its last vertex repeated). Returns
+/// their number (2 or 1). The rectangle is the union of its halves, so its distance to anything
+/// is the smaller of theirs (the references of the tests and benchmarks use this).
+int coreTriangles(const SsvCore& c, Vec3 t[2][3]);
 
 /// Closest points between two cores (unsigned core distance).
 struct CoreClosest {
@@ -74,6 +94,26 @@ CoreClosest segmentTriangle(const Vec3& p0, const Vec3& p1, const Vec3 t[3]);
 /// Triangle - triangle. Parallel overlapping triangles: centroid of the overlap polygon.
 CoreClosest triangleTriangle(const Vec3 s[3], const Vec3 t[3]);
 
+/// Closest point of rectangle \p r to p: p clamped in the rectangle's frame.
+Vec3 closestPointRectangle(const Vec3& p, const Rectangle& r);
+
+/// Closest point of any core to p.
+Vec3 closestPointCore(const Vec3& p, const SsvCore& c);
+
+/// Segment [p0, p1] - rectangle: crossing it (distance 0), parallel to its plane (clipped by its
+/// prism: the middle of the clip), over it on one side (the nearer end), beyond one side (that
+/// edge alone), else the ends over it and the edges whose sides they reach.
+CoreClosest segmentRectangle(const Vec3& p0, const Vec3& p1, const Rectangle& r);
+
+/// Triangle - rectangle: the triangle's edges against the rectangle, the rectangle's edges
+/// crossing the triangle and its corners against it. Parallel planes: the centroid of the
+/// overlap polygon, or (no overlap, or a degenerate triangle) the rectangle's two triangles.
+CoreClosest triangleRectangle(const Vec3 t[3], const Rectangle& r);
+
+/// Rectangle - rectangle: a's two triangles against b. Parallel planes: the centroid of the
+/// overlap polygon (one polygon for the whole rectangles, so the points slide continuously).
+CoreClosest rectangleRectangle(const Rectangle& a, const Rectangle& b);
+
 /// Closest points between any two cores (dispatch on the vertex counts).
 CoreClosest coreDistance(const SsvCore& a, const SsvCore& b);
 
@@ -82,8 +122,8 @@ CoreClosest coreDistance(const SsvCore& a, const SsvCore& b);
 SsvResult ssvDistance(const SsvCore& a, double ra, const SsvCore& b, double rb);
 
 /// Signed distance between SSV (core a, radius ra) and the half-space {x : n.x <= offset}
-/// (n unit). The normal points from a into the half-space (-n). Ties (a segment or a triangle
-/// parallel to the plane) return the average of the lowest vertices.
+/// (n unit). The normal points from a into the half-space (-n). Ties (a segment, a triangle or a
+/// rectangle parallel to the plane) return the average of the lowest vertices.
 SsvResult ssvHalfspaceDistance(const SsvCore& a, double ra, const Vec3& n, double offset);
 
 }  // namespace tauguard::collision

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace tauguard::collision {
@@ -21,6 +22,8 @@ const char* volumeTypeName(VolumeType t) {
       return "capsule";
     case VolumeType::SweptTriangle:
       return "swept_triangle";
+    case VolumeType::Lozenge:
+      return "lozenge";
     case VolumeType::Box:
       return "box";
     case VolumeType::Cylinder:
@@ -32,6 +35,48 @@ const char* volumeTypeName(VolumeType t) {
   }
   return "?";
 }
+
+namespace {
+
+/// A lozenge's corners checked to form a rectangle (Volume::kRectangleTolerance) and replaced
+/// by the exact rectangle of the same centre, sides and normal.
+void makeRectangle(SsvCore& c) {
+  const Vec3 a = 0.5 * ((c.v[1] - c.v[0]) + (c.v[2] - c.v[3]));  // side along x, 2 hx long
+  const Vec3 b = 0.5 * ((c.v[3] - c.v[0]) + (c.v[2] - c.v[1]));  // side along y, 2 hy long
+  const double la = a.norm(), lb = b.norm();
+  if (!(la > 1e-9) || !(lb > 1e-9))
+    throw std::invalid_argument(
+        "a lozenge's corners must span a rectangle with two sides longer than 0 (a capsule has "
+        "a segment core)");
+  const double tol = Volume::kRectangleTolerance;
+  char buf[200];
+  const double open = (c.v[0] + c.v[2] - c.v[1] - c.v[3]).norm();
+  if (!(open <= tol)) {
+    std::snprintf(buf, sizeof buf,
+                  "a lozenge's corners must be a rectangle's, in order around it: the third is "
+                  "%.3g m from the second + the fourth - the first (the limit is %.0e m)",
+                  open, tol);
+    throw std::invalid_argument(buf);
+  }
+  const Vec3 u = a / la;
+  const double skew = std::abs(u.dot(b));  // the far corner's offset from a right angle
+  if (!(skew <= tol)) {
+    std::snprintf(buf, sizeof buf,
+                  "a lozenge's corners must be a rectangle's: its sides are %.3g m from a right "
+                  "angle at the far corner (the limit is %.0e m)",
+                  skew, tol);
+    throw std::invalid_argument(buf);
+  }
+  const Vec3 w = (b - u.dot(b) * u).normalized();
+  const Vec3 centre = 0.25 * (c.v[0] + c.v[1] + c.v[2] + c.v[3]);
+  const double hx = 0.5 * la, hy = 0.5 * lb;
+  c.v[0] = centre - hx * u - hy * w;
+  c.v[1] = centre + hx * u - hy * w;
+  c.v[2] = centre + hx * u + hy * w;
+  c.v[3] = centre - hx * u + hy * w;
+}
+
+}  // namespace
 
 void Volume::finalize() {
   auto positive = [&](double x, const char* what) {
@@ -47,6 +92,10 @@ void Volume::finalize() {
       break;
     case VolumeType::SweptTriangle:
       core.n = 3;
+      break;
+    case VolumeType::Lozenge:
+      core.n = 4;
+      makeRectangle(core);
       break;
     default:
       break;
@@ -118,6 +167,14 @@ FclVolume makeFclVolume(const Volume& v) {
           std::make_shared<std::vector<fcl::Vector3d>>(
               std::vector<fcl::Vector3d>{v.core.v[0], v.core.v[1], v.core.v[2]}),
           2, std::make_shared<std::vector<int>>(std::vector<int>{3, 0, 1, 2, 3, 0, 2, 1}));
+      f.extra_radius = v.radius;
+      break;
+    case VolumeType::Lozenge:
+      // The core rectangle as a flat convex polytope, as the triangle.
+      f.geometry = std::make_shared<fcl::Convexd>(
+          std::make_shared<std::vector<fcl::Vector3d>>(
+              std::vector<fcl::Vector3d>{v.core.v[0], v.core.v[1], v.core.v[2], v.core.v[3]}),
+          2, std::make_shared<std::vector<int>>(std::vector<int>{4, 0, 1, 2, 3, 4, 0, 3, 2, 1}));
       f.extra_radius = v.radius;
       break;
     case VolumeType::Box:

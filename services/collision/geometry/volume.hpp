@@ -2,11 +2,11 @@
 /// \file
 /// Collision volumes and the distance between two placed volumes.
 ///
-/// Sphere, capsule and swept-sphere triangle are swept-sphere volumes (ssv_distance.hpp) and
-/// use the closed forms; a half-space (the floor) against an SSV is closed form too. Box,
-/// cylinder and convex mesh use FCL 0.7 (GJK/EPA, signed distance), so they agree with FCL by
-/// construction; that path allocates inside FCL (a solver object per call), the closed-form
-/// path never does. The default robot uses only closed-form volumes.
+/// Sphere, capsule, swept-sphere triangle and lozenge (swept-sphere rectangle) are swept-sphere
+/// volumes (ssv_distance.hpp) and use the closed forms; a half-space (the floor) against an SSV is
+/// closed form too. Box, cylinder and convex mesh use FCL 0.7 (GJK/EPA, signed distance), so they
+/// agree with FCL by construction; that path allocates inside FCL (a solver object per call), the
+/// closed-form path never does. The default robot uses only closed-form volumes.
 
 #include <memory>
 #include <string>
@@ -24,17 +24,19 @@ namespace tauguard::collision {
 
 using model::SE3;
 
-enum class VolumeType { Sphere, Capsule, SweptTriangle, Box, Cylinder, Convex, Halfspace };
+enum class VolumeType { Sphere, Capsule, SweptTriangle, Lozenge, Box, Cylinder, Convex, Halfspace };
 
 const char* volumeTypeName(VolumeType t);
 inline bool isSsv(VolumeType t) {
-  return t == VolumeType::Sphere || t == VolumeType::Capsule || t == VolumeType::SweptTriangle;
+  return t == VolumeType::Sphere || t == VolumeType::Capsule || t == VolumeType::SweptTriangle ||
+         t == VolumeType::Lozenge;
 }
 
 /// One convex collision volume, rigidly attached to a link.
 /// Geometry is given in the volume frame V, placed in the link frame by X_link_volume:
 ///  - sphere: core point v[0] (normally 0), radius;  capsule: segment v[0]-v[1], radius;
 ///  - swept_triangle: triangle v[0..2], radius;
+///  - lozenge: rectangle v[0..3] (corners in order around it), radius;
 ///  - box: half_extents about V's origin;  cylinder: radius, length along V's z, centred;
 ///  - convex: vertices (the volume is their convex hull), faces in FCL's format;
 ///  - halfspace: {z <= 0} of V (normal +z of V, boundary plane through V's origin).
@@ -53,7 +55,12 @@ struct Volume {
   double bs_radius = 0.0;         ///< bounding sphere radius [m]
 
   /// Computes bs_center / bs_radius from the geometry; throws std::invalid_argument on bad sizes.
+  /// A lozenge's corners must form a rectangle to kRectangleTolerance; they are then made an
+  /// exact one (the same centre, sides and normal: a change below that tolerance).
   void finalize();
+  /// How far [m] a lozenge's four corners may be from a rectangle: |v0 + v2 - v1 - v3| (a
+  /// parallelogram) and the far corner's offset from a right angle.
+  static constexpr double kRectangleTolerance = 1e-5;
 };
 
 /// Geometry of a volume in the world frame, computed once per query.
@@ -74,7 +81,7 @@ void placeVolumeFrame(const Volume& v, const SE3& oMv, PlacedVolume& out);
 struct FclVolume {
   std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
   SE3 X_volume_geometry;      ///< pose of the FCL shape's frame in the volume frame
-  double extra_radius = 0.0;  ///< radius to subtract from FCL's distance (swept triangle)
+  double extra_radius = 0.0;  ///< radius to subtract from FCL's distance (triangle, lozenge)
 };
 FclVolume makeFclVolume(const Volume& v);
 

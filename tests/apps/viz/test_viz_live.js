@@ -279,21 +279,34 @@ test('scene and transforms validate against Foxglove\'s schemas; pair lines are 
   console.log(`pair lines checked: ${segments}, of them ${environmentSegments} robot-obstacle`);
   assert.ok(environmentSegments > 0, 'no robot-obstacle pair line (the sphere is in reach)');
   // The obstacles as tests/apps/viz/data/live.obstacles.yaml gives them: the sphere (r 0.05 m)
-  // and the table (a swept rectangle 0.25 x 0.5 m, r 0.01 m, at (0.75, 0, 0.8)), drawn as its box.
+  // and the table (a swept rectangle, half extents 0.25 x 0.5 m, r 0.01 m, at (0.75, 0, 0.8)), as a
+  // lozenge: the slab over its rectangle, a cylinder along each edge, a sphere at each corner.
   const drawn = scenes.map((s) => s.entities.find((e) => e.id === 'obstacles')).filter((e) => e);
   assert.equal(drawn.length, scenes.length, 'a scene without its obstacles entity');
-  const withBoth = drawn.filter((e) => e.spheres.length === 1 && e.cubes.length === 1);
+  const withBoth = drawn.filter((e) => e.spheres.length === 5 && e.cubes.length === 1 &&
+    e.cylinders.length === 4);
   assert.ok(withBoth.length > 0, 'no scene drew the source\'s two obstacles');
   for (const e of withBoth) {
     const near = (x, y) => Math.abs(x - y) < 1e-9;
-    const sp = e.spheres[0].size, cube = e.cubes[0];
+    const big = e.spheres.filter((s) => near(s.size.x, 0.1));
+    assert.equal(big.length, 1, JSON.stringify(e.spheres.map((s) => s.size)));
+    const sp = big[0].size, cube = e.cubes[0];
     assert.ok(near(sp.x, 0.1) && near(sp.y, 0.1) && near(sp.z, 0.1), JSON.stringify(sp));
-    const c = e.spheres[0].pose.position;
+    const c = big[0].pose.position;
     assert.ok(near(c.x, 0.65) && near(c.y, 0.276) && near(c.z, 1.11), JSON.stringify(c));
-    assert.ok(near(cube.size.x, 0.52) && near(cube.size.y, 1.02) && near(cube.size.z, 0.02),
+    assert.ok(near(cube.size.x, 0.5) && near(cube.size.y, 1.0) && near(cube.size.z, 0.02),
       JSON.stringify(cube.size));
     const p = cube.pose.position;
     assert.ok(near(p.x, 0.75) && near(p.y, 0) && near(p.z, 0.8), JSON.stringify(p));
+    // The rounded edges: corner spheres and edge cylinders of the table's radius, 0.01 m.
+    const corners = e.spheres.filter((s) => near(s.size.x, 0.02));
+    assert.equal(corners.length, 4, JSON.stringify(e.spheres.map((s) => s.size)));
+    for (const s of corners) {
+      const q = s.pose.position;
+      assert.ok(near(Math.abs(q.x - 0.75), 0.25) && near(Math.abs(q.y), 0.5) && near(q.z, 0.8),
+        JSON.stringify(q));
+    }
+    assert.ok(e.cylinders.every((y) => near(y.size.x, 0.02)), JSON.stringify(e.cylinders));
   }
   // Some pairs are active (coloured by the controller's activation, not grey).
   assert.ok(scenes.some((s) => s.entities.find((e) => e.id === 'pairs').lines[0].colors

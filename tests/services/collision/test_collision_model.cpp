@@ -104,6 +104,18 @@ TEST(CollisionModel, BadFieldsAreReported) {
       {"volumes: [\n", "(syntax): malformed YAML"},
       {"reporting: {max_pairs: 100}\nvolumes: []\n",
        ":1: reporting.max_pairs: must be an integer in 1..64"},
+      {"volumes:\n  - {link: panda_link1, type: lozenge, corners: [[0, 0, 0], [0.1, 0, 0], [0.1, "
+       "0.05, 0]], radius: 0.01}\n",
+       ":2: volumes[0].corners: must be a list of the rectangle's 4 corners, in order around it"},
+      {"volumes:\n  - {link: panda_link1, type: lozenge, corners: [[0, 0, 0], [0.1, 0, 0], [0.1, "
+       "0.05, 0], [0.001, 0.05, 0]], radius: 0.01}\n",
+       "a lozenge's corners must be a rectangle's, in order around it: the third is 0.001 m"},
+      {"volumes:\n  - {link: panda_link1, type: lozenge, corners: [[0, 0, 0], [0.1, 0, 0], [0.11, "
+       "0.05, 0], [0.01, 0.05, 0]], radius: 0.01}\n",
+       "its sides are 0.01 m from a right angle at the far corner (the limit is 1e-05 m)"},
+      {"volumes:\n  - {link: panda_link1, type: lozenge, corners: [[0, 0, 0], [0.1, 0, 0], [0.1, "
+       "0, 0], [0, 0, 0]], radius: 0.01}\n",
+       "a lozenge's corners must span a rectangle with two sides longer than 0"},
   };
   int k = 0;
   for (const Case& c : cases) {
@@ -116,6 +128,50 @@ TEST(CollisionModel, BadFieldsAreReported) {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
   }
+}
+
+// A lozenge's corners, nearly a rectangle (within 1e-5 m), are read as the exact rectangle of
+// the same centre and sides; its distance to a sphere is the clamp in the rectangle's plane.
+TEST(CollisionModelYaml, LozengeReadsItsCornersAsARectangle) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(::tauguard::test::sharedPanda());
+  const tauguard::model::Model model = tauguard::model::loadUrdfFile(kPandaUrdf);
+  const std::string path = writeTemp(
+      "lozenge.yaml",
+      "volumes:\n"
+      "  - {name: plate, link: panda_link1, type: lozenge, corners: [[0, 0, 0], [0.2, 0, 0], "
+      "[0.2, 0.1, 0.000004], [0, 0.1, -0.000004]], radius: 0.01}\n"
+      "  - {name: ball, link: panda_link7, type: sphere, radius: 0.02}\n");
+  const tc::CollisionModel cm = tc::loadCollisionYaml(model, path);
+  ASSERT_EQ(cm.volumes.size(), 2u);
+  const tc::Volume& v = cm.volumes[0];
+  EXPECT_EQ(v.type, tc::VolumeType::Lozenge);
+  EXPECT_STREQ(tc::volumeTypeName(v.type), "lozenge");
+  ASSERT_EQ(v.core.n, 4);
+  // An exact rectangle: opposite sides equal, a right angle, the given centre.
+  const tc::Vec3 e1 = v.core.v[1] - v.core.v[0], e2 = v.core.v[3] - v.core.v[0];
+  EXPECT_LT((v.core.v[2] - v.core.v[1] - e2).norm(), 1e-15);
+  EXPECT_LT(std::abs(e1.dot(e2)), 1e-15);
+  EXPECT_LT(
+      (0.25 * (v.core.v[0] + v.core.v[1] + v.core.v[2] + v.core.v[3]) - tc::Vec3(0.1, 0.05, 0.0))
+          .norm(),
+      1e-15);
+  EXPECT_NEAR(e1.norm(), 0.2, 1e-9);
+  EXPECT_NEAR(e2.norm(), 0.1, 1e-9);
+  // Each corner moved less than the tolerance.
+  const tc::Vec3 given[4] = {{0, 0, 0}, {0.2, 0, 0}, {0.2, 0.1, 4e-6}, {0, 0.1, -4e-6}};
+  for (int k = 0; k < 4; ++k)
+    EXPECT_LT((v.core.v[k] - given[k]).norm(), tc::Volume::kRectangleTolerance);
+  // Bounding sphere: the centre and half the diagonal plus the radius.
+  EXPECT_NEAR(v.bs_radius, 0.5 * std::hypot(0.2, 0.1) + 0.01, 1e-9);
+  // A sphere beyond the plate's corner 2 (over neither side): the corner is the closest point.
+  tc::PlacedVolume pa, pb;
+  tc::placeVolumeFrame(v, tc::SE3::Identity(), pa);
+  tc::SE3 Xb;
+  Xb.p = tc::Vec3(0.25, 0.12, 0.1);
+  tc::placeVolumeFrame(cm.volumes[1], Xb, pb);
+  const tc::SsvResult r = tc::volumeDistance(v, pa, cm.volumes[1], pb);
+  EXPECT_NEAR(r.distance, (Xb.p - v.core.v[2]).norm() - 0.03, 1e-15);
+  EXPECT_LT((r.x_a - (v.core.v[2] + 0.01 * (Xb.p - v.core.v[2]).normalized())).norm(), 1e-15);
 }
 
 TEST(CollisionModel, FromUrdfCollisionElements) {

@@ -9,6 +9,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <random>
 
 #include "services/collision/geometry/ssv_distance.hpp"
@@ -31,7 +32,19 @@ struct Rng {
   }
 };
 
+/// A random rectangle core (corners in order) about \p centre: random axes, sides 2-30 cm.
+tc::SsvCore randomRectangle(Rng& rng, const Vec3& centre) {
+  const Eigen::Matrix3d R = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
+  const double hx = rng.uniform(0.01, 0.15), hy = rng.uniform(0.01, 0.15);
+  tc::SsvCore c;
+  c.n = 4;
+  const double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
+  for (int i = 0; i < 4; ++i) c.v[i] = centre + sx[i] * hx * R.col(0) + sy[i] * hy * R.col(1);
+  return c;
+}
+
 tc::SsvCore randomCore(Rng& rng, int n, const Vec3& centre) {
+  if (n == 4) return randomRectangle(rng, centre + rng.point(0.05));
   tc::SsvCore c;
   c.n = n;
   for (int i = 0; i < n; ++i) c.v[i] = centre + rng.point(0.15);
@@ -39,9 +52,9 @@ tc::SsvCore randomCore(Rng& rng, int n, const Vec3& centre) {
 }
 
 /// Reference through FCL 0.7: spheres and capsules as fcl::Sphere / fcl::Capsule (FCL's closed
-/// forms); any pair with a triangle by FCL's exact triangle-triangle distance
-/// (fcl::detail::TriangleDistance, PQP), a point or a segment given as a degenerate triangle,
-/// radii subtracted afterwards.
+/// forms); any pair with a triangle or a rectangle by FCL's exact triangle-triangle distance
+/// (fcl::detail::TriangleDistance, PQP), a point or a segment given as a degenerate triangle, a
+/// rectangle as its two halves (the closest of the pairs of halves), radii subtracted afterwards.
 struct Reference {
   double distance;
   Vec3 x_a, x_b;
@@ -86,13 +99,20 @@ Reference fclReference(const tc::SsvCore& a, double ra, const tc::SsvCore& b, do
     ref.x_b = res.nearest_points[1];
     return ref;
   }
-  Vec3 T1[3], T2[3];
-  for (int i = 0; i < 3; ++i) {
-    T1[i] = a.v[std::min(i, a.n - 1)];
-    T2[i] = b.v[std::min(i, b.n - 1)];
-  }
-  Vec3 P, Q;
-  const double dc = fcl::detail::TriangleDistance<double>::triDistance(T1, T2, P, Q);
+  Vec3 T1[2][3], T2[2][3];
+  const int n1 = tc::coreTriangles(a, T1), n2 = tc::coreTriangles(b, T2);
+  Vec3 P = Vec3::Zero(), Q = Vec3::Zero();
+  double dc = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n1; ++i)
+    for (int j = 0; j < n2; ++j) {
+      Vec3 p, q;
+      const double d = fcl::detail::TriangleDistance<double>::triDistance(T1[i], T2[j], p, q);
+      if (d < dc) {
+        dc = d;
+        P = p;
+        Q = q;
+      }
+    }
   const Vec3 e = (Q - P) / dc;
   ref.distance = dc - ra - rb;
   ref.x_a = P + ra * e;
@@ -101,17 +121,18 @@ Reference fclReference(const tc::SsvCore& a, double ra, const tc::SsvCore& b, do
 }
 
 const char* coreName(int n) {
-  return n == 1 ? "sphere" : (n == 2 ? "capsule" : "swept_triangle");
+  return n == 1 ? "sphere" : (n == 2 ? "capsule" : (n == 3 ? "swept_triangle" : "lozenge"));
 }
 
 }  // namespace
 
-// Every combination of sphere / capsule / swept triangle, 10 000 random separated pairs each:
-// distance to 1e-9, points to 1e-6 (random pairs have unique closest points almost surely).
+// Every combination of sphere / capsule / swept triangle / lozenge, 10 000 random separated
+// pairs each: distance to 1e-9, points to 1e-6 (random pairs have unique closest points almost
+// surely).
 TEST(SsvDistance, MatchesFclOnRandomPairsOfEveryCombination) {
   Rng rng;
-  for (int na = 1; na <= 3; ++na) {
-    for (int nb = na; nb <= 3; ++nb) {
+  for (int na = 1; na <= 4; ++na) {
+    for (int nb = na; nb <= 4; ++nb) {
       int checked = 0, attempts = 0;
       double worst_d = 0.0, worst_p = 0.0;
       while (checked < kPairsPerCombination && attempts < 20 * kPairsPerCombination) {
@@ -150,16 +171,17 @@ TEST(SsvDistance, MatchesFclOnRandomPairsOfEveryCombination) {
 // shapes built by makeFclVolume), to check frames and the swept-triangle radius handling.
 TEST(SsvDistance, VolumeLayerMatchesFclVolumeLayer) {
   Rng rng;
-  const tc::VolumeType types[3] = {tc::VolumeType::Sphere, tc::VolumeType::Capsule,
-                                   tc::VolumeType::SweptTriangle};
-  for (int ia = 0; ia < 3; ++ia) {
+  const tc::VolumeType types[4] = {tc::VolumeType::Sphere, tc::VolumeType::Capsule,
+                                   tc::VolumeType::SweptTriangle, tc::VolumeType::Lozenge};
+  const int vertices[4] = {1, 2, 3, 4};
+  for (int ia = 0; ia < 4; ++ia) {
     for (int ib = 0; ib < 2; ++ib) {  // FCL lacks closed forms for triangle-triangle with radius
       for (int k = 0; k < 200; ++k) {
         tc::Volume va, vb;
         va.type = types[ia];
         vb.type = types[ib];
-        va.core = randomCore(rng, ia + 1, Vec3::Zero());
-        vb.core = randomCore(rng, ib + 1, Vec3::Zero());
+        va.core = randomCore(rng, vertices[ia], Vec3::Zero());
+        vb.core = randomCore(rng, vertices[ib], Vec3::Zero());
         va.radius = rng.uniform(0.0, 0.05);
         vb.radius = rng.uniform(0.01, 0.05);
         va.finalize();
@@ -176,7 +198,8 @@ TEST(SsvDistance, VolumeLayerMatchesFclVolumeLayer) {
         const tc::SsvResult f =
             tc::fclVolumeDistance(pa, tc::makeFclVolume(va), pb, tc::makeFclVolume(vb));
         // Capsule/sphere vs triangle go through FCL's GJK: its tolerance, not ours, limits this.
-        const bool gjk = (ia == 2);  // triangle vs sphere/capsule: FCL runs GJK (tolerance-limited)
+        // Triangle or rectangle vs sphere/capsule: FCL runs GJK (tolerance-limited).
+        const bool gjk = (ia >= 2);
         const double tol = gjk ? 1e-6 : 1e-9;
         ASSERT_NEAR(r.distance, f.distance, tol)
             << tc::volumeTypeName(va.type) << "-" << tc::volumeTypeName(vb.type);
@@ -342,6 +365,137 @@ TEST(SsvDistance, ParallelSegmentOverTriangleAndParallelTriangles) {
   const tc::SsvResult r = tc::ssvDistance(top, 0.0, tri, 0.0);
   EXPECT_NEAR(r.distance, 0.2, 1e-12);
   EXPECT_LT((r.x_b - Vec3(2.0 / 3.0, 1.0 / 6.0, 0.0)).norm(), 1e-12);
+}
+
+// The rectangle closed forms (point, segment, triangle and rectangle against a rectangle core)
+// against the rectangle as its two triangles (coreDistance per pair of halves, the closest): on
+// random cores around random rectangles, including segments crossing it, parallel to it, above
+// it and beyond one side or a corner, triangles and rectangles tilted against it and parallel to
+// it. The distance agrees to rounding; the witness points are on their cores and as far apart as
+// the distance (closest points may differ where they are not unique: parallel cores).
+TEST(SsvDistance, RectangleClosedFormsEqualTheirTwoTriangles) {
+  std::mt19937_64 gen(1414);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), s(0.03, 0.4);
+  double worst = 0, worst_on = 0;
+  int compared[5] = {0, 0, 0, 0, 0}, parallel = 0;
+  for (int trial = 0; trial < 8000; ++trial) {
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond(Eigen::Vector4d::Random().normalized()).toRotationMatrix();
+    const Vec3 centre(u(gen), u(gen), u(gen)), ex = R.col(0), ey = R.col(1), ez = R.col(2);
+    const double hx = s(gen), hy = s(gen);
+    tc::SsvCore b;
+    b.n = 4;
+    const double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
+    for (int i = 0; i < 4; ++i) b.v[i] = centre + sx[i] * hx * ex + sy[i] * hy * ey;
+    tc::SsvCore a;
+    a.n = 1 + trial % 4;
+    // In the rectangle's frame: some flat (parallel), some crossing, some beyond a side (+x;
+    // -y) or a corner (-x, +y).
+    const double shift_x = trial % 7 == 0 ? 2.0 : (trial % 7 == 3 ? -2.0 : 0.0);
+    const double shift_y = trial % 7 == 3 ? 2.0 : (trial % 7 == 5 ? -2.0 : 0.0);
+    const bool flat = trial % 5 == 0;
+    if (a.n == 4) {
+      // A rectangle: its centre placed as the other cores' vertices, tilted or (flat) parallel.
+      const double z = flat ? 0.1 : 0.3 * u(gen);
+      const Vec3 c =
+          centre + (1.5 * u(gen) + shift_x) * hx * ex + (1.5 * u(gen) + shift_y) * hy * ey + z * ez;
+      const Eigen::Matrix3d Q =
+          flat ? Eigen::Matrix3d(R * Eigen::AngleAxisd(3.0 * u(gen), Vec3::UnitZ()))
+               : Eigen::Matrix3d(Eigen::Quaterniond::UnitRandom().toRotationMatrix());
+      const double ax = s(gen), ay = s(gen);
+      for (int i = 0; i < 4; ++i) a.v[i] = c + sx[i] * ax * Q.col(0) + sy[i] * ay * Q.col(1);
+    } else {
+      for (int j = 0; j < a.n; ++j) {
+        const double x = (1.5 * u(gen) + shift_x) * hx, y = (1.5 * u(gen) + shift_y) * hy;
+        const double z = flat ? 0.1 : 0.3 * u(gen);
+        a.v[j] = centre + x * ex + y * ey + z * ez;
+      }
+    }
+    const tc::CoreClosest c = tc::coreDistance(a, b);
+    Vec3 ta[2][3], tb[2][3];
+    const int na = tc::coreTriangles(a, ta), nb = tc::coreTriangles(b, tb);
+    double ref = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < na; ++i)
+      for (int j = 0; j < nb; ++j) {
+        tc::SsvCore x, y;
+        x.n = a.n == 4 ? 3 : a.n;
+        y.n = 3;
+        for (int k = 0; k < 3; ++k) {
+          x.v[k] = ta[i][k];
+          y.v[k] = tb[j][k];
+        }
+        ref = std::min(ref, tc::coreDistance(x, y).distance);
+      }
+    worst = std::max(worst, std::abs(c.distance - ref));
+    ASSERT_NEAR(c.distance, ref, 1e-12) << "trial " << trial << ", core of " << a.n;
+    // c_b on the rectangle, c_a on the core, |c_b - c_a| = the distance.
+    const Vec3 r = c.c_b - centre;
+    worst_on = std::max({worst_on, std::abs(ez.dot(r)), std::max(0.0, std::abs(ex.dot(r)) - hx),
+                         std::max(0.0, std::abs(ey.dot(r)) - hy),
+                         std::abs((c.c_b - c.c_a).norm() - c.distance)});
+    tc::SsvCore pa;
+    pa.v[0] = c.c_a;
+    worst_on = std::max(worst_on, tc::coreDistance(pa, a).distance);
+    // The order of the arguments only swaps the points (where they are unique: neither
+    // intersecting nor parallel cores).
+    const tc::CoreClosest back = tc::coreDistance(b, a);
+    ASSERT_NEAR(back.distance, c.distance, 1e-12);
+    if (c.distance > 1e-9 && !(flat && a.n >= 2))
+      ASSERT_LT((back.c_a - c.c_b).norm() + (back.c_b - c.c_a).norm(), 1e-9)
+          << "trial " << trial << " core of " << a.n << " flat " << flat << " d " << c.distance;
+    ++compared[a.n];
+    parallel += flat && a.n >= 2;
+  }
+  // 1e-10: the centroid of a sliver of overlap (a parallel triangle over a rectangle's corner)
+  // can come out some 1e-11 m beside the triangle (clipped points, rounding).
+  EXPECT_LE(worst_on, 1e-10);
+  for (int n = 1; n <= 4; ++n) EXPECT_GT(compared[n], 1500) << n;
+  std::printf(
+      "rectangle closed forms vs the two triangles: %d points, %d segments, %d triangles, %d "
+      "rectangles (%d of them parallel): max |d - d_ref| %.2e m, witness points off their cores "
+      "%.2e m\n",
+      compared[1], compared[2], compared[3], compared[4], parallel, worst, worst_on);
+}
+
+// Parallel lozenges sliding over each other: the points are the centroid of the overlap of the
+// two rectangles (one polygon, not per half), so they move continuously with the slide, and the
+// distance is the gap between the planes while they overlap.
+TEST(SsvDistance, ParallelLozengesSlidingHaveContinuousPoints) {
+  tc::SsvCore a, b;
+  a.n = b.n = 4;
+  const double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
+  for (int i = 0; i < 4; ++i) a.v[i] = Vec3(0.2 * sx[i], 0.1 * sy[i], 0.0);
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.3, Vec3::UnitZ()).toRotationMatrix();
+  Vec3 prev_a, prev_b;
+  double max_step = 0.0;
+  const int steps = 2000;
+  const double ds = 0.8 / steps;
+  int overlapping = 0;
+  for (int k = 0; k <= steps; ++k) {
+    const Vec3 c(-0.4 + k * ds, 0.03, 0.1);
+    for (int i = 0; i < 4; ++i) b.v[i] = c + turn * Vec3(0.15 * sx[i], 0.05 * sy[i], 0.0);
+    const tc::SsvResult r = tc::ssvDistance(a, 0.02, b, 0.03);
+    // Overlapping in projection while |c.x| is well inside both: the gap 0.1 - 0.05.
+    if (std::abs(c.x()) < 0.15) {
+      EXPECT_NEAR(r.distance, 0.05, 1e-12);
+      EXPECT_LT((r.normal - Vec3::UnitZ()).norm(), 1e-12);
+      ++overlapping;
+    }
+    if (k > 0 && std::abs(c.x()) < 0.15)
+      max_step = std::max({max_step, (r.x_a - prev_a).norm(), (r.x_b - prev_b).norm()});
+    prev_a = r.x_a;
+    prev_b = r.x_b;
+  }
+  EXPECT_GT(overlapping, 500);
+  // The overlap's centroid moves continuously, at about the slide's pace (a jump from one half's
+  // overlap to the other's would be centimetres; a step is 0.4 mm).
+  EXPECT_LE(max_step, 2.0 * ds);
+  // The centroid, where the overlap is b itself (b inside a's projection).
+  for (int i = 0; i < 4; ++i)
+    b.v[i] = Vec3(0.05, 0.0, 0.1) + turn * Vec3(0.1 * sx[i], 0.02 * sy[i], 0.0);
+  const tc::SsvResult r = tc::ssvDistance(a, 0.0, b, 0.0);
+  EXPECT_LT((r.x_b - Vec3(0.05, 0.0, 0.1)).norm(), 1e-12);
+  EXPECT_LT((r.x_a - Vec3(0.05, 0.0, 0.0)).norm(), 1e-12);
 }
 
 TEST(SsvDistance, HalfspaceClosedFormAndFcl) {
