@@ -191,10 +191,13 @@ int main(int argc, char** argv) {
                      "started)], controller,\n"
                      "                obstacle_sources [source, age_s, obstacles, seq, sets, "
                      "lifetime_s, silent],\n"
-                     "                environment [pairs_reported, overflow, min_distance, "
-                     "live_sources, expired_sets,\n"
-                     "                expired_source, pairs_used, max_activation; null when not "
-                     "seen])\n"
+                     "                environment [pairs_reported, pairs_reported_max, "
+                     "reports_with_pairs (the most\n"
+                     "                reported in one contact_pairs, and the reports with any, "
+                     "since the start), overflow,\n"
+                     "                min_distance, live_sources, expired_sets, expired_source, "
+                     "pairs_used, max_activation;\n"
+                     "                null when not seen])\n"
                      "  --csv FILE    record every controller_status sample (t_s, seq, "
                      "min_distance, n_pairs, a_1..a_3,\n"
                      "                r_sec, tau_sec_norm, tau_sec_proj_norm, contacts, mode, "
@@ -277,6 +280,11 @@ int main(int argc, char** argv) {
     std::string expired_source;
     int env_used = 0;
     double env_max_activation = 0;
+    // Since the monitor started, of every contact_pairs received (not only the newest at each
+    // line): the most environment pairs reported, and the reports with at least one. An
+    // obstacle that was in reach for less than a second shows here.
+    std::uint32_t env_reported_max = 0;
+    std::uint64_t reports_with_env = 0;
     TopicRate r_state, r_command, r_pairs, r_status;
     std::map<std::string, msg::LatencyReport> last_report;
     std::map<std::string, std::int64_t>
@@ -317,6 +325,8 @@ int main(int argc, char** argv) {
         have_pairs = true;
         env_reported = std::min<std::uint32_t>(cp.n_environment(),
                                                static_cast<std::uint32_t>(cp.environment().size()));
+        env_reported_max = std::max(env_reported_max, env_reported);
+        reports_with_env += env_reported > 0;
         env_overflow = cp.environment_overflow();
         env_min_distance = env_reported > 0  // most critical first
                                ? cp.environment()[0].pair().distance()
@@ -531,14 +541,17 @@ int main(int argc, char** argv) {
         w.key("environment").beginObject();
         if (have_pairs) {
           w.key("pairs_reported").value(static_cast<long>(env_reported));
+          w.key("pairs_reported_max").value(static_cast<long>(env_reported_max));
+          w.key("reports_with_pairs").value(static_cast<long>(reports_with_env));
           w.key("overflow").value(static_cast<long>(env_overflow));
           w.key("min_distance").value(env_min_distance);  // null: no pair in range
           w.key("live_sources").value(static_cast<long>(live_sources));
           w.key("expired_sets").value(static_cast<long>(expired_sets));
           w.key("expired_source").value(expired_source);
         } else {
-          for (const char* k : {"pairs_reported", "overflow", "min_distance", "live_sources",
-                                "expired_sets", "expired_source"})
+          for (const char* k :
+               {"pairs_reported", "pairs_reported_max", "reports_with_pairs", "overflow",
+                "min_distance", "live_sources", "expired_sets", "expired_source"})
             w.key(k).null();
         }
         w.key("pairs_used");
@@ -615,8 +628,11 @@ int main(int argc, char** argv) {
                         src.lifetime_s);
           std::printf("\n");
         }
-        if (have_pairs && (env_reported > 0 || live_sources > 0 || expired_sets > 0)) {
-          std::printf("  environment pairs: %u reported (overflow %u)", env_reported, env_overflow);
+        if (have_pairs &&
+            (env_reported > 0 || env_reported_max > 0 || live_sources > 0 || expired_sets > 0)) {
+          std::printf("  environment pairs: %u reported (overflow %u; at most %u, in %lu reports)",
+                      env_reported, env_overflow, env_reported_max,
+                      static_cast<unsigned long>(reports_with_env));
           if (env_reported > 0) std::printf(", min distance %.4f m", env_min_distance);
           if (have_status)
             std::printf(", %d used by the controller (max activation %.2f)", env_used,

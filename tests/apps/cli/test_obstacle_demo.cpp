@@ -270,6 +270,7 @@ TEST(ObstacleMonitor, ShowsASourceItsAgeAndCountAndFlagsItSilentWhenItStops) {
     }
     // No collision server on this domain: the environment row is there, null.
     EXPECT_TRUE(m["environment"]["pairs_reported"].IsNull()) << line;
+    EXPECT_TRUE(m["environment"]["pairs_reported_max"].IsNull()) << line;
   }
   EXPECT_TRUE(live) << "the monitor never showed the live source:\n" << readFile(log);
   EXPECT_TRUE(silent) << "the monitor never flagged the stopped source silent:\n" << readFile(log);
