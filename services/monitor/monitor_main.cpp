@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <fstream>
 #include <iostream>
@@ -35,8 +36,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: tauguard_monitor [--json] [--csv FILE] [--duration S] [--expect P1,P2,...] "
-    "[--stall-bound S] [--log-level L]\n"
-    "                        [DDS options]\n";
+    "[--stall-bound S]\n"
+    "                        [--ready-file FILE] [--log-level L] [DDS options]\n";
 
 const char* contactsName(int c) {
   return c == 0 ? "fresh" : c == 1 ? "aged" : "none";
@@ -125,9 +126,20 @@ struct MonitorReaders {
   std::set<std::string> reported;  ///< the processes whose latency_report reached these readers
 };
 
+/// Whether \p process reported to \p ep and the readers of its observer copies matched their
+/// writers: the collision server's contact_pairs, the controller's torque_command and
+/// controller_status, a bridge's joint_state (other processes publish no copy).
+bool seesProcess(const MonitorReaders& ep, const std::string& process) {
+  if (!ep.reported.count(process)) return false;
+  if (process == "collision_server") return ep.pairs.matched() > 0;
+  if (process == "controller") return ep.commands.matched() > 0 && ep.status.matched() > 0;
+  if (process == "sim_bridge" || process == "robot_bridge") return ep.states.matched() > 0;
+  return true;
+}
+
 int main(int argc, char** argv) {
   bool json = false;
-  std::string csv_path, log_level;
+  std::string csv_path, log_level, ready_file;
   double duration = -1, stall_bound_s = 30;
   std::vector<std::string> expect;
   bool gave_up = false;
@@ -211,7 +223,13 @@ int main(int argc, char** argv) {
                      "readers are made anew,\n"
                      "                4 participants at most (each logged); default: none "
                      "expected\n"
-                     "  --stall-bound S  that bound (default 30)\n\n"
+                     "  --stall-bound S  that bound (default 30)\n"
+                     "  --ready-file FILE  once every --expect'ed process has reported and the "
+                     "readers of its observer\n"
+                     "                copies matched (the monitor sees its streams), write FILE "
+                     "(their names, one a line):\n"
+                     "                a launcher waits for it before the loop starts (tauguard "
+                     "demo); needs --expect\n\n"
                   << node::processOptionsHelp();
         return 0;
       } else if (a == "--json")
@@ -227,11 +245,15 @@ int main(int argc, char** argv) {
       } else if (a == "--stall-bound") {
         stall_bound_s = args.number();
         if (!(stall_bound_s > 0)) throw UsageError("--stall-bound must be > 0 (seconds)");
-      } else if (a == "--log-level")
+      } else if (a == "--ready-file")
+        ready_file = args.value();
+      else if (a == "--log-level")
         log_level = args.value();
       else
         args.unknown();
     }
+    if (!ready_file.empty() && expect.empty())
+      throw UsageError("--ready-file needs --expect (the processes to see first)");
   } catch (const std::exception& e) {
     std::cerr << "monitor: " << e.what() << "\n" << kUsage;
     return 2;
@@ -389,6 +411,24 @@ int main(int argc, char** argv) {
             node::robotIdentity(ctd.robot(), ctd.joint_names(), ctd.link_names(), ctd.robot_id()),
             ctd.reach(), static_cast<int>(ctd.pair_capacity())};
         controller_refused = ctd.refused();
+      }
+
+      // --ready-file: written once (renamed into place whole) when every expected process is seen.
+      if (!ready_file.empty() &&
+          std::all_of(expect.begin(), expect.end(),
+                      [&](const std::string& p) { return seesProcess(ep, p); })) {
+        const std::string tmp = ready_file + ".tmp";
+        {
+          std::ofstream f(tmp);
+          for (const std::string& p : expect) f << p << '\n';
+          if (!f) throw std::runtime_error(tmp + ": cannot write the ready file");
+        }
+        std::filesystem::rename(tmp, ready_file);
+        std::string seen;
+        for (const std::string& p : expect) seen += (seen.empty() ? "" : ", ") + p;
+        spdlog::info("ready: {} seen after {:.1f} s ({})", seen,
+                     static_cast<double>(node::monotonicNs() - start) * 1e-9, ready_file);
+        ready_file.clear();
       }
 
       const std::int64_t now = node::monotonicNs();

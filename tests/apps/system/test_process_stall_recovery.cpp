@@ -8,9 +8,10 @@
 // - sim_bridge --wait-subscribers recreates its participant when its readers do not match within
 //   --stall-bound, and the new participant's states reach a reader that joins afterwards.
 // - tauguard_monitor --expect recreates its participant while an expected process has not
-//   reported to it, and stops once it has (domain 172).
+//   reported to it, and stops once it has; its --ready-file is written only then (domain 172).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -88,10 +89,13 @@ TEST(ProcessStallRecovery, TheBridgeRecreatesItsParticipantUntilItsReadersMatch)
 TEST(ProcessStallRecovery, TheMonitorRecreatesItsParticipantUntilTheExpectedProcessesReport) {
   // tauguard_monitor --expect: a process that has not reported to its participant within the
   // stall bound (here: the collision server, not started yet) makes it recreate the participant
-  // and its readers; once the process reports, nothing more is recreated. Domain 172.
+  // and its readers; once the process reports, nothing more is recreated, and the monitor
+  // writes its --ready-file (what tauguard demo waits for before it starts the bridge). Domain
+  // 172.
   System sys(172);
-  const auto monitor = sys.start(
-      "monitor", {"--json", "--expect", "collision_server", "--stall-bound", "3"});
+  const std::string ready = sys.path("monitor.ready");
+  const auto monitor = sys.start("monitor", {"--json", "--expect", "collision_server",
+                                             "--stall-bound", "3", "--ready-file", ready});
   const std::string log = sys.path("monitor.log");
   auto count = [&](const std::string& what) {
     const std::string text = readLog(log);
@@ -105,6 +109,7 @@ TEST(ProcessStallRecovery, TheMonitorRecreatesItsParticipantUntilTheExpectedProc
          !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
   }
   ASSERT_GE(count("participant recreated"), 1u) << readLog(log);
+  EXPECT_FALSE(std::filesystem::exists(ready)) << "ready before the collision server ran";
   EXPECT_NE(readLog(log).find("latency_report of collision_server not matched within"),
             std::string::npos)
       << readLog(log);
@@ -114,6 +119,13 @@ TEST(ProcessStallRecovery, TheMonitorRecreatesItsParticipantUntilTheExpectedProc
          !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
   }
   ASSERT_GE(count(seen), 1u) << "the monitor never showed the collision server\n" << readLog(log);
+  // Ready once its contact_pairs copy matched too (the same handshake: moments later).
+  while (!std::filesystem::exists(ready) && std::chrono::steady_clock::now() < until &&
+         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
+  }
+  EXPECT_EQ(readLog(ready), "collision_server\n") << readLog(log);
+  EXPECT_NE(readLog(log).find("ready: collision_server seen after"), std::string::npos)
+      << readLog(log);
   // Reported: two more stall bounds pass without another participant.
   const std::size_t recreated = count("participant recreated");
   const std::size_t lines = count(seen);
