@@ -541,12 +541,28 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   launch::Launcher launcher(so);
   launch::RunPlan plan;
   const std::string period_s = launch::joinNumbers({period});
+  // The bridge starts once the monitor sees the collision server and the controller (their
+  // latency_report and the observers' copies it reads), so that its once-a-second lines cover
+  // the run from its first state (the obstacle's pass included): the bridge's joint_state wait
+  // covers only the monitor's handshake with the bridge. Once, under load, the monitor never
+  // heard from the collision server in a whole run (a stalled DDS Security handshake,
+  // docs/security.md). The monitor recovers it (--expect: a new participant after 15 s without
+  // a report; a healthy handshake took 1-2 s on the loaded 2-core machine).
   plan.services = {
       launch::service("collision_server", {"--robot", robot.collision}),
       launch::service("controller",
                       {"--robot", setup.urdf_path, "--collision", robot.collision, "--scene",
                        scene_path, "--status-every", "1", "--period", period_s}),
-      launch::silent(launch::service("monitor", {"--json", "--csv", dir + "/monitor_status.csv"}))};
+      launch::silent(
+          launch::service("monitor", {"--json", "--csv", dir + "/monitor_status.csv", "--expect",
+                                      "collision_server,controller", "--stall-bound", "15",
+                                      "--ready-file", dir + "/monitor.ready"})),
+  };
+  plan.ready = [ready = dir + "/monitor.ready"] {
+    std::error_code ec;
+    return fs::remove(ready, ec);  // the file has done its job
+  };
+  plan.ready_what = "the monitor seeing collision_server and controller (monitor.log)";
   // The scripted obstacle source, on the simulation's clock (its obstacles move with the robot's
   // scene time, however fast the simulation runs); under DDS Security its identity is
   // obstacle_source. It publishes no latency_report: the discovery waits until this process's

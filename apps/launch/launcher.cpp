@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <thread>
 
 #include "services/node/node_runtime.hpp"
 
@@ -209,6 +210,26 @@ RunOutcome runSystem(Launcher& l, const std::function<node::SystemRecorder&()>& 
         out.end = RunOutcome::End::DiscoveryFailed;
       return finish();
     }
+  }
+  if (plan.ready) {
+    const auto until = Clock::now() + plan.discovery_timeout;
+    bool ready = plan.ready();
+    for (; !ready && Clock::now() < until; ready = plan.ready()) {
+      if (auto d = l.died()) {
+        out.end = RunOutcome::End::ProcessDied;
+        out.died = d;
+        return finish();
+      }
+      if (node::stopRequested()) {
+        out.end = RunOutcome::End::StopRequested;
+        return finish();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    if (!ready)
+      std::fprintf(stderr, "launcher: %s: not within %.0f s; the driver starts without it\n",
+                   plan.ready_what.c_str(),
+                   std::chrono::duration<double>(plan.discovery_timeout).count());
   }
   node::SystemRecorder& rec = recorder();  // after the discovery wait: it may have recreated it
   const std::size_t driver = l.start(plan.driver);

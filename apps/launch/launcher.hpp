@@ -136,6 +136,13 @@ struct RunPlan {
   /// handshake with a source stalled is recreated before the driver starts, like one whose
   /// handshake with a reporting service did.
   int obstacle_sources = 0;
+  /// After the discovery wait, before the driver starts: the run waits (up to
+  /// discovery_timeout, checked every 100 ms) until this is true, e.g. until a service that
+  /// publishes no latency_report says it sees the others (the demo's monitor: its
+  /// --ready-file). Not a failure when it stays false: a warning naming \p ready_what, and the
+  /// driver starts. Empty: no wait.
+  std::function<bool()> ready;
+  std::string ready_what;
   /// > 0: the run gives up after this long (wall clock, from the driver's first recorded state;
   /// before it, discovery_timeout + max_wall_s from the driver's start).
   double max_wall_s = 0;
@@ -176,8 +183,8 @@ using DiscoveryWait = std::function<bool(int reporting, std::chrono::millisecond
                                          const std::function<bool()>& abort)>;
 
 /// Starts \p plan's services, waits (\p discover) until the recorder discovered their
-/// latency_report writers (those with reports_latency), starts the driver, then blocks on the
-/// recorder's condition variable until the driver ends, the duration passes,
+/// latency_report writers (those with reports_latency), waits for plan.ready, starts the driver,
+/// then blocks on the recorder's condition variable until the driver ends, the duration passes,
 /// node::stopRequested(), the wall limit, or a process dies; calls \p on_tick every plan.tick
 /// while running; waits for the last samples (plan.last_state, the driver's final latency
 /// report) and stops all in reverse order. \p recorder() gives the recorder (after the
