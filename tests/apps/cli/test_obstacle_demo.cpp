@@ -110,7 +110,10 @@ TEST(ObstacleDemo, TheArmYieldsToTheSphereNeverTouchesItAndRecovers) {
   std::getline(csv, header);
   EXPECT_NE(header.find("obstacle_distance,obstacle_activation,obstacle_pairs"), std::string::npos)
       << header;
-  // The monitor (its --json lines in monitor.log) showed the source and the environment pairs.
+  // The monitor (its --json lines in monitor.log) showed the source and the environment pairs:
+  // the collision server's reports with environment pairs, counted over every contact_pairs the
+  // monitor received (pairs_reported is only the newest at each line). The demo started the
+  // bridge once the monitor saw the collision server and the controller (its --ready-file).
   bool monitor_source = false, monitor_pairs = false;
   std::ifstream mon(out + "/monitor.log");
   for (std::string line; std::getline(mon, line);) {
@@ -119,13 +122,17 @@ TEST(ObstacleDemo, TheArmYieldsToTheSphereNeverTouchesItAndRecovers) {
     for (const auto& s : m["obstacle_sources"])
       monitor_source |= s["source"].as<std::string>() == "scripted" &&
                         s["obstacles"].as<int>() == 2 && !s["silent"].as<bool>();
-    if (m["environment"]["pairs_reported"].IsScalar() &&
-        !m["environment"]["pairs_reported"].IsNull())
-      monitor_pairs |= m["environment"]["pairs_reported"].as<int>() >= 1;
+    const YAML::Node env = m["environment"];
+    if (env["pairs_reported_max"].IsScalar() && !env["pairs_reported_max"].IsNull())
+      monitor_pairs |=
+          env["pairs_reported_max"].as<int>() >= 1 && env["reports_with_pairs"].as<long>() >= 1;
   }
-  EXPECT_TRUE(monitor_source);
-  EXPECT_TRUE(monitor_pairs);
-  fs::remove_all(out);
+  EXPECT_TRUE(monitor_source) << "monitor.log:\n" << readFile(out + "/monitor.log");
+  EXPECT_TRUE(monitor_pairs) << "monitor.log:\n" << readFile(out + "/monitor.log");
+  if (::testing::Test::HasFailure())
+    std::printf("obstacle demo: output kept in %s\n", out.c_str());
+  else
+    fs::remove_all(out);
 }
 
 TEST(ObstacleDemo, InProcessTheSameSceneRunsAndATouchFailsTheDemo) {
