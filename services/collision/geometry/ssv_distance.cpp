@@ -106,12 +106,20 @@ Vec3 closestPointTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-CoreClosest segmentSegment(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+namespace {
+
+/// segmentSegment's closest points, without their distance (no square root).
+void segmentSegmentPoints(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1, Vec3& ca,
+                          Vec3& cb) {
   // [Ericson 2005, §5.1.9], plus the parallel case.
   const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
   double s = 0.0, t = 0.0;
-  if (a <= kTiny2 && e <= kTiny2) return finish(p0, q0);
+  if (a <= kTiny2 && e <= kTiny2) {
+    ca = p0;
+    cb = q0;
+    return;
+  }
   if (a <= kTiny2) {
     t = clamp01(f / e);
   } else {
@@ -133,7 +141,9 @@ CoreClosest segmentSegment(const Vec3& p0, const Vec3& p1, const Vec3& q0, const
         }
         const Vec3 P = p0 + s * d1;
         t = clamp01((P - q0).dot(d2) / e);
-        return finish(P, q0 + t * d2);
+        ca = P;
+        cb = q0 + t * d2;
+        return;
       }
       s = clamp01((b * f - c * e) / denom);
       t = (b * s + f) / e;
@@ -146,7 +156,16 @@ CoreClosest segmentSegment(const Vec3& p0, const Vec3& p1, const Vec3& q0, const
       }
     }
   }
-  return finish(p0 + s * d1, q0 + t * d2);
+  ca = p0 + s * d1;
+  cb = q0 + t * d2;
+}
+
+}  // namespace
+
+CoreClosest segmentSegment(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+  Vec3 ca, cb;
+  segmentSegmentPoints(p0, p1, q0, q1, ca, cb);
+  return finish(ca, cb);
 }
 
 namespace {
@@ -232,15 +251,17 @@ CoreClosest segmentTriangle(const Vec3& p0, const Vec3& p1, const Vec3 t[3]) {
     return best;
   }
   for (int i = 0; i < 3; ++i) {
-    const CoreClosest c = segmentSegment(p0, p1, t[i], t[(i + 1) % 3]);
-    keepBest(best, c.distance * c.distance, c.c_a, c.c_b, best_d2);
+    Vec3 x, y;
+    segmentSegmentPoints(p0, p1, t[i], t[(i + 1) % 3], x, y);
+    const Vec3 v = y - x;
+    const double d2 = v.squaredNorm();
+    keepBest(best, d2, x, y, best_d2);
     // The slab normal to v = y - x between the closest points separates segment and triangle:
     // this pair is the answer (as in triangleTriangle).
-    const Vec3 v = c.c_b - c.c_a;
-    if (c.distance > 0.0 && (p0 - c.c_a).dot(v) <= 0.0 && (p1 - c.c_a).dot(v) <= 0.0 &&
-        (t[(i + 2) % 3] - c.c_b).dot(v) >= 0.0 && (t[i] - c.c_b).dot(v) >= 0.0 &&
-        (t[(i + 1) % 3] - c.c_b).dot(v) >= 0.0)
-      return c;
+    if (d2 > 0.0 && (p0 - x).dot(v) <= 0.0 && (p1 - x).dot(v) <= 0.0 &&
+        (t[(i + 2) % 3] - y).dot(v) >= 0.0 && (t[i] - y).dot(v) >= 0.0 &&
+        (t[(i + 1) % 3] - y).dot(v) >= 0.0)
+      return finish(x, y);
   }
   best.distance = std::sqrt(best_d2);
   return best;
@@ -315,14 +336,15 @@ CoreClosest triangleTriangle(const Vec3 s[3], const Vec3 t[3]) {
   double best_d2 = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      const CoreClosest c = segmentSegment(s[i], s[(i + 1) % 3], t[j], t[(j + 1) % 3]);
-      keepBest(best, c.distance * c.distance, c.c_a, c.c_b, best_d2);
-      const Vec3 v = c.c_b - c.c_a;
-      if (c.distance > 0.0 && (s[(i + 2) % 3] - c.c_a).dot(v) <= 0.0 &&
-          (s[i] - c.c_a).dot(v) <= 0.0 && (s[(i + 1) % 3] - c.c_a).dot(v) <= 0.0 &&
-          (t[(j + 2) % 3] - c.c_b).dot(v) >= 0.0 && (t[j] - c.c_b).dot(v) >= 0.0 &&
-          (t[(j + 1) % 3] - c.c_b).dot(v) >= 0.0)
-        return c;
+      Vec3 x, y;
+      segmentSegmentPoints(s[i], s[(i + 1) % 3], t[j], t[(j + 1) % 3], x, y);
+      const Vec3 v = y - x;
+      const double d2 = v.squaredNorm();
+      keepBest(best, d2, x, y, best_d2);
+      if (d2 > 0.0 && (s[(i + 2) % 3] - x).dot(v) <= 0.0 && (s[i] - x).dot(v) <= 0.0 &&
+          (s[(i + 1) % 3] - x).dot(v) <= 0.0 && (t[(j + 2) % 3] - y).dot(v) >= 0.0 &&
+          (t[j] - y).dot(v) >= 0.0 && (t[(j + 1) % 3] - y).dot(v) >= 0.0)
+        return finish(x, y);
     }
   const Face fs = faceOf(s), ft = faceOf(t);
   for (int i = 0; i < 3 && best_d2 > 0.0; ++i)
@@ -430,8 +452,9 @@ void segmentRectangleLocal(const Rectangle& r, const Vec3& p0, const Vec3& p1, c
     else if (y0 < -hy && y1 < -hy)
       edge = 0;
     if (edge >= 0) {
-      const CoreClosest e = segmentSegment(p0, p1, r.corner[edge], r.corner[(edge + 1) % 4]);
-      keepCloser(best, best_d2, e.c_a, e.c_b);
+      Vec3 ca, cb;
+      segmentSegmentPoints(p0, p1, r.corner[edge], r.corner[(edge + 1) % 4], ca, cb);
+      keepCloser(best, best_d2, ca, cb);
       return;
     }
   }
@@ -443,11 +466,25 @@ void segmentRectangleLocal(const Rectangle& r, const Vec3& p0, const Vec3& p1, c
                           std::min(x0, x1) <= -hx};
   for (int i = 0; i < 4; ++i) {
     if (!beyond[i]) continue;
-    const CoreClosest e = segmentSegment(p0, p1, r.corner[i], r.corner[(i + 1) % 4]);
-    keepCloser(best, best_d2, e.c_a, e.c_b);
+    Vec3 ca, cb;
+    segmentSegmentPoints(p0, p1, r.corner[i], r.corner[(i + 1) % 4], ca, cb);
+    keepCloser(best, best_d2, ca, cb);
   }
   if (std::abs(x0) <= hx && std::abs(y0) <= hy) keepCloser(best, best_d2, p0, p0 - r.n * h0);
   if (std::abs(x1) <= hx && std::abs(y1) <= hy) keepCloser(best, best_d2, p1, p1 - r.n * h1);
+}
+
+/// Whether the slab normal to v = y - x between the points x (of polygon a) and y (of polygon b)
+/// separates them: every vertex of a on x's side, every vertex of b on y's side. Then x, y are
+/// the closest pair (as PQP's TriDist ends its edge pairs early).
+bool slabSeparates(const Vec3* a, int na, const Vec3* b, int nb, const Vec3& x, const Vec3& y) {
+  const Vec3 v = y - x;
+  if (!(v.squaredNorm() > 0.0)) return false;
+  for (int i = 0; i < na; ++i)
+    if ((a[i] - x).dot(v) > 0.0) return false;
+  for (int i = 0; i < nb; ++i)
+    if ((b[i] - y).dot(v) < 0.0) return false;
+  return true;
 }
 
 /// The closed form of triangle - rectangle for a non-degenerate triangle whose plane is not
@@ -462,8 +499,14 @@ bool triangleRectangleClosedForm(const Vec3 t[3], const Rectangle& r, CoreCloses
   double best_d2 = std::numeric_limits<double>::infinity();
   RectLocal l[3];  // the triangle's vertices in the rectangle's frame, once
   for (int i = 0; i < 3; ++i) l[i] = rectLocal(r, t[i]);
-  for (int i = 0; i < 3 && best_d2 > 0.0; ++i)
+  for (int i = 0; i < 3 && best_d2 > 0.0; ++i) {
     segmentRectangleLocal(r, t[i], t[(i + 1) % 3], l[i], l[(i + 1) % 3], best, best_d2);
+    if (slabSeparates(t, 3, r.corner, 4, best.c_a, best.c_b)) {
+      best.distance = std::sqrt(best_d2);
+      out = best;
+      return true;
+    }
+  }
   // The rectangle's edges crossing the triangle, its corners against it (the edge pairs are
   // done above). As in segmentRectangleLocal, only the edges whose side a vertex of the triangle
   // reaches (a crossing point X of the edge x = hx has x = hx), and only the corners of two
@@ -489,6 +532,52 @@ bool triangleRectangleClosedForm(const Vec3 t[3], const Rectangle& r, CoreCloses
     if (!(side[i] && side[(i + 3) % 4])) continue;
     const Vec3& q = r.corner[i];
     keepCloser(best, best_d2, closestPointTriangle(q, t[0], t[1], t[2]), q);
+  }
+  best.distance = std::sqrt(best_d2);
+  out = best;
+  return true;
+}
+
+/// The closed form of rectangle - rectangle for planes that are not parallel (false, nothing
+/// written, otherwise): as triangleRectangleClosedForm with a's four edges (its diagonal is no
+/// edge) and b's corners clamped in a's frame.
+bool rectangleRectangleClosedForm(const Rectangle& a, const Rectangle& b, CoreClosest& out) {
+  if (a.n.cross(b.n).norm() <= 1e-9) return false;
+  CoreClosest best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  RectLocal l[4];  // a's corners in b's frame, once
+  for (int i = 0; i < 4; ++i) l[i] = rectLocal(b, a.corner[i]);
+  for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
+    segmentRectangleLocal(b, a.corner[i], a.corner[(i + 1) % 4], l[i], l[(i + 1) % 4], best,
+                          best_d2);
+    if (slabSeparates(a.corner, 4, b.corner, 4, best.c_a, best.c_b)) {
+      best.distance = std::sqrt(best_d2);
+      out = best;
+      return true;
+    }
+  }
+  // b's edges crossing a, b's corners against a: only the edges whose side a corner of a
+  // reaches, only the corners of two such sides (as in triangleRectangleClosedForm).
+  const double hx = b.hx, hy = b.hy;
+  const bool side[4] = {std::min({l[0].y, l[1].y, l[2].y, l[3].y}) <= -hy,
+                        std::max({l[0].x, l[1].x, l[2].x, l[3].x}) >= hx,
+                        std::max({l[0].y, l[1].y, l[2].y, l[3].y}) >= hy,
+                        std::min({l[0].x, l[1].x, l[2].x, l[3].x}) <= -hx};
+  for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
+    if (!side[i]) continue;
+    const Vec3& q0 = b.corner[i];
+    const Vec3& q1 = b.corner[(i + 1) % 4];
+    const double g0 = a.n.dot(q0 - a.centre), g1 = a.n.dot(q1 - a.centre);
+    if (std::abs(g0 - g1) > kFlat && ((g0 <= 0.0 && g1 >= 0.0) || (g0 >= 0.0 && g1 <= 0.0))) {
+      const Vec3 X = q0 + (g0 / (g0 - g1)) * (q1 - q0);
+      const RectLocal x = rectLocal(a, X);
+      if (std::abs(x.x) <= a.hx && std::abs(x.y) <= a.hy) keepCloser(best, best_d2, X, X);
+    }
+  }
+  for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
+    if (!(side[i] && side[(i + 3) % 4])) continue;
+    const Vec3& q = b.corner[i];
+    keepCloser(best, best_d2, closestPointRectangle(q, a), q);
   }
   best.distance = std::sqrt(best_d2);
   out = best;
@@ -540,13 +629,14 @@ CoreClosest triangleRectangle(const Vec3 t[3], const Rectangle& r) {
 
 CoreClosest rectangleRectangle(const Rectangle& a, const Rectangle& b) {
   CoreClosest best;
-  if (a.n.cross(b.n).norm() <= 1e-9 && parallelPolygons(a.corner, 4, b.corner, 4, best))
-    return best;
+  if (rectangleRectangleClosedForm(a, b, best)) return best;
+  // Parallel planes: the overlap's centroid, or (no overlap) a's halves against b's.
+  if (parallelPolygons(a.corner, 4, b.corner, 4, best)) return best;
   const Vec3 h0[3] = {a.corner[0], a.corner[1], a.corner[2]};
   const Vec3 h1[3] = {a.corner[0], a.corner[2], a.corner[3]};
-  best = triangleRectangle(h0, b);
+  best = triangleAgainstHalves(h0, b);
   if (best.distance <= 0.0) return best;
-  const CoreClosest c = triangleRectangle(h1, b);
+  const CoreClosest c = triangleAgainstHalves(h1, b);
   return c.distance < best.distance ? c : best;
 }
 
