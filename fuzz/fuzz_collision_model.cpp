@@ -74,7 +74,7 @@ Fixture* g_fixture = nullptr;
 double magnitude(const collision::Volume& v) {
   double m = std::max({v.X_link_volume.p.cwiseAbs().maxCoeff(), v.radius, v.length,
                        v.half_extents.cwiseAbs().maxCoeff()});
-  for (int i = 0; i < 3; ++i) m = std::max(m, v.core.v[i].cwiseAbs().maxCoeff());
+  for (int i = 0; i < 4; ++i) m = std::max(m, v.core.v[i].cwiseAbs().maxCoeff());
   for (const auto& x : v.vertices) m = std::max(m, x.cwiseAbs().maxCoeff());
   return m;
 }
@@ -100,7 +100,7 @@ void checkModel(const Robot& robot, const collision::CollisionModel& cm) {
     fuzz::requireFinite(v.radius, w + " radius");
     fuzz::requireFinite(v.length, w + " length");
     fuzz::requireAllFinite(v.half_extents, w + " half extents");
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 4; ++k)
       fuzz::requireAllFinite(v.core.v[k], w + " core point " + std::to_string(k));
     for (const auto& x : v.vertices) fuzz::requireAllFinite(x, w + " mesh vertex");
     require(v.radius >= 0.0 && v.length >= 0.0 && (v.half_extents.array() >= 0.0).all(),

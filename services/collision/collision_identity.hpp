@@ -25,7 +25,7 @@ inline std::uint64_t collisionModelId(const CollisionModel& cm) {
       for (int j = 0; j < 3; ++j) h = fnv1aValue(v.X_link_volume.R(i, j), h);
     }
     h = fnv1aValue(v.core.n, h);
-    for (int c = 0; c < v.core.n && c < 3; ++c)
+    for (int c = 0; c < v.core.n && c < 4; ++c)
       for (int i = 0; i < 3; ++i) h = fnv1aValue(v.core.v[c][i], h);
     h = fnv1aValue(v.radius, h);
     h = fnv1aValue(v.length, h);

@@ -368,7 +368,7 @@ int coreTriangles(const SsvCore& c, Vec3 t[2][3]) {
 
 Rectangle rectangleOf(const SsvCore& c) {
   Rectangle r;
-  for (int k = 0; k < 4; ++k) r.corner[k] = c.v[k];
+  r.corner = c.v;
   r.centre = 0.5 * (c.v[0] + c.v[2]);
   const Vec3 e1 = c.v[1] - c.v[0], e2 = c.v[3] - c.v[0];
   const double l1 = e1.norm(), l2 = e2.norm();

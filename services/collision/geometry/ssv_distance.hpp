@@ -50,7 +50,7 @@ struct SsvCore {
 struct Rectangle {
   Vec3 centre, u, w, n;
   double hx = 0.0, hy = 0.0;
-  Vec3 corner[4];
+  const Vec3* corner = nullptr;  ///< the core's 4 vertices (the core must outlive this)
 };
 /// The frame of a rectangle core (c.n == 4).
 Rectangle rectangleOf(const SsvCore& c);
