@@ -22,8 +22,8 @@
 /// (segment x segment cross product, triangle normal) oriented from a's core centroid to b's,
 /// or +z if that is still undefined.
 ///
-/// Non-unique closest points (parallel segments, segment parallel to a triangle, parallel
-/// triangles): the middle of the set of closest points is returned (the middle of the overlap
+/// Non-unique closest points (parallel segments, segment parallel to a triangle or a rectangle,
+/// parallel triangles and rectangles): the middle of the set of closest points is returned (the middle of the overlap
 /// of the two segments, the middle of the clipped segment, the centroid of the overlap polygon)
 /// so that the points move continuously when the volumes slide along each other (the problem
 /// named in the paper's Sec. V-A). No function here allocates.
@@ -110,8 +110,10 @@ CoreClosest segmentRectangle(const Vec3& p0, const Vec3& p1, const Rectangle& r)
 /// overlap polygon, or (no overlap, or a degenerate triangle) the rectangle's two triangles.
 CoreClosest triangleRectangle(const Vec3 t[3], const Rectangle& r);
 
-/// Rectangle - rectangle: a's two triangles against b. Parallel planes: the centroid of the
-/// overlap polygon (one polygon for the whole rectangles, so the points slide continuously).
+/// Rectangle - rectangle: a's four edges against b, b's edges crossing a and b's corners
+/// against a, ending once the slab between the closest points so far separates the two.
+/// Parallel planes: the centroid of the overlap polygon (one polygon for the whole rectangles,
+/// so the points slide continuously), or (no overlap) the rectangles' triangles.
 CoreClosest rectangleRectangle(const Rectangle& a, const Rectangle& b);
 
 /// Closest points between any two cores (dispatch on the vertex counts).
