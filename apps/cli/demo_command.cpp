@@ -572,6 +572,13 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
     plan.services.push_back(launch::silent(
         launch::service("obstacles", {"--scene", scene.obstacles, "--sim-clock", period_s})));
     plan.obstacle_sources = 1;
+    // The monitor waits for (and, stalled, recovers) its handshake with the source too: once,
+    // under load, it never heard the source in a whole run.
+    for (launch::ProcessSpec& p : plan.services)
+      if (p.name == "monitor") p.args.insert(p.args.end(), {"--expect-sources", "1"});
+    plan.ready_what =
+        "the monitor seeing collision_server, controller and the obstacle source "
+        "(monitor.log)";
   }
   // The bridge waits for its 5 joint_state readers (collision server, controller, monitor, this
   // process's recorder and its MCAP recorder), 6 with the obstacle source.

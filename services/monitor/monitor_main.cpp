@@ -37,7 +37,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: tauguard_monitor [--json] [--csv FILE] [--duration S] [--expect P1,P2,...] "
     "[--stall-bound S]\n"
-    "                        [--ready-file FILE] [--log-level L] [DDS options]\n";
+    "                        [--expect-sources N] [--ready-file FILE] [--log-level L] [DDS "
+    "options]\n";
 
 const char* contactsName(int c) {
   return c == 0 ? "fresh" : c == 1 ? "aged" : "none";
@@ -142,6 +143,7 @@ int main(int argc, char** argv) {
   std::string csv_path, log_level, ready_file;
   double duration = -1, stall_bound_s = 30;
   std::vector<std::string> expect;
+  int expect_sources = 0;
   bool gave_up = false;
   node::ProcessOptions options;
   try {
@@ -223,13 +225,18 @@ int main(int argc, char** argv) {
                      "readers are made anew,\n"
                      "                4 participants at most (each logged); default: none "
                      "expected\n"
+                     "  --expect-sources N  obstacle sources that must be heard (the monitor's "
+                     "obstacles reader matched\n"
+                     "                N writers), recovered within the stall bound like --expect's "
+                     "processes\n"
                      "  --stall-bound S  that bound (default 30)\n"
                      "  --ready-file FILE  once every --expect'ed process has reported and the "
                      "readers of its observer\n"
                      "                copies matched (the monitor sees its streams), write FILE "
                      "(their names, one a line):\n"
                      "                a launcher waits for it before the loop starts (tauguard "
-                     "demo); needs --expect\n\n"
+                     "demo); with --expect-sources\n"
+                     "                also those sources; needs --expect or --expect-sources\n\n"
                   << node::processOptionsHelp();
         return 0;
       } else if (a == "--json")
@@ -242,6 +249,9 @@ int main(int argc, char** argv) {
       } else if (a == "--expect") {
         expect = splitList(args.value());
         if (expect.empty()) throw UsageError("--expect needs process names (e.g. controller)");
+      } else if (a == "--expect-sources") {
+        expect_sources = static_cast<int>(args.whole());
+        if (expect_sources < 1) throw UsageError("--expect-sources must be >= 1");
       } else if (a == "--stall-bound") {
         stall_bound_s = args.number();
         if (!(stall_bound_s > 0)) throw UsageError("--stall-bound must be > 0 (seconds)");
@@ -252,8 +262,10 @@ int main(int argc, char** argv) {
       else
         args.unknown();
     }
-    if (!ready_file.empty() && expect.empty())
-      throw UsageError("--ready-file needs --expect (the processes to see first)");
+    if (!ready_file.empty() && expect.empty() && expect_sources == 0)
+      throw UsageError(
+          "--ready-file needs --expect or --expect-sources (the processes or sources to see "
+          "first)");
   } catch (const std::exception& e) {
     std::cerr << "monitor: " << e.what() << "\n" << kUsage;
     return 2;
@@ -416,16 +428,21 @@ int main(int argc, char** argv) {
       // --ready-file: written once (renamed into place whole) when every expected process is seen.
       if (!ready_file.empty() &&
           std::all_of(expect.begin(), expect.end(),
-                      [&](const std::string& p) { return seesProcess(ep, p); })) {
+                      [&](const std::string& p) { return seesProcess(ep, p); }) &&
+          ep.obstacle_sets.matched() >= expect_sources) {
         const std::string tmp = ready_file + ".tmp";
         {
           std::ofstream f(tmp);
           for (const std::string& p : expect) f << p << '\n';
+          if (expect_sources > 0) f << "obstacle sources " << expect_sources << '\n';
           if (!f) throw std::runtime_error(tmp + ": cannot write the ready file");
         }
         std::filesystem::rename(tmp, ready_file);
         std::string seen;
         for (const std::string& p : expect) seen += (seen.empty() ? "" : ", ") + p;
+        if (expect_sources > 0)
+          seen +=
+              (seen.empty() ? "" : ", ") + std::to_string(expect_sources) + " obstacle source(s)";
         spdlog::info("ready: {} seen after {:.1f} s ({})", seen,
                      static_cast<double>(node::monotonicNs() - start) * 1e-9, ready_file);
         ready_file.clear();
@@ -433,13 +450,18 @@ int main(int argc, char** argv) {
 
       const std::int64_t now = node::monotonicNs();
       if (now < next_print) continue;
-      if (!expect.empty() && !gave_up && now - ep.created_ns >= stall.bound.count() * 1'000'000) {
+      if ((!expect.empty() || expect_sources > 0) && !gave_up &&
+          now - ep.created_ns >= stall.bound.count() * 1'000'000) {
         std::string missing;
         for (const std::string& p : expect)
           if (!ep.reported.count(p)) missing += (missing.empty() ? "" : ", ") + p;
+        if (!missing.empty()) missing = "latency_report of " + missing;
+        if (ep.obstacle_sets.matched() < expect_sources)
+          missing += (missing.empty() ? "" : "; ") + std::string("obstacles of ") +
+                     std::to_string(expect_sources - ep.obstacle_sets.matched()) + " source(s)";
         if (!missing.empty()) {
           const auto waited = std::chrono::milliseconds((now - ep.created_ns) / 1'000'000);
-          gave_up = !endpoints.recreate("latency_report of " + missing, waited);
+          gave_up = !endpoints.recreate(missing, waited);
           continue;  // ep and its readers are gone: take them anew
         }
       }

@@ -8,7 +8,8 @@
 // - sim_bridge --wait-subscribers recreates its participant when its readers do not match within
 //   --stall-bound, and the new participant's states reach a reader that joins afterwards.
 // - tauguard_monitor --expect recreates its participant while an expected process has not
-//   reported to it, and stops once it has; its --ready-file is written only then (domain 172).
+//   reported to it, and stops once it has; its --ready-file is written only then (domain 172);
+//   with --expect-sources the same for an obstacle source (domain 175).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -134,6 +135,36 @@ TEST(ProcessStallRecovery, TheMonitorRecreatesItsParticipantUntilTheExpectedProc
   }
   EXPECT_GE(count(seen), lines + 7) << "the monitor stopped printing";
   EXPECT_EQ(count("participant recreated"), recreated) << readLog(log);
+}
+
+TEST(ProcessStallRecovery, TheMonitorRecreatesItsParticipantUntilItHearsTheObstacleSource) {
+  // tauguard_monitor --expect-sources 1: while its obstacles reader has matched no writer (here:
+  // no source runs yet) the participant is recreated every stall bound and no --ready-file is
+  // written; once a source runs, the file names it. tauguard demo waits for that file: once,
+  // under load, the demo's monitor never heard the source (a stalled handshake). Domain 175.
+  System sys(175);
+  const std::string ready = sys.path("monitor.ready");
+  const auto monitor = sys.start(
+      "monitor", {"--json", "--expect-sources", "1", "--stall-bound", "3", "--ready-file", ready});
+  const std::string log = sys.path("monitor.log");
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (readLog(log).find("participant recreated") == std::string::npos &&
+         std::chrono::steady_clock::now() < until &&
+         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
+  }
+  ASSERT_NE(readLog(log).find("participant recreated"), std::string::npos) << readLog(log);
+  EXPECT_NE(readLog(log).find("obstacles of 1 source(s) not matched within"), std::string::npos)
+      << readLog(log);
+  EXPECT_FALSE(std::filesystem::exists(ready)) << "ready before any obstacle source ran";
+  const auto obstacles =
+      sys.start("obstacles", {"--scene", source("config/scenes/obstacle.obstacles.yaml")});
+  while (!std::filesystem::exists(ready) && std::chrono::steady_clock::now() < until &&
+         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
+  }
+  EXPECT_EQ(readLog(ready), "obstacle sources 1\n") << readLog(log);
+  EXPECT_NE(readLog(log).find("ready: 1 obstacle source(s) seen after"), std::string::npos)
+      << readLog(log);
+  (void)obstacles;
 }
 
 }  // namespace
