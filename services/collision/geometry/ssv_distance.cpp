@@ -368,7 +368,7 @@ int coreTriangles(const SsvCore& c, Vec3 t[2][3]) {
 
 Rectangle rectangleOf(const SsvCore& c) {
   Rectangle r;
-  r.corner = c.v;
+  for (int k = 0; k < 4; ++k) r.corner[k] = c.v[k];
   r.centre = 0.5 * (c.v[0] + c.v[2]);
   const Vec3 e1 = c.v[1] - c.v[0], e2 = c.v[3] - c.v[0];
   const double l1 = e1.norm(), l2 = e2.norm();
@@ -640,12 +640,20 @@ CoreClosest rectangleRectangle(const Rectangle& a, const Rectangle& b) {
   return c.distance < best.distance ? c : best;
 }
 
-CoreClosest coreDistance(const SsvCore& a, const SsvCore& b) {
+CoreClosest coreDistance(const SsvCore& a, const SsvCore& b, const Rectangle* rect_a,
+                         const Rectangle* rect_b) {
   if (a.n > b.n) {
-    CoreClosest r = coreDistance(b, a);
+    CoreClosest r = coreDistance(b, a, rect_b, rect_a);
     std::swap(r.c_a, r.c_b);
     return r;
   }
+  Rectangle own_a, own_b;  // the frames the caller did not give
+  const auto frame = [](const SsvCore& c, const Rectangle* given,
+                        Rectangle& own) -> const Rectangle& {
+    if (given != nullptr) return *given;
+    own = rectangleOf(c);
+    return own;
+  };
   switch (a.n * 5 + b.n) {  // a.n <= b.n
     case 1 * 5 + 1:
       return finish(a.v[0], b.v[0]);
@@ -660,13 +668,13 @@ CoreClosest coreDistance(const SsvCore& a, const SsvCore& b) {
     case 3 * 5 + 3:
       return triangleTriangle(a.v, b.v);
     case 1 * 5 + 4:
-      return finish(a.v[0], closestPointRectangle(a.v[0], rectangleOf(b)));
+      return finish(a.v[0], closestPointRectangle(a.v[0], frame(b, rect_b, own_b)));
     case 2 * 5 + 4:
-      return segmentRectangle(a.v[0], a.v[1], rectangleOf(b));
+      return segmentRectangle(a.v[0], a.v[1], frame(b, rect_b, own_b));
     case 3 * 5 + 4:
-      return triangleRectangle(a.v, rectangleOf(b));
+      return triangleRectangle(a.v, frame(b, rect_b, own_b));
     default:
-      return rectangleRectangle(rectangleOf(a), rectangleOf(b));
+      return rectangleRectangle(frame(a, rect_a, own_a), frame(b, rect_b, own_b));
   }
 }
 
@@ -697,8 +705,9 @@ Vec3 touchingNormal(const SsvCore& a, const SsvCore& b) {
 
 }  // namespace
 
-SsvResult ssvDistance(const SsvCore& a, double ra, const SsvCore& b, double rb) {
-  const CoreClosest c = coreDistance(a, b);
+SsvResult ssvDistance(const SsvCore& a, double ra, const SsvCore& b, double rb,
+                      const Rectangle* rect_a, const Rectangle* rect_b) {
+  const CoreClosest c = coreDistance(a, b, rect_a, rect_b);
   SsvResult r;
   if (c.distance > kTouch) {
     r.normal = (c.c_b - c.c_a) / c.distance;

@@ -50,7 +50,7 @@ struct SsvCore {
 struct Rectangle {
   Vec3 centre, u, w, n;
   double hx = 0.0, hy = 0.0;
-  const Vec3* corner = nullptr;  ///< the core's 4 vertices (the core must outlive this)
+  Vec3 corner[4];  ///< the core's 4 vertices
 };
 /// The frame of a rectangle core (c.n == 4).
 Rectangle rectangleOf(const SsvCore& c);
@@ -116,12 +116,16 @@ CoreClosest triangleRectangle(const Vec3 t[3], const Rectangle& r);
 /// so the points slide continuously), or (no overlap) the rectangles' triangles.
 CoreClosest rectangleRectangle(const Rectangle& a, const Rectangle& b);
 
-/// Closest points between any two cores (dispatch on the vertex counts).
-CoreClosest coreDistance(const SsvCore& a, const SsvCore& b);
+/// Closest points between any two cores (dispatch on the vertex counts). A rectangle core's
+/// frame is computed here unless the caller has it already (\p rect_a, \p rect_b: placed
+/// volumes compute it once per placement, not once per pair).
+CoreClosest coreDistance(const SsvCore& a, const SsvCore& b, const Rectangle* rect_a = nullptr,
+                         const Rectangle* rect_b = nullptr);
 
 /// Signed distance between SSV (core a, radius ra) and SSV (core b, radius rb), conventions
-/// (1)-(3).
-SsvResult ssvDistance(const SsvCore& a, double ra, const SsvCore& b, double rb);
+/// (1)-(3). \p rect_a, \p rect_b as in coreDistance.
+SsvResult ssvDistance(const SsvCore& a, double ra, const SsvCore& b, double rb,
+                      const Rectangle* rect_a = nullptr, const Rectangle* rect_b = nullptr);
 
 /// Signed distance between SSV (core a, radius ra) and the half-space {x : n.x <= offset}
 /// (n unit). The normal points from a into the half-space (-n). Ties (a segment, a triangle or a

@@ -139,6 +139,7 @@ void placeVolumeFrame(const Volume& v, const SE3& oMv, PlacedVolume& out) {
   out.core.n = v.core.n;
   for (int i = 0; i < v.core.n; ++i) out.core.v[i].noalias() = out.oMv.R * v.core.v[i] + out.oMv.p;
   out.bs_center.noalias() = out.oMv.R * v.bs_center + out.oMv.p;
+  if (out.core.n == 4) out.rect = rectangleOf(out.core);  // once here, not once per pair
 }
 
 FclVolume makeFclVolume(const Volume& v) {
@@ -263,7 +264,9 @@ SsvResult fclVolumeDistance(const PlacedVolume& pa, const FclVolume& fa, const P
 SsvResult volumeDistance(const Volume& a, const PlacedVolume& pa, const Volume& b,
                          const PlacedVolume& pb, const FclVolume* fa, const FclVolume* fb) {
   const bool sa = isSsv(a.type), sb = isSsv(b.type);
-  if (sa && sb) return ssvDistance(pa.core, a.radius, pb.core, b.radius);
+  if (sa && sb)
+    return ssvDistance(pa.core, a.radius, pb.core, b.radius, pa.core.n == 4 ? &pa.rect : nullptr,
+                       pb.core.n == 4 ? &pb.rect : nullptr);
   if (sa && b.type == VolumeType::Halfspace) {
     const Vec3 n = pb.oMv.R.col(2);
     return ssvHalfspaceDistance(pa.core, a.radius, n, n.dot(pb.oMv.p));

@@ -68,6 +68,7 @@ struct PlacedVolume {
   SE3 oMv;                        ///< world pose of the volume frame
   SsvCore core;                   ///< SSV core in the world frame (SSV types only)
   Vec3 bs_center = Vec3::Zero();  ///< bounding sphere centre, world frame
+  Rectangle rect;                 ///< the core's frame if it is a rectangle (core.n == 4)
 };
 
 /// Places a volume given the world pose of its link.
