@@ -18,6 +18,10 @@ constexpr double kFlat = 1e-10;
 constexpr double kTiny2 = 1e-24;
 /// Core distances below this [m] leave the normal undefined (cores touch or intersect).
 constexpr double kTouch = 1e-12;
+/// Slack of the separating-slab test [m]: a vertex may stand this far into the slab and it still
+/// separates (the closest feature's own vertices lie on its face, their offsets zero but for
+/// rounding). The distance it proves is then short by at most twice this.
+constexpr double kSlabSlack = 1e-12;
 
 inline double clamp01(double x) {
   return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
@@ -391,6 +395,33 @@ inline RectLocal rectLocal(const Rectangle& r, const Vec3& p) {
   return {r.u.dot(d), r.w.dot(d), r.n.dot(d)};
 }
 
+/// The sides of rectangle r that every one of the points \p l (in r's frame) lies beyond: bit k
+/// for edge k (0: y < -hy, 1: x > hx, 2: y > hy, 3: x < -hx).
+inline unsigned sidesBeyond(const Rectangle& r, const RectLocal* l, int n) {
+  unsigned all = 15u;
+  for (int i = 0; i < n; ++i)
+    all &= (l[i].y < -r.hy ? 1u : 0u) | (l[i].x > r.hx ? 2u : 0u) | (l[i].y > r.hy ? 4u : 0u) |
+           (l[i].x < -r.hx ? 8u : 0u);
+  return all;
+}
+
+/// The corner common to two of sidesBeyond's sides (corner k ends edge k - 1 and starts edge
+/// k), or -1 for a single side.
+inline int cornerOfSides(unsigned sides) {
+  for (int k = 0; k < 4; ++k) {
+    const unsigned both = (1u << k) | (1u << ((k + 3) % 4));
+    if ((sides & both) == both) return k;
+  }
+  return -1;
+}
+
+/// The edge of a single side of sidesBeyond's (non-zero) sides.
+inline int edgeOfSides(unsigned sides) {
+  int e = 0;
+  while (!(sides & (1u << e))) ++e;
+  return e;
+}
+
 inline void keepCloser(CoreClosest& best, double& best_d2, const Vec3& ca, const Vec3& cb) {
   keepBest(best, (cb - ca).squaredNorm(), ca, cb, best_d2);
 }
@@ -479,11 +510,13 @@ void segmentRectangleLocal(const Rectangle& r, const Vec3& p0, const Vec3& p1, c
 /// the closest pair (as PQP's TriDist ends its edge pairs early).
 bool slabSeparates(const Vec3* a, int na, const Vec3* b, int nb, const Vec3& x, const Vec3& y) {
   const Vec3 v = y - x;
-  if (!(v.squaredNorm() > 0.0)) return false;
+  const double len2 = v.squaredNorm();
+  if (!(len2 > 0.0)) return false;
+  const double slack = kSlabSlack * std::sqrt(len2);  // (p - x) . v <= slack: p near x's face
   for (int i = 0; i < na; ++i)
-    if ((a[i] - x).dot(v) > 0.0) return false;
+    if ((a[i] - x).dot(v) > slack) return false;
   for (int i = 0; i < nb; ++i)
-    if ((b[i] - y).dot(v) < 0.0) return false;
+    if ((b[i] - y).dot(v) < -slack) return false;
   return true;
 }
 
@@ -538,22 +571,30 @@ bool triangleRectangleClosedForm(const Vec3 t[3], const Rectangle& r, CoreCloses
   return true;
 }
 
-/// The closed form of rectangle - rectangle for planes that are not parallel (false, nothing
-/// written, otherwise): as triangleRectangleClosedForm with a's four edges (its diagonal is no
-/// edge) and b's corners clamped in a's frame.
-bool rectangleRectangleClosedForm(const Rectangle& a, const Rectangle& b, CoreClosest& out) {
-  if (a.n.cross(b.n).norm() <= 1e-9) return false;
+/// The closed form of rectangle - rectangle for planes that are not parallel: as
+/// triangleRectangleClosedForm with a's four edges (its diagonal is no edge) and b's corners
+/// clamped in a's frame. \p l: a's corners in b's frame, \p m: b's corners in a's frame. a's
+/// edges are taken nearest to b first (by b's centre in a's frame), so that the slab exit
+/// comes early.
+CoreClosest rectangleRectangleClosedForm(const Rectangle& a, const Rectangle& b,
+                                         const RectLocal l[4], const RectLocal m[4]) {
   CoreClosest best;
   double best_d2 = std::numeric_limits<double>::infinity();
-  RectLocal l[4];  // a's corners in b's frame, once
-  for (int i = 0; i < 4; ++i) l[i] = rectLocal(b, a.corner[i]);
-  for (int i = 0; i < 4 && best_d2 > 0.0; ++i) {
+  const double bx = (m[0].x + m[1].x + m[2].x + m[3].x) / a.hx;
+  const double by = (m[0].y + m[1].y + m[2].y + m[3].y) / a.hy;
+  const double toward[4] = {-by, bx, by, -bx};  // along edge k's outward normal
+  int first = 0;
+  for (int k = 1; k < 4; ++k)
+    if (toward[k] > toward[first]) first = k;
+  const int next = toward[(first + 1) % 4] >= toward[(first + 3) % 4] ? 1 : 3;
+  const int order[4] = {first, (first + next) % 4, (first + 4 - next) % 4, (first + 2) % 4};
+  for (int k = 0; k < 4 && best_d2 > 0.0; ++k) {
+    const int i = order[k];
     segmentRectangleLocal(b, a.corner[i], a.corner[(i + 1) % 4], l[i], l[(i + 1) % 4], best,
                           best_d2);
     if (slabSeparates(a.corner, 4, b.corner, 4, best.c_a, best.c_b)) {
       best.distance = std::sqrt(best_d2);
-      out = best;
-      return true;
+      return best;
     }
   }
   // b's edges crossing a, b's corners against a: only the edges whose side a corner of a
@@ -580,8 +621,18 @@ bool rectangleRectangleClosedForm(const Rectangle& a, const Rectangle& b, CoreCl
     keepCloser(best, best_d2, closestPointRectangle(q, a), q);
   }
   best.distance = std::sqrt(best_d2);
-  out = best;
-  return true;
+  return best;
+}
+
+/// Polygon \p p lies wholly beyond the sides \p sides (non-zero) of rectangle r. The point of r
+/// closest to any point is that point clamped in r's frame, so for every point of p it is on
+/// that edge (two sides: on their common corner), and the distance to r is the distance to that
+/// edge (or corner) alone. Closest points (on r, on p).
+CoreClosest rectangleFeatureAgainst(const Rectangle& r, unsigned sides, const Rectangle& p) {
+  const int corner = cornerOfSides(sides);
+  if (corner >= 0) return finish(r.corner[corner], closestPointRectangle(r.corner[corner], p));
+  const int edge = edgeOfSides(sides);
+  return segmentRectangle(r.corner[edge], r.corner[(edge + 1) % 4], p);
 }
 
 /// The rectangle's halves (corners 0, 1, 2 and 0, 2, 3), triangle t against each: the closer.
@@ -628,8 +679,18 @@ CoreClosest triangleRectangle(const Vec3 t[3], const Rectangle& r) {
 }
 
 CoreClosest rectangleRectangle(const Rectangle& a, const Rectangle& b) {
+  RectLocal l[4];  // a's corners in b's frame, once
+  for (int i = 0; i < 4; ++i) l[i] = rectLocal(b, a.corner[i]);
+  if (const unsigned sides = sidesBeyond(b, l, 4)) {  // a beyond a side of b: b's edge or corner
+    CoreClosest c = rectangleFeatureAgainst(b, sides, a);
+    std::swap(c.c_a, c.c_b);
+    return c;
+  }
+  RectLocal m[4];  // b's corners in a's frame
+  for (int i = 0; i < 4; ++i) m[i] = rectLocal(a, b.corner[i]);
+  if (const unsigned sides = sidesBeyond(a, m, 4)) return rectangleFeatureAgainst(a, sides, b);
+  if (a.n.cross(b.n).norm() > 1e-9) return rectangleRectangleClosedForm(a, b, l, m);
   CoreClosest best;
-  if (rectangleRectangleClosedForm(a, b, best)) return best;
   // Parallel planes: the overlap's centroid, or (no overlap) a's halves against b's.
   if (parallelPolygons(a.corner, 4, b.corner, 4, best)) return best;
   const Vec3 h0[3] = {a.corner[0], a.corner[1], a.corner[2]};

@@ -110,8 +110,10 @@ CoreClosest segmentRectangle(const Vec3& p0, const Vec3& p1, const Rectangle& r)
 /// overlap polygon, or (no overlap, or a degenerate triangle) the rectangle's two triangles.
 CoreClosest triangleRectangle(const Vec3 t[3], const Rectangle& r);
 
-/// Rectangle - rectangle: a's four edges against b, b's edges crossing a and b's corners
-/// against a, ending once the slab between the closest points so far separates the two.
+/// Rectangle - rectangle: one wholly beyond a side of the other (or two: its corner), that
+/// edge (corner) against it alone; otherwise a's four edges against b (nearest to b first),
+/// b's edges crossing a and b's corners against a, ending once the slab between the closest
+/// points so far separates the two.
 /// Parallel planes: the centroid of the overlap polygon (one polygon for the whole rectangles,
 /// so the points slide continuously), or (no overlap) the rectangles' triangles.
 CoreClosest rectangleRectangle(const Rectangle& a, const Rectangle& b);

@@ -440,9 +440,10 @@ TEST(SsvDistance, RectangleClosedFormsEqualTheirTwoTriangles) {
     // intersecting nor parallel cores).
     const tc::CoreClosest back = tc::coreDistance(b, a);
     ASSERT_NEAR(back.distance, c.distance, 1e-12);
-    if (c.distance > 1e-9 && !(flat && a.n >= 2))
+    if (c.distance > 1e-9 && !(flat && a.n >= 2)) {
       ASSERT_LT((back.c_a - c.c_b).norm() + (back.c_b - c.c_a).norm(), 1e-9)
           << "trial " << trial << " core of " << a.n << " flat " << flat << " d " << c.distance;
+    }
     ++compared[a.n];
     parallel += flat && a.n >= 2;
   }
