@@ -8,6 +8,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -225,6 +226,12 @@ SsvResult swapped(const SsvResult& r) {
 }  // namespace
 
 constexpr double kPenetrationTolerance = 1e-6;  // [m]
+/// ... and at least this fraction of the pair's size (the FCL shapes' bounding radii): libccd's
+/// EPA has no iteration bound (`while (1)` until the tolerance is met), and its work grows with
+/// size / tolerance. A 70 m capsule around a cylinder (fuzz/regressions/collision_model) took
+/// over 100 s at 1e-6 m, 17 s at 1e-5 m; at this fraction 0.5 s. For volumes of robot size
+/// (bounding radii summing to 0.2 m or less) the tolerance stays 1e-6 m.
+constexpr double kPenetrationRelativeTolerance = 5e-6;
 
 SsvResult fclVolumeDistance(const PlacedVolume& pa, const FclVolume& fa, const PlacedVolume& pb,
                             const FclVolume& fb, double distance_tolerance) {
@@ -241,7 +248,9 @@ SsvResult fclVolumeDistance(const PlacedVolume& pa, const FclVolume& fa, const P
     // cylinder: fuzz/regressions; 0.5 s under ASan at 1e-6); a penetration depth to 1 um is plenty
     // for a field of d0 = 0.1 m, and the law's force continues linearly below d = 0.
     request.enable_signed_distance = true;
-    request.distance_tolerance = std::max(distance_tolerance, kPenetrationTolerance);
+    const double size = fa.geometry->aabb_radius + fb.geometry->aabb_radius;
+    request.distance_tolerance =
+        std::max({distance_tolerance, kPenetrationTolerance, kPenetrationRelativeTolerance * size});
     result.clear();
     fcl::distance(fa.geometry.get(), Ta, fb.geometry.get(), Tb, request, result);
   }
