@@ -359,11 +359,20 @@ CoreClosest triangleTriangle(const Vec3 s[3], const Vec3 t[3]) {
   return best;
 }
 
+namespace {
+
+/// A rectangle's two halves, the triangles of corners 0, 1, 2 and 0, 2, 3.
+inline void rectangleHalves(const Vec3 corner[4], Vec3 h[2][3]) {
+  const int k[2][3] = {{0, 1, 2}, {0, 2, 3}};
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 3; ++i) h[j][i] = corner[k[j][i]];
+}
+
+}  // namespace
+
 int coreTriangles(const SsvCore& c, Vec3 t[2][3]) {
   if (c.n == 4) {
-    const int h[2][3] = {{0, 1, 2}, {0, 2, 3}};
-    for (int k = 0; k < 2; ++k)
-      for (int i = 0; i < 3; ++i) t[k][i] = c.v[h[k][i]];
+    rectangleHalves(c.v, t);
     return 2;
   }
   for (int i = 0; i < 3; ++i) t[0][i] = c.v[std::min(i, c.n - 1)];
@@ -637,11 +646,11 @@ CoreClosest rectangleFeatureAgainst(const Rectangle& r, unsigned sides, const Re
 
 /// The rectangle's halves (corners 0, 1, 2 and 0, 2, 3), triangle t against each: the closer.
 CoreClosest triangleAgainstHalves(const Vec3 t[3], const Rectangle& r) {
-  const Vec3 h0[3] = {r.corner[0], r.corner[1], r.corner[2]};
-  const Vec3 h1[3] = {r.corner[0], r.corner[2], r.corner[3]};
-  const CoreClosest a = triangleTriangle(t, h0);
+  Vec3 h[2][3];
+  rectangleHalves(r.corner, h);
+  const CoreClosest a = triangleTriangle(t, h[0]);
   if (a.distance <= 0.0) return a;
-  const CoreClosest b = triangleTriangle(t, h1);
+  const CoreClosest b = triangleTriangle(t, h[1]);
   return b.distance < a.distance ? b : a;
 }
 
@@ -693,11 +702,11 @@ CoreClosest rectangleRectangle(const Rectangle& a, const Rectangle& b) {
   CoreClosest best;
   // Parallel planes: the overlap's centroid, or (no overlap) a's halves against b's.
   if (parallelPolygons(a.corner, 4, b.corner, 4, best)) return best;
-  const Vec3 h0[3] = {a.corner[0], a.corner[1], a.corner[2]};
-  const Vec3 h1[3] = {a.corner[0], a.corner[2], a.corner[3]};
-  best = triangleAgainstHalves(h0, b);
+  Vec3 h[2][3];
+  rectangleHalves(a.corner, h);
+  best = triangleAgainstHalves(h[0], b);
   if (best.distance <= 0.0) return best;
-  const CoreClosest c = triangleAgainstHalves(h1, b);
+  const CoreClosest c = triangleAgainstHalves(h[1], b);
   return c.distance < best.distance ? c : best;
 }
 

@@ -50,24 +50,20 @@ void makeRectangle(SsvCore& c) {
         "a lozenge's corners must span a rectangle with two sides longer than 0 (a capsule has "
         "a segment core)");
   const double tol = Volume::kRectangleTolerance;
-  char buf[200];
-  const double open = (c.v[0] + c.v[2] - c.v[1] - c.v[3]).norm();
-  if (!(open <= tol)) {
+  // Refuses the corners if \p off [m] is over the tolerance: "... rectangle's<head><off> m<tail>".
+  const auto require = [tol](double off, const char* head, const char* tail) {
+    if (off <= tol) return;
+    char buf[240];
     std::snprintf(buf, sizeof buf,
-                  "a lozenge's corners must be a rectangle's, in order around it: the third is "
-                  "%.3g m from the second + the fourth - the first (the limit is %.0e m)",
-                  open, tol);
+                  "a lozenge's corners must be a rectangle's%s%.3g m%s (the limit is %.0e m)", head,
+                  off, tail, tol);
     throw std::invalid_argument(buf);
-  }
+  };
+  require((c.v[0] + c.v[2] - c.v[1] - c.v[3]).norm(), ", in order around it: the third is ",
+          " from the second + the fourth - the first");
   const Vec3 u = a / la;
-  const double skew = std::abs(u.dot(b));  // the far corner's offset from a right angle
-  if (!(skew <= tol)) {
-    std::snprintf(buf, sizeof buf,
-                  "a lozenge's corners must be a rectangle's: its sides are %.3g m from a right "
-                  "angle at the far corner (the limit is %.0e m)",
-                  skew, tol);
-    throw std::invalid_argument(buf);
-  }
+  require(std::abs(u.dot(b)), ": its sides are ",  // the far corner's offset from a right angle
+          " from a right angle at the far corner");
   const Vec3 w = (b - u.dot(b) * u).normalized();
   const Vec3 centre = 0.25 * (c.v[0] + c.v[1] + c.v[2] + c.v[3]);
   const double hx = 0.5 * la, hy = 0.5 * lb;
