@@ -548,15 +548,19 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   // heard from the collision server in a whole run (a stalled DDS Security handshake,
   // docs/security.md). The monitor recovers it (--expect: a new participant after 15 s without
   // a report; a healthy handshake took 1-2 s on the loaded 2-core machine).
+  // With obstacles the monitor waits for (and, stalled, recovers) its handshake with the source
+  // too: once, under load, it never heard the source in a whole run.
+  std::vector<std::string> monitor_args = {"--json", "--csv", dir + "/monitor_status.csv"};
+  monitor_args.insert(monitor_args.end(),
+                      {"--expect", "collision_server,controller", "--stall-bound", "15"});
+  monitor_args.insert(monitor_args.end(), {"--ready-file", dir + "/monitor.ready"});
+  if (params.obstacles) monitor_args.insert(monitor_args.end(), {"--expect-sources", "1"});
   plan.services = {
       launch::service("collision_server", {"--robot", robot.collision}),
       launch::service("controller",
                       {"--robot", setup.urdf_path, "--collision", robot.collision, "--scene",
                        scene_path, "--status-every", "1", "--period", period_s}),
-      launch::silent(
-          launch::service("monitor", {"--json", "--csv", dir + "/monitor_status.csv", "--expect",
-                                      "collision_server,controller", "--stall-bound", "15",
-                                      "--ready-file", dir + "/monitor.ready"})),
+      launch::silent(launch::service("monitor", monitor_args)),
   };
   plan.ready = [ready = dir + "/monitor.ready"] {
     std::error_code ec;
@@ -572,10 +576,6 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
     plan.services.push_back(launch::silent(
         launch::service("obstacles", {"--scene", scene.obstacles, "--sim-clock", period_s})));
     plan.obstacle_sources = 1;
-    // The monitor waits for (and, stalled, recovers) its handshake with the source too: once,
-    // under load, it never heard the source in a whole run.
-    for (launch::ProcessSpec& p : plan.services)
-      if (p.name == "monitor") p.args.insert(p.args.end(), {"--expect-sources", "1"});
     plan.ready_what =
         "the monitor seeing collision_server, controller and the obstacle source "
         "(monitor.log)";
