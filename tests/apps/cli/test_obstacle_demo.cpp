@@ -55,7 +55,14 @@ class PrivateSecurityHome : public ::testing::Environment {
     ::setenv("TAUGUARD_SECURITY_HOME", dir_.c_str(), 1);
     ::unsetenv("TAUGUARD_SECURITY_DIR");
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override {
+    fs::remove_all(dir_);
+    // ensureCredentials' lock file beside the folder (apps/launch/security_setup.cpp): nobody
+    // else uses this folder, so it can go too.
+    const fs::path folder(dir_);
+    std::error_code ec;
+    fs::remove(folder.parent_path() / ("." + folder.filename().string() + ".lock"), ec);
+  }
 
  private:
   std::string dir_;
