@@ -11,6 +11,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 
 #include "idl/tauguard_msgsPubSubTypes.h"
@@ -562,9 +563,15 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
                        scene_path, "--status-every", "1", "--period", period_s}),
       launch::silent(launch::service("monitor", monitor_args)),
   };
-  plan.ready = [ready = dir + "/monitor.ready"] {
+  // The files the run waits for before the bridge starts (removed then: they have done their
+  // job): the monitor's, and with obstacles the source's (below).
+  auto ready_files = std::make_shared<std::vector<std::string>>(1, dir + "/monitor.ready");
+  plan.ready = [ready_files] {
+    for (const std::string& f : *ready_files)
+      if (!fs::exists(f)) return false;
     std::error_code ec;
-    return fs::remove(ready, ec);  // the file has done its job
+    for (const std::string& f : *ready_files) fs::remove(f, ec);
+    return true;
   };
   plan.ready_what = "the monitor seeing collision_server and controller (monitor.log)";
   // The scripted obstacle source, on the simulation's clock (its obstacles move with the robot's
@@ -572,13 +579,21 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
   // obstacle_source. It publishes no latency_report: the discovery waits until this process's
   // recorder matched its obstacles writer (RunPlan::obstacle_sources; once, under load, it had
   // not, and the run recorded no set), the bridge until it matched its joint_state reader.
+  //
+  // The source itself waits for its 4 `obstacles` readers (collision server, monitor, this
+  // process's recorder and its MCAP recorder) and recreates its participant after 15 s without
+  // them; the bridge starts once its ready file says they matched: once, under load, the
+  // collision server never heard the source in a whole run (no environment pair, the arm never
+  // yielded).
   if (params.obstacles) {
-    plan.services.push_back(launch::silent(
-        launch::service("obstacles", {"--scene", scene.obstacles, "--sim-clock", period_s})));
+    ready_files->push_back(dir + "/obstacles.ready");
+    plan.services.push_back(launch::silent(launch::service(
+        "obstacles", {"--scene", scene.obstacles, "--sim-clock", period_s, "--wait-readers", "4",
+                      "--stall-bound", "15", "--ready-file", dir + "/obstacles.ready"})));
     plan.obstacle_sources = 1;
     plan.ready_what =
-        "the monitor seeing collision_server, controller and the obstacle source "
-        "(monitor.log)";
+        "the monitor seeing collision_server, controller and the obstacle source (monitor.log), "
+        "and the source its 4 readers (obstacles.log)";
   }
   // The bridge waits for its 5 joint_state readers (collision server, controller, monitor, this
   // process's recorder and its MCAP recorder), 6 with the obstacle source.

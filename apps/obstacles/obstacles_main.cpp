@@ -7,24 +7,50 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <thread>
 
 #include "apps/obstacles/obstacle_scene.hpp"
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
 #include "services/config/config_reader.hpp"
+#include "services/dds/stall_recovery.hpp"
 #include "services/node/node_runtime.hpp"
 #include "services/node/obstacle_messages.hpp"
 
 using namespace tauguard;
 
+namespace {
+
+/// The source's participant and its endpoints (recreated together when its readers do not match:
+/// --wait-readers).
+struct SourceEndpoints {
+  SourceEndpoints(const tauguard::dds::DdsOptions& o, bool sim_clock)
+      : participant(o, "obstacle_source"), writer(participant, "obstacles") {
+    if (sim_clock)  // the simulation's clock: the bridge's joint_state (its legitimate writer)
+      states = std::make_unique<tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType>>(
+          participant, "joint_state", "", tauguard::dds::controlStreamPin(o, "joint_state"));
+  }
+  tauguard::dds::Participant participant;
+  tauguard::dds::Writer<msg::ObstacleSet, msg::ObstacleSetPubSubType> writer;
+  std::unique_ptr<tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType>> states;
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
   constexpr const char* kUsage =
-      "usage: tauguard obstacles --scene FILE [--duration S] [--sim-clock PERIOD] [--log-level L] "
-      "[DDS options]\n";
-  std::string scene_file, log_level;
-  double duration = 0.0, sim_period = 0.0;
+      "usage: tauguard obstacles --scene FILE [--duration S] [--sim-clock PERIOD] [--wait-readers "
+      "N]\n"
+      "                          [--stall-bound S] [--ready-file FILE] [--log-level L] [DDS "
+      "options]\n";
+  std::string scene_file, log_level, ready_file;
+  double duration = 0.0, sim_period = 0.0, stall_bound_s = 30.0;
+  int wait_readers = 0;
   node::ProcessOptions options;
   try {
     options = node::processOptions(argc, argv);
@@ -51,6 +77,16 @@ int main(int argc, char** argv) {
                      "                 simulation, not the obstacles' motion relative to the "
                      "robot). --duration is then\n"
                      "                 scene time.\n"
+                     "  --wait-readers N  before the first set, wait until N `obstacles` "
+                     "readers matched; the\n"
+                     "                 participant is made anew after each --stall-bound without "
+                     "them (a stalled DDS\n"
+                     "                 Security handshake, docs/security.md), never giving up\n"
+                     "  --stall-bound S  that bound [s] (default 30)\n"
+                     "  --ready-file FILE  once the N readers matched, write FILE (`obstacles "
+                     "readers N`): a launcher\n"
+                     "                 waits for it before the loop starts (tauguard demo); needs "
+                     "--wait-readers\n"
                      "  --log-level L  trace, debug, info, warn, error\n"
                      "Under DDS Security the identity is obstacle_source (publishes `obstacles`; "
                      "reads joint_state for\n"
@@ -65,12 +101,23 @@ int main(int argc, char** argv) {
         sim_period = std::stod(args.value());
         if (!(sim_period > 0.0 && std::isfinite(sim_period)))
           throw std::invalid_argument("--sim-clock must be a period > 0 [s]");
-      } else if (a == "--log-level")
+      } else if (a == "--wait-readers") {
+        wait_readers = std::stoi(args.value());
+        if (wait_readers < 1) throw std::invalid_argument("--wait-readers must be >= 1");
+      } else if (a == "--stall-bound") {
+        stall_bound_s = std::stod(args.value());
+        if (!(stall_bound_s > 0.0 && stall_bound_s <= 3600.0))
+          throw std::invalid_argument("--stall-bound must be in (0, 3600] s");
+      } else if (a == "--ready-file")
+        ready_file = args.value();
+      else if (a == "--log-level")
         log_level = args.value();
       else
         args.unknown();
     }
     if (scene_file.empty()) throw std::invalid_argument("--scene FILE is required");
+    if (!ready_file.empty() && wait_readers == 0)
+      throw std::invalid_argument("--ready-file needs --wait-readers (the readers to wait for)");
     if (!(duration >= 0.0)) throw std::invalid_argument("--duration must be >= 0");
   } catch (const std::exception& e) {
     std::cerr << "obstacles: " << e.what() << "\n" << kUsage;
@@ -83,9 +130,44 @@ int main(int argc, char** argv) {
     spdlog::info("{}: source '{}', {} obstacles, {:.0f} Hz, lifetime {:.3f} s", scene.file,
                  scene.source, scene.obstacles.size(), scene.rate_hz, scene.lifetime_s);
     if (options.dds.security_identity.empty()) options.dds.security_identity = "obstacle_source";
-    tauguard::dds::Participant participant(options.dds, "obstacle_source");
-    tauguard::dds::Writer<msg::ObstacleSet, msg::ObstacleSetPubSubType> writer(participant,
-                                                                               "obstacles");
+    // Recreated when the readers awaited by --wait-readers have not matched within the stall
+    // bound (services/dds/stall_recovery.hpp): once, under load, the demo's collision server
+    // never heard the source in a whole run.
+    tauguard::dds::Recreatable<SourceEndpoints> endpoints(
+        "obstacle_source participant",
+        [&](int) { return std::make_unique<SourceEndpoints>(options.dds, sim_period > 0.0); },
+        tauguard::dds::StallPolicy{std::chrono::milliseconds(std::lround(stall_bound_s * 1e3)),
+                                   std::numeric_limits<int>::max()});
+    if (wait_readers > 0) {
+      spdlog::info("waiting for {} obstacles reader(s)", wait_readers);
+      endpoints.waitMatched(
+          std::to_string(wait_readers) + " obstacles reader(s)",
+          [&](SourceEndpoints& e, std::chrono::milliseconds wait) {
+            const auto until = std::chrono::steady_clock::now() + wait;
+            while (!node::stopRequested()) {
+              if (e.writer.waitForMatched(wait_readers, std::chrono::milliseconds(200)))
+                return true;
+              if (std::chrono::steady_clock::now() >= until) return false;
+            }
+            return true;  // a stop request: the loops below end at once
+          },
+          std::chrono::hours(24 * 365));
+      if (endpoints.recreations() > 0)
+        spdlog::warn("obstacles readers matched after {} participant recreation(s)",
+                     endpoints.recreations());
+      if (!ready_file.empty() && !node::stopRequested()) {
+        const std::string tmp = ready_file + ".tmp";
+        {
+          std::ofstream f(tmp);
+          f << "obstacles readers " << wait_readers << '\n';
+          if (!f) throw std::runtime_error(tmp + ": cannot write the ready file");
+        }
+        std::filesystem::rename(tmp, ready_file);  // whole, for a launcher polling it
+        spdlog::info("ready: {} obstacles reader(s) matched ({})", wait_readers, ready_file);
+      }
+    }
+    SourceEndpoints& endpoints_now = endpoints.get();
+    auto& writer = endpoints_now.writer;
     collision::ObstacleSet set;
     msg::ObstacleSet out;
     std::uint64_t seq = 0;
@@ -97,10 +179,7 @@ int main(int argc, char** argv) {
       writer.write(out);
     };
     if (sim_period > 0.0) {
-      // The simulation's clock: the bridge's joint_state (its legitimate writer only).
-      tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> states(
-          participant, "joint_state", "",
-          tauguard::dds::controlStreamPin(options.dds, "joint_state"));
+      auto& states = *endpoints_now.states;
       msg::JointState js;
       const double set_period = 1.0 / scene.rate_hz;
       double next_t = 0.0;

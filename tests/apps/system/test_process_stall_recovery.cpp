@@ -167,5 +167,35 @@ TEST(ProcessStallRecovery, TheMonitorRecreatesItsParticipantUntilItHearsTheObsta
   (void)obstacles;
 }
 
+TEST(ProcessStallRecovery, TheObstacleSourceRecreatesItsParticipantUntilItsReadersMatch) {
+  // tauguard obstacles --wait-readers 1: while no `obstacles` reader has matched (here: none
+  // runs yet) the participant is recreated every stall bound and no --ready-file is written;
+  // once a reader runs (a monitor), the file. tauguard demo waits for that file: once, under
+  // load, the demo's collision server never heard the source (a stalled handshake). Domain 176.
+  System sys(176);
+  const std::string ready = sys.path("obstacles.ready");
+  const auto obstacles =
+      sys.start("obstacles", {"--scene", source("config/scenes/obstacle.obstacles.yaml"),
+                              "--wait-readers", "1", "--stall-bound", "3", "--ready-file", ready});
+  const std::string log = sys.path("obstacles.log");
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (readLog(log).find("participant recreated") == std::string::npos &&
+         std::chrono::steady_clock::now() < until &&
+         !sys.launcher().waitExit(obstacles, std::chrono::milliseconds(100))) {
+  }
+  ASSERT_NE(readLog(log).find("participant recreated"), std::string::npos) << readLog(log);
+  EXPECT_NE(readLog(log).find("1 obstacles reader(s) not matched within"), std::string::npos)
+      << readLog(log);
+  EXPECT_FALSE(std::filesystem::exists(ready)) << "ready before any reader ran";
+  const auto monitor = sys.start("monitor", {"--json"});
+  while (!std::filesystem::exists(ready) && std::chrono::steady_clock::now() < until &&
+         !sys.launcher().waitExit(obstacles, std::chrono::milliseconds(100))) {
+  }
+  EXPECT_EQ(readLog(ready), "obstacles readers 1\n") << readLog(log);
+  EXPECT_NE(readLog(log).find("ready: 1 obstacles reader(s) matched"), std::string::npos)
+      << readLog(log);
+  (void)monitor;
+}
+
 }  // namespace
 }  // namespace tauguard::test
