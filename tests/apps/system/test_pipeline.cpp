@@ -135,8 +135,10 @@ TEST(Pipeline, KilledControllerMeansSafeTorqueThenControlResumesWithinTheRateLim
   const auto states = rec.states();
   const auto commands = rec.commands();
   // The bridge's own account of the trip: "state N: no valid command for W cycles": the last
-  // command it applied was state N - W's. The recorder may have missed that command (a SIGKILL
-  // between the controller's sends to the bridge and to the recorder), never seen a later one.
+  // command it applied was state N - W's. A SIGKILL can land between the controller's sends of
+  // one command to its readers (one write, one send per reader, in no set order): the recorder
+  // may have missed the last command the bridge applied, or have the one after it, the bridge
+  // never got (seen once, under 3 system tests at once on 2 cores), but none later.
   const std::string bridge_log = sys.log("sim_bridge");
   std::smatch trip;
   ASSERT_TRUE(std::regex_search(bridge_log, trip,
@@ -150,7 +152,9 @@ TEST(Pipeline, KilledControllerMeansSafeTorqueThenControlResumesWithinTheRateLim
   std::uint64_t last_recorded = 0;
   for (const auto& [seq, c] : commands)
     if (seq <= 350) last_recorded = std::max(last_recorded, seq);
-  EXPECT_LE(last_recorded, last) << "the recorder saw a command the bridge says it never had";
+  EXPECT_LE(last_recorded, last + 1)
+      << "the recorder saw commands after the one the kill interrupted, which the bridge says it "
+         "never had";
   std::uint64_t first_safe = 0;
   for (const auto& [seq, s] : states)
     if (seq > last && s.bridge_mode() == static_cast<int>(bridge::BridgeMode::Safe)) {
