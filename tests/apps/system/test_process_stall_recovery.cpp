@@ -10,6 +10,8 @@
 // - tauguard_monitor --expect recreates its participant while an expected process has not
 //   reported to it, and stops once it has; its --ready-file is written only then (domain 172);
 //   with --expect-sources the same for an obstacle source (domain 175).
+// - tauguard obstacles --wait-readers recreates its participant until its readers match, and
+//   writes its --ready-file only then (domain 176).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -22,6 +24,15 @@ namespace tauguard::test {
 namespace {
 
 const std::string kJustin = source("config/robots/justin19.urdf");
+
+/// Polls every 100 ms until \p done() holds, \p until passes or process \p p exits.
+template <typename Process, typename Done>
+void waitUntil(System& sys, const Process& p, std::chrono::steady_clock::time_point until,
+               Done done) {
+  while (!done() && std::chrono::steady_clock::now() < until &&
+         !sys.launcher().waitExit(p, std::chrono::milliseconds(100))) {
+  }
+}
 
 std::string readLog(const std::string& path) {
   std::ifstream in(path);
@@ -69,10 +80,8 @@ TEST(ProcessStallRecovery, TheBridgeRecreatesItsParticipantUntilItsReadersMatch)
   // reader joins once the log says so (a 120 s bound: a loaded machine).
   const std::string log = sys.path("sim_bridge.log");
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (readLog(log).find("participant recreated") == std::string::npos &&
-         std::chrono::steady_clock::now() < until &&
-         !sys.launcher().waitExit(bridge, std::chrono::milliseconds(100))) {
-  }
+  waitUntil(sys, bridge, until,
+            [&] { return readLog(log).find("participant recreated") != std::string::npos; });
   ASSERT_NE(readLog(log).find("participant recreated"), std::string::npos) << readLog(log);
   Recorder rec(sys.domain());
   ASSERT_TRUE(rec.waitForState(199, std::chrono::seconds(240)))
@@ -106,9 +115,7 @@ TEST(ProcessStallRecovery, TheMonitorRecreatesItsParticipantUntilTheExpectedProc
     return n;
   };
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (count("participant recreated") == 0 && std::chrono::steady_clock::now() < until &&
-         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
-  }
+  waitUntil(sys, monitor, until, [&] { return count("participant recreated") > 0; });
   ASSERT_GE(count("participant recreated"), 1u) << readLog(log);
   EXPECT_FALSE(std::filesystem::exists(ready)) << "ready before the collision server ran";
   EXPECT_NE(readLog(log).find("latency_report of collision_server not matched within"),
@@ -116,23 +123,17 @@ TEST(ProcessStallRecovery, TheMonitorRecreatesItsParticipantUntilTheExpectedProc
       << readLog(log);
   sys.start("collision_server", {"--robot", "justin19"});
   const std::string seen = "\"process\":\"collision_server\"";
-  while (count(seen) == 0 && std::chrono::steady_clock::now() < until &&
-         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
-  }
+  waitUntil(sys, monitor, until, [&] { return count(seen) > 0; });
   ASSERT_GE(count(seen), 1u) << "the monitor never showed the collision server\n" << readLog(log);
   // Ready once its contact_pairs copy matched too (the same handshake: moments later).
-  while (!std::filesystem::exists(ready) && std::chrono::steady_clock::now() < until &&
-         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
-  }
+  waitUntil(sys, monitor, until, [&] { return std::filesystem::exists(ready); });
   EXPECT_EQ(readLog(ready), "collision_server\n") << readLog(log);
   EXPECT_NE(readLog(log).find("ready: collision_server seen after"), std::string::npos)
       << readLog(log);
   // Reported: two more stall bounds pass without another participant.
   const std::size_t recreated = count("participant recreated");
   const std::size_t lines = count(seen);
-  while (count(seen) < lines + 7 && std::chrono::steady_clock::now() < until &&
-         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
-  }
+  waitUntil(sys, monitor, until, [&] { return count(seen) >= lines + 7; });
   EXPECT_GE(count(seen), lines + 7) << "the monitor stopped printing";
   EXPECT_EQ(count("participant recreated"), recreated) << readLog(log);
 }
@@ -148,19 +149,15 @@ TEST(ProcessStallRecovery, TheMonitorRecreatesItsParticipantUntilItHearsTheObsta
       "monitor", {"--json", "--expect-sources", "1", "--stall-bound", "3", "--ready-file", ready});
   const std::string log = sys.path("monitor.log");
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (readLog(log).find("participant recreated") == std::string::npos &&
-         std::chrono::steady_clock::now() < until &&
-         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
-  }
+  waitUntil(sys, monitor, until,
+            [&] { return readLog(log).find("participant recreated") != std::string::npos; });
   ASSERT_NE(readLog(log).find("participant recreated"), std::string::npos) << readLog(log);
   EXPECT_NE(readLog(log).find("obstacles of 1 source(s) not matched within"), std::string::npos)
       << readLog(log);
   EXPECT_FALSE(std::filesystem::exists(ready)) << "ready before any obstacle source ran";
   const auto obstacles =
       sys.start("obstacles", {"--scene", source("config/scenes/obstacle.obstacles.yaml")});
-  while (!std::filesystem::exists(ready) && std::chrono::steady_clock::now() < until &&
-         !sys.launcher().waitExit(monitor, std::chrono::milliseconds(100))) {
-  }
+  waitUntil(sys, monitor, until, [&] { return std::filesystem::exists(ready); });
   EXPECT_EQ(readLog(ready), "obstacle sources 1\n") << readLog(log);
   EXPECT_NE(readLog(log).find("ready: 1 obstacle source(s) seen after"), std::string::npos)
       << readLog(log);
@@ -179,18 +176,14 @@ TEST(ProcessStallRecovery, TheObstacleSourceRecreatesItsParticipantUntilItsReade
                               "--wait-readers", "1", "--stall-bound", "3", "--ready-file", ready});
   const std::string log = sys.path("obstacles.log");
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (readLog(log).find("participant recreated") == std::string::npos &&
-         std::chrono::steady_clock::now() < until &&
-         !sys.launcher().waitExit(obstacles, std::chrono::milliseconds(100))) {
-  }
+  waitUntil(sys, obstacles, until,
+            [&] { return readLog(log).find("participant recreated") != std::string::npos; });
   ASSERT_NE(readLog(log).find("participant recreated"), std::string::npos) << readLog(log);
   EXPECT_NE(readLog(log).find("1 obstacles reader(s) not matched within"), std::string::npos)
       << readLog(log);
   EXPECT_FALSE(std::filesystem::exists(ready)) << "ready before any reader ran";
   const auto monitor = sys.start("monitor", {"--json"});
-  while (!std::filesystem::exists(ready) && std::chrono::steady_clock::now() < until &&
-         !sys.launcher().waitExit(obstacles, std::chrono::milliseconds(100))) {
-  }
+  waitUntil(sys, obstacles, until, [&] { return std::filesystem::exists(ready); });
   EXPECT_EQ(readLog(ready), "obstacles readers 1\n") << readLog(log);
   EXPECT_NE(readLog(log).find("ready: 1 obstacles reader(s) matched"), std::string::npos)
       << readLog(log);
