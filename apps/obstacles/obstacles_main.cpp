@@ -96,16 +96,17 @@ int main(int argc, char** argv) {
       } else if (a == "--scene")
         scene_file = args.value();
       else if (a == "--duration")
-        duration = std::stod(args.value());
+        duration = args.number(0.0);
       else if (a == "--sim-clock") {
-        sim_period = std::stod(args.value());
+        sim_period = args.number();
         if (!(sim_period > 0.0 && std::isfinite(sim_period)))
           throw std::invalid_argument("--sim-clock must be a period > 0 [s]");
       } else if (a == "--wait-readers") {
-        wait_readers = std::stoi(args.value());
-        if (wait_readers < 1) throw std::invalid_argument("--wait-readers must be >= 1");
+        const long n = args.whole();
+        if (n < 1 || n > 1000) throw std::invalid_argument("--wait-readers must be in [1, 1000]");
+        wait_readers = static_cast<int>(n);
       } else if (a == "--stall-bound") {
-        stall_bound_s = std::stod(args.value());
+        stall_bound_s = args.number();
         if (!(stall_bound_s > 0.0 && stall_bound_s <= 3600.0))
           throw std::invalid_argument("--stall-bound must be in (0, 3600] s");
       } else if (a == "--ready-file")

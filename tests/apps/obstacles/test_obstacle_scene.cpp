@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "apps/obstacles/obstacle_scene.hpp"
 #include "services/config/config_reader.hpp"
@@ -150,6 +152,18 @@ TEST(ObstacleProcess, AnswersHelpAndRefusesABadSceneNamingIt) {
   const std::string none = run("", rc);
   EXPECT_EQ(rc, 2) << none;
   EXPECT_NE(none.find("--scene FILE is required"), std::string::npos) << none;
+  // The stall-recovery options (docs/obstacles.md): each bad value named, exit 2.
+  for (const auto& [args, why] : std::vector<std::pair<std::string, std::string>>{
+           {"--wait-readers x", "--wait-readers"},
+           {"--wait-readers 0", "--wait-readers must be in [1, 1000]"},
+           {"--wait-readers 1.5", "--wait-readers must be a whole number"},
+           {"--stall-bound 0", "--stall-bound must be in (0, 3600] s"},
+           {"--ready-file r.txt", "--ready-file needs --wait-readers"}}) {
+    const std::string text = run("--scene " + kScene + " " + args, rc);
+    EXPECT_EQ(rc, 2) << args << ": " << text;
+    EXPECT_NE(text.find(why), std::string::npos) << args << ": " << text;
+  }
+  EXPECT_NE(help.find("--wait-readers N"), std::string::npos) << help;
   const std::string path = ::testing::TempDir() + "bad_obstacles.yaml";
   {
     std::ofstream f(path);
