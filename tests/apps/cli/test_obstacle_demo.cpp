@@ -94,6 +94,12 @@ TEST(ObstacleDemo, TheArmYieldsToTheSphereNeverTouchesItAndRecovers) {
   EXPECT_EQ(j["obstacle_touched_cycles"].as<long>(), 0);
   EXPECT_EQ(j["touched_cycles"].as<long>(), 0);
   EXPECT_GT(j["min_watched_distance_m"].as<double>(), 0.0);
+  // null when the controller never had a contact report (its handshake with the collision
+  // server stalled: docs/security.md, Limits): a failure that says so, not a conversion error.
+  ASSERT_FALSE(j["min_pair_distance_m"].IsNull())
+      << "the controller never had a contact report: cycles_without_contacts "
+      << j["cycles_without_contacts"].as<long>() << " of " << j["cycles"].as<long>()
+      << " (controller.log: 'without a report')";
   EXPECT_GT(j["min_pair_distance_m"].as<double>(), 0.0);
   // The sphere acted: it came within the environment class's z2 (0.13 m) of the arm, the
   // controller used environment pairs and their activation rose clearly.
