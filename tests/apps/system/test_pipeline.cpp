@@ -96,8 +96,10 @@ TEST(Pipeline, ForeignInvalidSamplesAreDroppedCountedAndChangeNothing) {
   // The controller's answers are exactly the libraries' for the real states.
   expectEveryStateAnswered(rec.recorder(), kSteps + 1500);
   // The recorder's receive thread also takes the flood (its participant writes it): it kept 232
-  // of 300 states once in CI. Every state it recorded is compared; half must be recorded.
-  expectPipelineMatchesLibraries(rec.recorder(), kSteps, kScene, "pipeline", 0.5, false, 0.5);
+  // of 300 states once in CI, and once began only at state 151 (of 300 compared then). Every
+  // state it recorded of the whole run is compared; half must be recorded.
+  expectPipelineMatchesLibraries(rec.recorder(), kSteps + 1500, kScene, "pipeline", 0.5, false,
+                                 0.5);
   EXPECT_GT(sent.load(), 100);
 }
 
