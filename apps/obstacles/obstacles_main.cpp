@@ -7,8 +7,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -157,13 +155,8 @@ int main(int argc, char** argv) {
         spdlog::warn("obstacles readers matched after {} participant recreation(s)",
                      endpoints.recreations());
       if (!ready_file.empty() && !node::stopRequested()) {
-        const std::string tmp = ready_file + ".tmp";
-        {
-          std::ofstream f(tmp);
-          f << "obstacles readers " << wait_readers << '\n';
-          if (!f) throw std::runtime_error(tmp + ": cannot write the ready file");
-        }
-        std::filesystem::rename(tmp, ready_file);  // whole, for a launcher polling it
+        node::writeReadyFile(ready_file,
+                             "obstacles readers " + std::to_string(wait_readers) + '\n');
         spdlog::info("ready: {} obstacles reader(s) matched ({})", wait_readers, ready_file);
       }
     }

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <limits>
 #include <fstream>
 #include <iostream>
@@ -430,14 +429,10 @@ int main(int argc, char** argv) {
           std::all_of(expect.begin(), expect.end(),
                       [&](const std::string& p) { return seesProcess(ep, p); }) &&
           ep.obstacle_sets.matched() >= expect_sources) {
-        const std::string tmp = ready_file + ".tmp";
-        {
-          std::ofstream f(tmp);
-          for (const std::string& p : expect) f << p << '\n';
-          if (expect_sources > 0) f << "obstacle sources " << expect_sources << '\n';
-          if (!f) throw std::runtime_error(tmp + ": cannot write the ready file");
-        }
-        std::filesystem::rename(tmp, ready_file);
+        std::string text;
+        for (const std::string& p : expect) text += p + '\n';
+        if (expect_sources > 0) text += "obstacle sources " + std::to_string(expect_sources) + '\n';
+        node::writeReadyFile(ready_file, text);
         std::string seen;
         for (const std::string& p : expect) seen += (seen.empty() ? "" : ", ") + p;
         if (expect_sources > 0)

@@ -3,6 +3,9 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
 #include <cstdlib>
 #include <cstring>
 #include <algorithm>
@@ -25,6 +28,16 @@ extern "C" void onSignal(int) {
   g_stop.store(true);
 }
 }  // namespace
+
+void writeReadyFile(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << text;
+    if (!f) throw std::runtime_error(tmp + ": cannot write the ready file");
+  }
+  std::filesystem::rename(tmp, path);
+}
 
 void installStopHandlers() {
   struct sigaction sa {};

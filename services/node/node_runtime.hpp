@@ -48,6 +48,11 @@ inline std::int64_t monotonicNs() {
 /// TAUGUARD_LOG_LEVEL (trace, debug, info, warn, error), default info.
 void setupLogging(const std::string& process, const std::string& level);
 
+/// Writes a ready file for a launcher that polls it (`--ready-file`: the monitor, the obstacle
+/// source): \p text into FILE.tmp, renamed into place whole.
+/// \throws std::runtime_error when it cannot be written.
+void writeReadyFile(const std::string& path, const std::string& text);
+
 /// Counters a process reports besides its stage latencies.
 struct ReportCounters {
   std::uint64_t deadline_missed_requested = 0, deadline_missed_offered = 0;
