@@ -195,7 +195,7 @@ SsvResult obstacleDistance(const Volume& a, const PlacedVolume& pa, const FclVol
     // A sphere: the robot core's point closest to its centre (the point-core closed forms
     // that coreDistance takes, without its dispatch).
     const Vec3& p = o.placed.core.v[0];
-    const Vec3 c = closestPointCore(p, pa.core);
+    const Vec3 c = closestPointCore(p, pa.core, pa.core.n == 4 ? &pa.rect : nullptr);
     const double dist = (p - c).norm();
     if (dist > kTouch) {
       SsvResult r;  // ssvDistance's (1)-(3)

@@ -661,14 +661,14 @@ Vec3 closestPointRectangle(const Vec3& p, const Rectangle& r) {
   return r.centre + std::clamp(l.x, -r.hx, r.hx) * r.u + std::clamp(l.y, -r.hy, r.hy) * r.w;
 }
 
-Vec3 closestPointCore(const Vec3& p, const SsvCore& c) {
+Vec3 closestPointCore(const Vec3& p, const SsvCore& c, const Rectangle* rect) {
   Vec3 q = c.v[0];
   if (c.n == 2)
     closestPointSegment(p, c.v[0], c.v[1], q);
   else if (c.n == 3)
     q = closestPointTriangle(p, c.v[0], c.v[1], c.v[2]);
   else if (c.n == 4)
-    q = closestPointRectangle(p, rectangleOf(c));
+    q = closestPointRectangle(p, rect != nullptr ? *rect : rectangleOf(c));
   return q;
 }
 

@@ -97,8 +97,9 @@ CoreClosest triangleTriangle(const Vec3 s[3], const Vec3 t[3]);
 /// Closest point of rectangle \p r to p: p clamped in the rectangle's frame.
 Vec3 closestPointRectangle(const Vec3& p, const Rectangle& r);
 
-/// Closest point of any core to p.
-Vec3 closestPointCore(const Vec3& p, const SsvCore& c);
+/// Closest point of any core to p (\p rect: a rectangle core's frame if the caller has it, as in
+/// coreDistance).
+Vec3 closestPointCore(const Vec3& p, const SsvCore& c, const Rectangle* rect = nullptr);
 
 /// Segment [p0, p1] - rectangle: crossing it (distance 0), parallel to its plane (clipped by its
 /// prism: the middle of the clip), over it on one side (the nearer end), beyond one side (that

@@ -225,7 +225,7 @@ constexpr double kPenetrationTolerance = 1e-6;  // [m]
 /// ... and at least this fraction of the pair's size (the FCL shapes' bounding radii): libccd's
 /// EPA has no iteration bound (`while (1)` until the tolerance is met), and its work grows with
 /// size / tolerance. A 70 m capsule around a cylinder (fuzz/regressions/collision_model) took
-/// over 100 s at 1e-6 m, 17 s at 1e-5 m; at this fraction 0.5 s. For volumes of robot size
+/// over 100 s at 1e-6 m, 17 s at 1e-5 m; at this fraction 0.3 s. For volumes of robot size
 /// (bounding radii summing to 0.2 m or less) the tolerance stays 1e-6 m.
 constexpr double kPenetrationRelativeTolerance = 5e-6;
 
