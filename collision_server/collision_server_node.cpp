@@ -2,8 +2,11 @@
 // contact-point pairs for every joint_state, published as contact_pairs (DESIGN.md §1).
 // The distance query is the pure library (distance_query.hpp); this file only wires it to DDS.
 // Each state is answered in the thread that receives it (one wake-up on the hop).
+#include <cmath>
 #include <cstring>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -15,16 +18,52 @@
 #include "idl/tauguard_msgsPubSubTypes.h"
 #include "services/common/cli_args.hpp"
 #include "services/dds/observer_copy.hpp"
+#include "services/dds/stall_recovery.hpp"
 #include "services/node/node_runtime.hpp"
 #include "services/node/validation.hpp"
 
 using namespace tauguard;
 
+namespace {
+
+/// The server's participant and the endpoints that exist before its first state, recreated
+/// together when the readers and sources awaited by --wait-subscribers / --wait-sources have not
+/// matched within the stall bound (services/dds/stall_recovery.hpp). The joint_state reader
+/// joins after that wait (it answers in its receive thread, with these endpoints).
+struct ServerEndpoints {
+  explicit ServerEndpoints(const tauguard::dds::DdsOptions& o)
+      : participant(o, "collision_server"),
+        description_writer(participant, "collision_description", "robot_description"),
+        robot_reader(participant, "robot_description"),
+        pairs_writer(participant, "contact_pairs"),
+        reporter(participant, "collision_server"),
+        obstacle_reader(participant, "obstacles") {}
+  tauguard::dds::Participant participant;
+  // Start-up exchange (services/node/identity.hpp): what this server reports on; the bridge's
+  // robot.
+  tauguard::dds::Writer<msg::CollisionDescription, msg::CollisionDescriptionPubSubType>
+      description_writer;
+  tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_reader;
+  // With the observers' copy (services/dds/observer_copy.hpp).
+  tauguard::dds::ObservedWriter<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer;
+  node::LatencyReporter reporter;
+  // Every source's writer is accepted (sources are many and named in their samples; under
+  // DDS Security only identities permitted to publish `obstacles` can, docs/security.md).
+  tauguard::dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType> obstacle_reader;
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
   constexpr const char* kUsage =
-      "usage: tauguard_collision_server --robot <collision yaml | urdf | dir | name> [--log-level "
-      "L] [DDS options]\n";
-  std::string robot = "justin19", log_level;
+      "usage: tauguard_collision_server --robot <collision yaml | urdf | dir | name> "
+      "[--wait-subscribers N]\n"
+      "                                 [--wait-sources K] [--stall-bound S] [--ready-file FILE] "
+      "[--log-level L]\n"
+      "                                 [DDS options]\n";
+  std::string robot = "justin19", log_level, ready_file;
+  int wait_subscribers = 0, wait_sources = 0;
+  double stall_bound_s = 30.0;
   node::ProcessOptions options;
   try {
     options = node::processOptions(argc, argv);
@@ -42,16 +81,43 @@ int main(int argc, char** argv) {
                "  --robot R      collision model: a *.collision.yaml, a URDF (its <collision> "
                "elements), a folder,\n"
                "                 or a name in config/robots (default justin19)\n"
+               "  --wait-subscribers N  before answering any state, wait until N contact_pairs "
+               "readers matched (the\n"
+               "                 controller's and the observers' of its copy: monitor, "
+               "recorders); the participant\n"
+               "                 is made anew after each --stall-bound without them (a stalled "
+               "DDS Security\n"
+               "                 handshake, docs/security.md), never giving up\n"
+               "  --wait-sources K  and until K obstacle sources' writers matched its obstacles "
+               "reader\n"
+               "  --stall-bound S  that bound [s] (default 30)\n"
+               "  --ready-file FILE  once they matched, write FILE (`contact_pairs readers N`, "
+               "`obstacle sources K`):\n"
+               "                 a launcher waits for it before the loop starts (tauguard demo); "
+               "needs a wait\n"
                "  --log-level L  trace, debug, info, warn, error\n\n"
             << node::processOptionsHelp();
         return 0;
       } else if (a == "--robot")
         robot = args.value();
+      else if (a == "--wait-subscribers" || a == "--wait-sources") {
+        const long n = args.whole();
+        if (n < 0 || n > 1000) throw std::invalid_argument(a + " must be in [0, 1000]");
+        (a == "--wait-subscribers" ? wait_subscribers : wait_sources) = static_cast<int>(n);
+      } else if (a == "--stall-bound") {
+        stall_bound_s = args.number();
+        if (!(stall_bound_s > 0.0 && stall_bound_s <= 3600.0))
+          throw std::invalid_argument("--stall-bound must be in (0, 3600] s");
+      } else if (a == "--ready-file")
+        ready_file = args.value();
       else if (a == "--log-level")
         log_level = args.value();
       else
         args.unknown();
     }
+    if (!ready_file.empty() && wait_subscribers == 0 && wait_sources == 0)
+      throw std::invalid_argument(
+          "--ready-file needs --wait-subscribers or --wait-sources (what to wait for)");
   } catch (const std::exception& e) {
     std::cerr << "collision_server: " << e.what() << "\n" << kUsage;
     return 2;
@@ -79,15 +145,9 @@ int main(int argc, char** argv) {
                  identity.robot.id, identity.model_id);
 
     node::applyRealtime(options.realtime);
-    tauguard::dds::Participant participant(options.dds, "collision_server");
-    // Start-up exchange (services/node/identity.hpp): what this server reports on; the bridge's
-    // robot.
-    tauguard::dds::Writer<msg::CollisionDescription, msg::CollisionDescriptionPubSubType>
-        description_writer(participant, "collision_description", "robot_description");
-    tauguard::dds::Reader<msg::RobotDescription, msg::RobotDescriptionPubSubType> robot_reader(
-        participant, "robot_description");
+    msg::CollisionDescription description;
     {
-      msg::CollisionDescription d;
+      msg::CollisionDescription& d = description;
       d.robot(identity.robot.name);
       d.robot_id(identity.robot.id);
       d.joint_names(node::joinNames(identity.robot.joints));
@@ -98,23 +158,73 @@ int main(int argc, char** argv) {
       d.pair_capacity(static_cast<std::uint32_t>(identity.max_pairs));
       d.volumes(static_cast<std::uint32_t>(cm.volumes.size()));
       d.checked_pairs(static_cast<std::uint32_t>(cm.pairs.size()));
-      description_writer.write(d);
     }
+    // Recreated while the readers and sources awaited have not matched within the stall bound:
+    // once, under load, the demo's controller never matched this server's contact_pairs in a
+    // whole run (a stalled handshake; it locked its lower tasks throughout).
+    tauguard::dds::Recreatable<ServerEndpoints> endpoints(
+        "collision_server participant",
+        [&](int) {
+          auto e = std::make_unique<ServerEndpoints>(options.dds);
+          e->description_writer.write(description);
+          return e;
+        },
+        tauguard::dds::StallPolicy{std::chrono::milliseconds(std::lround(stall_bound_s * 1e3)),
+                                   std::numeric_limits<int>::max()});
+    if (wait_subscribers > 0 || wait_sources > 0) {
+      std::string awaited;
+      if (wait_subscribers > 0)
+        awaited = std::to_string(wait_subscribers) + " contact_pairs reader(s)";
+      if (wait_sources > 0)
+        awaited +=
+            (awaited.empty() ? "" : " and ") + std::to_string(wait_sources) + " obstacle source(s)";
+      spdlog::info("waiting for {}", awaited);
+      endpoints.waitMatched(
+          awaited,
+          [&](ServerEndpoints& e, std::chrono::milliseconds wait) {
+            const auto until = std::chrono::steady_clock::now() + wait;
+            while (!node::stopRequested()) {
+              if (e.pairs_writer.readers() >= wait_subscribers &&
+                  e.obstacle_reader.matched() >= wait_sources)
+                return true;
+              if (std::chrono::steady_clock::now() >= until) {
+                spdlog::warn(
+                    "matched so far: {} of {} contact_pairs reader(s), {} of {} obstacle "
+                    "source(s)",
+                    e.pairs_writer.readers(), wait_subscribers, e.obstacle_reader.matched(),
+                    wait_sources);
+                return false;
+              }
+              std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            }
+            return true;  // a stop request: the loop below ends at once
+          },
+          std::chrono::hours(24 * 365));
+      if (endpoints.recreations() > 0)
+        spdlog::warn("{} matched after {} participant recreation(s)", awaited,
+                     endpoints.recreations());
+      if (!ready_file.empty() && !node::stopRequested()) {
+        std::string text;
+        if (wait_subscribers > 0)
+          text += "contact_pairs readers " + std::to_string(wait_subscribers) + '\n';
+        if (wait_sources > 0) text += "obstacle sources " + std::to_string(wait_sources) + '\n';
+        node::writeReadyFile(ready_file, text);
+        spdlog::info("ready: {} matched ({})", awaited, ready_file);
+      }
+    }
+    ServerEndpoints& e = endpoints.get();
+    tauguard::dds::Participant& participant = e.participant;
+    auto& robot_reader = e.robot_reader;
+    auto& pairs_writer = e.pairs_writer;
+    node::LatencyReporter& reporter = e.reporter;
+    auto& obstacle_reader = e.obstacle_reader;
     msg::RobotDescription bridge_description;
-    // With the observers' copy (services/dds/observer_copy.hpp).
-    tauguard::dds::ObservedWriter<msg::ContactPairs, msg::ContactPairsPubSubType> pairs_writer(
-        participant, "contact_pairs");
-    node::LatencyReporter reporter(participant, "collision_server");
     latency::StageLatencies stages;
     const int st_query = stages.addStage("query");
     // Time from the bridge's stamp to this take (CLOCK_MONOTONIC: meaningful on one host only).
     const int st_state_age = stages.addStage("state_age");
     node::ReportCounters counters;
 
-    // Every source's writer is accepted (sources are many and named in their samples; under
-    // DDS Security only identities permitted to publish `obstacles` can, docs/security.md).
-    tauguard::dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType> obstacle_reader(
-        participant, "obstacles");
     msg::ObstacleSet obstacle_msg;
     msg::ContactPairs out;
     Eigen::VectorXd q(model.nv);

@@ -556,16 +556,25 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
                       {"--expect", "collision_server,controller", "--stall-bound", "15"});
   monitor_args.insert(monitor_args.end(), {"--ready-file", dir + "/monitor.ready"});
   if (params.obstacles) monitor_args.insert(monitor_args.end(), {"--expect-sources", "1"});
+  // The collision server waits for its 3 contact_pairs readers (the controller, the monitor and
+  // this process's MCAP recorder) and, with obstacles, the source, recreating its
+  // participant after 15 s without them: once, under load, the controller never matched the
+  // server's contact_pairs in a whole run (no contact pair, the lower tasks locked throughout).
+  std::vector<std::string> server_args = {"--robot", robot.collision};
+  server_args.insert(server_args.end(), {"--wait-subscribers", "3", "--stall-bound", "15"});
+  server_args.insert(server_args.end(), {"--ready-file", dir + "/collision_server.ready"});
+  if (params.obstacles) server_args.insert(server_args.end(), {"--wait-sources", "1"});
   plan.services = {
-      launch::service("collision_server", {"--robot", robot.collision}),
+      launch::service("collision_server", server_args),
       launch::service("controller",
                       {"--robot", setup.urdf_path, "--collision", robot.collision, "--scene",
                        scene_path, "--status-every", "1", "--period", period_s}),
       launch::silent(launch::service("monitor", monitor_args)),
   };
   // The files the run waits for before the bridge starts (removed then: they have done their
-  // job): the monitor's, and with obstacles the source's (below).
-  auto ready_files = std::make_shared<std::vector<std::string>>(1, dir + "/monitor.ready");
+  // job): the monitor's, the collision server's, and with obstacles the source's (below).
+  auto ready_files = std::make_shared<std::vector<std::string>>(
+      std::vector<std::string>{dir + "/monitor.ready", dir + "/collision_server.ready"});
   plan.ready = [ready_files] {
     for (const std::string& f : *ready_files)
       if (!fs::exists(f)) return false;
@@ -573,7 +582,9 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
     for (const std::string& f : *ready_files) fs::remove(f, ec);
     return true;
   };
-  plan.ready_what = "the monitor seeing collision_server and controller (monitor.log)";
+  plan.ready_what =
+      "the monitor seeing collision_server and controller (monitor.log), and the collision server "
+      "its 3 contact_pairs readers (collision_server.log)";
   // The scripted obstacle source, on the simulation's clock (its obstacles move with the robot's
   // scene time, however fast the simulation runs); under DDS Security its identity is
   // obstacle_source. It publishes no latency_report: the discovery waits until this process's
@@ -593,6 +604,7 @@ int runServices(const Options& o, const std::string& scene_path, const std::stri
     plan.obstacle_sources = 1;
     plan.ready_what =
         "the monitor seeing collision_server, controller and the obstacle source (monitor.log), "
+        "the collision server its 3 contact_pairs readers and the source (collision_server.log), "
         "and the source its 4 readers (obstacles.log)";
   }
   // The bridge waits for its 5 joint_state readers (collision server, controller, monitor, this

@@ -124,6 +124,9 @@ struct MonitorReaders {
       controller_desc;
   std::int64_t created_ns;
   std::set<std::string> reported;  ///< the processes whose latency_report reached these readers
+  /// The most obstacle sources matched at once: a source that has since stopped was heard (a
+  /// stall is one never matched, not one gone).
+  int sources_seen = 0;
 };
 
 /// Whether \p process reported to \p ep and the readers of its observer copies matched their
@@ -404,6 +407,7 @@ int main(int argc, char** argv) {
         last_report_ns[std::string(lr.process().data())] = node::monotonicNs();
         ep.reported.insert(std::string(lr.process().data()));
       }
+      ep.sources_seen = std::max(ep.sources_seen, ep.obstacle_sets.matched());
 
       while (robot_desc.take(rd))
         bridge_id =
@@ -451,9 +455,9 @@ int main(int argc, char** argv) {
         for (const std::string& p : expect)
           if (!ep.reported.count(p)) missing += (missing.empty() ? "" : ", ") + p;
         if (!missing.empty()) missing = "latency_report of " + missing;
-        if (ep.obstacle_sets.matched() < expect_sources)
+        if (ep.sources_seen < expect_sources)
           missing += (missing.empty() ? "" : "; ") + std::string("obstacles of ") +
-                     std::to_string(expect_sources - ep.obstacle_sets.matched()) + " source(s)";
+                     std::to_string(expect_sources - ep.sources_seen) + " source(s)";
         if (!missing.empty()) {
           const auto waited = std::chrono::milliseconds((now - ep.created_ns) / 1'000'000);
           gave_up = !endpoints.recreate(missing, waited);

@@ -12,10 +12,14 @@
 //   with --expect-sources the same for an obstacle source (domain 175).
 // - tauguard obstacles --wait-readers recreates its participant until its readers match, and
 //   writes its --ready-file only then (domain 176).
+// - tauguard_collision_server --wait-subscribers the same for its contact_pairs readers, and
+//   answers no state before (domain 177).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "system_harness.hpp"
@@ -188,6 +192,65 @@ TEST(ProcessStallRecovery, TheObstacleSourceRecreatesItsParticipantUntilItsReade
   EXPECT_NE(readLog(log).find("ready: 1 obstacles reader(s) matched"), std::string::npos)
       << readLog(log);
   (void)monitor;
+}
+
+TEST(ProcessStallRecovery, TheCollisionServerRecreatesItsParticipantUntilItsReadersMatch) {
+  // tauguard_collision_server --wait-subscribers 1: while no contact_pairs reader has matched
+  // (here: none runs yet) the participant is recreated every stall bound, no --ready-file is
+  // written and no state is answered (its joint_state reader joins after the wait); once a reader
+  // runs (a monitor, an observer of the copy), the file. tauguard demo waits for it: once, under
+  // load, the demo's controller never matched the server's contact_pairs (a stalled handshake).
+  // Domain 177.
+  System sys(177);
+  const std::string ready = sys.path("collision_server.ready");
+  const auto server =
+      sys.start("collision_server", {"--robot", "justin19", "--wait-subscribers", "1",
+                                     "--stall-bound", "3", "--ready-file", ready});
+  const std::string log = sys.path("collision_server.log");
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  waitUntil(sys, server, until,
+            [&] { return readLog(log).find("participant recreated") != std::string::npos; });
+  ASSERT_NE(readLog(log).find("participant recreated"), std::string::npos) << readLog(log);
+  EXPECT_NE(readLog(log).find("1 contact_pairs reader(s) not matched within"), std::string::npos)
+      << readLog(log);
+  EXPECT_NE(readLog(log).find("matched so far: 0 of 1 contact_pairs reader(s)"), std::string::npos)
+      << readLog(log);
+  EXPECT_FALSE(std::filesystem::exists(ready)) << "ready before any reader ran";
+  const auto monitor = sys.start("monitor", {"--json"});
+  waitUntil(sys, server, until, [&] { return std::filesystem::exists(ready); });
+  EXPECT_EQ(readLog(ready), "contact_pairs readers 1\n") << readLog(log);
+  EXPECT_NE(readLog(log).find("ready: 1 contact_pairs reader(s) matched"), std::string::npos)
+      << readLog(log);
+  (void)monitor;
+}
+
+TEST(ProcessStallRecovery, TheCollisionServerRefusesBadWaitOptionsNamingThem) {
+  const std::string out = ::testing::TempDir() + "collision_server_args.txt";
+  auto run = [&](const std::string& args, int& rc) {
+    const std::string cmd = std::string(TAUGUARD_BINARY_DIR) + "/tauguard_collision_server " +
+                            args + " > " + out + " 2>&1";
+    rc = WEXITSTATUS(std::system(cmd.c_str()));
+    std::ifstream in(out);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  int rc = -1;
+  const std::string help = run("--help", rc);
+  EXPECT_EQ(rc, 0) << help;
+  for (const char* option :
+       {"--wait-subscribers N", "--wait-sources K", "--stall-bound S", "--ready-file FILE"})
+    EXPECT_NE(help.find(option), std::string::npos) << option << " missing from\n" << help;
+  for (const auto& [args, why] : std::vector<std::pair<std::string, std::string>>{
+           {"--wait-subscribers x", "--wait-subscribers"},
+           {"--wait-subscribers -1", "--wait-subscribers must be a whole number >= 0"},
+           {"--wait-subscribers 1001", "--wait-subscribers must be in [0, 1000]"},
+           {"--wait-sources 1.5", "--wait-sources must be a whole number"},
+           {"--stall-bound 0", "--stall-bound must be in (0, 3600] s"},
+           {"--ready-file r.txt", "--ready-file needs --wait-subscribers or --wait-sources"}}) {
+    const std::string text = run(args, rc);
+    EXPECT_EQ(rc, 2) << args << ": " << text;
+    EXPECT_NE(text.find(why), std::string::npos) << args << ": " << text;
+  }
+  std::remove(out.c_str());
 }
 
 }  // namespace
