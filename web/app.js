@@ -242,6 +242,7 @@ function showAlarms(a) {
     [`samples from other sessions (intruders): ${a.intruder_samples}`, a.intruder_samples > 0],
     [`invalid samples dropped: ${a.invalid_samples}`, a.invalid_samples > 0],
     [`silent processes: ${a.silent.length ? a.silent.join(', ') : 'none'}`, a.silent.length > 0],
+    [`streams without their writer: ${a.without_writer.length ? a.without_writer.join(', ') : 'none'}`, a.without_writer.length > 0],
   ];
   if (a.mismatch) rows.push([a.mismatch, true]);
   document.getElementById('alarms').innerHTML = rows

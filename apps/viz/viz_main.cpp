@@ -58,7 +58,8 @@ constexpr const char* kStatusSchema = R"json({
     "alarms": {"type": "object", "properties": {
       "safe_torque": {"type": "boolean"}, "law_faults": {"type": "integer"},
       "intruder_samples": {"type": "integer"}, "invalid_samples": {"type": "integer"},
-      "silent": {"type": "array", "items": {"type": "string"}}}},
+      "silent": {"type": "array", "items": {"type": "string"}},
+      "without_writer": {"type": "array", "description": "process: stream, a pinned control stream with no legitimate writer while the process answers states", "items": {"type": "string"}}}},
     "viz_clients": {"type": "array", "description": "the viewer's clients (id: serverInfo metadata client_id), per channel: frames sent, decimated by the rate cap, dropped for a full send buffer", "items": {"type": "object"}}
   }
 })json";
@@ -366,7 +367,7 @@ int main(int argc, char** argv) {
         s["q"] = qs;
         json lat = json::object();
         std::uint64_t foreign = 0, invalid = 0;
-        json silent = json::array();
+        json silent = json::array(), without_writer = json::array();
         const auto now = std::chrono::steady_clock::now();
         for (const auto& [proc, r] : reports) {
           json stages = json::object();
@@ -377,6 +378,9 @@ int main(int argc, char** argv) {
           invalid += r.first.samples_invalid();
           // latency_report is 1 Hz: three missed make a process silent.
           if (now - r.second > std::chrono::seconds(3)) silent.push_back(proc);
+          if (r.first.stream_without_writer()[0] != '\0')
+            without_writer.push_back(proc + ": " +
+                                     cstr(r.first.stream_without_writer().data(), 24));
         }
         s["latency_us"] = lat;
         s["alarms"] = {{"safe_torque", state.bridge_mode() != 0},
@@ -384,6 +388,7 @@ int main(int argc, char** argv) {
                        {"intruder_samples", foreign},
                        {"invalid_samples", invalid},
                        {"silent", silent},
+                       {"without_writer", without_writer},
                        {"mismatch", mismatch}};
         json vc = json::array();
         for (const auto& c : server.clientStats()) {

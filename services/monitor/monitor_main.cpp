@@ -72,9 +72,9 @@ struct ObstacleSource {
   double lifetime_s = 0;
 };
 
-/// The ALERT row of a process whose pinned control streams saw other writers
-/// (services/dds/writer_pin.hpp): empty when there is nothing to say.
-std::string intruderAlert(const std::string& process, const msg::LatencyReport& r) {
+/// The ALERT row of a process whose pinned control streams (services/dds/writer_pin.hpp) saw
+/// other writers, or had no writer while it answered states: empty when there is nothing to say.
+std::string pinAlert(const std::string& process, const msg::LatencyReport& r) {
   std::string a;
   if (r.writer_pin() == 2)
     a = process + ": two writers claim a control stream, none is trusted (--trust-writer " +
@@ -86,6 +86,12 @@ std::string intruderAlert(const std::string& process, const msg::LatencyReport& 
          " writer(s) other than the legitimate one; newest " + r.intruder_topic().data() +
          " from participant '" + r.intruder_participant().data() + "', writer " +
          r.intruder_guid().data();
+  }
+  if (r.stream_without_writer()[0] != '\0') {
+    if (!a.empty()) a += "; ";
+    a += process + " answers states with no legitimate writer of " +
+         std::string(r.stream_without_writer().data()) +
+         " matched (its process down, or a stalled DDS handshake with it: docs/security.md)";
   }
   return a;
 }
@@ -185,7 +191,10 @@ int main(int argc, char** argv) {
                      "by the process, docs/dds.md)\n"
                      "show as an ALERT line per process with the newest intruder's participant "
                      "name and writer GUID\n"
-                     "(\"alerts\" in JSON, and intruder_* fields per process).\n"
+                     "(\"alerts\" in JSON, and intruder_* fields per process); so does a process "
+                     "that answers states while\n"
+                     "one of them has no legitimate writer (its process down, or a stalled "
+                     "handshake: stream_without_writer).\n"
                      "Obstacle sources (topic `obstacles`, docs/obstacles.md) are rows with their "
                      "name, the age of their\n"
                      "last set and its obstacle count; a source whose last set is older than its "
@@ -524,6 +533,7 @@ int main(int argc, char** argv) {
           w.key("intruder_participant").value(std::string(rep.intruder_participant().data()));
           w.key("intruder_guid").value(std::string(rep.intruder_guid().data()));
           w.key("writer_pin").value(static_cast<int>(rep.writer_pin()));
+          w.key("stream_without_writer").value(std::string(rep.stream_without_writer().data()));
           w.key("obstacles_overspeed").value(static_cast<long>(rep.obstacles_overspeed()));
           w.key("cycles")
               .value(static_cast<long>(rep.cycles()))
@@ -553,7 +563,7 @@ int main(int argc, char** argv) {
         w.endArray();
         w.key("alerts").beginArray();
         for (const auto& [name, rep] : last_report)
-          if (const std::string a = intruderAlert(name, rep); !a.empty()) w.value(a);
+          if (const std::string a = pinAlert(name, rep); !a.empty()) w.value(a);
         w.endArray();
         w.key("law_faults")
             .beginObject()
@@ -653,7 +663,7 @@ int main(int argc, char** argv) {
         }
         for (const auto& m : mismatches) std::printf("  MISMATCH: %s\n", m.c_str());
         for (const auto& [name, rep] : last_report)
-          if (const std::string a = intruderAlert(name, rep); !a.empty())
+          if (const std::string a = pinAlert(name, rep); !a.empty())
             std::printf("  ALERT: %s\n", a.c_str());
         for (const auto& [name, rep] : last_report)
           if (rep.obstacles_overspeed() > 0)

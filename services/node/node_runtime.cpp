@@ -153,9 +153,25 @@ bool LatencyReporter::maybePublish(std::int64_t now_ns, latency::StageLatencies&
   std::uint32_t intruder_writers = 0;
   std::uint8_t pin = 0;
   const dds::PinStatus* newest = nullptr;
+  // States answered in this interval while a pinned stream had no writer at its start and at its
+  // end (the stream named): not the last states before its writer's process stopped.
+  const std::uint64_t answered = c.cycles - std::min(c.cycles, last_cycles_);
+  last_cycles_ = c.cycles;
+  std::memset(report_.stream_without_writer().data(), 0, report_.stream_without_writer().size());
   for (Watched& w : watched_) {
     const dds::PinStatus now = w.status();
+    const bool had_none = w.reported && w.last.state == dds::PinState::NoWriter;
     alarm(w, now, static_cast<double>(interval_ns_) * 1e-9);
+    const bool without = answered > 0 && had_none && now.state == dds::PinState::NoWriter;
+    if (without && report_.stream_without_writer()[0] == '\0')
+      std::memcpy(report_.stream_without_writer().data(), now.topic.data(),
+                  std::min(report_.stream_without_writer().size() - 1, now.topic.size()));
+    if (without && !w.answering_without_writer)
+      spdlog::warn(
+          "ALERT: {} state(s) answered in the last {:.0f} s with no legitimate writer of {} "
+          "matched (its process down, or a stalled DDS handshake with it: docs/security.md)",
+          answered, static_cast<double>(interval_ns_) * 1e-9, now.topic.data());
+    w.answering_without_writer = without;
     intruder_samples += now.dropped;
     intruder_writers += static_cast<std::uint32_t>(now.dropping_writers);
     pin = std::max(pin, static_cast<std::uint8_t>(now.state));

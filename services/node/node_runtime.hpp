@@ -88,12 +88,14 @@ class LatencyReporter {
     std::function<dds::PinStatus()> status;
     dds::PinStatus last;
     bool reported = false;
+    bool answering_without_writer = false;  ///< logged once when it begins
   };
   void alarm(Watched& w, const dds::PinStatus& now, double interval_s);
   std::vector<Watched> watched_;
   dds::Writer<msg::LatencyReport, msg::LatencyReportPubSubType> writer_;
   std::string process_;
   std::int64_t interval_ns_, start_ns_, next_ns_;
+  std::uint64_t last_cycles_ = 0;  ///< the cycles of the previous report
   msg::LatencyReport report_;
 };
 

@@ -30,7 +30,7 @@ add_dependencies(test_launcher tauguard_sim_bridge)  # the wall limit's case run
 # The processes' recovery from a discovery that never completes (issue 13 §4): domains 120-122, 172.
 tauguard_add_test(test_process_stall_recovery SOURCES test_process_stall_recovery.cpp
   LIBS tauguard::launch)
-foreach(proc sim_bridge collision_server monitor)
+foreach(proc sim_bridge collision_server controller monitor obstacles)
   add_dependencies(test_process_stall_recovery tauguard_${proc})
 endforeach()
 set_tests_properties(test_process_stall_recovery PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -14,6 +14,9 @@
 //   writes its --ready-file only then (domain 176).
 // - tauguard_collision_server --wait-subscribers the same for its contact_pairs readers, and
 //   answers no state before (domain 177).
+// - A stall nobody recovers shows: the controller answering states with no collision server's
+//   contact_pairs writer says so in its log and latency_report, and the monitor raises an ALERT
+//   until the writer matches (domain 178).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -222,6 +225,57 @@ TEST(ProcessStallRecovery, TheCollisionServerRecreatesItsParticipantUntilItsRead
   EXPECT_NE(readLog(log).find("ready: 1 contact_pairs reader(s) matched"), std::string::npos)
       << readLog(log);
   (void)monitor;
+}
+
+/// The newest line of the monitor's JSON log that has a "processes" entry for \p process.
+std::string newestMonitorLine(const std::string& log, const std::string& process) {
+  std::istringstream in(readLog(log));
+  std::string newest;
+  const std::string key = "{\"process\":\"" + process + "\"";
+  for (std::string line; std::getline(in, line);)
+    if (line.find(key) != std::string::npos) newest = line;
+  return newest;
+}
+
+TEST(ProcessStallRecovery, AControllerAnsweringWithoutContactPairsRaisesAnAlertUntilTheyMatch) {
+  // What a stalled handshake between the controller and the collision server looks like in a
+  // deployment (once, under load, the demo's controller never matched the server): the
+  // controller answers every state, its lower tasks locked ("no usable contact pairs"). Here no
+  // collision server runs at first: the controller's log has an ALERT, its latency_report names
+  // contact_pairs, and the monitor shows an ALERT; once a server runs, the alert clears.
+  System sys(178);
+  sys.start("controller", {"--robot", kJustin});
+  sys.start("monitor", {"--json"});
+  const auto bridge =
+      sys.start("sim_bridge", {"--robot", kJustin, "--q0", homePosture(), "--steps", "300000"});
+  const std::string monitor_log = sys.path("monitor.log"),
+                    controller_log = sys.path("controller.log");
+  const std::string alert = "controller answers states with no legitimate writer of contact_pairs";
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(180);
+  waitUntil(sys, bridge, until, [&] {
+    return newestMonitorLine(monitor_log, "controller").find(alert) != std::string::npos;
+  });
+  const std::string without = newestMonitorLine(monitor_log, "controller");
+  ASSERT_NE(without.find(alert), std::string::npos) << readLog(monitor_log);
+  EXPECT_NE(without.find("\"stream_without_writer\":\"contact_pairs\""), std::string::npos)
+      << without;
+  EXPECT_NE(readLog(controller_log).find("with no legitimate writer of contact_pairs matched"),
+            std::string::npos)
+      << readLog(controller_log);
+  // The bridge's own pinned stream (torque_command) has its writer: no alert names it.
+  EXPECT_EQ(without.find("sim_bridge answers states"), std::string::npos) << without;
+
+  sys.start("collision_server", {"--robot", "justin19"});
+  waitUntil(sys, bridge, until, [&] {
+    const std::string line = newestMonitorLine(monitor_log, "controller");
+    return line.find("\"stream_without_writer\":\"\"") != std::string::npos &&
+           line.find(alert) == std::string::npos;
+  });
+  const std::string with = newestMonitorLine(monitor_log, "controller");
+  EXPECT_EQ(with.find(alert), std::string::npos) << with;
+  EXPECT_NE(with.find("\"stream_without_writer\":\"\""), std::string::npos) << with;
+  EXPECT_NE(readLog(controller_log).find("contact_pairs: accepting writer"), std::string::npos)
+      << readLog(controller_log);
 }
 
 TEST(ProcessStallRecovery, TheCollisionServerRefusesBadWaitOptionsNamingThem) {
