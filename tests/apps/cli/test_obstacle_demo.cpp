@@ -331,8 +331,9 @@ TEST(ObstacleSource, OnTheSimulationClockItsObstaclesMoveWithTheStatesSeqNotTheW
   o.domain_id = 193;
   o.profiles_file = std::string(TAUGUARD_SOURCE_DIR) + "/config/dds_profiles.xml";
   tauguard::dds::Participant participant(o, "sim_bridge");
-  tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> states(participant,
-                                                                           "joint_state");
+  // The bridge's states as the source reads them: in the deferred partition (docs/dds.md).
+  tauguard::dds::Writer<msg::JointState, msg::JointStatePubSubType> states(
+      participant, "joint_state", "", tauguard::dds::Partition::Deferred);
   tauguard::dds::Reader<msg::ObstacleSet, msg::ObstacleSetPubSubType> sets(participant,
                                                                            "obstacles");
   tn::ChildProcess source = tn::spawnProcess(
@@ -346,8 +347,9 @@ TEST(ObstacleSource, OnTheSimulationClockItsObstaclesMoveWithTheStatesSeqNotTheW
   js.header().bridge_id(42);
   msg::ObstacleSet set;
   // State seq until its set arrives (joint_state is best effort: the state again), at most
-  // \p attempts times 100 ms; the x of the sphere in that set.
-  auto exchange = [&](std::uint64_t seq, int attempts, double& x) {
+  // \p attempts times 100 ms; the x of the sphere in that set. A set of an earlier state still
+  // on its way (x below this state's: seen once on the loaded machine) is not this state's.
+  auto exchange = [&](std::uint64_t seq, int attempts, double& x, double earlier_than = -1) {
     js.header().seq(seq);
     js.header().stamp_ns(tn::monotonicNs());
     bool got = false;
@@ -355,8 +357,10 @@ TEST(ObstacleSource, OnTheSimulationClockItsObstaclesMoveWithTheStatesSeqNotTheW
       states.write(js);
       sets.waitForData(std::chrono::milliseconds(100));
       while (sets.take(set)) {
+        const double xs = set.obstacles()[0].position()[0];
+        if (xs < earlier_than) continue;
         got = true;
-        x = set.obstacles()[0].position()[0];
+        x = xs;
       }
     }
     return got;
@@ -379,7 +383,9 @@ TEST(ObstacleSource, OnTheSimulationClockItsObstaclesMoveWithTheStatesSeqNotTheW
     }
   }
   for (const std::uint64_t end = seq + 200; seq <= end; seq += 10) {
-    ASSERT_TRUE(exchange(seq, 100, x)) << "no set for state " << seq << "\n" << readFile(src_log);
+    const double previous = static_cast<double>(seq - 10) * 0.001 + 1e-9;
+    ASSERT_TRUE(exchange(seq, 100, x, previous)) << "no set for state " << seq << "\n"
+                                                 << readFile(src_log);
     EXPECT_NEAR(x, static_cast<double>(seq) * 0.001, 1e-12) << "state " << seq;
     EXPECT_STREQ(set.source().data(), "simclock");
   }
