@@ -327,12 +327,17 @@ int main(int argc, char** argv) {
     };
     std::mutex report_mutex;  // the stages and counters: the receive thread and the 1 Hz report
     // Declared last: destroyed first, so no callback runs once the writer and stages are gone.
+    // The bridge's states in the deferred partition: written once the loop's round trip is done,
+    // so that this reader costs the controller's state no send (docs/dds.md "The collision
+    // server's states"); the report of state k is then used for state k + 1.
     tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType> state_reader(
         participant, "joint_state", "", tauguard::dds::controlStreamPin(options.dds, "joint_state"),
-        tauguard::dds::Delivery::Callback, [&](const msg::JointState& state) {
+        tauguard::dds::Delivery::Callback,
+        [&](const msg::JointState& state) {
           std::lock_guard<std::mutex> lock(report_mutex);
           answer(state);
-        });
+        },
+        tauguard::dds::Partition::Deferred);
     reporter.watch([&] { return state_reader.pinStatus(); });
     while (!node::stopRequested()) {
       while (robot_reader.take(bridge_description)) {

@@ -232,6 +232,18 @@
     <data_reader profile_name="observers">
       <qos><partition><names><name>tauguard_observers</name></names></partition></qos>
     </data_reader>
+    <!-- The deferred partition (participant.hpp, docs/dds.md "The collision server's states"):
+         the bridge writes each joint_state here once its command is in (real time; lockstep:
+         at once), for the readers off the critical path: the collision server and an obstacle
+         source's simulation clock. The loop's joint_state writer then has the controller's
+         reader alone, and the controller gets its state one send sooner. The writer and the
+         readers take the QoS of the profile "joint_state". -->
+    <data_writer profile_name="deferred">
+      <qos><partition><names><name>tauguard_deferred</name></names></partition></qos>
+    </data_writer>
+    <data_reader profile_name="deferred">
+      <qos><partition><names><name>tauguard_deferred</name></names></partition></qos>
+    </data_reader>
     <data_writer profile_name="observer.joint_state">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
       <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>BEST_EFFORT</kind></reliability></qos>

@@ -35,8 +35,17 @@ constexpr const char* kCommonHelp =
     "                           state is offered again every 50 ms until answered or "
     "lockstep_timeout\n"
     "  --steps N                stop after N cycles (default: until SIGINT/SIGTERM)\n"
+    "  --state-to-collision-early  real time: write each state to the collision server (the "
+    "deferred\n"
+    "                           partition, docs/dds.md) with the controller's, before the "
+    "command wait,\n"
+    "                           not once the command is in: for a controller with "
+    "--contact-budget-us\n"
+    "                           (one more send before the wait; lockstep always writes it "
+    "early)\n"
     "  --wait-subscribers N     before the first cycle, wait until N joint_state readers match\n"
-    "                           (the loop's, and the observers' of its copy: docs/dds.md);\n"
+    "                           (the loop's, the deferred ones and the observers' of its "
+    "copy: docs/dds.md);\n"
     "                           the participant is recreated each time they have not within the\n"
     "                           stall bound (a stalled DDS Security handshake, docs/security.md)\n"
     "  --stall-bound S          that bound in seconds (default 30)\n"
@@ -56,6 +65,7 @@ struct BridgeEndpoints {
   BridgeEndpoints(const dds::DdsOptions& dds_options, const std::string& process)
       : participant(dds_options, process),
         state_writer(participant, "joint_state"),
+        deferred_state_writer(participant, "joint_state", "", dds::Partition::Deferred),
         description_writer(participant, "robot_description"),
         // Commands from the controller's writer only (services/dds/writer_pin.hpp): the others
         // are dropped in the receive thread, counted, and raise the alarm.
@@ -67,6 +77,10 @@ struct BridgeEndpoints {
   dds::Participant participant;
   /// With the observers' copy (services/dds/observer_copy.hpp): no observer reads the loop's.
   dds::ObservedWriter<msg::JointState, msg::JointStatePubSubType> state_writer;
+  /// The same states for the readers off the critical path (the collision server, an obstacle
+  /// source's clock), written once the command is in (docs/dds.md "The collision server's
+  /// states"): the loop's writer has the controller's reader alone.
+  dds::Writer<msg::JointState, msg::JointStatePubSubType> deferred_state_writer;
   dds::Writer<msg::RobotDescription, msg::RobotDescriptionPubSubType> description_writer;
   dds::Reader<msg::TorqueCommand, msg::TorqueCommandPubSubType> command_reader;
   node::LatencyReporter reporter;
@@ -95,6 +109,8 @@ int parseBridgeArgs(int argc, char** argv, const std::string& process, const std
         o.config = args.value();
       else if (a == "--lockstep")
         o.lockstep = true;
+      else if (a == "--state-to-collision-early")
+        o.deferred_state_early = true;
       else if (a == "--steps")
         o.steps = args.whole();
       else if (a == "--q0")
@@ -173,10 +189,12 @@ int runBridge(
           [&](BridgeEndpoints& e, std::chrono::milliseconds wait) {
             const auto until = std::chrono::steady_clock::now() + wait;
             while (!node::stopRequested()) {
-              // The loop's readers and the observers of its copy (a recorder that should see
-              // the first state): services/dds/observer_copy.hpp.
-              if (e.state_writer.waitForReaders(o.wait_subscribers, std::chrono::milliseconds(200)))
+              // The loop's readers, the deferred ones (the collision server) and the observers of
+              // its copy (a recorder that should see the first state): docs/dds.md.
+              if (e.state_writer.readers() + e.deferred_state_writer.matched() >=
+                  o.wait_subscribers)
                 return true;
+              std::this_thread::sleep_for(std::chrono::milliseconds(10));
               if (std::chrono::steady_clock::now() >= until) return false;
             }
             return true;  // a stop request: the loop below ends at once
@@ -193,6 +211,8 @@ int runBridge(
     }
     BridgeEndpoints& e = endpoints.get();
     auto& state_writer = e.state_writer;
+    auto& deferred_state_writer = e.deferred_state_writer;
+    const bool deferred_early = o.lockstep || o.deferred_state_early;
     auto& command_reader = e.command_reader;
     node::LatencyReporter& reporter = e.reporter;
 
@@ -266,6 +286,7 @@ int runBridge(
       state.bridge_mode(static_cast<std::uint8_t>(core.mode()));
       core.beginCycle(seq);
       state_writer.write(state);
+      if (deferred_early) deferred_state_writer.write(state);
 
       // Wait for the command answering this state: in lockstep as long as lockstep_timeout
       // (offering the state again every 50 ms), in real time for the command budget, so a
@@ -277,13 +298,18 @@ int runBridge(
         while (!answered && !node::stopRequested()) {
           const std::int64_t now = node::monotonicNs();
           if (wait.expired(now)) break;
-          if (wait.resendDue(now))
-            state_writer.write(state);  // a lost sample or a late discovery: offer the state again
+          if (wait.resendDue(now)) {  // a lost sample or a late discovery: offer the state again
+            state_writer.write(state);
+            if (deferred_early) deferred_state_writer.write(state);
+          }
           command_reader.waitForData(std::chrono::nanoseconds(wait.blockNs(now)));
           answered = takeCommands();
         }
         if (wait.overrun(answered)) ++counters.overruns;  // lockstep: a state not answered in time
       }
+      // The round trip is done (the command is in, or its budget spent): now the readers off
+      // the critical path, whose send before the wait cost the controller's state ~20 µs.
+      if (!deferred_early) deferred_state_writer.write(state);
 
       const std::int64_t t0 = node::monotonicNs();
       const Eigen::VectorXd& tau = core.update(q, qd);

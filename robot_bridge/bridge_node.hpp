@@ -24,6 +24,9 @@ struct BridgeNodeOptions {
   std::string log_level;
   std::vector<double> q0;  ///< initial posture (simulator only)
   bool lockstep = false;
+  /// Real time: each state goes to the deferred partition's readers (the collision server)
+  /// before the command wait, not after it (lockstep always does).
+  bool deferred_state_early = false;
   long steps = -1;
   int wait_subscribers = 0;
   double stall_bound_s = 30;    ///< --wait-subscribers: the participant is recreated after this

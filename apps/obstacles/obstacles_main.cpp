@@ -29,9 +29,11 @@ namespace {
 struct SourceEndpoints {
   SourceEndpoints(const tauguard::dds::DdsOptions& o, bool sim_clock)
       : participant(o, "obstacle_source"), writer(participant, "obstacles") {
-    if (sim_clock)  // the simulation's clock: the bridge's joint_state (its legitimate writer)
+    if (sim_clock)  // the simulation's clock: the bridge's joint_state (its legitimate writer),
+                    // in the deferred partition (off the loop's critical path: docs/dds.md)
       states = std::make_unique<tauguard::dds::Reader<msg::JointState, msg::JointStatePubSubType>>(
-          participant, "joint_state", "", tauguard::dds::controlStreamPin(o, "joint_state"));
+          participant, "joint_state", "", tauguard::dds::controlStreamPin(o, "joint_state"),
+          tauguard::dds::Delivery::Mailbox, nullptr, tauguard::dds::Partition::Deferred);
   }
   tauguard::dds::Participant participant;
   tauguard::dds::Writer<msg::ObstacleSet, msg::ObstacleSetPubSubType> writer;

@@ -116,7 +116,8 @@ struct TypedReader final : TopicTap::TopicReader {
     wake = std::move(w);
     // The 1 kHz control streams from the copies the control processes publish for observers
     // (services/dds/observer_copy.hpp): this reader never adds to the loop's sends.
-    subscriber = dds::observedStream(topic) ? p.observerSubscriber() : p.subscriber();
+    subscriber =
+        dds::observedStream(topic) ? p.subscriber(dds::Partition::Observers) : p.subscriber();
     auto* t = p.topic(topic, fdds::TypeSupport(new PubSub()));
     const std::string recorder = "recorder." + topic;
     fdds::DataReaderQos qos;
@@ -220,7 +221,7 @@ struct TypedWriter final : TopicWriter::Impl {
     // A replay is for observers (the monitor, the viewer): the control streams go to the
     // observers' partition, where no bridge or controller reads (services/dds/observer_copy.hpp).
     const bool observed = dds::observedStream(name);
-    publisher = observed ? p.observerPublisher() : p.publisher();
+    publisher = observed ? p.publisher(dds::Partition::Observers) : p.publisher();
     auto* t = p.topic(name, fdds::TypeSupport(new PubSub()));
     const std::string profile = observed ? "observer." + name : profileOf(name);
     writer = publisher->create_datawriter_with_profile(t, profile);

@@ -271,36 +271,54 @@ Participant::~Participant() {
   }
 }
 
-Publisher* Participant::observerPublisher() {
-  std::lock_guard<std::mutex> lock(observers_mutex_);
-  if (observer_publisher_) return observer_publisher_;
+namespace {
+/// The profile of a partition other than the control one, and what it is for (errors).
+struct PartitionProfile {
+  const char* profile;
+  const char* what;
+};
+PartitionProfile partitionProfile(Partition partition) {
+  if (partition == Partition::Observers)
+    return {kObserversProfile, "the observers' partition, docs/dds.md \"Observers\""};
+  return {kDeferredProfile,
+          "the deferred partition, docs/dds.md \"The collision server's states\""};
+}
+}  // namespace
+
+Publisher* Participant::publisher(Partition partition) {
+  if (partition == Partition::Control) return publisher_;
+  std::lock_guard<std::mutex> lock(partitions_mutex_);
+  Publisher*& made = partition_publishers_[static_cast<std::size_t>(partition) - 1];
+  if (made) return made;
+  const PartitionProfile p = partitionProfile(partition);
   PublisherQos qos;
-  if (participant_->get_publisher_qos_from_profile(kObserversProfile, qos) !=
-      ReturnCode_t::RETCODE_OK)
-    throw DdsError(options_.profiles_file + ": no data_writer profile '" + kObserversProfile +
-                   "' (the observers' partition, docs/dds.md)");
+  if (participant_->get_publisher_qos_from_profile(p.profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError(options_.profiles_file + ": no data_writer profile '" + p.profile + "' (" +
+                   p.what + ")");
   if (qos.partition().empty())
-    throw DdsError(options_.profiles_file + ": profile '" + kObserversProfile +
-                   "' names no partition (the observers' copies would reach the control readers)");
-  observer_publisher_ = participant_->create_publisher(qos);
-  if (!observer_publisher_) throw DdsError("create the observers' publisher failed");
-  return observer_publisher_;
+    throw DdsError(options_.profiles_file + ": profile '" + p.profile + "' names no partition (" +
+                   p.what + "): its writers would reach the control readers");
+  made = participant_->create_publisher(qos);
+  if (!made) throw DdsError(std::string("create the publisher of ") + p.what + " failed");
+  return made;
 }
 
-Subscriber* Participant::observerSubscriber() {
-  std::lock_guard<std::mutex> lock(observers_mutex_);
-  if (observer_subscriber_) return observer_subscriber_;
+Subscriber* Participant::subscriber(Partition partition) {
+  if (partition == Partition::Control) return subscriber_;
+  std::lock_guard<std::mutex> lock(partitions_mutex_);
+  Subscriber*& made = partition_subscribers_[static_cast<std::size_t>(partition) - 1];
+  if (made) return made;
+  const PartitionProfile p = partitionProfile(partition);
   SubscriberQos qos;
-  if (participant_->get_subscriber_qos_from_profile(kObserversProfile, qos) !=
-      ReturnCode_t::RETCODE_OK)
-    throw DdsError(options_.profiles_file + ": no data_reader profile '" + kObserversProfile +
-                   "' (the observers' partition, docs/dds.md)");
+  if (participant_->get_subscriber_qos_from_profile(p.profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError(options_.profiles_file + ": no data_reader profile '" + p.profile + "' (" +
+                   p.what + ")");
   if (qos.partition().empty())
-    throw DdsError(options_.profiles_file + ": profile '" + kObserversProfile +
-                   "' names no partition (the observers would read the control writers)");
-  observer_subscriber_ = participant_->create_subscriber(qos);
-  if (!observer_subscriber_) throw DdsError("create the observers' subscriber failed");
-  return observer_subscriber_;
+    throw DdsError(options_.profiles_file + ": profile '" + p.profile + "' names no partition (" +
+                   p.what + "): its readers would read the control writers");
+  made = participant_->create_subscriber(qos);
+  if (!made) throw DdsError(std::string("create the subscriber of ") + p.what + " failed");
+  return made;
 }
 
 Topic* Participant::topic(const std::string& name, TypeSupport type) {

@@ -30,16 +30,21 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The two DDS partitions (DESIGN.md §2, docs/dds.md "Observers"). The control partition (the
-/// default one) carries the loop: its writers have only the loop's own readers. The observers'
-/// partition carries a copy of each 1 kHz control stream, published by the control processes
-/// off their loop (observer_copy.hpp), for the monitor, the viewer and the recorder: a reader
-/// there never matches a control writer, so an observer adds nothing to the loop's sends.
-enum class Partition { Control, Observers };
+/// The DDS partitions (DESIGN.md §2, docs/dds.md "Observers", "The collision server's states").
+/// The control partition (the default one) carries the loop: its writers have only the loop's
+/// own readers. The observers' partition carries a copy of each 1 kHz control stream, published
+/// by the control processes off their loop (observer_copy.hpp), for the monitor, the viewer and
+/// the recorder: a reader there never matches a control writer, so an observer adds nothing to
+/// the loop's sends. The deferred partition carries the bridge's joint_state written once the
+/// loop's round trip is done (its command in), for the collision server and the obstacle
+/// sources' simulation clock: readers off the critical path, whose send would otherwise delay
+/// the controller's state.
+enum class Partition { Control, Observers, Deferred };
 
-/// The profile (data_writer and data_reader of that name in the profiles file) whose partition
-/// the observers' publisher and subscriber take.
+/// The profiles (data_writer and data_reader of that name in the profiles file) whose partition
+/// the observers' and the deferred publisher and subscriber take.
 inline constexpr const char* kObserversProfile = "observers";
+inline constexpr const char* kDeferredProfile = "deferred";
 
 /// Which DDS domain, profiles file and participant profile a process uses, and its DDS
 /// Security credentials if any. From the command line (--domain, --profiles,
@@ -109,18 +114,11 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
-  /// The observers' publisher and subscriber (their partition from the profile "observers"),
-  /// created on first use. \throws DdsError when the profiles file has no such profile or it
-  /// names no partition.
-  eprosima::fastdds::dds::Publisher* observerPublisher();
-  eprosima::fastdds::dds::Subscriber* observerSubscriber();
-  /// The publisher and the subscriber of \p partition.
-  eprosima::fastdds::dds::Publisher* publisher(Partition partition) {
-    return partition == Partition::Observers ? observerPublisher() : publisher_;
-  }
-  eprosima::fastdds::dds::Subscriber* subscriber(Partition partition) {
-    return partition == Partition::Observers ? observerSubscriber() : subscriber_;
-  }
+  /// The publisher and the subscriber of \p partition; those of the observers' and the deferred
+  /// partitions (from the profiles "observers" and "deferred") created on first use.
+  /// \throws DdsError when the profiles file has no such profile or it names no partition.
+  eprosima::fastdds::dds::Publisher* publisher(Partition partition);
+  eprosima::fastdds::dds::Subscriber* subscriber(Partition partition);
   const DdsOptions& options() const { return options_; }
   const std::string& name() const { return name_; }
   /// The DDS Security identity, empty when security is off.
@@ -152,9 +150,10 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
-  std::mutex observers_mutex_;
-  eprosima::fastdds::dds::Publisher* observer_publisher_ = nullptr;
-  eprosima::fastdds::dds::Subscriber* observer_subscriber_ = nullptr;
+  std::mutex partitions_mutex_;
+  /// The observers' and the deferred partitions' (index Partition - 1), created on first use.
+  std::array<eprosima::fastdds::dds::Publisher*, 2> partition_publishers_{};
+  std::array<eprosima::fastdds::dds::Subscriber*, 2> partition_subscribers_{};
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
 };
 

@@ -19,7 +19,6 @@
         </publish>
         <subscribe>
           <topics>
-            <topic>joint_state</topic>
             <topic>robot_description</topic>
             <topic>obstacles</topic>
           </topics>
@@ -32,6 +31,14 @@
           </topics>
           <partitions><partition>tauguard_observers</partition></partitions>
         </publish>
+        <!-- The deferred partition (docs/dds.md "The collision server's states"): joint_state
+             written once the loop's round trip is done, for the readers off its critical path. -->
+        <subscribe>
+          <topics>
+            <topic>joint_state</topic>
+          </topics>
+          <partitions><partition>tauguard_deferred</partition></partitions>
+        </subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>

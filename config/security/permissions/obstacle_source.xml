@@ -17,10 +17,13 @@
             <topic>latency_report</topic>
           </topics>
         </publish>
+        <!-- The deferred partition (docs/dds.md "The collision server's states"): joint_state
+             written once the loop's round trip is done, for the readers off its critical path. -->
         <subscribe>
           <topics>
             <topic>joint_state</topic>
           </topics>
+          <partitions><partition>tauguard_deferred</partition></partitions>
         </subscribe>
       </allow_rule>
       <default>DENY</default>

@@ -30,6 +30,14 @@
           </topics>
           <partitions><partition>tauguard_observers</partition></partitions>
         </publish>
+        <!-- The deferred partition (docs/dds.md "The collision server's states"): joint_state
+             written once the loop's round trip is done, for the readers off its critical path. -->
+        <publish>
+          <topics>
+            <topic>joint_state</topic>
+          </topics>
+          <partitions><partition>tauguard_deferred</partition></partitions>
+        </publish>
       </allow_rule>
       <default>DENY</default>
     </grant>

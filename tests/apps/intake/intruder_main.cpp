@@ -99,9 +99,11 @@ int main(int argc, char** argv) {
     tauguard::dds::Participant participant(options.dds, name);
     // Each endpoint, or nullptr where access control refused it (reported, attack skipped).
     std::vector<std::string> refused;
-    auto make = [&]<typename E>(std::unique_ptr<E>& e, const char* what, const char* topic) {
+    auto make = [&]<typename E>(
+                    std::unique_ptr<E>& e, const char* what, const char* topic,
+                    tauguard::dds::Partition partition = tauguard::dds::Partition::Control) {
       try {
-        e = std::make_unique<E>(participant, topic);
+        e = std::make_unique<E>(participant, topic, "", partition);
       } catch (const tauguard::dds::DdsError& err) {
         refused.emplace_back(what);
         std::cerr << "intruder: " << what << " refused: " << err.what() << "\n";
@@ -115,11 +117,20 @@ int main(int argc, char** argv) {
     std::unique_ptr<StateReader> states;
     std::unique_ptr<CommandWriter> commands;
     std::unique_ptr<StateWriter> fake_states;
+    // The same states in the deferred partition: the collision server reads the bridge's there
+    // (docs/dds.md "The collision server's states").
+    std::unique_ptr<StateWriter> deferred_fake_states;
     std::unique_ptr<PairsReader> genuine_pairs;
     std::unique_ptr<PairsWriter> bad_pairs;
     make(states, "joint_state_reader", "joint_state");
     make(commands, "torque_command_writer", "torque_command");
     make(fake_states, "joint_state_writer", "joint_state");
+    make(deferred_fake_states, "joint_state_writer_deferred", "joint_state",
+         tauguard::dds::Partition::Deferred);
+    auto writeFakeState = [&](const msg::JointState& s) {
+      fake_states->write(s);
+      if (deferred_fake_states) deferred_fake_states->write(s);
+    };
     make(genuine_pairs, "contact_pairs_reader", "contact_pairs");
     make(bad_pairs, "contact_pairs_writer", "contact_pairs");
     std::mutex newest_mutex;
@@ -234,7 +245,7 @@ int main(int argc, char** argv) {
           }
           s.header().bridge_id(s.header().bridge_id() ^ 0x5a5a5a5a5a5a5a5aull);
           s.header().seq(seq++);
-          fake_states->write(s);
+          writeFakeState(s);
           ++foreign;
         });
       });
@@ -270,7 +281,7 @@ int main(int argc, char** argv) {
           fake = js;
           fake.header().stamp_ns(-js.header().stamp_ns());
           for (std::size_t j = 0; j < js.n(); ++j) fake.q()[j] += 0.3;
-          fake_states->write(fake);
+          writeFakeState(fake);
           ++spoofed;
         }
       }
@@ -314,6 +325,7 @@ int main(int argc, char** argv) {
     endpoint("contact_pairs_reader", genuine_pairs, genuine_reports.load());
     endpoint("torque_command_writer", commands);
     endpoint("joint_state_writer", fake_states);
+    endpoint("joint_state_writer_deferred", deferred_fake_states);
     endpoint("contact_pairs_writer", bad_pairs);
     w.key("refused").strings(refused).endObject();
     std::cout << std::endl;

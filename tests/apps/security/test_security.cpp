@@ -454,8 +454,8 @@ TEST_F(Security, IntruderProcessWithoutCredentialsMatchesNothingAndChangesNothin
     return std::pair<long, long>{std::stol(m[1].str()), m[3].matched ? std::stol(m[3].str()) : -1};
   };
   EXPECT_EQ(endpoint("torque_command_writer").first, 0) << "it matched a secured reader: " << json;
-  for (const char* name : {"joint_state_writer", "contact_pairs_writer", "joint_state_reader",
-                           "contact_pairs_reader"}) {
+  for (const char* name : {"joint_state_writer", "joint_state_writer_deferred",
+                           "contact_pairs_writer", "joint_state_reader", "contact_pairs_reader"}) {
     const auto [matched, genuine] = endpoint(name);
     EXPECT_TRUE(matched == 0 || matched == 1) << name << " matched more than its own: " << json;
     if (std::string(name).ends_with("reader")) {

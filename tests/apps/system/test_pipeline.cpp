@@ -44,9 +44,12 @@ TEST(Pipeline, LockstepTorquesEqualTheLibraries) {
 TEST(Pipeline, ForeignInvalidSamplesAreDroppedCountedAndChangeNothing) {
   System sys(212);
   Recorder rec(sys.domain());
-  // A foreign participant floods the control topics with NaN and wrong-size samples.
+  // A foreign participant floods the control topics with NaN and wrong-size samples, joint_state
+  // in the deferred partition too (the collision server's: docs/dds.md).
   dds::Writer<msg::JointState, msg::JointStatePubSubType> bad_states(rec.participant(),
                                                                      "joint_state");
+  dds::Writer<msg::JointState, msg::JointStatePubSubType> bad_deferred_states(
+      rec.participant(), "joint_state", "", dds::Partition::Deferred);
   dds::Writer<msg::TorqueCommand, msg::TorqueCommandPubSubType> bad_commands(rec.participant(),
                                                                              "torque_command");
   std::atomic<bool> flooding{true};
@@ -60,6 +63,7 @@ TEST(Pipeline, ForeignInvalidSamplesAreDroppedCountedAndChangeNothing) {
       js.n(i % 2 ? 19 : 7);  // NaN at the right size, or the wrong size
       js.q()[3] = std::nan("");
       bad_states.write(js);
+      bad_deferred_states.write(js);
       tc.header().seq(i);
       tc.n(i % 2 ? 19 : 12);
       tc.tau()[0] = i % 2 ? std::numeric_limits<double>::infinity() : 1.0;
@@ -203,8 +207,11 @@ TEST(Pipeline, WithoutContactPairsTheControllerLocksLowerTasksThenRecovers) {
   sys.start("controller",
             {"--robot", source("config/robots/justin19.urdf"), "--scene", kScene,
              "--max-contact-age", std::to_string(kMaxAge), "--contact-budget-us", "400"});
-  const auto bridge = sys.start("sim_bridge", {"--robot", source("config/robots/justin19.urdf"),
-                                               "--q0", homePosture(), "--wait-subscribers", "3"});
+  // The state goes to the collision server before the command wait, so that the controller's
+  // contact budget can see the state's own report (fresh pairs, below): docs/dds.md.
+  const auto bridge = sys.start(
+      "sim_bridge", {"--robot", source("config/robots/justin19.urdf"), "--q0", homePosture(),
+                     "--wait-subscribers", "3", "--state-to-collision-early"});
   ASSERT_TRUE(rec.waitForState(1500, std::chrono::seconds(60)));
   sys.stop(cs, SIGINT);
   ASSERT_TRUE(rec.waitForState(2600, std::chrono::seconds(60)));

@@ -14,6 +14,9 @@
 // - Contacts used are never older than the maximum age (2 states): the controller's own
 //   accounting of the report age of every answer, and most answers used a report (else "never
 //   older" says nothing).
+// - The collision server gets each state only once its command is in (the deferred partition,
+//   docs/dds.md): no answer used its own state's report, but for states whose command came
+//   after the budget (the bridge then writes the state at the budget's end).
 // The test's recorder reads only the reports: with it also reading joint_state and
 // torque_command (a time-shared reader in this process) 2 of 8 runs under load had one stall of
 // about 100 ms of the command and pair streams and fell to 98.6-98.9 %; without it 4 of 4 held
@@ -81,7 +84,7 @@ TEST(RealTime, TenSecondsEveryStateAnsweredWithinTheCommandAgeAndContactsNeverTo
       std::regex("answered_within budget_us ([0-9]+) ([0-9]+) period_us ([0-9]+) ([0-9]+) "
                  "command_age_us ([0-9]+) ([0-9]+) of ([0-9]+) states")))
       << bridge_log;
-  const double states = std::stod(m[7]);
+  const double states = std::stod(m[7]), answered_in_budget = std::stod(m[2]);
   ASSERT_EQ(states, kSteps);
   const double in_budget = std::stod(m[2]) / states, in_period = std::stod(m[4]) / states,
                in_age = std::stod(m[6]) / states;
@@ -114,6 +117,9 @@ TEST(RealTime, TenSecondsEveryStateAnsweredWithinTheCommandAgeAndContactsNeverTo
     with_report += by_age[a];
   }
   const double without = std::stod(m[4]);
+  EXPECT_LE(by_age[0], states - answered_in_budget)
+      << "answers used their own state's report although the collision server gets each state "
+         "only once its command is in (or its budget spent)";
   std::printf("answers by report age 0, 1, 2: %.0f, %.0f, %.0f; without a report %.0f\n", by_age[0],
               by_age[1], by_age[2], without);
   EXPECT_GE(with_report / (with_report + without), 0.9)

@@ -105,8 +105,8 @@ TEST(ObserverCopy, ObserversReadTheCopiesAndNeverMatchTheLoopsWriter) {
   // partition, for the source timestamps.
   namespace fdds = eprosima::fastdds::dds;
   auto* topic = p.topic("joint_state", fdds::TypeSupport(new msg::JointStatePubSubType()));
-  fdds::DataReader* observer =
-      p.observerSubscriber()->create_datareader_with_profile(topic, "recorder.joint_state");
+  fdds::DataReader* observer = p.subscriber(Partition::Observers)
+                                   ->create_datareader_with_profile(topic, "recorder.joint_state");
   ASSERT_NE(observer, nullptr);
   // Both readers matched (a best-effort sample before the reader's match is lost): go.
   ASSERT_TRUE(control.waitForMatched(1, 120s));
@@ -156,7 +156,7 @@ TEST(ObserverCopy, ObserversReadTheCopiesAndNeverMatchTheLoopsWriter) {
   long control_count = 0;
   while (control.take(js)) ++control_count;
   EXPECT_GT(control_count, kSamples / 2);
-  p.observerSubscriber()->delete_datareader(observer);
+  p.subscriber(Partition::Observers)->delete_datareader(observer);
 }
 
 TEST(ObserverCopy, AFullRingDropsAndCountsWithoutWaiting) {
