@@ -8,3 +8,4 @@ bridge:
   safe_damping: 2.0          # joint damping of the safe torque [Nms/rad]
   lockstep_timeout: 2.0      # lockstep: wait this long for the command answering a state [s]
   command_budget: 0.0007     # real time: wait this long in each cycle for the command answering its state [s]
+  deferred_state_within: 0.0003  # real time: the collision server's copy of each state goes out once the command is in, and this long after the state at the latest [s] (docs/dds.md)

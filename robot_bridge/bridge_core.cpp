@@ -31,6 +31,14 @@ BridgeConfig loadBridgeConfig(const std::string& path) {
            " s) must be shorter than bridge.period (" + std::to_string(c.period) +
            " s): give command_budget");
   }
+  if (const std::optional<ConfigValue> within = b.find("deferred_state_within")) {
+    c.deferred_state_within = within->number(nonNegative);
+    if (c.deferred_state_within > c.command_budget)
+      within->fail("must not exceed bridge.command_budget (" + std::to_string(c.command_budget) +
+                   " s): the state is written at the wait's end at the latest");
+  } else if (c.deferred_state_within > c.command_budget) {
+    c.deferred_state_within = c.command_budget;  // the default within a shorter budget
+  }
   b.finish();
   top.finish();
   return c;

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -32,6 +33,10 @@ struct BridgeConfig {
   double lockstep_timeout = 2.0;      ///< lockstep: wait this long for the command of a state [s]
   double command_budget =
       0.0007;  ///< real time: wait this long in a cycle for the command answering its state [s]
+  /// Real time: the deferred joint_state (the collision server's, docs/dds.md) is written once
+  /// the command is in, and this long after the state at the latest, so that a late command
+  /// does not make the contact report late too [s]; 0: with the controller's, before the wait.
+  double deferred_state_within = 0.0003;
 };
 
 /// \brief Reads the `bridge:` section of a YAML file. \throws tauguard::ConfigError
@@ -65,7 +70,9 @@ enum class Answer : std::uint8_t {
 /// How long a bridge cycle waits for the command answering its state (DESIGN.md §5). Lockstep:
 /// up to lockstep_timeout, offering the state again every kResendNs (a lost sample, a late
 /// discovery); a state not answered in time is an overrun. Real time: the command budget,
-/// no resend, no overrun (the watchdog counts missing commands).
+/// no resend, no overrun (the watchdog counts missing commands). The deferred state (the
+/// collision server's) is due once the command is in or deferred_state_within has passed
+/// (real time), at once in lockstep (the same-state form waits for the state's own report).
 class AnswerWait {
  public:
   static constexpr std::int64_t kResendNs = 50'000'000;
@@ -75,7 +82,22 @@ class AnswerWait {
         give_up_(stamp_ns +
                  static_cast<std::int64_t>(
                      (lockstep ? config.lockstep_timeout : config.command_budget) * 1e9)),
-        resend_(lockstep ? stamp_ns + kResendNs : give_up_) {}
+        resend_(lockstep ? stamp_ns + kResendNs : give_up_),
+        deferred_(lockstep ? stamp_ns
+                           : stamp_ns + static_cast<std::int64_t>(
+                                            std::llround(config.deferred_state_within * 1e9))) {}
+  /// The deferred state is due at \p now_ns (true once: the caller writes it then).
+  bool deferredDue(std::int64_t now_ns) {
+    if (deferred_sent_ || now_ns < deferred_) return false;
+    deferred_sent_ = true;
+    return true;
+  }
+  /// Whether the deferred state is still to be written (the wait is over: write it now).
+  bool deferredPending() {
+    if (deferred_sent_) return false;
+    deferred_sent_ = true;
+    return true;
+  }
   /// The wait is over at \p now_ns (unanswered).
   bool expired(std::int64_t now_ns) const { return now_ns >= give_up_; }
   /// Lockstep: the state is due to be offered again at \p now_ns; schedules the next offer.
@@ -86,14 +108,17 @@ class AnswerWait {
   }
   /// How long to block for commands at \p now_ns: until the next resend or the end of the wait.
   std::int64_t blockNs(std::int64_t now_ns) const {
-    return std::max<std::int64_t>(0, std::min(give_up_, resend_) - now_ns);
+    std::int64_t until = std::min(give_up_, resend_);
+    if (!deferred_sent_) until = std::min(until, deferred_);
+    return std::max<std::int64_t>(0, until - now_ns);
   }
   /// Whether an unanswered cycle counts as an overrun (lockstep only).
   bool overrun(bool answered) const { return lockstep_ && !answered; }
 
  private:
   bool lockstep_;
-  std::int64_t give_up_, resend_;
+  std::int64_t give_up_, resend_, deferred_;
+  bool deferred_sent_ = false;
 };
 
 class BridgeCore {

@@ -39,10 +39,11 @@ constexpr const char* kCommonHelp =
     "deferred\n"
     "                           partition, docs/dds.md) with the controller's, before the "
     "command wait,\n"
-    "                           not once the command is in: for a controller with "
-    "--contact-budget-us\n"
-    "                           (one more send before the wait; lockstep always writes it "
-    "early)\n"
+    "                           not once the command is in (or bridge.deferred_state_within "
+    "after it):\n"
+    "                           for a controller with --contact-budget-us (one more send before "
+    "the wait;\n"
+    "                           lockstep always writes it early)\n"
     "  --wait-subscribers N     before the first cycle, wait until N joint_state readers match\n"
     "                           (the loop's, the deferred ones and the observers' of its "
     "copy: docs/dds.md);\n"
@@ -143,7 +144,8 @@ int runBridge(
     node::setupLogging(o.process, o.log_level);
     node::installStopHandlers();
     const model::Model model = model::loadUrdfFile(o.robot);
-    const BridgeConfig config = loadBridgeConfig(o.config);
+    BridgeConfig config = loadBridgeConfig(o.config);
+    if (o.deferred_state_early) config.deferred_state_within = 0.0;
     BridgeCore core(model, config);
     const int n = model.nv;
     if (n > static_cast<int>(msg::MAX_JOINTS))
@@ -212,7 +214,6 @@ int runBridge(
     BridgeEndpoints& e = endpoints.get();
     auto& state_writer = e.state_writer;
     auto& deferred_state_writer = e.deferred_state_writer;
-    const bool deferred_early = o.lockstep || o.deferred_state_early;
     auto& command_reader = e.command_reader;
     node::LatencyReporter& reporter = e.reporter;
 
@@ -286,30 +287,33 @@ int runBridge(
       state.bridge_mode(static_cast<std::uint8_t>(core.mode()));
       core.beginCycle(seq);
       state_writer.write(state);
-      if (deferred_early) deferred_state_writer.write(state);
 
       // Wait for the command answering this state: in lockstep as long as lockstep_timeout
       // (offering the state again every 50 ms), in real time for the command budget, so a
       // command is applied in the cycle of the state it answers and the end-to-end latency is
       // taken when it arrives.
       {
+        // The deferred state (the collision server's, docs/dds.md "The collision server's
+        // states"): once the command is in, or deferred_state_within after the state at the
+        // latest (real time; lockstep: at once). Its send before the wait cost the controller's
+        // state ~20 µs.
         AnswerWait wait(config, o.lockstep, stamp);
+        if (wait.deferredDue(node::monotonicNs())) deferred_state_writer.write(state);
         bool answered = takeCommands();
         while (!answered && !node::stopRequested()) {
           const std::int64_t now = node::monotonicNs();
           if (wait.expired(now)) break;
+          if (wait.deferredDue(now)) deferred_state_writer.write(state);
           if (wait.resendDue(now)) {  // a lost sample or a late discovery: offer the state again
             state_writer.write(state);
-            if (deferred_early) deferred_state_writer.write(state);
+            deferred_state_writer.write(state);
           }
           command_reader.waitForData(std::chrono::nanoseconds(wait.blockNs(now)));
           answered = takeCommands();
         }
+        if (wait.deferredPending()) deferred_state_writer.write(state);
         if (wait.overrun(answered)) ++counters.overruns;  // lockstep: a state not answered in time
       }
-      // The round trip is done (the command is in, or its budget spent): now the readers off
-      // the critical path, whose send before the wait cost the controller's state ~20 µs.
-      if (!deferred_early) deferred_state_writer.write(state);
 
       const std::int64_t t0 = node::monotonicNs();
       const Eigen::VectorXd& tau = core.update(q, qd);

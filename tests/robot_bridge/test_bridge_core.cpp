@@ -276,6 +276,7 @@ TEST(AnswerWait, LockstepOffersTheStateAgainEvery50msUntilTheTimeoutAndCountsAnO
   BridgeConfig c;
   c.lockstep_timeout = 0.2;
   AnswerWait w(c, true, 1'000'000'000);
+  EXPECT_TRUE(w.deferredDue(1'000'000'000));  // lockstep: the collision server's state at once
   EXPECT_FALSE(w.expired(1'000'000'000));
   EXPECT_FALSE(w.resendDue(1'049'999'999));
   EXPECT_EQ(w.blockNs(1'000'000'000), AnswerWait::kResendNs);
@@ -294,12 +295,42 @@ TEST(AnswerWait, RealTimeWaitsTheBudgetWithoutResendOrOverrun) {
   BridgeConfig c;
   c.command_budget = 0.0007;
   AnswerWait w(c, false, 0);
+  EXPECT_EQ(w.blockNs(0), 300'000);  // the deferred state's bound first (next test)
+  EXPECT_TRUE(w.deferredDue(300'000));
   EXPECT_EQ(w.blockNs(0), 700'000);
   EXPECT_FALSE(w.resendDue(699'999));
   EXPECT_FALSE(w.expired(699'999));
   EXPECT_TRUE(w.expired(700'000));
   EXPECT_FALSE(w.resendDue(10'000'000'000));
   EXPECT_FALSE(w.overrun(false));  // real time: missing commands are the watchdog's
+}
+
+TEST(AnswerWait, TheDeferredStateIsDueOnceAtItsBoundOrWhenTheWaitEnds) {
+  // Real time: the collision server's copy of the state goes out deferred_state_within after
+  // the state at the latest (the caller writes it earlier once the command is in: pending), and
+  // the wait blocks no longer than that bound while it is due.
+  BridgeConfig c;
+  c.command_budget = 0.0007;
+  c.deferred_state_within = 0.0003;
+  AnswerWait w(c, false, 1'000'000);
+  EXPECT_EQ(w.blockNs(1'000'000), 300'000);
+  EXPECT_FALSE(w.deferredDue(1'299'999));
+  EXPECT_TRUE(w.deferredDue(1'300'000));
+  EXPECT_FALSE(w.deferredDue(1'300'001));    // once
+  EXPECT_EQ(w.blockNs(1'300'000), 400'000);  // then the budget's end
+  EXPECT_FALSE(w.deferredPending());
+  // The command came first: the state is still pending, once.
+  AnswerWait answered(c, false, 0);
+  EXPECT_TRUE(answered.deferredPending());
+  EXPECT_FALSE(answered.deferredPending());
+  EXPECT_FALSE(answered.deferredDue(10'000'000));
+  // Lockstep: at once (the same-state form waits for the state's own report).
+  AnswerWait lockstep(c, true, 5'000'000);
+  EXPECT_TRUE(lockstep.deferredDue(5'000'000));
+  // 0: with the controller's state, before the wait (--state-to-collision-early).
+  c.deferred_state_within = 0;
+  AnswerWait early(c, false, 7'000'000);
+  EXPECT_TRUE(early.deferredDue(7'000'000));
 }
 
 // Issue 11 §2: a misspelled key, a key given twice, a zero period: errors with file, line, field.
@@ -324,6 +355,10 @@ TEST(BridgeConfig, SilentAcceptanceCasesAreErrorsWithTheirLine) {
               "must be an integer in 1..1000, got 0");
   expectError("bridge:\n  period: 0.001\n  command_budget: 0.002\n", 3, "bridge.command_budget",
               "must be shorter than bridge.period");
+  expectError("bridge:\n  command_budget: 0.0005\n  deferred_state_within: 0.0006\n", 3,
+              "bridge.deferred_state_within", "must not exceed bridge.command_budget");
+  expectError("bridge:\n  deferred_state_within: -0.1\n", 2, "bridge.deferred_state_within",
+              ">= 0");
   // A file without the bridge section is not silently the defaults.
   expectError("# nothing\n", 1, "bridge", "missing (required)");
 }
