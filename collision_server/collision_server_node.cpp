@@ -104,11 +104,9 @@ int main(int argc, char** argv) {
         const long n = args.whole();
         if (n < 0 || n > 1000) throw std::invalid_argument(a + " must be in [0, 1000]");
         (a == "--wait-subscribers" ? wait_subscribers : wait_sources) = static_cast<int>(n);
-      } else if (a == "--stall-bound") {
-        stall_bound_s = args.number();
-        if (!(stall_bound_s > 0.0 && stall_bound_s <= 3600.0))
-          throw std::invalid_argument("--stall-bound must be in (0, 3600] s");
-      } else if (a == "--ready-file")
+      } else if (a == "--stall-bound")
+        stall_bound_s = args.seconds(3600.0);
+      else if (a == "--ready-file")
         ready_file = args.value();
       else if (a == "--log-level")
         log_level = args.value();

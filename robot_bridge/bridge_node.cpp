@@ -119,7 +119,7 @@ int parseBridgeArgs(int argc, char** argv, const std::string& process, const std
       else if (a == "--wait-subscribers")
         o.wait_subscribers = static_cast<int>(args.whole());
       else if (a == "--stall-bound")
-        o.stall_bound_s = args.number(0.1);
+        o.stall_bound_s = args.seconds(3600.0);
       else if (a == "--collision-model")
         o.collision_model = args.value();
       else if (a == "--log-level")

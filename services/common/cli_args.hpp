@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -102,6 +103,17 @@ class ArgReader {
     const std::string option = arg_;
     const double v = parseNumberList(value(), option).front();
     if (!(v >= lo)) throw UsageError(option + " must be >= " + std::to_string(lo));
+    return v;
+  }
+  /// The value as a duration in seconds, in (0, \p max_s] (e.g. --stall-bound).
+  double seconds(double max_s) {
+    const std::string option = arg_;
+    const double v = parseNumberList(value(), option).front();
+    if (!(v > 0.0 && v <= max_s)) {
+      char text[64];
+      std::snprintf(text, sizeof text, " must be in (0, %g] s", max_s);
+      throw UsageError(option + text);
+    }
     return v;
   }
   /// The value as a whole number >= 0.

@@ -263,10 +263,9 @@ int main(int argc, char** argv) {
       } else if (a == "--expect-sources") {
         expect_sources = static_cast<int>(args.whole());
         if (expect_sources < 1) throw UsageError("--expect-sources must be >= 1");
-      } else if (a == "--stall-bound") {
-        stall_bound_s = args.number();
-        if (!(stall_bound_s > 0)) throw UsageError("--stall-bound must be > 0 (seconds)");
-      } else if (a == "--ready-file")
+      } else if (a == "--stall-bound")
+        stall_bound_s = args.seconds(3600.0);
+      else if (a == "--ready-file")
         ready_file = args.value();
       else if (a == "--log-level")
         log_level = args.value();
