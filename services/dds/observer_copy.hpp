@@ -214,15 +214,6 @@ class ObservedWriter {
   }
   /// Every reader of the stream: the loop's own and the observers of its copy.
   int readers() const { return writer_.matched() + copy_.observers(); }
-  /// Waits until readers() >= \p n (checked every 10 ms); false on time-out.
-  bool waitForReaders(int n, std::chrono::milliseconds timeout) {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (readers() < n) {
-      if (std::chrono::steady_clock::now() >= until) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return true;
-  }
   std::uint64_t deadlineMissed() const { return writer_.deadlineMissed(); }
   ObserverCopy<T, PubSubType>& copy() { return copy_; }
 
