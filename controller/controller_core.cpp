@@ -7,6 +7,7 @@
 #include <string>
 
 #include "services/config/config_reader.hpp"
+#include "services/model/dynamics.hpp"
 #include "services/model/kinematics.hpp"
 
 namespace tauguard::controller {
@@ -64,7 +65,6 @@ ControllerCore::ControllerCore(const model::Model& model, const Config& config, 
       scene_(scene),
       period_(period),
       lock_damping_(lock_damping),
-      kin_(model),
       q_posture_(Eigen::VectorXd::Zero(model.nv)),
       tau_(Eigen::VectorXd::Zero(model.nv)) {
   if (collision) {
@@ -115,14 +115,17 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
   if (contacts != Contacts::None && !reportCoversLaw(report)) contacts = Contacts::None;
   // Every reported pair at this state's q (controller_core.hpp, "Re-evaluation at q_k").
   evaluated_.clear();
+  const model::Data& kin = data_.model_data;
+  bool model_updated = false;
   if (contacts != Contacts::None) {
     bool ok = report.pairs.size() <= evaluated_.capacity();
     if (ok) evaluated_.assign(report.pairs.begin(), report.pairs.end());  // no allocation
-    if (ok && evaluator_) {
-      model::forwardKinematics(model_, kin_, q);
+    // The law's model update of this cycle, made here: its kinematics serve the re-evaluation.
+    model::computeAll(model_, data_.model_data, q, qd);
+    model_updated = true;
+    if (ok && evaluator_)
       for (std::size_t i = 0; i < evaluated_.size() && ok; ++i)
-        ok = evaluator_->evaluate(kin_, evaluated_[i]);
-    }
+        ok = evaluator_->evaluate(kin, evaluated_[i]);
     // Environment pairs at q_k against their obstacles moved on by the report's age (docs/
     // obstacles.md); without the collision model they cannot be re-evaluated: not used.
     env_evaluated_.clear();
@@ -133,7 +136,7 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
         env_obstacles_.push_back(report.environment_obstacles[i].advanced(age));
         collision::placeObstacle(env_obstacles_.back(), placed_obstacle_);
         env_evaluated_.push_back(report.environment[i]);
-        ok = collision::evaluateEnvironmentPair(*collision_, kin_, placed_obstacle_,
+        ok = collision::evaluateEnvironmentPair(*collision_, kin, placed_obstacle_,
                                                 report.environment[i].source_id,
                                                 env_evaluated_.back());
       }
@@ -154,7 +157,7 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
   if (fade_ && contacts != Contacts::None) {
     fade_->update(
         scene_time_, std::span<const ContactPair>(env_evaluated_.data(), env_evaluated_.size()),
-        std::span<const collision::Obstacle>(env_obstacles_.data(), env_obstacles_.size()), kin_,
+        std::span<const collision::Obstacle>(env_obstacles_.data(), env_obstacles_.size()), kin,
         env_used_);
     for (const ContactPair& p : env_used_)
       min_obstacle_distance_ = std::min(min_obstacle_distance_, p.distance);
@@ -213,8 +216,9 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
     shifted_.back().distance += shift_;
   }
   for (const ContactPair& p : env_used_) shifted_.push_back(p);  // reserved too
-  tau_ = step(model_, config_, data_, q, qd,
-              std::span<const ContactPair>(shifted_.data(), shifted_.size()), targets);
+  const std::span<const ContactPair> used(shifted_.data(), shifted_.size());
+  tau_ = model_updated ? stepAfterModelUpdate(model_, config_, data_, q, qd, used, targets)
+                       : step(model_, config_, data_, q, qd, used, targets);
   recordFaults(data_.faults);
   return saturateToEffort();
 }

@@ -373,7 +373,6 @@ class ControllerCore {
   std::optional<TcpTrajectory> trajectory_;
   double period_, lock_damping_;
   std::optional<collision::PairEvaluator> evaluator_;
-  model::Data kin_;                     ///< forward kinematics at q for the re-evaluation
   std::vector<ContactPair> evaluated_;  ///< capacity ContactIntake::kMaxReportPairs
   std::uint64_t rejected_reports_ = 0;
   std::vector<ContactPair> shifted_;  ///< capacity lawCapacity: self pairs, then environment

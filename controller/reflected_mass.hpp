@@ -5,27 +5,21 @@
 ///   (16) d_i' = J_i q',   J_i = e_i^T J_x,i   (1 x n)
 ///   (18) M_d,i^-1 = J_i M^-1 J_i^T
 ///
-/// M^-1 is computed once per control cycle (Cholesky M = L L^T, then L^-T L^-1) and shared by
-/// every contact pair, the Cartesian impedance and the joint-limit level.
+/// M^-1 is computed once per control cycle (model::inverseInertia: the factorization along the
+/// kinematic tree, M = L^T L) and shared by every contact pair, the Cartesian impedance and the
+/// joint-limit level.
 ///
 /// Immobile points: a point whose row J_i vanishes (it lies on the base, or on the common
 /// ancestor of the pair so no joint "after the branch-off point" moves it) has an infinite
 /// reflected mass. We never form M_d,i = 1/(J_i M^-1 J_i^T): the inverse mass is returned
 /// and callers test it against kImmobileInverseMass.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace tauguard::controller {
 
 /// Inverse reflected masses at or below this value [1/kg] are treated as immobile (infinite mass).
 inline constexpr double kImmobileInverseMass = 1e-12;
-
-/// \brief M^-1 from the full symmetric M via Cholesky. \p llt must have been constructed with
-/// the size n (then no allocation). \return false if M is not positive definite or not
-/// finite; \p Minv is then not written (the caller must not use it: torque_law.hpp).
-bool computeInverseInertia(const Eigen::MatrixXd& M, Eigen::LLT<Eigen::MatrixXd>& llt,
-                           Eigen::MatrixXd& Minv);
 
 /// \brief (18): J M^-1 J^T for one row J (1 x n), exploiting the zeros of J (joints not
 /// after the branch-off point). \p w (size n) is scratch for long dense rows.

@@ -36,7 +36,6 @@ int lawCapacity(const Config& c) {
 LawData::LawData(const model::Model& model, const Config& config)
     : model_data(model),
       nv(model.nv),
-      llt(model.nv),
       Minv(model.nv, model.nv),
       J_rows(2 * checkedCapacity(config), model.nv),
       V(model.nv, 2 * lawCapacity(config)),
@@ -193,14 +192,22 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& c, LawData&
                             const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Ref<const Eigen::VectorXd>& qd,
                             std::span<const ContactPair> pairs, const Targets& targets) {
-  // Model update and M^-1 (once per cycle, Sec. II-B-1).
+  // Model update (once per cycle, Sec. II-B-1).
   model::computeAll(model, d.model_data, q, qd);
+  return stepAfterModelUpdate(model, c, d, q, qd, pairs, targets);
+}
+
+const Eigen::VectorXd& stepAfterModelUpdate(const model::Model& model, const Config& c, LawData& d,
+                                            const Eigen::Ref<const Eigen::VectorXd>& q,
+                                            const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                            std::span<const ContactPair> pairs,
+                                            const Targets& targets) {
   d.faults = kLawFaultNone;
   if (c.gravity_compensation)
     d.tau_g = d.model_data.g;
   else
     d.tau_g.setZero();
-  if (!computeInverseInertia(d.model_data.M, d.llt, d.Minv)) {
+  if (!model::inverseInertia(model, d.model_data, d.Minv)) {
     // No M^-1: no reflected mass, damping, joint-limit level or impedance. Safe torque
     // g - D_safe q' (torque_law.hpp); the M^-1 of an earlier cycle is not reused.
     d.faults |= kInertiaNotPositiveDefinite;

@@ -180,7 +180,6 @@ struct LawData {
   int nv = 0;
   int tcp_link = -1;
   std::vector<std::pair<int, int>> projected;  ///< resolved projected_links (link indices, a < b)
-  Eigen::LLT<Eigen::MatrixXd> llt;
   Eigen::MatrixXd Minv;  ///< n x n, M^-1 of this cycle
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>
       J_rows;                     ///< 2 max_pairs x n: J_i, J_j (relative: J_rel, 0)
@@ -212,6 +211,15 @@ const Eigen::VectorXd& step(const model::Model& model, const Config& config, Law
                             const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Ref<const Eigen::VectorXd>& qd,
                             std::span<const ContactPair> pairs, const Targets& targets);
+
+/// The same cycle on a model update already made: data.model_data holds computeAll(q, qd) of
+/// this cycle (the controller core's, which the re-evaluation of the pairs has used).
+const Eigen::VectorXd& stepAfterModelUpdate(const model::Model& model, const Config& config,
+                                            LawData& data,
+                                            const Eigen::Ref<const Eigen::VectorXd>& q,
+                                            const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                            std::span<const ContactPair> pairs,
+                                            const Targets& targets);
 
 /// Pair slots of the law: Config::max_pairs self pairs plus environment.max_pairs.
 int lawCapacity(const Config& config);

@@ -186,7 +186,7 @@ void runControllerStep(benchmark::State& state, const std::string& robot) {
 
 /// The parts of the controller step, each alone (same fixture): 0 forward kinematics, 1 the
 /// re-evaluation of 35 pairs (kinematics given), 2 the model update computeAll (FK, M by CRBA,
-/// g, Coriolis), 3 M^-1 (Cholesky, n^3), 4 the law step with 35 pairs (includes 2 and 3).
+/// g, Coriolis), 3 M^-1 (model::inverseInertia, along the tree), 4 the law step with 35 pairs (includes 2 and 3).
 void runControllerPart(benchmark::State& state, const std::string& robot) {
   auto f = makeCoreFixture(robot, 35);
   if (!f) {
@@ -221,7 +221,7 @@ void runControllerPart(benchmark::State& state, const std::string& robot) {
         benchmark::DoNotOptimize(law.model_data.M.data());
         break;
       case 3:
-        controller::computeInverseInertia(law.model_data.M, law.llt, law.Minv);
+        model::inverseInertia(m, law.model_data, law.Minv);
         benchmark::DoNotOptimize(law.Minv.data());
         break;
       default: {

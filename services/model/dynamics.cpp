@@ -1,5 +1,7 @@
 #include "dynamics.hpp"
 
+#include <cmath>
+
 #include "data_checks.hpp"
 #include "kinematics.hpp"
 
@@ -175,6 +177,51 @@ const VectorX& coriolis(const Model& model, Data& data, const Eigen::Ref<const V
                         const Eigen::Ref<const VectorX>& qd) {
   forwardKinematics(model, data, q);
   return coriolis(model, data, qd);
+}
+
+bool inverseInertia(const Model& model, Data& data, MatrixX& Minv) {
+  detail::checkModel("inverseInertia", model, data);
+  detail::checkShape("inverseInertia", "Minv", Minv, model.nv, model.nv);
+  const int n = model.nv;
+  const int* parent = model.parent.data();
+  MatrixX& L = data.L;
+  // (1) M = L^T L, from the leaves up (Featherstone's Table 6.3): only ancestor pairs are read
+  // and written, so the entries of other pairs in L are never used.
+  L.triangularView<Eigen::Lower>() = data.M;
+  for (int k = n - 1; k >= 0; --k) {
+    if (!(L(k, k) > 0.0)) return false;  // also NaN, and a non-finite M gives one
+    const double l_kk = std::sqrt(L(k, k));
+    if (!std::isfinite(l_kk)) return false;
+    L(k, k) = l_kk;
+    for (int i = parent[k]; i >= 0; i = parent[i]) L(k, i) /= l_kk;
+    for (int i = parent[k]; i >= 0; i = parent[i])
+      for (int j = i; j >= 0; j = parent[j]) L(i, j) -= L(k, i) * L(k, j);
+  }
+  // (2) Y = L^-1 in place, row by row (row k needs rows of k's ancestors only, already done):
+  // Y(k, k) = 1 / L(k, k), Y(k, i) = -Y(k, k) sum_{m on the path from i to parent(k)} L(k, m)
+  // Y(m, i), for i from the root down, so that L(k, m) for m >= i is still unread-over.
+  int* path = data.path.data();
+  for (int k = 0; k < n; ++k) {
+    int depth = 0;
+    for (int i = parent[k]; i >= 0; i = parent[i]) path[depth++] = i;  // parent first
+    const double y_kk = 1.0 / L(k, k);
+    for (int a = depth - 1; a >= 0; --a) {  // i = path[a], from the root down
+      const int i = path[a];
+      double s = 0.0;
+      for (int b = a; b >= 0; --b) s += L(k, path[b]) * L(path[b], i);  // m = path[b] >= i
+      L(k, i) = -y_kk * s;
+    }
+    L(k, k) = y_kk;
+  }
+  // (3) M^-1 = Y Y^T = sum_k y_k y_k^T, y_k = column k of Y, non-zero on k's subtree only.
+  // Each (i, j) and (j, i) gets the same products in the same order: exactly symmetric.
+  Minv.setZero();
+  for (int k = 0; k < n; ++k) {
+    const int size = data.subtree_end[static_cast<std::size_t>(k)] - k;
+    const auto y = L.col(k).segment(k, size);
+    Minv.block(k, k, size, size).noalias() += y * y.transpose();
+  }
+  return true;
 }
 
 const MatrixX& computeAll(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q,

@@ -51,6 +51,21 @@ const VectorX& coriolis(const Model& model, Data& data, const Eigen::Ref<const V
 const VectorX& coriolis(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q,
                         const Eigen::Ref<const VectorX>& qd);
 
+/// \brief M^-1 of data.M (after crba) by the factorization along the tree, M = L^T L
+/// [Featherstone 2008, §6.5, the "LTL" factorization]. With parent[k] < k the factor has M's
+/// own sparsity (L(k, i) is non-zero only for i = k or an ancestor of k: no fill-in), and so
+/// has Y = L^-1. M^-1 = Y Y^T is then the sum over k of the outer products of column k of Y,
+/// which is non-zero only on k's subtree: rows and columns k .. Data::subtree_end[k] - 1,
+/// contiguous in the depth-first joint order (model.hpp). Cost: the sum of depth^2 over the
+/// joints plus the sum of subtree size^2, against n^3 for a dense Cholesky and inverse (a
+/// branched robot's arms, heads and fingers share only their common ancestors).
+/// Reads data.M's entries of ancestor pairs only (crba leaves the others zero); works in
+/// data.L. \p Minv (nv x nv) is full and exactly symmetric.
+/// \return false, \p Minv unspecified, if M is not positive definite (a pivot not > 0, NaN
+/// included)
+/// \throws std::invalid_argument if the Data is of another Model or \p Minv is not nv x nv
+bool inverseInertia(const Model& model, Data& data, MatrixX& Minv);
+
 /// \brief The model update of one control cycle: forwardKinematics, crba (M and g) and
 /// coriolis (c). \return data.M
 const MatrixX& computeAll(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q,

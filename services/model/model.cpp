@@ -1,5 +1,6 @@
 #include "model.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <limits>
 #include <stdexcept>
@@ -73,7 +74,17 @@ Data::Data(const Model& model)
       I_world(model.nv, Matrix3::Zero()),
       v(model.nv, Vector6::Zero()),
       a(model.nv, Vector6::Zero()),
-      f(model.nv, Vector6::Zero()) {}
+      f(model.nv, Vector6::Zero()),
+      L(MatrixX::Zero(model.nv, model.nv)),
+      subtree_end(static_cast<std::size_t>(model.nv)),
+      path(static_cast<std::size_t>(model.nv)) {
+  for (int k = model.nv - 1; k >= 0; --k) {
+    int& end = subtree_end[static_cast<std::size_t>(k)];
+    end = std::max(end, k + 1);
+    const int p = model.parent[static_cast<std::size_t>(k)];
+    if (p >= 0) subtree_end[static_cast<std::size_t>(p)] = std::max(subtree_end[p], end);
+  }
+}
 
 }  // namespace tauguard::model
 

@@ -166,6 +166,11 @@ struct Data {
   std::vector<Vector3> h_world;  ///< body first moment m*com, world frame
   std::vector<Matrix3> I_world;  ///< body rotational inertia about O, world frame
   std::vector<Vector6> v, a, f;  ///< spatial velocity, acceleration, force per body, world frame
+  MatrixX L;  ///< nv x nv, inverseInertia: the tree factor of M = L^T L, then L^-1 (lower)
+  /// One past the last body of body k's subtree: its descendants are k+1 .. subtree_end[k]-1
+  /// (depth-first order). Set by the constructor from Model::parent.
+  std::vector<int> subtree_end;
+  std::vector<int> path;  ///< nv, inverseInertia: a joint's ancestors, root first
 };
 
 }  // namespace tauguard::model

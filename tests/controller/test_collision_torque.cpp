@@ -105,9 +105,8 @@ TEST(CollisionTorque, ReflectedMassAndImmobilePoints) {
   std::mt19937 rng(2);
   const Eigen::VectorXd q = randomConfiguration(m, rng), qd = Eigen::VectorXd::Zero(m.nv);
   model::computeAll(m, d, q, qd);
-  Eigen::LLT<Eigen::MatrixXd> llt(m.nv);
   Eigen::MatrixXd Minv(m.nv, m.nv);
-  ASSERT_TRUE(computeInverseInertia(d.M, llt, Minv));
+  ASSERT_TRUE(model::inverseInertia(m, d, Minv));
   EXPECT_TRUE((Minv * d.M - Eigen::MatrixXd::Identity(m.nv, m.nv)).isZero(1e-9));
   // (18) against the reflected mass from the constrained kinetic energy: the minimum of
   // 1/2 qd^T M qd subject to J qd = 1 is 1/2 M_d,i.

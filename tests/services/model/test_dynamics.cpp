@@ -90,6 +90,7 @@ TEST_P(DynamicsIdentities, ModelUpdateAllocatesNothing) {
   model::Matrix6X J(6, m.nv);
   model::Matrix3X Jp(3, m.nv);
   Eigen::RowVectorXd row(m.nv);
+  Eigen::MatrixXd Minv(m.nv, m.nv);
   test::AllocationCounter::start();
   model::computeAll(m, data, q, qd);
   model::rnea(m, data, qd, qdd);
@@ -103,8 +104,70 @@ TEST_P(DynamicsIdentities, ModelUpdateAllocatesNothing) {
                        Jp);
   model::addDirectionalJacobian(m, data, m.nv - 1, model::Vector3(0.1, 0.2, 0.3),
                                 model::Vector3::UnitX(), 1.0, row);
+  model::inverseInertia(m, data, Minv);
   const long allocations = test::AllocationCounter::stop();
   EXPECT_EQ(allocations, 0) << GetParam().name;
+}
+
+// inverseInertia (the factorization along the tree) against a dense inverse of M, and the
+// sparsity it relies on: crba's M is zero for every pair of joints that are not on one chain.
+TEST_P(DynamicsIdentities, InverseInertiaAlongTheTreeEqualsTheDenseInverse) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(GetParam().path);
+  const model::Model m = model::loadUrdfFile(GetParam().path);
+  model::Data data(m);
+  Eigen::MatrixXd Minv(m.nv, m.nv);
+  std::mt19937 rng(11);
+  int branched = 0;  // pairs of joints on different branches, whose M entry is zero
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = test::randomConfiguration(m, rng);
+    model::crba(m, data, q);
+    for (int i = 0; i < m.nv; ++i)
+      for (int j = 0; j < m.nv; ++j)
+        if (!m.isAncestor(i, j) && !m.isAncestor(j, i)) {
+          ASSERT_EQ(data.M(i, j), 0.0) << GetParam().name << ": M(" << i << ", " << j << ")";
+          branched += trial == 0;
+        }
+    ASSERT_TRUE(model::inverseInertia(m, data, Minv)) << GetParam().name;
+    const Eigen::MatrixXd dense = data.M.llt().solve(Eigen::MatrixXd::Identity(m.nv, m.nv));
+    ASSERT_LE((Minv - dense).norm(), 1e-9 * dense.norm()) << GetParam().name;
+    ASSERT_LE((Minv * data.M - Eigen::MatrixXd::Identity(m.nv, m.nv)).norm(), 1e-8)
+        << GetParam().name;
+    ASSERT_TRUE(Minv == Minv.transpose()) << GetParam().name << ": not exactly symmetric";
+  }
+  RecordProperty("pairs_on_different_branches", branched);
+}
+
+TEST_P(DynamicsIdentities, InverseInertiaRefusesAnInertiaThatIsNotPositiveDefinite) {
+  TAUGUARD_SKIP_WITHOUT_SHARED(GetParam().path);
+  const model::Model m = model::loadUrdfFile(GetParam().path);
+  model::Data data(m);
+  Eigen::MatrixXd Minv(m.nv, m.nv);
+  std::mt19937 rng(12);
+  model::crba(m, data, test::randomConfiguration(m, rng));
+  const Eigen::MatrixXd M = data.M;
+  // A leaf and the root of the first chain: a pivot that is the entry itself, and one that
+  // the whole tree updates first.
+  for (const int k : {m.nv - 1, 0}) {
+    data.M = M;
+    data.M(k, k) = -data.M(k, k);
+    EXPECT_FALSE(model::inverseInertia(m, data, Minv))
+        << GetParam().name << ": M(" << k << ", " << k << ") < 0";
+    data.M = M;
+    data.M(k, k) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(model::inverseInertia(m, data, Minv)) << GetParam().name << ": NaN";
+    data.M = M;
+    data.M(k, k) = std::numeric_limits<double>::infinity();
+    EXPECT_FALSE(model::inverseInertia(m, data, Minv)) << GetParam().name << ": inf";
+  }
+  // An off-diagonal NaN between a joint and its parent reaches the parent's pivot.
+  const int child = m.nv - 1, parent = m.parent[static_cast<std::size_t>(child)];
+  if (parent >= 0) {
+    data.M = M;
+    data.M(child, parent) = data.M(parent, child) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(model::inverseInertia(m, data, Minv)) << GetParam().name << ": off-diagonal NaN";
+  }
+  data.M = M;
+  EXPECT_TRUE(model::inverseInertia(m, data, Minv)) << GetParam().name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, DynamicsIdentities, ::testing::ValuesIn(test::allRobots()),
@@ -154,6 +217,9 @@ TEST_F(DataPreconditions, DataOfAnotherModelIsRefused) {
   EXPECT_THAT(what([&] { model::rnea(m, d_other, qd, qd); }), HasSubstr("another Model"));
   EXPECT_THAT(what([&] { model::coriolis(m, d_other, qd); }), HasSubstr("another Model"));
   EXPECT_THAT(what([&] { model::linkPlacement(m, d_other, 0); }), HasSubstr("another Model"));
+  Eigen::MatrixXd Minv(m.nv, m.nv);
+  EXPECT_THAT(what([&] { model::inverseInertia(m, d_other, Minv); }),
+              AllOf(HasSubstr("inverseInertia"), HasSubstr("another Model")));
   // A copy of a Model is the same Model (same numbers): its Data is accepted.
   const model::Model copy = other;
   EXPECT_NO_THROW(model::crba(copy, d_other));
@@ -251,6 +317,9 @@ TEST_F(DataPreconditions, WrongSizesNameTheSizes) {
                                               model::Vector3::UnitX(), 1.0, row);
               }),
               HasSubstr("J_row has size"));
+  Eigen::MatrixXd Minv_short(m.nv - 1, m.nv);
+  EXPECT_THAT(what([&] { model::inverseInertia(m, d, Minv_short); }),
+              HasSubstr("inverseInertia: Minv has size " + nv1 + " x " + nv));
   // Indices out of range.
   model::Matrix6X J_ok(6, m.nv);
   model::Matrix3X Jp_ok(3, m.nv);
