@@ -116,13 +116,11 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
   // Every reported pair at this state's q (controller_core.hpp, "Re-evaluation at q_k").
   evaluated_.clear();
   const model::Data& kin = data_.model_data;
-  bool model_updated = false;
   if (contacts != Contacts::None) {
     bool ok = report.pairs.size() <= evaluated_.capacity();
     if (ok) evaluated_.assign(report.pairs.begin(), report.pairs.end());  // no allocation
     // The law's model update of this cycle, made here: its kinematics serve the re-evaluation.
     model::computeAll(model_, data_.model_data, q, qd);
-    model_updated = true;
     if (ok && evaluator_)
       for (std::size_t i = 0; i < evaluated_.size() && ok; ++i)
         ok = evaluator_->evaluate(kin, evaluated_[i]);
@@ -216,9 +214,10 @@ const Eigen::VectorXd& ControllerCore::compute(std::uint64_t seq,
     shifted_.back().distance += shift_;
   }
   for (const ContactPair& p : env_used_) shifted_.push_back(p);  // reserved too
-  const std::span<const ContactPair> used(shifted_.data(), shifted_.size());
-  tau_ = model_updated ? stepAfterModelUpdate(model_, config_, data_, q, qd, used, targets)
-                       : step(model_, config_, data_, q, qd, used, targets);
+  // Reached only with contacts, so the model update above was made for this q.
+  tau_ =
+      stepAfterModelUpdate(model_, config_, data_, q, qd,
+                           std::span<const ContactPair>(shifted_.data(), shifted_.size()), targets);
   recordFaults(data_.faults);
   return saturateToEffort();
 }

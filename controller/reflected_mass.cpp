@@ -2,22 +2,6 @@
 
 namespace tauguard::controller {
 
-namespace {
-/// Dot product with four independent partial sums (a single running sum is latency-bound).
-inline double dot(const double* a, const double* b, Eigen::Index n) {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  Eigen::Index k = 0;
-  for (; k + 4 <= n; k += 4) {
-    s0 += a[k] * b[k];
-    s1 += a[k + 1] * b[k + 1];
-    s2 += a[k + 2] * b[k + 2];
-    s3 += a[k + 3] * b[k + 3];
-  }
-  for (; k < n; ++k) s0 += a[k] * b[k];
-  return (s0 + s2) + (s1 + s3);
-}
-}  // namespace
-
 double inverseReflectedMass(const Eigen::MatrixXd& Minv,
                             const Eigen::Ref<const Eigen::RowVectorXd>& J,
                             Eigen::Ref<Eigen::VectorXd> w) {
